@@ -1,0 +1,75 @@
+# reckon: dead reckoning with GPS drift correction and a least-squares path smoother for tracking collars.
+cmake_minimum_required(VERSION 3.18)
+project(reckon VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(RECKON_WERROR "Treat warnings as errors" OFF)
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow=local)
+if(RECKON_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+# Every dependency comes from a Debian 12 package; a missing one stops here and names the package.
+include(cmake/RequirePackage.cmake)
+reckon_require_package(Eigen3 libeigen3-dev 3.3 NO_MODULE)
+reckon_require_package(Ceres libceres-dev 2.0)
+# Debian ships GeographicLib's find module (no config file) in its own folder.
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+reckon_require_package(GeographicLib libgeographiclib-dev "")
+if(NOT TARGET GeographicLib::GeographicLib)
+  add_library(GeographicLib::GeographicLib INTERFACE IMPORTED)
+  set_target_properties(GeographicLib::GeographicLib PROPERTIES
+    INTERFACE_INCLUDE_DIRECTORIES "${GeographicLib_INCLUDE_DIRS}"
+    INTERFACE_LINK_LIBRARIES "${GeographicLib_LIBRARIES}")
+endif()
+reckon_require_package(tomlplusplus libtomlplusplus-dev 3)
+reckon_require_package(CLI11 libcli11-dev 2)
+reckon_require_package(nlohmann_json nlohmann-json3-dev 3)
+reckon_require_package(GTest libgtest-dev "")
+reckon_require_package(benchmark libbenchmark-dev "")
+find_package(Threads REQUIRED)
+
+# Ceres must have SuiteSparse: the smoother's SPARSE_NORMAL_CHOLESKY runs on CHOLMOD.
+include(CheckCXXSourceCompiles)
+set(CMAKE_REQUIRED_LIBRARIES Ceres::ceres)
+check_cxx_source_compiles("
+  #include <ceres/internal/config.h>
+  #ifdef CERES_NO_SUITESPARSE
+  #error no suitesparse
+  #endif
+  int main() { return 0; }" RECKON_CERES_HAS_SUITESPARSE)
+unset(CMAKE_REQUIRED_LIBRARIES)
+if(NOT RECKON_CERES_HAS_SUITESPARSE)
+  message(FATAL_ERROR "Ceres was built without SuiteSparse; install Debian's libceres-dev and libsuitesparse-dev")
+endif()
+message(STATUS "Ceres ${Ceres_VERSION}: built with SuiteSparse (SPARSE_NORMAL_CHOLESKY available)")
+
+set(RECKON_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+configure_file(core/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.h @ONLY)
+
+# One library per top-level folder; sources are globbed so that each folder is its own unit of work.
+function(reckon_library name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${dir}/*.cc)
+  add_library(${name} STATIC ${srcs})
+  target_include_directories(${name} PUBLIC ${RECKON_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  target_link_libraries(${name} PUBLIC ${ARGN})
+endfunction()
+
+reckon_library(reckon_core core Eigen3::Eigen GeographicLib::GeographicLib tomlplusplus::tomlplusplus
+               nlohmann_json::nlohmann_json Threads::Threads)
+reckon_library(reckon_sim sim reckon_core)
+reckon_library(reckon_baselines baselines reckon_core)
+reckon_library(reckon_graph graph reckon_core reckon_baselines Ceres::ceres)
+
+add_subdirectory(apps)
+
+enable_testing()
+add_subdirectory(tests)
+add_subdirectory(bench)

@@ -1,0 +1,172 @@
+// The value types that flow between reckon's stages: raw collar streams in, epochs and tracks out.
+// Conventions (docs/conventions.md): time in seconds since the Unix epoch (UTC); positions in metres east (x) and
+// north (y) of the deployment's origin; heading in radians clockwise from north in [0, 2π); speed in m/s;
+// acceleration in g (1 g = 9.80665 m/s²) in the collar frame.
+//
+// The collar frame is x forward, y right, z down (FRD). An accelerometer at rest and level reads (0, 0, −1) g in it:
+// it measures specific force, which points up. This is the frame the paper's Appendix assumes (z_down = −Ā).
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace reckon {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+inline constexpr double kStandardGravity_mps2 = 9.80665;
+inline constexpr double kPi = 3.14159265358979323846;
+
+/// One GPS fix as the module reported it (geodetic). Optional fields are NaN when the file does not carry them.
+struct GpsFix {
+  double t_s = kNaN;             ///< Unix time, seconds.
+  double lat_deg = kNaN;         ///< WGS84 latitude, degrees.
+  double lon_deg = kNaN;         ///< WGS84 longitude, degrees.
+  double h_acc_m = kNaN;         ///< Module's horizontal accuracy estimate (1-σ), metres; NaN if unknown.
+  double speed_mps = kNaN;       ///< Ground speed, m/s; NaN if absent.
+  double speed_acc_mps = kNaN;   ///< Module's speed accuracy (1-σ), m/s; NaN if absent.
+  double course_rad = kNaN;      ///< Course over ground, radians clockwise from north in [0, 2π); NaN if absent.
+  double course_acc_rad = kNaN;  ///< Module's course accuracy (1-σ), radians; NaN if absent.
+};
+
+/// A three-axis sensor stream at its own rate, stored as columns (structure of arrays) so that long streams stay
+/// compact and the epoch loop reads them sequentially. Times are strictly increasing once a reader returns it.
+struct Vec3Series {
+  std::vector<double> t_s;  ///< Unix time of each sample, seconds.
+  std::vector<double> x, y, z;
+
+  std::size_t size() const { return t_s.size(); }
+  bool empty() const { return t_s.empty(); }
+  void reserve(std::size_t n) {
+    t_s.reserve(n);
+    x.reserve(n);
+    y.reserve(n);
+    z.reserve(n);
+  }
+  void push_back(double t, double vx, double vy, double vz) {
+    t_s.push_back(t);
+    x.push_back(vx);
+    y.push_back(vy);
+    z.push_back(vz);
+  }
+};
+
+struct Vec3 {
+  double x = 0.0, y = 0.0, z = 0.0;
+};
+
+/// One on-collar epoch summary: what a long deployment stores instead of the raw 50 Hz / 15 Hz streams.
+struct CollarEpoch {
+  double t_s = kNaN;      ///< Start of the epoch window, Unix seconds.
+  double vedba_g = kNaN;  ///< VeDBA over the window, g (docs/conventions.md).
+  Vec3 mean_acc_g;        ///< Mean acceleration over the window, collar frame, g.
+  Vec3 mean_mag;          ///< Mean raw (uncalibrated) magnetic field over the window, collar frame, sensor units.
+};
+
+/// Where the magnetometer calibration comes from.
+enum class MagCalibrationSource {
+  kSeparateRecording,  ///< A calibration recording turned through many orientations (the paper's protocol).
+  kDeployment,         ///< The deployment's own magnetometer stream (or its epoch means).
+  kNone,               ///< The field is already calibrated: B = 0, M = I.
+};
+
+/// What a reader did to the input beyond parsing it: every row it dropped or changed is counted here so that the
+/// run's summary can report it (nothing is lost silently).
+struct ReadReport {
+  std::size_t rows_read = 0;
+  std::size_t duplicate_rows_dropped = 0;  ///< Rows whose time equals the previous row's (the later is dropped).
+  std::size_t nan_rows_dropped = 0;        ///< Rows with a NaN or empty value in a required column.
+  std::size_t gaps = 0;                    ///< Gaps longer than the gap threshold (data kept; epochs skip them).
+  double longest_gap_s = 0.0;
+  std::vector<std::string> notes;  ///< Human-readable lines, one per handling ("gps.csv: dropped 12 duplicate rows").
+};
+
+/// Per-deployment settings that the description file (or the command line) declares.
+struct DeploymentSettings {
+  double epoch_s = 2.0;                 ///< Epoch length, seconds (the paper: 2 s, no overlap).
+  double max_h_acc_m = 10.0;            ///< Fixes with a larger horizontal accuracy estimate are dropped (paper: 10 m).
+  double stationary_vedba_g = 0.02;     ///< Epochs with VeDBA below this are flagged stationary, g.
+  double gap_s = 5.0;                   ///< A sensor gap longer than this splits epochs, seconds.
+  MagCalibrationSource mag_calibration = MagCalibrationSource::kSeparateRecording;
+};
+
+/// A deployment: one collar on one individual for one trial, with its streams in the collar frame.
+struct Deployment {
+  std::string id;          ///< Unique id, e.g. "dog3-t2".
+  std::string individual;  ///< Individual id; trials of one individual share a speed model.
+  std::string trial;       ///< Trial id within the individual.
+  std::string source;      ///< The file or folder it was read from (for messages).
+  DeploymentSettings settings;
+
+  std::vector<GpsFix> gps;       ///< All fixes as read (quality filter not yet applied).
+  Vec3Series accel_g;            ///< Accelerometer, collar frame, g. Empty when only epoch summaries exist.
+  Vec3Series mag;                ///< Magnetometer, collar frame, sensor units. Empty with epoch summaries.
+  Vec3Series mag_calibration;    ///< Separate calibration recording, collar frame; may be empty.
+  std::vector<CollarEpoch> collar_epochs;  ///< On-collar summaries; used when accel_g is empty.
+  std::string truth_file;        ///< Simulated true path (truth.csv), if the deployment has one; else empty.
+
+  ReadReport report;  ///< What the readers did, all streams together.
+};
+
+/// A GPS fix in local east/north metres (after the quality filter).
+struct LocalFix {
+  double t_s = kNaN;
+  double east_m = kNaN;
+  double north_m = kNaN;
+  double h_acc_m = kNaN;         ///< 1-σ horizontal accuracy, metres; NaN if unknown.
+  double speed_mps = kNaN;       ///< Module speed if reported.
+  double speed_acc_mps = kNaN;
+  double course_rad = kNaN;      ///< Module course if reported, radians clockwise from north.
+  double course_acc_rad = kNaN;
+};
+
+/// One 2 s epoch, the unit every method reads. An epoch covers [t_s, t_s + dt_s).
+struct Epoch {
+  double t_s = kNaN;              ///< Window start, Unix seconds.
+  double dt_s = 2.0;              ///< Window length, seconds.
+  double vedba_g = kNaN;          ///< VeDBA over the window, g.
+  double heading_rad = kNaN;      ///< Tilt-compensated magnetic heading, radians clockwise from north, [0, 2π).
+  bool stationary = false;        ///< VeDBA below the stationary threshold.
+  double gps_speed_mps = kNaN;    ///< Mean GPS speed over the window where GPS covers it (training target).
+};
+
+/// A reconstructed (or true) path: positions at increasing times. sigma_m is the 1-σ horizontal uncertainty where
+/// the method knows it, NaN otherwise.
+struct TrackPoint {
+  double t_s = kNaN;
+  double east_m = kNaN;
+  double north_m = kNaN;
+  double sigma_m = kNaN;
+};
+
+struct Track {
+  std::string method;  ///< "gps", "dr", "dcdr", "smoother", "truth", ...
+  std::vector<TrackPoint> points;
+};
+
+/// Speed model v = m·VeDBA + c (paper, Methods), with the fit's quality.
+struct SpeedModel {
+  double m_mps_per_g = 0.0;  ///< Gradient, (m/s) per g.
+  double c_mps = 0.0;        ///< Intercept, m/s.
+  double r2 = kNaN;          ///< Coefficient of determination of the fit; NaN if set from outside.
+  std::size_t n = 0;         ///< Epochs used in the fit.
+  double Speed(double vedba_g) const { return m_mps_per_g * vedba_g + c_mps; }
+};
+
+/// Wraps an angle to [0, 2π).
+inline double WrapTwoPi(double a_rad) {
+  double w = std::fmod(a_rad, 2.0 * kPi);
+  if (w < 0.0) w += 2.0 * kPi;
+  if (w >= 2.0 * kPi) w = 0.0;
+  return w;
+}
+
+/// Wraps an angle to (−π, π].
+inline double WrapPi(double a_rad) {
+  double w = WrapTwoPi(a_rad);
+  return w > kPi ? w - 2.0 * kPi : w;
+}
+
+}  // namespace reckon

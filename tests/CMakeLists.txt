@@ -1,0 +1,36 @@
+# One GoogleTest executable per source folder (tests/ mirrors the source layout); every test is registered with
+# CTest. Tests find shared fixtures through RECKON_DATA_DIR (data/) and RECKON_SHARED_DIR (../shared/data).
+include(GoogleTest)
+set(RECKON_SHARED_DATA_DIR "${RECKON_SOURCE_DIR}/../shared/data" CACHE PATH "The workplace's shared recordings")
+
+function(reckon_test_folder folder)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
+  if(NOT srcs)
+    return()
+  endif()
+  set(target ${folder}_tests)
+  add_executable(${target} ${srcs})
+  target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main)
+  target_compile_definitions(${target} PRIVATE
+    RECKON_DATA_DIR="${RECKON_SOURCE_DIR}/data"
+    RECKON_SHARED_DIR="${RECKON_SHARED_DATA_DIR}"
+    RECKON_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
+endfunction()
+
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+reckon_test_folder(core reckon_core)
+reckon_test_folder(sim reckon_sim)
+reckon_test_folder(baselines reckon_baselines)
+reckon_test_folder(graph reckon_graph reckon_sim)
+
+# The command line, tested on the real binary: each tests/apps/*.cmake script is one CTest test.
+file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cmake)
+foreach(script ${cli_tests})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli.${name}
+           COMMAND ${CMAKE_COMMAND} -DRECKON=$<TARGET_FILE:reckon> -DDATA=${RECKON_SOURCE_DIR}/data
+                   -DSHARED=${RECKON_SHARED_DATA_DIR} -DTMP=${CMAKE_CURRENT_BINARY_DIR}/tmp/cli.${name}
+                   -P ${script})
+  set_tests_properties(cli.${name} PROPERTIES LABELS cli)
+endforeach()
