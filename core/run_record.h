@@ -1,0 +1,35 @@
+// The record every run writes beside its outputs (run.json): what ran, with which options and seed, on which
+// inputs (SHA-256 of each file, so that `sha256sum` can confirm them), and how long it took. A reviewer reruns a
+// table from this record alone.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace reckon {
+
+/// SHA-256 of a file's bytes as 64 lowercase hex digits. Throws InputError if the file cannot be read.
+std::string Sha256OfFile(const std::string& path);
+
+/// Every regular file under `path` (or `path` itself if it is a file), sorted, for checksumming.
+std::vector<std::string> FilesUnder(const std::string& path);
+
+struct RunRecord {
+  std::string command;                 ///< The subcommand ("compare", "epochs", ...).
+  std::vector<std::string> argv;       ///< The whole command line as given.
+  nlohmann::json options;              ///< The effective options, defaults included.
+  std::uint64_t seed = 0;              ///< The seed of every random choice in the run (0 if none was made).
+  std::vector<std::string> inputs;     ///< Input files; their checksums are computed when the record is written.
+  nlohmann::json results;              ///< Headline results or counts, free form.
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+};
+
+/// Writes `record` as JSON to `path` atomically (temporary name, then rename): version, command line, options, seed,
+/// inputs with SHA-256, wall time since record.start, and the results.
+void WriteRunRecord(const RunRecord& record, const std::string& path);
+
+}  // namespace reckon
