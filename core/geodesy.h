@@ -1,0 +1,55 @@
+// Geodesy: WGS84 latitude/longitude <-> local east/north metres about a deployment's origin, and the GPS quality
+// filter that goes with it (paper, Methods "Data collection": local level coordinates; fixes > 10 m SD dropped).
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <GeographicLib/LocalCartesian.hpp>
+
+#include "core/types.h"
+
+namespace reckon {
+
+/// A local level frame (east, north) tangent to the WGS84 ellipsoid at an origin on the ellipsoid (height 0).
+/// Points are taken on the ellipsoid (height 0) both ways, so Reverse(Forward(p)) = p to well below a millimetre
+/// at tens of kilometres from the origin (the frame's "up" coordinate is solved for, not assumed 0).
+class LocalFrame {
+ public:
+  /// lat0_deg in [−90, 90], lon0_deg any (degrees WGS84).
+  LocalFrame(double lat0_deg, double lon0_deg);
+
+  /// Geodetic point (height 0) -> metres east and north of the origin.
+  void Forward(double lat_deg, double lon_deg, double* east_m, double* north_m) const;
+  /// Metres east/north of the origin -> the point on the ellipsoid (height 0) that Forward maps there.
+  void Reverse(double east_m, double north_m, double* lat_deg, double* lon_deg) const;
+
+  double lat0_deg() const { return lat0_deg_; }
+  double lon0_deg() const { return lon0_deg_; }
+
+ private:
+  double lat0_deg_;
+  double lon0_deg_;
+  GeographicLib::LocalCartesian cartesian_;
+};
+
+/// What the quality filter did to one GPS stream.
+struct GpsFilterSummary {
+  std::size_t kept = 0;              ///< Fixes handed on (including those with unknown accuracy).
+  std::size_t dropped_accuracy = 0;  ///< Fixes with h_acc_m above the threshold.
+  std::size_t missing_accuracy = 0;  ///< Kept fixes whose accuracy is unknown (NaN).
+};
+
+/// The frame at the first fix that passes the quality filter (h_acc_m <= max_h_acc_m, or unknown accuracy).
+/// Throws InputError naming deployment_id when no fix passes (or there is no fix at all).
+LocalFrame FrameAtFirstGoodFix(const std::vector<GpsFix>& fixes, double max_h_acc_m,
+                               const std::string& deployment_id);
+
+/// The fixes that pass the quality filter (paper: accuracy estimate > 10 m SD removed), in local metres. A fix with
+/// unknown (NaN) accuracy is kept and counted in summary->missing_accuracy. Fixes with a non-finite latitude or
+/// longitude are not expected here (readers drop them). summary may be null.
+std::vector<LocalFix> ToLocalFixes(const std::vector<GpsFix>& fixes, const LocalFrame& frame, double max_h_acc_m,
+                                   GpsFilterSummary* summary);
+
+}  // namespace reckon
