@@ -1,0 +1,95 @@
+// Writing output files safely and fast: AtomicFile never leaves a half-written file under its final name, and
+// CsvWriter formats numbers with fixed decimals into a large buffer that goes to disk in big chunks.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace reckon {
+
+/// A file written under a temporary name (`PATH.tmp.<pid>`) and renamed onto PATH by Commit(). Destroyed without
+/// Commit() (an exception, an early return), it removes the temporary file, so a reader never sees a partial output.
+/// Every failure throws InputError naming the path and what to do.
+class AtomicFile {
+ public:
+  /// Opens `PATH.tmp.<pid>` for writing (truncating it). Throws InputError if it cannot be created (missing or
+  /// unwritable directory).
+  explicit AtomicFile(std::string path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  /// Appends bytes. Throws InputError on a write error (disk full, I/O error).
+  void Write(std::string_view bytes);
+  /// Closes the temporary file, checking every error, and renames it onto the final path (replacing any file there).
+  /// After Commit() the object holds nothing; a second Commit() is a programmer error.
+  void Commit();
+
+  const std::string& path() const { return path_; }
+  const std::string& temp_path() const { return temp_path_; }
+  /// Bytes written so far.
+  std::uint64_t bytes_written() const { return bytes_written_; }
+
+ private:
+  std::string path_;
+  std::string temp_path_;
+  int fd_ = -1;
+  bool committed_ = false;
+  std::uint64_t bytes_written_ = 0;
+};
+
+/// Writes `content` to `path` atomically (AtomicFile, then Commit()).
+void WriteFileAtomically(const std::string& path, std::string_view content);
+
+/// A CSV writer on top of an AtomicFile. Numbers are formatted with a fixed number of decimals per call (rounded to
+/// nearest), so the same values give the same bytes on every machine; rows accumulate in a buffer of
+/// `buffer_bytes` that is written out whenever it fills. Usage:
+///   AtomicFile file(path); CsvWriter csv(&file);
+///   csv.Header({"time", "x"}); csv.Fixed(t, 2).Fixed(x, 4).EndRow(); ... csv.Flush(); file.Commit();
+class CsvWriter {
+ public:
+  explicit CsvWriter(AtomicFile* file, std::size_t buffer_bytes = std::size_t{1} << 22);
+  CsvWriter(const CsvWriter&) = delete;
+  CsvWriter& operator=(const CsvWriter&) = delete;
+
+  /// Writes the header row (column names, comma separated).
+  void Header(const std::vector<std::string_view>& columns);
+  /// A `#` comment line (written as "# text").
+  void Comment(std::string_view text);
+
+  /// Appends `value` with exactly `decimals` digits after the point (0 ≤ decimals ≤ 9), rounded to nearest (half
+  /// away from zero). NaN and ±inf are written as an empty field (reckon's "missing"). Negative zero prints "0".
+  CsvWriter& Fixed(double value, int decimals);
+  /// Appends an integer.
+  CsvWriter& Int(std::int64_t value);
+  /// Appends text as it is (the caller keeps it free of commas, quotes and newlines).
+  CsvWriter& Text(std::string_view text);
+  /// Ends the row (newline) and writes the buffer out if it is nearly full.
+  void EndRow();
+  /// Writes whatever is buffered to the file.
+  void Flush();
+
+  std::uint64_t rows() const { return rows_; }
+
+ private:
+  void Separator();
+  void Reserve(std::size_t n);
+
+  AtomicFile* file_;
+  std::vector<char> buffer_;
+  std::size_t used_ = 0;
+  bool row_started_ = false;
+  std::uint64_t rows_ = 0;
+};
+
+/// The most characters FormatFixed writes (the largest double printed in full with 9 decimals).
+inline constexpr std::size_t kMaxFixedChars = 352;
+
+/// Formats `value` with `decimals` fixed decimals into `out` (room for kMaxFixedChars); returns the characters written.
+/// The formatting CsvWriter::Fixed uses, exposed so that tests can check it against an independent formatter.
+std::size_t FormatFixed(double value, int decimals, char* out);
+
+}  // namespace reckon
