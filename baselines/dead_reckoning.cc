@@ -1,0 +1,87 @@
+// Dead reckoning: the paper's per-epoch integration of speed and heading.
+#include "baselines/dead_reckoning.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/evaluator.h"
+
+namespace reckon {
+namespace {
+
+// A gap shorter than this is clock round-off between touching windows, not missing data.
+constexpr double kGapThreshold_s = 1e-6;
+
+}  // namespace
+
+void CheckEpochs(const std::vector<Epoch>& epochs, const std::string& context) {
+  const std::string who = context.empty() ? std::string("epochs") : context + ": epochs";
+  for (std::size_t k = 0; k < epochs.size(); ++k) {
+    const Epoch& e = epochs[k];
+    if (!std::isfinite(e.t_s) || !std::isfinite(e.dt_s) || !(e.dt_s > 0.0)) {
+      std::ostringstream os;
+      os << who << ": epoch " << k << " has start " << e.t_s << " s and length " << e.dt_s
+         << " s; each epoch needs a finite start and a positive length (recompute the epochs)";
+      throw InputError(os.str());
+    }
+    if (k > 0) {
+      const double prev_end = epochs[k - 1].t_s + epochs[k - 1].dt_s;
+      if (e.t_s < prev_end - kEpochOverlapTolerance_s) {
+        std::ostringstream os;
+        os.precision(15);
+        os << who << ": epoch " << k << " starts at " << e.t_s << " s, before epoch " << k - 1 << " ends at "
+           << prev_end << " s; epochs must be in time order without overlap (recompute or sort them)";
+        throw InputError(os.str());
+      }
+    }
+  }
+}
+
+Track DeadReckon(const std::vector<Epoch>& epochs, const SpeedModel& model, const LocalFix& start,
+                 DeadReckonSummary* summary) {
+  if (!std::isfinite(start.t_s) || !std::isfinite(start.east_m) || !std::isfinite(start.north_m)) {
+    throw InputError("dead reckoning: the start fix has a non-finite time or position; start from a valid fix");
+  }
+  CheckEpochs(epochs, "dead reckoning");
+  DeadReckonSummary s;
+  Track track;
+  track.method = "dr";
+  track.points.reserve(epochs.size() + 2);
+  double x = start.east_m;
+  double y = start.north_m;
+  double t = start.t_s;  // time of the last point emitted
+  track.points.push_back(TrackPoint{t, x, y, kNaN});
+  for (const Epoch& e : epochs) {
+    const double end = e.t_s + e.dt_s;
+    if (end <= t + kGapThreshold_s) {
+      ++s.epochs_before_start;
+      continue;
+    }
+    const double begin = std::max(e.t_s, t);
+    if (begin > t + kGapThreshold_s) {
+      ++s.gaps;
+      s.gap_s += begin - t;
+      track.points.push_back(TrackPoint{begin, x, y, kNaN});
+    }
+    const double dt = end - begin;
+    const double v = model.Speed(e.vedba_g);
+    if (std::isfinite(v) && std::isfinite(e.heading_rad)) {
+      x += v * std::sin(e.heading_rad) * dt;
+      y += v * std::cos(e.heading_rad) * dt;
+      s.distance_m += std::fabs(v) * dt;
+      ++s.epochs_integrated;
+    } else {
+      ++s.epochs_not_finite;
+    }
+    track.points.push_back(TrackPoint{end, x, y, kNaN});
+    t = end;
+  }
+  if (summary != nullptr) *summary = s;
+  return track;
+}
+
+TrackPoint DeadReckonAt(const Track& dr_track, double t_s) { return InterpolateTrack(dr_track.points, t_s); }
+
+}  // namespace reckon

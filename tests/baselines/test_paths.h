@@ -1,0 +1,59 @@
+// Shared helpers for the baseline tests: epochs generated exactly from a known piecewise-linear path, so that dead
+// reckoning has no drift and the true positions are the oracle.
+#pragma once
+
+#include <cmath>
+#include <vector>
+
+#include "core/types.h"
+
+namespace reckon::testing {
+
+/// A smooth, winding reference path (metres) as a function of time (seconds): a Lissajous-like loop.
+inline void ReferencePath(double t_s, double* east_m, double* north_m) {
+  *east_m = 80.0 * std::sin(0.010 * t_s) + 15.0 * std::sin(0.071 * t_s);
+  *north_m = 60.0 * std::cos(0.013 * t_s) + 10.0 * std::cos(0.053 * t_s + 0.4);
+}
+
+/// Epochs of length dt_s from t0_s whose speed and heading reproduce ReferencePath exactly at every boundary
+/// (heading = direction of the chord, speed = chord length / dt), with VeDBA chosen so that model.Speed(VeDBA)
+/// is that speed.
+inline std::vector<Epoch> ExactEpochs(double t0_s, double dt_s, std::size_t n, const SpeedModel& model) {
+  std::vector<Epoch> epochs;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double ta = t0_s + static_cast<double>(k) * dt_s;
+    double xa, ya, xb, yb;
+    ReferencePath(ta, &xa, &ya);
+    ReferencePath(ta + dt_s, &xb, &yb);
+    Epoch e;
+    e.t_s = ta;
+    e.dt_s = dt_s;
+    const double speed = std::hypot(xb - xa, yb - ya) / dt_s;
+    e.vedba_g = (speed - model.c_mps) / model.m_mps_per_g;
+    e.heading_rad = WrapTwoPi(std::atan2(xb - xa, yb - ya));
+    epochs.push_back(e);
+  }
+  return epochs;
+}
+
+/// The piecewise-linear chord path through ReferencePath's epoch boundaries, at any time inside [t0, t0 + n·dt].
+inline void ChordPath(double t0_s, double dt_s, double t_s, double* east_m, double* north_m) {
+  const double k = std::floor((t_s - t0_s) / dt_s);
+  const double ta = t0_s + k * dt_s;
+  double xa, ya, xb, yb;
+  ReferencePath(ta, &xa, &ya);
+  ReferencePath(ta + dt_s, &xb, &yb);
+  const double f = (t_s - ta) / dt_s;
+  *east_m = xa + f * (xb - xa);
+  *north_m = ya + f * (yb - ya);
+}
+
+inline LocalFix FixAt(double t_s, double east_m, double north_m) {
+  LocalFix f;
+  f.t_s = t_s;
+  f.east_m = east_m;
+  f.north_m = north_m;
+  return f;
+}
+
+}  // namespace reckon::testing
