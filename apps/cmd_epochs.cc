@@ -1,0 +1,96 @@
+// reckon epochs: one deployment's calibrated 2 s epochs (VeDBA, heading, stationary flag, GPS mean speed) to CSV,
+// with a summary of what was read and fitted.
+#include <cmath>
+#include <iostream>
+#include <memory>
+
+#include "apps/commands.h"
+#include "apps/common.h"
+#include "core/deployment.h"
+#include "core/error.h"
+#include "core/output.h"
+#include "core/pipeline.h"
+#include "core/run_record.h"
+#include "core/speed_model.h"
+#include "core/time_parse.h"
+
+namespace reckon::app {
+namespace {
+
+struct EpochsArgs {
+  std::string deployment;
+  std::string out;
+  ReadOverrides overrides;
+};
+
+void WriteEpochsCsv(const std::string& path, const std::vector<Epoch>& epochs) {
+  AtomicFile file(path);
+  CsvWriter csv(&file);
+  csv.Header({"time", "t_s", "dt_s", "vedba_g", "heading_deg", "stationary", "gps_speed_mps"});
+  for (const Epoch& e : epochs) {
+    csv.Text(FormatIso8601(e.t_s))
+        .Fixed(e.t_s, 3)
+        .Fixed(e.dt_s, 3)
+        .Fixed(e.vedba_g, 5)
+        .Fixed(e.heading_rad * 180.0 / kPi, 3)
+        .Int(e.stationary ? 1 : 0)
+        .Fixed(e.gps_speed_mps, 4);
+    csv.EndRow();
+  }
+  csv.Flush();
+  file.Commit();
+}
+
+void RunEpochs(const EpochsArgs& args) {
+  RunRecord record;
+  record.command = "epochs";
+  record.argv = CommandLine();
+  const Deployment deployment = ReadDeployment(args.deployment, args.overrides);
+  const PreparedDeployment prepared = Prepare(deployment);
+  PrintPrepareSummary(std::cout, prepared);
+
+  nlohmann::json results = {{"epochs", prepared.epochs.size()},
+                            {"fixes_kept", prepared.summary.gps_filter.kept},
+                            {"fixes_dropped", prepared.summary.gps_filter.dropped_accuracy}};
+  if (prepared.summary.epochs_with_gps_speed >= 3) {
+    try {
+      const SpeedModel model = FitSpeedModel(prepared.epochs, prepared.id);
+      std::printf("  speed model        v = %.4f * VeDBA + %.4f m/s (r^2 %.3f, %zu epochs)\n", model.m_mps_per_g,
+                  model.c_mps, model.r2, model.n);
+      results["speed_model"] = {{"m_mps_per_g", model.m_mps_per_g}, {"c_mps", model.c_mps}, {"r2", model.r2},
+                                {"n", model.n}};
+    } catch (const InputError& e) {
+      std::cout << "  speed model        not fitted: " << e.what() << "\n";
+    }
+  } else {
+    std::cout << "  speed model        not fitted: fewer than 3 epochs have GPS speed\n";
+  }
+  WriteEpochsCsv(args.out, prepared.epochs);
+  std::cout << "wrote " << prepared.epochs.size() << " epochs to " << args.out << "\n";
+
+  record.options = {{"deployment", args.deployment},
+                    {"epoch_s", prepared.settings.epoch_s},
+                    {"max_h_acc_m", prepared.settings.max_h_acc_m},
+                    {"stationary_vedba_g", prepared.settings.stationary_vedba_g},
+                    {"gap_s", prepared.settings.gap_s},
+                    {"mag_calibration", prepared.summary.magcal_source}};
+  record.inputs = FilesUnder(args.deployment);
+  record.results = results;
+  WriteRunRecord(record, args.out + ".run.json");
+}
+
+}  // namespace
+
+void RegisterEpochs(CLI::App& app) {
+  auto args = std::make_shared<EpochsArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "epochs", "Read one deployment and write its calibrated 2 s epochs (VeDBA, heading, stationary, GPS speed)");
+  cmd->add_option("deployment", args->deployment, "deployment description (TOML) or a phyphox export folder")
+      ->required();
+  cmd->add_option("--out", args->out, "CSV file to write (a run record FILE.run.json is written beside it)")
+      ->required();
+  AddReadOverrideOptions(cmd, &args->overrides);
+  cmd->callback([args]() { RunEpochs(*args); });
+}
+
+}  // namespace reckon::app

@@ -1,0 +1,55 @@
+#include "apps/common.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace reckon::app {
+
+std::vector<std::string>& CommandLine() {
+  static std::vector<std::string> argv;
+  return argv;
+}
+
+void AddReadOverrideOptions(CLI::App* command, ReadOverrides* o) {
+  command->add_option("--accel-axes", o->accel_axes,
+                      "collar x,y,z = these accelerometer axes, e.g. +y,+x,-z for a phone held flat, top forward");
+  command->add_option("--mag-axes", o->mag_axes, "collar x,y,z = these magnetometer axes (default: as --accel-axes)");
+  command->add_option("--accel-units", o->accel_units, "accelerometer units: g or m/s2");
+  command->add_option("--mag-calibration", o->mag_calibration,
+                      "where the magnetometer calibration comes from: recording, deployment or none");
+  command->add_option("--epoch-s", o->epoch_s, "epoch length, seconds (default 2)");
+  command->add_option("--max-h-acc-m", o->max_h_acc_m,
+                      "drop fixes whose horizontal accuracy estimate exceeds this, metres (default 10)");
+}
+
+namespace {
+std::string Num(double v, int decimals) {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+}  // namespace
+
+void PrintPrepareSummary(std::ostream& out, const PreparedDeployment& p) {
+  const PrepareSummary& s = p.summary;
+  out << "deployment " << p.id << " (individual " << p.individual << ", trial " << p.trial << ") from " << p.source
+      << "\n";
+  out << "  duration           " << Num(s.duration_s / 60.0, 1) << " min\n";
+  out << "  rates              accel " << Num(s.accel_rate_hz, 1) << " Hz, mag " << Num(s.mag_rate_hz, 1)
+      << " Hz, GPS " << Num(s.gps_rate_hz, 2) << " Hz\n";
+  out << "  GPS fixes          kept " << s.gps_filter.kept << ", dropped " << s.gps_filter.dropped_accuracy
+      << " (accuracy > " << Num(p.settings.max_h_acc_m, 1) << " m)";
+  if (s.gps_filter.missing_accuracy > 0) out << ", " << s.gps_filter.missing_accuracy << " without accuracy (kept)";
+  out << "\n";
+  out << "  ground truth       " << s.truth_seconds << " s at 1 Hz\n";
+  out << "  mag calibration    from " << s.magcal_source << ": " << s.magcal_method << ", residual RMS "
+      << Num(s.magcal_residual * 100.0, 2) << " % of field\n";
+  out << "  epochs             " << s.epochs.epochs << " of " << Num(p.settings.epoch_s, 1) << " s ("
+      << s.epochs.windows_skipped << " windows skipped for gaps, " << s.stationary_epochs << " stationary, "
+      << s.epochs_with_gps_speed << " with GPS speed)\n";
+  if (s.true_path_seconds > 0) out << "  true path          " << s.true_path_seconds << " s (simulated)\n";
+  for (const std::string& note : p.read_report.notes) out << "  note: " << note << "\n";
+}
+
+}  // namespace reckon::app

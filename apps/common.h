@@ -1,0 +1,26 @@
+// Pieces the subcommands share: the command-line form of a deployment's description keys, and the printed summary
+// of a prepared deployment.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "core/deployment.h"
+#include "core/pipeline.h"
+
+namespace reckon::app {
+
+/// Adds --accel-axes, --mag-axes, --accel-units, --mag-calibration, --epoch-s, --max-h-acc-m: the description keys
+/// as options, used when a phyphox folder is given in place of a TOML file (they override a TOML's values too).
+void AddReadOverrideOptions(CLI::App* command, ReadOverrides* overrides);
+
+/// Prints what Prepare() found: duration, rates, fixes kept and dropped, calibration, epochs, read handling.
+void PrintPrepareSummary(std::ostream& out, const PreparedDeployment& p);
+
+/// The argv of this process, for run records.
+std::vector<std::string>& CommandLine();
+
+}  // namespace reckon::app
