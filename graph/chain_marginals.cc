@@ -1,0 +1,97 @@
+// Selected inversion of a block-tridiagonal matrix with a dense border (graph/chain_marginals.h).
+#include "graph/chain_marginals.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+namespace reckon {
+
+bool ComputeChainMarginals(const Eigen::SparseMatrix<double>& h, std::size_t num_nodes, ChainMarginals* out) {
+  const std::size_t n = num_nodes;
+  if (n == 0) return false;
+  using Mat3 = Eigen::Matrix3d;
+  using Mat32 = Eigen::Matrix<double, 3, 2>;
+  std::vector<Mat3> diag(n, Mat3::Zero()), upper(n > 1 ? n - 1 : 0, Mat3::Zero());
+  std::vector<Mat32> border(n, Mat32::Zero());
+  Eigen::Matrix2d corner = Eigen::Matrix2d::Zero();
+  // Column index -> (block, slot): positions 2k, 2k+1 -> (k, 0/1); bias 2n + k -> (k, 2); globals 3n + g.
+  const auto locate = [n](long col, long* block, int* slot) {
+    const long nn = static_cast<long>(n);
+    if (col < 2 * nn) {
+      *block = col / 2;
+      *slot = static_cast<int>(col % 2);
+    } else if (col < 3 * nn) {
+      *block = col - 2 * nn;
+      *slot = 2;
+    } else {
+      *block = -1;
+      *slot = static_cast<int>(col - 3 * nn);
+    }
+  };
+  for (int col = 0; col < h.outerSize(); ++col) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(h, col); it; ++it) {
+      long bc, br;
+      int sc, sr;
+      locate(col, &bc, &sc);
+      locate(it.row(), &br, &sr);
+      if (bc < 0 && br < 0) {
+        corner(sr, sc) = it.value();
+      } else if (bc < 0) {
+        border[br](sr, sc) = it.value();
+      } else if (br < 0) {
+        // Transpose of the border; read from the other triangle.
+      } else if (br == bc) {
+        diag[br](sr, sc) = it.value();
+      } else if (bc == br + 1) {
+        upper[br](sr, sc) = it.value();
+      } else if (br == bc + 1) {
+        // Lower triangle: the transpose of upper[bc].
+      } else if (it.value() != 0.0) {
+        return false;
+      }
+    }
+  }
+  // Forward elimination: s_k = T_kk − U_{k−1}ᵀ s_{k−1}⁻¹ U_{k−1}; y = the border carried along (solves T·X = border).
+  std::vector<Mat3> s_inv(n);
+  std::vector<Mat32> y(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    Mat3 s = diag[k];
+    Mat32 yk = border[k];
+    if (k > 0) {
+      const Mat3 gain = upper[k - 1].transpose() * s_inv[k - 1];
+      s -= gain * upper[k - 1];
+      yk -= gain * y[k - 1];
+    }
+    Eigen::LLT<Mat3> llt(s);
+    if (llt.info() != Eigen::Success) return false;
+    s_inv[k] = llt.solve(Mat3::Identity());
+    y[k] = yk;
+  }
+  // Backward: X = T⁻¹·border, and the selected blocks of T⁻¹.
+  std::vector<Mat32> x(n);
+  std::vector<Mat3> t_inv(n), t_inv_next(n > 1 ? n - 1 : 0);
+  x[n - 1] = s_inv[n - 1] * y[n - 1];
+  t_inv[n - 1] = s_inv[n - 1];
+  for (std::size_t k = n - 1; k-- > 0;) {
+    x[k] = s_inv[k] * (y[k] - upper[k] * x[k + 1]);
+    t_inv_next[k] = -s_inv[k] * upper[k] * t_inv[k + 1];
+    t_inv[k] = s_inv[k] - t_inv_next[k] * upper[k].transpose() * s_inv[k];
+  }
+  // Woodbury for the border: Σ_GG = (D − Bᵀ·X)⁻¹, Σ_TG = −X·Σ_GG, Σ_TT = T⁻¹ + X·Σ_GG·Xᵀ.
+  Eigen::Matrix2d schur = corner;
+  for (std::size_t k = 0; k < n; ++k) schur -= border[k].transpose() * x[k];
+  Eigen::LLT<Eigen::Matrix2d> llt(schur);
+  if (llt.info() != Eigen::Success) return false;
+  out->speed_model = llt.solve(Eigen::Matrix2d::Identity());
+  out->node.resize(n);
+  out->next.resize(n > 1 ? n - 1 : 0);
+  out->global.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    out->global[k] = -x[k] * out->speed_model;
+    out->node[k] = t_inv[k] + x[k] * out->speed_model * x[k].transpose();
+    if (k + 1 < n) out->next[k] = t_inv_next[k] + x[k] * out->speed_model * x[k + 1].transpose();
+  }
+  return true;
+}
+
+}  // namespace reckon

@@ -1,0 +1,26 @@
+// Marginal covariances of the collapsed problem without inverting its information matrix: the fix blocks
+// (east, north, bias) form a chain (block tridiagonal), the speed model (log m, c) couples to all of them (an arrow).
+// A forward elimination and a backward sweep give the chain's diagonal and first off-diagonal blocks of the inverse in
+// O(fixes); the arrow is added back with the Woodbury identity.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+namespace reckon {
+
+struct ChainMarginals {
+  std::vector<Eigen::Matrix3d> node;                 ///< Cov of (east_k, north_k, bias_k).
+  std::vector<Eigen::Matrix3d> next;                 ///< Cov(block k, block k + 1); size num − 1.
+  std::vector<Eigen::Matrix<double, 3, 2>> global;   ///< Cov(block k, (log m, c)).
+  Eigen::Matrix2d speed_model = Eigen::Matrix2d::Zero();  ///< Cov of (log m, c).
+};
+
+/// h: the information matrix with columns as InformationMatrix() orders them (2 per node, then one bias per node,
+/// then log m, c), num_nodes nodes each owning one bias. Returns false when h has an entry outside the chain + arrow
+/// pattern or a pivot is not positive definite.
+bool ComputeChainMarginals(const Eigen::SparseMatrix<double>& h, std::size_t num_nodes, ChainMarginals* out);
+
+}  // namespace reckon

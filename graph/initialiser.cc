@@ -1,0 +1,117 @@
+// Closed-form start for the smoother (graph/initialiser.h).
+#include "graph/initialiser.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+namespace reckon {
+
+namespace {
+
+// Cauchy scale for the IRLS weights, in units of each segment's expected 1-σ.
+constexpr double kIrlsScaleSigma = 3.0;
+constexpr int kIrlsIterations = 6;
+// Below this the 4×4 normal matrix is treated as singular (relative to its largest eigenvalue).
+constexpr double kMinRelativeEigenvalue = 1e-12;
+
+Eigen::Matrix2d Rotation(double b) {
+  Eigen::Matrix2d r;
+  r << std::cos(b), std::sin(b), -std::sin(b), std::cos(b);
+  return r;
+}
+
+// Expected per-axis variance of segment k's misfit: odometry (half the trace) plus the fixes.
+double SegmentVariance(const OdometrySums& s, double sigma2) { return 0.5 * s.q.trace() + sigma2 + 1e-6; }
+
+}  // namespace
+
+InitialGuess InitialiseFromSegments(const std::vector<OdometrySums>& segments,
+                                    const std::vector<Eigen::Vector2d>& displacements_m,
+                                    const std::vector<double>& sigma2_m2, const SpeedModel& fallback_model) {
+  InitialGuess g;
+  const std::size_t k = segments.size();
+  g.segment_weight.assign(k, 1.0);
+  g.m_mps_per_g = fallback_model.m_mps_per_g;
+  g.c_mps = fallback_model.c_mps;
+  std::vector<double> base(k);
+  for (std::size_t i = 0; i < k; ++i) base[i] = 1.0 / SegmentVariance(segments[i], sigma2_m2[i]);
+
+  bool ok = false;
+  for (int iter = 0; iter < kIrlsIterations; ++iter) {
+    Eigen::Matrix4d n = Eigen::Matrix4d::Zero();
+    Eigen::Vector4d rhs = Eigen::Vector4d::Zero();
+    for (std::size_t i = 0; i < k; ++i) {
+      const Eigen::Vector2d& a = segments[i].a;
+      const Eigen::Vector2d& b = segments[i].b;
+      const Eigen::Vector2d& d = displacements_m[i];
+      // D_e = α·A_e + β·A_n + γ·B_e + δ·B_n;  D_n = α·A_n − β·A_e + γ·B_n − δ·B_e.
+      Eigen::Matrix<double, 2, 4> row;
+      row << a.x(), a.y(), b.x(), b.y(), a.y(), -a.x(), b.y(), -b.x();
+      const double w = base[i] * g.segment_weight[i];
+      n += w * row.transpose() * row;
+      rhs += w * row.transpose() * d;
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(n);
+    const double lmax = eig.eigenvalues().maxCoeff();
+    if (!(lmax > 0.0) || eig.eigenvalues().minCoeff() < kMinRelativeEigenvalue * lmax) break;
+    const Eigen::Vector4d x = n.ldlt().solve(rhs);
+    const double m4 = std::hypot(x(0), x(1));
+    if (!(m4 > 0.0) || !std::isfinite(m4)) break;
+    const double bias = std::atan2(x(1), x(0));
+    // Refit (m, c) with the rotation held: R(−b)·D ≈ m·A + c·B.
+    Eigen::Matrix2d n2 = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d r2 = Eigen::Vector2d::Zero();
+    const Eigen::Matrix2d back = Rotation(-bias);
+    for (std::size_t i = 0; i < k; ++i) {
+      Eigen::Matrix2d cols;
+      cols.col(0) = segments[i].a;
+      cols.col(1) = segments[i].b;
+      const double w = base[i] * g.segment_weight[i];
+      n2 += w * cols.transpose() * cols;
+      r2 += w * cols.transpose() * (back * displacements_m[i]);
+    }
+    const Eigen::Vector2d mc = n2.ldlt().solve(r2);
+    if (!(mc(0) > 0.0) || !std::isfinite(mc(1))) {
+      g.note = "closed form gave m = " + std::to_string(mc(0)) + " <= 0";
+      ok = false;
+      break;
+    }
+    g.m_mps_per_g = mc(0);
+    g.c_mps = mc(1);
+    g.bias_rad = bias;
+    ok = true;
+    // Reweight: Cauchy on the normalised misfit.
+    const Eigen::Matrix2d fwd = Rotation(bias);
+    for (std::size_t i = 0; i < k; ++i) {
+      const Eigen::Vector2d e = displacements_m[i] - fwd * segments[i].Mean(g.m_mps_per_g, g.c_mps);
+      const double z2 = e.squaredNorm() * base[i] / 2.0;
+      g.segment_weight[i] = 1.0 / (1.0 + z2 / (kIrlsScaleSigma * kIrlsScaleSigma));
+    }
+  }
+  if (ok) {
+    if (g.note.empty()) g.note = "closed form";
+    return g;
+  }
+  // Fallback: keep the given speed model, take only the rotation that best aligns its DR with the fixes.
+  g.fallback = true;
+  if (g.note.empty()) g.note = "closed form singular (too few segments or no VeDBA variation)";
+  g.note += "; fell back to m = " + std::to_string(fallback_model.m_mps_per_g) +
+            ", c = " + std::to_string(fallback_model.c_mps) + " with a Procrustes bias";
+  g.m_mps_per_g = fallback_model.m_mps_per_g;
+  g.c_mps = fallback_model.c_mps;
+  double dot = 0.0, cross = 0.0;
+  for (std::size_t i = 0; i < k; ++i) {
+    const Eigen::Vector2d y = segments[i].Mean(g.m_mps_per_g, g.c_mps);
+    const Eigen::Vector2d& d = displacements_m[i];
+    // R(b)·y = d: in complex form (north + i·east) d = e^{ib}·y, so b = arg Σ conj(y)·d.
+    dot += base[i] * (y.y() * d.y() + y.x() * d.x());
+    cross += base[i] * (y.y() * d.x() - y.x() * d.y());
+  }
+  g.bias_rad = (dot == 0.0 && cross == 0.0) ? 0.0 : std::atan2(cross, dot);
+  return g;
+}
+
+}  // namespace reckon

@@ -1,0 +1,87 @@
+// Pieces of epochs between node times and their collapsed sums (graph/odometry.h).
+#include "graph/odometry.h"
+
+#include <cmath>
+#include <thread>
+
+namespace reckon {
+
+OdometrySums PieceSums(const Piece& piece, const std::vector<Epoch>& epochs, const WeightingModel& weighting,
+                       const SmootherOptions& options) {
+  OdometrySums s;
+  const double tau_s = piece.t1_s - piece.t0_s;
+  s.duration_s = tau_s;
+  if (tau_s <= 0.0) return s;
+  if (piece.gap) {
+    const double var = options.gap_sigma_mps * options.gap_sigma_mps * tau_s * tau_s;
+    s.q = var * Eigen::Matrix2d::Identity();
+    return s;
+  }
+  const Epoch& e = epochs[piece.epoch];
+  // White noise: the piece carries τ/dt of the epoch's variance (σ·dt)², i.e. σ²·dt·τ.
+  const double scale_s2 = e.dt_s * tau_s;
+  if (e.stationary) {
+    s.q = options.stationary_sigma_mps * options.stationary_sigma_mps * scale_s2 * Eigen::Matrix2d::Identity();
+    return s;
+  }
+  const Eigen::Vector2d u(std::sin(e.heading_rad), std::cos(e.heading_rad));
+  const Eigen::Vector2d n(u.y(), -u.x());  // Across track (to the right).
+  s.a = e.vedba_g * tau_s * u;
+  s.b = tau_s * u;
+  const double v = std::max(0.0, weighting.m_mps_per_g * e.vedba_g + weighting.c_mps);
+  const double along = options.speed_sigma_mps + options.speed_sigma_fraction * v;
+  const double across2 = options.speed_sigma_mps * options.speed_sigma_mps +
+                         v * v * options.heading_sigma_rad * options.heading_sigma_rad;
+  s.q = scale_s2 * (along * along * u * u.transpose() + across2 * n * n.transpose());
+  return s;
+}
+
+double SpanStart(const std::vector<Epoch>& epochs) { return epochs.empty() ? kNaN : epochs.front().t_s; }
+double SpanEnd(const std::vector<Epoch>& epochs) {
+  return epochs.empty() ? kNaN : epochs.back().t_s + epochs.back().dt_s;
+}
+
+PieceWalker::PieceWalker(const std::vector<Epoch>& epochs, double t_start_s) : epochs_(&epochs) {
+  t_ = std::max(t_start_s, SpanStart(epochs));
+  // First epoch whose start is after t_: the one before it contains t_ unless t_ is in a gap.
+  auto it = std::upper_bound(epochs.begin(), epochs.end(), t_,
+                             [](double t, const Epoch& e) { return t < e.t_s; });
+  i_ = static_cast<std::size_t>(it - epochs.begin());
+  if (i_ > 0 && t_ < epochs[i_ - 1].t_s + epochs[i_ - 1].dt_s) --i_;
+}
+
+OdometrySums PieceWalker::SumTo(double t_end_s, const WeightingModel& weighting, const SmootherOptions& options) {
+  OdometrySums total;
+  AdvanceTo(t_end_s, [&](const Piece& p) { total.Add(PieceSums(p, *epochs_, weighting, options)); });
+  return total;
+}
+
+void ParallelChunks(std::size_t n, int num_threads, const std::function<void(std::size_t, std::size_t)>& f) {
+  const std::size_t threads = std::max<std::size_t>(1, std::min<std::size_t>(num_threads, n / 64 + 1));
+  if (threads == 1) {
+    f(0, n);
+    return;
+  }
+  std::vector<std::thread> pool;
+  const std::size_t chunk = (n + threads - 1) / threads;
+  for (std::size_t t = 0; t < threads; ++t) {
+    const std::size_t begin = t * chunk, end = std::min(n, begin + chunk);
+    if (begin < end) pool.emplace_back(f, begin, end);
+  }
+  for (auto& th : pool) th.join();
+}
+
+std::vector<OdometrySums> CollapseSegments(const std::vector<Epoch>& epochs, const std::vector<double>& node_times_s,
+                                           const WeightingModel& weighting, const SmootherOptions& options,
+                                           int num_threads) {
+  const std::size_t k = node_times_s.size() < 2 ? 0 : node_times_s.size() - 1;
+  std::vector<OdometrySums> out(k);
+  ParallelChunks(k, num_threads, [&](std::size_t begin, std::size_t end) {
+    if (begin >= end) return;
+    PieceWalker walker(epochs, node_times_s[begin]);
+    for (std::size_t s = begin; s < end; ++s) out[s] = walker.SumTo(node_times_s[s + 1], weighting, options);
+  });
+  return out;
+}
+
+}  // namespace reckon

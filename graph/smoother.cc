@@ -1,0 +1,123 @@
+// The collapsed smoother (graph/smoother.h): one node (position, bias) per fix, one odometry link per segment.
+#include "graph/smoother.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "graph/chain_marginals.h"
+#include "graph/smoother_problem.h"
+#include "graph/smoother_stages.h"
+
+namespace reckon {
+
+namespace {
+
+// A fix whose segments on both sides the initialiser weights below this starts on the DR path, not on itself.
+constexpr double kInitOutlierWeight = 0.1;
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+Eigen::Matrix2d Rotation(double b) {
+  Eigen::Matrix2d r;
+  r << std::cos(b), std::sin(b), -std::sin(b), std::cos(b);
+  return r;
+}
+
+}  // namespace
+
+SmootherResult Smooth(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
+                      const SmootherOptions& options, const SpeedModel* prior) {
+  const auto t_start = std::chrono::steady_clock::now();
+  SmootherResult result;
+  result.track.method = "smoother";
+  SmootherSummary& sum = result.summary;
+  sum.formulation = "collapsed";
+
+  const Preparation prep = Prepare(epochs, fixes, options, prior, options.num_threads);
+  const std::size_t k = prep.used.size();
+  sum.epochs = epochs.size();
+  sum.fixes_used = k;
+  sum.fixes_outside = prep.outside;
+  sum.self_calibrated = prep.self_calibrated;
+  sum.initialiser = prep.init.note;
+  sum.init_m_mps_per_g = prep.init.m_mps_per_g;
+  sum.init_c_mps = prep.init.c_mps;
+  sum.init_bias_rad = prep.init.bias_rad;
+
+  ProblemState state;
+  state.positions.resize(2 * k);
+  state.bias.assign(k, prep.init.bias_rad);
+  state.log_m = std::log(prep.init.m_mps_per_g);
+  state.c_mps = prep.init.c_mps;
+  std::vector<std::size_t> fix_nodes(k);
+  WeightingModel weighting{prep.init.m_mps_per_g, prep.init.c_mps};
+  std::vector<OdometrySums> segments = CollapseSegments(epochs, prep.fix_times_s, weighting, options,
+                                                        options.num_threads);
+  for (std::size_t i = 0; i < k; ++i) {
+    fix_nodes[i] = i;
+    const LocalFix& f = fixes[prep.used[i]];
+    state.positions[2 * i] = f.east_m;
+    state.positions[2 * i + 1] = f.north_m;
+    const auto& w = prep.init.segment_weight;
+    const bool suspicious = i > 0 && i - 1 < w.size() && w[i - 1] < kInitOutlierWeight &&
+                            (i >= w.size() || w[i] < kInitOutlierWeight);
+    if (suspicious) {
+      const Eigen::Vector2d p = Eigen::Vector2d(state.positions[2 * i - 2], state.positions[2 * i - 1]) +
+                                Rotation(prep.init.bias_rad) * segments[i - 1].Mean(state.m(), state.c_mps);
+      state.positions[2 * i] = p.x();
+      state.positions[2 * i + 1] = p.y();
+    }
+  }
+  sum.time_prepare_s = Seconds(t_start);
+
+  const auto t_solve = std::chrono::steady_clock::now();
+  ProblemSpec spec;
+  for (int pass = 0; pass < options.weight_passes; ++pass) {
+    if (pass > 0) {
+      weighting = WeightingModel{state.m(), state.c_mps};
+      segments = CollapseSegments(epochs, prep.fix_times_s, weighting, options, options.num_threads);
+    }
+    spec = ProblemSpec{};
+    spec.num_nodes = k;
+    for (std::size_t s = 0; s + 1 < k; ++s) {
+      spec.links.push_back({s, s + 1, s, segments[s], WhiteningOf(segments[s].q)});
+    }
+    AddObservations(prep, epochs, fixes, options, fix_nodes, &spec);
+    const ceres::Solver::Summary cs = SolveProblem(spec, &state, options);
+    if (pass == 0) sum.initial_cost = cs.initial_cost;
+    sum.final_cost = cs.final_cost;
+    sum.iterations += static_cast<int>(cs.iterations.size()) - 1;
+    ++sum.passes;
+    DescribeSolver(cs, &sum);
+  }
+  sum.speed_residuals = spec.speeds.size();
+  sum.course_residuals = spec.courses.size();
+  sum.time_solve_s = Seconds(t_solve);
+
+  const auto t_unc = std::chrono::steady_clock::now();
+  ChainMarginals marginals;
+  bool have_marginals = false;
+  if (options.compute_uncertainty) {
+    have_marginals = ComputeChainMarginals(InformationMatrix(spec, state), k, &marginals);
+  }
+  sum.time_uncertainty_s = Seconds(t_unc);
+
+  const auto t_rec = std::chrono::steady_clock::now();
+  const std::vector<double> times = EpochBoundaryTimes(epochs);
+  RecoverPositions(epochs, prep.fix_times_s, state, segments, weighting, options,
+                   have_marginals ? &marginals : nullptr, times, options.num_threads, &result.track.points);
+  std::vector<double> bias_sigma;
+  if (have_marginals) {
+    for (const auto& n : marginals.node) bias_sigma.push_back(std::sqrt(std::max(0.0, n(2, 2))));
+  }
+  FillSolution(prep, fixes, options, fix_nodes, state, bias_sigma, have_marginals ? &marginals.speed_model : nullptr,
+               &result);
+  result.speed_model.n = epochs.size();
+  sum.time_recover_s = Seconds(t_rec);
+  sum.time_total_s = Seconds(t_start);
+  return result;
+}
+
+}  // namespace reckon

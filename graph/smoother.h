@@ -1,0 +1,26 @@
+// The least-squares path smoother: dead-reckoning odometry, GPS fixes, the speed model and the heading bias of one
+// deployment estimated jointly (Ceres, SPARSE_NORMAL_CHOLESKY on SuiteSparse). docs/smoother.md has the derivation.
+#pragma once
+
+#include <vector>
+
+#include "core/types.h"
+#include "graph/smoother_options.h"
+#include "graph/smoother_result.h"
+
+namespace reckon {
+
+/// Smooths one deployment with the collapsed formulation (one parameter block per fix; DESIGN.md, Scale).
+///
+/// epochs: 2 s epochs sorted by time, non-overlapping (gaps allowed); heading_rad magnetic, clockwise from north.
+/// fixes: local east/north metres, strictly increasing times, h_acc_m 1-σ per axis (NaN = unknown); fixes outside
+/// the epochs' span are ignored and counted. prior: a training fit of v = m·VeDBA + c (paper, Methods) used as a
+/// prior on m and c; nullptr = self-calibration from the fixes alone (needs ≥ 2 fixes).
+/// Returns the track at every epoch boundary (sigma_m = sqrt(σ_east² + σ_north²), the DRMS: a circle of radius
+/// 2·sigma_m holds 95–98 % of a 2-D Gaussian), m and c with 1-σ, the bias at every fix, the per-fix residuals and
+/// outlier flags, and a summary. Throws InputError for unusable input or options. Results are identical for every
+/// options.num_threads.
+SmootherResult Smooth(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
+                      const SmootherOptions& options, const SpeedModel* prior /* nullptr = self-calibrate */);
+
+}  // namespace reckon

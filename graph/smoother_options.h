@@ -1,0 +1,90 @@
+// Options of the least-squares path smoother (graph/smoother.h): the noise model of dead reckoning and fixes, the
+// priors, the robust loss and the solver settings. Every default is explained in docs/smoother.md.
+#pragma once
+
+#include <string>
+
+namespace reckon {
+
+/// Robust loss applied to the whitened fix residuals.
+enum class RobustLoss {
+  kNone,    ///< Plain least squares: every fix is trusted with its h_acc.
+  kHuber,   ///< Quadratic inside the scale, linear outside: bounded influence, convex.
+  kCauchy,  ///< log(1 + s/scale²): influence falls off for far outliers, so a 300 m fix is all but ignored.
+};
+
+/// The smoother's settings. Units are in the names; σ are 1-σ standard deviations.
+struct SmootherOptions {
+  // --- Dead-reckoning noise model (per 2 s epoch, white between epochs) -----------------------------------------
+  /// Speed error floor, m/s: the along-track 1-σ of the speed v = m·VeDBA + c at v = 0. It also sets the
+  /// across-track floor, so that a nearly still animal's shuffling is allowed in every direction.
+  double speed_sigma_mps = 0.2;
+  /// Speed error growing with speed: along-track 1-σ = speed_sigma_mps + speed_sigma_fraction·v (paper Fig. 2A:
+  /// residuals widen with speed and the linear model is biased by gait).
+  double speed_sigma_fraction = 0.15;
+  /// Heading error per epoch, radians 1-σ: across-track 1-σ = v·heading_sigma_rad (paper Fig. 2B).
+  double heading_sigma_rad = 0.15;
+  /// Stationary epochs (Epoch::stationary) contribute zero displacement with this isotropic 1-σ speed, m/s:
+  /// the zero-velocity weight. Smaller = stiffer "did not move".
+  double stationary_sigma_mps = 0.05;
+  /// Time not covered by any epoch (a sensor gap): zero expected displacement with this isotropic 1-σ speed, m/s.
+  double gap_sigma_mps = 1.5;
+
+  // --- Heading bias: true course = magnetic heading + bias ------------------------------------------------------
+  /// Random walk of the bias between fixes, radians per sqrt(second): a collar that slowly turns on the neck.
+  double bias_random_walk_rad_per_sqrt_s = 0.002;
+  /// Prior on the constant component (declination + mounting) at the first fix: mean, radians clockwise.
+  double bias_prior_mean_rad = 0.0;
+  /// ... and its 1-σ, radians. Weak by default: the fixes determine the bias.
+  double bias_prior_sigma_rad = 1.0;
+
+  // --- Fixes --------------------------------------------------------------------------------------------------
+  /// Per-axis 1-σ of a fix whose h_acc_m is missing (NaN), metres.
+  double fix_sigma_missing_m = 5.0;
+  /// Lower bound on a fix's per-axis 1-σ, metres: modules are over-optimistic when they report h_acc below this.
+  double fix_sigma_floor_m = 1.0;
+  /// Robust loss on the whitened fix residuals, and its scale in σ units (the residual norm where it bends).
+  RobustLoss robust_loss = RobustLoss::kCauchy;
+  double robust_scale_sigma = 3.0;
+  /// A fix is flagged an outlier when its whitened residual norm at the solution exceeds this, σ units.
+  double outlier_threshold_sigma = 5.0;
+  /// Use the module's speed at a fix (LocalFix::speed_mps) as a measurement of the speed model there.
+  bool use_fix_speed = true;
+  /// 1-σ floor of that speed residual (module error + the 2 s mean vs. instant mismatch), m/s.
+  double fix_speed_sigma_floor_mps = 0.5;
+  /// Use the module's course at a fix as a measurement of heading + bias (only above fix_course_min_speed_mps:
+  /// course is meaningless at low speed, paper Fig. 2D).
+  bool use_fix_course = true;
+  double fix_course_sigma_floor_rad = 0.35;
+  double fix_course_min_speed_mps = 1.0;
+
+  // --- Speed model priors -------------------------------------------------------------------------------------
+  /// With a prior SpeedModel (a training fit): 1-σ of log m (≈ the relative error of m) and of c, m/s.
+  double m_prior_sigma_log = 0.3;
+  double c_prior_sigma_mps = 0.3;
+  /// Self-calibration (no prior): weak priors centred on the data's closed-form fit; same units.
+  double selfcal_m_sigma_log = 1.0;
+  double selfcal_c_sigma_mps = 1.0;
+  /// Used when neither a prior nor the data give a usable speed model (initialiser fallback), (m/s)/g and m/s.
+  double default_m_mps_per_g = 5.0;
+  double default_c_mps = 0.2;
+
+  // --- Solver -------------------------------------------------------------------------------------------------
+  /// Ceres trust-region iterations per solve.
+  int max_iterations = 100;
+  /// Solves with the noise model re-evaluated at the latest speed model between them (the odometry weights
+  /// depend on the speed). 1 = weights from the initial speed model only.
+  int weight_passes = 2;
+  /// Ceres convergence: relative cost change.
+  double function_tolerance = 1e-12;
+  /// Threads for the per-epoch passes (collapsing, recovery). Work is split by segment and joined in a fixed
+  /// order, and Ceres itself runs on one thread, so results are identical for every thread count.
+  int num_threads = 1;
+  /// Compute the 1-σ of every position (a sparse selected inversion); false leaves sigma_m NaN.
+  bool compute_uncertainty = true;
+
+  /// True when every field is in range; otherwise false with the offending field named in *error.
+  bool IsValid(std::string* error) const;
+};
+
+}  // namespace reckon

@@ -1,0 +1,129 @@
+// Building and solving the smoother's Ceres problem from a ProblemSpec (graph/smoother_problem.h).
+#include "graph/smoother_problem.h"
+
+#include <cmath>
+#include <memory>
+
+#include <Eigen/Cholesky>
+
+#include "graph/residuals.h"
+
+namespace reckon {
+
+double ProblemState::m() const { return std::exp(log_m); }
+
+Eigen::Matrix2d WhiteningOf(const Eigen::Matrix2d& q) {
+  // q = L·Lᵀ, so W = L⁻¹ gives Wᵀ·W = L⁻ᵀ·L⁻¹ = q⁻¹.
+  const Eigen::LLT<Eigen::Matrix2d> llt(q);
+  const Eigen::Matrix2d l = llt.matrixL();
+  return l.inverse();
+}
+
+namespace {
+
+ceres::LossFunction* MakeLoss(RobustLoss loss, double scale) {
+  switch (loss) {
+    case RobustLoss::kHuber:
+      return new ceres::HuberLoss(scale);
+    case RobustLoss::kCauchy:
+      return new ceres::CauchyLoss(scale);
+    case RobustLoss::kNone:
+      break;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+double RobustWeight(RobustLoss loss, double scale, double squared_norm) {
+  const double a2 = scale * scale;
+  switch (loss) {
+    case RobustLoss::kHuber:
+      return squared_norm <= a2 ? 1.0 : scale / std::sqrt(squared_norm);
+    case RobustLoss::kCauchy:
+      return 1.0 / (1.0 + squared_norm / a2);
+    case RobustLoss::kNone:
+      break;
+  }
+  return 1.0;
+}
+
+void BuildCeresProblem(const ProblemSpec& spec, ProblemState* state, ceres::Problem* problem) {
+  double* pos = state->positions.data();
+  double* bias = state->bias.data();
+  for (std::size_t i = 0; i < spec.num_nodes; ++i) problem->AddParameterBlock(pos + 2 * i, 2);
+  for (std::size_t i = 0; i < spec.num_biases; ++i) problem->AddParameterBlock(bias + i, 1);
+  problem->AddParameterBlock(&state->log_m, 1);
+  problem->AddParameterBlock(&state->c_mps, 1);
+
+  for (const OdometryLink& l : spec.links) {
+    problem->AddResidualBlock(OdometryResidual::Create(l.sums.a, l.sums.b, l.whitening), nullptr, pos + 2 * l.from,
+                              pos + 2 * l.to, bias + l.bias, &state->log_m, &state->c_mps);
+  }
+  for (const FixObservation& f : spec.fixes) {
+    problem->AddResidualBlock(FixPositionResidual::Create(f.east_m, f.north_m, f.sigma_m),
+                              MakeLoss(spec.loss, spec.loss_scale), pos + 2 * f.node);
+  }
+  for (const SpeedObservation& s : spec.speeds) {
+    problem->AddResidualBlock(FixSpeedResidual::Create(s.vedba_g, s.speed_mps, s.sigma_mps),
+                              MakeLoss(spec.loss, spec.loss_scale), &state->log_m, &state->c_mps);
+  }
+  for (const CourseObservation& c : spec.courses) {
+    problem->AddResidualBlock(FixCourseResidual::Create(c.heading_rad, c.course_rad, c.sigma_rad),
+                              MakeLoss(spec.loss, spec.loss_scale), bias + c.bias);
+  }
+  for (const BiasWalk& w : spec.walks) {
+    problem->AddResidualBlock(BiasWalkResidual::Create(w.sigma_rad), nullptr, bias + w.from, bias + w.to);
+  }
+  if (spec.num_biases > 0) {
+    problem->AddResidualBlock(ScalarPriorResidual::Create(spec.bias_prior_mean_rad, spec.bias_prior_sigma_rad, true),
+                              nullptr, bias);
+  }
+  problem->AddResidualBlock(ScalarPriorResidual::Create(spec.log_m_mean, spec.log_m_sigma, false), nullptr,
+                            &state->log_m);
+  problem->AddResidualBlock(ScalarPriorResidual::Create(spec.c_mean_mps, spec.c_sigma_mps, false), nullptr,
+                            &state->c_mps);
+}
+
+ceres::Solver::Summary SolveProblem(const ProblemSpec& spec, ProblemState* state, const SmootherOptions& options) {
+  ceres::Problem problem;
+  BuildCeresProblem(spec, state, &problem);
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  so.max_num_iterations = options.max_iterations;
+  so.function_tolerance = options.function_tolerance;
+  so.gradient_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-12;
+  // Ceres adds per-thread partial costs and gradients in arrival order; one thread keeps the bytes identical.
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  return summary;
+}
+
+Eigen::SparseMatrix<double> InformationMatrix(const ProblemSpec& spec, const ProblemState& state) {
+  ProblemState copy = state;
+  ceres::Problem problem;
+  BuildCeresProblem(spec, &copy, &problem);
+  ceres::Problem::EvaluateOptions eo;
+  for (std::size_t i = 0; i < spec.num_nodes; ++i) eo.parameter_blocks.push_back(copy.positions.data() + 2 * i);
+  for (std::size_t i = 0; i < spec.num_biases; ++i) eo.parameter_blocks.push_back(copy.bias.data() + i);
+  eo.parameter_blocks.push_back(&copy.log_m);
+  eo.parameter_blocks.push_back(&copy.c_mps);
+  eo.apply_loss_function = true;
+  eo.num_threads = 1;
+  ceres::CRSMatrix crs;
+  double cost = 0.0;
+  problem.Evaluate(eo, &cost, nullptr, nullptr, &crs);
+  Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor, int>> j(
+      crs.num_rows, crs.num_cols, static_cast<int>(crs.values.size()), crs.rows.data(), crs.cols.data(),
+      crs.values.data());
+  Eigen::SparseMatrix<double> jc = j;
+  Eigen::SparseMatrix<double> h = jc.transpose() * jc;
+  return h;
+}
+
+}  // namespace reckon

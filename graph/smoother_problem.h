@@ -1,0 +1,89 @@
+// The smoother's least-squares problem as plain data (nodes, odometry links, fixes, priors) and its Ceres solve.
+// Both formulations fill the same ProblemSpec: the collapsed one with one node per fix and one link per segment, the
+// per-epoch oracle with a node at every epoch boundary and one link per piece. Tests read the spec to build their
+// own dense oracle.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <ceres/ceres.h>
+
+#include "graph/odometry.h"
+#include "graph/smoother_options.h"
+
+namespace reckon {
+
+/// Odometry between two position nodes, rotated by one bias block (graph/residuals.h OdometryResidual).
+struct OdometryLink {
+  std::size_t from = 0, to = 0, bias = 0;
+  OdometrySums sums;          ///< a, b in the magnetic frame; q gives the whitening.
+  Eigen::Matrix2d whitening;  ///< W with Wᵀ·W = q⁻¹.
+};
+
+struct FixObservation {
+  std::size_t node = 0;       ///< Position node at the fix time.
+  std::size_t fix_index = 0;  ///< Index into the caller's fixes.
+  double east_m = 0.0, north_m = 0.0, sigma_m = 1.0;
+};
+
+struct SpeedObservation {
+  std::size_t fix_index = 0;
+  double vedba_g = 0.0, speed_mps = 0.0, sigma_mps = 1.0;
+};
+
+struct CourseObservation {
+  std::size_t fix_index = 0;
+  std::size_t bias = 0;
+  double heading_rad = 0.0, course_rad = 0.0, sigma_rad = 1.0;
+};
+
+/// Random walk between two bias blocks with the 1-σ of their difference.
+struct BiasWalk {
+  std::size_t from = 0, to = 0;
+  double sigma_rad = 1.0;
+};
+
+struct ProblemSpec {
+  std::size_t num_nodes = 0;
+  std::size_t num_biases = 0;
+  std::vector<OdometryLink> links;
+  std::vector<FixObservation> fixes;
+  std::vector<SpeedObservation> speeds;
+  std::vector<CourseObservation> courses;
+  std::vector<BiasWalk> walks;
+  double bias_prior_mean_rad = 0.0, bias_prior_sigma_rad = 1.0;  ///< On bias block 0.
+  double log_m_mean = 0.0, log_m_sigma = 1.0;
+  double c_mean_mps = 0.0, c_sigma_mps = 1.0;
+  RobustLoss loss = RobustLoss::kCauchy;
+  double loss_scale = 3.0;  ///< In σ units of the whitened residual.
+};
+
+/// The unknowns: positions (east, north per node, metres), biases (radians), log m and c (m/s).
+struct ProblemState {
+  std::vector<double> positions;  ///< 2·num_nodes.
+  std::vector<double> bias;       ///< num_biases.
+  double log_m = 0.0;
+  double c_mps = 0.0;
+  double m() const;
+};
+
+/// W such that Wᵀ·W = q⁻¹ (q symmetric positive definite), for whitening a 2-vector.
+Eigen::Matrix2d WhiteningOf(const Eigen::Matrix2d& q);
+
+/// Adds every residual of spec to problem, on the blocks of *state (which must outlive the problem).
+void BuildCeresProblem(const ProblemSpec& spec, ProblemState* state, ceres::Problem* problem);
+
+/// Solves in place with SPARSE_NORMAL_CHOLESKY on SuiteSparse, one Ceres thread (so that sums are done in one order).
+ceres::Solver::Summary SolveProblem(const ProblemSpec& spec, ProblemState* state, const SmootherOptions& options);
+
+/// The robust loss's weight ρ'(s) at a whitened squared norm s: 1 inside, falling outside.
+double RobustWeight(RobustLoss loss, double scale, double squared_norm);
+
+/// Gauss-Newton information H = JᵀJ at state, the robust loss applied as Ceres applies it. Columns: node 0 east,
+/// north, node 1, ..., then the biases, then log m, c.
+Eigen::SparseMatrix<double> InformationMatrix(const ProblemSpec& spec, const ProblemState& state);
+
+}  // namespace reckon

@@ -1,0 +1,379 @@
+// Stages shared by both smoother formulations (graph/smoother_stages.h).
+#include "graph/smoother_stages.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace reckon {
+
+namespace {
+
+// Epochs may touch with rounding: a start this much before the previous end still counts as "after" it, seconds.
+constexpr double kEpochOverlapTolerance_s = 1e-6;
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s.precision(15);
+  s << v;
+  return s.str();
+}
+
+Eigen::Matrix2d Rotation(double b) {
+  Eigen::Matrix2d r;
+  r << std::cos(b), std::sin(b), -std::sin(b), std::cos(b);
+  return r;
+}
+
+// The generator of R: dR(b)/db = K·R(b).
+Eigen::Matrix2d RotationGenerator() {
+  Eigen::Matrix2d k;
+  k << 0.0, 1.0, -1.0, 0.0;
+  return k;
+}
+
+// Index of the epoch covering t (a fix time inside the span), or npos when t is in a gap.
+std::size_t EpochAt(const std::vector<Epoch>& epochs, double t) {
+  auto it = std::upper_bound(epochs.begin(), epochs.end(), t, [](double x, const Epoch& e) { return x < e.t_s; });
+  if (it == epochs.begin()) return static_cast<std::size_t>(-1);
+  const std::size_t i = static_cast<std::size_t>(it - epochs.begin()) - 1;
+  const double end = epochs[i].t_s + epochs[i].dt_s;
+  if (t < end || (i + 1 == epochs.size() && t <= end)) return i;
+  return static_cast<std::size_t>(-1);
+}
+
+}  // namespace
+
+void CheckSmootherInput(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
+                        const SmootherOptions& options, const SpeedModel* prior) {
+  std::string error;
+  if (!options.IsValid(&error)) {
+    throw InputError("smoother options: " + error + "; correct the option (defaults in graph/smoother_options.h)");
+  }
+  if (epochs.empty()) {
+    throw InputError(
+        "smoother: no epochs: dead reckoning needs 2 s epochs; build them from the accelerometer and magnetometer "
+        "(reckon epochs) or supply epochs.csv");
+  }
+  for (std::size_t i = 0; i < epochs.size(); ++i) {
+    const Epoch& e = epochs[i];
+    const std::string at = "smoother: epoch " + std::to_string(i) + " (t = " + Num(e.t_s) + " s)";
+    if (!std::isfinite(e.t_s) || !(std::isfinite(e.dt_s) && e.dt_s > 0.0)) {
+      throw InputError(at + ": time or length is not finite and positive; rebuild the epochs");
+    }
+    if (!std::isfinite(e.vedba_g) || e.vedba_g < 0.0 || !std::isfinite(e.heading_rad)) {
+      throw InputError(at + ": VeDBA or heading is missing (NaN) or VeDBA is negative; drop such epochs (a sensor "
+                       "gap) before smoothing");
+    }
+    if (i > 0) {
+      const Epoch& p = epochs[i - 1];
+      if (e.t_s < p.t_s + p.dt_s - kEpochOverlapTolerance_s) {
+        throw InputError(at + ": starts before epoch " + std::to_string(i - 1) + " ends (" + Num(p.t_s + p.dt_s) +
+                         " s): epochs must be sorted by time and must not overlap; sort them and drop duplicates");
+      }
+    }
+  }
+  if (fixes.empty()) {
+    throw InputError(
+        "smoother: no GPS fixes: positions are unobservable from dead reckoning alone; supply at least one fix "
+        "(two for self-calibration), or lower the accuracy filter (--max-h-acc-m) if all were dropped");
+  }
+  for (std::size_t i = 0; i < fixes.size(); ++i) {
+    const LocalFix& f = fixes[i];
+    const std::string at = "smoother: fix " + std::to_string(i) + " (t = " + Num(f.t_s) + " s)";
+    if (!std::isfinite(f.t_s) || !std::isfinite(f.east_m) || !std::isfinite(f.north_m)) {
+      throw InputError(at + ": time or position is not finite; drop the fix");
+    }
+    if (!(std::isnan(f.h_acc_m) || f.h_acc_m > 0.0)) {
+      throw InputError(at + ": h_acc_m must be > 0 or missing (NaN); fix or drop the accuracy column");
+    }
+    if (i > 0 && !(f.t_s > fixes[i - 1].t_s)) {
+      throw InputError(at + ": fixes must be strictly increasing in time (fix " + std::to_string(i - 1) + " is at " +
+                       Num(fixes[i - 1].t_s) + " s); sort them and drop duplicates");
+    }
+  }
+  if (prior != nullptr && !(std::isfinite(prior->m_mps_per_g) && prior->m_mps_per_g > 0.0 &&
+                            std::isfinite(prior->c_mps))) {
+    throw InputError("smoother: the prior speed model has m = " + Num(prior->m_mps_per_g) + ", c = " +
+                     Num(prior->c_mps) + ": m must be > 0 and c finite; refit the training trial or self-calibrate "
+                     "(no prior)");
+  }
+}
+
+double FixSigma(const LocalFix& fix, const SmootherOptions& options) {
+  const double s = std::isfinite(fix.h_acc_m) ? fix.h_acc_m : options.fix_sigma_missing_m;
+  return std::max(s, options.fix_sigma_floor_m);
+}
+
+Preparation Prepare(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
+                    const SmootherOptions& options, const SpeedModel* prior, int num_threads) {
+  CheckSmootherInput(epochs, fixes, options, prior);
+  Preparation prep;
+  const double t0 = SpanStart(epochs), t1 = SpanEnd(epochs);
+  for (std::size_t i = 0; i < fixes.size(); ++i) {
+    if (fixes[i].t_s >= t0 && fixes[i].t_s <= t1) {
+      prep.used.push_back(i);
+      prep.fix_times_s.push_back(fixes[i].t_s);
+    } else {
+      ++prep.outside;
+    }
+  }
+  prep.self_calibrated = prior == nullptr;
+  if (prep.used.empty()) {
+    throw InputError("smoother: none of the " + std::to_string(fixes.size()) + " fixes lies within the epochs (" +
+                     Num(t0) + " to " + Num(t1) + " s): check that GPS and sensors share one clock (Unix seconds)");
+  }
+  if (prep.self_calibrated && prep.used.size() < 2) {
+    throw InputError(
+        "smoother: self-calibration needs at least 2 fixes within the epochs (found " +
+        std::to_string(prep.used.size()) + "): give a prior speed model from a training trial, or more fixes");
+  }
+  prep.reference = prior ? *prior : SpeedModel{options.default_m_mps_per_g, options.default_c_mps, kNaN, 0};
+
+  const std::size_t k = prep.used.size();
+  if (k >= 2) {
+    const WeightingModel w{prep.reference.m_mps_per_g, prep.reference.c_mps};
+    const std::vector<OdometrySums> segs = CollapseSegments(epochs, prep.fix_times_s, w, options, num_threads);
+    std::vector<Eigen::Vector2d> disp(k - 1);
+    std::vector<double> var(k - 1);
+    for (std::size_t i = 0; i + 1 < k; ++i) {
+      const LocalFix& a = fixes[prep.used[i]];
+      const LocalFix& b = fixes[prep.used[i + 1]];
+      disp[i] = Eigen::Vector2d(b.east_m - a.east_m, b.north_m - a.north_m);
+      var[i] = std::pow(FixSigma(a, options), 2) + std::pow(FixSigma(b, options), 2);
+    }
+    prep.init = InitialiseFromSegments(segs, disp, var, prep.reference);
+  } else {
+    prep.init.m_mps_per_g = prep.reference.m_mps_per_g;
+    prep.init.c_mps = prep.reference.c_mps;
+    prep.init.bias_rad = options.bias_prior_mean_rad;
+    prep.init.note = "one fix: prior speed model and prior bias";
+  }
+  if (prep.self_calibrated) {
+    // Weak priors centred on the data's own closed-form fit.
+    prep.log_m_mean = std::log(prep.init.m_mps_per_g);
+    prep.log_m_sigma = options.selfcal_m_sigma_log;
+    prep.c_mean = prep.init.c_mps;
+    prep.c_sigma = options.selfcal_c_sigma_mps;
+  } else {
+    prep.log_m_mean = std::log(prior->m_mps_per_g);
+    prep.log_m_sigma = options.m_prior_sigma_log;
+    prep.c_mean = prior->c_mps;
+    prep.c_sigma = options.c_prior_sigma_mps;
+  }
+  return prep;
+}
+
+void AddObservations(const Preparation& prep, const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
+                     const SmootherOptions& options, const std::vector<std::size_t>& fix_nodes, ProblemSpec* spec) {
+  const std::size_t k = prep.used.size();
+  spec->num_biases = k;
+  for (std::size_t i = 0; i < k; ++i) {
+    const LocalFix& f = fixes[prep.used[i]];
+    spec->fixes.push_back({fix_nodes[i], prep.used[i], f.east_m, f.north_m, FixSigma(f, options)});
+    const std::size_t e = EpochAt(epochs, f.t_s);
+    const bool moving = e != static_cast<std::size_t>(-1) && !epochs[e].stationary;
+    if (options.use_fix_speed && moving && std::isfinite(f.speed_mps) && f.speed_mps >= 0.0) {
+      const double acc = std::isfinite(f.speed_acc_mps) ? f.speed_acc_mps : 0.0;
+      spec->speeds.push_back({prep.used[i], epochs[e].vedba_g, f.speed_mps,
+                              std::hypot(acc, options.fix_speed_sigma_floor_mps)});
+    }
+    if (options.use_fix_course && moving && std::isfinite(f.course_rad) && std::isfinite(f.speed_mps) &&
+        f.speed_mps >= options.fix_course_min_speed_mps) {
+      const double acc = std::isfinite(f.course_acc_rad) ? f.course_acc_rad : 0.0;
+      spec->courses.push_back({prep.used[i], i, epochs[e].heading_rad, f.course_rad,
+                               std::hypot(acc, options.fix_course_sigma_floor_rad)});
+    }
+    if (i + 1 < k) {
+      const double dt = prep.fix_times_s[i + 1] - prep.fix_times_s[i];
+      spec->walks.push_back({i, i + 1, options.bias_random_walk_rad_per_sqrt_s * std::sqrt(dt)});
+    }
+  }
+  spec->bias_prior_mean_rad = options.bias_prior_mean_rad;
+  spec->bias_prior_sigma_rad = options.bias_prior_sigma_rad;
+  spec->log_m_mean = prep.log_m_mean;
+  spec->log_m_sigma = prep.log_m_sigma;
+  spec->c_mean_mps = prep.c_mean;
+  spec->c_sigma_mps = prep.c_sigma;
+  spec->loss = options.robust_loss;
+  spec->loss_scale = options.robust_scale_sigma;
+}
+
+std::vector<double> EpochBoundaryTimes(const std::vector<Epoch>& epochs) {
+  std::vector<double> t;
+  t.reserve(epochs.size() + 1);
+  for (std::size_t i = 0; i < epochs.size(); ++i) {
+    t.push_back(epochs[i].t_s);
+    const double end = epochs[i].t_s + epochs[i].dt_s;
+    if (i + 1 == epochs.size() || epochs[i + 1].t_s > end) t.push_back(end);
+  }
+  return t;
+}
+
+void RecoverPositions(const std::vector<Epoch>& epochs, const std::vector<double>& fix_times_s,
+                      const ProblemState& state, const std::vector<OdometrySums>& segments,
+                      const WeightingModel& weighting, const SmootherOptions& options,
+                      const ChainMarginals* marginals, const std::vector<double>& times_s, int num_threads,
+                      std::vector<TrackPoint>* points) {
+  const std::size_t k = fix_times_s.size();
+  const double m = state.m();
+  const double c = state.c_mps;
+  const Eigen::Matrix2d kgen = RotationGenerator();
+  points->resize(times_s.size());
+  const auto pos = [&](std::size_t node) {
+    return Eigen::Vector2d(state.positions[2 * node], state.positions[2 * node + 1]);
+  };
+  const auto write = [&](std::size_t j, const Eigen::Vector2d& x, double var_trace) {
+    TrackPoint& p = (*points)[j];
+    p.t_s = times_s[j];
+    p.east_m = x.x();
+    p.north_m = x.y();
+    p.sigma_m = marginals ? std::sqrt(std::max(0.0, var_trace)) : kNaN;
+  };
+
+  // An open end (before the first fix or after the last): X = P + R(b)·sign·(m·a + c·b) from the fix node.
+  const auto open_end = [&](std::size_t node, double sign, const OdometrySums& s, std::size_t j) {
+    const Eigen::Matrix2d r = Rotation(state.bias[node]);
+    const Eigen::Vector2d d = sign * s.Mean(m, c);
+    const Eigen::Vector2d x = pos(node) + r * d;
+    double var = 0.0;
+    if (marginals) {
+      Eigen::Matrix<double, 2, 5> jac;
+      jac.block<2, 2>(0, 0).setIdentity();
+      jac.col(2) = kgen * r * d;
+      jac.col(3) = sign * r * s.a * m;
+      jac.col(4) = sign * r * s.b;
+      Eigen::Matrix<double, 5, 5> cov;
+      cov.block<3, 3>(0, 0) = marginals->node[node];
+      cov.block<3, 2>(0, 3) = marginals->global[node];
+      cov.block<2, 3>(3, 0) = marginals->global[node].transpose();
+      cov.block<2, 2>(3, 3) = marginals->speed_model;
+      var = (jac * cov * jac.transpose()).trace() + s.q.trace();  // Rotation keeps the trace.
+    }
+    write(j, x, var);
+  };
+
+  const auto first_at_or_after = [&](double t) {
+    return static_cast<std::size_t>(std::lower_bound(times_s.begin(), times_s.end(), t) - times_s.begin());
+  };
+
+  // Head: times before the first fix, DR backwards from it.
+  {
+    const std::size_t end = first_at_or_after(fix_times_s.front());
+    if (end > 0) {
+      PieceWalker walker(epochs, times_s.front());
+      const OdometrySums head = PieceWalker(epochs, times_s.front()).SumTo(fix_times_s.front(), weighting, options);
+      OdometrySums cum;
+      for (std::size_t j = 0; j < end; ++j) {
+        cum.Add(walker.SumTo(times_s[j], weighting, options));
+        OdometrySums rest;
+        rest.a = head.a - cum.a;
+        rest.b = head.b - cum.b;
+        rest.q = head.q - cum.q;
+        open_end(0, -1.0, rest, j);
+      }
+    }
+  }
+  // Tail: times at or after the last fix.
+  {
+    const std::size_t begin = first_at_or_after(fix_times_s.back());
+    PieceWalker walker(epochs, fix_times_s.back());
+    OdometrySums cum;
+    for (std::size_t j = begin; j < times_s.size(); ++j) {
+      cum.Add(walker.SumTo(times_s[j], weighting, options));
+      open_end(k - 1, 1.0, cum, j);
+    }
+  }
+  // Segments between fixes: the conditional mean given both ends, plus the bridge variance.
+  ParallelChunks(k > 0 ? k - 1 : 0, num_threads, [&](std::size_t s_begin, std::size_t s_end) {
+    for (std::size_t s = s_begin; s < s_end; ++s) {
+      const std::size_t j0 = first_at_or_after(fix_times_s[s]);
+      const std::size_t j1 = first_at_or_after(fix_times_s[s + 1]);
+      if (j0 >= j1) continue;
+      const OdometrySums& tot = segments[s];
+      const Eigen::Matrix2d r = Rotation(state.bias[s]);
+      const Eigen::Vector2d p0 = pos(s), p1 = pos(s + 1);
+      const Eigen::Vector2d y = r.transpose() * (p1 - p0);  // Observed displacement, magnetic frame.
+      const Eigen::Vector2d closure = y - tot.Mean(m, c);
+      const Eigen::Matrix2d q_tot_inv = tot.q.inverse();
+      Eigen::Matrix<double, 8, 8> cov;
+      if (marginals) {
+        cov.block<3, 3>(0, 0) = marginals->node[s];
+        cov.block<3, 3>(0, 3) = marginals->next[s];
+        cov.block<3, 3>(3, 0) = marginals->next[s].transpose();
+        cov.block<3, 3>(3, 3) = marginals->node[s + 1];
+        cov.block<3, 2>(0, 6) = marginals->global[s];
+        cov.block<3, 2>(3, 6) = marginals->global[s + 1];
+        cov.block<2, 3>(6, 0) = marginals->global[s].transpose();
+        cov.block<2, 3>(6, 3) = marginals->global[s + 1].transpose();
+        cov.block<2, 2>(6, 6) = marginals->speed_model;
+      }
+      PieceWalker walker(epochs, fix_times_s[s]);
+      OdometrySums cum;
+      for (std::size_t j = j0; j < j1; ++j) {
+        cum.Add(walker.SumTo(times_s[j], weighting, options));
+        const Eigen::Matrix2d g = cum.q * q_tot_inv;  // Share of the closure error up to here, magnetic frame.
+        const Eigen::Vector2d inner = cum.Mean(m, c) + g * closure;
+        const Eigen::Vector2d x = p0 + r * inner;
+        double var = 0.0;
+        if (marginals) {
+          const Eigen::Matrix2d gt = r * g * r.transpose();
+          Eigen::Matrix<double, 2, 8> jac = Eigen::Matrix<double, 2, 8>::Zero();
+          jac.block<2, 2>(0, 0) = Eigen::Matrix2d::Identity() - gt;
+          jac.col(2) = kgen * r * inner - r * g * kgen * y;
+          jac.block<2, 2>(0, 3) = gt;
+          jac.col(6) = r * (cum.a - g * tot.a) * m;
+          jac.col(7) = r * (cum.b - g * tot.b);
+          const Eigen::Matrix2d bridge = cum.q - cum.q * q_tot_inv * cum.q;
+          var = (jac * cov * jac.transpose()).trace() + bridge.trace();
+        }
+        write(j, x, var);
+      }
+    }
+  });
+}
+
+void FillSolution(const Preparation& prep, const std::vector<LocalFix>& fixes, const SmootherOptions& options,
+                  const std::vector<std::size_t>& fix_nodes, const ProblemState& state,
+                  const std::vector<double>& bias_sigma_rad, const Eigen::Matrix2d* speed_cov, SmootherResult* result) {
+  result->fixes.assign(fixes.size(), FixResidual{});
+  for (std::size_t i = 0; i < fixes.size(); ++i) {
+    result->fixes[i].fix_index = i;
+    result->fixes[i].t_s = fixes[i].t_s;
+    result->fixes[i].sigma_m = FixSigma(fixes[i], options);
+    result->fixes[i].used = false;
+  }
+  std::size_t outliers = 0;
+  result->bias.clear();
+  for (std::size_t k = 0; k < prep.used.size(); ++k) {
+    const LocalFix& f = fixes[prep.used[k]];
+    FixResidual& fr = result->fixes[prep.used[k]];
+    fr.used = true;
+    fr.east_m = f.east_m - state.positions[2 * fix_nodes[k]];
+    fr.north_m = f.north_m - state.positions[2 * fix_nodes[k] + 1];
+    fr.normalized = std::hypot(fr.east_m, fr.north_m) / fr.sigma_m;
+    fr.weight = RobustWeight(options.robust_loss, options.robust_scale_sigma, fr.normalized * fr.normalized);
+    fr.outlier = fr.normalized > options.outlier_threshold_sigma;
+    if (fr.outlier) ++outliers;
+    result->bias.push_back({f.t_s, WrapPi(state.bias[k]), k < bias_sigma_rad.size() ? bias_sigma_rad[k] : kNaN});
+  }
+  result->summary.outliers = outliers;
+  result->speed_model.m_mps_per_g = state.m();
+  result->speed_model.c_mps = state.c_mps;
+  result->speed_model.r2 = kNaN;
+  if (speed_cov) {
+    result->m_sigma_mps_per_g = state.m() * std::sqrt(std::max(0.0, (*speed_cov)(0, 0)));
+    result->c_sigma_mps = std::sqrt(std::max(0.0, (*speed_cov)(1, 1)));
+  }
+}
+
+void DescribeSolver(const ceres::Solver::Summary& s, SmootherSummary* out) {
+  out->linear_solver = ceres::LinearSolverTypeToString(s.linear_solver_type_used);
+  out->sparse_backend = ceres::SparseLinearAlgebraLibraryTypeToString(s.sparse_linear_algebra_library_type);
+  out->termination = std::string(ceres::TerminationTypeToString(s.termination_type)) + ": " + s.message;
+  out->converged = s.termination_type == ceres::CONVERGENCE;
+}
+
+}  // namespace reckon

@@ -1,0 +1,64 @@
+// The stages both smoother formulations share: input checks, choosing the fixes, the initial guess, the priors and
+// fix observations, the per-epoch recovery and the result. graph/smoother.cc (collapsed) and
+// graph/per_epoch_smoother.cc (the oracle) differ only in how they lay out the nodes and links.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "core/types.h"
+#include "graph/chain_marginals.h"
+#include "graph/initialiser.h"
+#include "graph/odometry.h"
+#include "graph/smoother_options.h"
+#include "graph/smoother_problem.h"
+#include "graph/smoother_result.h"
+
+namespace reckon {
+
+/// Throws InputError (naming the epoch or fix, what is wrong and what to do) for unusable input or options.
+void CheckSmootherInput(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
+                        const SmootherOptions& options, const SpeedModel* prior);
+
+/// Per-axis 1-σ a fix is weighted with: h_acc (or the missing-value default), floored. Metres.
+double FixSigma(const LocalFix& fix, const SmootherOptions& options);
+
+/// The fixes inside the epochs' span, the initial guess and the priors.
+struct Preparation {
+  std::vector<std::size_t> used;  ///< Indices into fixes, increasing time.
+  std::vector<double> fix_times_s;
+  std::size_t outside = 0;
+  InitialGuess init;
+  SpeedModel reference;           ///< The prior, or the defaults when self-calibrating.
+  bool self_calibrated = false;
+  double log_m_mean = 0.0, log_m_sigma = 1.0, c_mean = 0.0, c_sigma = 1.0;
+};
+Preparation Prepare(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
+                    const SmootherOptions& options, const SpeedModel* prior, int num_threads);
+
+/// Adds fix, speed, course, bias-walk and prior residuals; fix k (of prep.used) sits on node fix_nodes[k] and owns
+/// bias block k.
+void AddObservations(const Preparation& prep, const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
+                     const SmootherOptions& options, const std::vector<std::size_t>& fix_nodes, ProblemSpec* spec);
+
+/// The output times: every epoch boundary (starts, and the end of an epoch that no epoch follows at once).
+std::vector<double> EpochBoundaryTimes(const std::vector<Epoch>& epochs);
+
+/// Conditional mean (and, with marginals, 1-σ) of the position at every time in times_s, given the collapsed
+/// state (one node and bias per fix). segments: the odometry between consecutive fixes at the final weighting.
+void RecoverPositions(const std::vector<Epoch>& epochs, const std::vector<double>& fix_times_s,
+                      const ProblemState& state, const std::vector<OdometrySums>& segments,
+                      const WeightingModel& weighting, const SmootherOptions& options,
+                      const ChainMarginals* marginals, const std::vector<double>& times_s, int num_threads,
+                      std::vector<TrackPoint>* points);
+
+/// Fills the per-fix verdicts, the bias series and the speed model of result from the solution.
+void FillSolution(const Preparation& prep, const std::vector<LocalFix>& fixes, const SmootherOptions& options,
+                  const std::vector<std::size_t>& fix_nodes, const ProblemState& state,
+                  const std::vector<double>& bias_sigma_rad, const Eigen::Matrix2d* speed_cov, SmootherResult* result);
+
+/// Ceres' name for its linear solver and sparse library in the summary.
+void DescribeSolver(const ceres::Solver::Summary& s, SmootherSummary* out);
+
+}  // namespace reckon

@@ -1,0 +1,220 @@
+// Every smoother residual: zero at the true state, and its automatic Jacobian against central differences.
+#include "graph/residuals.h"
+
+#include <memory>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "graph/odometry.h"
+#include "graph/smoother_problem.h"
+#include "synthetic.h"
+
+namespace reckon {
+namespace {
+
+// Residuals at the true state are exact up to rounding of O(1) quantities.
+constexpr double kZeroTolerance = 1e-12;
+// Central differences with Ceres' default relative step (1e-6) are good to ~1e-9 on these smooth functions; allow
+// a margin for the exp() in log m.
+constexpr double kJacobianTolerance = 1e-7;
+
+// Compares the Jacobians of an autodiff cost function and a central-difference one at the given parameters.
+void ExpectJacobiansAgree(ceres::CostFunction* analytic, ceres::CostFunction* numeric,
+                          const std::vector<double*>& params) {
+  std::unique_ptr<ceres::CostFunction> a(analytic), n(numeric);
+  const int nr = a->num_residuals();
+  ASSERT_EQ(nr, n->num_residuals());
+  const auto& sizes = a->parameter_block_sizes();
+  std::vector<std::vector<double>> ja(sizes.size()), jn(sizes.size());
+  std::vector<double*> pa, pn;
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    ja[i].resize(nr * sizes[i]);
+    jn[i].resize(nr * sizes[i]);
+    pa.push_back(ja[i].data());
+    pn.push_back(jn[i].data());
+  }
+  std::vector<double> ra(nr), rn(nr);
+  ASSERT_TRUE(a->Evaluate(params.data(), ra.data(), pa.data()));
+  ASSERT_TRUE(n->Evaluate(params.data(), rn.data(), pn.data()));
+  for (int r = 0; r < nr; ++r) EXPECT_NEAR(ra[r], rn[r], kZeroTolerance * (1.0 + std::abs(ra[r])));
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    for (std::size_t j = 0; j < ja[i].size(); ++j) {
+      EXPECT_NEAR(ja[i][j], jn[i][j], kJacobianTolerance * (1.0 + std::abs(ja[i][j])))
+          << "block " << i << " entry " << j;
+    }
+  }
+}
+
+double ResidualNorm(ceres::CostFunction* f, const std::vector<double*>& params) {
+  std::unique_ptr<ceres::CostFunction> cf(f);
+  std::vector<double> r(cf->num_residuals());
+  EXPECT_TRUE(cf->Evaluate(params.data(), r.data(), nullptr));
+  double s = 0.0;
+  for (double x : r) s += x * x;
+  return std::sqrt(s);
+}
+
+TEST(OdometryResidual, ZeroAtTrueStateAndJacobian) {
+  // A segment of three epochs; the end position is built by rotating each epoch's move by the bias, epoch by epoch
+  // (not through the collapsed sums), so the zero residual checks the collapsing identity u(φ + b) = R(b)·u(φ).
+  const double m = 4.3, c = 0.35, bias = 0.7;
+  const std::vector<double> vedba = {0.2, 0.45, 0.31}, heading = {0.3, 2.9, 5.1};
+  const double dt = 2.0;
+  Eigen::Vector2d a = Eigen::Vector2d::Zero(), b = Eigen::Vector2d::Zero();
+  double p0[2] = {10.0, -4.0}, p1[2] = {10.0, -4.0};
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector2d u(std::sin(heading[i]), std::cos(heading[i]));
+    a += vedba[i] * dt * u;
+    b += dt * u;
+    const double v = m * vedba[i] + c;
+    p1[0] += v * dt * std::sin(heading[i] + bias);
+    p1[1] += v * dt * std::cos(heading[i] + bias);
+  }
+  Eigen::Matrix2d q;
+  q << 2.0, 0.3, 0.3, 1.0;
+  const Eigen::Matrix2d w = WhiteningOf(q);
+  double bias_p = bias, log_m = std::log(m), c_p = c;
+  const std::vector<double*> params = {p0, p1, &bias_p, &log_m, &c_p};
+  EXPECT_LT(ResidualNorm(OdometryResidual::Create(a, b, w), params), kZeroTolerance * 100.0);
+  // Away from the truth.
+  double p1b[2] = {p1[0] + 3.0, p1[1] - 1.0}, bias_b = bias + 0.4, log_mb = log_m - 0.2, c_b = c + 0.1;
+  const std::vector<double*> off = {p0, p1b, &bias_b, &log_mb, &c_b};
+  ExpectJacobiansAgree(OdometryResidual::Create(a, b, w),
+                       new ceres::NumericDiffCostFunction<OdometryResidual, ceres::CENTRAL, 2, 2, 2, 1, 1, 1>(
+                           new OdometryResidual(a, b, w)),
+                       off);
+}
+
+TEST(OdometryResidual, WhiteningGivesInverseCovariance) {
+  Eigen::Matrix2d q;
+  q << 3.0, -0.8, -0.8, 0.7;
+  const Eigen::Matrix2d w = WhiteningOf(q);
+  EXPECT_TRUE((w.transpose() * w).isApprox(q.inverse(), 1e-12));
+}
+
+TEST(FixPositionResidual, ZeroAtTrueStateAndJacobian) {
+  double p[2] = {12.5, -3.25};
+  EXPECT_LT(ResidualNorm(FixPositionResidual::Create(12.5, -3.25, 4.0), {p}), kZeroTolerance);
+  double q[2] = {15.0, 1.0};
+  ExpectJacobiansAgree(FixPositionResidual::Create(12.5, -3.25, 4.0),
+                       new ceres::NumericDiffCostFunction<FixPositionResidual, ceres::CENTRAL, 2, 2>(
+                           new FixPositionResidual(12.5, -3.25, 4.0)),
+                       {q});
+}
+
+TEST(BiasWalkResidual, ZeroAtTrueStateAndJacobian) {
+  double b0 = 0.4, b1 = 0.4;
+  EXPECT_LT(ResidualNorm(BiasWalkResidual::Create(0.05), {&b0, &b1}), kZeroTolerance);
+  double c1 = 0.55;
+  ExpectJacobiansAgree(BiasWalkResidual::Create(0.05),
+                       new ceres::NumericDiffCostFunction<BiasWalkResidual, ceres::CENTRAL, 1, 1, 1>(
+                           new BiasWalkResidual(0.05)),
+                       {&b0, &c1});
+}
+
+TEST(ScalarPriorResidual, ZeroAtTrueStateWrapsAnglesAndJacobian) {
+  double x = 0.3;
+  EXPECT_LT(ResidualNorm(ScalarPriorResidual::Create(0.3, 0.1, false), {&x}), kZeroTolerance);
+  // An angle one turn away is the same angle.
+  double y = 0.3 + 2.0 * kPi;
+  EXPECT_LT(ResidualNorm(ScalarPriorResidual::Create(0.3, 0.1, true), {&y}), 1e-9);
+  // ... but not a plain scalar.
+  EXPECT_GT(ResidualNorm(ScalarPriorResidual::Create(0.3, 0.1, false), {&y}), 10.0);
+  double z = 3.0;  // Near the wrap: the difference to −3.0 is 2π − 6 ≈ 0.283, not 6.
+  EXPECT_NEAR(ResidualNorm(ScalarPriorResidual::Create(-3.0, 1.0, true), {&z}), 2.0 * kPi - 6.0, 1e-12);
+  ExpectJacobiansAgree(ScalarPriorResidual::Create(-3.0, 1.0, true),
+                       new ceres::NumericDiffCostFunction<ScalarPriorResidual, ceres::CENTRAL, 1, 1>(
+                           new ScalarPriorResidual(-3.0, 1.0, true)),
+                       {&z});
+}
+
+TEST(FixSpeedResidual, ZeroAtTrueStateAndJacobian) {
+  const double m = 5.5, c = 0.1, vedba = 0.37;
+  double log_m = std::log(m), cc = c;
+  EXPECT_LT(ResidualNorm(FixSpeedResidual::Create(vedba, m * vedba + c, 0.5), {&log_m, &cc}), kZeroTolerance);
+  double lm2 = std::log(4.0), c2 = 0.5;
+  ExpectJacobiansAgree(FixSpeedResidual::Create(vedba, 2.0, 0.5),
+                       new ceres::NumericDiffCostFunction<FixSpeedResidual, ceres::CENTRAL, 1, 1, 1>(
+                           new FixSpeedResidual(vedba, 2.0, 0.5)),
+                       {&lm2, &c2});
+}
+
+TEST(FixCourseResidual, ZeroAtTrueStateAcrossTheWrapAndJacobian) {
+  // Heading 6.1 rad plus bias 0.5 is a course of 0.3168 rad after wrapping.
+  double bias = 0.5;
+  EXPECT_LT(ResidualNorm(FixCourseResidual::Create(6.1, WrapTwoPi(6.6), 0.3), {&bias}), 1e-12);
+  double b2 = 0.9;
+  ExpectJacobiansAgree(FixCourseResidual::Create(6.1, 0.2, 0.3),
+                       new ceres::NumericDiffCostFunction<FixCourseResidual, ceres::CENTRAL, 1, 1>(
+                           new FixCourseResidual(6.1, 0.2, 0.3)),
+                       {&b2});
+}
+
+// The collapsed sums: splitting an epoch at a fix keeps the totals (white noise in time), and the sums are the closed
+// form VeDBA·dt·u(φ), dt·u(φ) of whole epochs.
+TEST(Odometry, SplittingAnEpochKeepsTheTotals) {
+  testing::SyntheticOptions so;
+  so.epochs = 50;
+  const testing::SyntheticTrial trial = testing::MakeTrial(so);
+  SmootherOptions options;
+  const WeightingModel w{5.0, 0.2};
+  const double t0 = trial.epochs.front().t_s, t1 = SpanEnd(trial.epochs);
+  const std::vector<OdometrySums> whole = CollapseSegments(trial.epochs, {t0, t1}, w, options, 1);
+  const std::vector<OdometrySums> cut = CollapseSegments(trial.epochs, {t0, t0 + 13.3, t0 + 13.9, t1}, w, options, 1);
+  ASSERT_EQ(whole.size(), 1u);
+  ASSERT_EQ(cut.size(), 3u);
+  OdometrySums sum;
+  for (const auto& s : cut) sum.Add(s);
+  constexpr double kSumTolerance = 1e-9;
+  EXPECT_NEAR((sum.a - whole[0].a).norm(), 0.0, kSumTolerance);
+  EXPECT_NEAR((sum.b - whole[0].b).norm(), 0.0, kSumTolerance);
+  EXPECT_NEAR((sum.q - whole[0].q).norm(), 0.0, kSumTolerance);
+  EXPECT_NEAR(sum.duration_s, t1 - t0, kSumTolerance);
+  // Closed form of the whole span.
+  Eigen::Vector2d a = Eigen::Vector2d::Zero(), b = Eigen::Vector2d::Zero();
+  for (const Epoch& e : trial.epochs) {
+    if (e.stationary) continue;
+    const Eigen::Vector2d u(std::sin(e.heading_rad), std::cos(e.heading_rad));
+    a += e.vedba_g * e.dt_s * u;
+    b += e.dt_s * u;
+  }
+  EXPECT_NEAR((a - whole[0].a).norm(), 0.0, kSumTolerance);
+  EXPECT_NEAR((b - whole[0].b).norm(), 0.0, kSumTolerance);
+}
+
+TEST(Odometry, EpochVarianceFollowsTheNoiseModel) {
+  std::vector<Epoch> epochs(1);
+  epochs[0] = Epoch{100.0, 2.0, 0.4, 0.0, false, kNaN};  // Heading north: along = north, across = east.
+  SmootherOptions options;
+  const WeightingModel w{5.0, 0.2};
+  const OdometrySums s = PieceSums(Piece{100.0, 102.0, 0, false}, epochs, w, options);
+  const double v = 5.0 * 0.4 + 0.2;
+  const double along = (options.speed_sigma_mps + options.speed_sigma_fraction * v) * 2.0;
+  const double across2 = (std::pow(options.speed_sigma_mps, 2) + std::pow(v * options.heading_sigma_rad, 2)) * 4.0;
+  EXPECT_NEAR(s.q(1, 1), along * along, 1e-12);
+  EXPECT_NEAR(s.q(0, 0), across2, 1e-12);
+  EXPECT_NEAR(s.q(0, 1), 0.0, 1e-12);
+  // Stationary: no displacement, isotropic zero-velocity variance.
+  epochs[0].stationary = true;
+  const OdometrySums st = PieceSums(Piece{100.0, 101.0, 0, false}, epochs, w, options);
+  EXPECT_EQ(st.a.norm() + st.b.norm(), 0.0);
+  EXPECT_NEAR(st.q(0, 0), std::pow(options.stationary_sigma_mps, 2) * 2.0 * 1.0, 1e-15);
+}
+
+TEST(Odometry, GapsBetweenEpochsBecomeGapPieces) {
+  std::vector<Epoch> epochs = {Epoch{0.0, 2.0, 0.3, 1.0, false, kNaN}, Epoch{10.0, 2.0, 0.3, 1.0, false, kNaN}};
+  PieceWalker walker(epochs, 0.0);
+  std::vector<Piece> pieces;
+  walker.AdvanceTo(12.0, [&](const Piece& p) { pieces.push_back(p); });
+  ASSERT_EQ(pieces.size(), 3u);
+  EXPECT_FALSE(pieces[0].gap);
+  EXPECT_TRUE(pieces[1].gap);
+  EXPECT_DOUBLE_EQ(pieces[1].t0_s, 2.0);
+  EXPECT_DOUBLE_EQ(pieces[1].t1_s, 10.0);
+  EXPECT_FALSE(pieces[2].gap);
+  EXPECT_EQ(pieces[2].epoch, 1u);
+}
+
+}  // namespace
+}  // namespace reckon
