@@ -4,9 +4,14 @@
 #include <charconv>
 #include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
+#include <cstdint>
 #include <memory>
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "core/error.h"
 #include "core/types.h"
@@ -77,20 +82,44 @@ bool ParseCsvNumber(std::string_view field, double* value) {
   return false;
 }
 
+void AdviseHugePages(const void* p, std::size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t kHugePage = std::uintptr_t{1} << 21;
+  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(p) + kHugePage - 1) & ~(kHugePage - 1);
+  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHugePage - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // Advice only: ignore errors.
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
 CsvReader::CsvReader(std::string path) : path_(std::move(path)) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path_.c_str(), "rb"), &std::fclose);
-  if (!file) {
+  const int fd = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
     throw InputError(At(path_, 0, "cannot open the file: " + std::string(std::strerror(errno)) +
                                       "; check the path (relative paths in a description are relative to it)"));
   }
-  if (std::fseek(file.get(), 0, SEEK_END) != 0) throw InputError(At(path_, 0, "cannot seek: not a regular file?"));
-  const long size = std::ftell(file.get());
-  if (size < 0) throw InputError(At(path_, 0, "cannot tell the size: not a regular file?"));
-  std::rewind(file.get());
-  data_.resize(static_cast<std::size_t>(size));
-  if (size > 0 && std::fread(data_.data(), 1, data_.size(), file.get()) != data_.size()) {
-    throw InputError(At(path_, 0, "read error"));
+  struct stat info;
+  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
+    ::close(fd);
+    throw InputError(At(path_, 0, "not a regular file; give the path of a CSV file"));
   }
+  const std::size_t size = static_cast<std::size_t>(info.st_size);
+  buffer_.reset(new char[size + 1]);
+  AdviseHugePages(buffer_.get(), size);
+  std::size_t done = 0;
+  while (done < size) {  // One read() unless the kernel returns the file in pieces.
+    const ssize_t n = ::read(fd, buffer_.get() + done, size - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      ::close(fd);
+      throw InputError(At(path_, 0, "read error: " + std::string(n < 0 ? std::strerror(errno) : "file shrank")));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  data_ = std::string_view(buffer_.get(), size);
   if (data_.empty()) throw InputError(At(path_, 0, "the file is empty; expected a header line and data rows"));
 
   // The header is the first line that is not blank or a comment.

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <deque>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,6 +18,11 @@ bool ParseCsvNumber(std::string_view field, double* value);
 
 /// True if the field is empty, `NaN` or `NA` (the spellings of "missing" in reckon's formats and phyphox/R exports).
 bool IsMissingField(std::string_view field);
+
+/// Asks the kernel to back [p, p + bytes) with huge pages where it can (Linux transparent huge pages in "madvise"
+/// mode); a no-op elsewhere. Filling a fresh 160 MB buffer otherwise costs ~40,000 page faults, which on a
+/// virtual machine take longer than parsing the data.
+void AdviseHugePages(const void* p, std::size_t bytes);
 
 /// A CSV file in memory, read row by row.
 ///
@@ -68,7 +74,8 @@ class CsvReader {
   bool SplitLine(std::size_t begin, std::size_t end);
 
   std::string path_;
-  std::string data_;
+  std::unique_ptr<char[]> buffer_;  // The file's bytes (not zero-filled first: a day of data is ~160 MB).
+  std::string_view data_;           // View of buffer_.
   std::size_t pos_ = 0;   // Offset of the next unread line.
   std::size_t line_ = 0;  // 1-based number of the current line.
   std::vector<std::string> header_;

@@ -236,8 +236,10 @@ TimeColumnParser::TimeColumnParser(const std::string& format, const std::string&
 }
 
 double TimeColumnParser::Parse(std::string_view text, const std::string& file, std::size_t line) {
-  if (IsMissingField(text)) return kNaN;
   double t = kNaN;
+  // Fast path for the common case, a file of Unix seconds: one from_chars and done.
+  if (kind_ == Kind::kUnixSeconds && ParseCsvNumber(text, &t)) return t;
+  if (IsMissingField(text)) return kNaN;
   if (format_) {
     if (!format_->Parse(text, &t)) {
       throw InputError(At(file, line, "cannot read time '" + std::string(text) + "' with the declared format '" +

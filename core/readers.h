@@ -1,0 +1,100 @@
+// Readers for collar streams: reckon's own CSV layout, declared custom columns, and phyphox export folders. Each
+// returns time-sorted streams in the sensor's own axes (axes.h maps them) and counts what it dropped in a ReadReport.
+//
+// Row rules, the same for every stream (docs/formats.md "Row rules"):
+//   - a row whose time or any required value is missing (empty, NaN, NA) is dropped and counted;
+//   - a time earlier than the previous row's is an InputError naming file:line ("sort the file by time");
+//   - a time equal to the previous kept row's is an exact duplicate: the later row is dropped and counted;
+//   - for sensor streams, a step between kept rows longer than gap_s is counted (longest kept); the data are kept;
+//   - with rate_hz > 0 the stamps must be whole seconds and the rows sharing one are spread evenly across it:
+//     row j (0-based) of a second S gets S + j/rate_hz. The first second of the file, and the first second after
+//     a jump of more than one second, is usually partial (logging started inside it), so it is aligned to END at
+//     S + (rate_hz − 1)/rate_hz: row j of n gets S + (rate_hz − n + j)/rate_hz. Any other short second is aligned
+//     to its start. More rows in one second than rate_hz is an InputError.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "core/types.h"
+
+namespace reckon {
+
+/// How a three-axis stream is laid out in its CSV file and what to do with its values.
+struct Vec3ReadOptions {
+  /// Stream name for messages and notes ("accel", "mag", "mag_calibration").
+  std::string stream = "accel";
+  /// Columns that together hold the time, joined with one space before parsing (e.g. {"Date", "Time"}).
+  std::vector<std::string> time_columns = {"time"};
+  /// Declared strptime-like format (time_parse.h TimeFormat); empty = ISO 8601 or Unix seconds, detected.
+  std::string time_format;
+  /// The sensor x, y, z value columns.
+  std::array<std::string, 3> value_columns = {"x", "y", "z"};
+  /// Units of the values: "" = kept as read (magnetometer: any consistent unit); "g" or "m/s2" = an
+  /// accelerometer, returned in g (m/s² divided by 9.80665), with the wrong-units guard applied.
+  std::string units;
+  /// > 0: stamps are whole seconds and rows are spread across each second at this rate, Hz. Must be a whole
+  /// number. 0 = times are taken as written.
+  double rate_hz = 0.0;
+  /// A step between consecutive kept rows longer than this is counted as a gap, seconds (DeploymentSettings).
+  double gap_s = 5.0;
+  /// 1-based file lines to ignore: known-bad rows declared in the description (`skip_lines`), counted in notes.
+  std::vector<std::size_t> skip_lines;
+  /// How the user sets the units, quoted by the wrong-units message (e.g. "[accel] units in dog.toml").
+  std::string units_key = "[accel] units (or --accel-units)";
+
+  bool IsValid(std::string* error) const;
+};
+
+/// How a GPS file is laid out. The defaults are reckon's gps.csv.
+struct GpsReadOptions {
+  std::vector<std::string> time_columns = {"time"};  ///< As Vec3ReadOptions::time_columns.
+  std::string time_format;                           ///< As Vec3ReadOptions::time_format.
+  std::string lat_column = "lat_deg";                ///< Required: WGS84 latitude, degrees.
+  std::string lon_column = "lon_deg";                ///< Required: WGS84 longitude, degrees.
+  std::string h_acc_column = "h_acc_m";              ///< Optional: horizontal accuracy (1-σ), m; "" = none.
+  std::string speed_column = "speed_mps";            ///< Optional: ground speed, m/s; "" = none.
+  std::string speed_acc_column = "speed_acc_mps";    ///< Optional: speed accuracy (1-σ), m/s; "" = none.
+  std::string course_column = "course_deg";          ///< Optional: course, degrees clockwise from north; "" = none.
+  std::string course_acc_column = "course_acc_deg";  ///< Optional: course accuracy (1-σ), degrees; "" = none.
+  /// true: a named optional column that is absent from the file is an InputError (declared columns); false: it is
+  /// simply missing (reckon's layout, where those columns are optional).
+  bool require_named_columns = false;
+  /// true: negative speed, course, or accuracy values mean "missing" (phyphox writes −1).
+  bool negative_means_missing = false;
+  std::vector<std::size_t> skip_lines;  ///< As Vec3ReadOptions::skip_lines.
+
+  bool IsValid(std::string* error) const;
+};
+
+/// Reads reckon's gps.csv (time, lat_deg, lon_deg; optional h_acc_m, speed_mps, speed_acc_mps, course_deg,
+/// course_acc_deg). Course and its accuracy are returned in radians, course wrapped to [0, 2π). Latitude outside
+/// ±90° or longitude outside ±180° is an InputError. Gaps are not counted for GPS (fixes are sparse by design).
+std::vector<GpsFix> ReadGpsCsv(const std::string& path, ReadReport* report);
+/// As above with a declared layout.
+std::vector<GpsFix> ReadGpsCsv(const std::string& path, const GpsReadOptions& options, ReadReport* report);
+
+/// Reads a three-axis stream (accel.csv, mag.csv, mag_cal.csv, or declared columns) in the sensor's axes.
+Vec3Series ReadVec3Csv(const std::string& path, const Vec3ReadOptions& options, ReadReport* report);
+
+/// Reads reckon's epochs.csv (time = window start, vedba_g, acc_x_g, acc_y_g, acc_z_g, mag_x, mag_y, mag_z; already
+/// in the collar frame). Gaps longer than gap_s between window starts are counted.
+std::vector<CollarEpoch> ReadCollarEpochsCsv(const std::string& path, ReadReport* report, double gap_s = 5.0);
+
+/// A phyphox export folder, in the phone's axes (x right of the screen, y up the screen, z out of the screen).
+struct PhyphoxRecording {
+  std::vector<GpsFix> gps;  ///< Location.csv; empty if the file is absent.
+  Vec3Series accel_g;       ///< Accelerometer.csv, converted from m/s² to g.
+  Vec3Series mag;           ///< Magnetometer.csv, µT; empty if the file is absent.
+  /// true if meta/time.csv gave the absolute start; false: times are seconds since the start of the recording.
+  bool absolute_time = false;
+};
+
+/// Reads a phyphox export folder (both header styles, docs/formats.md). Accelerometer.csv is required;
+/// Magnetometer.csv and Location.csv are optional (their absence is noted). Times become Unix seconds through the
+/// START events of meta/time.csv (system time at each START; after a pause, the next START's offset applies).
+PhyphoxRecording ReadPhyphoxFolder(const std::string& folder, double gap_s, ReadReport* report);
+
+}  // namespace reckon
