@@ -554,7 +554,7 @@ FigureSummary WriteSweepFigures(const std::vector<MethodRateResult>& results, co
      << "set ylabel '2D-RMS position error (m)'\nset format y '%g'\n";
   plot(rms_image, 2, 3, 4, "");
   gp << "unset logscale y\nset title " << GpQuote("Proportional accuracy D_p = d_a / d_t " + against)
-     << "\nset ylabel 'Proportional accuracy D_p'\nset yrange [0:*]\n";
+     << "\nset ylabel 'Proportional accuracy D_p'\nset yrange [0:*]\nset key bottom right\n";
   plot(dp_image, 5, 6, 7, ", \\\n     1 with lines dt 2 lw 1.5 lc rgb '#555555' title 'D_p = 1'");
   const std::string script = stem + ".gp";
   WriteFileAtomically((dir / script).string(), gp.str());
@@ -578,7 +578,7 @@ FigureSummary WritePathFigure(const std::string& title, const std::vector<PathSe
      << "# Rerun with: gnuplot " << stem << ".gp\n"
      << TerminalLine(options) << "set output " << GpQuote(image) << "\nset title " << GpQuote(title)
      << "\nset size ratio -1\nset xlabel 'East (m)'\nset ylabel 'North (m)'\nset grid lc rgb '#e5e5e5'\n"
-     << "set key outside right top\nplot ";
+     << "set key below\nplot ";
   std::size_t colour = 0;
   bool first = true;
   for (std::size_t i = 0; i < series.size(); ++i) {
@@ -596,7 +596,8 @@ FigureSummary WritePathFigure(const std::string& title, const std::vector<PathSe
     gp << (first ? "" : ", \\\n     ") << GpQuote(file) << " using 1:2 ";
     switch (s.style) {
       case PathStyle::kLine:
-        gp << "with lines lw 2 lc rgb '" << kPalette[colour++ % 7] << "'";
+        gp << "with lines lw " << (colour == 0 ? 2.5 : 1.6) << " lc rgb '" << kPalette[colour % 7] << "'";
+        ++colour;
         break;
       case PathStyle::kLinePoints:
         gp << "with linespoints lw 1.5 pt 7 ps 0.7 lc rgb '" << kPalette[colour++ % 7] << "'";
