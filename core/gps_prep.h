@@ -17,7 +17,8 @@ double DetectRateHz(const std::vector<double>& t_s);
 /// run east, north and speed are low-passed at 0.5 Hz with a zero-phase FIR (a Blackman-windowed sinc, ±4 s, its
 /// weights renormalised where it overhangs a run's ends), then interpolated linearly at the whole seconds inside
 /// the run; accuracy and course are taken from the nearest fix. No sample is invented in a gap. Slower data
-/// (~1 Hz or less) are returned unchanged. fixes: increasing times.
+/// (~1 Hz or less) are returned unchanged. The filter runs on sample index, so it assumes near-regular sampling
+/// within a run (as a GPS module's); fixes: increasing times.
 std::vector<LocalFix> GroundTruth1Hz(const std::vector<LocalFix>& fixes);
 
 /// Rates above this are filtered and resampled by GroundTruth1Hz, Hz.

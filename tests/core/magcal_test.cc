@@ -8,6 +8,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -25,6 +26,7 @@ constexpr double kNoisyBiasRelTolerance = 0.02;
 constexpr double kRotationTolerance = 1e-9;
 constexpr double kHeadingTolerance_rad = 0.5 * kPi / 180.0;
 constexpr double kField_uT = 48.0;
+constexpr double kBandHeadingTolerance_rad = 1.0 * kPi / 180.0;  // partial coverage: looser than a full sphere
 
 // Deterministic uniform and normal deviates on the raw engine output (the same bytes on every standard library).
 class Rng {
@@ -117,6 +119,38 @@ TEST(MagCalTest, NonFiniteSamplesAreSkipped) {
   const MagCalibration cal = FitEllipsoid(s, MagCalOptions(), "test");
   EXPECT_EQ(cal.n, 298u);
   EXPECT_LT(MaxSphereError(cal, d, 6), kSphereTolerance);
+}
+
+TEST(MagCalTest, WornCollarBandGivesGoodHeadings) {
+  // A collar worn rather than turned by hand: all headings but pitch and roll within ±30°, 0.5% noise. The fit sees
+  // only a band of the ellipsoid; what matters downstream is the tilt-compensated heading of clean readings.
+  const Distortion d = TypicalDistortion();
+  const double incl = 66.0 * kPi / 180.0, tilt = 30.0 * kPi / 180.0;
+  const Eigen::Vector3d field_ned = kField_uT * Eigen::Vector3d(std::cos(incl), 0.0, std::sin(incl));
+  Rng rng(11);
+  Vec3Series s;
+  std::vector<Eigen::Matrix3d> attitudes;
+  for (int i = 0; i < 3000; ++i) {
+    const double heading = 2.0 * kPi * rng.Uniform();
+    const double pitch = tilt * (2.0 * rng.Uniform() - 1.0), roll = tilt * (2.0 * rng.Uniform() - 1.0);
+    const Eigen::Matrix3d r = (Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+                                  .toRotationMatrix();
+    const Eigen::Vector3d raw = d.soft_iron * (r.transpose() * field_ned) + d.hard_iron +
+                                0.005 * kField_uT * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal());
+    s.push_back(i, raw.x(), raw.y(), raw.z());
+    attitudes.push_back(r);
+  }
+  const MagCalibration cal = FitEllipsoid(s, MagCalOptions(), "band");
+  EXPECT_EQ(cal.method, "ellipsoid");
+  double worst = 0.0;
+  for (const Eigen::Matrix3d& r : attitudes) {
+    const Eigen::Vector3d clean = d.soft_iron * (r.transpose() * field_ned) + d.hard_iron;
+    const double phi = TiltCompensatedHeading(r.transpose() * Eigen::Vector3d(0, 0, -1), cal.Apply(clean));
+    worst = std::max(worst, std::fabs(WrapPi(phi - std::atan2(r(1, 0), r(0, 0)))));
+  }
+  EXPECT_LT(worst, kBandHeadingTolerance_rad);
 }
 
 // A level collar turned through all headings: the field traces a ring at constant z (inclination 66°).
