@@ -281,5 +281,27 @@ TEST(DeploymentTest, MissingSensorStreamsNameTheDeploymentAndTheRemedy) {
   EXPECT_EQ(ReadDeployment(epochs_only).collar_epochs.size(), 1u);
 }
 
+TEST(DeploymentTest, PhyphoxFormatToml) {
+  const std::string path = WriteFile("phyphox_toml/walk.toml",
+                                     "id = \"walk\"\nformat = \"phyphox\"\nepoch_s = 1.0\n[files]\nfolder = \"" +
+                                         kFixtures + "/phyphox-walk-toulouse\"\n[accel]\naxes = [\"+y\", \"+x\", \"-z\"]\n"
+                                                     "[mag]\ncalibration = \"none\"\n");
+  const Deployment d = ReadDeployment(path);
+  EXPECT_EQ(d.id, "walk");
+  EXPECT_EQ(d.settings.epoch_s, 1.0);
+  EXPECT_EQ(d.settings.mag_calibration, MagCalibrationSource::kNone);
+  ASSERT_EQ(d.accel_g.size(), 10577u);
+  EXPECT_NEAR(d.accel_g.z[0], -9.449848938 / kStandardGravity_mps2, kToleranceUnits);
+  EXPECT_EQ(d.mag.x[0], 3.549049377);  // The mag follows the accel axes.
+  const std::string bad = WriteFile("phyphox_toml/bad.toml", "id = \"walk\"\nformat = \"phyphox\"\n[accel]\nunits = \"g\"\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(bad); }), "unknown key 'units' in [accel] (format = \"phyphox\")"));
+}
+
+TEST(DeploymentTest, AStreamFileGivenTwiceIsAnError) {
+  const std::string path = WriteReckonDeployment(
+      "file_twice", "id = \"x\"\n[files]\naccel = \"accel.csv\"\nmag = \"mag.csv\"\n[accel]\nfile = \"accel.csv\"\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(path); }), "both name a file"));
+}
+
 }  // namespace
 }  // namespace reckon
