@@ -275,7 +275,7 @@ TEST(SimulatorTest, StudyFilesReadBackThroughReckonsReaders) {
     EXPECT_EQ(d.mag.size(), s.deployments[i].mag_rows);
     EXPECT_EQ(d.mag_calibration.size(), s.deployments[i].mag_cal_rows);
     // After the declared axis mapping gravity lies in the collar's x–z plane: the collar sits under a neck raised
-    // 20–35° plus the neck's taper, so x (forward) reads +sin(pitch) and z (down) −cos(pitch); y stays small.
+    // 20–35° plus the neck's taper, so x (forward) reads +sin(pitch) and z (down) −cos(pitch); y holds the collar's roll round the neck.
     double mx = 0.0, my = 0.0, mz = 0.0;
     for (std::size_t k = 0; k < d.accel_g.size(); ++k) {
       mx += d.accel_g.x[k];
@@ -287,7 +287,7 @@ TEST(SimulatorTest, StudyFilesReadBackThroughReckonsReaders) {
     mz /= d.accel_g.size();
     EXPECT_GT(mx, 0.3) << "the axis mapping did not bring the neck's pitch onto collar x";
     EXPECT_LT(mz, -0.3) << "the axis mapping did not bring gravity onto collar z";
-    EXPECT_LT(std::abs(my), std::abs(mx));
+    EXPECT_NEAR(std::sqrt(mx * mx + my * my + mz * mz), 1.0, 0.1) << "gravity is 1 g in any frame";
   }
 }
 
