@@ -20,6 +20,9 @@ void AddReadOverrideOptions(CLI::App* command, ReadOverrides* o) {
   command->add_option("--epoch-s", o->epoch_s, "epoch length, seconds (default 2)");
   command->add_option("--max-h-acc-m", o->max_h_acc_m,
                       "drop fixes whose horizontal accuracy estimate exceeds this, metres (default 10)");
+  command->add_option("--gap-s", o->gap_s, "a sensor gap longer than this is counted and no epoch spans it (default 5)");
+  command->add_option("--stationary-vedba-g", o->stationary_vedba_g,
+                      "epochs with VeDBA below this are flagged stationary, g (default 0.02)");
 }
 
 namespace {
@@ -36,13 +39,21 @@ void PrintPrepareSummary(std::ostream& out, const PreparedDeployment& p) {
   out << "deployment " << p.id << " (individual " << p.individual << ", trial " << p.trial << ") from " << p.source
       << "\n";
   out << "  duration           " << Num(s.duration_s / 60.0, 1) << " min\n";
-  out << "  rates              accel " << Num(s.accel_rate_hz, 1) << " Hz, mag " << Num(s.mag_rate_hz, 1)
-      << " Hz, GPS " << Num(s.gps_rate_hz, 2) << " Hz\n";
+  out << "  rates              accel " << Num(s.accel_rate_hz, 1) << " Hz, mag " << Num(s.mag_rate_hz, 1) << " Hz, GPS ";
+  if (s.gps_rate_hz >= 0.5) {
+    out << Num(s.gps_rate_hz, 2) << " Hz\n";
+  } else {
+    out << Num(s.gps_rate_hz * 3600.0, 1) << " fixes/h (median interval)\n";
+  }
   out << "  GPS fixes          kept " << s.gps_filter.kept << ", dropped " << s.gps_filter.dropped_accuracy
       << " (accuracy > " << Num(p.settings.max_h_acc_m, 1) << " m)";
   if (s.gps_filter.missing_accuracy > 0) out << ", " << s.gps_filter.missing_accuracy << " without accuracy (kept)";
   out << "\n";
-  out << "  ground truth       " << s.truth_seconds << " s at 1 Hz\n";
+  if (s.gps_rate_hz > 1.5) {
+    out << "  ground truth       " << s.truth_seconds << " s at 1 Hz (low-passed at 0.5 Hz and decimated)\n";
+  } else {
+    out << "  ground truth       " << s.truth_seconds << " fixes as they are (not faster than 1 Hz)\n";
+  }
   out << "  mag calibration    from " << s.magcal_source << ": " << s.magcal_method << ", residual RMS "
       << Num(s.magcal_residual * 100.0, 2) << " % of field\n";
   out << "  epochs             " << s.epochs.epochs << " of " << Num(p.settings.epoch_s, 1) << " s ("

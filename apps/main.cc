@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("reckon ") + reckon::kVersion);
   app.require_subcommand(1);
   reckon::app::RegisterEpochs(app);
+  reckon::app::RegisterRun(app);
+  reckon::app::RegisterCompare(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

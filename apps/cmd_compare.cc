@@ -1,0 +1,75 @@
+// reckon compare: the paper's study (Table 1, the fix-rate sweep, figures) on any study, with the smoother beside
+// DCDR on identical inputs.
+#include <memory>
+#include <sstream>
+
+#include "apps/commands.h"
+#include "apps/common.h"
+#include "apps/compare.h"
+#include "core/error.h"
+
+namespace reckon::app {
+namespace {
+
+struct CompareArgs {
+  std::string study;
+  std::string out = "out/compare";
+  std::vector<double> rates;
+  std::string speed_model;
+  bool no_smoother = false;
+  bool no_figures = false;
+  CompareOptions options;
+};
+
+void RunCompareCommand(CompareArgs& args) {
+  CompareOptions& o = args.options;
+  if (!args.rates.empty()) o.fixes_per_hour = args.rates;
+  if (!args.speed_model.empty()) {
+    std::istringstream in(args.speed_model);
+    char comma = 0;
+    if (!(in >> o.speed_model.m_mps_per_g >> comma >> o.speed_model.c_mps) || comma != ',' || !in.eof()) {
+      throw InputError("--speed-model '" + args.speed_model + "': expected M,C (e.g. 6.2,0.3) in (m/s)/g and m/s");
+    }
+    o.fixed_speed_model = true;
+  }
+  o.smoother = !args.no_smoother;
+  o.make_figures = !args.no_figures;
+  RunCompare(args.study, args.out, o);
+}
+
+}  // namespace
+
+void RegisterCompare(CLI::App& app) {
+  auto args = std::make_shared<CompareArgs>();
+  CompareOptions& o = args->options;
+  CLI::App* cmd = app.add_subcommand(
+      "compare", "Score GPS alone, DR, DCDR and the smoother on a study at every fix rate (the paper's Table 1, "
+                 "sweep and figures)");
+  cmd->add_option("study", args->study,
+                  "study manifest (TOML), folder of deployments, or one deployment (TOML or phyphox folder)")
+      ->required();
+  cmd->add_option("--out", args->out, "output folder")->capture_default_str();
+  cmd->add_option("--fixes-per-hour", args->rates, "fix rates of the sweep (default 720,360,240,120,60,12,6,4,2)")
+      ->delimiter(',');
+  cmd->add_option("--table-fixes-per-hour", o.table_fixes_per_hour, "the rate Table 1 is drawn at")
+      ->capture_default_str();
+  cmd->add_option("--seed", o.seed, "seed of the training-trial choice and outlier injection")->capture_default_str();
+  cmd->add_option("--speed-model", args->speed_model, "set the speed model v = M*VeDBA + C for every trial: M,C");
+  cmd->add_option("--train-on", o.train_on, "train the speed model on this deployment's 1 Hz GPS for every trial");
+  cmd->add_flag("--no-smoother", args->no_smoother, "run only the baselines (GPS alone, DR, DCDR)");
+  cmd->add_option("--outlier-fraction", o.outlier_fraction,
+                  "also score variants with this fraction of fixes displaced by outliers")
+      ->capture_default_str();
+  cmd->add_option("--outlier-min-m", o.outlier_min_m, "smallest outlier displacement, m")->capture_default_str();
+  cmd->add_option("--outlier-max-m", o.outlier_max_m, "largest outlier displacement, m")->capture_default_str();
+  cmd->add_option("--threads", o.threads, "worker threads across trials (0 = all cores; results do not change)")
+      ->capture_default_str();
+  cmd->add_option("--tracks", o.tracks, "which tracks to write: none, table (at the Table 1 rate) or all")
+      ->capture_default_str();
+  cmd->add_flag("--no-figures", args->no_figures, "skip the gnuplot figures");
+  cmd->add_option("--figure-format", o.figures.format, "png or svg")->capture_default_str();
+  AddReadOverrideOptions(cmd, &o.overrides);
+  cmd->callback([args]() { RunCompareCommand(*args); });
+}
+
+}  // namespace reckon::app

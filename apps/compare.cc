@@ -1,0 +1,494 @@
+#include "apps/compare.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "apps/common.h"
+#include "baselines/dcdr.h"
+#include "baselines/dead_reckoning.h"
+#include "baselines/gps_alone.h"
+#include "core/error.h"
+#include "core/evaluator.h"
+#include "core/gps_prep.h"
+#include "core/output.h"
+#include "core/progress.h"
+#include "core/run_record.h"
+#include "core/speed_model.h"
+#include "core/study.h"
+#include "core/time_parse.h"
+#include "graph/smoother.h"
+
+namespace reckon::app {
+namespace fs = std::filesystem;
+
+bool CompareOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (fixes_per_hour.empty()) return fail("--fixes-per-hour needs at least one rate");
+  for (double r : fixes_per_hour) {
+    if (!(r > 0.0) || r > 3600.0) return fail("fix rates must be in (0, 3600] per hour");
+  }
+  if (std::find(fixes_per_hour.begin(), fixes_per_hour.end(), table_fixes_per_hour) == fixes_per_hour.end()) {
+    return fail("--table-fixes-per-hour must be one of --fixes-per-hour");
+  }
+  if (fixed_speed_model && !train_on.empty()) return fail("give --speed-model or --train-on, not both");
+  if (fixed_speed_model && !(speed_model.m_mps_per_g > 0.0)) return fail("--speed-model M,C needs M > 0");
+  if (!(outlier_fraction >= 0.0 && outlier_fraction <= 1.0)) return fail("--outlier-fraction must be in [0, 1]");
+  if (!(outlier_min_m >= 0.0 && outlier_min_m <= outlier_max_m)) return fail("need 0 <= outlier min <= max");
+  if (tracks != "none" && tracks != "table" && tracks != "all") return fail("--tracks must be none, table or all");
+  std::string why;
+  if (smoother && !smoother_options.IsValid(&why)) return fail("smoother options: " + why);
+  if (make_figures && !figures.IsValid(&why)) return fail("figure options: " + why);
+  return true;
+}
+
+namespace {
+
+// Methods in table order. The "+outliers" variants run on the same fixes with some displaced.
+struct MethodSpec {
+  std::string name;
+  bool smoother = false;
+  bool selfcal = false;
+  bool outliers = false;
+};
+
+std::vector<MethodSpec> Methods(const CompareOptions& o) {
+  std::vector<MethodSpec> m = {{"gps"}, {"dr"}, {"dcdr"}};
+  if (o.smoother) {
+    m.push_back({"smoother", true, false, false});
+    m.push_back({"smoother_selfcal", true, true, false});
+  }
+  if (o.outlier_fraction > 0.0) {
+    m.push_back({"gps_outliers", false, false, true});
+    m.push_back({"dcdr_outliers", false, false, true});
+    if (o.smoother) m.push_back({"smoother_outliers", true, false, true});
+  }
+  return m;
+}
+
+struct Trial {
+  PreparedDeployment data;
+  std::vector<TrackPoint> truth;  // The 1 Hz GPS as track points.
+  std::string individual, trial;
+  bool scored = true;     // False for a training trial (when the individual has others).
+  SpeedModel model;       // Speed model DR-based methods use for it.
+  SpeedModel own_fit;     // Fit on its own 1 Hz GPS (the self-calibration reference); n = 0 if none.
+  std::string training_trial;
+};
+
+struct MethodOutcome {
+  bool scored = false;
+  TrackScore vs_gps, vs_true;
+  Track track;  // Kept only when it will be written or drawn.
+  double m = kNaN, c = kNaN;  // The smoother's estimate.
+  std::size_t outliers_flagged = 0, outliers_injected = 0, outliers_caught = 0;
+};
+
+struct Item {
+  std::size_t trial = 0, rate = 0;
+  std::vector<MethodOutcome> methods;
+  std::vector<LocalFix> fixes;  // Kept when tracks are kept.
+};
+
+std::uint64_t Mix(std::uint64_t a, std::uint64_t b) {
+  std::uint64_t z = a + 0x9e3779b97f4a7c15ULL * (b + 1);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+void RunItem(const std::vector<Trial>& trials, const CompareOptions& o, const std::vector<MethodSpec>& methods,
+             bool keep_tracks, Item* item) {
+  const Trial& t = trials[item->trial];
+  const double rate = o.fixes_per_hour[item->rate];
+  const std::vector<LocalFix> fixes = RegularFixSchedule(t.data.truth_1hz, rate);
+  item->methods.resize(methods.size());
+  if (fixes.size() < 2) return;  // Nothing between a first and a last fix to score.
+  std::vector<LocalFix> noisy;
+  std::vector<bool> injected;
+  if (o.outlier_fraction > 0.0) {
+    noisy = InjectOutliers(fixes, o.outlier_fraction, o.outlier_min_m, o.outlier_max_m,
+                           Mix(Mix(o.seed, item->trial), item->rate), &injected);
+  }
+  const double t0 = fixes.front().t_s, t1 = fixes.back().t_s;
+  const std::string context = t.data.id + " at " + RateKey(rate) + " fixes/h";
+  for (std::size_t k = 0; k < methods.size(); ++k) {
+    const MethodSpec& spec = methods[k];
+    const std::vector<LocalFix>& use = spec.outliers ? noisy : fixes;
+    MethodOutcome& out = item->methods[k];
+    try {
+      if (spec.smoother) {
+        const SmootherResult r = Smooth(t.data.epochs, use, o.smoother_options, spec.selfcal ? nullptr : &t.model);
+        out.track = r.track;
+        out.m = r.speed_model.m_mps_per_g;
+        out.c = r.speed_model.c_mps;
+        out.outliers_flagged = r.summary.outliers;
+        if (spec.outliers) {
+          for (std::size_t i = 0; i < r.fixes.size() && i < injected.size(); ++i) {
+            out.outliers_caught += (injected[i] && r.fixes[i].outlier) ? 1 : 0;
+          }
+        }
+      } else if (spec.name.rfind("gps", 0) == 0) {
+        out.track = GpsAlone(use);
+      } else if (spec.name == "dr") {
+        out.track = DeadReckon(t.data.epochs, t.model, use.front());
+      } else {
+        DcdrSummary summary;
+        out.track = Dcdr(t.data.epochs, t.model, use, &summary, t.data.id);
+      }
+    } catch (const InputError& e) {
+      throw InputError(context + ": " + spec.name + ": " + e.what());
+    }
+    out.track.method = spec.name;
+    if (spec.outliers) out.outliers_injected = std::count(injected.begin(), injected.end(), true);
+    out.vs_gps = ScoreTrack(out.track, t.truth, t0, t1);
+    if (!t.data.true_path.empty()) out.vs_true = ScoreTrack(out.track, t.data.true_path, t0, t1);
+    out.scored = out.vs_gps.n_seconds > 0;
+    if (!keep_tracks) out.track.points.clear();
+  }
+  if (keep_tracks) item->fixes = fixes;
+}
+
+// Runs fn(i) for i in [0, n) on `threads` workers; the first InputError is rethrown after all stop.
+template <typename Fn>
+void ParallelFor(std::size_t n, unsigned threads, Progress* progress, Fn fn) {
+  std::atomic<std::size_t> next{0};
+  std::mutex error_mutex;
+  std::string error;
+  auto worker = [&]() {
+    for (std::size_t i; (i = next++) < n;) {
+      {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error.empty()) return;
+      }
+      try {
+        fn(i);
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (error.empty()) error = e.what();
+        return;
+      }
+      if (progress) progress->Advance();
+    }
+  };
+  std::vector<std::thread> pool;
+  const unsigned count = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(n)));
+  for (unsigned k = 1; k < count; ++k) pool.emplace_back(worker);
+  worker();
+  for (std::thread& th : pool) th.join();
+  if (!error.empty()) throw InputError(error);
+}
+
+void WriteTrackCsv(const std::string& path, const Track& track, const LocalFrame& frame) {
+  AtomicFile file(path);
+  CsvWriter csv(&file);
+  csv.Header({"time", "t_s", "lat_deg", "lon_deg", "east_m", "north_m", "sigma_m"});
+  for (const TrackPoint& p : track.points) {
+    double lat, lon;
+    frame.Reverse(p.east_m, p.north_m, &lat, &lon);
+    csv.Text(FormatIso8601(p.t_s)).Fixed(p.t_s, 3).Fixed(lat, 8).Fixed(lon, 8).Fixed(p.east_m, 3);
+    csv.Fixed(p.north_m, 3).Fixed(p.sigma_m, 3);
+    csv.EndRow();
+  }
+  csv.Flush();
+  file.Commit();
+}
+
+}  // namespace
+
+std::size_t RunCompare(const std::string& study_path, const std::string& out_dir, const CompareOptions& o) {
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError("reckon compare: " + why);
+  RunRecord record;
+  record.command = "compare";
+  record.argv = CommandLine();
+  record.seed = o.seed;
+  const unsigned threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+
+  // 1. Read and prepare every deployment (in parallel: reading dominates).
+  const Study study = LoadStudy(study_path);
+  std::vector<Trial> trials(study.entries.size());
+  {
+    Progress progress("reading", trials.size());
+    ParallelFor(trials.size(), threads, &progress, [&](std::size_t i) {
+      const StudyEntry& e = study.entries[i];
+      Trial& t = trials[i];
+      t.data = Prepare(ReadDeployment(e.path, o.overrides));
+      t.individual = !e.individual.empty() ? e.individual : t.data.individual;
+      t.trial = !e.trial.empty() ? e.trial : (!t.data.trial.empty() ? t.data.trial : t.data.id);
+      t.truth = AsTrackPoints(t.data.truth_1hz);
+      try {
+        t.own_fit = FitSpeedModel(t.data.epochs, t.data.id);
+      } catch (const InputError&) {
+        t.own_fit = SpeedModel{};  // No dense GPS speed: no self-calibration reference for this trial.
+      }
+    });
+  }
+  for (const StudyEntry& e : study.entries) {
+    for (const std::string& f : FilesUnder(fs::is_directory(e.path) ? e.path : fs::path(e.path).parent_path().string())) {
+      record.inputs.push_back(f);
+    }
+  }
+  std::sort(record.inputs.begin(), record.inputs.end());
+  record.inputs.erase(std::unique(record.inputs.begin(), record.inputs.end()), record.inputs.end());
+
+  // 2. Speed models: the paper's one random training trial per individual, or a model from outside.
+  std::map<std::string, std::vector<std::string>> by_individual;
+  std::set<std::pair<std::string, std::string>> seen;
+  for (const Trial& t : trials) {
+    if (!seen.insert({t.individual, t.trial}).second) {
+      throw InputError("study " + study.source + ": individual " + t.individual + " has two deployments with trial '" +
+                       t.trial + "'; give each trial a distinct `trial`");
+    }
+    by_individual[t.individual].push_back(t.trial);
+  }
+  std::map<std::string, std::string> training;
+  std::string model_source;
+  if (o.fixed_speed_model) {
+    for (Trial& t : trials) t.model = o.speed_model;
+    model_source = "set with --speed-model";
+  } else if (!o.train_on.empty()) {
+    const PreparedDeployment other = Prepare(ReadDeployment(o.train_on, o.overrides));
+    const SpeedModel model = FitSpeedModel(other.epochs, other.id + " (--train-on)");
+    for (Trial& t : trials) t.model = model;
+    model_source = "trained on " + o.train_on;
+    for (const std::string& f : FilesUnder(fs::path(o.train_on).parent_path().string())) record.inputs.push_back(f);
+  } else {
+    training = ChooseTrainingTrials(by_individual, o.seed);
+    for (const auto& [individual, trial] : training) {
+      const Trial* train = nullptr;
+      for (const Trial& t : trials) {
+        if (t.individual == individual && t.trial == trial) train = &t;
+      }
+      const SpeedModel model = FitSpeedModel(train->data.epochs, "training trial " + train->data.id);
+      for (Trial& t : trials) {
+        if (t.individual != individual) continue;
+        t.model = model;
+        t.training_trial = trial;
+        t.scored = t.trial != trial || by_individual[individual].size() == 1;
+      }
+    }
+    model_source = "one trial per individual, chosen with seed " + std::to_string(o.seed);
+  }
+
+  // 3. Every (scored trial, rate) pair, all methods, in parallel; results land at their index.
+  const std::vector<MethodSpec> methods = Methods(o);
+  std::vector<Item> items;
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    if (!trials[i].scored) continue;
+    for (std::size_t r = 0; r < o.fixes_per_hour.size(); ++r) items.push_back({i, r, {}, {}});
+  }
+  const std::size_t figure_trial = items.empty() ? 0 : items.front().trial;
+  auto keep = [&](const Item& it) {
+    const double rate = o.fixes_per_hour[it.rate];
+    if (o.tracks == "all") return true;
+    if (o.tracks == "table" && rate == o.table_fixes_per_hour) return true;
+    return o.make_figures && it.trial == figure_trial && (rate == 2.0 || rate == 12.0 || rate == o.table_fixes_per_hour);
+  };
+  {
+    Progress progress("scoring", items.size());
+    ParallelFor(items.size(), threads, &progress, [&](std::size_t i) { RunItem(trials, o, methods, keep(items[i]), &items[i]); });
+  }
+
+  // 4. Pool per individual, in the individuals' sorted order.
+  std::vector<MethodRateResult> results;
+  for (std::size_t r = 0; r < o.fixes_per_hour.size(); ++r) {
+    for (std::size_t k = 0; k < methods.size(); ++k) {
+      MethodRateResult result;
+      result.method = methods[k].name;
+      result.fixes_per_hour = o.fixes_per_hour[r];
+      for (const auto& [individual, names] : by_individual) {
+        IndividualScore score;
+        score.individual = individual;
+        score.trained_and_scored = training.count(individual) > 0 && names.size() == 1;
+        if (methods[k].name.rfind("gps", 0) != 0 && !methods[k].selfcal) {
+          score.training_trial = training.count(individual) ? training[individual] : "";
+        }
+        std::vector<TrackScore> vs_gps, vs_true;
+        bool all_true = true;
+        for (const Item& it : items) {
+          const Trial& t = trials[it.trial];
+          if (it.rate != r || t.individual != individual || !it.methods[k].scored) continue;
+          score.trials_scored.push_back(t.trial);
+          vs_gps.push_back(it.methods[k].vs_gps);
+          vs_true.push_back(it.methods[k].vs_true);
+          all_true = all_true && !t.data.true_path.empty();
+        }
+        if (vs_gps.empty()) continue;
+        score.vs_gps = Pool(vs_gps);
+        score.has_vs_true = all_true;
+        if (all_true) score.vs_true = Pool(vs_true);
+        result.individuals.push_back(score);
+      }
+      results.push_back(result);
+    }
+  }
+
+  // 5. Outputs: tables, summary, sweep, figures, tracks, run record.
+  fs::create_directories(out_dir);
+  const BatteryModel battery;
+  const bool has_truth =
+      std::any_of(trials.begin(), trials.end(), [](const Trial& t) { return !t.data.true_path.empty(); });
+  Table1Options table;
+  table.fixes_per_hour = o.table_fixes_per_hour;
+  table.seed = o.seed;
+  const std::string table_md = Table1Markdown(results, table);
+  WriteFileAtomically((fs::path(out_dir) / "table1.md").string(), table_md);
+  WriteFileAtomically((fs::path(out_dir) / "table1.csv").string(), Table1Csv(results, table));
+  std::string table_true_md;
+  if (has_truth) {
+    table.reference = Reference::kTruePath;
+    table_true_md = Table1Markdown(results, table);
+    WriteFileAtomically((fs::path(out_dir) / "table1_vs_true.md").string(), table_true_md);
+    WriteFileAtomically((fs::path(out_dir) / "table1_vs_true.csv").string(), Table1Csv(results, table));
+  }
+  nlohmann::json summary = SummaryJson(results, o.seed, battery);
+  summary["speed_model_source"] = model_source;
+  summary["training_trials"] = training;
+  std::size_t unscorable = 0;
+  for (const Item& it : items) unscorable += it.methods.empty() || !it.methods[0].scored ? 1 : 0;
+  summary["trial_rates_unscorable"] = unscorable;
+
+  // Self-calibration: how far the smoother's own m, c land from a fit on the trial's 1 Hz GPS.
+  if (o.smoother) {
+    const std::size_t k_self = 4;  // Methods(): gps, dr, dcdr, smoother, smoother_selfcal.
+    nlohmann::json selfcal;
+    for (std::size_t r = 0; r < o.fixes_per_hour.size(); ++r) {
+      std::vector<double> dm, dc;
+      for (const Item& it : items) {
+        const Trial& t = trials[it.trial];
+        if (it.rate != r || !it.methods[k_self].scored || t.own_fit.n == 0) continue;
+        dm.push_back(it.methods[k_self].m - t.own_fit.m_mps_per_g);
+        dc.push_back(it.methods[k_self].c - t.own_fit.c_mps);
+      }
+      if (dm.empty()) continue;
+      const Quartiles qm = ComputeQuartiles(dm), qc = ComputeQuartiles(dc);
+      selfcal[RateKey(o.fixes_per_hour[r])] = {
+          {"m_minus_fit", {{"p25", qm.p25}, {"median", qm.median}, {"p75", qm.p75}}},
+          {"c_minus_fit", {{"p25", qc.p25}, {"median", qc.median}, {"p75", qc.p75}}},
+          {"trials", dm.size()}};
+    }
+    summary["smoother_selfcal_vs_1hz_fit"] = selfcal;
+  }
+  if (o.outlier_fraction > 0.0) {
+    nlohmann::json outliers;
+    for (std::size_t k = 0; k < methods.size(); ++k) {
+      if (methods[k].name != "smoother_outliers") continue;
+      std::size_t injected = 0, caught = 0, flagged = 0;
+      for (const Item& it : items) {
+        if (it.methods.empty()) continue;
+        injected += it.methods[k].outliers_injected;
+        caught += it.methods[k].outliers_caught;
+        flagged += it.methods[k].outliers_flagged;
+      }
+      outliers = {{"fraction", o.outlier_fraction}, {"min_m", o.outlier_min_m}, {"max_m", o.outlier_max_m},
+                  {"injected", injected}, {"flagged_by_smoother", flagged}, {"injected_and_flagged", caught}};
+    }
+    summary["outliers"] = outliers;
+  }
+  WriteFileAtomically((fs::path(out_dir) / "summary.json").string(), summary.dump(2) + "\n");
+  WriteFileAtomically((fs::path(out_dir) / "sweep.csv").string(), SweepCsv(results, battery));
+
+  std::vector<std::string> figure_notes;
+  if (o.make_figures && !items.empty()) {
+    const fs::path fig_dir = fs::path(out_dir) / "figures";
+    fs::create_directories(fig_dir);
+    FigureOptions fo = o.figures;
+    std::vector<MethodRateResult> main_methods;
+    for (const MethodRateResult& r : results) {
+      if (r.method.find("outliers") == std::string::npos) main_methods.push_back(r);
+    }
+    FigureSummary fs1 = WriteSweepFigures(main_methods, fig_dir.string(), "sweep_vs_gps", fo);
+    if (!fs1.ok) figure_notes.push_back(fs1.message);
+    if (has_truth) {
+      fo.reference = Reference::kTruePath;
+      FigureSummary fs2 = WriteSweepFigures(main_methods, fig_dir.string(), "sweep_vs_true", fo);
+      if (!fs2.ok) figure_notes.push_back(fs2.message);
+      fo.reference = Reference::kGps1Hz;
+    }
+    // Figure 5: one trial, ground truth, GPS at 12 per hour, DR, DCDR at 2 and 12 per hour, fixes marked.
+    const Trial& ft = trials[figure_trial];
+    std::vector<PathSeries> series;
+    series.push_back({"Ground truth GPS (1 Hz)", ft.truth, PathStyle::kLine});
+    auto method_index = [&](const std::string& name) {
+      for (std::size_t k = 0; k < methods.size(); ++k) {
+        if (methods[k].name == name) return k;
+      }
+      return methods.size();
+    };
+    for (const Item& it : items) {
+      if (it.trial != figure_trial || it.methods.empty() || !it.methods[0].scored) continue;
+      const double rate = o.fixes_per_hour[it.rate];
+      if (rate != 12.0 && rate != 2.0) continue;
+      const std::string tag = " (" + RateKey(rate) + " fixes/h)";
+      if (rate == 12.0) {
+        series.push_back({"GPS" + tag, it.methods[0].track.points, PathStyle::kLinePoints});
+        series.push_back({"DR", it.methods[1].track.points, PathStyle::kLine});
+        const std::size_t ks = method_index("smoother");
+        if (ks < methods.size()) series.push_back({"Smoother" + tag, it.methods[ks].track.points, PathStyle::kLine});
+        series.push_back({"Drift-correction fixes" + tag, AsTrackPoints(it.fixes), PathStyle::kMarkers});
+      }
+      series.push_back({"DCDR" + tag, it.methods[2].track.points, PathStyle::kLine});
+    }
+    if (series.size() > 1) {
+      FigureSummary fs3 = WritePathFigure("Trial " + ft.data.id, series, fig_dir.string(), "path_" + ft.data.id, fo);
+      if (!fs3.ok) figure_notes.push_back(fs3.message);
+    }
+  }
+
+  if (o.tracks != "none") {
+    for (const Item& it : items) {
+      if (it.methods.empty() || !it.methods[0].scored || it.methods[0].track.points.empty()) continue;
+      const Trial& t = trials[it.trial];
+      const fs::path dir = fs::path(out_dir) / "tracks" / t.data.id;
+      fs::create_directories(dir);
+      for (const MethodOutcome& m : it.methods) {
+        WriteTrackCsv((dir / (m.track.method + "_" + RateKey(o.fixes_per_hour[it.rate]) + ".csv")).string(), m.track,
+                      *t.data.frame);
+      }
+    }
+  }
+
+  std::size_t scored = 0;
+  for (const Trial& t : trials) scored += t.scored ? 1 : 0;
+  std::cout << "study " << study.name << ": " << trials.size() << " deployments, " << by_individual.size()
+            << " individuals, " << scored << " trials scored; speed model " << model_source << "\n\n";
+  std::cout << table_md << "\n";
+  if (has_truth) std::cout << table_true_md << "\n";
+  std::cout << SweepText(results, battery) << "\n";
+  for (const std::string& n : figure_notes) std::cout << "figures: " << n << "\n";
+  if (unscorable > 0) {
+    std::cout << "note: " << unscorable
+              << " (trial, rate) pairs had fewer than two fixes (trial shorter than the fix interval) and were not "
+                 "scored\n";
+  }
+  std::cout << "wrote " << out_dir << "/{table1.md,table1.csv,summary.json,sweep.csv,run.json"
+            << (o.make_figures ? ",figures/" : "") << (o.tracks != "none" ? ",tracks/" : "") << "}\n";
+
+  nlohmann::json opts = {{"fixes_per_hour", o.fixes_per_hour},
+                         {"table_fixes_per_hour", o.table_fixes_per_hour},
+                         {"seed", o.seed},
+                         {"speed_model_source", model_source},
+                         {"smoother", o.smoother},
+                         {"outlier_fraction", o.outlier_fraction},
+                         {"outlier_min_m", o.outlier_min_m},
+                         {"outlier_max_m", o.outlier_max_m},
+                         {"threads", threads},
+                         {"tracks", o.tracks}};
+  if (o.fixed_speed_model) opts["speed_model"] = {o.speed_model.m_mps_per_g, o.speed_model.c_mps};
+  record.options = opts;
+  record.results = {{"trials_scored", scored}, {"deployments", trials.size()}};
+  WriteRunRecord(record, (fs::path(out_dir) / "run.json").string());
+  return scored;
+}
+
+}  // namespace reckon::app
