@@ -496,8 +496,9 @@ FigureSummary WriteSweepFigures(const std::vector<MethodRateResult>& results, co
     for (const MethodRateResult& r : results) {
       if (r.method == methods[mi]) rows.push_back(&r);
     }
-    std::sort(rows.begin(), rows.end(),
-              [](const MethodRateResult* a, const MethodRateResult* b) { return a->fixes_per_hour < b->fixes_per_hour; });
+    std::sort(rows.begin(), rows.end(), [](const MethodRateResult* a, const MethodRateResult* b) {
+      return a->fixes_per_hour < b->fixes_per_hour;
+    });
     std::ostringstream data;
     data << "# " << methods[mi] << " against " << ReferenceName(options.reference)
          << ": fixes_per_hour rms_p25_m rms_median_m rms_p75_m dp_p25 dp_median dp_p75\n";

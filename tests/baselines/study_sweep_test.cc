@@ -47,8 +47,9 @@ Trial MakeTrial(const Walker& w, double speed_scale, double heading_bias_rad, st
     double x, y;
     TruePosition(w, t, &x, &y);
     trial.truth.push_back({static_cast<double>(t), x, y, kNaN});
-    trial.gps1hz.push_back({static_cast<double>(t), x + kGpsNoise_m * (Uniform(rng) - 0.5), y + kGpsNoise_m * (Uniform(rng) - 0.5),
-                            kNaN});
+    const double noise_e = kGpsNoise_m * (Uniform(rng) - 0.5);
+    const double noise_n = kGpsNoise_m * (Uniform(rng) - 0.5);
+    trial.gps1hz.push_back({static_cast<double>(t), x + noise_e, y + noise_n, kNaN});
   }
   for (double t = 0.0; t < kTrialLength_s; t += kEpoch_s) {
     double xa, ya, xb, yb;
