@@ -88,6 +88,8 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
 
   const auto t_solve = std::chrono::steady_clock::now();
   ProblemSpec spec;
+  std::vector<bool> rejected(k, false);
+  std::vector<double> innovations(k, 0.0);
   for (int pass = 0; pass < options.weight_passes; ++pass) {
     if (pass > 0) weighting = WeightingModel{state.m(), state.c_mps};
     spec = ProblemSpec{};
@@ -99,13 +101,41 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
       const OdometrySums s = walker.SumTo(node_times[j + 1], weighting, options);
       spec.links.push_back({j, j + 1, seg, s, WhiteningOf(s.q)});
     }
-    AddObservations(prep, epochs, fixes, options, fix_nodes, &spec);
+    AddObservations(prep, epochs, fixes, options, fix_nodes, rejected, &spec);
     const ceres::Solver::Summary cs = SolveProblem(spec, &state, options);
     if (pass == 0) sum.initial_cost = cs.initial_cost;
     sum.final_cost = cs.final_cost;
     sum.iterations += static_cast<int>(cs.iterations.size()) - 1;
     ++sum.passes;
     DescribeSolver(cs, &sum);
+
+    // The outlier test on the fix nodes, with their covariance from ceres::Covariance.
+    ProblemState copy = state;
+    ceres::Problem problem;
+    BuildCeresProblem(spec, &copy, &problem);
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::SPARSE_QR;
+    ceres::Covariance covariance(co);
+    std::vector<std::pair<const double*, const double*>> blocks;
+    for (std::size_t i = 0; i < k; ++i) {
+      blocks.emplace_back(&copy.positions[2 * fix_nodes[i]], &copy.positions[2 * fix_nodes[i]]);
+    }
+    if (covariance.Compute(blocks, &problem)) {
+      FixNodeView view;
+      view.m = state.m();
+      view.c = state.c_mps;
+      view.bias = state.bias;
+      for (std::size_t i = 0; i < k; ++i) {
+        const double* p = &copy.positions[2 * fix_nodes[i]];
+        view.position.emplace_back(p[0], p[1]);
+        Eigen::Matrix<double, 2, 2, Eigen::RowMajor> c;
+        covariance.GetCovarianceBlock(p, p, c.data());
+        view.covariance.push_back(c);
+      }
+      const std::vector<OdometrySums> segs = CollapseSegments(epochs, prep.fix_times_s, weighting, options, 1);
+      innovations = FixInnovations(prep, fixes, options, view, segs);
+      if (options.reject_outliers && pass + 1 < options.weight_passes) rejected = RejectOutliers(innovations, options);
+    }
   }
   sum.speed_residuals = spec.speeds.size();
   sum.course_residuals = spec.courses.size();
@@ -120,7 +150,7 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
     ceres::Problem problem;
     BuildCeresProblem(spec, &copy, &problem);
     ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
+    co.algorithm_type = ceres::SPARSE_QR;
     ceres::Covariance covariance(co);
     std::vector<std::pair<const double*, const double*>> blocks;
     for (std::size_t j = 0; j < n; ++j) blocks.emplace_back(&copy.positions[2 * j], &copy.positions[2 * j]);
@@ -157,7 +187,7 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
     p.north_m = state.positions[2 * out_nodes[i] + 1];
     p.sigma_m = sigma[i];
   }
-  FillSolution(prep, fixes, options, fix_nodes, state, bias_sigma, have_cov ? &speed_cov : nullptr, &result);
+  FillSolution(prep, fixes, options, fix_nodes, state, innovations, rejected, bias_sigma, have_cov ? &speed_cov : nullptr, &result);
   result.speed_model.n = epochs.size();
   sum.time_recover_s = Seconds(t_rec);
   sum.time_total_s = Seconds(t_start);

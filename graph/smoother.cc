@@ -74,6 +74,10 @@ SmootherResult Smooth(const std::vector<Epoch>& epochs, const std::vector<LocalF
 
   const auto t_solve = std::chrono::steady_clock::now();
   ProblemSpec spec;
+  std::vector<bool> rejected(k, false);
+  std::vector<double> innovations(k, 0.0);
+  ChainMarginals marginals;
+  bool have_marginals = false;
   for (int pass = 0; pass < options.weight_passes; ++pass) {
     if (pass > 0) {
       weighting = WeightingModel{state.m(), state.c_mps};
@@ -84,35 +88,45 @@ SmootherResult Smooth(const std::vector<Epoch>& epochs, const std::vector<LocalF
     for (std::size_t s = 0; s + 1 < k; ++s) {
       spec.links.push_back({s, s + 1, s, segments[s], WhiteningOf(segments[s].q)});
     }
-    AddObservations(prep, epochs, fixes, options, fix_nodes, &spec);
+    AddObservations(prep, epochs, fixes, options, fix_nodes, rejected, &spec);
     const ceres::Solver::Summary cs = SolveProblem(spec, &state, options);
     if (pass == 0) sum.initial_cost = cs.initial_cost;
     sum.final_cost = cs.final_cost;
     sum.iterations += static_cast<int>(cs.iterations.size()) - 1;
     ++sum.passes;
     DescribeSolver(cs, &sum);
+
+    const auto t_unc = std::chrono::steady_clock::now();
+    have_marginals = ComputeChainMarginals(InformationMatrix(spec, state), k, &marginals);
+    sum.time_uncertainty_s += Seconds(t_unc);
+    if (have_marginals) {
+      FixNodeView view;
+      view.m = state.m();
+      view.c = state.c_mps;
+      view.bias = state.bias;
+      for (std::size_t i = 0; i < k; ++i) {
+        view.position.emplace_back(state.positions[2 * i], state.positions[2 * i + 1]);
+        view.covariance.push_back(marginals.node[i].block<2, 2>(0, 0));
+      }
+      innovations = FixInnovations(prep, fixes, options, view, segments);
+    }
+    if (options.reject_outliers && pass + 1 < options.weight_passes && have_marginals) {
+      rejected = RejectOutliers(innovations, options);
+    }
   }
   sum.speed_residuals = spec.speeds.size();
   sum.course_residuals = spec.courses.size();
-  sum.time_solve_s = Seconds(t_solve);
-
-  const auto t_unc = std::chrono::steady_clock::now();
-  ChainMarginals marginals;
-  bool have_marginals = false;
-  if (options.compute_uncertainty) {
-    have_marginals = ComputeChainMarginals(InformationMatrix(spec, state), k, &marginals);
-  }
-  sum.time_uncertainty_s = Seconds(t_unc);
+  sum.time_solve_s = Seconds(t_solve) - sum.time_uncertainty_s;
 
   const auto t_rec = std::chrono::steady_clock::now();
   const std::vector<double> times = EpochBoundaryTimes(epochs);
   RecoverPositions(epochs, prep.fix_times_s, state, segments, weighting, options,
-                   have_marginals ? &marginals : nullptr, times, options.num_threads, &result.track.points);
+                   have_marginals && options.compute_uncertainty ? &marginals : nullptr, times, options.num_threads, &result.track.points);
   std::vector<double> bias_sigma;
   if (have_marginals) {
     for (const auto& n : marginals.node) bias_sigma.push_back(std::sqrt(std::max(0.0, n(2, 2))));
   }
-  FillSolution(prep, fixes, options, fix_nodes, state, bias_sigma, have_marginals ? &marginals.speed_model : nullptr,
+  FillSolution(prep, fixes, options, fix_nodes, state, innovations, rejected, bias_sigma, have_marginals ? &marginals.speed_model : nullptr,
                &result);
   result.speed_model.n = epochs.size();
   sum.time_recover_s = Seconds(t_rec);

@@ -46,8 +46,13 @@ struct SmootherOptions {
   /// Robust loss on the whitened fix residuals, and its scale in σ units (the residual norm where it bends).
   RobustLoss robust_loss = RobustLoss::kCauchy;
   double robust_scale_sigma = 3.0;
-  /// A fix is flagged an outlier when its whitened residual norm at the solution exceeds this, σ units.
-  double outlier_threshold_sigma = 5.0;
+  /// A fix is an outlier when it disagrees with the rest beyond this: its leave-one-out innovation (the fix against
+  /// the position its neighbours predict through the odometry, normalised by the combined covariance), σ units of a
+  /// 2-D Gaussian (4 σ: a clean fix exceeds it with probability e^(−8) ≈ 3·10⁻⁴).
+  double outlier_threshold_sigma = 4.0;
+  /// Drop the fixes found to be outliers after a pass from the next pass (re-admitted if they come back inside).
+  /// The robust loss alone cannot tell a 50 m outlier from a fix when the odometry between fixes is that loose.
+  bool reject_outliers = true;
   /// Use the module's speed at a fix (LocalFix::speed_mps) as a measurement of the speed model there.
   bool use_fix_speed = true;
   /// 1-σ floor of that speed residual (module error + the 2 s mean vs. instant mismatch), m/s.
@@ -73,14 +78,15 @@ struct SmootherOptions {
   /// Ceres trust-region iterations per solve.
   int max_iterations = 100;
   /// Solves with the noise model re-evaluated at the latest speed model between them (the odometry weights
-  /// depend on the speed). 1 = weights from the initial speed model only.
-  int weight_passes = 2;
+  /// depend on the speed) and outliers rejected (reject_outliers). 1 = initial weights, no rejection.
+  int weight_passes = 3;
   /// Ceres convergence: relative cost change.
   double function_tolerance = 1e-12;
   /// Threads for the per-epoch passes (collapsing, recovery). Work is split by segment and joined in a fixed
   /// order, and Ceres itself runs on one thread, so results are identical for every thread count.
   int num_threads = 1;
-  /// Compute the 1-σ of every position (a sparse selected inversion); false leaves sigma_m NaN.
+  /// Give every position its 1-σ; false leaves sigma_m NaN (the fix marginals are still computed: the outlier
+  /// test needs them).
   bool compute_uncertainty = true;
 
   /// True when every field is in range; otherwise false with the offending field named in *error.

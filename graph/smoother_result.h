@@ -18,8 +18,10 @@ struct FixResidual {
   double north_m = kNaN;
   double sigma_m = kNaN;       ///< Per-axis 1-σ the fix was weighted with, metres.
   double normalized = kNaN;    ///< |residual| / sigma_m.
-  double weight = 1.0;         ///< The robust loss's weight at the solution (1 = fully trusted, → 0 = ignored).
-  bool outlier = false;        ///< normalized > SmootherOptions::outlier_threshold_sigma.
+  double weight = 1.0;         ///< The robust loss's weight at the solution (1 = trusted, → 0 = ignored; 0 if rejected).
+  double innovation = kNaN;    ///< Leave-one-out: the fix against its neighbours' prediction, σ units.
+  bool outlier = false;        ///< innovation > SmootherOptions::outlier_threshold_sigma.
+  bool rejected = false;       ///< Left out of the final solve as an outlier (SmootherOptions::reject_outliers).
   bool used = true;            ///< False when the fix lies outside the epochs' time span (not in the problem).
 };
 
@@ -45,6 +47,7 @@ struct SmootherSummary {
   std::size_t fixes_used = 0;          ///< Fixes inside the epochs' span (parameter blocks).
   std::size_t fixes_outside = 0;       ///< Fixes before the first or after the last epoch: ignored.
   std::size_t outliers = 0;            ///< Fixes flagged as outliers.
+  std::size_t rejected = 0;            ///< Fixes left out of the final solve.
   std::size_t speed_residuals = 0;     ///< Module speed measurements used.
   std::size_t course_residuals = 0;    ///< Module course measurements used.
   bool self_calibrated = false;        ///< No prior speed model was given.

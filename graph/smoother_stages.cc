@@ -5,6 +5,9 @@
 #include <cmath>
 #include <sstream>
 
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
 #include "core/error.h"
 
 namespace reckon {
@@ -167,11 +170,17 @@ Preparation Prepare(const std::vector<Epoch>& epochs, const std::vector<LocalFix
 }
 
 void AddObservations(const Preparation& prep, const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
-                     const SmootherOptions& options, const std::vector<std::size_t>& fix_nodes, ProblemSpec* spec) {
+                     const SmootherOptions& options, const std::vector<std::size_t>& fix_nodes,
+                     const std::vector<bool>& rejected, ProblemSpec* spec) {
   const std::size_t k = prep.used.size();
   spec->num_biases = k;
   for (std::size_t i = 0; i < k; ++i) {
     const LocalFix& f = fixes[prep.used[i]];
+    if (i + 1 < k) {
+      const double dt = prep.fix_times_s[i + 1] - prep.fix_times_s[i];
+      spec->walks.push_back({i, i + 1, options.bias_random_walk_rad_per_sqrt_s * std::sqrt(dt)});
+    }
+    if (rejected[i]) continue;
     spec->fixes.push_back({fix_nodes[i], prep.used[i], f.east_m, f.north_m, FixSigma(f, options)});
     const std::size_t e = EpochAt(epochs, f.t_s);
     const bool moving = e != static_cast<std::size_t>(-1) && !epochs[e].stationary;
@@ -185,10 +194,6 @@ void AddObservations(const Preparation& prep, const std::vector<Epoch>& epochs, 
       const double acc = std::isfinite(f.course_acc_rad) ? f.course_acc_rad : 0.0;
       spec->courses.push_back({prep.used[i], i, epochs[e].heading_rad, f.course_rad,
                                std::hypot(acc, options.fix_course_sigma_floor_rad)});
-    }
-    if (i + 1 < k) {
-      const double dt = prep.fix_times_s[i + 1] - prep.fix_times_s[i];
-      spec->walks.push_back({i, i + 1, options.bias_random_walk_rad_per_sqrt_s * std::sqrt(dt)});
     }
   }
   spec->bias_prior_mean_rad = options.bias_prior_mean_rad;
@@ -335,8 +340,54 @@ void RecoverPositions(const std::vector<Epoch>& epochs, const std::vector<double
   });
 }
 
+std::vector<double> FixInnovations(const Preparation& prep, const std::vector<LocalFix>& fixes,
+                                   const SmootherOptions& options, const FixNodeView& view,
+                                   const std::vector<OdometrySums>& segments) {
+  const std::size_t k = prep.used.size();
+  std::vector<double> z(k, 0.0);
+  for (std::size_t i = 0; i < k; ++i) {
+    Eigen::Matrix2d info = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d info_mean = Eigen::Vector2d::Zero();
+    const auto add = [&](const Eigen::Vector2d& mean, const Eigen::Matrix2d& cov) {
+      const Eigen::Matrix2d inv = cov.inverse();
+      info += inv;
+      info_mean += inv * mean;
+    };
+    if (i > 0) {
+      const Eigen::Matrix2d r = Rotation(view.bias[i - 1]);
+      add(view.position[i - 1] + r * segments[i - 1].Mean(view.m, view.c),
+          view.covariance[i - 1] + r * segments[i - 1].q * r.transpose());
+    }
+    if (i + 1 < k) {
+      const Eigen::Matrix2d r = Rotation(view.bias[i]);
+      add(view.position[i + 1] - r * segments[i].Mean(view.m, view.c),
+          view.covariance[i + 1] + r * segments[i].q * r.transpose());
+    }
+    if (k < 2) continue;
+    const Eigen::Matrix2d pred_cov = info.inverse();
+    const Eigen::Vector2d pred = pred_cov * info_mean;
+    const LocalFix& f = fixes[prep.used[i]];
+    const double s2 = std::pow(FixSigma(f, options), 2);
+    const Eigen::Vector2d d = Eigen::Vector2d(f.east_m, f.north_m) - pred;
+    z[i] = std::sqrt(std::max(0.0, d.dot((pred_cov + s2 * Eigen::Matrix2d::Identity()).ldlt().solve(d))));
+  }
+  return z;
+}
+
+std::vector<bool> RejectOutliers(const std::vector<double>& innovations, const SmootherOptions& options) {
+  std::vector<bool> out(innovations.size(), false);
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < innovations.size(); ++i) {
+    out[i] = innovations[i] > options.outlier_threshold_sigma;
+    n += out[i];
+  }
+  if (2 * n > innovations.size()) out.assign(innovations.size(), false);
+  return out;
+}
+
 void FillSolution(const Preparation& prep, const std::vector<LocalFix>& fixes, const SmootherOptions& options,
                   const std::vector<std::size_t>& fix_nodes, const ProblemState& state,
+                  const std::vector<double>& innovations, const std::vector<bool>& rejected,
                   const std::vector<double>& bias_sigma_rad, const Eigen::Matrix2d* speed_cov, SmootherResult* result) {
   result->fixes.assign(fixes.size(), FixResidual{});
   for (std::size_t i = 0; i < fixes.size(); ++i) {
@@ -354,9 +405,14 @@ void FillSolution(const Preparation& prep, const std::vector<LocalFix>& fixes, c
     fr.east_m = f.east_m - state.positions[2 * fix_nodes[k]];
     fr.north_m = f.north_m - state.positions[2 * fix_nodes[k] + 1];
     fr.normalized = std::hypot(fr.east_m, fr.north_m) / fr.sigma_m;
-    fr.weight = RobustWeight(options.robust_loss, options.robust_scale_sigma, fr.normalized * fr.normalized);
-    fr.outlier = fr.normalized > options.outlier_threshold_sigma;
+    fr.rejected = rejected[k];
+    fr.weight = fr.rejected ? 0.0
+                            : RobustWeight(options.robust_loss, options.robust_scale_sigma,
+                                           fr.normalized * fr.normalized);
+    fr.innovation = innovations[k];
+    fr.outlier = fr.innovation > options.outlier_threshold_sigma;
     if (fr.outlier) ++outliers;
+    if (fr.rejected) ++result->summary.rejected;
     result->bias.push_back({f.t_s, WrapPi(state.bias[k]), k < bias_sigma_rad.size() ? bias_sigma_rad[k] : kNaN});
   }
   result->summary.outliers = outliers;

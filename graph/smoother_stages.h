@@ -38,9 +38,25 @@ Preparation Prepare(const std::vector<Epoch>& epochs, const std::vector<LocalFix
                     const SmootherOptions& options, const SpeedModel* prior, int num_threads);
 
 /// Adds fix, speed, course, bias-walk and prior residuals; fix k (of prep.used) sits on node fix_nodes[k] and owns
-/// bias block k.
+/// bias block k. A rejected fix adds no fix, speed or course residual.
 void AddObservations(const Preparation& prep, const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
-                     const SmootherOptions& options, const std::vector<std::size_t>& fix_nodes, ProblemSpec* spec);
+                     const SmootherOptions& options, const std::vector<std::size_t>& fix_nodes,
+                     const std::vector<bool>& rejected, ProblemSpec* spec);
+
+/// The solution as seen at the fixes: position and 2×2 covariance of each fix node, bias per fix, log m, c.
+struct FixNodeView {
+  std::vector<Eigen::Vector2d> position;
+  std::vector<Eigen::Matrix2d> covariance;
+  std::vector<double> bias;
+  double m = 0.0, c = 0.0;
+};
+
+/// Leave-one-out innovation of every used fix, σ units: the fix against the position its two neighbouring fix nodes
+/// predict through the segment odometry (each prediction with its node's covariance plus the segment's), combined,
+/// normalised by the prediction's covariance plus the fix's own. segments at the weighting of the last solve.
+std::vector<double> FixInnovations(const Preparation& prep, const std::vector<LocalFix>& fixes,
+                                   const SmootherOptions& options, const FixNodeView& view,
+                                   const std::vector<OdometrySums>& segments);
 
 /// The output times: every epoch boundary (starts, and the end of an epoch that no epoch follows at once).
 std::vector<double> EpochBoundaryTimes(const std::vector<Epoch>& epochs);
@@ -53,9 +69,14 @@ void RecoverPositions(const std::vector<Epoch>& epochs, const std::vector<double
                       const ChainMarginals* marginals, const std::vector<double>& times_s, int num_threads,
                       std::vector<TrackPoint>* points);
 
+/// Fixes whose innovation exceeds options.outlier_threshold_sigma; none when that would be more than half of them
+/// (then the odometry, not the fixes, is what is wrong).
+std::vector<bool> RejectOutliers(const std::vector<double>& innovations, const SmootherOptions& options);
+
 /// Fills the per-fix verdicts, the bias series and the speed model of result from the solution.
 void FillSolution(const Preparation& prep, const std::vector<LocalFix>& fixes, const SmootherOptions& options,
                   const std::vector<std::size_t>& fix_nodes, const ProblemState& state,
+                  const std::vector<double>& innovations, const std::vector<bool>& rejected,
                   const std::vector<double>& bias_sigma_rad, const Eigen::Matrix2d* speed_cov, SmootherResult* result);
 
 /// Ceres' name for its linear solver and sparse library in the summary.

@@ -104,8 +104,10 @@ inline SyntheticTrial MakeTrial(const SyntheticOptions& o) {
     ep.gps_speed_mps = v;
     true_speed[i] = v;
     true_course[i] = course;
-    e += v * o.dt_s * std::sin(course);
-    n += v * o.dt_s * std::cos(course);
+    // The collar's heading is not exactly the direction of travel: a sideways slip, isotropic with the speed floor.
+    const double slip_m = gait == 0 ? 0.0 : o.speed_sigma_mps * o.dt_s * rng.Normal();
+    e += v * o.dt_s * std::sin(course) + slip_m * std::cos(course);
+    n += v * o.dt_s * std::cos(course) - slip_m * std::sin(course);
     trial.epochs.push_back(ep);
     trial.truth.push_back({ep.t_s + o.dt_s, e, n, 0.0});
   }

@@ -1,0 +1,447 @@
+// The collapsed smoother on synthetic trials: agreement with the per-epoch oracle, recovery of the speed model and
+// bias, outliers, a turning collar, determinism, the mirror solution, bad input, and calibration of the 1-σ.
+// Every trial is made in the test from a known path (tests/graph/synthetic.h), so the truth is known exactly.
+#include "graph/smoother.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "baselines/dcdr.h"
+#include "core/error.h"
+#include "graph/odometry.h"
+#include "graph/per_epoch_smoother.h"
+#include "synthetic.h"
+
+namespace reckon {
+namespace {
+
+using testing::MakeTrial;
+using testing::SyntheticOptions;
+using testing::SyntheticTrial;
+
+// 2D-RMS of a track against the truth at epoch boundaries between the first and last fix, metres.
+double Rms(const Track& track, const SyntheticTrial& trial) {
+  double s = 0.0;
+  std::size_t n = 0;
+  const double t0 = trial.fixes.front().t_s, t1 = trial.fixes.back().t_s;
+  for (std::size_t i = 0; i < track.points.size(); ++i) {
+    const TrackPoint& p = track.points[i];
+    if (p.t_s < t0 || p.t_s > t1) continue;
+    const TrackPoint& q = trial.truth[i];
+    s += std::pow(p.east_m - q.east_m, 2) + std::pow(p.north_m - q.north_m, 2);
+    ++n;
+  }
+  return std::sqrt(s / static_cast<double>(n));
+}
+
+// 2D-RMS of any track against the truth at epoch boundaries between the first and last fix, the track interpolated
+// linearly in time (DESIGN.md, evaluation protocol), metres.
+double RmsInterpolated(const Track& track, const SyntheticTrial& trial) {
+  const auto& pts = track.points;
+  double s = 0.0;
+  std::size_t n = 0, j = 0;
+  for (const TrackPoint& q : trial.truth) {
+    if (q.t_s < trial.fixes.front().t_s || q.t_s > trial.fixes.back().t_s) continue;
+    while (j + 2 < pts.size() && pts[j + 1].t_s <= q.t_s) ++j;
+    const double f = std::clamp((q.t_s - pts[j].t_s) / (pts[j + 1].t_s - pts[j].t_s), 0.0, 1.0);
+    const double e = pts[j].east_m + f * (pts[j + 1].east_m - pts[j].east_m);
+    const double nn = pts[j].north_m + f * (pts[j + 1].north_m - pts[j].north_m);
+    s += std::pow(e - q.east_m, 2) + std::pow(nn - q.north_m, 2);
+    ++n;
+  }
+  return std::sqrt(s / static_cast<double>(n));
+}
+
+// Fraction of truth points (between the first and last fix) inside the circle of radius 2·sigma_m.
+void CountCoverage(const SmootherResult& r, const SyntheticTrial& trial, std::size_t* inside, std::size_t* total) {
+  for (std::size_t i = 0; i < r.track.points.size(); ++i) {
+    const TrackPoint& p = r.track.points[i];
+    if (p.t_s < trial.fixes.front().t_s || p.t_s > trial.fixes.back().t_s) continue;
+    const TrackPoint& q = trial.truth[i];
+    ++*total;
+    if (std::hypot(p.east_m - q.east_m, p.north_m - q.north_m) <= 2.0 * p.sigma_m) ++*inside;
+  }
+}
+
+// A trial with everything the collapsing must handle: fixes inside epochs, stationary bouts, a sensor gap, module
+// speed and course at the fixes, and one outlier.
+SyntheticTrial RichSmallTrial() {
+  SyntheticOptions so;
+  so.epochs = 420;
+  so.fix_interval_s = 97.3;
+  so.stationary_probability = 0.01;
+  so.speed_and_course = true;
+  so.seed = 7;
+  SyntheticTrial trial = MakeTrial(so);
+  trial.epochs.erase(trial.epochs.begin() + 200, trial.epochs.begin() + 203);  // A 6 s gap.
+  trial.fixes[4].east_m += 180.0;
+  return trial;
+}
+
+TEST(Smoother, CollapsedAgreesWithPerEpochOracle) {
+  // Marginalising the interior positions of the per-epoch problem gives the collapsed segment residuals exactly
+  // (linear-Gaussian in those positions, same Gauss-Newton model), so the two differ only by where Ceres stops:
+  // with function_tolerance 1e-12 the optimum moves by far less than a millimetre.
+  constexpr double kPositionAgreement_m = 1e-3;
+  constexpr double kSigmaAgreement_m = 1e-3;
+  constexpr double kParameterAgreement = 1e-5;
+  const SyntheticTrial trial = RichSmallTrial();
+  SmootherOptions options;
+  const SmootherResult a = Smooth(trial.epochs, trial.fixes, options, nullptr);
+  const SmootherResult b = SmoothPerEpoch(trial.epochs, trial.fixes, options, nullptr);
+  EXPECT_EQ(a.summary.formulation, "collapsed");
+  EXPECT_EQ(b.summary.formulation, "per-epoch");
+  EXPECT_GT(a.summary.speed_residuals, 0u);
+  EXPECT_GT(a.summary.course_residuals, 0u);
+  ASSERT_EQ(a.track.points.size(), b.track.points.size());
+  for (std::size_t i = 0; i < a.track.points.size(); ++i) {
+    const TrackPoint& p = a.track.points[i];
+    const TrackPoint& q = b.track.points[i];
+    ASSERT_EQ(p.t_s, q.t_s);
+    EXPECT_NEAR(p.east_m, q.east_m, kPositionAgreement_m) << "point " << i;
+    EXPECT_NEAR(p.north_m, q.north_m, kPositionAgreement_m) << "point " << i;
+    EXPECT_NEAR(p.sigma_m, q.sigma_m, kSigmaAgreement_m) << "point " << i;
+  }
+  EXPECT_NEAR(a.speed_model.m_mps_per_g, b.speed_model.m_mps_per_g, kParameterAgreement);
+  EXPECT_NEAR(a.speed_model.c_mps, b.speed_model.c_mps, kParameterAgreement);
+  EXPECT_NEAR(a.m_sigma_mps_per_g, b.m_sigma_mps_per_g, kParameterAgreement);
+  EXPECT_NEAR(a.c_sigma_mps, b.c_sigma_mps, kParameterAgreement);
+  ASSERT_EQ(a.bias.size(), b.bias.size());
+  for (std::size_t k = 0; k < a.bias.size(); ++k) {
+    EXPECT_NEAR(a.bias[k].bias_rad, b.bias[k].bias_rad, kParameterAgreement);
+    EXPECT_NEAR(a.bias[k].sigma_rad, b.bias[k].sigma_rad, kParameterAgreement);
+  }
+  for (std::size_t k = 0; k < a.fixes.size(); ++k) EXPECT_EQ(a.fixes[k].outlier, b.fixes[k].outlier);
+  EXPECT_NEAR(a.summary.final_cost, b.summary.final_cost, 1e-6 * a.summary.final_cost);
+}
+
+TEST(Smoother, RecoversSpeedModelAndBias) {
+  // Six hours at 12 fixes per hour. The tolerances are about three times the spread of the estimates over seeds,
+  // and the truth must also lie within 4 of the smoother's own 1-σ.
+  constexpr double kRelativeMTolerance = 0.06;
+  constexpr double kCTolerance_mps = 0.12;
+  constexpr double kBiasTolerance_rad = 0.04;
+  for (std::uint64_t seed : {11u, 12u, 13u}) {
+    SyntheticOptions so;
+    so.epochs = 10800;
+    so.m_mps_per_g = 6.0;
+    so.c_mps = 0.3;
+    so.bias_rad = -0.5;
+    so.seed = seed;
+    const SyntheticTrial trial = MakeTrial(so);
+    const SmootherResult r = Smooth(trial.epochs, trial.fixes, SmootherOptions{}, nullptr);
+    EXPECT_TRUE(r.summary.converged) << r.summary.termination;
+    EXPECT_TRUE(r.summary.self_calibrated);
+    EXPECT_NEAR(r.speed_model.m_mps_per_g, so.m_mps_per_g, kRelativeMTolerance * so.m_mps_per_g) << seed;
+    EXPECT_NEAR(r.speed_model.c_mps, so.c_mps, kCTolerance_mps) << seed;
+    EXPECT_LT(std::abs(r.speed_model.m_mps_per_g - so.m_mps_per_g), 4.0 * r.m_sigma_mps_per_g) << seed;
+    EXPECT_LT(std::abs(r.speed_model.c_mps - so.c_mps), 4.0 * r.c_sigma_mps) << seed;
+    for (const BiasSample& b : r.bias) EXPECT_NEAR(WrapPi(b.bias_rad - so.bias_rad), 0.0, kBiasTolerance_rad) << seed;
+  }
+}
+
+TEST(Smoother, OutliersDoNotPullTheTrackAndAreFlagged) {
+  SyntheticOptions so;
+  so.epochs = 7200;  // 4 h, 48 fixes.
+  so.seed = 21;
+  const SyntheticTrial clean = MakeTrial(so);
+  SyntheticTrial dirty = clean;
+  // 100-500 m, in different directions, on 5 of 48 fixes.
+  const std::vector<std::size_t> bad = {3, 11, 20, 33, 41};
+  const std::vector<double> dist = {100.0, 230.0, 500.0, 160.0, 370.0};
+  for (std::size_t j = 0; j < bad.size(); ++j) {
+    dirty.fixes[bad[j]].east_m += dist[j] * std::cos(1.3 * static_cast<double>(j));
+    dirty.fixes[bad[j]].north_m += dist[j] * std::sin(1.3 * static_cast<double>(j));
+  }
+  const SmootherResult rc = Smooth(clean.epochs, clean.fixes, SmootherOptions{}, nullptr);
+  const SmootherResult rd = Smooth(dirty.epochs, dirty.fixes, SmootherOptions{}, nullptr);
+  const double rms_clean = Rms(rc.track, clean), rms_dirty = Rms(rd.track, clean);
+  // Losing 5 of 48 fixes costs a little accuracy; being pulled 100-500 m would cost tens of metres.
+  constexpr double kAllowedGrowth = 1.2;
+  EXPECT_LT(rms_dirty, kAllowedGrowth * rms_clean) << rms_clean << " -> " << rms_dirty;
+  std::size_t flagged = 0;
+  for (std::size_t k = 0; k < rd.fixes.size(); ++k) {
+    const bool injected = std::find(bad.begin(), bad.end(), k) != bad.end();
+    if (injected) {
+      EXPECT_TRUE(rd.fixes[k].outlier) << "fix " << k;
+      EXPECT_LT(rd.fixes[k].weight, 0.05) << "fix " << k;
+    }
+    if (rd.fixes[k].outlier) ++flagged;
+  }
+  EXPECT_EQ(flagged, bad.size());
+  EXPECT_EQ(rd.summary.outliers, bad.size());
+  EXPECT_EQ(rc.summary.outliers, 0u);
+  // The track passes within a few metres of the true position at each outlier's time, not near the outlier.
+  for (std::size_t k : bad) {
+    const double t = dirty.fixes[k].t_s;
+    const TrackPoint truth = testing::TruthAt(clean, t);
+    const TrackPoint& fix_est = *std::lower_bound(rd.track.points.begin(), rd.track.points.end(), t,
+                                                  [](const TrackPoint& p, double x) { return p.t_s < x; });
+    EXPECT_LT(std::hypot(fix_est.east_m - truth.east_m, fix_est.north_m - truth.north_m), 30.0) << "fix " << k;
+  }
+}
+
+TEST(Smoother, FollowsACollarTurningOnTheNeck) {
+  // A 30° turn halfway through a 4 h trial. The random walk lets the bias move between fixes; it is judged two
+  // fixes away from the turn on either side.
+  constexpr double kBiasTolerance_rad = 0.06;  // ≈ 3.4°, against a 30° (0.52 rad) step.
+  SyntheticOptions so;
+  so.epochs = 7200;
+  so.bias_rad = 0.2;
+  so.bias_jump_rad = 30.0 * kPi / 180.0;
+  so.seed = 31;
+  const SyntheticTrial trial = MakeTrial(so);
+  const SmootherResult r = Smooth(trial.epochs, trial.fixes, SmootherOptions{}, nullptr);
+  const double t_jump = trial.epochs.front().t_s + so.jump_fraction * so.epochs * so.dt_s;
+  std::size_t before = 0, after = 0;
+  for (const BiasSample& b : r.bias) {
+    if (b.t_s < t_jump - 2 * so.fix_interval_s) {
+      EXPECT_NEAR(WrapPi(b.bias_rad - so.bias_rad), 0.0, kBiasTolerance_rad) << b.t_s - t_jump;
+      ++before;
+    } else if (b.t_s > t_jump + 2 * so.fix_interval_s) {
+      EXPECT_NEAR(WrapPi(b.bias_rad - so.bias_rad - so.bias_jump_rad), 0.0, kBiasTolerance_rad) << b.t_s - t_jump;
+      ++after;
+    }
+  }
+  EXPECT_GT(before, 10u);
+  EXPECT_GT(after, 10u);
+  // A constant-bias smoother (random walk pinned) cannot follow, and does worse.
+  SmootherOptions pinned;
+  pinned.bias_random_walk_rad_per_sqrt_s = 1e-7;
+  const SmootherResult p = Smooth(trial.epochs, trial.fixes, pinned, nullptr);
+  EXPECT_LT(Rms(r.track, trial), Rms(p.track, trial));
+}
+
+TEST(Smoother, IdenticalForAnyThreadCount) {
+  SyntheticOptions so;
+  so.epochs = 43200;  // One day, 288 fixes: enough segments for every thread to get work.
+  so.seed = 41;
+  const SyntheticTrial trial = MakeTrial(so);
+  SmootherOptions one;
+  one.num_threads = 1;
+  const SmootherResult r1 = Smooth(trial.epochs, trial.fixes, one, nullptr);
+  for (int threads : {2, 3, 4}) {
+    SmootherOptions many;
+    many.num_threads = threads;
+    const SmootherResult rn = Smooth(trial.epochs, trial.fixes, many, nullptr);
+    ASSERT_EQ(r1.track.points.size(), rn.track.points.size());
+    EXPECT_EQ(0, std::memcmp(r1.track.points.data(), rn.track.points.data(),
+                             r1.track.points.size() * sizeof(TrackPoint)))
+        << threads << " threads";
+    EXPECT_EQ(r1.speed_model.m_mps_per_g, rn.speed_model.m_mps_per_g);
+    EXPECT_EQ(r1.speed_model.c_mps, rn.speed_model.c_mps);
+    EXPECT_EQ(r1.summary.final_cost, rn.summary.final_cost);
+  }
+}
+
+TEST(Smoother, MirrorSolutionIsNotReached) {
+  // Negative speed with the heading turned by π fits odometry as well as the truth. The initialiser's closed form
+  // returns m = |m·e^{ib}| > 0 and the solver works on log m, so neither can produce it; this checks the end result
+  // over true biases all around the circle (including near π, where a zero-bias fit would give m < 0), with and
+  // without a prior, and from the initialiser's fallback start.
+  constexpr double kBiasTolerance_rad = 0.1;
+  constexpr double kRelativeMTolerance = 0.15;
+  for (int i = 0; i < 12; ++i) {
+    SyntheticOptions so;
+    so.epochs = 1800;
+    so.bias_rad = WrapPi(-kPi + 0.05 + i * (2.0 * kPi / 12.0));
+    so.seed = 100 + i;
+    const SyntheticTrial trial = MakeTrial(so);
+    const SpeedModel prior{so.m_mps_per_g * 1.3, 0.0, kNaN, 0};
+    for (const SpeedModel* p : {static_cast<const SpeedModel*>(nullptr), &prior}) {
+      const SmootherResult r = Smooth(trial.epochs, trial.fixes, SmootherOptions{}, p);
+      EXPECT_GT(r.summary.init_m_mps_per_g, 0.0);
+      EXPECT_NEAR(WrapPi(r.summary.init_bias_rad - so.bias_rad), 0.0, 0.3) << "init, bias " << so.bias_rad;
+      EXPECT_NEAR(r.speed_model.m_mps_per_g, so.m_mps_per_g, kRelativeMTolerance * so.m_mps_per_g) << so.bias_rad;
+      for (const BiasSample& b : r.bias) EXPECT_NEAR(WrapPi(b.bias_rad - so.bias_rad), 0.0, kBiasTolerance_rad);
+    }
+  }
+  // Fallback start: VeDBA that never varies makes A and B parallel, the closed form singular. The DR speed is then
+  // wrong by gait (the truth's VeDBA did vary), which the bias walk partly absorbs, so only "not the mirror" (π away)
+  // is asked of the bias here.
+  constexpr double kNotMirrorTolerance_rad = 0.5;
+  SyntheticOptions so;
+  so.epochs = 1800;
+  so.bias_rad = 2.8;
+  so.stationary_probability = 0.0;
+  SyntheticTrial trial = MakeTrial(so);
+  for (Epoch& e : trial.epochs) e.vedba_g = 0.3;
+  const SpeedModel prior{5.0, 0.2, kNaN, 0};
+  const SmootherResult r = Smooth(trial.epochs, trial.fixes, SmootherOptions{}, &prior);
+  EXPECT_NE(r.summary.initialiser.find("fell back"), std::string::npos) << r.summary.initialiser;
+  EXPECT_GT(r.speed_model.m_mps_per_g, 0.0);
+  for (const BiasSample& b : r.bias) EXPECT_NEAR(WrapPi(b.bias_rad - so.bias_rad), 0.0, kNotMirrorTolerance_rad);
+}
+
+TEST(Smoother, BeatsDcdrWithANoisyFix) {
+  // Both get the same epochs and fixes, and DCDR (baselines/dcdr.h, the paper's linear drift correction) even gets
+  // the true speed model. The collar reads 17° off true north (declination + mounting) and one fix is 60 m off:
+  // DCDR passes through every fix and spreads each segment's error linearly; the smoother estimates the bias and
+  // weighs the fix against the odometry.
+  constexpr double kRequiredRatio = 0.7;  // The issue's target at 12 fixes per hour.
+  SyntheticOptions so;
+  so.epochs = 3600;
+  so.bias_rad = 0.3;
+  so.seed = 51;
+  SyntheticTrial trial = MakeTrial(so);
+  trial.fixes[10].east_m += 60.0;
+  const SpeedModel truth_model{so.m_mps_per_g, so.c_mps, kNaN, 0};
+  DcdrSummary dcdr_summary;
+  const double rms_dcdr = RmsInterpolated(Dcdr(trial.epochs, truth_model, trial.fixes, &dcdr_summary), trial);
+  const SmootherResult selfcal = Smooth(trial.epochs, trial.fixes, SmootherOptions{}, nullptr);
+  const double rms_selfcal = RmsInterpolated(selfcal.track, trial);
+  const double rms_prior = RmsInterpolated(Smooth(trial.epochs, trial.fixes, SmootherOptions{}, &truth_model).track,
+                                           trial);
+  std::printf("2D-RMS: DCDR %.2f m, smoother self-calibrated %.2f m, with prior %.2f m\n", rms_dcdr, rms_selfcal,
+              rms_prior);
+  EXPECT_TRUE(selfcal.fixes[10].outlier);
+  EXPECT_LT(rms_selfcal, kRequiredRatio * rms_dcdr);
+  EXPECT_LT(rms_prior, kRequiredRatio * rms_dcdr);
+}
+
+TEST(Smoother, NoWorseThanDcdrOnWhiteNoise) {
+  // No bias, no outlier, noise exactly white: DCDR with the true speed model is then close to the optimal bridge,
+  // so the smoother (self-calibrated) can only tie; it must not lose.
+  constexpr double kAllowedRatio = 1.02;
+  SyntheticOptions so;
+  so.epochs = 3600;
+  so.bias_rad = 0.0;
+  so.seed = 52;
+  const SyntheticTrial trial = MakeTrial(so);
+  const SpeedModel truth_model{so.m_mps_per_g, so.c_mps, kNaN, 0};
+  DcdrSummary dcdr_summary;
+  const double rms_dcdr = RmsInterpolated(Dcdr(trial.epochs, truth_model, trial.fixes, &dcdr_summary), trial);
+  const double rms_smoother = RmsInterpolated(Smooth(trial.epochs, trial.fixes, SmootherOptions{}, nullptr).track,
+                                              trial);
+  std::printf("2D-RMS, white noise only: DCDR %.2f m, smoother %.2f m\n", rms_dcdr, rms_smoother);
+  EXPECT_LT(rms_smoother, kAllowedRatio * rms_dcdr);
+}
+
+TEST(Smoother, UncertaintyIsCalibrated) {
+  // Over ten 2 h trials, the fraction of true positions inside the 2·sigma_m circle (2DRMS). A correct Gaussian
+  // gives 95.4 % (flat error ellipse) to 98.2 % (round); the issue asks for 85-99 %.
+  std::size_t inside = 0, total = 0;
+  for (std::uint64_t seed = 61; seed < 71; ++seed) {
+    SyntheticOptions so;
+    so.epochs = 3600;
+    so.seed = seed;
+    const SyntheticTrial trial = MakeTrial(so);
+    CountCoverage(Smooth(trial.epochs, trial.fixes, SmootherOptions{}, nullptr), trial, &inside, &total);
+  }
+  const double fraction = static_cast<double>(inside) / static_cast<double>(total);
+  std::printf("fraction of true positions within 2 sigma: %.3f (%zu of %zu)\n", fraction, inside, total);
+  EXPECT_GE(fraction, 0.85);
+  EXPECT_LE(fraction, 0.99);
+}
+
+TEST(Smoother, SigmaIsSmallestAtFixesAndGrowsBetween) {
+  SyntheticOptions so;
+  so.epochs = 900;
+  so.fix_offset_s = 0.0;  // Fixes on epoch boundaries, so a track point sits exactly at each fix.
+  const SyntheticTrial trial = MakeTrial(so);
+  const SmootherResult r = Smooth(trial.epochs, trial.fixes, SmootherOptions{}, nullptr);
+  const auto at = [&](double t) {
+    return std::lower_bound(r.track.points.begin(), r.track.points.end(), t,
+                            [](const TrackPoint& p, double x) { return p.t_s < x; })->sigma_m;
+  };
+  const double s_fix = at(trial.fixes[1].t_s);
+  const double s_mid = at(0.5 * (trial.fixes[1].t_s + trial.fixes[2].t_s));
+  EXPECT_LT(s_fix, std::sqrt(2.0) * so.h_acc_m);  // The fix alone would give sqrt(2)·h_acc (DRMS).
+  EXPECT_GT(s_mid, 1.5 * s_fix);
+}
+
+TEST(Smoother, OneFixWithPriorAndFixesOutsideTheEpochs) {
+  SyntheticOptions so;
+  so.epochs = 300;
+  SyntheticTrial trial = MakeTrial(so);
+  std::vector<LocalFix> fixes = {trial.fixes[1]};
+  LocalFix late = trial.fixes[1];
+  late.t_s = SpanEnd(trial.epochs) + 100.0;
+  fixes.push_back(late);
+  const SpeedModel prior{so.m_mps_per_g, so.c_mps, kNaN, 0};
+  const SmootherResult r = Smooth(trial.epochs, fixes, SmootherOptions{}, &prior);
+  EXPECT_EQ(r.summary.fixes_used, 1u);
+  EXPECT_EQ(r.summary.fixes_outside, 1u);
+  EXPECT_FALSE(r.fixes[1].used);
+  EXPECT_EQ(r.track.points.size(), trial.epochs.size() + 1);
+  EXPECT_THROW(Smooth(trial.epochs, fixes, SmootherOptions{}, nullptr), InputError);  // Self-calibration: needs 2.
+}
+
+// Runs Smooth and returns the InputError's message ("" if none was thrown).
+std::string ErrorOf(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
+                    const SmootherOptions& options = SmootherOptions{}, const SpeedModel* prior = nullptr) {
+  try {
+    Smooth(epochs, fixes, options, prior);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Smoother, BadInputIsAnInputErrorThatSaysWhatToDo) {
+  SyntheticOptions so;
+  so.epochs = 300;
+  const SyntheticTrial trial = MakeTrial(so);
+  const auto contains = [](const std::string& s, const char* what) { return s.find(what) != std::string::npos; };
+
+  EXPECT_TRUE(contains(ErrorOf(trial.epochs, {}), "no GPS fixes"));
+  EXPECT_TRUE(contains(ErrorOf({}, trial.fixes), "no epochs"));
+
+  std::vector<Epoch> unsorted = trial.epochs;
+  std::swap(unsorted[10], unsorted[11]);
+  const std::string e1 = ErrorOf(unsorted, trial.fixes);
+  EXPECT_TRUE(contains(e1, "epoch 11") && contains(e1, "sort")) << e1;
+
+  std::vector<Epoch> overlapping = trial.epochs;
+  overlapping[5].t_s -= 1.0;
+  EXPECT_TRUE(contains(ErrorOf(overlapping, trial.fixes), "must not overlap"));
+
+  std::vector<Epoch> nan_heading = trial.epochs;
+  nan_heading[7].heading_rad = kNaN;
+  EXPECT_TRUE(contains(ErrorOf(nan_heading, trial.fixes), "epoch 7"));
+
+  std::vector<LocalFix> unsorted_fixes = trial.fixes;
+  std::swap(unsorted_fixes[0], unsorted_fixes[1]);
+  EXPECT_TRUE(contains(ErrorOf(trial.epochs, unsorted_fixes), "strictly increasing"));
+
+  std::vector<LocalFix> nan_fix = trial.fixes;
+  nan_fix[1].north_m = kNaN;
+  EXPECT_TRUE(contains(ErrorOf(trial.epochs, nan_fix), "fix 1"));
+
+  std::vector<LocalFix> far_fixes = trial.fixes;
+  for (LocalFix& f : far_fixes) f.t_s += 1e6;
+  EXPECT_TRUE(contains(ErrorOf(trial.epochs, far_fixes), "one clock"));
+
+  SmootherOptions bad_options;
+  bad_options.heading_sigma_rad = -1.0;
+  EXPECT_TRUE(contains(ErrorOf(trial.epochs, trial.fixes, bad_options), "heading_sigma_rad"));
+
+  const SpeedModel negative{-3.0, 0.1, kNaN, 0};
+  EXPECT_TRUE(contains(ErrorOf(trial.epochs, trial.fixes, SmootherOptions{}, &negative), "m must be > 0"));
+}
+
+TEST(SmootherOptions, DefaultsAreValidAndEachRangeIsChecked) {
+  std::string error;
+  EXPECT_TRUE(SmootherOptions{}.IsValid(&error)) << error;
+  SmootherOptions o;
+  o.num_threads = 0;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("num_threads"), std::string::npos);
+  o = SmootherOptions{};
+  o.robust_scale_sigma = 0.0;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("robust_scale_sigma"), std::string::npos);
+  o = SmootherOptions{};
+  o.weight_passes = 0;
+  EXPECT_FALSE(o.IsValid(&error));
+  o = SmootherOptions{};
+  o.fix_sigma_floor_m = std::nan("");
+  EXPECT_FALSE(o.IsValid(&error));
+}
+
+}  // namespace
+}  // namespace reckon
