@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -96,7 +97,11 @@ Summary SimulateOne(const SimulationOptions& options, const std::string& out_dir
 
 /// A study into `out_dir`: options.individuals individuals "d01".., each with min..max trials (or one long
 /// deployment) in out_dir/<individual>/<trial>/, and the manifest out_dir/study.toml (docs/formats.md, "Study
-/// manifest"). Throws InputError when options are invalid or files cannot be written.
-Summary SimulateStudy(const SimulationOptions& options, const std::string& out_dir);
+/// manifest"). `on_deployment` (optional) is called after each deployment is written (for a progress line).
+/// Throws InputError when options are invalid or files cannot be written.
+Summary SimulateStudy(const SimulationOptions& options, const std::string& out_dir,
+                      const std::function<void(const DeploymentSummary&)>& on_deployment = {});
+/// The number of deployments SimulateStudy will write (for a progress display).
+int CountStudyDeployments(const SimulationOptions& options);
 
 }  // namespace reckon::sim

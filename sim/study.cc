@@ -81,7 +81,22 @@ Summary SimulateOne(const SimulationOptions& options, const std::string& out_dir
   return summary;
 }
 
-Summary SimulateStudy(const SimulationOptions& options, const std::string& out_dir) {
+int TrialsOf(const SimulationOptions& options, Rng* rng) {
+  const int span = options.max_trials - options.min_trials + 1;
+  return options.long_days > 0.0 ? 1 : options.min_trials + static_cast<int>(rng->Next() % span);
+}
+
+int CountStudyDeployments(const SimulationOptions& options) {
+  int n = 0;
+  for (int i = 0; i < options.individuals; ++i) {
+    Rng rng(MixSeed(options.seed, "schedule/" + IndividualId(i)));
+    n += TrialsOf(options, &rng);
+  }
+  return n;
+}
+
+Summary SimulateStudy(const SimulationOptions& options, const std::string& out_dir,
+                      const std::function<void(const DeploymentSummary&)>& on_deployment) {
   CheckOptions(options);
   const auto t0 = std::chrono::steady_clock::now();
   MakeDirs(out_dir);
@@ -94,8 +109,7 @@ Summary SimulateStudy(const SimulationOptions& options, const std::string& out_d
   for (int i = 0; i < options.individuals; ++i) {
     const Individual ind = DrawIndividual(IndividualId(i), options.seed);
     Rng rng(MixSeed(options.seed, "schedule/" + ind.id));
-    const int span = options.max_trials - options.min_trials + 1;
-    const int trials = options.long_days > 0.0 ? 1 : options.min_trials + static_cast<int>(rng.Next() % span);
+    const int trials = TrialsOf(options, &rng);
     for (int k = 0; k < trials; ++k) {
       const std::string trial = options.long_days > 0.0 ? "long" : "t" + std::to_string(k + 1);
       const std::string rel = ind.id + "/" + trial;
@@ -110,6 +124,7 @@ Summary SimulateStudy(const SimulationOptions& options, const std::string& out_d
         const SimulatedTrial t = SimulateTrial(options, ind, trial, start, TrialLength_s(options, &rng));
         summary.deployments.push_back(WriteTrial(t, dir));
       }
+      if (on_deployment) on_deployment(summary.deployments.back());
       manifest << "\n[[deployment]]\nindividual = \"" << ind.id << "\"\ntrial = \"" << trial << "\"\npath = \""
                << rel << "/deployment.toml\"\n";
     }
