@@ -2,6 +2,7 @@
 #include "baselines/dcdr.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -34,6 +35,7 @@ std::string DcdrSummary::BriefReport() const {
 
 Track Dcdr(const std::vector<Epoch>& epochs, const SpeedModel& model, const std::vector<LocalFix>& fixes,
            DcdrSummary* summary, const std::string& deployment_id) {
+  const auto started = std::chrono::steady_clock::now();
   const std::string who = deployment_id.empty() ? std::string("deployment") : "deployment " + deployment_id;
   if (fixes.empty()) {
     throw InputError(who +
@@ -114,6 +116,7 @@ Track Dcdr(const std::vector<Epoch>& epochs, const SpeedModel& model, const std:
                       " epochs with NaN VeDBA or heading held over");
   }
   s.points = out.points.size();
+  s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (summary != nullptr) *summary = s;
   return out;
 }

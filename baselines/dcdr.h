@@ -21,6 +21,7 @@ struct DcdrSummary {
   double drift_rate_mps = kNaN;      ///< Σ|c| / Σ segment length: how fast DR drifts, m/s; NaN without segments.
   double uncorrected_tail_s = 0.0;   ///< Length of DR after the last fix (uncorrected), seconds.
   std::size_t points = 0;            ///< Points in the output track.
+  double wall_s = 0.0;               ///< Wall time of the run (DR and correction), seconds.
   DeadReckonSummary dead_reckoning;  ///< The underlying DR run (from the first fix).
   std::vector<std::string> notes;    ///< Human-readable lines on what was handled and how.
 
