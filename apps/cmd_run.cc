@@ -89,8 +89,23 @@ void RunOne(const RunArgs& a) {
   record.argv = CommandLine();
   const PreparedDeployment p = Prepare(ReadDeployment(a.deployment, a.overrides));
   PrintPrepareSummary(std::cout, p);
-  std::vector<LocalFix> fixes = a.fixes_per_hour > 0.0 ? RegularFixSchedule(p.truth_1hz, a.fixes_per_hour) : p.fixes;
-  if (fixes.empty()) throw InputError("deployment " + p.id + ": no fixes to correct with");
+  std::vector<LocalFix> all = a.fixes_per_hour > 0.0 ? RegularFixSchedule(p.truth_1hz, a.fixes_per_hour) : p.fixes;
+  // Only fixes inside the sensor window can correct dead reckoning (a GPS file often spans a whole trip).
+  std::vector<LocalFix> fixes;
+  if (!p.epochs.empty()) {
+    const double begin = p.epochs.front().t_s, end = p.epochs.back().t_s + p.epochs.back().dt_s;
+    for (const LocalFix& f : all) {
+      if (f.t_s >= begin && f.t_s <= end) fixes.push_back(f);
+    }
+  }
+  if (fixes.size() < all.size()) {
+    std::cout << "  fixes in window    " << fixes.size() << " of " << all.size()
+              << " (the others lie outside the sensor data and are not used)\n";
+  }
+  if (fixes.empty()) {
+    throw InputError("deployment " + p.id + ": no GPS fix lies inside the sensor data's time span; check that the GPS "
+                     "and sensor files belong together (and their time zones)");
+  }
   SpeedModel storage;
   std::string model_source;
   const SpeedModel* model = a.method == "gps" ? nullptr : ChooseModel(a, p, &storage, &model_source);
@@ -154,7 +169,7 @@ void RunOne(const RunArgs& a) {
     results["vs_gps"] = {{"rms_m", s.rms_m}, {"dp", s.dp}};
   }
   if (a.cross_validate > 0) {
-    const CrossValidationScore cv = CrossValidate(p.fixes, a.cross_validate, [&](const std::vector<LocalFix>& kept) {
+    const CrossValidationScore cv = CrossValidate(fixes, a.cross_validate, [&](const std::vector<LocalFix>& kept) {
       return RunMethod(a, p, kept, model, nullptr);
     });
     std::printf("  cross-validation   every %zu-th fix held out: %zu scored, RMS %.1f m, median %.1f m, max %.1f m\n",

@@ -1,0 +1,22 @@
+# Bad input on the command line: each gets exit status 2 and a message naming the file and what to do.
+include(${CMAKE_CURRENT_LIST_DIR}/lib/cli.cmake)
+reckon_run(EXPECT_RC 2 ARGS epochs ${TMP}/no-such.toml --out ${TMP}/x.csv OUT_VAR out)
+reckon_expect_contains("${out}" "no-such.toml" "missing file is named")
+
+reckon_run(EXPECT_RC 2 ARGS epochs ${DATA}/fixtures/phyphox-walk-toulouse --accel-axes +y,+y,-z --out ${TMP}/x.csv
+           OUT_VAR out)
+reckon_expect_contains("${out}" "+y,+y,-z" "bad axis mapping is quoted")
+
+file(WRITE ${TMP}/typo.toml "id = \"x\"\nepoch_seconds = 2\n[files]\ngps = \"gps.csv\"\n")
+reckon_run(EXPECT_RC 2 ARGS epochs ${TMP}/typo.toml --out ${TMP}/x.csv OUT_VAR out)
+reckon_expect_contains("${out}" "epoch_seconds" "unknown key is named")
+
+reckon_run(EXPECT_RC 2 ARGS compare ${TMP}/nothing-here --out ${TMP}/cmp OUT_VAR out)
+reckon_expect_contains("${out}" "nothing-here" "missing study is named")
+
+reckon_run(EXPECT_RC 2 ARGS run ${DATA}/fixtures/furseal-trackreconstruction/deployment.toml --method kalman
+           --out ${TMP}/run OUT_VAR out)
+reckon_expect_contains("${out}" "kalman" "unknown method is named")
+if(EXISTS ${TMP}/x.csv)
+  message(FATAL_ERROR "a failed run must not leave an output file")
+endif()

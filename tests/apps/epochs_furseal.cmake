@@ -1,0 +1,22 @@
+# reckon epochs on the real fur seal recording (whole-second stamps spread at 16 Hz, declared columns, calibration
+# from the deployment itself). The epoch count must match the recording's length: 2.3 h of data in 2 s epochs.
+include(${CMAKE_CURRENT_LIST_DIR}/lib/cli.cmake)
+set(toml ${DATA}/fixtures/furseal-trackreconstruction/deployment.toml)
+reckon_run(EXPECT_RC 0 ARGS epochs ${toml} --out ${TMP}/epochs.csv OUT_VAR out)
+reckon_expect_contains("${out}" "accel 16.0 Hz" "detected rate")
+reckon_expect_contains("${out}" "mag calibration" "summary")
+reckon_expect_contains("${out}" "whole-second stamps spread at 16 Hz" "handling is reported")
+reckon_expect_file(${TMP}/epochs.csv)
+reckon_expect_file(${TMP}/epochs.csv.run.json)
+# 01:18:55 to 03:37:33 is 8318 s (README of the recording): 4159 whole 2 s windows, one header line.
+reckon_count_lines(${TMP}/epochs.csv n)
+math(EXPR epochs "${n} - 1")
+if(epochs LESS 4150 OR epochs GREATER 4160)
+  message(FATAL_ERROR "expected about 4159 epochs from 8318 s of data, got ${epochs}")
+endif()
+file(READ ${TMP}/epochs.csv.run.json record)
+string(JSON sha GET "${record}" inputs 0 sha256)
+string(LENGTH "${sha}" sha_len)
+if(NOT sha_len EQUAL 64)
+  message(FATAL_ERROR "run record should carry a SHA-256 per input, got '${sha}'")
+endif()

@@ -1,0 +1,10 @@
+# Every subcommand answers --help, and the version is printed.
+include(${CMAKE_CURRENT_LIST_DIR}/lib/cli.cmake)
+reckon_run(EXPECT_RC 0 ARGS --version OUT_VAR out)
+reckon_expect_contains("${out}" "reckon " "--version")
+foreach(cmd epochs run compare simulate)
+  reckon_run(EXPECT_RC 0 ARGS ${cmd} --help OUT_VAR out)
+  reckon_expect_contains("${out}" "Usage" "${cmd} --help")
+endforeach()
+# No subcommand is a usage error, not a crash.
+reckon_run(EXPECT_RC 106 ARGS OUT_VAR out)

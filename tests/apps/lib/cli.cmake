@@ -1,0 +1,49 @@
+# Helpers for the command-line tests: each tests/apps/*.cmake script runs the real `reckon` binary (-DRECKON=...)
+# and checks its exit status, its output and the files it writes. -DDATA, -DSHARED and -DTMP are set by CTest.
+
+# reckon_run(EXPECT_RC <rc> ARGS <args...> [OUT_VAR <var>]): runs reckon, fails unless the exit status matches;
+# stdout and stderr together go to OUT_VAR.
+function(reckon_run)
+  cmake_parse_arguments(R "" "EXPECT_RC;OUT_VAR" "ARGS" ${ARGN})
+  execute_process(COMMAND ${RECKON} ${R_ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc STREQUAL R_EXPECT_RC)
+    message(FATAL_ERROR "reckon ${R_ARGS}: exit status ${rc}, expected ${R_EXPECT_RC}\nstdout:\n${out}\nstderr:\n${err}")
+  endif()
+  if(R_OUT_VAR)
+    set(${R_OUT_VAR} "${out}${err}" PARENT_SCOPE)
+  endif()
+endfunction()
+
+# reckon_expect_contains(<text> <substring> <what>)
+function(reckon_expect_contains text substring what)
+  string(FIND "${text}" "${substring}" pos)
+  if(pos EQUAL -1)
+    message(FATAL_ERROR "${what}: expected to find '${substring}' in:\n${text}")
+  endif()
+endfunction()
+
+# reckon_expect_file(<path>): the file exists and is not empty; no temporary file is left beside it.
+function(reckon_expect_file path)
+  if(NOT EXISTS "${path}")
+    message(FATAL_ERROR "expected output file ${path}")
+  endif()
+  file(SIZE "${path}" size)
+  if(size EQUAL 0)
+    message(FATAL_ERROR "output file ${path} is empty")
+  endif()
+  get_filename_component(dir "${path}" DIRECTORY)
+  file(GLOB temps "${dir}/*.tmp.*")
+  if(temps)
+    message(FATAL_ERROR "temporary files left behind: ${temps}")
+  endif()
+endfunction()
+
+# reckon_count_lines(<path> <var>): number of lines in a file.
+function(reckon_count_lines path var)
+  file(STRINGS "${path}" lines)
+  list(LENGTH lines n)
+  set(${var} ${n} PARENT_SCOPE)
+endfunction()
+
+file(REMOVE_RECURSE "${TMP}")
+file(MAKE_DIRECTORY "${TMP}")
