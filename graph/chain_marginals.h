@@ -4,17 +4,16 @@
 // O(fixes); the arrow is added back with the Woodbury identity.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <vector>
 
 namespace reckon {
 
 struct ChainMarginals {
-  std::vector<Eigen::Matrix3d> node;                 ///< Cov of (east_k, north_k, bias_k).
-  std::vector<Eigen::Matrix3d> next;                 ///< Cov(block k, block k + 1); size num − 1.
-  std::vector<Eigen::Matrix<double, 3, 2>> global;   ///< Cov(block k, (log m, c)).
+  std::vector<Eigen::Matrix3d> node;                      ///< Cov of (east_k, north_k, bias_k).
+  std::vector<Eigen::Matrix3d> next;                      ///< Cov(block k, block k + 1); size num − 1.
+  std::vector<Eigen::Matrix<double, 3, 2>> global;        ///< Cov(block k, (log m, c)).
   Eigen::Matrix2d speed_model = Eigen::Matrix2d::Zero();  ///< Cov of (log m, c).
 };
 

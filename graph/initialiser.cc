@@ -1,11 +1,10 @@
 // Closed-form start for the smoother (graph/initialiser.h).
 #include "graph/initialiser.h"
 
-#include <algorithm>
-#include <cmath>
-
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
 
 namespace reckon {
 

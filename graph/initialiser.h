@@ -8,10 +8,9 @@
 // reweighted least squares with a Cauchy weight.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/types.h"
 #include "graph/odometry.h"

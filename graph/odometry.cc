@@ -30,8 +30,8 @@ OdometrySums PieceSums(const Piece& piece, const std::vector<Epoch>& epochs, con
   s.b = tau_s * u;
   const double v = std::max(0.0, weighting.m_mps_per_g * e.vedba_g + weighting.c_mps);
   const double along = options.speed_sigma_mps + options.speed_sigma_fraction * v;
-  const double across2 = options.speed_sigma_mps * options.speed_sigma_mps +
-                         v * v * options.heading_sigma_rad * options.heading_sigma_rad;
+  const double across2 =
+      options.speed_sigma_mps * options.speed_sigma_mps + v * v * options.heading_sigma_rad * options.heading_sigma_rad;
   s.q = scale_s2 * (along * along * u * u.transpose() + across2 * n * n.transpose());
   return s;
 }
@@ -44,8 +44,7 @@ double SpanEnd(const std::vector<Epoch>& epochs) {
 PieceWalker::PieceWalker(const std::vector<Epoch>& epochs, double t_start_s) : epochs_(&epochs) {
   t_ = std::max(t_start_s, SpanStart(epochs));
   // First epoch whose start is after t_: the one before it contains t_ unless t_ is in a gap.
-  auto it = std::upper_bound(epochs.begin(), epochs.end(), t_,
-                             [](double t, const Epoch& e) { return t < e.t_s; });
+  auto it = std::upper_bound(epochs.begin(), epochs.end(), t_, [](double t, const Epoch& e) { return t < e.t_s; });
   i_ = static_cast<std::size_t>(it - epochs.begin());
   if (i_ > 0 && t_ < epochs[i_ - 1].t_s + epochs[i_ - 1].dt_s) --i_;
 }

@@ -2,16 +2,15 @@
 // fall inside epochs), and the pieces collapsed into the sums that the smoother's segment residual needs.
 //
 // A moving piece of duration τ with heading φ moves y = v·τ·u(φ), u(φ) = (sin φ, cos φ) (east, north), v = m·VeDBA + c
-// (paper, Methods). Summed: y = m·A + c·B, A = Σ VeDBA·τ·u(φ), B = Σ τ·u(φ). A heading bias b rotates every piece alike,
-// u(φ + b) = R(b)·u(φ), so the true displacement of a whole segment is R(b)·(m·A + c·B) (DESIGN.md, Scale).
+// (paper, Methods). Summed: y = m·A + c·B, A = Σ VeDBA·τ·u(φ), B = Σ τ·u(φ). A heading bias b rotates every piece
+// alike, u(φ + b) = R(b)·u(φ), so the true displacement of a whole segment is R(b)·(m·A + c·B) (DESIGN.md, Scale).
 #pragma once
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cstddef>
 #include <functional>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/types.h"
 #include "graph/smoother_options.h"

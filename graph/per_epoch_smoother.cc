@@ -1,12 +1,12 @@
 // The per-epoch smoother, the oracle for the collapsed one (graph/per_epoch_smoother.h).
 #include "graph/per_epoch_smoother.h"
 
+#include <ceres/covariance.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <utility>
-
-#include <ceres/covariance.h>
 
 #include "graph/smoother_problem.h"
 #include "graph/smoother_stages.h"
@@ -75,8 +75,7 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
   {
     const std::vector<OdometrySums> segs = CollapseSegments(epochs, prep.fix_times_s, weighting, options, 1);
     std::vector<TrackPoint> pts;
-    RecoverPositions(epochs, prep.fix_times_s, init_fix_state, segs, weighting, options, nullptr, node_times, 1,
-                     &pts);
+    RecoverPositions(epochs, prep.fix_times_s, init_fix_state, segs, weighting, options, nullptr, node_times, 1, &pts);
     init_fix_state.positions.resize(2 * n);
     for (std::size_t j = 0; j < n; ++j) {
       init_fix_state.positions[2 * j] = pts[j].east_m;
@@ -187,7 +186,8 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
     p.north_m = state.positions[2 * out_nodes[i] + 1];
     p.sigma_m = sigma[i];
   }
-  FillSolution(prep, fixes, options, fix_nodes, state, innovations, rejected, bias_sigma, have_cov ? &speed_cov : nullptr, &result);
+  FillSolution(prep, fixes, options, fix_nodes, state, innovations, rejected, bias_sigma,
+               have_cov ? &speed_cov : nullptr, &result);
   result.speed_model.n = epochs.size();
   sum.time_recover_s = Seconds(t_rec);
   sum.time_total_s = Seconds(t_start);

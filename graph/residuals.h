@@ -4,10 +4,10 @@
 // mirror solution (m < 0 with the heading turned by π) is outside the parameter space.
 #pragma once
 
-#include <cmath>
+#include <ceres/ceres.h>
 
 #include <Eigen/Core>
-#include <ceres/ceres.h>
+#include <cmath>
 
 #include "core/types.h"
 

@@ -53,16 +53,16 @@ SmootherResult Smooth(const std::vector<Epoch>& epochs, const std::vector<LocalF
   state.c_mps = prep.init.c_mps;
   std::vector<std::size_t> fix_nodes(k);
   WeightingModel weighting{prep.init.m_mps_per_g, prep.init.c_mps};
-  std::vector<OdometrySums> segments = CollapseSegments(epochs, prep.fix_times_s, weighting, options,
-                                                        options.num_threads);
+  std::vector<OdometrySums> segments =
+      CollapseSegments(epochs, prep.fix_times_s, weighting, options, options.num_threads);
   for (std::size_t i = 0; i < k; ++i) {
     fix_nodes[i] = i;
     const LocalFix& f = fixes[prep.used[i]];
     state.positions[2 * i] = f.east_m;
     state.positions[2 * i + 1] = f.north_m;
     const auto& w = prep.init.segment_weight;
-    const bool suspicious = i > 0 && i - 1 < w.size() && w[i - 1] < kInitOutlierWeight &&
-                            (i >= w.size() || w[i] < kInitOutlierWeight);
+    const bool suspicious =
+        i > 0 && i - 1 < w.size() && w[i - 1] < kInitOutlierWeight && (i >= w.size() || w[i] < kInitOutlierWeight);
     if (suspicious) {
       const Eigen::Vector2d p = Eigen::Vector2d(state.positions[2 * i - 2], state.positions[2 * i - 1]) +
                                 Rotation(prep.init.bias_rad) * segments[i - 1].Mean(state.m(), state.c_mps);
@@ -121,13 +121,14 @@ SmootherResult Smooth(const std::vector<Epoch>& epochs, const std::vector<LocalF
   const auto t_rec = std::chrono::steady_clock::now();
   const std::vector<double> times = EpochBoundaryTimes(epochs);
   RecoverPositions(epochs, prep.fix_times_s, state, segments, weighting, options,
-                   have_marginals && options.compute_uncertainty ? &marginals : nullptr, times, options.num_threads, &result.track.points);
+                   have_marginals && options.compute_uncertainty ? &marginals : nullptr, times, options.num_threads,
+                   &result.track.points);
   std::vector<double> bias_sigma;
   if (have_marginals) {
     for (const auto& n : marginals.node) bias_sigma.push_back(std::sqrt(std::max(0.0, n(2, 2))));
   }
-  FillSolution(prep, fixes, options, fix_nodes, state, innovations, rejected, bias_sigma, have_marginals ? &marginals.speed_model : nullptr,
-               &result);
+  FillSolution(prep, fixes, options, fix_nodes, state, innovations, rejected, bias_sigma,
+               have_marginals ? &marginals.speed_model : nullptr, &result);
   result.speed_model.n = epochs.size();
   sum.time_recover_s = Seconds(t_rec);
   sum.time_total_s = Seconds(t_start);

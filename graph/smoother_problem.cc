@@ -1,10 +1,9 @@
 // Building and solving the smoother's Ceres problem from a ProblemSpec (graph/smoother_problem.h).
 #include "graph/smoother_problem.h"
 
+#include <Eigen/Cholesky>
 #include <cmath>
 #include <memory>
-
-#include <Eigen/Cholesky>
 
 #include "graph/residuals.h"
 

@@ -4,12 +4,12 @@
 // own dense oracle.
 #pragma once
 
-#include <cstddef>
-#include <vector>
+#include <ceres/ceres.h>
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
-#include <ceres/ceres.h>
+#include <cstddef>
+#include <vector>
 
 #include "graph/odometry.h"
 #include "graph/smoother_options.h"

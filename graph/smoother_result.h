@@ -12,17 +12,17 @@ namespace reckon {
 
 /// The smoother's verdict on one input fix.
 struct FixResidual {
-  std::size_t fix_index = 0;   ///< Index into the input fixes.
+  std::size_t fix_index = 0;  ///< Index into the input fixes.
   double t_s = kNaN;
-  double east_m = kNaN;        ///< Fix minus smoothed position at the fix time, metres.
+  double east_m = kNaN;  ///< Fix minus smoothed position at the fix time, metres.
   double north_m = kNaN;
-  double sigma_m = kNaN;       ///< Per-axis 1-σ the fix was weighted with, metres.
-  double normalized = kNaN;    ///< |residual| / sigma_m.
-  double weight = 1.0;         ///< The robust loss's weight at the solution (1 = trusted, → 0 = ignored; 0 if rejected).
-  double innovation = kNaN;    ///< Leave-one-out: the fix against its neighbours' prediction, σ units.
-  bool outlier = false;        ///< innovation > SmootherOptions::outlier_threshold_sigma.
-  bool rejected = false;       ///< Left out of the final solve as an outlier (SmootherOptions::reject_outliers).
-  bool used = true;            ///< False when the fix lies outside the epochs' time span (not in the problem).
+  double sigma_m = kNaN;     ///< Per-axis 1-σ the fix was weighted with, metres.
+  double normalized = kNaN;  ///< |residual| / sigma_m.
+  double weight = 1.0;  ///< The robust loss's weight at the solution (1 = trusted, → 0 = ignored; 0 if rejected).
+  double innovation = kNaN;  ///< Leave-one-out: the fix against its neighbours' prediction, σ units.
+  bool outlier = false;      ///< innovation > SmootherOptions::outlier_threshold_sigma.
+  bool rejected = false;     ///< Left out of the final solve as an outlier (SmootherOptions::reject_outliers).
+  bool used = true;          ///< False when the fix lies outside the epochs' time span (not in the problem).
 };
 
 /// The heading bias at one fix time: true course = magnetic heading + bias_rad.
@@ -34,32 +34,32 @@ struct BiasSample {
 
 /// How the run went.
 struct SmootherSummary {
-  int passes = 0;                      ///< Solves run (SmootherOptions::weight_passes).
-  int iterations = 0;                  ///< Ceres iterations, all passes.
-  double initial_cost = 0.0;           ///< Ceres cost at the initialiser's state (first pass).
-  double final_cost = 0.0;             ///< Ceres cost at the solution (last pass).
-  bool converged = false;              ///< Ceres reported CONVERGENCE on the last pass.
-  std::string termination;             ///< Ceres' termination type and message of the last pass.
-  std::string linear_solver;           ///< Linear solver Ceres used, e.g. "SPARSE_NORMAL_CHOLESKY".
-  std::string sparse_backend;          ///< Sparse library, e.g. "SUITE_SPARSE".
-  std::string formulation;             ///< "collapsed" (production) or "per-epoch" (the test oracle).
+  int passes = 0;              ///< Solves run (SmootherOptions::weight_passes).
+  int iterations = 0;          ///< Ceres iterations, all passes.
+  double initial_cost = 0.0;   ///< Ceres cost at the initialiser's state (first pass).
+  double final_cost = 0.0;     ///< Ceres cost at the solution (last pass).
+  bool converged = false;      ///< Ceres reported CONVERGENCE on the last pass.
+  std::string termination;     ///< Ceres' termination type and message of the last pass.
+  std::string linear_solver;   ///< Linear solver Ceres used, e.g. "SPARSE_NORMAL_CHOLESKY".
+  std::string sparse_backend;  ///< Sparse library, e.g. "SUITE_SPARSE".
+  std::string formulation;     ///< "collapsed" (production) or "per-epoch" (the test oracle).
   std::size_t epochs = 0;
-  std::size_t fixes_used = 0;          ///< Fixes inside the epochs' span (parameter blocks).
-  std::size_t fixes_outside = 0;       ///< Fixes before the first or after the last epoch: ignored.
-  std::size_t outliers = 0;            ///< Fixes flagged as outliers.
-  std::size_t rejected = 0;            ///< Fixes left out of the final solve.
-  std::size_t speed_residuals = 0;     ///< Module speed measurements used.
-  std::size_t course_residuals = 0;    ///< Module course measurements used.
-  bool self_calibrated = false;        ///< No prior speed model was given.
-  std::string initialiser;             ///< What the initialiser did ("closed form", or the fallback and why).
-  double init_m_mps_per_g = 0.0;       ///< The initialiser's speed model and bias.
+  std::size_t fixes_used = 0;        ///< Fixes inside the epochs' span (parameter blocks).
+  std::size_t fixes_outside = 0;     ///< Fixes before the first or after the last epoch: ignored.
+  std::size_t outliers = 0;          ///< Fixes flagged as outliers.
+  std::size_t rejected = 0;          ///< Fixes left out of the final solve.
+  std::size_t speed_residuals = 0;   ///< Module speed measurements used.
+  std::size_t course_residuals = 0;  ///< Module course measurements used.
+  bool self_calibrated = false;      ///< No prior speed model was given.
+  std::string initialiser;           ///< What the initialiser did ("closed form", or the fallback and why).
+  double init_m_mps_per_g = 0.0;     ///< The initialiser's speed model and bias.
   double init_c_mps = 0.0;
   double init_bias_rad = 0.0;
   // Wall-clock seconds per stage.
-  double time_prepare_s = 0.0;         ///< Input checks, collapsing the segments, initialisation.
-  double time_solve_s = 0.0;           ///< Ceres, all passes.
-  double time_uncertainty_s = 0.0;     ///< Marginal covariances of the fix blocks.
-  double time_recover_s = 0.0;         ///< Per-epoch positions and 1-σ.
+  double time_prepare_s = 0.0;      ///< Input checks, collapsing the segments, initialisation.
+  double time_solve_s = 0.0;        ///< Ceres, all passes.
+  double time_uncertainty_s = 0.0;  ///< Marginal covariances of the fix blocks.
+  double time_recover_s = 0.0;      ///< Per-epoch positions and 1-σ.
   double time_total_s = 0.0;
 
   /// One line: formulation, sizes, cost, iterations, termination, timings.
@@ -68,11 +68,11 @@ struct SmootherSummary {
 
 /// Everything a run returns.
 struct SmootherResult {
-  Track track;                   ///< method "smoother"; a point at every epoch boundary, sigma_m = 1-σ (DRMS).
-  SpeedModel speed_model;        ///< Estimated m, c (r2 NaN, n = epochs).
+  Track track;             ///< method "smoother"; a point at every epoch boundary, sigma_m = 1-σ (DRMS).
+  SpeedModel speed_model;  ///< Estimated m, c (r2 NaN, n = epochs).
   double m_sigma_mps_per_g = kNaN;
   double c_sigma_mps = kNaN;
-  std::vector<BiasSample> bias;  ///< Heading bias at every fix used.
+  std::vector<BiasSample> bias;    ///< Heading bias at every fix used.
   std::vector<FixResidual> fixes;  ///< One per input fix, in input order.
   SmootherSummary summary;
 };

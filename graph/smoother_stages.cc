@@ -1,12 +1,11 @@
 // Stages shared by both smoother formulations (graph/smoother_stages.h).
 #include "graph/smoother_stages.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
-
-#include <Eigen/Cholesky>
-#include <Eigen/LU>
 
 #include "core/error.h"
 
@@ -67,7 +66,8 @@ void CheckSmootherInput(const std::vector<Epoch>& epochs, const std::vector<Loca
       throw InputError(at + ": time or length is not finite and positive; rebuild the epochs");
     }
     if (!std::isfinite(e.vedba_g) || e.vedba_g < 0.0 || !std::isfinite(e.heading_rad)) {
-      throw InputError(at + ": VeDBA or heading is missing (NaN) or VeDBA is negative; drop such epochs (a sensor "
+      throw InputError(at +
+                       ": VeDBA or heading is missing (NaN) or VeDBA is negative; drop such epochs (a sensor "
                        "gap) before smoothing");
     }
     if (i > 0) {
@@ -97,10 +97,11 @@ void CheckSmootherInput(const std::vector<Epoch>& epochs, const std::vector<Loca
                        Num(fixes[i - 1].t_s) + " s); sort them and drop duplicates");
     }
   }
-  if (prior != nullptr && !(std::isfinite(prior->m_mps_per_g) && prior->m_mps_per_g > 0.0 &&
-                            std::isfinite(prior->c_mps))) {
-    throw InputError("smoother: the prior speed model has m = " + Num(prior->m_mps_per_g) + ", c = " +
-                     Num(prior->c_mps) + ": m must be > 0 and c finite; refit the training trial or self-calibrate "
+  if (prior != nullptr &&
+      !(std::isfinite(prior->m_mps_per_g) && prior->m_mps_per_g > 0.0 && std::isfinite(prior->c_mps))) {
+    throw InputError("smoother: the prior speed model has m = " + Num(prior->m_mps_per_g) +
+                     ", c = " + Num(prior->c_mps) +
+                     ": m must be > 0 and c finite; refit the training trial or self-calibrate "
                      "(no prior)");
   }
 }
@@ -129,9 +130,9 @@ Preparation Prepare(const std::vector<Epoch>& epochs, const std::vector<LocalFix
                      Num(t0) + " to " + Num(t1) + " s): check that GPS and sensors share one clock (Unix seconds)");
   }
   if (prep.self_calibrated && prep.used.size() < 2) {
-    throw InputError(
-        "smoother: self-calibration needs at least 2 fixes within the epochs (found " +
-        std::to_string(prep.used.size()) + "): give a prior speed model from a training trial, or more fixes");
+    throw InputError("smoother: self-calibration needs at least 2 fixes within the epochs (found " +
+                     std::to_string(prep.used.size()) +
+                     "): give a prior speed model from a training trial, or more fixes");
   }
   prep.reference = prior ? *prior : SpeedModel{options.default_m_mps_per_g, options.default_c_mps, kNaN, 0};
 
@@ -186,14 +187,14 @@ void AddObservations(const Preparation& prep, const std::vector<Epoch>& epochs, 
     const bool moving = e != static_cast<std::size_t>(-1) && !epochs[e].stationary;
     if (options.use_fix_speed && moving && std::isfinite(f.speed_mps) && f.speed_mps >= 0.0) {
       const double acc = std::isfinite(f.speed_acc_mps) ? f.speed_acc_mps : 0.0;
-      spec->speeds.push_back({prep.used[i], epochs[e].vedba_g, f.speed_mps,
-                              std::hypot(acc, options.fix_speed_sigma_floor_mps)});
+      spec->speeds.push_back(
+          {prep.used[i], epochs[e].vedba_g, f.speed_mps, std::hypot(acc, options.fix_speed_sigma_floor_mps)});
     }
     if (options.use_fix_course && moving && std::isfinite(f.course_rad) && std::isfinite(f.speed_mps) &&
         f.speed_mps >= options.fix_course_min_speed_mps) {
       const double acc = std::isfinite(f.course_acc_rad) ? f.course_acc_rad : 0.0;
-      spec->courses.push_back({prep.used[i], i, epochs[e].heading_rad, f.course_rad,
-                               std::hypot(acc, options.fix_course_sigma_floor_rad)});
+      spec->courses.push_back(
+          {prep.used[i], i, epochs[e].heading_rad, f.course_rad, std::hypot(acc, options.fix_course_sigma_floor_rad)});
     }
   }
   spec->bias_prior_mean_rad = options.bias_prior_mean_rad;
@@ -219,9 +220,8 @@ std::vector<double> EpochBoundaryTimes(const std::vector<Epoch>& epochs) {
 
 void RecoverPositions(const std::vector<Epoch>& epochs, const std::vector<double>& fix_times_s,
                       const ProblemState& state, const std::vector<OdometrySums>& segments,
-                      const WeightingModel& weighting, const SmootherOptions& options,
-                      const ChainMarginals* marginals, const std::vector<double>& times_s, int num_threads,
-                      std::vector<TrackPoint>* points) {
+                      const WeightingModel& weighting, const SmootherOptions& options, const ChainMarginals* marginals,
+                      const std::vector<double>& times_s, int num_threads, std::vector<TrackPoint>* points) {
   const std::size_t k = fix_times_s.size();
   const double m = state.m();
   const double c = state.c_mps;
@@ -406,9 +406,9 @@ void FillSolution(const Preparation& prep, const std::vector<LocalFix>& fixes, c
     fr.north_m = f.north_m - state.positions[2 * fix_nodes[k] + 1];
     fr.normalized = std::hypot(fr.east_m, fr.north_m) / fr.sigma_m;
     fr.rejected = rejected[k];
-    fr.weight = fr.rejected ? 0.0
-                            : RobustWeight(options.robust_loss, options.robust_scale_sigma,
-                                           fr.normalized * fr.normalized);
+    fr.weight = fr.rejected
+                    ? 0.0
+                    : RobustWeight(options.robust_loss, options.robust_scale_sigma, fr.normalized * fr.normalized);
     fr.innovation = innovations[k];
     fr.outlier = fr.innovation > options.outlier_threshold_sigma;
     if (fr.outlier) ++outliers;

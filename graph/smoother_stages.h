@@ -30,7 +30,7 @@ struct Preparation {
   std::vector<double> fix_times_s;
   std::size_t outside = 0;
   InitialGuess init;
-  SpeedModel reference;           ///< The prior, or the defaults when self-calibrating.
+  SpeedModel reference;  ///< The prior, or the defaults when self-calibrating.
   bool self_calibrated = false;
   double log_m_mean = 0.0, log_m_sigma = 1.0, c_mean = 0.0, c_sigma = 1.0;
 };
@@ -65,9 +65,8 @@ std::vector<double> EpochBoundaryTimes(const std::vector<Epoch>& epochs);
 /// state (one node and bias per fix). segments: the odometry between consecutive fixes at the final weighting.
 void RecoverPositions(const std::vector<Epoch>& epochs, const std::vector<double>& fix_times_s,
                       const ProblemState& state, const std::vector<OdometrySums>& segments,
-                      const WeightingModel& weighting, const SmootherOptions& options,
-                      const ChainMarginals* marginals, const std::vector<double>& times_s, int num_threads,
-                      std::vector<TrackPoint>* points);
+                      const WeightingModel& weighting, const SmootherOptions& options, const ChainMarginals* marginals,
+                      const std::vector<double>& times_s, int num_threads, std::vector<TrackPoint>* points);
 
 /// Fixes whose innovation exceeds options.outlier_threshold_sigma; none when that would be more than half of them
 /// (then the odometry, not the fixes, is what is wrong).

@@ -1,10 +1,10 @@
 // Every smoother residual: zero at the true state, and its automatic Jacobian against central differences.
 #include "graph/residuals.h"
 
+#include <gtest/gtest.h>
+
 #include <memory>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "graph/odometry.h"
 #include "graph/smoother_problem.h"
@@ -107,10 +107,10 @@ TEST(BiasWalkResidual, ZeroAtTrueStateAndJacobian) {
   double b0 = 0.4, b1 = 0.4;
   EXPECT_LT(ResidualNorm(BiasWalkResidual::Create(0.05), {&b0, &b1}), kZeroTolerance);
   double c1 = 0.55;
-  ExpectJacobiansAgree(BiasWalkResidual::Create(0.05),
-                       new ceres::NumericDiffCostFunction<BiasWalkResidual, ceres::CENTRAL, 1, 1, 1>(
-                           new BiasWalkResidual(0.05)),
-                       {&b0, &c1});
+  ExpectJacobiansAgree(
+      BiasWalkResidual::Create(0.05),
+      new ceres::NumericDiffCostFunction<BiasWalkResidual, ceres::CENTRAL, 1, 1, 1>(new BiasWalkResidual(0.05)),
+      {&b0, &c1});
 }
 
 TEST(ScalarPriorResidual, ZeroAtTrueStateWrapsAnglesAndJacobian) {
@@ -145,10 +145,10 @@ TEST(FixCourseResidual, ZeroAtTrueStateAcrossTheWrapAndJacobian) {
   double bias = 0.5;
   EXPECT_LT(ResidualNorm(FixCourseResidual::Create(6.1, WrapTwoPi(6.6), 0.3), {&bias}), 1e-12);
   double b2 = 0.9;
-  ExpectJacobiansAgree(FixCourseResidual::Create(6.1, 0.2, 0.3),
-                       new ceres::NumericDiffCostFunction<FixCourseResidual, ceres::CENTRAL, 1, 1>(
-                           new FixCourseResidual(6.1, 0.2, 0.3)),
-                       {&b2});
+  ExpectJacobiansAgree(
+      FixCourseResidual::Create(6.1, 0.2, 0.3),
+      new ceres::NumericDiffCostFunction<FixCourseResidual, ceres::CENTRAL, 1, 1>(new FixCourseResidual(6.1, 0.2, 0.3)),
+      {&b2});
 }
 
 // The collapsed sums: splitting an epoch at a fix keeps the totals (white noise in time), and the sums are the closed

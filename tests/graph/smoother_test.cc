@@ -3,12 +3,12 @@
 // Every trial is made in the test from a known path (tests/graph/synthetic.h), so the truth is known exactly.
 #include "graph/smoother.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "baselines/dcdr.h"
 #include "core/error.h"
@@ -229,8 +229,8 @@ TEST(Smoother, IdenticalForAnyThreadCount) {
     many.num_threads = threads;
     const SmootherResult rn = Smooth(trial.epochs, trial.fixes, many, nullptr);
     ASSERT_EQ(r1.track.points.size(), rn.track.points.size());
-    EXPECT_EQ(0, std::memcmp(r1.track.points.data(), rn.track.points.data(),
-                             r1.track.points.size() * sizeof(TrackPoint)))
+    EXPECT_EQ(0,
+              std::memcmp(r1.track.points.data(), rn.track.points.data(), r1.track.points.size() * sizeof(TrackPoint)))
         << threads << " threads";
     EXPECT_EQ(r1.speed_model.m_mps_per_g, rn.speed_model.m_mps_per_g);
     EXPECT_EQ(r1.speed_model.c_mps, rn.speed_model.c_mps);
@@ -294,8 +294,8 @@ TEST(Smoother, BeatsDcdrWithANoisyFix) {
   const double rms_dcdr = RmsInterpolated(Dcdr(trial.epochs, truth_model, trial.fixes, &dcdr_summary), trial);
   const SmootherResult selfcal = Smooth(trial.epochs, trial.fixes, SmootherOptions{}, nullptr);
   const double rms_selfcal = RmsInterpolated(selfcal.track, trial);
-  const double rms_prior = RmsInterpolated(Smooth(trial.epochs, trial.fixes, SmootherOptions{}, &truth_model).track,
-                                           trial);
+  const double rms_prior =
+      RmsInterpolated(Smooth(trial.epochs, trial.fixes, SmootherOptions{}, &truth_model).track, trial);
   std::printf("2D-RMS: DCDR %.2f m, smoother self-calibrated %.2f m, with prior %.2f m\n", rms_dcdr, rms_selfcal,
               rms_prior);
   EXPECT_TRUE(selfcal.fixes[10].outlier);
@@ -315,8 +315,8 @@ TEST(Smoother, NoWorseThanDcdrOnWhiteNoise) {
   const SpeedModel truth_model{so.m_mps_per_g, so.c_mps, kNaN, 0};
   DcdrSummary dcdr_summary;
   const double rms_dcdr = RmsInterpolated(Dcdr(trial.epochs, truth_model, trial.fixes, &dcdr_summary), trial);
-  const double rms_smoother = RmsInterpolated(Smooth(trial.epochs, trial.fixes, SmootherOptions{}, nullptr).track,
-                                              trial);
+  const double rms_smoother =
+      RmsInterpolated(Smooth(trial.epochs, trial.fixes, SmootherOptions{}, nullptr).track, trial);
   std::printf("2D-RMS, white noise only: DCDR %.2f m, smoother %.2f m\n", rms_dcdr, rms_smoother);
   EXPECT_LT(rms_smoother, kAllowedRatio * rms_dcdr);
 }
@@ -346,7 +346,8 @@ TEST(Smoother, SigmaIsSmallestAtFixesAndGrowsBetween) {
   const SmootherResult r = Smooth(trial.epochs, trial.fixes, SmootherOptions{}, nullptr);
   const auto at = [&](double t) {
     return std::lower_bound(r.track.points.begin(), r.track.points.end(), t,
-                            [](const TrackPoint& p, double x) { return p.t_s < x; })->sigma_m;
+                            [](const TrackPoint& p, double x) { return p.t_s < x; })
+        ->sigma_m;
   };
   const double s_fix = at(trial.fixes[1].t_s);
   const double s_mid = at(0.5 * (trial.fixes[1].t_s + trial.fixes[2].t_s));

@@ -36,29 +36,29 @@ class Rng {
 };
 
 struct SyntheticOptions {
-  std::size_t epochs = 1800;         ///< 2 s each: 1 hour.
+  std::size_t epochs = 1800;  ///< 2 s each: 1 hour.
   double dt_s = 2.0;
   double t0_s = 1.7e9;
   double m_mps_per_g = 5.0;
   double c_mps = 0.2;
-  double bias_rad = 0.3;             ///< Constant bias: true course = magnetic heading + bias.
-  double bias_jump_rad = 0.0;        ///< Added from jump_fraction of the trial on (a collar turning on the neck).
+  double bias_rad = 0.3;       ///< Constant bias: true course = magnetic heading + bias.
+  double bias_jump_rad = 0.0;  ///< Added from jump_fraction of the trial on (a collar turning on the neck).
   double jump_fraction = 0.5;
-  double speed_sigma_mps = 0.2;      ///< As SmootherOptions: along σ = speed_sigma + fraction·v, per epoch.
+  double speed_sigma_mps = 0.2;  ///< As SmootherOptions: along σ = speed_sigma + fraction·v, per epoch.
   double speed_sigma_fraction = 0.15;
   double heading_sigma_rad = 0.15;
   double stationary_probability = 0.002;  ///< Per epoch, chance to start a rest bout of ~30 epochs.
-  double fix_interval_s = 300.0;     ///< 12 per hour.
-  double fix_offset_s = 0.7;         ///< First fix this far into the trial (fix times fall inside epochs).
-  double h_acc_m = 3.0;              ///< Per-axis 1-σ of the fix noise, also reported as h_acc.
-  bool speed_and_course = false;     ///< Fill the fixes' module speed and course (noisy).
+  double fix_interval_s = 300.0;          ///< 12 per hour.
+  double fix_offset_s = 0.7;              ///< First fix this far into the trial (fix times fall inside epochs).
+  double h_acc_m = 3.0;                   ///< Per-axis 1-σ of the fix noise, also reported as h_acc.
+  bool speed_and_course = false;          ///< Fill the fixes' module speed and course (noisy).
   std::uint64_t seed = 1;
 };
 
 struct SyntheticTrial {
   std::vector<Epoch> epochs;
   std::vector<LocalFix> fixes;
-  std::vector<TrackPoint> truth;  ///< True position at every epoch boundary (epochs.size() + 1 points).
+  std::vector<TrackPoint> truth;      ///< True position at every epoch boundary (epochs.size() + 1 points).
   std::vector<double> true_bias_rad;  ///< Per epoch.
 };
 
@@ -117,7 +117,8 @@ inline SyntheticTrial MakeTrial(const SyntheticOptions& o) {
     const double f = (t - trial.truth[i].t_s) / o.dt_s;
     LocalFix fix;
     fix.t_s = t;
-    fix.east_m = trial.truth[i].east_m + f * (trial.truth[i + 1].east_m - trial.truth[i].east_m) + o.h_acc_m * rng.Normal();
+    fix.east_m =
+        trial.truth[i].east_m + f * (trial.truth[i + 1].east_m - trial.truth[i].east_m) + o.h_acc_m * rng.Normal();
     fix.north_m =
         trial.truth[i].north_m + f * (trial.truth[i + 1].north_m - trial.truth[i].north_m) + o.h_acc_m * rng.Normal();
     fix.h_acc_m = o.h_acc_m;

@@ -1,0 +1,208 @@
+// The collapsed least-squares problem on a tiny trial against an independent dense solve: the test writes the
+// residuals again in plain Eigen, differentiates them by central differences and runs Gauss-Newton on the dense
+// normal equations. Also the selected inversion of the information matrix against a dense inverse.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <vector>
+
+#include "graph/chain_marginals.h"
+#include "graph/smoother_problem.h"
+#include "graph/smoother_stages.h"
+#include "synthetic.h"
+
+namespace reckon {
+namespace {
+
+// Both solvers converge to machine-level gradients; states agree far below these.
+constexpr double kStateTolerance = 1e-6;
+constexpr double kInformationTolerance = 1e-5;  // Relative, central differences of the residuals.
+constexpr double kCovarianceTolerance = 1e-9;   // Relative, exact algebra in double.
+
+// The unknowns in one vector: positions (2 per node), biases, log m, c.
+Eigen::VectorXd Pack(const ProblemState& s) {
+  Eigen::VectorXd x(s.positions.size() + s.bias.size() + 2);
+  std::size_t i = 0;
+  for (double v : s.positions) x(i++) = v;
+  for (double v : s.bias) x(i++) = v;
+  x(i++) = s.log_m;
+  x(i++) = s.c_mps;
+  return x;
+}
+
+// The residual vector written from the spec's definition (docs/smoother.md), independently of graph/residuals.h.
+Eigen::VectorXd Residuals(const ProblemSpec& spec, const Eigen::VectorXd& x) {
+  const std::size_t nb = 2 * spec.num_nodes;
+  const double log_m = x(nb + spec.num_biases), c = x(nb + spec.num_biases + 1);
+  std::vector<double> r;
+  for (const OdometryLink& l : spec.links) {
+    const Eigen::Vector2d d = x.segment<2>(2 * l.to) - x.segment<2>(2 * l.from);
+    const double b = x(nb + l.bias);
+    // Rotate the observed move back by the bias (counter-clockwise by b in east/north).
+    const Eigen::Vector2d back(std::cos(b) * d.x() - std::sin(b) * d.y(), std::sin(b) * d.x() + std::cos(b) * d.y());
+    const Eigen::Vector2d e = l.whitening * (back - (std::exp(log_m) * l.sums.a + c * l.sums.b));
+    r.push_back(e.x());
+    r.push_back(e.y());
+  }
+  for (const FixObservation& f : spec.fixes) {
+    r.push_back((x(2 * f.node) - f.east_m) / f.sigma_m);
+    r.push_back((x(2 * f.node + 1) - f.north_m) / f.sigma_m);
+  }
+  for (const BiasWalk& w : spec.walks) r.push_back((x(nb + w.to) - x(nb + w.from)) / w.sigma_rad);
+  r.push_back(WrapPi(x(nb) - spec.bias_prior_mean_rad) / spec.bias_prior_sigma_rad);
+  r.push_back((log_m - spec.log_m_mean) / spec.log_m_sigma);
+  r.push_back((c - spec.c_mean_mps) / spec.c_sigma_mps);
+  return Eigen::Map<Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size()));
+}
+
+Eigen::MatrixXd NumericJacobian(const ProblemSpec& spec, const Eigen::VectorXd& x) {
+  const Eigen::VectorXd r0 = Residuals(spec, x);
+  Eigen::MatrixXd j(r0.size(), x.size());
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    const double h = 1e-6 * (1.0 + std::abs(x(i)));
+    Eigen::VectorXd xp = x, xm = x;
+    xp(i) += h;
+    xm(i) -= h;
+    j.col(i) = (Residuals(spec, xp) - Residuals(spec, xm)) / (2.0 * h);
+  }
+  return j;
+}
+
+struct TinyProblem {
+  ProblemSpec spec;
+  ProblemState state;
+};
+
+// Four fixes over 10 minutes, built with the smoother's own stages, plain least squares (no robust loss, no module
+// speed or course), so that the normal equations are exactly Gauss-Newton's.
+TinyProblem MakeTiny() {
+  testing::SyntheticOptions so;
+  so.epochs = 300;
+  so.fix_interval_s = 170.0;
+  so.seed = 3;
+  const testing::SyntheticTrial trial = testing::MakeTrial(so);
+  SmootherOptions options;
+  options.robust_loss = RobustLoss::kNone;
+  const Preparation prep = Prepare(trial.epochs, trial.fixes, options, nullptr, 1);
+  const std::size_t k = prep.used.size();
+  TinyProblem t;
+  const WeightingModel w{prep.init.m_mps_per_g, prep.init.c_mps};
+  const std::vector<OdometrySums> segs = CollapseSegments(trial.epochs, prep.fix_times_s, w, options, 1);
+  t.spec.num_nodes = k;
+  for (std::size_t s = 0; s + 1 < k; ++s) t.spec.links.push_back({s, s + 1, s, segs[s], WhiteningOf(segs[s].q)});
+  std::vector<std::size_t> nodes(k);
+  for (std::size_t i = 0; i < k; ++i) nodes[i] = i;
+  AddObservations(prep, trial.epochs, trial.fixes, options, nodes, std::vector<bool>(k, false), &t.spec);
+  for (std::size_t i = 0; i < k; ++i) {
+    t.state.positions.push_back(trial.fixes[prep.used[i]].east_m);
+    t.state.positions.push_back(trial.fixes[prep.used[i]].north_m);
+  }
+  t.state.bias.assign(k, prep.init.bias_rad);
+  t.state.log_m = std::log(prep.init.m_mps_per_g);
+  t.state.c_mps = prep.init.c_mps;
+  return t;
+}
+
+TEST(Problem, CeresSolutionMatchesDenseGaussNewton) {
+  TinyProblem t = MakeTiny();
+  ASSERT_EQ(t.spec.num_nodes, 4u);
+  ASSERT_TRUE(t.spec.speeds.empty());
+  Eigen::VectorXd x = Pack(t.state);
+  for (int it = 0; it < 50; ++it) {
+    const Eigen::MatrixXd j = NumericJacobian(t.spec, x);
+    const Eigen::VectorXd r = Residuals(t.spec, x);
+    const Eigen::VectorXd step = (j.transpose() * j).ldlt().solve(-j.transpose() * r);
+    x += step;
+    if (step.norm() < 1e-12) break;
+  }
+  ProblemState solved = t.state;
+  SmootherOptions options;
+  const ceres::Solver::Summary summary = SolveProblem(t.spec, &solved, options);
+  EXPECT_EQ(summary.termination_type, ceres::CONVERGENCE);
+  EXPECT_EQ(summary.linear_solver_type_used, ceres::SPARSE_NORMAL_CHOLESKY);
+  const Eigen::VectorXd y = Pack(solved);
+  for (Eigen::Index i = 0; i < x.size(); ++i) EXPECT_NEAR(y(i), x(i), kStateTolerance * (1.0 + std::abs(x(i))));
+  // Same cost (Ceres reports ½·Σr²).
+  EXPECT_NEAR(summary.final_cost, 0.5 * Residuals(t.spec, x).squaredNorm(), 1e-9 * (1.0 + summary.final_cost));
+}
+
+TEST(Problem, InformationMatrixAndChainMarginalsMatchDenseInverse) {
+  TinyProblem t = MakeTiny();
+  SmootherOptions options;
+  SolveProblem(t.spec, &t.state, options);
+  const Eigen::MatrixXd j = NumericJacobian(t.spec, Pack(t.state));
+  const Eigen::MatrixXd h_dense = j.transpose() * j;
+  const Eigen::MatrixXd h = Eigen::MatrixXd(InformationMatrix(t.spec, t.state));
+  ASSERT_EQ(h.rows(), h_dense.rows());
+  EXPECT_LT((h - h_dense).norm(), kInformationTolerance * h_dense.norm());
+
+  const std::size_t n = t.spec.num_nodes;
+  ChainMarginals m;
+  ASSERT_TRUE(ComputeChainMarginals(InformationMatrix(t.spec, t.state), n, &m));
+  const Eigen::MatrixXd cov = h.inverse();
+  const auto idx = [n](std::size_t node, int slot) { return slot < 2 ? 2 * node + slot : 2 * n + node; };
+  const double scale = cov.norm();
+  for (std::size_t a = 0; a < n; ++a) {
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(m.node[a](r, c), cov(idx(a, r), idx(a, c)), kCovarianceTolerance * scale);
+        if (a + 1 < n) {
+          EXPECT_NEAR(m.next[a](r, c), cov(idx(a, r), idx(a + 1, c)), kCovarianceTolerance * scale);
+        }
+      }
+      for (int g = 0; g < 2; ++g) {
+        EXPECT_NEAR(m.global[a](r, g), cov(idx(a, r), 3 * n + g), kCovarianceTolerance * scale);
+      }
+    }
+  }
+  for (int r = 0; r < 2; ++r) {
+    for (int c = 0; c < 2; ++c) {
+      EXPECT_NEAR(m.speed_model(r, c), cov(3 * n + r, 3 * n + c), kCovarianceTolerance * scale);
+    }
+  }
+}
+
+TEST(ChainMarginals, RandomChainWithBorderAgainstDenseInverse) {
+  // A random symmetric positive definite block-tridiagonal matrix (3×3 blocks) with a 2-column border.
+  testing::Rng rng(5);
+  const std::size_t n = 9;
+  const int dim = static_cast<int>(3 * n + 2);
+  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(4 * dim, dim);
+  int row = 0;
+  // Each "residual" touches two neighbouring blocks and the border, like a segment.
+  const auto col = [n](std::size_t b, int s) { return static_cast<int>(s < 2 ? 2 * b + s : 2 * n + b); };
+  for (std::size_t b = 0; b < n; ++b) {
+    for (int rep = 0; rep < 3; ++rep, ++row) {
+      for (int s = 0; s < 3; ++s) {
+        j(row, col(b, s)) = rng.Normal();
+        if (b + 1 < n) j(row, col(b + 1, s)) = rng.Normal();
+      }
+      j(row, 3 * n) = rng.Normal();
+      j(row, 3 * n + 1) = rng.Normal();
+    }
+  }
+  for (int i = 0; i < dim; ++i, ++row) j(row, i) = 0.1;  // Keeps it definite.
+  const Eigen::MatrixXd h = j.topRows(row).transpose() * j.topRows(row);
+  ChainMarginals m;
+  ASSERT_TRUE(ComputeChainMarginals(h.sparseView(), n, &m));
+  const Eigen::MatrixXd cov = h.inverse();
+  const double scale = cov.norm();
+  for (std::size_t b = 0; b < n; ++b) {
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(m.node[b](r, c), cov(col(b, r), col(b, c)), kCovarianceTolerance * scale);
+        if (b + 1 < n) {
+          EXPECT_NEAR(m.next[b](r, c), cov(col(b, r), col(b + 1, c)), kCovarianceTolerance * scale);
+        }
+      }
+    }
+  }
+  // An entry two blocks away breaks the chain: refused, not silently wrong.
+  Eigen::MatrixXd bad = h;
+  bad(col(0, 0), col(2, 0)) = bad(col(2, 0), col(0, 0)) = 0.5;
+  EXPECT_FALSE(ComputeChainMarginals(bad.sparseView(), n, &m));
+}
+
+}  // namespace
+}  // namespace reckon
