@@ -175,7 +175,12 @@ void Dog::Step(double dt_s, const Walker& walker, bool home, Rng* rng) {
   }
 
   // Speed: the gait's preferred speed with a slow fluctuation, approached at limited acceleration.
-  speed_dev_ = OuStep(speed_dev_, dt_s, kSpeedTau_s, 1.0, rng);
+  if (dt_s != cached_dt_s_) {  // exact OU coefficients, recomputed only when the step changes
+    cached_dt_s_ = dt_s;
+    speed_a_ = std::exp(-dt_s / kSpeedTau_s);
+    turn_a_ = std::exp(-dt_s / kTurnNoiseTau_s);
+  }
+  speed_dev_ = speed_a_ * speed_dev_ + std::sqrt(1.0 - speed_a_ * speed_a_) * rng->Normal();
   double target = 0.0;
   switch (state_.gait) {
     case Gait::kRest: target = 0.0; break;
@@ -190,7 +195,7 @@ void Dog::Step(double dt_s, const Walker& walker, bool home, Rng* rng) {
 
   // Course: steer towards the goal plus a smooth (OU) turning-rate noise.
   const int gi = static_cast<int>(state_.gait);
-  turn_noise_ = OuStep(turn_noise_, dt_s, kTurnNoiseTau_s, kTurnNoise_radps[gi], rng);
+  turn_noise_ = turn_a_ * turn_noise_ + kTurnNoise_radps[gi] * std::sqrt(1.0 - turn_a_ * turn_a_) * rng->Normal();
   const double bearing = std::atan2(goal_e_ - state_.east_m, goal_n_ - state_.north_m);
   double omega = kSteer_ps[gi] * WrapPi(bearing - state_.course_rad) + turn_noise_;
   const double omega_max = std::min(3.0, kMaxLateral_mps2 / std::max(v, 0.5));

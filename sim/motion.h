@@ -69,6 +69,7 @@ class Dog {
   double speed_dev_ = 0.0;   // OU deviation from the gait's preferred speed, in SDs
   double burst_mps_ = 0.0;   // target speed of the current gallop burst
   double turn_noise_ = 0.0;  // OU turning-rate noise, rad/s
+  double cached_dt_s_ = -1.0, speed_a_ = 0.0, turn_a_ = 0.0;
 };
 
 }  // namespace reckon::sim
