@@ -66,7 +66,7 @@ void RunSimulate(SimulateArgs args) {
 
   sim::Summary summary;
   if (args.study) {
-    Progress progress("simulate", static_cast<std::size_t>(sim::CountStudyDeployments(o)));
+    Progress progress("simulate", sim::PlanStudy(o).size());
     summary = sim::SimulateStudy(o, args.out, [&](const sim::DeploymentSummary& d) { progress.Advance(d.id); });
     progress.Finish();
   } else {

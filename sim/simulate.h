@@ -101,7 +101,15 @@ Summary SimulateOne(const SimulationOptions& options, const std::string& out_dir
 /// Throws InputError when options are invalid or files cannot be written.
 Summary SimulateStudy(const SimulationOptions& options, const std::string& out_dir,
                       const std::function<void(const DeploymentSummary&)>& on_deployment = {});
-/// The number of deployments SimulateStudy will write (for a progress display).
-int CountStudyDeployments(const SimulationOptions& options);
+/// One deployment of a study's plan.
+struct PlannedDeployment {
+  Individual individual;
+  std::string trial;         ///< "t1", "t2", ... or "long".
+  double start_s = 0.0;      ///< Unix seconds.
+  double duration_s = 0.0;   ///< Trial length (long deployments: options.long_days days).
+};
+/// The deployments SimulateStudy writes, in its order: individuals "d01".. with min..max trials each on successive
+/// days (or one long deployment each), trial lengths uniform in [min_trial_min, max_trial_min] minutes.
+std::vector<PlannedDeployment> PlanStudy(const SimulationOptions& options);
 
 }  // namespace reckon::sim

@@ -81,18 +81,30 @@ Summary SimulateOne(const SimulationOptions& options, const std::string& out_dir
   return summary;
 }
 
-int TrialsOf(const SimulationOptions& options, Rng* rng) {
-  const int span = options.max_trials - options.min_trials + 1;
-  return options.long_days > 0.0 ? 1 : options.min_trials + static_cast<int>(rng->Next() % span);
-}
-
-int CountStudyDeployments(const SimulationOptions& options) {
-  int n = 0;
+std::vector<PlannedDeployment> PlanStudy(const SimulationOptions& options) {
+  std::vector<PlannedDeployment> plan;
   for (int i = 0; i < options.individuals; ++i) {
-    Rng rng(MixSeed(options.seed, "schedule/" + IndividualId(i)));
-    n += TrialsOf(options, &rng);
+    const Individual ind = DrawIndividual(IndividualId(i), options.seed);
+    Rng rng(MixSeed(options.seed, "schedule/" + ind.id));
+    const int span = options.max_trials - options.min_trials + 1;
+    const int trials = options.long_days > 0.0 ? 1 : options.min_trials + static_cast<int>(rng.Next() % span);
+    for (int k = 0; k < trials; ++k) {
+      PlannedDeployment p;
+      p.individual = ind;
+      if (options.long_days > 0.0) {
+        p.trial = "long";
+        p.start_s = options.start_unix_s;
+        p.duration_s = options.long_days * kDay_s;
+      } else {
+        // Trials on different days, each individual at its own hour of the morning.
+        p.trial = "t" + std::to_string(k + 1);
+        p.start_s = options.start_unix_s + k * kDay_s + i * 900.0;
+        p.duration_s = TrialLength_s(options, &rng);
+      }
+      plan.push_back(std::move(p));
+    }
   }
-  return n;
+  return plan;
 }
 
 Summary SimulateStudy(const SimulationOptions& options, const std::string& out_dir,
@@ -106,28 +118,19 @@ Summary SimulateStudy(const SimulationOptions& options, const std::string& out_d
   manifest << "# Study manifest (docs/formats.md, \"Study manifest\"), written by reckon simulate, seed "
            << options.seed << ".\n";
   manifest << "name = \"simulated\"\n";
-  for (int i = 0; i < options.individuals; ++i) {
-    const Individual ind = DrawIndividual(IndividualId(i), options.seed);
-    Rng rng(MixSeed(options.seed, "schedule/" + ind.id));
-    const int trials = TrialsOf(options, &rng);
-    for (int k = 0; k < trials; ++k) {
-      const std::string trial = options.long_days > 0.0 ? "long" : "t" + std::to_string(k + 1);
-      const std::string rel = ind.id + "/" + trial;
-      const std::string dir = out_dir + "/" + rel;
-      MakeDirs(dir);
-      if (options.long_days > 0.0) {
-        summary.deployments.push_back(
-            SimulateLongDeployment(options, ind, trial, dir, options.long_days <= 7.0));
-      } else {
-        // Trials on different days, each individual at its own hour of the morning.
-        const double start = options.start_unix_s + k * kDay_s + i * 900.0;
-        const SimulatedTrial t = SimulateTrial(options, ind, trial, start, TrialLength_s(options, &rng));
-        summary.deployments.push_back(WriteTrial(t, dir));
-      }
-      if (on_deployment) on_deployment(summary.deployments.back());
-      manifest << "\n[[deployment]]\nindividual = \"" << ind.id << "\"\ntrial = \"" << trial << "\"\npath = \""
-               << rel << "/deployment.toml\"\n";
+  for (const PlannedDeployment& p : PlanStudy(options)) {
+    const std::string rel = p.individual.id + "/" + p.trial;
+    const std::string dir = out_dir + "/" + rel;
+    MakeDirs(dir);
+    if (options.long_days > 0.0) {
+      summary.deployments.push_back(SimulateLongDeployment(options, p.individual, p.trial, dir, options.long_days <= 7.0));
+    } else {
+      const SimulatedTrial t = SimulateTrial(options, p.individual, p.trial, p.start_s, p.duration_s);
+      summary.deployments.push_back(WriteTrial(t, dir));
     }
+    if (on_deployment) on_deployment(summary.deployments.back());
+    manifest << "\n[[deployment]]\nindividual = \"" << p.individual.id << "\"\ntrial = \"" << p.trial
+             << "\"\npath = \"" << rel << "/deployment.toml\"\n";
   }
   summary.manifest_path = out_dir + "/study.toml";
   WriteFileAtomically(summary.manifest_path, manifest.str());
