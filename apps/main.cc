@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   reckon::app::RegisterEpochs(app);
   reckon::app::RegisterRun(app);
   reckon::app::RegisterCompare(app);
+  reckon::app::RegisterSimulate(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
