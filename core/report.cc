@@ -290,6 +290,10 @@ std::string MethodLabel(const std::string& method) {
   if (method == "dr") return "DR";
   if (method == "dcdr") return "DCDR";
   if (method == "smoother") return "Smoother";
+  if (method == "smoother_selfcal") return "Smoother self-cal.";
+  if (method == "gps_outliers") return "GPS +outliers";
+  if (method == "dcdr_outliers") return "DCDR +outliers";
+  if (method == "smoother_outliers") return "Smoother +outliers";
   return method;
 }
 
@@ -458,7 +462,7 @@ std::string SweepCsv(const std::vector<MethodRateResult>& results, const Battery
 std::string SweepText(const std::vector<MethodRateResult>& results, const BatteryModel& battery) {
   std::ostringstream os;
   char line[256];
-  std::snprintf(line, sizeof(line), "%-10s %8s %28s %8s %12s\n", "method", "fixes/h", "2D-RMS m: median [p25, p75]",
+  std::snprintf(line, sizeof(line), "%-18s %8s %28s %8s %12s\n", "method", "fixes/h", "2D-RMS m: median [p25, p75]",
                 "D_p", "battery");
   os << line;
   for (const MethodRateResult& r : results) {
@@ -472,7 +476,7 @@ std::string SweepText(const std::vector<MethodRateResult>& results, const Batter
     } else {
       std::snprintf(life, sizeof(life), "%.1f days", days);
     }
-    std::snprintf(line, sizeof(line), "%-10s %8s %9.2f [%8.2f, %8.2f] %8.3f %12s\n", MethodLabel(r.method).c_str(),
+    std::snprintf(line, sizeof(line), "%-18s %8s %9.2f [%8.2f, %8.2f] %8.3f %12s\n", MethodLabel(r.method).c_str(),
                   RateKey(r.fixes_per_hour).c_str(), rms.median, rms.p25, rms.p75, Percentile(c.dp, 50.0), life);
     os << line;
   }

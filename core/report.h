@@ -46,7 +46,7 @@ enum class Reference {
 std::string RateKey(double fixes_per_hour);
 
 /// Display name of a method in tables and figures ("gps" → "GPS", "dr" → "DR", "dcdr" → "DCDR", "smoother" →
-/// "Smoother"; others as given).
+/// "Smoother", "smoother_selfcal" → "Smoother self-cal.", "*_outliers" → "… +outliers"; others as given).
 std::string MethodLabel(const std::string& method);
 
 struct Table1Options {
