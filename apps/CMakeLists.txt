@@ -1,3 +1,7 @@
+# The subcommands form a library (reckon_app) so that benchmarks can drive them in-process; the executable is main().
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-add_executable(reckon ${app_srcs})
-target_link_libraries(reckon PRIVATE reckon_graph reckon_baselines reckon_sim reckon_core CLI11::CLI11)
+list(REMOVE_ITEM app_srcs ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
+add_library(reckon_app STATIC ${app_srcs})
+target_link_libraries(reckon_app PUBLIC reckon_graph reckon_baselines reckon_sim reckon_core CLI11::CLI11)
+add_executable(reckon main.cc)
+target_link_libraries(reckon PRIVATE reckon_app)

@@ -4,6 +4,6 @@ file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 foreach(src ${bench_srcs})
   get_filename_component(name ${src} NAME_WE)
   add_executable(bench_${name} ${src})
-  target_link_libraries(bench_${name} PRIVATE reckon_graph reckon_baselines reckon_sim reckon_core
+  target_link_libraries(bench_${name} PRIVATE reckon_app reckon_graph reckon_baselines reckon_sim reckon_core
                         benchmark::benchmark)
 endforeach()
