@@ -14,11 +14,12 @@ constexpr double kG = kStandardGravity_mps2;
 
 // Head yaw relative to the direction of travel (looking around, sniffing), SD per gait (rest, walk, trot, gallop).
 constexpr double kYawSd_rad[kGaits] = {35 * kDeg, 15 * kDeg, 6 * kDeg, 4 * kDeg};
-constexpr double kYawTau_s = 4.0;
+// Time scales per gait: a resting dog lies still and lifts or turns its head now and then; a walking one looks about.
+constexpr double kYawTau_s[kGaits] = {60.0, 4.0, 4.0, 4.0};
 // Neck pitch: offset from the individual's walking neck angle, and its spread (head down sniffing, head up).
 constexpr double kPitchOffset_rad[kGaits] = {-5 * kDeg, 0.0, -8 * kDeg, -15 * kDeg};
 constexpr double kPitchSd_rad[kGaits] = {20 * kDeg, 12 * kDeg, 5 * kDeg, 4 * kDeg};
-constexpr double kPitchTau_s = 5.0;
+constexpr double kPitchTau_s[kGaits] = {60.0, 5.0, 5.0, 5.0};
 constexpr double kGaitSmoothTau_s = 1.0;  // the head settles into a new gait's posture over about a second
 constexpr double kRollTau_s = 600.0;      // the collar creeps round the neck over minutes
 // Step-to-step amplitude variation (terrain, effort) and collar slop level variation.
@@ -64,16 +65,18 @@ Collar::Collar(const Individual& individual, double dt_s, Rng* rng) : ind_(indiv
   // (the housing hangs under the neck); a rotation round the neck carries that tilt sideways.
   // Ry(θ) with θ > 0 lifts the x axis (north-east-down axes: x → (cos θ, 0, −sin θ)), i.e. nose up.
   mount_ = Ry(individual.neck_taper_rad) * Rz(individual.mount_yaw_rad);
-  head_yaw_ = Ou(dt_s, kYawTau_s, 1.0);
-  pitch_dev_ = Ou(dt_s, kPitchTau_s, 1.0);
+  for (int g = 0; g < kGaits; ++g) {
+    yaw_a_[g] = std::exp(-dt_s / kYawTau_s[g]);
+    pitch_a_[g] = std::exp(-dt_s / kPitchTau_s[g]);
+  }
   roll_ = Ou(dt_s, kRollTau_s, individual.collar_roll_sd_rad);
   terrain_ = Ou(dt_s, kTerrainTau_s, kTerrainSd);
   slop_level_ = Ou(dt_s, kSlopLevelTau_s, kSlopLevelSd);
   slop_x_ = Ou(dt_s, kSlopTau_s, 1.0);
   slop_y_ = Ou(dt_s, kSlopTau_s, 1.0);
   slop_z_ = Ou(dt_s, kSlopTau_s, 1.0);
-  head_yaw_.Start(1.0, rng);
-  pitch_dev_.Start(1.0, rng);
+  yaw_x_ = rng->Normal();
+  pitch_x_ = rng->Normal();
   roll_.Start(individual.collar_roll_sd_rad, rng);
   terrain_.Start(kTerrainSd, rng);
   slop_level_.Start(kSlopLevelSd, rng);
@@ -89,8 +92,8 @@ Eigen::Matrix3d Collar::Attitude(double yaw, double pitch, double roll) const {
 
 void Collar::StepSlow(const MotionSample& m, Rng* rng) {
   const int g = static_cast<int>(m.gait);
-  head_yaw_.Step(rng);
-  pitch_dev_.Step(rng);
+  yaw_x_ = yaw_a_[g] * yaw_x_ + std::sqrt(1.0 - yaw_a_[g] * yaw_a_[g]) * rng->Normal();
+  pitch_x_ = pitch_a_[g] * pitch_x_ + std::sqrt(1.0 - pitch_a_[g] * pitch_a_[g]) * rng->Normal();
   roll_.Step(rng);
   terrain_.Step(rng);
   slop_level_.Step(rng);
@@ -131,8 +134,8 @@ void Collar::Step(const MotionSample& m, Rng* rng) {
   (void)prev;
   const double ph = phase_rad_, nph = n * phase_rad_;
 
-  const double yaw = m.course_rad + yaw_sd_ * head_yaw_.value() + kYawOsc_rad[g] * std::sin(ph + 1.0);
-  const double pitch = pitch_base_ + pitch_sd_ * pitch_dev_.value() + kPitchOsc_rad[g] * std::cos(nph);
+  const double yaw = m.course_rad + yaw_sd_ * yaw_x_ + kYawOsc_rad[g] * std::sin(ph + 1.0);
+  const double pitch = pitch_base_ + pitch_sd_ * pitch_x_ + kPitchOsc_rad[g] * std::cos(nph);
   const double roll = roll_.value() + turn_rad_ + kRollOsc_rad[g] * std::sin(ph);
   world_from_collar_ = Attitude(yaw, pitch, roll);
 
@@ -170,8 +173,8 @@ EpochValues Collar::StepEpoch(const MotionSample& m, Rng* rng) {
   int n = 2;
   const double av = VerticalAmplitude_mps2(m, &stride_hz, &n);
   EpochValues e;
-  const double yaw = m.course_rad + yaw_sd_ * head_yaw_.value();
-  const double pitch = pitch_base_ + pitch_sd_ * pitch_dev_.value();
+  const double yaw = m.course_rad + yaw_sd_ * yaw_x_;
+  const double pitch = pitch_base_ + pitch_sd_ * pitch_x_;
   const double roll = roll_.value() + turn_rad_;
   e.world_from_collar = Attitude(yaw, pitch, roll);
   // Mean over the window: gravity through the mean attitude (the wobble averages out) plus the mean manoeuvre.

@@ -49,7 +49,9 @@ class Collar {
   double dt_s_;
   Eigen::Matrix3d mount_;  // Ry(taper)·Rz(mount yaw): collar x relative to the neck axis
   // Slow states (unit-variance OU processes, scaled per gait) and their smoothed per-gait targets.
-  Ou head_yaw_, pitch_dev_, roll_, terrain_, slop_level_;
+  double yaw_x_ = 0.0, pitch_x_ = 0.0;                 // unit-variance head yaw and pitch deviations
+  double yaw_a_[kGaits] = {}, pitch_a_[kGaits] = {};   // their exact OU coefficients per gait
+  Ou roll_, terrain_, slop_level_;
   double yaw_sd_ = 0.3, pitch_base_ = 0.4, pitch_sd_ = 0.2, smooth_a_ = 0.0;
   double turn_rad_ = 0.0;
   // Stride.

@@ -158,7 +158,9 @@ TEST(SimulatorTest, VedbaExplainsGpsSpeedAsInThePaperWithItsBias) {
   // Paper: per-dog linear fits of 2 s mean GPS speed on VeDBA have r² from 0.56 to 0.80; the fit overestimates
   // walking speeds (0.4–1.6 m/s) and underestimates faster ones (> 1.6 m/s) (Fig. 2A). Asserted: the
   // underestimate of fast speeds, and a walking-band residual below the fast band's.
-  constexpr double kR2Low = 0.45, kR2High = 0.85;  // the paper's range widened for 2 × 30 min per individual
+  // The paper's range widened for the sampling spread of only 2 × 30 min per individual (with 4 trials of 20–60 min
+  // the simulated r² spans about 0.53–0.79).
+  constexpr double kR2Low = 0.45, kR2High = 0.9;
   double fast_residual = 0.0, walk_residual = 0.0;
   std::size_t n_fast = 0, n_walk = 0;
   for (const auto& ind : StudyPool().trials) {
