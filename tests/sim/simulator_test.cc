@@ -231,6 +231,58 @@ TEST(SimulatorTest, FieldStrengthInclinationAndHeadingAfterCalibration) {
   EXPECT_LT(Median(heading_err), kMedianTrotHeadingError_rad);
 }
 
+TEST(SimulatorTest, CollarTurnShiftsTheHeadingAsTheNecksTaperPredicts) {
+  // A collar turned by ρ round a neck that tapers by α swings the board's x axis sideways. Oracle (geometry of
+  // the model, independent of the code path): x = Ry(θ)·Rx(ρ)·Ry(α)·e_x in level axes, heading offset
+  // atan2(sin α sin ρ, cos θ cos α − sin θ sin α cos ρ), evaluated for ρ = 0 → 30° at the walking neck pitch θ.
+  // Everything before the turn must be byte-identical: the turn changes nothing else.
+  constexpr double kTurnDeg = 30.0;
+  // The oracle assumes the collar starts at ρ = 0, so the slow roll round the neck is switched off here; what is
+  // left is the gaits' pitch offsets (trot −8°, gallop −15°) and the stride wobble.
+  constexpr double kShiftTolerance_deg = 1.5;
+  SimulationOptions plain, turned;
+  turned.collar_turn_deg = kTurnDeg;
+  double predicted = 0.0, measured = 0.0;
+  const int kDogs = 4;
+  for (int i = 0; i < kDogs; ++i) {
+    Individual ind = DrawIndividual("d0" + std::to_string(i + 1), plain.seed);
+    ind.collar_roll_sd_rad = 0.0;
+    const SimulatedTrial a = SimulateTrial(plain, ind, "t1", plain.start_unix_s, 1200.0);
+    const SimulatedTrial b = SimulateTrial(turned, ind, "t1", plain.start_unix_s, 1200.0);
+    const std::size_t half = a.accel_g.size() / 2;
+    for (std::size_t q = 0; q < half; ++q) {
+      ASSERT_EQ(a.accel_g.x[q], b.accel_g.x[q]) << "sample " << q << " before the turn";
+    }
+    const MagCalibration cal = FitEllipsoid(a.mag_cal, MagCalOptions(), "mag_cal");
+    std::vector<double> shift;
+    for (std::size_t j = a.mag.size() / 30 / 2 + 1; j + 1 < a.mag.size() / 30; ++j) {
+      if (a.truth[2 * j].gait == Gait::kRest) continue;
+      double h[2] = {0, 0};
+      const SimulatedTrial* runs[2] = {&a, &b};
+      for (int r = 0; r < 2; ++r) {
+        const SimulatedTrial& t = *runs[r];
+        Eigen::Vector3d field = Eigen::Vector3d::Zero(), acc = Eigen::Vector3d::Zero();
+        for (std::size_t q = j * 30; q < (j + 1) * 30; ++q) {
+          const Eigen::Vector3d c = cal.Apply(Eigen::Vector3d(t.mag.x[q], t.mag.y[q], t.mag.z[q]));
+          field += MagSensorToCollar(c.x(), c.y(), c.z());
+        }
+        for (std::size_t q = j * 100; q < (j + 1) * 100; ++q) {
+          acc += AccelSensorToCollar(t.accel_g.x[q], t.accel_g.y[q], t.accel_g.z[q]);
+        }
+        h[r] = TiltCompensatedHeading(acc, field);
+      }
+      shift.push_back(WrapPi(h[1] - h[0]) * 180.0 / kPi);
+    }
+    ASSERT_GT(shift.size(), 50u);
+    const double al = ind.neck_taper_rad, th = ind.neck_pitch_rad, rho = kTurnDeg * kPi / 180.0;
+    predicted += std::atan2(std::sin(al) * std::sin(rho), std::cos(th) * std::cos(al) -
+                            std::sin(th) * std::sin(al) * std::cos(rho)) * 180.0 / kPi;
+    measured += Median(shift);
+  }
+  EXPECT_NEAR(measured / kDogs, predicted / kDogs, kShiftTolerance_deg);
+  EXPECT_GT(measured / kDogs, 1.0) << "a 30° turn must move the heading";
+}
+
 TEST(SimulatorTest, GpsErrorsMatchTheAccuracyEstimate) {
   // h_acc is the 1-σ radial (DRMS) estimate: for Gaussian errors a Rayleigh law puts 1 − e^−1 = 63 % of fixes
   // within h_acc and 1 − e^−4 = 98 % within 2·h_acc. Multipath and the estimate's own error thin the tails.
