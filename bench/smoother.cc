@@ -2,6 +2,8 @@
 // growing length: a 2-hour trial, a day, a week, a month (2 s epochs, 12 fixes per hour). Prints wall-clock times
 // (median of repeats), the smoother's stages, and the process's peak resident memory after each size.
 // Usage: bench_smoother [max_days=30] [threads=1]
+#include "graph/smoother.h"
+
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -11,7 +13,6 @@
 #include <vector>
 
 #include "baselines/dcdr.h"
-#include "graph/smoother.h"
 #include "tests/graph/synthetic.h"
 
 namespace {
@@ -61,7 +62,8 @@ int main(int argc, char** argv) {
     reckon::SmootherOptions options;
     options.num_threads = threads;
     reckon::SmootherResult result;
-    const double t_smooth = MedianSeconds(repeats, [&] { result = reckon::Smooth(trial.epochs, trial.fixes, options, nullptr); });
+    const double t_smooth =
+        MedianSeconds(repeats, [&] { result = reckon::Smooth(trial.epochs, trial.fixes, options, nullptr); });
     const reckon::SpeedModel model{so.m_mps_per_g, so.c_mps, reckon::kNaN, 0};
     const double t_dcdr = MedianSeconds(repeats, [&] {
       reckon::DcdrSummary summary;
@@ -75,8 +77,8 @@ int main(int argc, char** argv) {
                     t_smooth <= size.target_s ? "met" : "MISSED");
     }
     std::printf("%-8s %9zu %6zu | %8.3fs %7.3fs %7.3fs %7.3fs %7.3fs | %7.3fs | %6.0fMB %s\n", size.name, size.epochs,
-                trial.fixes.size(), t_smooth, s.time_prepare_s, s.time_solve_s, s.time_uncertainty_s,
-                s.time_recover_s, t_dcdr, PeakRssMb(), verdict);
+                trial.fixes.size(), t_smooth, s.time_prepare_s, s.time_solve_s, s.time_uncertainty_s, s.time_recover_s,
+                t_dcdr, PeakRssMb(), verdict);
     std::printf("         %s\n", s.BriefReport().c_str());
   }
   return 0;

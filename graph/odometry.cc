@@ -8,6 +8,13 @@ namespace reckon {
 
 OdometrySums PieceSums(const Piece& piece, const std::vector<Epoch>& epochs, const WeightingModel& weighting,
                        const SmootherOptions& options) {
+  OdometrySums s = UnscaledPieceSums(piece, epochs, weighting, options);
+  s.q *= weighting.noise_scale;
+  return s;
+}
+
+OdometrySums UnscaledPieceSums(const Piece& piece, const std::vector<Epoch>& epochs, const WeightingModel& weighting,
+                               const SmootherOptions& options) {
   OdometrySums s;
   const double tau_s = piece.t1_s - piece.t0_s;
   s.duration_s = tau_s;
@@ -32,7 +39,10 @@ OdometrySums PieceSums(const Piece& piece, const std::vector<Epoch>& epochs, con
   const double along = options.speed_sigma_mps + options.speed_sigma_fraction * v;
   const double across2 =
       options.speed_sigma_mps * options.speed_sigma_mps + v * v * options.heading_sigma_rad * options.heading_sigma_rad;
-  s.q = scale_s2 * (along * along * u * u.transpose() + across2 * n * n.transpose());
+  // Correlated errors: the long-run variance of an error with correlation time τ is (1 + 2τ/dt) times the white.
+  const double along_gain = 1.0 + 2.0 * options.speed_error_correlation_s / e.dt_s;
+  const double across_gain = 1.0 + 2.0 * options.heading_error_correlation_s / e.dt_s;
+  s.q = scale_s2 * (along_gain * along * along * u * u.transpose() + across_gain * across2 * n * n.transpose());
   return s;
 }
 

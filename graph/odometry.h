@@ -46,6 +46,9 @@ struct Piece {
 struct WeightingModel {
   double m_mps_per_g = 0.0;
   double c_mps = 0.0;
+  /// A-posteriori variance factor of the odometry (SmootherOptions::estimate_noise_scale): multiplies every
+  /// piece's covariance. 1 = the noise model as configured.
+  double noise_scale = 1.0;
 };
 
 /// Sums of one piece. Noise is white in time: a piece of length τ of an epoch of length dt carries τ/dt of the
@@ -54,6 +57,10 @@ struct WeightingModel {
 /// zero mean, isotropic σ_gap·τ.
 OdometrySums PieceSums(const Piece& piece, const std::vector<Epoch>& epochs, const WeightingModel& weighting,
                        const SmootherOptions& options);
+
+/// PieceSums without WeightingModel::noise_scale.
+OdometrySums UnscaledPieceSums(const Piece& piece, const std::vector<Epoch>& epochs, const WeightingModel& weighting,
+                               const SmootherOptions& options);
 
 /// Walks forward through the epochs' time span, handing out the pieces between successive times.
 class PieceWalker {

@@ -71,7 +71,8 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
   init_fix_state.bias.assign(k, prep.init.bias_rad);
   init_fix_state.log_m = std::log(prep.init.m_mps_per_g);
   init_fix_state.c_mps = prep.init.c_mps;
-  WeightingModel weighting{prep.init.m_mps_per_g, prep.init.c_mps};
+  double noise_scale = prep.noise_scale;
+  WeightingModel weighting{prep.init.m_mps_per_g, prep.init.c_mps, noise_scale};
   {
     const std::vector<OdometrySums> segs = CollapseSegments(epochs, prep.fix_times_s, weighting, options, 1);
     std::vector<TrackPoint> pts;
@@ -90,7 +91,8 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
   std::vector<bool> rejected(k, false);
   std::vector<double> innovations(k, 0.0);
   for (int pass = 0; pass < options.weight_passes; ++pass) {
-    if (pass > 0) weighting = WeightingModel{state.m(), state.c_mps};
+    weighting = WeightingModel{state.m(), state.c_mps, noise_scale};
+    sum.noise_scale = noise_scale;
     spec = ProblemSpec{};
     spec.num_nodes = n;
     PieceWalker walker(epochs, node_times.front());
@@ -121,19 +123,19 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
     }
     if (covariance.Compute(blocks, &problem)) {
       FixNodeView view;
-      view.m = state.m();
-      view.c = state.c_mps;
-      view.bias = state.bias;
       for (std::size_t i = 0; i < k; ++i) {
         const double* p = &copy.positions[2 * fix_nodes[i]];
         view.position.emplace_back(p[0], p[1]);
         Eigen::Matrix<double, 2, 2, Eigen::RowMajor> c;
         covariance.GetCovarianceBlock(p, p, c.data());
         view.covariance.push_back(c);
+        view.weight.push_back(FixWeight(fixes[prep.used[i]], view.position.back(), rejected[i], options));
       }
-      const std::vector<OdometrySums> segs = CollapseSegments(epochs, prep.fix_times_s, weighting, options, 1);
-      innovations = FixInnovations(prep, fixes, options, view, segs);
-      if (options.reject_outliers && pass + 1 < options.weight_passes) rejected = RejectOutliers(innovations, options);
+      innovations = FixInnovations(prep, fixes, options, view);
+      if (pass + 1 < options.weight_passes) {
+        if (options.reject_outliers) rejected = RejectOutliers(innovations, options);
+        noise_scale = UpdateNoiseScale(noise_scale, innovations, rejected, options);
+      }
     }
   }
   sum.speed_residuals = spec.speeds.size();

@@ -52,7 +52,8 @@ SmootherResult Smooth(const std::vector<Epoch>& epochs, const std::vector<LocalF
   state.log_m = std::log(prep.init.m_mps_per_g);
   state.c_mps = prep.init.c_mps;
   std::vector<std::size_t> fix_nodes(k);
-  WeightingModel weighting{prep.init.m_mps_per_g, prep.init.c_mps};
+  double noise_scale = prep.noise_scale;
+  WeightingModel weighting{prep.init.m_mps_per_g, prep.init.c_mps, noise_scale};
   std::vector<OdometrySums> segments =
       CollapseSegments(epochs, prep.fix_times_s, weighting, options, options.num_threads);
   for (std::size_t i = 0; i < k; ++i) {
@@ -79,10 +80,9 @@ SmootherResult Smooth(const std::vector<Epoch>& epochs, const std::vector<LocalF
   ChainMarginals marginals;
   bool have_marginals = false;
   for (int pass = 0; pass < options.weight_passes; ++pass) {
-    if (pass > 0) {
-      weighting = WeightingModel{state.m(), state.c_mps};
-      segments = CollapseSegments(epochs, prep.fix_times_s, weighting, options, options.num_threads);
-    }
+    // The noise model at the latest speed model, with the variance factor found at the start.
+    weighting = WeightingModel{state.m(), state.c_mps, noise_scale};
+    if (pass > 0) segments = CollapseSegments(epochs, prep.fix_times_s, weighting, options, options.num_threads);
     spec = ProblemSpec{};
     spec.num_nodes = k;
     for (std::size_t s = 0; s + 1 < k; ++s) {
@@ -94,6 +94,7 @@ SmootherResult Smooth(const std::vector<Epoch>& epochs, const std::vector<LocalF
     sum.final_cost = cs.final_cost;
     sum.iterations += static_cast<int>(cs.iterations.size()) - 1;
     ++sum.passes;
+    sum.noise_scale = noise_scale;
     DescribeSolver(cs, &sum);
 
     const auto t_unc = std::chrono::steady_clock::now();
@@ -101,17 +102,16 @@ SmootherResult Smooth(const std::vector<Epoch>& epochs, const std::vector<LocalF
     sum.time_uncertainty_s += Seconds(t_unc);
     if (have_marginals) {
       FixNodeView view;
-      view.m = state.m();
-      view.c = state.c_mps;
-      view.bias = state.bias;
       for (std::size_t i = 0; i < k; ++i) {
         view.position.emplace_back(state.positions[2 * i], state.positions[2 * i + 1]);
         view.covariance.push_back(marginals.node[i].block<2, 2>(0, 0));
+        view.weight.push_back(FixWeight(fixes[prep.used[i]], view.position.back(), rejected[i], options));
       }
-      innovations = FixInnovations(prep, fixes, options, view, segments);
+      innovations = FixInnovations(prep, fixes, options, view);
     }
-    if (options.reject_outliers && pass + 1 < options.weight_passes && have_marginals) {
-      rejected = RejectOutliers(innovations, options);
+    if (pass + 1 < options.weight_passes && have_marginals) {
+      if (options.reject_outliers) rejected = RejectOutliers(innovations, options);
+      noise_scale = UpdateNoiseScale(noise_scale, innovations, rejected, options);
     }
   }
   sum.speed_residuals = spec.speeds.size();

@@ -27,6 +27,13 @@ bool SmootherOptions::IsValid(std::string* error) const {
   if (!NonNegative(heading_sigma_rad, "heading_sigma_rad", error)) return false;
   if (!Positive(stationary_sigma_mps, "stationary_sigma_mps", error)) return false;
   if (!Positive(gap_sigma_mps, "gap_sigma_mps", error)) return false;
+  if (!NonNegative(speed_error_correlation_s, "speed_error_correlation_s", error)) return false;
+  if (!NonNegative(heading_error_correlation_s, "heading_error_correlation_s", error)) return false;
+  if (!Positive(noise_scale_min, "noise_scale_min", error)) return false;
+  if (!(std::isfinite(noise_scale_max) && noise_scale_max >= noise_scale_min)) {
+    if (error) *error = "noise_scale_max must be finite and >= noise_scale_min";
+    return false;
+  }
   if (!Positive(bias_random_walk_rad_per_sqrt_s, "bias_random_walk_rad_per_sqrt_s", error)) return false;
   if (!std::isfinite(bias_prior_mean_rad)) {
     if (error) *error = "bias_prior_mean_rad must be finite";

@@ -24,9 +24,24 @@ struct SmootherOptions {
   double speed_sigma_fraction = 0.15;
   /// Heading error per epoch, radians 1-σ: across-track 1-σ = v·heading_sigma_rad (paper Fig. 2B).
   double heading_sigma_rad = 0.15;
+  /// Correlation time of the speed error, seconds. Speed errors persist over a gait bout (the reckon simulator's
+  /// 2 s speed residuals correlate 0.5 at 2 s, 0.35 at 10 s, 0.1 at 40 s), so over a segment they add up faster
+  /// than white noise. Each epoch carries the long-run variance of such an error, (σ·dt)²·(1 + 2·τ/dt) along
+  /// track; 0 = white.
+  double speed_error_correlation_s = 20.0;
+  /// The same for the heading error across track, seconds (simulator: correlation 0.23 at 2 s).
+  double heading_error_correlation_s = 2.0;
   /// Stationary epochs (Epoch::stationary) contribute zero displacement with this isotropic 1-σ speed, m/s:
   /// the zero-velocity weight. Smaller = stiffer "did not move".
   double stationary_sigma_mps = 0.05;
+  /// Estimate a variance factor for the odometry from the data (the fixes' closure of each segment, robustly: the
+  /// median of the whitened squared closures is set to that of a χ² with 2 degrees of freedom). Real DR errors are
+  /// correlated over a gait bout and partly systematic, so the white per-epoch model above understates a
+  /// segment's error; without the factor the smoother trusts DR too much and rejects good fixes.
+  bool estimate_noise_scale = true;
+  /// Bounds on that factor (a variance ratio).
+  double noise_scale_min = 0.25;
+  double noise_scale_max = 1e4;
   /// Time not covered by any epoch (a sensor gap): zero expected displacement with this isotropic 1-σ speed, m/s.
   double gap_sigma_mps = 1.5;
 

@@ -55,6 +55,7 @@ struct SmootherSummary {
   double init_m_mps_per_g = 0.0;     ///< The initialiser's speed model and bias.
   double init_c_mps = 0.0;
   double init_bias_rad = 0.0;
+  double noise_scale = 1.0;  ///< The odometry's estimated variance factor (last pass).
   // Wall-clock seconds per stage.
   double time_prepare_s = 0.0;      ///< Input checks, collapsing the segments, initialisation.
   double time_solve_s = 0.0;        ///< Ceres, all passes.

@@ -2,6 +2,7 @@
 #include "graph/smoother_stages.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -15,6 +16,12 @@ namespace {
 
 // Epochs may touch with rounding: a start this much before the previous end still counts as "after" it, seconds.
 constexpr double kEpochOverlapTolerance_s = 1e-6;
+// Fewer segments than this give too noisy a median for a variance factor: the configured model is kept.
+constexpr std::size_t kMinSegmentsForNoiseScale = 5;
+// Fewer fixes than this: a leave-one-out prediction has too little support to call any fix an outlier.
+constexpr std::size_t kMinFixesForRejection = 5;
+// A node whose information is almost all its own fix's has no prediction to test the fix against (relative).
+constexpr double kMinPredictionInformation = 1e-6;
 
 std::string Num(double v) {
   std::ostringstream s;
@@ -149,6 +156,10 @@ Preparation Prepare(const std::vector<Epoch>& epochs, const std::vector<LocalFix
       var[i] = std::pow(FixSigma(a, options), 2) + std::pow(FixSigma(b, options), 2);
     }
     prep.init = InitialiseFromSegments(segs, disp, var, prep.reference);
+    const WeightingModel at_init{prep.init.m_mps_per_g, prep.init.c_mps, 1.0};
+    prep.noise_scale = EstimateNoiseScale(
+        prep, fixes, options, CollapseSegments(epochs, prep.fix_times_s, at_init, options, num_threads),
+        std::vector<double>(k, prep.init.bias_rad), prep.init.m_mps_per_g, prep.init.c_mps);
   } else {
     prep.init.m_mps_per_g = prep.reference.m_mps_per_g;
     prep.init.c_mps = prep.reference.c_mps;
@@ -341,37 +352,86 @@ void RecoverPositions(const std::vector<Epoch>& epochs, const std::vector<double
 }
 
 std::vector<double> FixInnovations(const Preparation& prep, const std::vector<LocalFix>& fixes,
-                                   const SmootherOptions& options, const FixNodeView& view,
-                                   const std::vector<OdometrySums>& segments) {
+                                   const SmootherOptions& options, const FixNodeView& view) {
   const std::size_t k = prep.used.size();
   std::vector<double> z(k, 0.0);
+  if (k < 2) return z;
   for (std::size_t i = 0; i < k; ++i) {
-    Eigen::Matrix2d info = Eigen::Matrix2d::Zero();
-    Eigen::Vector2d info_mean = Eigen::Vector2d::Zero();
-    const auto add = [&](const Eigen::Vector2d& mean, const Eigen::Matrix2d& cov) {
-      const Eigen::Matrix2d inv = cov.inverse();
-      info += inv;
-      info_mean += inv * mean;
-    };
-    if (i > 0) {
-      const Eigen::Matrix2d r = Rotation(view.bias[i - 1]);
-      add(view.position[i - 1] + r * segments[i - 1].Mean(view.m, view.c),
-          view.covariance[i - 1] + r * segments[i - 1].q * r.transpose());
-    }
-    if (i + 1 < k) {
-      const Eigen::Matrix2d r = Rotation(view.bias[i]);
-      add(view.position[i + 1] - r * segments[i].Mean(view.m, view.c),
-          view.covariance[i + 1] + r * segments[i].q * r.transpose());
-    }
-    if (k < 2) continue;
-    const Eigen::Matrix2d pred_cov = info.inverse();
-    const Eigen::Vector2d pred = pred_cov * info_mean;
     const LocalFix& f = fixes[prep.used[i]];
+    const Eigen::Vector2d fix(f.east_m, f.north_m);
     const double s2 = std::pow(FixSigma(f, options), 2);
-    const Eigen::Vector2d d = Eigen::Vector2d(f.east_m, f.north_m) - pred;
+    // Take the fix's own information out of the node's posterior: what the rest of the problem predicts there.
+    const Eigen::Matrix2d post_info = view.covariance[i].inverse();
+    const Eigen::Matrix2d fix_info = (view.weight[i] / s2) * Eigen::Matrix2d::Identity();
+    const Eigen::Matrix2d pred_info = post_info - fix_info;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(pred_info);
+    if (eig.eigenvalues().minCoeff() <= kMinPredictionInformation * post_info.trace()) continue;
+    const Eigen::Matrix2d pred_cov = pred_info.inverse();
+    const Eigen::Vector2d pred = pred_cov * (post_info * view.position[i] - fix_info * fix);
+    const Eigen::Vector2d d = fix - pred;
     z[i] = std::sqrt(std::max(0.0, d.dot((pred_cov + s2 * Eigen::Matrix2d::Identity()).ldlt().solve(d))));
   }
   return z;
+}
+
+double FixWeight(const LocalFix& fix, const Eigen::Vector2d& p, bool rejected, const SmootherOptions& options) {
+  if (rejected) return 0.0;
+  const double z = (Eigen::Vector2d(fix.east_m, fix.north_m) - p).norm() / FixSigma(fix, options);
+  return RobustWeight(options.robust_loss, options.robust_scale_sigma, z * z);
+}
+
+double EstimateNoiseScale(const Preparation& prep, const std::vector<LocalFix>& fixes, const SmootherOptions& options,
+                          const std::vector<OdometrySums>& segments_unscaled, const std::vector<double>& bias_rad,
+                          double m, double c) {
+  const std::size_t n = segments_unscaled.size();
+  if (!options.estimate_noise_scale || n < kMinSegmentsForNoiseScale) return 1.0;
+  std::vector<Eigen::Vector2d> e(n);
+  std::vector<double> r2(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const LocalFix& a = fixes[prep.used[k]];
+    const LocalFix& b = fixes[prep.used[k + 1]];
+    const Eigen::Vector2d d(b.east_m - a.east_m, b.north_m - a.north_m);
+    e[k] = Rotation(bias_rad[k]).transpose() * d - segments_unscaled[k].Mean(m, c);
+    r2[k] = std::pow(FixSigma(a, options), 2) + std::pow(FixSigma(b, options), 2);
+  }
+  const double target = 2.0 * std::log(2.0);
+  std::vector<double> z(n);
+  const auto median_at = [&](double f) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const Eigen::Matrix2d s = f * segments_unscaled[k].q + r2[k] * Eigen::Matrix2d::Identity();
+      z[k] = e[k].dot(s.ldlt().solve(e[k]));
+    }
+    std::nth_element(z.begin(), z.begin() + n / 2, z.end());
+    return z[n / 2];
+  };
+  // The median falls as f grows: bisect on log f.
+  double lo = std::log(options.noise_scale_min), hi = std::log(options.noise_scale_max);
+  double f = 0.0;
+  if (median_at(std::exp(lo)) <= target) {
+    f = options.noise_scale_min;
+  } else if (median_at(std::exp(hi)) >= target) {
+    f = options.noise_scale_max;
+  } else {
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (median_at(std::exp(mid)) > target ? lo : hi) = mid;
+    }
+    f = std::exp(0.5 * (lo + hi));
+  }
+  const double dof = 2.0 * static_cast<double>(n);
+  return std::clamp(f * dof / (dof - 4.0), options.noise_scale_min, options.noise_scale_max);
+}
+
+double UpdateNoiseScale(double f, const std::vector<double>& innovations, const std::vector<bool>& rejected,
+                        const SmootherOptions& options) {
+  std::vector<double> z2;
+  for (std::size_t i = 0; i < innovations.size(); ++i) {
+    if (!rejected[i]) z2.push_back(innovations[i] * innovations[i]);
+  }
+  if (!options.estimate_noise_scale || z2.size() < kMinSegmentsForNoiseScale) return f;
+  std::nth_element(z2.begin(), z2.begin() + z2.size() / 2, z2.end());
+  const double ratio = z2[z2.size() / 2] / (2.0 * std::log(2.0));
+  return std::clamp(f * ratio, options.noise_scale_min, options.noise_scale_max);
 }
 
 std::vector<bool> RejectOutliers(const std::vector<double>& innovations, const SmootherOptions& options) {
@@ -381,7 +441,7 @@ std::vector<bool> RejectOutliers(const std::vector<double>& innovations, const S
     out[i] = innovations[i] > options.outlier_threshold_sigma;
     n += out[i];
   }
-  if (2 * n > innovations.size()) out.assign(innovations.size(), false);
+  if (2 * n > innovations.size() || innovations.size() < kMinFixesForRejection) out.assign(innovations.size(), false);
   return out;
 }
 

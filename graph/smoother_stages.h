@@ -33,6 +33,7 @@ struct Preparation {
   SpeedModel reference;  ///< The prior, or the defaults when self-calibrating.
   bool self_calibrated = false;
   double log_m_mean = 0.0, log_m_sigma = 1.0, c_mean = 0.0, c_sigma = 1.0;
+  double noise_scale = 1.0;  ///< The odometry's variance factor, from the closures at the initial guess.
 };
 Preparation Prepare(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
                     const SmootherOptions& options, const SpeedModel* prior, int num_threads);
@@ -43,20 +44,23 @@ void AddObservations(const Preparation& prep, const std::vector<Epoch>& epochs, 
                      const SmootherOptions& options, const std::vector<std::size_t>& fix_nodes,
                      const std::vector<bool>& rejected, ProblemSpec* spec);
 
-/// The solution as seen at the fixes: position and 2×2 covariance of each fix node, bias per fix, log m, c.
+/// The solution as seen at the fixes: position and 2×2 posterior covariance of each fix node, and the weight its
+/// fix carried (0 when rejected, else the robust loss's weight).
 struct FixNodeView {
   std::vector<Eigen::Vector2d> position;
   std::vector<Eigen::Matrix2d> covariance;
-  std::vector<double> bias;
-  double m = 0.0, c = 0.0;
+  std::vector<double> weight;
 };
 
-/// Leave-one-out innovation of every used fix, σ units: the fix against the position its two neighbouring fix nodes
-/// predict through the segment odometry (each prediction with its node's covariance plus the segment's), combined,
-/// normalised by the prediction's covariance plus the fix's own. segments at the weighting of the last solve.
+/// Leave-one-out innovation of every used fix, σ units: the fix's own information is taken out of its node's
+/// posterior (Gaussian, at the solution), which leaves what the rest of the problem predicts there; the fix against
+/// that prediction, normalised by the prediction's covariance plus the fix's own (a χ with 2 degrees of freedom for
+/// a clean fix).
 std::vector<double> FixInnovations(const Preparation& prep, const std::vector<LocalFix>& fixes,
-                                   const SmootherOptions& options, const FixNodeView& view,
-                                   const std::vector<OdometrySums>& segments);
+                                   const SmootherOptions& options, const FixNodeView& view);
+
+/// The weight a fix carries at node position p: 0 if rejected, else the robust loss's weight at its residual.
+double FixWeight(const LocalFix& fix, const Eigen::Vector2d& p, bool rejected, const SmootherOptions& options);
 
 /// The output times: every epoch boundary (starts, and the end of an epoch that no epoch follows at once).
 std::vector<double> EpochBoundaryTimes(const std::vector<Epoch>& epochs);
@@ -68,8 +72,24 @@ void RecoverPositions(const std::vector<Epoch>& epochs, const std::vector<double
                       const WeightingModel& weighting, const SmootherOptions& options, const ChainMarginals* marginals,
                       const std::vector<double>& times_s, int num_threads, std::vector<TrackPoint>* points);
 
+/// The odometry's variance factor f: the median over segments of eᵀ·(f·Q + R)⁻¹·e equals 2·ln 2 (the median of χ²
+/// with 2 degrees of freedom), e = R(−b)·(F_{k+1} − F_k) − (m·A + c·B) the segment's closure against its fixes, Q its
+/// odometry covariance at scale 1 (segments_unscaled), R the two fixes' variances. Evaluated at the initial guess
+/// (one constant bias, 4 parameters fitted to the 2·n closure coordinates, hence a factor 2n/(2n − 4)): the per-fix
+/// biases of a solution would absorb part of each closure and bias f low. Clamped to the options' bounds; 1 when
+/// estimate_noise_scale is off or there are fewer than 5 segments.
+double EstimateNoiseScale(const Preparation& prep, const std::vector<LocalFix>& fixes, const SmootherOptions& options,
+                          const std::vector<OdometrySums>& segments_unscaled, const std::vector<double>& bias_rad,
+                          double m, double c);
+
+/// The variance factor refined from a solution: f·median(z²)/(2·ln 2) over the fixes not rejected, z their
+/// leave-one-out innovations (which, unlike raw closures, account for the bias walk and every parameter's
+/// uncertainty). Kept as f with fewer than 5 such fixes or estimate_noise_scale off; clamped to the bounds.
+double UpdateNoiseScale(double f, const std::vector<double>& innovations, const std::vector<bool>& rejected,
+                        const SmootherOptions& options);
+
 /// Fixes whose innovation exceeds options.outlier_threshold_sigma; none when that would be more than half of them
-/// (then the odometry, not the fixes, is what is wrong).
+/// (then the odometry, not the fixes, is what is wrong) or with fewer than 5 fixes.
 std::vector<bool> RejectOutliers(const std::vector<double>& innovations, const SmootherOptions& options);
 
 /// Fills the per-fix verdicts, the bias series and the speed model of result from the solution.

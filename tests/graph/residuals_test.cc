@@ -190,8 +190,11 @@ TEST(Odometry, EpochVarianceFollowsTheNoiseModel) {
   const WeightingModel w{5.0, 0.2};
   const OdometrySums s = PieceSums(Piece{100.0, 102.0, 0, false}, epochs, w, options);
   const double v = 5.0 * 0.4 + 0.2;
-  const double along = (options.speed_sigma_mps + options.speed_sigma_fraction * v) * 2.0;
-  const double across2 = (std::pow(options.speed_sigma_mps, 2) + std::pow(v * options.heading_sigma_rad, 2)) * 4.0;
+  // White part times the long-run gain 1 + 2τ/dt of a correlated error.
+  const double along = (options.speed_sigma_mps + options.speed_sigma_fraction * v) * 2.0 *
+                       std::sqrt(1.0 + options.speed_error_correlation_s);
+  const double across2 = (std::pow(options.speed_sigma_mps, 2) + std::pow(v * options.heading_sigma_rad, 2)) * 4.0 *
+                         (1.0 + options.heading_error_correlation_s);
   EXPECT_NEAR(s.q(1, 1), along * along, 1e-12);
   EXPECT_NEAR(s.q(0, 0), across2, 1e-12);
   EXPECT_NEAR(s.q(0, 1), 0.0, 1e-12);
