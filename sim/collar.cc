@@ -125,13 +125,11 @@ void Collar::Step(const MotionSample& m, Rng* rng) {
   double stride_hz = 0.0;
   int n = 2;
   const double av = VerticalAmplitude_mps2(m, &stride_hz, &n) * stride_factor_;
-  const double prev = phase_rad_;
   phase_rad_ += 2.0 * kPi * stride_hz * dt_s_;
   if (phase_rad_ >= 2.0 * kPi) {
     phase_rad_ -= 2.0 * kPi;
     stride_factor_ = std::exp(kStrideSd * rng->Normal());
   }
-  (void)prev;
   const double ph = phase_rad_, nph = n * phase_rad_;
 
   const double yaw = m.course_rad + yaw_sd_ * yaw_x_ + kYawOsc_rad[g] * std::sin(ph + 1.0);

@@ -34,7 +34,7 @@ constexpr double kGoalReached_m = 3.0;
 
 }  // namespace
 
-Walker::Walker(double centre_east_m, double centre_north_m, double duration_s, Rng* rng) {
+Walker::Walker(double start_east_m, double start_north_m, double duration_s, Rng* rng) {
   speed_mps_ = rng->Uniform(kWalkerSpeedMin_mps, kWalkerSpeedMax_mps);
   // Perimeter matched to the walk: the walker's mean pace including stops.
   const double mean_pace = speed_mps_ * kWalkerStopEvery_s / (kWalkerStopEvery_s + kWalkerStopMean_s);
@@ -62,9 +62,9 @@ Walker::Walker(double centre_east_m, double centre_north_m, double duration_s, R
   route_n_.resize(kRoutePoints + 1);
   route_s_.resize(kRoutePoints + 1);
   for (int i = 0; i <= kRoutePoints; ++i) {
-    // The route starts and ends at the first point (home / the car park): shift so that point is the centre given.
-    route_e_[i] = centre_east_m + scale * (ue[i] - ue[0]);
-    route_n_[i] = centre_north_m + scale * (un[i] - un[0]);
+    // The route starts and ends at its first point (home, the car park), placed at the start given.
+    route_e_[i] = start_east_m + scale * (ue[i] - ue[0]);
+    route_n_[i] = start_north_m + scale * (un[i] - un[0]);
     route_s_[i] = i == 0 ? 0.0 : route_s_[i - 1] + std::hypot(route_e_[i] - route_e_[i - 1], route_n_[i] - route_n_[i - 1]);
   }
   perimeter_m_ = route_s_.back();

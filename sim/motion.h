@@ -25,10 +25,11 @@ struct MotionSample {
 /// standing at home (long deployments, between walks).
 class Walker {
  public:
-  /// A loop centred at (centre_east_m, centre_north_m) whose perimeter the walker covers in about `duration_s`.
-  Walker(double centre_east_m, double centre_north_m, double duration_s, Rng* rng);
+  /// A loop starting and ending at (start_east_m, start_north_m) whose perimeter the walker covers in about
+  /// `duration_s` at their mean pace (stops included).
+  Walker(double start_east_m, double start_north_m, double duration_s, Rng* rng);
   void Step(double dt_s, Rng* rng);
-  /// Stays at the current position (home) until Resume().
+  /// true: stays where they are (at home) until set false.
   void SetHome(bool home) { home_ = home; }
   double east_m() const { return east_m_; }
   double north_m() const { return north_m_; }

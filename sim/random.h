@@ -58,13 +58,6 @@ inline std::uint64_t MixSeed(std::uint64_t seed, std::string_view label) {
   return z ^ (z >> 31);
 }
 
-/// One exact step of an Ornstein–Uhlenbeck process x' = −x/τ + noise with stationary SD `sd`, over dt: the
-/// discretisation is exact for any dt, so statistics do not depend on the simulation step.
-inline double OuStep(double x, double dt_s, double tau_s, double sd, Rng* rng) {
-  const double a = std::exp(-dt_s / tau_s);
-  return a * x + sd * std::sqrt(1.0 - a * a) * rng->Normal();
-}
-
 }  // namespace reckon::sim
 
 namespace reckon::sim {

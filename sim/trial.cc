@@ -57,13 +57,11 @@ Vec3Series SimulateMagCalibration(const SimulationOptions& options, const Indivi
   const int n = static_cast<int>(kMagCalibrationDuration_s * kMagRate_hz);
   Vec3Series out;
   out.reserve(n);
-  Eigen::Quaterniond q = Eigen::Quaterniond::UnitRandom();
-  {  // UnitRandom uses std::rand; replace with our own uniform draws for determinism
-    const double u1 = rng->Uniform(), u2 = rng->Uniform(), u3 = rng->Uniform();
-    const double a = std::sqrt(1 - u1), b = std::sqrt(u1);
-    q = Eigen::Quaterniond(a * std::sin(2 * kPi * u2), a * std::cos(2 * kPi * u2), b * std::sin(2 * kPi * u3),
-                           b * std::cos(2 * kPi * u3));
-  }
+  // A uniformly random starting attitude (Shoemake's method on our own draws; Eigen's UnitRandom uses std::rand).
+  const double u1 = rng->Uniform(), u2 = rng->Uniform(), u3 = rng->Uniform();
+  const double qa = std::sqrt(1 - u1), qb = std::sqrt(u1);
+  Eigen::Quaterniond q(qa * std::sin(2 * kPi * u2), qa * std::cos(2 * kPi * u2), qb * std::sin(2 * kPi * u3),
+                       qb * std::cos(2 * kPi * u3));
   Ou wx(dt, kCalAngularTau_s, kCalAngularSd_radps), wy(dt, kCalAngularTau_s, kCalAngularSd_radps),
       wz(dt, kCalAngularTau_s, kCalAngularSd_radps);
   wx.Start(kCalAngularSd_radps, rng);
@@ -113,9 +111,6 @@ SimulatedTrial SimulateTrial(const SimulationOptions& options, const Individual&
   const long gps_every = static_cast<long>(kAccelRate_hz / kGpsRate_hz);
   const long truth_every = static_cast<long>(kAccelRate_hz);
   long mag_k = 0;
-  double ve_prev = 0.0, vn_prev = 0.0;
-  (void)ve_prev;
-  (void)vn_prev;
   for (long i = 0; i < n; ++i) {
     const double t = start_s + static_cast<double>(i) * dt;
     if (i > 0) {
