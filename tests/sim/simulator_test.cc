@@ -16,6 +16,7 @@
 #include "core/geodesy.h"
 #include "core/heading.h"
 #include "core/magcal.h"
+#include "core/pipeline.h"
 #include "core/study.h"
 #include "sim/collar.h"
 #include "sim/simulate.h"
@@ -364,6 +365,45 @@ TEST(SimulatorTest, LongDeploymentWritesEpochsAndTheFixSchedule) {
   for (const CollarEpoch& e : d.collar_epochs) norm += std::hypot(e.mean_acc_g.x, e.mean_acc_g.y, e.mean_acc_g.z);
   EXPECT_NEAR(norm / d.collar_epochs.size(), 1.0, 0.05);
   EXPECT_GT(s.deployments[0].gait_fraction[0], 0.6);
+}
+
+TEST(SimulatorTest, LongDeploymentHeadingsFollowTheCourseThroughThePipeline) {
+  // The epoch summaries carry the same attitude physics as the raw streams: through reckon's own pipeline
+  // (ReadDeployment, Prepare: calibration from mag_cal.csv, tilt-compensated heading) the heading of trotting epochs
+  // follows the true course minus the declination.
+  SimulationOptions o;
+  o.seed = 8;
+  o.long_days = 0.25;  // 6 h: one walk (an hour after the start)
+  const std::string dir = TmpDir("long_pipeline");
+  const Summary s = SimulateOne(o, dir);
+  const PreparedDeployment p = Prepare(ReadDeployment(s.deployments[0].toml_path));
+  ASSERT_EQ(p.epochs.size(), 10800u);
+  ASSERT_FALSE(p.true_path.empty());
+  std::vector<double> err;
+  for (std::size_t k = 1; k + 1 < p.epochs.size() && k + 1 < p.true_path.size(); ++k) {
+    const TrackPoint& a = p.true_path[k - 1];
+    const TrackPoint& b = p.true_path[k + 1];
+    const double step = std::hypot(b.east_m - a.east_m, b.north_m - a.north_m);
+    if (step < 2.0 * 2.0 * 2.0) continue;  // moving at more than 2 m/s over the 4 s around the epoch
+    const double course = std::atan2(b.east_m - a.east_m, b.north_m - a.north_m);
+    err.push_back(std::abs(WrapPi(p.epochs[k].heading_rad - (course - o.declination_deg * kPi / 180.0))));
+  }
+  ASSERT_GT(err.size(), 100u);
+  constexpr double kMedianHeadingError_rad = 20.0 * kPi / 180.0;
+  EXPECT_LT(Median(err), kMedianHeadingError_rad);
+}
+
+TEST(SimulatorTest, UnwritableOutputIsAnInputErrorNamingThePath) {
+  SimulationOptions o;
+  o.min_trial_min = o.max_trial_min = 1.0;
+  const std::string file = TmpDir("unwritable") + "/a_file";
+  std::ofstream(file) << "x";
+  try {
+    SimulateOne(o, file + "/out");  // a folder inside a regular file cannot exist
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(file + "/out"), std::string::npos) << e.what();
+  }
 }
 
 TEST(SimulatorTest, OutlierOptionDisplacesTheRequestedShare) {
