@@ -157,8 +157,8 @@ TEST(SimulatorTest, SpeedsPerGaitAreThePapersAndTheDistributionIsBimodal) {
 
 TEST(SimulatorTest, VedbaExplainsGpsSpeedAsInThePaperWithItsBias) {
   // Paper: per-dog linear fits of 2 s mean GPS speed on VeDBA have r² from 0.56 to 0.80; the fit overestimates
-  // walking speeds (0.4–1.6 m/s) and underestimates faster ones (> 1.6 m/s) (Fig. 2A). Asserted: the
-  // underestimate of fast speeds, and a walking-band residual below the fast band's.
+  // walking speeds (0.4–1.6 m/s) and underestimates faster ones (> 1.6 m/s) (Fig. 2A). Asserted: both signs
+  // of the mean residual (GPS − fit), pooled over the individuals.
   // The paper's range widened for the sampling spread of only 2 × 30 min per individual (with 4 trials of 20–60 min
   // the simulated r² spans about 0.53–0.79).
   constexpr double kR2Low = 0.45, kR2High = 0.9;
@@ -185,7 +185,7 @@ TEST(SimulatorTest, VedbaExplainsGpsSpeedAsInThePaperWithItsBias) {
     }
   }
   EXPECT_GT(fast_residual / n_fast, 0.2) << "a linear fit must underestimate trotting and running";
-  EXPECT_LT(walk_residual / n_walk, fast_residual / n_fast);
+  EXPECT_LT(walk_residual / n_walk, 0.0) << "a linear fit must overestimate walking speeds";
 }
 
 Eigen::Vector3d AccelSensorToCollar(double x, double y, double z) { return Eigen::Vector3d(y, -x, z); }
