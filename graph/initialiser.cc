@@ -13,6 +13,10 @@ namespace {
 // Cauchy scale for the IRLS weights, in units of each segment's expected 1-σ.
 constexpr double kIrlsScaleSigma = 3.0;
 constexpr int kIrlsIterations = 6;
+// Below this many segments the 4-parameter fit has too little redundancy; only a scale and a rotation are fitted.
+constexpr std::size_t kMinSegmentsForFullFit = 4;
+// The fallback's speed scale stays within this factor of the given model.
+constexpr double kMaxFallbackScale = 3.0;
 // Below this the 4×4 normal matrix is treated as singular (relative to its largest eigenvalue).
 constexpr double kMinRelativeEigenvalue = 1e-12;
 
@@ -39,7 +43,10 @@ InitialGuess InitialiseFromSegments(const std::vector<OdometrySums>& segments,
   for (std::size_t i = 0; i < k; ++i) base[i] = 1.0 / SegmentVariance(segments[i], sigma2_m2[i]);
 
   bool ok = false;
-  for (int iter = 0; iter < kIrlsIterations; ++iter) {
+  if (k < kMinSegmentsForFullFit) {
+    g.note = "fewer than " + std::to_string(kMinSegmentsForFullFit) + " segments for the 4-parameter closed form";
+  }
+  for (int iter = 0; iter < kIrlsIterations && k >= kMinSegmentsForFullFit; ++iter) {
     Eigen::Matrix4d n = Eigen::Matrix4d::Zero();
     Eigen::Vector4d rhs = Eigen::Vector4d::Zero();
     for (std::size_t i = 0; i < k; ++i) {
@@ -94,22 +101,27 @@ InitialGuess InitialiseFromSegments(const std::vector<OdometrySums>& segments,
     if (g.note.empty()) g.note = "closed form";
     return g;
   }
-  // Fallback: keep the given speed model, take only the rotation that best aligns its DR with the fixes.
+  // Fallback: keep the shape of the given speed model, fit only a scale s and the rotation b that best align its DR
+  // with the fixes (Procrustes with scale): m = s·m0, c = s·c0.
   g.fallback = true;
-  if (g.note.empty()) g.note = "closed form singular (too few segments or no VeDBA variation)";
-  g.note += "; fell back to m = " + std::to_string(fallback_model.m_mps_per_g) +
-            ", c = " + std::to_string(fallback_model.c_mps) + " with a Procrustes bias";
-  g.m_mps_per_g = fallback_model.m_mps_per_g;
-  g.c_mps = fallback_model.c_mps;
-  double dot = 0.0, cross = 0.0;
+  if (g.note.empty()) g.note = "closed form singular (no VeDBA variation)";
+  double dot = 0.0, cross = 0.0, yy = 0.0;
   for (std::size_t i = 0; i < k; ++i) {
-    const Eigen::Vector2d y = segments[i].Mean(g.m_mps_per_g, g.c_mps);
+    const Eigen::Vector2d y = segments[i].Mean(fallback_model.m_mps_per_g, fallback_model.c_mps);
     const Eigen::Vector2d& d = displacements_m[i];
     // R(b)·y = d: in complex form (north + i·east) d = e^{ib}·y, so b = arg Σ conj(y)·d.
     dot += base[i] * (y.y() * d.y() + y.x() * d.x());
     cross += base[i] * (y.y() * d.x() - y.x() * d.y());
+    yy += base[i] * y.squaredNorm();
   }
   g.bias_rad = (dot == 0.0 && cross == 0.0) ? 0.0 : std::atan2(cross, dot);
+  const double scale = yy > 0.0 ? std::hypot(dot, cross) / yy : 1.0;
+  const double s = std::clamp(scale, 1.0 / kMaxFallbackScale, kMaxFallbackScale);
+  g.m_mps_per_g = s * fallback_model.m_mps_per_g;
+  g.c_mps = s * fallback_model.c_mps;
+  g.note += "; fell back to the given model (m = " + std::to_string(fallback_model.m_mps_per_g) +
+            ", c = " + std::to_string(fallback_model.c_mps) + ") scaled by " + std::to_string(s) +
+            ", with a Procrustes bias";
   return g;
 }
 

@@ -79,9 +79,12 @@ struct SmootherOptions {
   double fix_course_min_speed_mps = 1.0;
 
   // --- Speed model priors -------------------------------------------------------------------------------------
-  /// With a prior SpeedModel (a training fit): 1-σ of log m (≈ the relative error of m) and of c, m/s.
-  double m_prior_sigma_log = 0.3;
-  double c_prior_sigma_mps = 0.3;
+  /// With a prior SpeedModel (a training fit): 1-σ of log m (≈ the relative error of m) and of c, m/s. Weak on
+  /// purpose: a fit of GPS speed on VeDBA is attenuated by the noise in VeDBA (regression dilution), while the
+  /// fixes measure displacement directly; on the reckon simulator a tight prior (0.3) made the trained smoother
+  /// worse than the self-calibrated one at 12 fixes/h (20.2 m against 15.5 m median 2D-RMS).
+  double m_prior_sigma_log = 1.0;
+  double c_prior_sigma_mps = 1.0;
   /// Self-calibration (no prior): weak priors centred on the data's closed-form fit; same units.
   double selfcal_m_sigma_log = 1.0;
   double selfcal_c_sigma_mps = 1.0;
