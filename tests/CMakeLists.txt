@@ -20,9 +20,10 @@ endfunction()
 
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 reckon_test_folder(core reckon_core)
-reckon_test_folder(sim reckon_sim)
+reckon_test_folder(sim reckon_sim reckon_baselines)
 reckon_test_folder(baselines reckon_baselines)
 reckon_test_folder(graph reckon_graph reckon_sim)
+reckon_test_folder(apps reckon_app)
 
 # The command line, tested on the real binary: each tests/apps/*.cmake script is one CTest test.
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cmake)

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "baselines/gps_alone.h"
 #include "core/evaluator.h"
 #include "core/geodesy.h"
 #include "core/gps_prep.h"
@@ -50,10 +51,7 @@ TEST(PaperCredibilityTest, GpsAloneProportionalAccuracyWithinAFactorOfOnePointFi
       for (int r = 0; r < 4; ++r) {
         const std::vector<LocalFix> fixes = RegularFixSchedule(truth, kPaper[r].fixes_per_hour);
         if (fixes.size() < 2) continue;  // a trial shorter than one interval has no GPS-alone path
-        Track gps;
-        gps.method = "gps";
-        for (const LocalFix& f : fixes) gps.points.push_back({f.t_s, f.east_m, f.north_m, kNaN});
-        scores[r][id].push_back(ScoreTrack(gps, truth_points, fixes.front().t_s, fixes.back().t_s));
+        scores[r][id].push_back(ScoreTrack(GpsAlone(fixes), truth_points, fixes.front().t_s, fixes.back().t_s));
       }
     }
   }

@@ -1,0 +1,88 @@
+// The paper's study, end to end: the default simulated study (9 dogs × 3–8 trials, seed 1) through the files, the
+// readers, the pipeline and `reckon compare`, side by side with the paper's figures (issue 3, "How we know it is
+// credible", and issue 5, "What it must reach"). It prints both and asserts the credibility factors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/compare.h"
+#include "sim/simulate.h"
+
+namespace reckon::app {
+namespace {
+namespace fs = std::filesystem;
+
+constexpr double kCredibilityFactor = 1.5;          // issue 3
+constexpr double kPaperDcdrRms12_m = 26.30;         // Table 1, DCDR median 2D-RMS at 12 fixes/h
+constexpr double kPaperGpsDp[][2] = {{720, 0.88}, {60, 0.65}, {12, 0.55}, {2, 0.26}};  // Results, Table 1, Discussion
+
+class PaperStudyTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const fs::path dir = fs::path(RECKON_TEST_TMP) / "paper_study";
+    fs::remove_all(dir);
+    sim::SimulationOptions sim;  // The default study, seed 1.
+    sim::SimulateStudy(sim, (dir / "study").string());
+    CompareOptions o;
+    o.make_figures = false;
+    o.tracks = "none";
+    std::ostringstream sink;
+    std::streambuf* old = std::cout.rdbuf(sink.rdbuf());
+    RunCompare((dir / "study").string(), (dir / "out").string(), o);
+    std::cout.rdbuf(old);
+    std::ifstream in(dir / "out" / "summary.json");
+    summary_ = new nlohmann::json(nlohmann::json::parse(in));
+  }
+  static void TearDownTestSuite() { delete summary_; }
+
+  static double Median(const char* methods, const char* method, double rate, const char* what) {
+    const nlohmann::json& v = (*summary_)[methods][method][RateKey(rate)][what]["median"];
+    return v.is_number() ? v.get<double>() : kNaN;
+  }
+  static nlohmann::json* summary_;
+};
+nlohmann::json* PaperStudyTest::summary_ = nullptr;
+
+TEST_F(PaperStudyTest, GpsAloneProportionalAccuracyAsThePaper) {
+  std::printf("%8s %10s %10s %14s\n", "fixes/h", "sim D_p", "paper D_p", "sim 2D-RMS m");
+  for (const auto& [rate, paper] : kPaperGpsDp) {
+    const double dp = Median("methods", "gps", rate, "dp");
+    std::printf("%8.0f %10.3f %10.2f %14.1f\n", rate, dp, paper, Median("methods", "gps", rate, "rms_m"));
+    EXPECT_GT(dp, paper / kCredibilityFactor) << rate << " fixes/h";
+    EXPECT_LT(dp, paper * kCredibilityFactor) << rate << " fixes/h";
+  }
+}
+
+TEST_F(PaperStudyTest, DcdrPositionErrorAsThePaperAtTwelveFixesPerHour) {
+  const double rms = Median("methods", "dcdr", 12, "rms_m");
+  std::printf("DCDR median 2D-RMS at 12 fixes/h: simulated %.2f m, paper %.2f m (Table 1 range 15-38 m)\n", rms,
+              kPaperDcdrRms12_m);
+  EXPECT_GT(rms, kPaperDcdrRms12_m / kCredibilityFactor);
+  EXPECT_LT(rms, kPaperDcdrRms12_m * kCredibilityFactor);
+}
+
+TEST_F(PaperStudyTest, SmootherBesideDcdr) {
+  std::printf("%8s | %9s %9s %6s | %9s %9s %6s | %7s %7s\n", "fixes/h", "DCDR m", "smooth m", "ratio", "DCDR m*",
+              "smooth m*", "ratio*", "DCDR Dp", "sm. Dp");
+  for (double rate : {720.0, 360.0, 240.0, 120.0, 60.0, 12.0, 6.0, 4.0, 2.0}) {
+    const double d = Median("methods", "dcdr", rate, "rms_m"), s = Median("methods", "smoother", rate, "rms_m");
+    const double dt = Median("methods_vs_true", "dcdr", rate, "rms_m");
+    const double st = Median("methods_vs_true", "smoother", rate, "rms_m");
+    std::printf("%8.0f | %9.2f %9.2f %6.2f | %9.2f %9.2f %6.2f | %7.3f %7.3f\n", rate, d, s, s / d, dt, st, st / dt,
+                Median("methods", "dcdr", rate, "dp"), Median("methods", "smoother", rate, "dp"));
+  }
+  std::printf("(* against the true path; the others against the 1 Hz GPS, as the paper)\n");
+  // Issue 5 at the paper's chosen rate: the smoother clearly beats DCDR against both references.
+  EXPECT_LT(Median("methods", "smoother", 12, "rms_m"), Median("methods", "dcdr", 12, "rms_m"));
+  EXPECT_LT(Median("methods_vs_true", "smoother", 12, "rms_m"), Median("methods_vs_true", "dcdr", 12, "rms_m"));
+}
+
+}  // namespace
+}  // namespace reckon::app
