@@ -48,6 +48,6 @@ double BatteryLifeDays(const BatteryModel& model, double fixes_per_hour, bool lo
   return model.capacity_mah / current_ma / 24.0;
 }
 
-bool MethodLogsImu(const std::string& method) { return method != "gps"; }
+bool MethodLogsImu(const std::string& method) { return method != "gps" && method.rfind("gps_", 0) != 0; }
 
 }  // namespace reckon

@@ -32,8 +32,8 @@ double AverageCurrentMa(const BatteryModel& model, double fixes_per_hour, bool l
 /// model or a negative or non-finite rate.
 double BatteryLifeDays(const BatteryModel& model, double fixes_per_hour, bool logs_imu);
 
-/// Whether a method needs the accelerometer and magnetometer logged: false for "gps" (GPS alone), true for the
-/// dead-reckoning methods ("dr", "dcdr", "smoother", and anything else).
+/// Whether a method needs the accelerometer and magnetometer logged: false for GPS alone ("gps" and its variants
+/// "gps_*", e.g. "gps_outliers"), true for the dead-reckoning methods ("dr", "dcdr", "smoother", and anything else).
 bool MethodLogsImu(const std::string& method);
 
 }  // namespace reckon

@@ -51,6 +51,7 @@ TEST(Battery, LifeFallsWithFixRateAndWithImuLogging) {
 
 TEST(Battery, MethodsThatLogTheImu) {
   EXPECT_FALSE(MethodLogsImu("gps"));
+  EXPECT_FALSE(MethodLogsImu("gps_outliers"));  // GPS alone on corrupted fixes still logs no IMU
   EXPECT_TRUE(MethodLogsImu("dr"));
   EXPECT_TRUE(MethodLogsImu("dcdr"));
   EXPECT_TRUE(MethodLogsImu("smoother"));
