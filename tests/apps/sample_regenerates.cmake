@@ -1,0 +1,21 @@
+# data/sample/README.md's command regenerates the committed sample study bit-identically (the same seed gives the
+# same bytes on any machine); only run.json, which records the wall time, may differ.
+include(${CMAKE_CURRENT_LIST_DIR}/lib/cli.cmake)
+reckon_run(EXPECT_RC 0 ARGS simulate --out ${TMP}/sample --seed 1 --study --individuals 3 --min-trials 2
+           --max-trials 2 --min-minutes 20 --max-minutes 30)
+file(GLOB_RECURSE committed RELATIVE ${DATA}/sample ${DATA}/sample/*)
+list(REMOVE_ITEM committed run.json README.md)
+list(LENGTH committed n)
+if(n LESS 10)
+  message(FATAL_ERROR "data/sample holds only ${n} files")
+endif()
+foreach(f ${committed})
+  file(SHA256 ${DATA}/sample/${f} a)
+  if(NOT EXISTS ${TMP}/sample/${f})
+    message(FATAL_ERROR "regenerating the sample did not write ${f}")
+  endif()
+  file(SHA256 ${TMP}/sample/${f} b)
+  if(NOT a STREQUAL b)
+    message(FATAL_ERROR "data/sample/${f} differs from a fresh `reckon simulate` with the documented command")
+  endif()
+endforeach()
