@@ -21,10 +21,6 @@ echo "== A collar that turns 30 degrees on the neck halfway through every trial"
 $R simulate --study --seed 1 --collar-turn-deg 30 --out "$O/study-turn" > /dev/null
 $R compare "$O/study-turn" --out "$O/turn" --fixes-per-hour 12 --no-figures | tee "$O/turn.txt"
 
-echo "== Self-calibration and a speed model from outside"
-$R compare "$O/study" --out "$O/fixed-model" --fixes-per-hour 12 --speed-model 4.0,0.3 --no-figures \
-  | tee "$O/fixed-model.txt"
-
 echo "== Benchmarks"
 for b in parse_csv simulate baselines smoother compare_study; do
   echo "-- bench_$b"
