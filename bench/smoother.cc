@@ -1,7 +1,7 @@
 // Benchmark of the collapsed smoother (graph/smoother.h) against DCDR (baselines/dcdr.h) on synthetic trials of
 // growing length: a 2-hour trial, a day, a week, a month (2 s epochs, 12 fixes per hour). Prints wall-clock times
 // (median of repeats), the smoother's stages, and the process's peak resident memory after each size.
-// Usage: bench_smoother [max_days=30] [threads=1]
+// Usage: bench_smoother [max_days=30] [threads=1]   (max_days 90 adds 3 months, 365 a year: ~1 and ~4 GB)
 #include "graph/smoother.h"
 
 #include <sys/resource.h>
@@ -47,8 +47,8 @@ int main(int argc, char** argv) {
     std::size_t epochs;
     double target_s;  // The target, 0 = none.
   };
-  const std::vector<Size> sizes = {
-      {"2 hours", 3600, 0.5}, {"1 day", 43200, 5.0}, {"1 week", 302400, 0.0}, {"1 month", 1296000, 0.0}};
+  const std::vector<Size> sizes = {{"2 hours", 3600, 0.5},    {"1 day", 43200, 5.0},      {"1 week", 302400, 0.0},
+                                   {"1 month", 1296000, 0.0}, {"3 months", 3888000, 0.0}, {"1 year", 15768000, 0.0}};
   std::printf("smoother vs DCDR, 2 s epochs, 12 fixes/h, %d thread(s) for the per-epoch passes\n", threads);
   std::printf("%-8s %9s %6s | %9s %8s %8s %8s %8s | %8s | %8s %s\n", "trial", "epochs", "fixes", "smoother", "prepare",
               "solve", "uncert", "recover", "DCDR", "peakRSS", "");

@@ -39,7 +39,9 @@ struct SmootherOptions {
   /// correlated over a gait bout and partly systematic, so the white per-epoch model above understates a
   /// segment's error; without the factor the smoother trusts DR too much and rejects good fixes.
   bool estimate_noise_scale = true;
-  /// Bounds on that factor (a variance ratio).
+  /// Bounds on that factor (a variance ratio). The lower bound matters: at high fix rates the innovations are
+  /// dominated by the fixes' own noise and the estimate runs low (on the simulator at 60 fixes/h it sits at 0.25;
+  /// letting it fall to 0.02 doubled the 2D-RMS at 240–720 fixes/h).
   double noise_scale_min = 0.25;
   double noise_scale_max = 1e4;
   /// Time not covered by any epoch (a sensor gap): zero expected displacement with this isotropic 1-σ speed, m/s.
