@@ -344,6 +344,47 @@ TEST(Smoother, UncertaintyIsCalibrated) {
   EXPECT_LE(fraction, 0.99);
 }
 
+TEST(Smoother, LearnsTheOdometryNoiseLevel) {
+  // The trials' DR noise has twice the σ the smoother is configured with (4× the variance). The variance factor
+  // must find that from the fixes, and the 1-σ must stay calibrated. Tolerance: the factor is a median over ~70
+  // innovations per trial, good to about ±40 %.
+  constexpr double kTrueFactor = 4.0;
+  std::size_t inside = 0, total = 0;
+  for (std::uint64_t seed = 81; seed < 85; ++seed) {
+    SyntheticOptions so;
+    so.epochs = 10800;
+    so.speed_sigma_mps = 0.4;
+    so.speed_sigma_fraction = 0.3;
+    so.heading_sigma_rad = 0.3;
+    so.seed = seed;
+    const SyntheticTrial trial = MakeTrial(so);
+    const SmootherResult r = Smooth(trial.epochs, trial.fixes, White(), nullptr);
+    EXPECT_GT(r.summary.noise_scale, kTrueFactor / 1.6) << seed;
+    EXPECT_LT(r.summary.noise_scale, kTrueFactor * 1.6) << seed;
+    CountCoverage(r, trial, &inside, &total);
+  }
+  const double fraction = static_cast<double>(inside) / static_cast<double>(total);
+  EXPECT_GE(fraction, 0.85);
+  EXPECT_LE(fraction, 0.99);
+  // Without the factor the smoother believes its DR too much and the 2-σ region misses far more often.
+  std::size_t inside_fixed = 0, total_fixed = 0;
+  SmootherOptions fixed = White();
+  fixed.estimate_noise_scale = false;
+  for (std::uint64_t seed = 81; seed < 85; ++seed) {
+    SyntheticOptions so;
+    so.epochs = 10800;
+    so.speed_sigma_mps = 0.4;
+    so.speed_sigma_fraction = 0.3;
+    so.heading_sigma_rad = 0.3;
+    so.seed = seed;
+    const SyntheticTrial trial = MakeTrial(so);
+    CountCoverage(Smooth(trial.epochs, trial.fixes, fixed, nullptr), trial, &inside_fixed, &total_fixed);
+  }
+  EXPECT_LT(static_cast<double>(inside_fixed) / static_cast<double>(total_fixed), fraction);
+  std::printf("coverage with the learnt factor %.3f, without %.3f\n", fraction,
+              static_cast<double>(inside_fixed) / static_cast<double>(total_fixed));
+}
+
 TEST(Smoother, SigmaIsSmallestAtFixesAndGrowsBetween) {
   SyntheticOptions so;
   so.epochs = 900;
