@@ -33,7 +33,8 @@ double SegmentVariance(const OdometrySums& s, double sigma2) { return 0.5 * s.q.
 
 InitialGuess InitialiseFromSegments(const std::vector<OdometrySums>& segments,
                                     const std::vector<Eigen::Vector2d>& displacements_m,
-                                    const std::vector<double>& sigma2_m2, const SpeedModel& fallback_model) {
+                                    const std::vector<double>& sigma2_m2, const SpeedModel& fallback_model,
+                                    double typical_vedba_g) {
   InitialGuess g;
   const std::size_t k = segments.size();
   g.segment_weight.assign(k, 1.0);
@@ -82,6 +83,12 @@ InitialGuess InitialiseFromSegments(const std::vector<OdometrySums>& segments,
     const Eigen::Vector2d mc = n2.ldlt().solve(r2);
     if (!(mc(0) > 0.0) || !std::isfinite(mc(1))) {
       g.note = "closed form gave m = " + std::to_string(mc(0)) + " <= 0";
+      ok = false;
+      break;
+    }
+    if (!(mc(0) * typical_vedba_g + mc(1) > 0.0)) {
+      g.note = "closed form gave a negative speed at the median VeDBA (m = " + std::to_string(mc(0)) +
+               ", c = " + std::to_string(mc(1)) + ")";
       ok = false;
       break;
     }

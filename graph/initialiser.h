@@ -29,8 +29,12 @@ struct InitialGuess {
 /// displacements_m[k] = fix_{k+1} − fix_k (east, north); segments[k] its collapsed odometry; sigma2_m2[k] the variance
 /// per axis of displacements_m[k] from the fixes alone. fallback_model is used if the data cannot give m > 0 (the
 /// prior, or the options' defaults).
+/// typical_vedba_g: the median VeDBA of the moving epochs. A fit whose speed there is not positive (m·VeDBA + c ≤ 0)
+/// moves the animal backwards most of the time: the mirror reached through c when VeDBA hardly varies (then A ∥ B
+/// and z1 = m·e^{ib} carries no information); it is refused for the fallback.
 InitialGuess InitialiseFromSegments(const std::vector<OdometrySums>& segments,
                                     const std::vector<Eigen::Vector2d>& displacements_m,
-                                    const std::vector<double>& sigma2_m2, const SpeedModel& fallback_model);
+                                    const std::vector<double>& sigma2_m2, const SpeedModel& fallback_model,
+                                    double typical_vedba_g);
 
 }  // namespace reckon

@@ -107,6 +107,25 @@ struct ScalarPriorResidual {
   bool angle_;
 };
 
+/// A one-sided prior: the speed at the median moving VeDBA is not negative, r = min(0, m·VeDBA + c)/σ. It closes
+/// the mirror reached through c: when VeDBA hardly varies, c·B carries the motion and (c < 0, b) fits as well as
+/// (−c, b + π). The cost r² is continuously differentiable.
+struct PositiveSpeedResidual {
+  PositiveSpeedResidual(double vedba_g, double sigma_mps) : v_(vedba_g), s_(sigma_mps) {}
+  template <typename T>
+  bool operator()(const T* log_m, const T* c, T* r) const {
+    using std::exp;
+    const T speed = exp(log_m[0]) * v_ + c[0];
+    r[0] = speed < T(0.0) ? speed / s_ : T(0.0);
+    return true;
+  }
+  static ceres::CostFunction* Create(double vedba_g, double sigma_mps) {
+    return new ceres::AutoDiffCostFunction<PositiveSpeedResidual, 1, 1, 1>(
+        new PositiveSpeedResidual(vedba_g, sigma_mps));
+  }
+  double v_, s_;
+};
+
 /// The module's speed at a fix against the speed model on the epoch that contains it:
 /// r = (m·VeDBA + c − s_gps)/σ.
 struct FixSpeedResidual {

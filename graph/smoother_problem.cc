@@ -78,6 +78,8 @@ void BuildCeresProblem(const ProblemSpec& spec, ProblemState* state, ceres::Prob
     problem->AddResidualBlock(ScalarPriorResidual::Create(spec.bias_prior_mean_rad, spec.bias_prior_sigma_rad, true),
                               nullptr, bias);
   }
+  problem->AddResidualBlock(PositiveSpeedResidual::Create(spec.typical_vedba_g, spec.positive_speed_sigma_mps), nullptr,
+                            &state->log_m, &state->c_mps);
   problem->AddResidualBlock(ScalarPriorResidual::Create(spec.log_m_mean, spec.log_m_sigma, false), nullptr,
                             &state->log_m);
   problem->AddResidualBlock(ScalarPriorResidual::Create(spec.c_mean_mps, spec.c_sigma_mps, false), nullptr,

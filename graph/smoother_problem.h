@@ -57,6 +57,8 @@ struct ProblemSpec {
   double bias_prior_mean_rad = 0.0, bias_prior_sigma_rad = 1.0;  ///< On bias block 0.
   double log_m_mean = 0.0, log_m_sigma = 1.0;
   double c_mean_mps = 0.0, c_sigma_mps = 1.0;
+  double typical_vedba_g = 0.0;           ///< Median moving VeDBA: the speed there is kept ≥ 0 ...
+  double positive_speed_sigma_mps = 0.1;  ///< ... by a one-sided prior with this σ.
   RobustLoss loss = RobustLoss::kCauchy;
   double loss_scale = 3.0;  ///< In σ units of the whitened residual.
 };

@@ -141,6 +141,16 @@ Preparation Prepare(const std::vector<Epoch>& epochs, const std::vector<LocalFix
                      std::to_string(prep.used.size()) +
                      "): give a prior speed model from a training trial, or more fixes");
   }
+  {
+    std::vector<double> moving;
+    for (const Epoch& e : epochs) {
+      if (!e.stationary) moving.push_back(e.vedba_g);
+    }
+    if (!moving.empty()) {
+      std::nth_element(moving.begin(), moving.begin() + moving.size() / 2, moving.end());
+      prep.typical_vedba_g = moving[moving.size() / 2];
+    }
+  }
   prep.reference = prior ? *prior : SpeedModel{options.default_m_mps_per_g, options.default_c_mps, kNaN, 0};
 
   const std::size_t k = prep.used.size();
@@ -155,7 +165,7 @@ Preparation Prepare(const std::vector<Epoch>& epochs, const std::vector<LocalFix
       disp[i] = Eigen::Vector2d(b.east_m - a.east_m, b.north_m - a.north_m);
       var[i] = std::pow(FixSigma(a, options), 2) + std::pow(FixSigma(b, options), 2);
     }
-    prep.init = InitialiseFromSegments(segs, disp, var, prep.reference);
+    prep.init = InitialiseFromSegments(segs, disp, var, prep.reference, prep.typical_vedba_g);
     const WeightingModel at_init{prep.init.m_mps_per_g, prep.init.c_mps, 1.0};
     prep.noise_scale = EstimateNoiseScale(
         prep, fixes, options, CollapseSegments(epochs, prep.fix_times_s, at_init, options, num_threads),
@@ -214,6 +224,7 @@ void AddObservations(const Preparation& prep, const std::vector<Epoch>& epochs, 
   spec->log_m_sigma = prep.log_m_sigma;
   spec->c_mean_mps = prep.c_mean;
   spec->c_sigma_mps = prep.c_sigma;
+  spec->typical_vedba_g = prep.typical_vedba_g;
   spec->loss = options.robust_loss;
   spec->loss_scale = options.robust_scale_sigma;
 }

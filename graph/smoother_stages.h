@@ -33,7 +33,8 @@ struct Preparation {
   SpeedModel reference;  ///< The prior, or the defaults when self-calibrating.
   bool self_calibrated = false;
   double log_m_mean = 0.0, log_m_sigma = 1.0, c_mean = 0.0, c_sigma = 1.0;
-  double noise_scale = 1.0;  ///< The odometry's variance factor, from the closures at the initial guess.
+  double noise_scale = 1.0;      ///< The odometry's variance factor, from the closures at the initial guess.
+  double typical_vedba_g = 0.0;  ///< Median VeDBA of the moving epochs (a one-sided prior keeps its speed >= 0).
 };
 Preparation Prepare(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
                     const SmootherOptions& options, const SpeedModel* prior, int num_threads);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -51,6 +52,7 @@ Eigen::VectorXd Residuals(const ProblemSpec& spec, const Eigen::VectorXd& x) {
   }
   for (const BiasWalk& w : spec.walks) r.push_back((x(nb + w.to) - x(nb + w.from)) / w.sigma_rad);
   r.push_back(WrapPi(x(nb) - spec.bias_prior_mean_rad) / spec.bias_prior_sigma_rad);
+  r.push_back(std::min(0.0, std::exp(log_m) * spec.typical_vedba_g + c) / spec.positive_speed_sigma_mps);
   r.push_back((log_m - spec.log_m_mean) / spec.log_m_sigma);
   r.push_back((c - spec.c_mean_mps) / spec.c_sigma_mps);
   return Eigen::Map<Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size()));

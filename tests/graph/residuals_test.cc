@@ -140,6 +140,17 @@ TEST(FixSpeedResidual, ZeroAtTrueStateAndJacobian) {
                        {&lm2, &c2});
 }
 
+TEST(PositiveSpeedResidual, ZeroForForwardSpeedAndJacobianWhenBackward) {
+  double log_m = std::log(5.0), c = -0.5;  // 5·0.3 − 0.5 = 1 m/s forward: no cost.
+  EXPECT_EQ(ResidualNorm(PositiveSpeedResidual::Create(0.3, 0.01), {&log_m, &c}), 0.0);
+  double c_back = -2.5;  // −1 m/s: 100 σ.
+  EXPECT_NEAR(ResidualNorm(PositiveSpeedResidual::Create(0.3, 0.01), {&log_m, &c_back}), 100.0, 1e-9);
+  ExpectJacobiansAgree(PositiveSpeedResidual::Create(0.3, 0.01),
+                       new ceres::NumericDiffCostFunction<PositiveSpeedResidual, ceres::CENTRAL, 1, 1, 1>(
+                           new PositiveSpeedResidual(0.3, 0.01)),
+                       {&log_m, &c_back});
+}
+
 TEST(FixCourseResidual, ZeroAtTrueStateAcrossTheWrapAndJacobian) {
   // Heading 6.1 rad plus bias 0.5 is a course of 0.3168 rad after wrapping.
   double bias = 0.5;
