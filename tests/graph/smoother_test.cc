@@ -281,6 +281,10 @@ TEST(Smoother, MirrorSolutionIsNotReached) {
   const SpeedModel prior{5.0, 0.2, kNaN, 0};
   const SmootherResult r = Smooth(trial.epochs, trial.fixes, White(), &prior);
   EXPECT_NE(r.summary.initialiser.find("fell back"), std::string::npos) << r.summary.initialiser;
+  // Self-calibrated on the same data: the speed (all in c·B now) must stay forward, not flip to c < 0.
+  const SmootherResult rs = Smooth(trial.epochs, trial.fixes, White(), nullptr);
+  EXPECT_GT(rs.speed_model.Speed(0.3), 0.0);
+  for (const BiasSample& b : rs.bias) EXPECT_NEAR(WrapPi(b.bias_rad - so.bias_rad), 0.0, kNotMirrorTolerance_rad);
   EXPECT_GT(r.speed_model.m_mps_per_g, 0.0);
   for (const BiasSample& b : r.bias) EXPECT_NEAR(WrapPi(b.bias_rad - so.bias_rad), 0.0, kNotMirrorTolerance_rad);
 }
