@@ -91,7 +91,21 @@ struct MethodOutcome {
   Track track;  // Kept only when it will be written or drawn.
   double m = kNaN, c = kNaN;  // The smoother's estimate.
   std::size_t outliers_flagged = 0, outliers_injected = 0, outliers_caught = 0;
+  // Seconds of the reference inside the track's 2-σ circle (2·sigma_m, sigma_m being the DRMS), and scored.
+  std::size_t inside_2sigma_gps = 0, inside_2sigma_true = 0, seconds_gps = 0, seconds_true = 0;
 };
+
+// Counts the reference seconds in [t0, t1] that fall within 2·sigma_m of the track (interpolated in time).
+void CountCoverage(const Track& track, const std::vector<TrackPoint>& reference, double t0, double t1,
+                   std::size_t* inside, std::size_t* seconds) {
+  for (const TrackPoint& r : reference) {
+    if (r.t_s < t0 || r.t_s > t1) continue;
+    const TrackPoint p = InterpolateTrack(track.points, r.t_s);
+    if (!std::isfinite(p.sigma_m)) continue;
+    ++*seconds;
+    *inside += std::hypot(p.east_m - r.east_m, p.north_m - r.north_m) <= 2.0 * p.sigma_m ? 1 : 0;
+  }
+}
 
 struct Item {
   std::size_t trial = 0, rate = 0;
@@ -153,6 +167,10 @@ void RunItem(const std::vector<Trial>& trials, const CompareOptions& o, const st
     out.vs_gps = ScoreTrack(out.track, t.truth, t0, t1);
     if (!t.data.true_path.empty()) out.vs_true = ScoreTrack(out.track, t.data.true_path, t0, t1);
     out.scored = out.vs_gps.n_seconds > 0;
+    if (spec.smoother) {
+      CountCoverage(out.track, t.truth, t0, t1, &out.inside_2sigma_gps, &out.seconds_gps);
+      CountCoverage(out.track, t.data.true_path, t0, t1, &out.inside_2sigma_true, &out.seconds_true);
+    }
     if (!keep_tracks) out.track.points.clear();
   }
   if (keep_tracks) item->fixes = fixes;
@@ -378,6 +396,27 @@ std::size_t RunCompare(const std::string& study_path, const std::string& out_dir
           {"trials", dm.size()}};
     }
     summary["smoother_selfcal_vs_1hz_fit"] = selfcal;
+    // Calibration of the smoother's 1-σ: the share of reference seconds inside its 2-σ circle (about 95 % if the
+    // uncertainty is right). Against the true path where there is one; against the noisy 1 Hz GPS always.
+    nlohmann::json coverage;
+    for (std::size_t r = 0; r < o.fixes_per_hour.size(); ++r) {
+      std::size_t in_gps = 0, n_gps = 0, in_true = 0, n_true = 0;
+      for (const Item& it : items) {
+        if (it.rate != r || it.methods.empty()) continue;
+        in_gps += it.methods[3].inside_2sigma_gps;
+        n_gps += it.methods[3].seconds_gps;
+        in_true += it.methods[3].inside_2sigma_true;
+        n_true += it.methods[3].seconds_true;
+      }
+      if (n_gps == 0) continue;
+      nlohmann::json c = {{"vs_gps", static_cast<double>(in_gps) / n_gps}, {"seconds_vs_gps", n_gps}};
+      if (n_true > 0) {
+        c["vs_true"] = static_cast<double>(in_true) / n_true;
+        c["seconds_vs_true"] = n_true;
+      }
+      coverage[RateKey(o.fixes_per_hour[r])] = c;
+    }
+    summary["smoother_2sigma_coverage"] = coverage;
   }
   if (o.outlier_fraction > 0.0) {
     nlohmann::json outliers;
@@ -465,6 +504,18 @@ std::size_t RunCompare(const std::string& study_path, const std::string& out_dir
   std::cout << table_md << "\n";
   if (has_truth) std::cout << table_true_md << "\n";
   std::cout << SweepText(results, battery) << "\n";
+  if (summary.contains("smoother_2sigma_coverage")) {
+    std::cout << "smoother 2-sigma coverage (share of seconds inside 2*sigma; about 0.95 if calibrated):";
+    for (double rate : o.fixes_per_hour) {
+      const nlohmann::json& all = summary["smoother_2sigma_coverage"];
+      if (!all.contains(RateKey(rate))) continue;
+      const nlohmann::json& c = all[RateKey(rate)];
+      char buf[48];
+      std::snprintf(buf, sizeof buf, " %s/h %.3f", RateKey(rate).c_str(), c.value("vs_true", c["vs_gps"].get<double>()));
+      std::cout << buf;
+    }
+    std::cout << (has_truth ? " (against the true path)\n" : " (against the 1 Hz GPS)\n");
+  }
   for (const std::string& n : figure_notes) std::cout << "figures: " << n << "\n";
   if (unscorable > 0) {
     std::cout << "note: " << unscorable

@@ -79,6 +79,14 @@ TEST_F(PaperStudyTest, SmootherBesideDcdr) {
                 Median("methods", "dcdr", rate, "dp"), Median("methods", "smoother", rate, "dp"));
   }
   std::printf("(* against the true path; the others against the 1 Hz GPS, as the paper)\n");
+  const nlohmann::json& coverage = (*summary_)["smoother_2sigma_coverage"];
+  for (const auto& [rate, c] : coverage.items()) {
+    std::printf("smoother 2-sigma coverage at %s fixes/h: %.3f of true-path seconds, %.3f of 1 Hz GPS seconds\n",
+                rate.c_str(), c["vs_true"].get<double>(), c["vs_gps"].get<double>());
+  }
+  // Issue 5: the 1-σ is calibrated, the 2-σ region holds between 85 % and 99 % of the true positions.
+  EXPECT_GT(coverage["12"]["vs_true"].get<double>(), 0.85);
+  EXPECT_LT(coverage["12"]["vs_true"].get<double>(), 0.99);
   // Issue 5 at the paper's chosen rate: the smoother clearly beats DCDR against both references.
   EXPECT_LT(Median("methods", "smoother", 12, "rms_m"), Median("methods", "dcdr", 12, "rms_m"));
   EXPECT_LT(Median("methods_vs_true", "smoother", 12, "rms_m"), Median("methods_vs_true", "dcdr", 12, "rms_m"));
