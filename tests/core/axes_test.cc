@@ -6,19 +6,12 @@
 #include <string>
 
 #include "core/error.h"
+#include "tests/test_support.h"
 
 namespace reckon {
 namespace {
 
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::ErrorOf;
 
 TEST(AxesTest, PhoneFlatScreenUpGivesCollarGravityDown) {
   // A phone lying flat, screen up, reads +1 g on its z (out of the screen): specific force points up. With its top

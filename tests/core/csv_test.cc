@@ -8,25 +8,15 @@
 #include <string>
 
 #include "core/error.h"
+#include "tests/test_support.h"
 
 namespace reckon {
 namespace {
 
-std::string WriteFile(const std::string& name, const std::string& text) {
-  const std::string path = std::string(RECKON_TEST_TMP) + "/csv_" + name;
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
-}
+using test::ErrorOf;
 
-// Runs `f` and returns the InputError's message, or "" if nothing was thrown.
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+std::string WriteFile(const std::string& name, const std::string& text) {
+  return test::WriteTestFile(std::string(RECKON_TEST_TMP) + "/csv_" + name, text);
 }
 
 TEST(CsvTest, SplitsQuotedAndPlainFieldsAndSkipsCommentsAndBlankLines) {

@@ -10,9 +10,13 @@
 #include <string>
 
 #include "core/error.h"
+#include "tests/test_support.h"
 
 namespace reckon {
 namespace {
+
+using test::ErrorOf;
+using test::Contains;
 
 // m/s² to g and an axis swap are exact up to a few ulps.
 constexpr double kToleranceUnits = 1e-12;
@@ -26,23 +30,8 @@ const std::string kFixtures = std::string(RECKON_DATA_DIR) + "/fixtures";
 std::string Tmp(const std::string& name) { return std::string(RECKON_TEST_TMP) + "/deployment_" + name; }
 
 std::string WriteFile(const std::string& name, const std::string& text) {
-  const std::string path = Tmp(name);
-  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
+  return test::WriteTestFile(Tmp(name), text);
 }
-
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-bool Contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 TEST(DeploymentTest, PhyphoxFolderDirectlyWithAxesOverride) {
   ReadOverrides o;

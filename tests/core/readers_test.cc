@@ -12,10 +12,14 @@
 
 #include "core/axes.h"
 #include "core/error.h"
+#include "tests/test_support.h"
 #include "core/time_parse.h"
 
 namespace reckon {
 namespace {
+
+using test::ErrorOf;
+using test::Contains;
 
 // Times near 1.2e9 s as doubles: 2.4e-7 s resolution; 1/16 s steps are exact binary fractions anyway.
 constexpr double kToleranceTime_s = 1e-6;
@@ -25,23 +29,8 @@ constexpr double kToleranceUnits = 1e-12;
 std::string Tmp(const std::string& name) { return std::string(RECKON_TEST_TMP) + "/readers_" + name; }
 
 std::string WriteFile(const std::string& name, const std::string& text) {
-  const std::string path = Tmp(name);
-  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
+  return test::WriteTestFile(Tmp(name), text);
 }
-
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-bool Contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 Vec3ReadOptions Accel(const std::string& units = "g") {
   Vec3ReadOptions o;

@@ -8,23 +8,16 @@
 #include <string>
 
 #include "core/error.h"
+#include "tests/test_support.h"
 #include "core/types.h"
 
 namespace reckon {
 namespace {
 
+using test::ErrorOf;
+
 // Doubles near 1.7e9 s carry about 2.4e-7 s of resolution; parsed fractions must land within that.
 constexpr double kToleranceTime_s = 1e-6;
-
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 double Iso(const std::string& text) {
   double t = kNaN;
