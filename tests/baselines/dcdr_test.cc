@@ -17,17 +17,9 @@ namespace reckon {
 namespace {
 
 using testing::FixAt;
+using testing::MakeEpoch;
 
 constexpr double kTol = 1e-9;  // metres
-
-Epoch MakeEpoch(double t_s, double vedba_g, double heading_rad, double dt_s = 2.0) {
-  Epoch e;
-  e.t_s = t_s;
-  e.dt_s = dt_s;
-  e.vedba_g = vedba_g;
-  e.heading_rad = heading_rad;
-  return e;
-}
 
 // Epochs of a drifting DR: the exact epochs of the reference path with the speed scaled by 1.15 and the heading
 // turned by 0.2 rad, so that DR wanders tens of metres from the fixes.

@@ -13,17 +13,9 @@ namespace reckon {
 namespace {
 
 using testing::FixAt;
+using testing::MakeEpoch;
 
 constexpr double kTolerance_m = 1e-9;
-
-Epoch MakeEpoch(double t_s, double vedba_g, double heading_rad, double dt_s = 2.0) {
-  Epoch e;
-  e.t_s = t_s;
-  e.dt_s = dt_s;
-  e.vedba_g = vedba_g;
-  e.heading_rad = heading_rad;
-  return e;
-}
 
 TEST(DeadReckon, StraightRunMatchesClosedForm) {
   // Constant v = 2·0.5 + 0.3 = 1.3 m/s on heading 30° for 10 epochs of 2 s: displacement 26 m along (sin, cos).

@@ -56,4 +56,14 @@ inline LocalFix FixAt(double t_s, double east_m, double north_m) {
   return f;
 }
 
+/// One epoch of `dt_s` seconds starting at t_s with the given VeDBA (g) and heading (rad clockwise from north).
+inline Epoch MakeEpoch(double t_s, double vedba_g, double heading_rad, double dt_s = 2.0) {
+  Epoch e;
+  e.t_s = t_s;
+  e.dt_s = dt_s;
+  e.vedba_g = vedba_g;
+  e.heading_rad = heading_rad;
+  return e;
+}
+
 }  // namespace reckon::testing
