@@ -23,9 +23,11 @@ constexpr double kCredibilityFactor = 1.5;          // issue 3
 constexpr double kPaperDcdrRms12_m = 26.30;         // Table 1, DCDR median 2D-RMS at 12 fixes/h
 constexpr double kPaperGpsDp[][2] = {{720, 0.88}, {60, 0.65}, {12, 0.55}, {2, 0.26}};  // Results, Table 1, Discussion
 
-class PaperStudyTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
+// One test, so that the study is simulated and compared once (CTest runs each test in its own process, and the
+// sections share one study). The sections are SCOPED_TRACEd so that a failure names its claim.
+class PaperStudy {
+ public:
+  PaperStudy() {
     const fs::path dir = fs::path(RECKON_TEST_TMP) / "paper_study";
     fs::remove_all(dir);
     sim::SimulationOptions sim;  // The default study, seed 1.
@@ -38,48 +40,51 @@ class PaperStudyTest : public ::testing::Test {
     RunCompare((dir / "study").string(), (dir / "out").string(), o);
     std::cout.rdbuf(old);
     std::ifstream in(dir / "out" / "summary.json");
-    summary_ = new nlohmann::json(nlohmann::json::parse(in));
+    summary_ = nlohmann::json::parse(in);
   }
-  static void TearDownTestSuite() { delete summary_; }
-
-  static double Median(const char* methods, const char* method, double rate, const char* what) {
-    const nlohmann::json& v = (*summary_)[methods][method][RateKey(rate)][what]["median"];
+  double Median(const char* methods, const char* method, double rate, const char* what) const {
+    const nlohmann::json& v = summary_[methods][method][RateKey(rate)][what]["median"];
     return v.is_number() ? v.get<double>() : kNaN;
   }
-  static nlohmann::json* summary_;
-};
-nlohmann::json* PaperStudyTest::summary_ = nullptr;
+  const nlohmann::json& summary() const { return summary_; }
 
-TEST_F(PaperStudyTest, GpsAloneProportionalAccuracyAsThePaper) {
+ private:
+  nlohmann::json summary_;
+};
+
+void GpsAloneProportionalAccuracyAsThePaper(const PaperStudy& study) {
+  SCOPED_TRACE("GPS alone: median D_p within a factor 1.5 of the paper's (issue 3)");
   std::printf("%8s %10s %10s %14s\n", "fixes/h", "sim D_p", "paper D_p", "sim 2D-RMS m");
   for (const auto& [rate, paper] : kPaperGpsDp) {
-    const double dp = Median("methods", "gps", rate, "dp");
-    std::printf("%8.0f %10.3f %10.2f %14.1f\n", rate, dp, paper, Median("methods", "gps", rate, "rms_m"));
+    const double dp = study.Median("methods", "gps", rate, "dp");
+    std::printf("%8.0f %10.3f %10.2f %14.1f\n", rate, dp, paper, study.Median("methods", "gps", rate, "rms_m"));
     EXPECT_GT(dp, paper / kCredibilityFactor) << rate << " fixes/h";
     EXPECT_LT(dp, paper * kCredibilityFactor) << rate << " fixes/h";
   }
 }
 
-TEST_F(PaperStudyTest, DcdrPositionErrorAsThePaperAtTwelveFixesPerHour) {
-  const double rms = Median("methods", "dcdr", 12, "rms_m");
+void DcdrPositionErrorAsThePaperAtTwelveFixesPerHour(const PaperStudy& study) {
+  SCOPED_TRACE("DCDR: median 2D-RMS at 12 fixes/h within a factor 1.5 of the paper's (issue 3)");
+  const double rms = study.Median("methods", "dcdr", 12, "rms_m");
   std::printf("DCDR median 2D-RMS at 12 fixes/h: simulated %.2f m, paper %.2f m (Table 1 range 15-38 m)\n", rms,
               kPaperDcdrRms12_m);
   EXPECT_GT(rms, kPaperDcdrRms12_m / kCredibilityFactor);
   EXPECT_LT(rms, kPaperDcdrRms12_m * kCredibilityFactor);
 }
 
-TEST_F(PaperStudyTest, SmootherBesideDcdr) {
+void SmootherBesideDcdr(const PaperStudy& study) {
+  SCOPED_TRACE("smoother beside DCDR (issue 5)");
   std::printf("%8s | %9s %9s %6s | %9s %9s %6s | %7s %7s\n", "fixes/h", "DCDR m", "smooth m", "ratio", "DCDR m*",
               "smooth m*", "ratio*", "DCDR Dp", "sm. Dp");
   for (double rate : {720.0, 360.0, 240.0, 120.0, 60.0, 12.0, 6.0, 4.0, 2.0}) {
-    const double d = Median("methods", "dcdr", rate, "rms_m"), s = Median("methods", "smoother", rate, "rms_m");
-    const double dt = Median("methods_vs_true", "dcdr", rate, "rms_m");
-    const double st = Median("methods_vs_true", "smoother", rate, "rms_m");
+    const double d = study.Median("methods", "dcdr", rate, "rms_m"), s = study.Median("methods", "smoother", rate, "rms_m");
+    const double dt = study.Median("methods_vs_true", "dcdr", rate, "rms_m");
+    const double st = study.Median("methods_vs_true", "smoother", rate, "rms_m");
     std::printf("%8.0f | %9.2f %9.2f %6.2f | %9.2f %9.2f %6.2f | %7.3f %7.3f\n", rate, d, s, s / d, dt, st, st / dt,
-                Median("methods", "dcdr", rate, "dp"), Median("methods", "smoother", rate, "dp"));
+                study.Median("methods", "dcdr", rate, "dp"), study.Median("methods", "smoother", rate, "dp"));
   }
   std::printf("(* against the true path; the others against the 1 Hz GPS, as the paper)\n");
-  const nlohmann::json& coverage = (*summary_)["smoother_2sigma_coverage"];
+  const nlohmann::json& coverage = study.summary()["smoother_2sigma_coverage"];
   for (const auto& [rate, c] : coverage.items()) {
     std::printf("smoother 2-sigma coverage at %s fixes/h: %.3f of true-path seconds, %.3f of 1 Hz GPS seconds\n",
                 rate.c_str(), c["vs_true"].get<double>(), c["vs_gps"].get<double>());
@@ -88,8 +93,15 @@ TEST_F(PaperStudyTest, SmootherBesideDcdr) {
   EXPECT_GT(coverage["12"]["vs_true"].get<double>(), 0.85);
   EXPECT_LT(coverage["12"]["vs_true"].get<double>(), 0.99);
   // Issue 5 at the paper's chosen rate: the smoother clearly beats DCDR against both references.
-  EXPECT_LT(Median("methods", "smoother", 12, "rms_m"), Median("methods", "dcdr", 12, "rms_m"));
-  EXPECT_LT(Median("methods_vs_true", "smoother", 12, "rms_m"), Median("methods_vs_true", "dcdr", 12, "rms_m"));
+  EXPECT_LT(study.Median("methods", "smoother", 12, "rms_m"), study.Median("methods", "dcdr", 12, "rms_m"));
+  EXPECT_LT(study.Median("methods_vs_true", "smoother", 12, "rms_m"), study.Median("methods_vs_true", "dcdr", 12, "rms_m"));
+}
+
+TEST(PaperStudyTest, SideBySideWithThePaper) {
+  const PaperStudy study;
+  GpsAloneProportionalAccuracyAsThePaper(study);
+  DcdrPositionErrorAsThePaperAtTwelveFixesPerHour(study);
+  SmootherBesideDcdr(study);
 }
 
 }  // namespace
