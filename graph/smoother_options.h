@@ -52,8 +52,12 @@ struct SmootherOptions {
   double bias_random_walk_rad_per_sqrt_s = 0.002;
   /// Prior on the constant component (declination + mounting) at the first fix: mean, radians clockwise.
   double bias_prior_mean_rad = 0.0;
-  /// ... and its 1-σ, radians. Weak by default: the fixes determine the bias.
-  double bias_prior_sigma_rad = 1.0;
+  /// ... and its 1-σ, radians. 0.1 rad (≈ 6°) is the error budget of a fitted collar once the declination is in
+  /// the mean: board mounting ≈ 3°, neck taper × sin(rotation round the neck) ≈ 10° × sin 20° ≈ 3.5°, a residual
+  /// of the magnetometer calibration ≈ 3°, in quadrature. With many fixes it hardly matters; with one or two
+  /// segments a weak prior (1 rad) let a rotation absorb the whole closure (docs/smoother.md, "Few fixes"). Set it
+  /// wide (1 rad) when the mounting or the declination is unknown.
+  double bias_prior_sigma_rad = 0.1;
 
   // --- Fixes --------------------------------------------------------------------------------------------------
   /// Per-axis 1-σ of a fix whose h_acc_m is missing (NaN), metres.

@@ -114,7 +114,8 @@ void CheckSmootherInput(const std::vector<Epoch>& epochs, const std::vector<Loca
 }
 
 double FixSigma(const LocalFix& fix, const SmootherOptions& options) {
-  const double s = std::isfinite(fix.h_acc_m) ? fix.h_acc_m : options.fix_sigma_missing_m;
+  // h_acc is the radial 1-σ (DRMS, sqrt(σ_e² + σ_n²)); a round error has per-axis σ = h_acc/√2.
+  const double s = std::isfinite(fix.h_acc_m) ? fix.h_acc_m / std::sqrt(2.0) : options.fix_sigma_missing_m;
   return std::max(s, options.fix_sigma_floor_m);
 }
 

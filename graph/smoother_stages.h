@@ -21,7 +21,8 @@ namespace reckon {
 void CheckSmootherInput(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
                         const SmootherOptions& options, const SpeedModel* prior);
 
-/// Per-axis 1-σ a fix is weighted with: h_acc (or the missing-value default), floored. Metres.
+/// Per-axis 1-σ a fix is weighted with: h_acc/√2 (h_acc is the radial DRMS 1-σ), or the missing-value default,
+/// floored. Metres.
 double FixSigma(const LocalFix& fix, const SmootherOptions& options);
 
 /// The fixes inside the epochs' span, the initial guess and the priors.

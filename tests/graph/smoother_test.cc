@@ -253,6 +253,10 @@ TEST(Smoother, MirrorSolutionIsNotReached) {
   // without a prior, and from the initialiser's fallback start.
   constexpr double kBiasTolerance_rad = 0.1;
   constexpr double kRelativeMTolerance = 0.15;
+  // Biases anywhere on the circle: the mounting is unknown, so the bias prior is the wide one the options name
+  // for that case (the default 0.1 rad would, rightly, not believe a collar worn back to front).
+  SmootherOptions unknown_mounting = White();
+  unknown_mounting.bias_prior_sigma_rad = 1.0;
   for (int i = 0; i < 12; ++i) {
     SyntheticOptions so;
     so.epochs = 1800;
@@ -261,7 +265,7 @@ TEST(Smoother, MirrorSolutionIsNotReached) {
     const SyntheticTrial trial = MakeTrial(so);
     const SpeedModel prior{so.m_mps_per_g * 1.3, 0.0, kNaN, 0};
     for (const SpeedModel* p : {static_cast<const SpeedModel*>(nullptr), &prior}) {
-      const SmootherResult r = Smooth(trial.epochs, trial.fixes, White(), p);
+      const SmootherResult r = Smooth(trial.epochs, trial.fixes, unknown_mounting, p);
       EXPECT_GT(r.summary.init_m_mps_per_g, 0.0);
       EXPECT_NEAR(WrapPi(r.summary.init_bias_rad - so.bias_rad), 0.0, 0.3) << "init, bias " << so.bias_rad;
       EXPECT_NEAR(r.speed_model.m_mps_per_g, so.m_mps_per_g, kRelativeMTolerance * so.m_mps_per_g) << so.bias_rad;
@@ -279,10 +283,10 @@ TEST(Smoother, MirrorSolutionIsNotReached) {
   SyntheticTrial trial = MakeTrial(so);
   for (Epoch& e : trial.epochs) e.vedba_g = 0.3;
   const SpeedModel prior{5.0, 0.2, kNaN, 0};
-  const SmootherResult r = Smooth(trial.epochs, trial.fixes, White(), &prior);
+  const SmootherResult r = Smooth(trial.epochs, trial.fixes, unknown_mounting, &prior);
   EXPECT_NE(r.summary.initialiser.find("fell back"), std::string::npos) << r.summary.initialiser;
   // Self-calibrated on the same data: the speed (all in c·B now) must stay forward, not flip to c < 0.
-  const SmootherResult rs = Smooth(trial.epochs, trial.fixes, White(), nullptr);
+  const SmootherResult rs = Smooth(trial.epochs, trial.fixes, unknown_mounting, nullptr);
   EXPECT_GT(rs.speed_model.Speed(0.3), 0.0);
   for (const BiasSample& b : rs.bias) EXPECT_NEAR(WrapPi(b.bias_rad - so.bias_rad), 0.0, kNotMirrorTolerance_rad);
   EXPECT_GT(r.speed_model.m_mps_per_g, 0.0);

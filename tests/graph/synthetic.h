@@ -50,7 +50,7 @@ struct SyntheticOptions {
   double stationary_probability = 0.002;  ///< Per epoch, chance to start a rest bout of ~30 epochs.
   double fix_interval_s = 300.0;          ///< 12 per hour.
   double fix_offset_s = 0.7;              ///< First fix this far into the trial (fix times fall inside epochs).
-  double h_acc_m = 3.0;                   ///< Per-axis 1-σ of the fix noise, also reported as h_acc.
+  double h_acc_m = 3.0;                   ///< Per-axis 1-σ of the fix noise; h_acc reports its DRMS, √2 times it.
   bool speed_and_course = false;          ///< Fill the fixes' module speed and course (noisy).
   std::uint64_t seed = 1;
 };
@@ -121,7 +121,7 @@ inline SyntheticTrial MakeTrial(const SyntheticOptions& o) {
         trial.truth[i].east_m + f * (trial.truth[i + 1].east_m - trial.truth[i].east_m) + o.h_acc_m * rng.Normal();
     fix.north_m =
         trial.truth[i].north_m + f * (trial.truth[i + 1].north_m - trial.truth[i].north_m) + o.h_acc_m * rng.Normal();
-    fix.h_acc_m = o.h_acc_m;
+    fix.h_acc_m = std::sqrt(2.0) * o.h_acc_m;  // Radial 1-σ (DRMS), as GPS modules and the simulator report it.
     if (o.speed_and_course) {
       fix.speed_mps = std::max(0.0, true_speed[i] + 0.3 * rng.Normal());
       fix.speed_acc_mps = 0.3;
