@@ -221,120 +221,135 @@ void WriteTrackCsv(const std::string& path, const Track& track, const LocalFrame
   file.Commit();
 }
 
-}  // namespace
+// Everything one comparison carries from stage to stage.
+struct Comparison {
+  explicit Comparison(const CompareOptions& options) : o(options), methods(Methods(options)) {}
+  const CompareOptions& o;
+  std::vector<MethodSpec> methods;
+  std::vector<Trial> trials;
+  std::map<std::string, std::vector<std::string>> by_individual;  // Individual → its trials, sorted by individual.
+  std::map<std::string, std::string> training;                    // Individual → training trial (paper protocol).
+  std::string model_source;
+  std::vector<Item> items;
+  std::size_t figure_trial = 0;  // The trial drawn in the Figure-5-style path plot.
+  bool has_truth = false;        // Some trial has a simulated true path.
 
-std::size_t RunCompare(const std::string& study_path, const std::string& out_dir, const CompareOptions& o) {
-  std::string why;
-  if (!o.IsValid(&why)) throw InputError("reckon compare: " + why);
-  RunRecord record;
-  record.command = "compare";
-  record.argv = CommandLine();
-  record.seed = o.seed;
-  const unsigned threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
-
-  // 1. Read and prepare every deployment (in parallel: reading dominates).
-  const Study study = LoadStudy(study_path);
-  std::vector<Trial> trials(study.entries.size());
-  {
-    Progress progress("reading", trials.size());
-    ParallelFor(trials.size(), threads, &progress, [&](std::size_t i) {
-      const StudyEntry& e = study.entries[i];
-      Trial& t = trials[i];
-      t.data = Prepare(ReadDeployment(e.path, o.overrides));
-      t.individual = !e.individual.empty() ? e.individual : t.data.individual;
-      t.trial = !e.trial.empty() ? e.trial : (!t.data.trial.empty() ? t.data.trial : t.data.id);
-      t.truth = AsTrackPoints(t.data.truth_1hz);
-      try {
-        t.own_fit = FitSpeedModel(t.data.epochs, t.data.id);
-      } catch (const InputError&) {
-        t.own_fit = SpeedModel{};  // No dense GPS speed: no self-calibration reference for this trial.
-      }
-    });
-  }
-  for (const StudyEntry& e : study.entries) {
-    for (const std::string& f : FilesUnder(fs::is_directory(e.path) ? e.path : fs::path(e.path).parent_path().string())) {
-      record.inputs.push_back(f);
+  // Index of a method in `methods` and in every Item::methods; methods.size() when it is not run.
+  std::size_t MethodIndex(const std::string& name) const {
+    for (std::size_t k = 0; k < methods.size(); ++k) {
+      if (methods[k].name == name) return k;
     }
+    return methods.size();
   }
-  std::sort(record.inputs.begin(), record.inputs.end());
-  record.inputs.erase(std::unique(record.inputs.begin(), record.inputs.end()), record.inputs.end());
+};
 
-  // 2. Speed models: the paper's one random training trial per individual, or a model from outside.
-  std::map<std::string, std::vector<std::string>> by_individual;
+// 1. Read and prepare every deployment (in parallel: reading dominates).
+void ReadTrials(const Study& study, unsigned threads, Comparison* c, RunRecord* record) {
+  c->trials.resize(study.entries.size());
+  Progress progress("reading", c->trials.size());
+  ParallelFor(c->trials.size(), threads, &progress, [&](std::size_t i) {
+    const StudyEntry& e = study.entries[i];
+    Trial& t = c->trials[i];
+    t.data = Prepare(ReadDeployment(e.path, c->o.overrides));
+    t.individual = !e.individual.empty() ? e.individual : t.data.individual;
+    t.trial = !e.trial.empty() ? e.trial : (!t.data.trial.empty() ? t.data.trial : t.data.id);
+    t.truth = AsTrackPoints(t.data.truth_1hz);
+    try {
+      t.own_fit = FitSpeedModel(t.data.epochs, t.data.id);
+    } catch (const InputError&) {
+      t.own_fit = SpeedModel{};  // No dense GPS speed: no self-calibration reference for this trial.
+    }
+  });
+  for (const StudyEntry& e : study.entries) {
+    const std::string folder = fs::is_directory(e.path) ? e.path : fs::path(e.path).parent_path().string();
+    for (const std::string& f : FilesUnder(folder)) record->inputs.push_back(f);
+  }
   std::set<std::pair<std::string, std::string>> seen;
-  for (const Trial& t : trials) {
+  for (const Trial& t : c->trials) {
     if (!seen.insert({t.individual, t.trial}).second) {
       throw InputError("study " + study.source + ": individual " + t.individual + " has two deployments with trial '" +
                        t.trial + "'; give each trial a distinct `trial`");
     }
-    by_individual[t.individual].push_back(t.trial);
+    c->by_individual[t.individual].push_back(t.trial);
+    c->has_truth = c->has_truth || !t.data.true_path.empty();
   }
-  std::map<std::string, std::string> training;
-  std::string model_source;
+}
+
+// 2. Speed models: the paper's one random training trial per individual (not scored unless it is the only one),
+// or one model from outside for every trial.
+void AssignSpeedModels(Comparison* c, RunRecord* record) {
+  const CompareOptions& o = c->o;
   if (o.fixed_speed_model) {
-    for (Trial& t : trials) t.model = o.speed_model;
-    model_source = "set with --speed-model";
-  } else if (!o.train_on.empty()) {
+    for (Trial& t : c->trials) t.model = o.speed_model;
+    c->model_source = "set with --speed-model";
+    return;
+  }
+  if (!o.train_on.empty()) {
     const PreparedDeployment other = Prepare(ReadDeployment(o.train_on, o.overrides));
     const SpeedModel model = FitSpeedModel(other.epochs, other.id + " (--train-on)");
-    for (Trial& t : trials) t.model = model;
-    model_source = "trained on " + o.train_on;
-    for (const std::string& f : FilesUnder(fs::path(o.train_on).parent_path().string())) record.inputs.push_back(f);
-  } else {
-    training = ChooseTrainingTrials(by_individual, o.seed);
-    for (const auto& [individual, trial] : training) {
-      const Trial* train = nullptr;
-      for (const Trial& t : trials) {
-        if (t.individual == individual && t.trial == trial) train = &t;
-      }
-      const SpeedModel model = FitSpeedModel(train->data.epochs, "training trial " + train->data.id);
-      for (Trial& t : trials) {
-        if (t.individual != individual) continue;
-        t.model = model;
-        t.training_trial = trial;
-        t.scored = t.trial != trial || by_individual[individual].size() == 1;
-      }
+    for (Trial& t : c->trials) t.model = model;
+    c->model_source = "trained on " + o.train_on;
+    const std::string folder = fs::is_directory(o.train_on) ? o.train_on : fs::path(o.train_on).parent_path().string();
+    for (const std::string& f : FilesUnder(folder)) record->inputs.push_back(f);
+    return;
+  }
+  c->training = ChooseTrainingTrials(c->by_individual, o.seed);
+  for (const auto& [individual, trial] : c->training) {
+    const Trial* train = nullptr;
+    for (const Trial& t : c->trials) {
+      if (t.individual == individual && t.trial == trial) train = &t;
     }
-    model_source = "one trial per individual, chosen with seed " + std::to_string(o.seed);
+    const SpeedModel model = FitSpeedModel(train->data.epochs, "training trial " + train->data.id);
+    for (Trial& t : c->trials) {
+      if (t.individual != individual) continue;
+      t.model = model;
+      t.training_trial = trial;
+      t.scored = t.trial != trial || c->by_individual[individual].size() == 1;
+    }
   }
+  c->model_source = "one trial per individual, chosen with seed " + std::to_string(o.seed);
+}
 
-  // 3. Every (scored trial, rate) pair, all methods, in parallel; results land at their index.
-  const std::vector<MethodSpec> methods = Methods(o);
-  std::vector<Item> items;
-  for (std::size_t i = 0; i < trials.size(); ++i) {
-    if (!trials[i].scored) continue;
-    for (std::size_t r = 0; r < o.fixes_per_hour.size(); ++r) items.push_back({i, r, {}, {}});
+// 3. Every (scored trial, rate) pair, all methods, in parallel; results land at their index, so the outcome does
+// not depend on the thread count.
+void ScoreAll(unsigned threads, Comparison* c) {
+  const CompareOptions& o = c->o;
+  for (std::size_t i = 0; i < c->trials.size(); ++i) {
+    if (!c->trials[i].scored) continue;
+    for (std::size_t r = 0; r < o.fixes_per_hour.size(); ++r) c->items.push_back({i, r, {}, {}});
   }
-  const std::size_t figure_trial = items.empty() ? 0 : items.front().trial;
+  c->figure_trial = c->items.empty() ? 0 : c->items.front().trial;
   auto keep = [&](const Item& it) {
     const double rate = o.fixes_per_hour[it.rate];
-    if (o.tracks == "all") return true;
-    if (o.tracks == "table" && rate == o.table_fixes_per_hour) return true;
-    return o.make_figures && it.trial == figure_trial && (rate == 2.0 || rate == 12.0 || rate == o.table_fixes_per_hour);
+    if (o.tracks == "all" || (o.tracks == "table" && rate == o.table_fixes_per_hour)) return true;
+    return o.make_figures && it.trial == c->figure_trial && (rate == 2.0 || rate == 12.0);
   };
-  {
-    Progress progress("scoring", items.size());
-    ParallelFor(items.size(), threads, &progress, [&](std::size_t i) { RunItem(trials, o, methods, keep(items[i]), &items[i]); });
-  }
+  Progress progress("scoring", c->items.size());
+  ParallelFor(c->items.size(), threads, &progress,
+              [&](std::size_t i) { RunItem(c->trials, o, c->methods, keep(c->items[i]), &c->items[i]); });
+}
 
-  // 4. Pool per individual, in the individuals' sorted order.
+// 4. Pool per individual (in the individuals' sorted order), one result per method and rate. Every method scores
+// the same trials, so d_t agrees across a table row.
+std::vector<MethodRateResult> PoolResults(const Comparison& c) {
   std::vector<MethodRateResult> results;
-  for (std::size_t r = 0; r < o.fixes_per_hour.size(); ++r) {
-    for (std::size_t k = 0; k < methods.size(); ++k) {
+  for (std::size_t r = 0; r < c.o.fixes_per_hour.size(); ++r) {
+    for (std::size_t k = 0; k < c.methods.size(); ++k) {
       MethodRateResult result;
-      result.method = methods[k].name;
-      result.fixes_per_hour = o.fixes_per_hour[r];
-      for (const auto& [individual, names] : by_individual) {
+      result.method = c.methods[k].name;
+      result.fixes_per_hour = c.o.fixes_per_hour[r];
+      for (const auto& [individual, names] : c.by_individual) {
         IndividualScore score;
         score.individual = individual;
-        score.trained_and_scored = training.count(individual) > 0 && names.size() == 1;
-        if (methods[k].name.rfind("gps", 0) != 0 && !methods[k].selfcal) {
-          score.training_trial = training.count(individual) ? training[individual] : "";
+        const auto trained = c.training.find(individual);
+        score.trained_and_scored = trained != c.training.end() && names.size() == 1;
+        if (c.methods[k].name.rfind("gps", 0) != 0 && !c.methods[k].selfcal && trained != c.training.end()) {
+          score.training_trial = trained->second;
         }
         std::vector<TrackScore> vs_gps, vs_true;
         bool all_true = true;
-        for (const Item& it : items) {
-          const Trial& t = trials[it.trial];
+        for (const Item& it : c.items) {
+          const Trial& t = c.trials[it.trial];
           if (it.rate != r || t.individual != individual || !it.methods[k].scored) continue;
           score.trials_scored.push_back(t.trial);
           vs_gps.push_back(it.methods[k].vs_gps);
@@ -350,12 +365,169 @@ std::size_t RunCompare(const std::string& study_path, const std::string& out_dir
       results.push_back(result);
     }
   }
+  return results;
+}
 
-  // 5. Outputs: tables, summary, sweep, figures, tracks, run record.
+nlohmann::json QuartilesJson(const std::vector<double>& values) {
+  const Quartiles q = ComputeQuartiles(values);
+  return {{"p25", q.p25}, {"median", q.median}, {"p75", q.p75}};
+}
+
+// The smoother's own diagnostics for summary.json: self-calibration against a fit on the 1 Hz GPS, the 2-σ
+// coverage, and what it made of injected outliers.
+void AddSmootherDiagnostics(const Comparison& c, nlohmann::json* summary) {
+  const CompareOptions& o = c.o;
+  const std::size_t k_trained = c.MethodIndex("smoother"), k_self = c.MethodIndex("smoother_selfcal");
+  const std::size_t k_outliers = c.MethodIndex("smoother_outliers");
+  if (k_trained == c.methods.size()) return;
+  nlohmann::json selfcal, coverage;
+  for (std::size_t r = 0; r < o.fixes_per_hour.size(); ++r) {
+    // Self-calibration: how far the smoother's own m, c land from a fit on the trial's 1 Hz GPS.
+    std::vector<double> dm, dc;
+    // Calibration of the 1-σ: the share of reference seconds inside the 2-σ circle (about 95 % if it is right),
+    // against the true path where there is one and against the noisy 1 Hz GPS always.
+    std::size_t in_gps = 0, n_gps = 0, in_true = 0, n_true = 0;
+    for (const Item& it : c.items) {
+      if (it.rate != r || it.methods.empty()) continue;
+      const Trial& t = c.trials[it.trial];
+      const MethodOutcome& self = it.methods[k_self];
+      if (self.scored && t.own_fit.n > 0) {
+        dm.push_back(self.m - t.own_fit.m_mps_per_g);
+        dc.push_back(self.c - t.own_fit.c_mps);
+      }
+      const MethodOutcome& trained = it.methods[k_trained];
+      in_gps += trained.inside_2sigma_gps;
+      n_gps += trained.seconds_gps;
+      in_true += trained.inside_2sigma_true;
+      n_true += trained.seconds_true;
+    }
+    const std::string key = RateKey(o.fixes_per_hour[r]);
+    if (!dm.empty()) {
+      selfcal[key] = {{"m_minus_fit", QuartilesJson(dm)}, {"c_minus_fit", QuartilesJson(dc)}, {"trials", dm.size()}};
+    }
+    if (n_gps > 0) {
+      coverage[key] = {{"vs_gps", static_cast<double>(in_gps) / n_gps}, {"seconds_vs_gps", n_gps}};
+      if (n_true > 0) {
+        coverage[key]["vs_true"] = static_cast<double>(in_true) / n_true;
+        coverage[key]["seconds_vs_true"] = n_true;
+      }
+    }
+  }
+  (*summary)["smoother_selfcal_vs_1hz_fit"] = selfcal;
+  (*summary)["smoother_2sigma_coverage"] = coverage;
+  if (k_outliers < c.methods.size()) {
+    std::size_t injected = 0, caught = 0, flagged = 0;
+    for (const Item& it : c.items) {
+      if (it.methods.empty()) continue;
+      injected += it.methods[k_outliers].outliers_injected;
+      caught += it.methods[k_outliers].outliers_caught;
+      flagged += it.methods[k_outliers].outliers_flagged;
+    }
+    (*summary)["outliers"] = {{"fraction", o.outlier_fraction}, {"min_m", o.outlier_min_m},
+                              {"max_m", o.outlier_max_m},        {"injected", injected},
+                              {"flagged_by_smoother", flagged},  {"injected_and_flagged", caught}};
+  }
+}
+
+// Figures 3A/B and 4A/B (sweeps) and a Figure-5-style path plot; returns what went wrong, if anything.
+std::vector<std::string> WriteFigures(const Comparison& c, const std::vector<MethodRateResult>& results,
+                                      const std::string& out_dir) {
+  std::vector<std::string> notes;
+  if (!c.o.make_figures || c.items.empty()) return notes;
+  const fs::path fig_dir = fs::path(out_dir) / "figures";
+  fs::create_directories(fig_dir);
+  FigureOptions fo = c.o.figures;
+  std::vector<MethodRateResult> main_methods;
+  for (const MethodRateResult& r : results) {
+    if (r.method.find("outliers") == std::string::npos) main_methods.push_back(r);
+  }
+  auto note = [&notes](const FigureSummary& f) {
+    if (!f.ok) notes.push_back(f.message);
+  };
+  note(WriteSweepFigures(main_methods, fig_dir.string(), "sweep_vs_gps", fo));
+  if (c.has_truth) {
+    fo.reference = Reference::kTruePath;
+    note(WriteSweepFigures(main_methods, fig_dir.string(), "sweep_vs_true", fo));
+    fo.reference = Reference::kGps1Hz;
+  }
+  // Figure 5: one trial, ground truth, GPS at 12 per hour, DR, DCDR at 2 and 12 per hour, fixes marked.
+  const Trial& ft = c.trials[c.figure_trial];
+  const std::size_t k_gps = c.MethodIndex("gps"), k_dr = c.MethodIndex("dr"), k_dcdr = c.MethodIndex("dcdr");
+  const std::size_t k_smoother = c.MethodIndex("smoother");
+  std::vector<PathSeries> series;
+  series.push_back({"Ground truth GPS (1 Hz)", ft.truth, PathStyle::kLine});
+  for (const Item& it : c.items) {
+    if (it.trial != c.figure_trial || it.methods.empty() || !it.methods[k_gps].scored) continue;
+    const double rate = c.o.fixes_per_hour[it.rate];
+    if (rate != 12.0 && rate != 2.0) continue;
+    const std::string tag = " (" + RateKey(rate) + " fixes/h)";
+    if (rate == 12.0) {
+      series.push_back({"GPS" + tag, it.methods[k_gps].track.points, PathStyle::kLinePoints});
+      series.push_back({"DR", it.methods[k_dr].track.points, PathStyle::kLine});
+      if (k_smoother < c.methods.size()) {
+        series.push_back({"Smoother" + tag, it.methods[k_smoother].track.points, PathStyle::kLine});
+      }
+      series.push_back({"Drift-correction fixes" + tag, AsTrackPoints(it.fixes), PathStyle::kMarkers});
+    }
+    series.push_back({"DCDR" + tag, it.methods[k_dcdr].track.points, PathStyle::kLine});
+  }
+  if (series.size() > 1) {
+    note(WritePathFigure("Trial " + ft.data.id, series, fig_dir.string(), "path_" + ft.data.id, fo));
+  }
+  return notes;
+}
+
+// Each reconstructed track as CSV: tracks/<deployment>/<method>_<rate>.csv.
+void WriteTracks(const Comparison& c, const std::string& out_dir) {
+  for (const Item& it : c.items) {
+    const double rate = c.o.fixes_per_hour[it.rate];
+    if (c.o.tracks == "none" || (c.o.tracks == "table" && rate != c.o.table_fixes_per_hour)) continue;
+    if (it.methods.empty() || !it.methods[0].scored) continue;
+    const Trial& t = c.trials[it.trial];
+    const fs::path dir = fs::path(out_dir) / "tracks" / t.data.id;
+    fs::create_directories(dir);
+    for (const MethodOutcome& m : it.methods) {
+      WriteTrackCsv((dir / (m.track.method + "_" + RateKey(rate) + ".csv")).string(), m.track, *t.data.frame);
+    }
+  }
+}
+
+void PrintCoverage(const Comparison& c, const nlohmann::json& summary) {
+  if (!summary.contains("smoother_2sigma_coverage")) return;
+  const nlohmann::json& all = summary["smoother_2sigma_coverage"];
+  std::cout << "smoother 2-sigma coverage (share of seconds inside 2*sigma; about 0.95 if calibrated):";
+  for (double rate : c.o.fixes_per_hour) {
+    if (!all.contains(RateKey(rate))) continue;
+    const nlohmann::json& entry = all[RateKey(rate)];
+    char buf[48];
+    std::snprintf(buf, sizeof buf, " %s/h %.3f", RateKey(rate).c_str(),
+                  entry.value("vs_true", entry["vs_gps"].get<double>()));
+    std::cout << buf;
+  }
+  std::cout << (c.has_truth ? " (against the true path)\n" : " (against the 1 Hz GPS)\n");
+}
+
+}  // namespace
+
+std::size_t RunCompare(const std::string& study_path, const std::string& out_dir, const CompareOptions& o) {
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError("reckon compare: " + why);
+  RunRecord record;
+  record.command = "compare";
+  record.argv = CommandLine();
+  record.seed = o.seed;
+  const unsigned threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+
+  const Study study = LoadStudy(study_path);
+  Comparison c(o);
+  ReadTrials(study, threads, &c, &record);
+  AssignSpeedModels(&c, &record);
+  ScoreAll(threads, &c);
+  const std::vector<MethodRateResult> results = PoolResults(c);
+
+  // Outputs: tables, summary, sweep, figures, tracks, run record.
   fs::create_directories(out_dir);
   const BatteryModel battery;
-  const bool has_truth =
-      std::any_of(trials.begin(), trials.end(), [](const Trial& t) { return !t.data.true_path.empty(); });
   Table1Options table;
   table.fixes_per_hour = o.table_fixes_per_hour;
   table.seed = o.seed;
@@ -363,159 +535,32 @@ std::size_t RunCompare(const std::string& study_path, const std::string& out_dir
   WriteFileAtomically((fs::path(out_dir) / "table1.md").string(), table_md);
   WriteFileAtomically((fs::path(out_dir) / "table1.csv").string(), Table1Csv(results, table));
   std::string table_true_md;
-  if (has_truth) {
+  if (c.has_truth) {
     table.reference = Reference::kTruePath;
     table_true_md = Table1Markdown(results, table);
     WriteFileAtomically((fs::path(out_dir) / "table1_vs_true.md").string(), table_true_md);
     WriteFileAtomically((fs::path(out_dir) / "table1_vs_true.csv").string(), Table1Csv(results, table));
   }
   nlohmann::json summary = SummaryJson(results, o.seed, battery);
-  summary["speed_model_source"] = model_source;
-  summary["training_trials"] = training;
+  summary["speed_model_source"] = c.model_source;
+  summary["training_trials"] = c.training;
   std::size_t unscorable = 0;
-  for (const Item& it : items) unscorable += it.methods.empty() || !it.methods[0].scored ? 1 : 0;
+  for (const Item& it : c.items) unscorable += it.methods.empty() || !it.methods[0].scored ? 1 : 0;
   summary["trial_rates_unscorable"] = unscorable;
-
-  // Self-calibration: how far the smoother's own m, c land from a fit on the trial's 1 Hz GPS.
-  if (o.smoother) {
-    const std::size_t k_self = 4;  // Methods(): gps, dr, dcdr, smoother, smoother_selfcal.
-    nlohmann::json selfcal;
-    for (std::size_t r = 0; r < o.fixes_per_hour.size(); ++r) {
-      std::vector<double> dm, dc;
-      for (const Item& it : items) {
-        const Trial& t = trials[it.trial];
-        if (it.rate != r || !it.methods[k_self].scored || t.own_fit.n == 0) continue;
-        dm.push_back(it.methods[k_self].m - t.own_fit.m_mps_per_g);
-        dc.push_back(it.methods[k_self].c - t.own_fit.c_mps);
-      }
-      if (dm.empty()) continue;
-      const Quartiles qm = ComputeQuartiles(dm), qc = ComputeQuartiles(dc);
-      selfcal[RateKey(o.fixes_per_hour[r])] = {
-          {"m_minus_fit", {{"p25", qm.p25}, {"median", qm.median}, {"p75", qm.p75}}},
-          {"c_minus_fit", {{"p25", qc.p25}, {"median", qc.median}, {"p75", qc.p75}}},
-          {"trials", dm.size()}};
-    }
-    summary["smoother_selfcal_vs_1hz_fit"] = selfcal;
-    // Calibration of the smoother's 1-σ: the share of reference seconds inside its 2-σ circle (about 95 % if the
-    // uncertainty is right). Against the true path where there is one; against the noisy 1 Hz GPS always.
-    nlohmann::json coverage;
-    for (std::size_t r = 0; r < o.fixes_per_hour.size(); ++r) {
-      std::size_t in_gps = 0, n_gps = 0, in_true = 0, n_true = 0;
-      for (const Item& it : items) {
-        if (it.rate != r || it.methods.empty()) continue;
-        in_gps += it.methods[3].inside_2sigma_gps;
-        n_gps += it.methods[3].seconds_gps;
-        in_true += it.methods[3].inside_2sigma_true;
-        n_true += it.methods[3].seconds_true;
-      }
-      if (n_gps == 0) continue;
-      nlohmann::json c = {{"vs_gps", static_cast<double>(in_gps) / n_gps}, {"seconds_vs_gps", n_gps}};
-      if (n_true > 0) {
-        c["vs_true"] = static_cast<double>(in_true) / n_true;
-        c["seconds_vs_true"] = n_true;
-      }
-      coverage[RateKey(o.fixes_per_hour[r])] = c;
-    }
-    summary["smoother_2sigma_coverage"] = coverage;
-  }
-  if (o.outlier_fraction > 0.0) {
-    nlohmann::json outliers;
-    for (std::size_t k = 0; k < methods.size(); ++k) {
-      if (methods[k].name != "smoother_outliers") continue;
-      std::size_t injected = 0, caught = 0, flagged = 0;
-      for (const Item& it : items) {
-        if (it.methods.empty()) continue;
-        injected += it.methods[k].outliers_injected;
-        caught += it.methods[k].outliers_caught;
-        flagged += it.methods[k].outliers_flagged;
-      }
-      outliers = {{"fraction", o.outlier_fraction}, {"min_m", o.outlier_min_m}, {"max_m", o.outlier_max_m},
-                  {"injected", injected}, {"flagged_by_smoother", flagged}, {"injected_and_flagged", caught}};
-    }
-    summary["outliers"] = outliers;
-  }
+  AddSmootherDiagnostics(c, &summary);
   WriteFileAtomically((fs::path(out_dir) / "summary.json").string(), summary.dump(2) + "\n");
   WriteFileAtomically((fs::path(out_dir) / "sweep.csv").string(), SweepCsv(results, battery));
-
-  std::vector<std::string> figure_notes;
-  if (o.make_figures && !items.empty()) {
-    const fs::path fig_dir = fs::path(out_dir) / "figures";
-    fs::create_directories(fig_dir);
-    FigureOptions fo = o.figures;
-    std::vector<MethodRateResult> main_methods;
-    for (const MethodRateResult& r : results) {
-      if (r.method.find("outliers") == std::string::npos) main_methods.push_back(r);
-    }
-    FigureSummary fs1 = WriteSweepFigures(main_methods, fig_dir.string(), "sweep_vs_gps", fo);
-    if (!fs1.ok) figure_notes.push_back(fs1.message);
-    if (has_truth) {
-      fo.reference = Reference::kTruePath;
-      FigureSummary fs2 = WriteSweepFigures(main_methods, fig_dir.string(), "sweep_vs_true", fo);
-      if (!fs2.ok) figure_notes.push_back(fs2.message);
-      fo.reference = Reference::kGps1Hz;
-    }
-    // Figure 5: one trial, ground truth, GPS at 12 per hour, DR, DCDR at 2 and 12 per hour, fixes marked.
-    const Trial& ft = trials[figure_trial];
-    std::vector<PathSeries> series;
-    series.push_back({"Ground truth GPS (1 Hz)", ft.truth, PathStyle::kLine});
-    auto method_index = [&](const std::string& name) {
-      for (std::size_t k = 0; k < methods.size(); ++k) {
-        if (methods[k].name == name) return k;
-      }
-      return methods.size();
-    };
-    for (const Item& it : items) {
-      if (it.trial != figure_trial || it.methods.empty() || !it.methods[0].scored) continue;
-      const double rate = o.fixes_per_hour[it.rate];
-      if (rate != 12.0 && rate != 2.0) continue;
-      const std::string tag = " (" + RateKey(rate) + " fixes/h)";
-      if (rate == 12.0) {
-        series.push_back({"GPS" + tag, it.methods[0].track.points, PathStyle::kLinePoints});
-        series.push_back({"DR", it.methods[1].track.points, PathStyle::kLine});
-        const std::size_t ks = method_index("smoother");
-        if (ks < methods.size()) series.push_back({"Smoother" + tag, it.methods[ks].track.points, PathStyle::kLine});
-        series.push_back({"Drift-correction fixes" + tag, AsTrackPoints(it.fixes), PathStyle::kMarkers});
-      }
-      series.push_back({"DCDR" + tag, it.methods[2].track.points, PathStyle::kLine});
-    }
-    if (series.size() > 1) {
-      FigureSummary fs3 = WritePathFigure("Trial " + ft.data.id, series, fig_dir.string(), "path_" + ft.data.id, fo);
-      if (!fs3.ok) figure_notes.push_back(fs3.message);
-    }
-  }
-
-  if (o.tracks != "none") {
-    for (const Item& it : items) {
-      if (it.methods.empty() || !it.methods[0].scored || it.methods[0].track.points.empty()) continue;
-      const Trial& t = trials[it.trial];
-      const fs::path dir = fs::path(out_dir) / "tracks" / t.data.id;
-      fs::create_directories(dir);
-      for (const MethodOutcome& m : it.methods) {
-        WriteTrackCsv((dir / (m.track.method + "_" + RateKey(o.fixes_per_hour[it.rate]) + ".csv")).string(), m.track,
-                      *t.data.frame);
-      }
-    }
-  }
+  const std::vector<std::string> figure_notes = WriteFigures(c, results, out_dir);
+  WriteTracks(c, out_dir);
 
   std::size_t scored = 0;
-  for (const Trial& t : trials) scored += t.scored ? 1 : 0;
-  std::cout << "study " << study.name << ": " << trials.size() << " deployments, " << by_individual.size()
-            << " individuals, " << scored << " trials scored; speed model " << model_source << "\n\n";
+  for (const Trial& t : c.trials) scored += t.scored ? 1 : 0;
+  std::cout << "study " << study.name << ": " << c.trials.size() << " deployments, " << c.by_individual.size()
+            << " individuals, " << scored << " trials scored; speed model " << c.model_source << "\n\n";
   std::cout << table_md << "\n";
-  if (has_truth) std::cout << table_true_md << "\n";
+  if (c.has_truth) std::cout << table_true_md << "\n";
   std::cout << SweepText(results, battery) << "\n";
-  if (summary.contains("smoother_2sigma_coverage")) {
-    std::cout << "smoother 2-sigma coverage (share of seconds inside 2*sigma; about 0.95 if calibrated):";
-    for (double rate : o.fixes_per_hour) {
-      const nlohmann::json& all = summary["smoother_2sigma_coverage"];
-      if (!all.contains(RateKey(rate))) continue;
-      const nlohmann::json& c = all[RateKey(rate)];
-      char buf[48];
-      std::snprintf(buf, sizeof buf, " %s/h %.3f", RateKey(rate).c_str(), c.value("vs_true", c["vs_gps"].get<double>()));
-      std::cout << buf;
-    }
-    std::cout << (has_truth ? " (against the true path)\n" : " (against the 1 Hz GPS)\n");
-  }
+  PrintCoverage(c, summary);
   for (const std::string& n : figure_notes) std::cout << "figures: " << n << "\n";
   if (unscorable > 0) {
     std::cout << "note: " << unscorable
@@ -525,10 +570,12 @@ std::size_t RunCompare(const std::string& study_path, const std::string& out_dir
   std::cout << "wrote " << out_dir << "/{table1.md,table1.csv,summary.json,sweep.csv,run.json"
             << (o.make_figures ? ",figures/" : "") << (o.tracks != "none" ? ",tracks/" : "") << "}\n";
 
+  std::sort(record.inputs.begin(), record.inputs.end());
+  record.inputs.erase(std::unique(record.inputs.begin(), record.inputs.end()), record.inputs.end());
   nlohmann::json opts = {{"fixes_per_hour", o.fixes_per_hour},
                          {"table_fixes_per_hour", o.table_fixes_per_hour},
                          {"seed", o.seed},
-                         {"speed_model_source", model_source},
+                         {"speed_model_source", c.model_source},
                          {"smoother", o.smoother},
                          {"outlier_fraction", o.outlier_fraction},
                          {"outlier_min_m", o.outlier_min_m},
@@ -537,7 +584,7 @@ std::size_t RunCompare(const std::string& study_path, const std::string& out_dir
                          {"tracks", o.tracks}};
   if (o.fixed_speed_model) opts["speed_model"] = {o.speed_model.m_mps_per_g, o.speed_model.c_mps};
   record.options = opts;
-  record.results = {{"trials_scored", scored}, {"deployments", trials.size()}};
+  record.results = {{"trials_scored", scored}, {"deployments", c.trials.size()}};
   WriteRunRecord(record, (fs::path(out_dir) / "run.json").string());
   return scored;
 }
