@@ -103,7 +103,11 @@ PreparedDeployment Prepare(const Deployment& d) {
     p.epochs = ComputeEpochs(d.accel_g, d.mag, p.magcal, eo, &s.epochs);
     s.duration_s = d.accel_g.t_s.back() - d.accel_g.t_s.front();
   } else {
-    p.epochs = EpochsFromCollar(d.collar_epochs, p.magcal, eo, &s.epochs);
+    try {
+      p.epochs = EpochsFromCollar(d.collar_epochs, p.magcal, eo, &s.epochs);
+    } catch (const InputError& e) {
+      throw InputError("deployment " + d.id + " (" + d.source + "): " + e.what());  // It does not know the file.
+    }
     s.duration_s = d.collar_epochs.back().t_s + d.settings.epoch_s - d.collar_epochs.front().t_s;
   }
   s.accel_rate_hz = s.epochs.accel_rate_hz;
