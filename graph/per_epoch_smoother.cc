@@ -134,7 +134,7 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
       innovations = FixInnovations(prep, fixes, options, view);
       if (pass + 1 < options.weight_passes) {
         if (options.reject_outliers) rejected = RejectOutliers(innovations, options);
-        noise_scale = UpdateNoiseScale(noise_scale, innovations, rejected, options);
+        noise_scale = UpdateNoiseScale(noise_scale, innovations, rejected, prep.fix_times_s, options);
       }
     }
   }

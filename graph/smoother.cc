@@ -111,7 +111,7 @@ SmootherResult Smooth(const std::vector<Epoch>& epochs, const std::vector<LocalF
     }
     if (pass + 1 < options.weight_passes && have_marginals) {
       if (options.reject_outliers) rejected = RejectOutliers(innovations, options);
-      noise_scale = UpdateNoiseScale(noise_scale, innovations, rejected, options);
+      noise_scale = UpdateNoiseScale(noise_scale, innovations, rejected, prep.fix_times_s, options);
     }
   }
   sum.speed_residuals = spec.speeds.size();

@@ -27,6 +27,7 @@ bool SmootherOptions::IsValid(std::string* error) const {
   if (!NonNegative(heading_sigma_rad, "heading_sigma_rad", error)) return false;
   if (!Positive(stationary_sigma_mps, "stationary_sigma_mps", error)) return false;
   if (!Positive(gap_sigma_mps, "gap_sigma_mps", error)) return false;
+  if (!NonNegative(fix_error_correlation_s, "fix_error_correlation_s", error)) return false;
   if (!NonNegative(speed_error_correlation_s, "speed_error_correlation_s", error)) return false;
   if (!NonNegative(heading_error_correlation_s, "heading_error_correlation_s", error)) return false;
   if (!Positive(noise_scale_min, "noise_scale_min", error)) return false;

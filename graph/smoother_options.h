@@ -39,11 +39,15 @@ struct SmootherOptions {
   /// correlated over a gait bout and partly systematic, so the white per-epoch model above understates a
   /// segment's error; without the factor the smoother trusts DR too much and rejects good fixes.
   bool estimate_noise_scale = true;
-  /// Bounds on that factor (a variance ratio). The lower bound matters: at high fix rates the innovations are
-  /// dominated by the fixes' own noise and the estimate runs low (on the simulator at 60 fixes/h it sits at 0.25;
-  /// letting it fall to 0.02 doubled the 2D-RMS at 240–720 fixes/h).
+  /// Bounds on that factor (a variance ratio). The lower bound matters when the estimate runs low (see
+  /// fix_error_correlation_s); letting it fall to 0.02 doubled the 2D-RMS at 240–720 fixes/h on the simulator.
   double noise_scale_min = 0.25;
   double noise_scale_max = 1e4;
+  /// Fixes closer together than this share their position error (GNSS multipath and atmospheric errors correlate
+  /// over tens of seconds to minutes), seconds. The variance factor is estimated from closures over spans at least
+  /// this long, and not refined from leave-one-out innovations when the median fix spacing is shorter: neighbouring
+  /// fixes that share a fix's error predict it, so both would understate DR's error and trust DR too much.
+  double fix_error_correlation_s = 120.0;
   /// Time not covered by any epoch (a sensor gap): zero expected displacement with this isotropic 1-σ speed, m/s.
   double gap_sigma_mps = 1.5;
 

@@ -395,22 +395,38 @@ double FixWeight(const LocalFix& fix, const Eigen::Vector2d& p, bool rejected, c
 double EstimateNoiseScale(const Preparation& prep, const std::vector<LocalFix>& fixes, const SmootherOptions& options,
                           const std::vector<OdometrySums>& segments_unscaled, const std::vector<double>& bias_rad,
                           double m, double c) {
-  const std::size_t n = segments_unscaled.size();
-  if (!options.estimate_noise_scale || n < kMinSegmentsForNoiseScale) return 1.0;
-  std::vector<Eigen::Vector2d> e(n);
-  std::vector<double> r2(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const LocalFix& a = fixes[prep.used[k]];
+  if (!options.estimate_noise_scale) return 1.0;
+  // Closures over spans at least fix_error_correlation_s long, so that the fixes at the two ends err independently
+  // (consecutive dense fixes share their error, and their closures would understate DR's). Segments add up exactly.
+  std::vector<Eigen::Vector2d> e;
+  std::vector<double> r2;
+  std::vector<Eigen::Matrix2d> q;
+  std::size_t start = 0;
+  OdometrySums span;
+  for (std::size_t k = 0; k < segments_unscaled.size(); ++k) {
+    OdometrySums rotated = segments_unscaled[k];  // Into the start's magnetic frame: the bias differs per segment.
+    const Eigen::Matrix2d turn = Rotation(bias_rad[start]).transpose() * Rotation(bias_rad[k]);
+    rotated.a = turn * rotated.a;
+    rotated.b = turn * rotated.b;
+    rotated.q = turn * rotated.q * turn.transpose();
+    span.Add(rotated);
+    if (prep.fix_times_s[k + 1] - prep.fix_times_s[start] < options.fix_error_correlation_s) continue;
+    const LocalFix& a = fixes[prep.used[start]];
     const LocalFix& b = fixes[prep.used[k + 1]];
     const Eigen::Vector2d d(b.east_m - a.east_m, b.north_m - a.north_m);
-    e[k] = Rotation(bias_rad[k]).transpose() * d - segments_unscaled[k].Mean(m, c);
-    r2[k] = std::pow(FixSigma(a, options), 2) + std::pow(FixSigma(b, options), 2);
+    e.push_back(Rotation(bias_rad[start]).transpose() * d - span.Mean(m, c));
+    r2.push_back(std::pow(FixSigma(a, options), 2) + std::pow(FixSigma(b, options), 2));
+    q.push_back(span.q);
+    start = k + 1;
+    span = OdometrySums{};
   }
+  const std::size_t n = e.size();
+  if (n < kMinSegmentsForNoiseScale) return 1.0;
   const double target = 2.0 * std::log(2.0);
   std::vector<double> z(n);
   const auto median_at = [&](double f) {
     for (std::size_t k = 0; k < n; ++k) {
-      const Eigen::Matrix2d s = f * segments_unscaled[k].q + r2[k] * Eigen::Matrix2d::Identity();
+      const Eigen::Matrix2d s = f * q[k] + r2[k] * Eigen::Matrix2d::Identity();
       z[k] = e[k].dot(s.ldlt().solve(e[k]));
     }
     std::nth_element(z.begin(), z.begin() + n / 2, z.end());
@@ -435,7 +451,15 @@ double EstimateNoiseScale(const Preparation& prep, const std::vector<LocalFix>& 
 }
 
 double UpdateNoiseScale(double f, const std::vector<double>& innovations, const std::vector<bool>& rejected,
-                        const SmootherOptions& options) {
+                        const std::vector<double>& fix_times_s, const SmootherOptions& options) {
+  // A fix's neighbours closer than the fixes' error correlation time share its error and predict it: the
+  // innovations then understate DR's error, and the closure estimate over longer spans stands.
+  if (fix_times_s.size() >= 2) {
+    std::vector<double> gaps;
+    for (std::size_t i = 1; i < fix_times_s.size(); ++i) gaps.push_back(fix_times_s[i] - fix_times_s[i - 1]);
+    std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+    if (gaps[gaps.size() / 2] < options.fix_error_correlation_s) return f;
+  }
   std::vector<double> z2;
   for (std::size_t i = 0; i < innovations.size(); ++i) {
     if (!rejected[i]) z2.push_back(innovations[i] * innovations[i]);

@@ -88,7 +88,7 @@ double EstimateNoiseScale(const Preparation& prep, const std::vector<LocalFix>& 
 /// leave-one-out innovations (which, unlike raw closures, account for the bias walk and every parameter's
 /// uncertainty). Kept as f with fewer than 5 such fixes or estimate_noise_scale off; clamped to the bounds.
 double UpdateNoiseScale(double f, const std::vector<double>& innovations, const std::vector<bool>& rejected,
-                        const SmootherOptions& options);
+                        const std::vector<double>& fix_times_s, const SmootherOptions& options);
 
 /// Fixes whose innovation exceeds options.outlier_threshold_sigma; none when that would be more than half of them
 /// (then the odometry, not the fixes, is what is wrong) or with fewer than 5 fixes.

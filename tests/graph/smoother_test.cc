@@ -497,6 +497,10 @@ TEST(SmootherOptions, DefaultsAreValidAndEachRangeIsChecked) {
   o = SmootherOptions{};
   o.fix_sigma_floor_m = std::nan("");
   EXPECT_FALSE(o.IsValid(&error));
+  o = SmootherOptions{};
+  o.fix_error_correlation_s = -1.0;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("fix_error_correlation_s"), std::string::npos);
 }
 
 }  // namespace
