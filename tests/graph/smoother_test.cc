@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <vector>
 
@@ -391,6 +392,36 @@ TEST(Smoother, LearnsTheOdometryNoiseLevel) {
   EXPECT_LT(static_cast<double>(inside_fixed) / static_cast<double>(total_fixed), fraction);
   std::printf("coverage with the learnt factor %.3f, without %.3f\n", fraction,
               static_cast<double>(inside_fixed) / static_cast<double>(total_fixed));
+}
+
+TEST(Smoother, DenseFixesWithSharedErrorsDoNotTalkTheNoiseLevelDown) {
+  // Fixes every 10 s whose errors are correlated over 60 s (as GNSS errors are), and DR noise twice the configured
+  // σ. Neighbouring fixes share their error, so closures between them and leave-one-out innovations understate DR's
+  // error; spans of at least fix_error_correlation_s (120 s) must still find the factor of 4, within the same
+  // ×/÷1.6 as LearnsTheOdometryNoiseLevel. With the spans switched off the estimate runs low.
+  constexpr double kTrueFactor = 4.0;
+  for (std::uint64_t seed = 91; seed < 94; ++seed) {
+    SyntheticOptions so;
+    so.epochs = 3600;
+    so.speed_sigma_mps = 0.4;
+    so.speed_sigma_fraction = 0.3;
+    so.heading_sigma_rad = 0.3;
+    so.fix_interval_s = 10.0;
+    so.fix_error_correlation_s = 60.0;
+    so.seed = seed;
+    const SyntheticTrial trial = MakeTrial(so);
+    const SmootherResult r = Smooth(trial.epochs, trial.fixes, White(), nullptr);
+    SmootherOptions white_fixes = White();
+    white_fixes.fix_error_correlation_s = 0.0;
+    const SmootherResult w = Smooth(trial.epochs, trial.fixes, white_fixes, nullptr);
+    std::printf("seed %d: factor %.2f with 120 s spans, %.2f treating the fixes as white; 2D-RMS %.2f / %.2f m\n",
+                static_cast<int>(seed), r.summary.noise_scale, w.summary.noise_scale, Rms(r.track, trial),
+                Rms(w.track, trial));
+    EXPECT_GT(r.summary.noise_scale, kTrueFactor / 1.6) << seed;
+    EXPECT_LT(r.summary.noise_scale, kTrueFactor * 1.6) << seed;
+    EXPECT_LT(w.summary.noise_scale, r.summary.noise_scale) << seed;
+    EXPECT_LT(Rms(r.track, trial), Rms(w.track, trial)) << seed;  // Over-trusted DR costs accuracy too.
+  }
 }
 
 TEST(Smoother, SigmaIsSmallestAtFixesAndGrowsBetween) {

@@ -51,6 +51,7 @@ struct SyntheticOptions {
   double fix_interval_s = 300.0;          ///< 12 per hour.
   double fix_offset_s = 0.7;              ///< First fix this far into the trial (fix times fall inside epochs).
   double h_acc_m = 3.0;                   ///< Per-axis 1-σ of the fix noise; h_acc reports its DRMS, √2 times it.
+  double fix_error_correlation_s = 0.0;   ///< Fix errors first-order Gauss–Markov with this time constant; 0 = white.
   bool speed_and_course = false;          ///< Fill the fixes' module speed and course (noisy).
   std::uint64_t seed = 1;
 };
@@ -112,15 +113,21 @@ inline SyntheticTrial MakeTrial(const SyntheticOptions& o) {
     trial.truth.push_back({ep.t_s + o.dt_s, e, n, 0.0});
   }
   const double t_end = o.t0_s + static_cast<double>(o.epochs) * o.dt_s;
+  // Per-axis fix error: e ← ρ·e + sqrt(1 − ρ²)·σ·N keeps it stationary with SD σ; ρ = 0 (white) draws as before.
+  const double rho = o.fix_error_correlation_s > 0.0 ? std::exp(-o.fix_interval_s / o.fix_error_correlation_s) : 0.0;
+  double err_e = 0.0, err_n = 0.0;
+  bool first_fix = true;
   for (double t = o.t0_s + o.fix_offset_s; t <= t_end; t += o.fix_interval_s) {
     const std::size_t i = std::min<std::size_t>(o.epochs - 1, static_cast<std::size_t>((t - o.t0_s) / o.dt_s));
     const double f = (t - trial.truth[i].t_s) / o.dt_s;
     LocalFix fix;
     fix.t_s = t;
-    fix.east_m =
-        trial.truth[i].east_m + f * (trial.truth[i + 1].east_m - trial.truth[i].east_m) + o.h_acc_m * rng.Normal();
-    fix.north_m =
-        trial.truth[i].north_m + f * (trial.truth[i + 1].north_m - trial.truth[i].north_m) + o.h_acc_m * rng.Normal();
+    const double keep = first_fix ? 0.0 : rho, fresh = std::sqrt(1.0 - keep * keep) * o.h_acc_m;
+    first_fix = false;
+    err_e = keep * err_e + fresh * rng.Normal();
+    fix.east_m = trial.truth[i].east_m + f * (trial.truth[i + 1].east_m - trial.truth[i].east_m) + err_e;
+    err_n = keep * err_n + fresh * rng.Normal();
+    fix.north_m = trial.truth[i].north_m + f * (trial.truth[i + 1].north_m - trial.truth[i].north_m) + err_n;
     fix.h_acc_m = std::sqrt(2.0) * o.h_acc_m;  // Radial 1-σ (DRMS), as GPS modules and the simulator report it.
     if (o.speed_and_course) {
       fix.speed_mps = std::max(0.0, true_speed[i] + 0.3 * rng.Normal());
