@@ -21,6 +21,8 @@ namespace fs = std::filesystem;
 
 constexpr double kCredibilityFactor = 1.5;          // issue 3
 constexpr double kPaperDcdrRms12_m = 26.30;         // Table 1, DCDR median 2D-RMS at 12 fixes/h
+constexpr double kSmootherRatioAt12 = 0.7;        // issue 5: at most 0.7 x DCDR at 12 fixes/h
+constexpr double kSelfCalRatioAt12 = 0.8;         // issue 5: self-calibrated, at most 0.8 x trained DCDR
 constexpr double kPaperGpsDp[][2] = {{720, 0.88}, {60, 0.65}, {12, 0.55}, {2, 0.26}};  // Results, Table 1, Discussion
 
 // One test, so that the study is simulated and compared once (CTest runs each test in its own process, and the
@@ -92,9 +94,29 @@ void SmootherBesideDcdr(const PaperStudy& study) {
   // Issue 5: the 1-σ is calibrated, the 2-σ region holds between 85 % and 99 % of the true positions.
   EXPECT_GT(coverage["12"]["vs_true"].get<double>(), 0.85);
   EXPECT_LT(coverage["12"]["vs_true"].get<double>(), 0.99);
-  // Issue 5 at the paper's chosen rate: the smoother clearly beats DCDR against both references.
-  EXPECT_LT(study.Median("methods", "smoother", 12, "rms_m"), study.Median("methods", "dcdr", 12, "rms_m"));
-  EXPECT_LT(study.Median("methods_vs_true", "smoother", 12, "rms_m"), study.Median("methods_vs_true", "dcdr", 12, "rms_m"));
+  // Issue 5, "What it must reach", on the default study (same fixes and epochs for both methods):
+  // at 12 fixes/h at most 0.7 x DCDR's median 2D-RMS against both references, and D_p within [0.98, 1.02] against
+  // the 1 Hz GPS (against the true path it is not: docs/results.md);
+  for (const char* reference : {"methods", "methods_vs_true"}) {
+    SCOPED_TRACE(reference);
+    EXPECT_LE(study.Median(reference, "smoother", 12, "rms_m"),
+              kSmootherRatioAt12 * study.Median(reference, "dcdr", 12, "rms_m"));
+  }
+  EXPECT_GE(study.Median("methods", "smoother", 12, "dp"), 0.98);
+  EXPECT_LE(study.Median("methods", "smoother", 12, "dp"), 1.02);
+  // no worse than DCDR at every rate from 2 to 120 per hour against the 1 Hz GPS, and at every rate against the true
+  // path (at 720 per hour DCDR nearly copies the 1 Hz GPS that is also the reference);
+  for (double rate : {720.0, 360.0, 240.0, 120.0, 60.0, 12.0, 6.0, 4.0, 2.0}) {
+    SCOPED_TRACE(rate);
+    if (rate <= 120.0) {
+      EXPECT_LE(study.Median("methods", "smoother", rate, "rms_m"), study.Median("methods", "dcdr", rate, "rms_m"));
+    }
+    EXPECT_LE(study.Median("methods_vs_true", "smoother", rate, "rms_m"),
+              study.Median("methods_vs_true", "dcdr", rate, "rms_m"));
+  }
+  // self-calibrated (no training trial) at most 0.8 x DCDR's trained median 2D-RMS at 12 per hour.
+  EXPECT_LE(study.Median("methods", "smoother_selfcal", 12, "rms_m"),
+            kSelfCalRatioAt12 * study.Median("methods", "dcdr", 12, "rms_m"));
 }
 
 TEST(PaperStudyTest, SideBySideWithThePaper) {
