@@ -1,6 +1,7 @@
 // reckon epochs: one deployment's calibrated 2 s epochs (VeDBA, heading, stationary flag, GPS mean speed) to CSV,
 // with a summary of what was read and fitted.
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -74,7 +75,10 @@ void RunEpochs(const EpochsArgs& args) {
                     {"stationary_vedba_g", prepared.settings.stationary_vedba_g},
                     {"gap_s", prepared.settings.gap_s},
                     {"mag_calibration", prepared.summary.magcal_source}};
-  record.inputs = FilesUnder(args.deployment);
+  // Every file of the deployment's folder (the description and the recordings it names).
+  namespace fs = std::filesystem;
+  record.inputs = FilesUnder(fs::is_directory(args.deployment) ? args.deployment
+                                                                : fs::path(args.deployment).parent_path().string());
   record.results = results;
   WriteRunRecord(record, args.out + ".run.json");
 }

@@ -182,8 +182,12 @@ void RunOne(const RunArgs& a) {
   record.options = {{"deployment", a.deployment},       {"method", a.method},
                     {"fixes_per_hour", a.fixes_per_hour}, {"speed_model_source", model_source},
                     {"cross_validate", a.cross_validate}};
-  record.inputs = FilesUnder(fs::is_directory(a.deployment) ? a.deployment
-                                                            : fs::path(a.deployment).parent_path().string());
+  for (const std::string& used : {a.deployment, a.train_on}) {
+    if (used.empty()) continue;
+    for (const std::string& f : FilesUnder(fs::is_directory(used) ? used : fs::path(used).parent_path().string())) {
+      record.inputs.push_back(f);
+    }
+  }
   record.results = results;
   WriteRunRecord(record, (fs::path(a.out) / "run.json").string());
 }

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <mutex>
@@ -176,23 +177,23 @@ void RunItem(const std::vector<Trial>& trials, const CompareOptions& o, const st
   if (keep_tracks) item->fixes = fixes;
 }
 
-// Runs fn(i) for i in [0, n) on `threads` workers; the first InputError is rethrown after all stop.
+// Runs fn(i) for i in [0, n) on `threads` workers; the first exception is rethrown after all stop.
 template <typename Fn>
 void ParallelFor(std::size_t n, unsigned threads, Progress* progress, Fn fn) {
   std::atomic<std::size_t> next{0};
   std::mutex error_mutex;
-  std::string error;
+  std::exception_ptr error;  // The first failure, rethrown as it was (bad input stays InputError, a bug stays a bug).
   auto worker = [&]() {
     for (std::size_t i; (i = next++) < n;) {
       {
         std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error.empty()) return;
+        if (error) return;
       }
       try {
         fn(i);
-      } catch (const std::exception& e) {
+      } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
-        if (error.empty()) error = e.what();
+        if (!error) error = std::current_exception();
         return;
       }
       if (progress) progress->Advance();
@@ -203,7 +204,7 @@ void ParallelFor(std::size_t n, unsigned threads, Progress* progress, Fn fn) {
   for (unsigned k = 1; k < count; ++k) pool.emplace_back(worker);
   worker();
   for (std::thread& th : pool) th.join();
-  if (!error.empty()) throw InputError(error);
+  if (error) std::rethrow_exception(error);
 }
 
 void WriteTrackCsv(const std::string& path, const Track& track, const LocalFrame& frame) {
@@ -265,7 +266,12 @@ void ReadTrials(const Study& study, unsigned threads, Comparison* c, RunRecord* 
     for (const std::string& f : FilesUnder(folder)) record->inputs.push_back(f);
   }
   std::set<std::pair<std::string, std::string>> seen;
+  std::set<std::string> ids;
   for (const Trial& t : c->trials) {
+    if (!ids.insert(t.data.id).second) {
+      throw InputError("study " + study.source + ": two deployments have the id '" + t.data.id +
+                       "' (their outputs would overwrite each other); give each a distinct `id`");
+    }
     if (!seen.insert({t.individual, t.trial}).second) {
       throw InputError("study " + study.source + ": individual " + t.individual + " has two deployments with trial '" +
                        t.trial + "'; give each trial a distinct `trial`");

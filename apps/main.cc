@@ -1,6 +1,7 @@
 // reckon: the command line. Each subcommand is a thin layer over the library: parse options, call, print.
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <iostream>
 
 #include "apps/commands.h"
@@ -24,6 +25,13 @@ int main(int argc, char** argv) {
   } catch (const reckon::InputError& e) {
     std::cerr << "reckon: " << e.what() << "\n";
     return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // An output folder that cannot be made (a file in the way, no permission), an unreadable input folder.
+    std::cerr << "reckon: " << e.what() << "; check the path and its permissions\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "reckon: internal error: " << e.what() << " (please report it with the command line)\n";
+    return 1;
   }
   return 0;
 }

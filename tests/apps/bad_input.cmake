@@ -17,6 +17,18 @@ reckon_expect_contains("${out}" "nothing-here" "missing study is named")
 reckon_run(EXPECT_RC 2 ARGS run ${DATA}/fixtures/furseal-trackreconstruction/deployment.toml --method kalman
            --out ${TMP}/run OUT_VAR out)
 reckon_expect_contains("${out}" "kalman" "unknown method is named")
+# An output folder that cannot be made (a file stands in its way) is a clear error, not an abort.
+file(WRITE ${TMP}/blocker "not a folder")
+reckon_run(EXPECT_RC 2 ARGS run ${DATA}/fixtures/furseal-trackreconstruction/deployment.toml --method dcdr
+           --speed-model 1.5,0.5 --out ${TMP}/blocker/run OUT_VAR out)
+reckon_expect_contains("${out}" "blocker" "the blocked output path is named")
+
+# Two deployments with one id would overwrite each other's outputs.
+set(seal ${DATA}/fixtures/furseal-trackreconstruction/deployment.toml)
+file(WRITE ${TMP}/dup/study.toml "[[deployment]]\npath = \"${seal}\"\ntrial = \"a\"\n[[deployment]]\npath = \"${seal}\"\ntrial = \"b\"\n")
+reckon_run(EXPECT_RC 2 ARGS compare ${TMP}/dup/study.toml --out ${TMP}/dup/out --speed-model 1.5,0.5 OUT_VAR out)
+reckon_expect_contains("${out}" "two deployments have the id" "duplicate ids are refused")
+
 if(EXISTS ${TMP}/x.csv)
   message(FATAL_ERROR "a failed run must not leave an output file")
 endif()
