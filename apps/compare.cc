@@ -92,19 +92,27 @@ struct MethodOutcome {
   Track track;  // Kept only when it will be written or drawn.
   double m = kNaN, c = kNaN;  // The smoother's estimate.
   std::size_t outliers_flagged = 0, outliers_injected = 0, outliers_caught = 0;
-  // Seconds of the reference inside the track's 2-σ circle (2·sigma_m, sigma_m being the DRMS), and scored.
-  std::size_t inside_2sigma_gps = 0, inside_2sigma_true = 0, seconds_gps = 0, seconds_true = 0;
+  // Reference seconds scored, and those inside the track's 2DRMS circle (radius 2·sigma_m, sigma_m being the DRMS)
+  // and inside its 95 % circle (radius k95·sigma_m), against the 1 Hz GPS and against the true path.
+  std::size_t seconds_gps = 0, seconds_true = 0;
+  std::size_t in_2drms_gps = 0, in_2drms_true = 0, in_95_gps = 0, in_95_true = 0;
 };
 
-// Counts the reference seconds in [t0, t1] that fall within 2·sigma_m of the track (interpolated in time).
+// The 95 % circle of a round 2-D Gaussian in units of its DRMS: radius² / (2 s²) = −ln 0.05 with DRMS = s·√2, so
+// radius = sqrt(−ln 0.05)·DRMS. (The 2DRMS circle holds 98.2 % of a round Gaussian, 95.4 % of a flat one.)
+const double kCircle95PerDrms = std::sqrt(-std::log(0.05));
+
+// Counts the reference seconds in [t0, t1] inside the track's 2DRMS and 95 % circles (interpolated in time).
 void CountCoverage(const Track& track, const std::vector<TrackPoint>& reference, double t0, double t1,
-                   std::size_t* inside, std::size_t* seconds) {
+                   std::size_t* in_2drms, std::size_t* in_95, std::size_t* seconds) {
   for (const TrackPoint& r : reference) {
     if (r.t_s < t0 || r.t_s > t1) continue;
     const TrackPoint p = InterpolateTrack(track.points, r.t_s);
     if (!std::isfinite(p.sigma_m)) continue;
     ++*seconds;
-    *inside += std::hypot(p.east_m - r.east_m, p.north_m - r.north_m) <= 2.0 * p.sigma_m ? 1 : 0;
+    const double error_m = std::hypot(p.east_m - r.east_m, p.north_m - r.north_m);
+    *in_2drms += error_m <= 2.0 * p.sigma_m ? 1 : 0;
+    *in_95 += error_m <= kCircle95PerDrms * p.sigma_m ? 1 : 0;
   }
 }
 
@@ -169,8 +177,8 @@ void RunItem(const std::vector<Trial>& trials, const CompareOptions& o, const st
     if (!t.data.true_path.empty()) out.vs_true = ScoreTrack(out.track, t.data.true_path, t0, t1);
     out.scored = out.vs_gps.n_seconds > 0;
     if (spec.smoother) {
-      CountCoverage(out.track, t.truth, t0, t1, &out.inside_2sigma_gps, &out.seconds_gps);
-      CountCoverage(out.track, t.data.true_path, t0, t1, &out.inside_2sigma_true, &out.seconds_true);
+      CountCoverage(out.track, t.truth, t0, t1, &out.in_2drms_gps, &out.in_95_gps, &out.seconds_gps);
+      CountCoverage(out.track, t.data.true_path, t0, t1, &out.in_2drms_true, &out.in_95_true, &out.seconds_true);
     }
     if (!keep_tracks) out.track.points.clear();
   }
@@ -390,9 +398,9 @@ void AddSmootherDiagnostics(const Comparison& c, nlohmann::json* summary) {
   for (std::size_t r = 0; r < o.fixes_per_hour.size(); ++r) {
     // Self-calibration: how far the smoother's own m, c land from a fit on the trial's 1 Hz GPS.
     std::vector<double> dm, dc;
-    // Calibration of the 1-σ: the share of reference seconds inside the 2-σ circle (about 95 % if it is right),
-    // against the true path where there is one and against the noisy 1 Hz GPS always.
-    std::size_t in_gps = 0, n_gps = 0, in_true = 0, n_true = 0;
+    // Calibration of the 1-σ: the share of reference seconds inside the 95 % circle (95 % if it is right) and inside
+    // the 2DRMS circle (95.4-98.2 %), against the true path where there is one and against the 1 Hz GPS always.
+    std::size_t n_gps = 0, n_true = 0, in2_gps = 0, in2_true = 0, in95_gps = 0, in95_true = 0;
     for (const Item& it : c.items) {
       if (it.rate != r || it.methods.empty()) continue;
       const Trial& t = c.trials[it.trial];
@@ -402,25 +410,30 @@ void AddSmootherDiagnostics(const Comparison& c, nlohmann::json* summary) {
         dc.push_back(self.c - t.own_fit.c_mps);
       }
       const MethodOutcome& trained = it.methods[k_trained];
-      in_gps += trained.inside_2sigma_gps;
       n_gps += trained.seconds_gps;
-      in_true += trained.inside_2sigma_true;
       n_true += trained.seconds_true;
+      in2_gps += trained.in_2drms_gps;
+      in2_true += trained.in_2drms_true;
+      in95_gps += trained.in_95_gps;
+      in95_true += trained.in_95_true;
     }
     const std::string key = RateKey(o.fixes_per_hour[r]);
     if (!dm.empty()) {
       selfcal[key] = {{"m_minus_fit", QuartilesJson(dm)}, {"c_minus_fit", QuartilesJson(dc)}, {"trials", dm.size()}};
     }
     if (n_gps > 0) {
-      coverage[key] = {{"vs_gps", static_cast<double>(in_gps) / n_gps}, {"seconds_vs_gps", n_gps}};
+      coverage[key] = {{"circle95_vs_gps", static_cast<double>(in95_gps) / n_gps},
+                       {"circle2drms_vs_gps", static_cast<double>(in2_gps) / n_gps},
+                       {"seconds_vs_gps", n_gps}};
       if (n_true > 0) {
-        coverage[key]["vs_true"] = static_cast<double>(in_true) / n_true;
+        coverage[key]["circle95_vs_true"] = static_cast<double>(in95_true) / n_true;
+        coverage[key]["circle2drms_vs_true"] = static_cast<double>(in2_true) / n_true;
         coverage[key]["seconds_vs_true"] = n_true;
       }
     }
   }
   (*summary)["smoother_selfcal_vs_1hz_fit"] = selfcal;
-  (*summary)["smoother_2sigma_coverage"] = coverage;
+  (*summary)["smoother_coverage"] = coverage;
   if (k_outliers < c.methods.size()) {
     std::size_t injected = 0, caught = 0, flagged = 0;
     for (const Item& it : c.items) {
@@ -499,18 +512,20 @@ void WriteTracks(const Comparison& c, const std::string& out_dir) {
 }
 
 void PrintCoverage(const Comparison& c, const nlohmann::json& summary) {
-  if (!summary.contains("smoother_2sigma_coverage")) return;
-  const nlohmann::json& all = summary["smoother_2sigma_coverage"];
-  std::cout << "smoother 2-sigma coverage (share of seconds inside 2*sigma; about 0.95 if calibrated):";
+  if (!summary.contains("smoother_coverage")) return;
+  const nlohmann::json& all = summary["smoother_coverage"];
+  const std::string suffix = c.has_truth ? "_vs_true" : "_vs_gps";
+  std::cout << "smoother uncertainty, share of " << (c.has_truth ? "true-path" : "1 Hz GPS")
+            << " seconds inside its 95 % circle (0.95 if calibrated) / its 2DRMS circle (0.954-0.982):\n ";
   for (double rate : c.o.fixes_per_hour) {
     if (!all.contains(RateKey(rate))) continue;
     const nlohmann::json& entry = all[RateKey(rate)];
-    char buf[48];
-    std::snprintf(buf, sizeof buf, " %s/h %.3f", RateKey(rate).c_str(),
-                  entry.value("vs_true", entry["vs_gps"].get<double>()));
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " %s/h %.3f/%.3f", RateKey(rate).c_str(),
+                  entry["circle95" + suffix].get<double>(), entry["circle2drms" + suffix].get<double>());
     std::cout << buf;
   }
-  std::cout << (c.has_truth ? " (against the true path)\n" : " (against the 1 Hz GPS)\n");
+  std::cout << "\n";
 }
 
 }  // namespace

@@ -86,14 +86,15 @@ void SmootherBesideDcdr(const PaperStudy& study) {
                 study.Median("methods", "dcdr", rate, "dp"), study.Median("methods", "smoother", rate, "dp"));
   }
   std::printf("(* against the true path; the others against the 1 Hz GPS, as the paper)\n");
-  const nlohmann::json& coverage = study.summary()["smoother_2sigma_coverage"];
+  const nlohmann::json& coverage = study.summary()["smoother_coverage"];
   for (const auto& [rate, c] : coverage.items()) {
-    std::printf("smoother 2-sigma coverage at %s fixes/h: %.3f of true-path seconds, %.3f of 1 Hz GPS seconds\n",
-                rate.c_str(), c["vs_true"].get<double>(), c["vs_gps"].get<double>());
+    std::printf("smoother coverage at %s fixes/h: true-path seconds inside the 95 %% circle %.3f, inside 2DRMS %.3f\n",
+                rate.c_str(), c["circle95_vs_true"].get<double>(), c["circle2drms_vs_true"].get<double>());
   }
-  // Issue 5: the 1-σ is calibrated, the 2-σ region holds between 85 % and 99 % of the true positions.
-  EXPECT_GT(coverage["12"]["vs_true"].get<double>(), 0.85);
-  EXPECT_LT(coverage["12"]["vs_true"].get<double>(), 0.99);
+  // Issue 5: the 1-σ is calibrated: the region that should hold 95 % holds between 85 % and 99 % of the true
+  // positions at the paper's rate.
+  EXPECT_GT(coverage["12"]["circle95_vs_true"].get<double>(), 0.85);
+  EXPECT_LT(coverage["12"]["circle95_vs_true"].get<double>(), 0.99);
   // Issue 5, "What it must reach", on the default study (same fixes and epochs for both methods):
   // at 12 fixes/h at most 0.7 x DCDR's median 2D-RMS against both references, and D_p within [0.98, 1.02] against
   // the 1 Hz GPS (against the true path it is not: docs/results.md);
