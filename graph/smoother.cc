@@ -1,8 +1,10 @@
 // The collapsed smoother (graph/smoother.h): one node (position, bias) per fix, one odometry link per segment.
 #include "graph/smoother.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 
 #include "graph/chain_marginals.h"
 #include "graph/smoother_problem.h"
@@ -27,10 +29,23 @@ Eigen::Matrix2d Rotation(double b) {
 
 }  // namespace
 
-SmootherResult Smooth(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
+SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<LocalFix>& fixes,
                       const SmootherOptions& options, const SpeedModel* prior) {
   const auto t_start = std::chrono::steady_clock::now();
+  // An epoch whose VeDBA or heading is undefined (the collar's x axis vertical, a sensor fault) carries no odometry:
+  // it becomes a gap, as dead reckoning holds over it, rather than stopping the whole deployment.
+  const auto no_odometry = [](const Epoch& e) {
+    return std::isfinite(e.t_s) && (!std::isfinite(e.vedba_g) || !std::isfinite(e.heading_rad));
+  };
+  std::vector<Epoch> kept;
+  const bool drop = std::any_of(all_epochs.begin(), all_epochs.end(), no_odometry);
+  if (drop) {
+    std::copy_if(all_epochs.begin(), all_epochs.end(), std::back_inserter(kept),
+                 [&](const Epoch& e) { return !no_odometry(e); });
+  }
+  const std::vector<Epoch>& epochs = drop ? kept : all_epochs;
   SmootherResult result;
+  result.summary.epochs_without_odometry = all_epochs.size() - epochs.size();
   result.track.method = "smoother";
   SmootherSummary& sum = result.summary;
   sum.formulation = "collapsed";

@@ -13,6 +13,7 @@ namespace reckon {
 /// Smooths one deployment with the collapsed formulation (one parameter block per fix; DESIGN.md, Scale).
 ///
 /// epochs: 2 s epochs sorted by time, non-overlapping (gaps allowed); heading_rad magnetic, clockwise from north.
+/// An epoch with a NaN VeDBA or heading is treated as a gap (counted in summary.epochs_without_odometry).
 /// fixes: local east/north metres, strictly increasing times, h_acc_m 1-σ per axis (NaN = unknown); fixes outside
 /// the epochs' span are ignored and counted. prior: a training fit of v = m·VeDBA + c (paper, Methods) used as a
 /// prior on m and c; nullptr = self-calibration from the fixes alone (needs ≥ 2 fixes).

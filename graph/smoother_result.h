@@ -44,6 +44,7 @@ struct SmootherSummary {
   std::string sparse_backend;  ///< Sparse library, e.g. "SUITE_SPARSE".
   std::string formulation;     ///< "collapsed" (production) or "per-epoch" (the test oracle).
   std::size_t epochs = 0;
+  std::size_t epochs_without_odometry = 0;  ///< Epochs with a NaN VeDBA or heading, treated as gaps.
   std::size_t fixes_used = 0;        ///< Fixes inside the epochs' span (parameter blocks).
   std::size_t fixes_outside = 0;     ///< Fixes before the first or after the last epoch: ignored.
   std::size_t outliers = 0;          ///< Fixes flagged as outliers.

@@ -487,9 +487,18 @@ TEST(Smoother, BadInputIsAnInputErrorThatSaysWhatToDo) {
   overlapping[5].t_s -= 1.0;
   EXPECT_TRUE(contains(ErrorOf(overlapping, trial.fixes), "must not overlap"));
 
+  std::vector<Epoch> negative_vedba = trial.epochs;
+  negative_vedba[7].vedba_g = -0.1;
+  EXPECT_TRUE(contains(ErrorOf(negative_vedba, trial.fixes), "epoch 7"));
+
+  // An undefined heading or VeDBA is not an error but a gap (documented in Smooth): it is counted, and the solve
+  // still passes near every fix.
   std::vector<Epoch> nan_heading = trial.epochs;
   nan_heading[7].heading_rad = kNaN;
-  EXPECT_TRUE(contains(ErrorOf(nan_heading, trial.fixes), "epoch 7"));
+  nan_heading[8].vedba_g = kNaN;
+  const SmootherResult gapped = Smooth(nan_heading, trial.fixes, SmootherOptions{}, nullptr);
+  EXPECT_EQ(gapped.summary.epochs_without_odometry, 2u);
+  EXPECT_EQ(gapped.summary.epochs, trial.epochs.size() - 2);
 
   std::vector<LocalFix> unsorted_fixes = trial.fixes;
   std::swap(unsorted_fixes[0], unsorted_fixes[1]);
