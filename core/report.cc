@@ -2,6 +2,7 @@
 #include "core/report.h"
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <charconv>
@@ -143,6 +144,10 @@ std::string TerminalLine(const FigureOptions& options) {
   return os.str();
 }
 
+// gnuplot draws each image under this temporary name; RunGnuplot renames it once the image is complete, so a
+// failed or killed gnuplot never leaves a half-drawn figure under the final name.
+std::string PartialImage(const std::string& image) { return image + ".tmp." + std::to_string(getpid()); }
+
 // Runs gnuplot on `script` inside `dir`; fills ok/message; images must then exist and be non-empty.
 void RunGnuplot(const std::string& dir, const std::string& script, const FigureOptions& options,
                 FigureSummary* summary) {
@@ -158,7 +163,9 @@ void RunGnuplot(const std::string& dir, const std::string& script, const FigureO
     ss << in.rdbuf();
     output = ss.str();
   }
+  std::error_code ec;
   if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    for (const std::string& image : summary->images) std::filesystem::remove(PartialImage(image), ec);
     summary->ok = false;
     summary->message = "gnuplot (" + options.gnuplot + ") failed on " + (std::filesystem::path(dir) / script).string() +
                        (WIFEXITED(status) && WEXITSTATUS(status) == 127 ? ": program not found (install gnuplot)"
@@ -166,15 +173,17 @@ void RunGnuplot(const std::string& dir, const std::string& script, const FigureO
                        (output.empty() ? "" : ": " + output);
     return;
   }
-  std::error_code ec;
   std::filesystem::remove(log_path, ec);  // an empty log of a good run is noise in the output folder
   for (const std::string& image : summary->images) {
-    if (!std::filesystem::exists(image) || std::filesystem::file_size(image) == 0) {
+    const std::string partial = PartialImage(image);
+    if (!std::filesystem::exists(partial) || std::filesystem::file_size(partial) == 0) {
+      for (const std::string& other : summary->images) std::filesystem::remove(PartialImage(other), ec);
       summary->ok = false;
       summary->message = "gnuplot ran but did not write " + image + (output.empty() ? "" : ": " + output);
       return;
     }
   }
+  for (const std::string& image : summary->images) std::filesystem::rename(PartialImage(image), image);
   summary->ok = true;
 }
 
@@ -544,7 +553,7 @@ FigureSummary WriteSweepFigures(const std::vector<MethodRateResult>& results, co
      << "set xlabel 'GPS fixes per hour'\nset key top right box opaque\nset style fill transparent solid 0.18 "
         "noborder\n";
   auto plot = [&](const std::string& image, int lo_col, int mid_col, int hi_col, const std::string& extra) {
-    gp << "set output " << GpQuote(image) << "\nplot ";
+    gp << "set output " << GpQuote(PartialImage(image)) << "\nplot ";
     bool first = true;
     for (const Curve& c : curves) {
       gp << (first ? "" : ", \\\n     ") << GpQuote(c.file) << " using 1:" << lo_col << ":" << hi_col
@@ -581,7 +590,7 @@ FigureSummary WritePathFigure(const std::string& title, const std::vector<PathSe
   const std::string image = stem + "." + options.format;
   gp << "# A path figure in the manner of Dewhurst et al. (2016) Fig. 5, written by reckon.\n"
      << "# Rerun with: gnuplot " << stem << ".gp\n"
-     << TerminalLine(options) << "set output " << GpQuote(image) << "\nset title " << GpQuote(title)
+     << TerminalLine(options) << "set output " << GpQuote(PartialImage(image)) << "\nset title " << GpQuote(title)
      << "\nset size ratio -1\nset xlabel 'East (m)'\nset ylabel 'North (m)'\nset grid lc rgb '#e5e5e5'\n"
      << "set key below\nplot ";
   std::size_t colour = 0;
