@@ -264,6 +264,27 @@ TEST(Figures, MissingGnuplotIsReportedNotThrown) {
   EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(dir) / "sweep.gp"));  // a person can still run it
 }
 
+TEST(Figures, AGnuplotThatDiesMidwayLeavesNoImage) {
+  // A stand-in gnuplot that starts the image and then fails, as a killed or crashing gnuplot would.
+  const std::string dir = TestDir("dies");
+  const std::string fake = dir + "/dying-gnuplot.sh";
+  {
+    std::ofstream script(fake);
+    // It writes part of the first image the script names, under the name the script gives, then exits non-zero.
+    script << "#!/bin/sh\nf=$(sed -n \"s/^set output '\\(.*\\)'$/\\1/p\" \"$1\" | head -n 1)\n"
+           << "echo partial > \"$f\"\nexit 3\n";
+  }
+  std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
+  FigureOptions options;
+  options.gnuplot = fake;
+  const FigureSummary s = WriteSweepFigures(PaperResults(false), dir, "sweep", options);
+  EXPECT_FALSE(s.ok);
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    EXPECT_EQ(name.find(".png"), std::string::npos) << "left behind: " << name;
+  }
+}
+
 TEST(Figures, RefuseBadOptionsAndEmptyInput) {
   const std::string dir = TestDir("bad");
   FigureOptions options;
