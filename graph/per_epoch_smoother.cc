@@ -33,14 +33,7 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
   sum.formulation = "per-epoch";
   const Preparation prep = Prepare(epochs, fixes, options, prior, 1);
   const std::size_t k = prep.used.size();
-  sum.epochs = epochs.size();
-  sum.fixes_used = k;
-  sum.fixes_outside = prep.outside;
-  sum.self_calibrated = prep.self_calibrated;
-  sum.initialiser = prep.init.note;
-  sum.init_m_mps_per_g = prep.init.m_mps_per_g;
-  sum.init_c_mps = prep.init.c_mps;
-  sum.init_bias_rad = prep.init.bias_rad;
+  SummarizePreparation(prep, epochs.size(), &sum);
 
   // Nodes: every epoch boundary and every fix time, merged.
   const std::vector<double> out_times = EpochBoundaryTimes(epochs);

@@ -52,14 +52,7 @@ SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<Lo
 
   const Preparation prep = Prepare(epochs, fixes, options, prior, options.num_threads);
   const std::size_t k = prep.used.size();
-  sum.epochs = epochs.size();
-  sum.fixes_used = k;
-  sum.fixes_outside = prep.outside;
-  sum.self_calibrated = prep.self_calibrated;
-  sum.initialiser = prep.init.note;
-  sum.init_m_mps_per_g = prep.init.m_mps_per_g;
-  sum.init_c_mps = prep.init.c_mps;
-  sum.init_bias_rad = prep.init.bias_rad;
+  SummarizePreparation(prep, epochs.size(), &sum);
 
   ProblemState state;
   state.positions.resize(2 * k);

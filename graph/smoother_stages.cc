@@ -528,4 +528,15 @@ void DescribeSolver(const ceres::Solver::Summary& s, SmootherSummary* out) {
   out->converged = s.termination_type == ceres::CONVERGENCE;
 }
 
+void SummarizePreparation(const Preparation& prep, std::size_t epochs, SmootherSummary* summary) {
+  summary->epochs = epochs;
+  summary->fixes_used = prep.used.size();
+  summary->fixes_outside = prep.outside;
+  summary->self_calibrated = prep.self_calibrated;
+  summary->initialiser = prep.init.note;
+  summary->init_m_mps_per_g = prep.init.m_mps_per_g;
+  summary->init_c_mps = prep.init.c_mps;
+  summary->init_bias_rad = prep.init.bias_rad;
+}
+
 }  // namespace reckon

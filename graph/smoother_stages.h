@@ -40,6 +40,9 @@ struct Preparation {
 Preparation Prepare(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
                     const SmootherOptions& options, const SpeedModel* prior, int num_threads);
 
+/// Copies what the preparation found (sizes, initialiser) into a run's summary; both formulations report it.
+void SummarizePreparation(const Preparation& prep, std::size_t epochs, SmootherSummary* summary);
+
 /// Adds fix, speed, course, bias-walk and prior residuals; fix k (of prep.used) sits on node fix_nodes[k] and owns
 /// bias block k. A rejected fix adds no fix, speed or course residual.
 void AddObservations(const Preparation& prep, const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
