@@ -57,7 +57,7 @@ void PrintPrepareSummary(std::ostream& out, const PreparedDeployment& p) {
   out << "  mag calibration    from " << s.magcal_source << ": " << s.magcal_method << ", residual RMS "
       << Num(s.magcal_residual * 100.0, 2) << " % of field\n";
   out << "  epochs             " << s.epochs.epochs << " of " << Num(p.settings.epoch_s, 1) << " s ("
-      << s.epochs.windows_skipped << " windows skipped for gaps, " << s.stationary_epochs << " stationary, "
+      << s.epochs.windows_skipped << " window(s) skipped for gaps, " << s.stationary_epochs << " stationary, "
       << s.epochs_with_gps_speed << " with GPS speed)\n";
   if (s.true_path_seconds > 0) out << "  true path          " << s.true_path_seconds << " s (simulated)\n";
   for (const std::string& note : p.read_report.notes) out << "  note: " << note << "\n";
