@@ -43,9 +43,7 @@ void WriteEpochsCsv(const std::string& path, const std::vector<Epoch>& epochs) {
 }
 
 void RunEpochs(const EpochsArgs& args) {
-  RunRecord record;
-  record.command = "epochs";
-  record.argv = CommandLine();
+  RunRecord record = StartRunRecord("epochs");
   const Deployment deployment = ReadDeployment(args.deployment, args.overrides);
   const PreparedDeployment prepared = Prepare(deployment);
   PrintPrepareSummary(std::cout, prepared);

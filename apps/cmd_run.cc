@@ -84,9 +84,7 @@ void RunOne(const RunArgs& a) {
   if (a.method != "gps" && a.method != "dr" && a.method != "dcdr" && a.method != "smoother") {
     throw InputError("--method '" + a.method + "': choose gps, dr, dcdr or smoother");
   }
-  RunRecord record;
-  record.command = "run";
-  record.argv = CommandLine();
+  RunRecord record = StartRunRecord("run");
   const PreparedDeployment p = Prepare(ReadDeployment(a.deployment, a.overrides));
   PrintPrepareSummary(std::cout, p);
   std::vector<LocalFix> all = a.fixes_per_hour > 0.0 ? RegularFixSchedule(p.truth_1hz, a.fixes_per_hour) : p.fixes;

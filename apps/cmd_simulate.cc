@@ -57,10 +57,7 @@ void RunSimulate(SimulateArgs args) {
   std::string error;
   if (!o.IsValid(&error)) throw InputError("simulate: " + error);
 
-  RunRecord record;
-  record.command = "simulate";
-  record.argv = CommandLine();
-  record.seed = o.seed;
+  RunRecord record = StartRunRecord("simulate", o.seed);
   record.options = OptionsJson(o, args.study);
   std::printf("reckon simulate: seed %llu\n", static_cast<unsigned long long>(o.seed));
 

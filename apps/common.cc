@@ -10,6 +10,14 @@ std::vector<std::string>& CommandLine() {
   return argv;
 }
 
+RunRecord StartRunRecord(const std::string& command, std::uint64_t seed) {
+  RunRecord record;
+  record.command = command;
+  record.argv = CommandLine();
+  record.seed = seed;
+  return record;
+}
+
 void AddReadOverrideOptions(CLI::App* command, ReadOverrides* o) {
   command->add_option("--accel-axes", o->accel_axes,
                       "collar x,y,z = these accelerometer axes, e.g. +y,+x,-z for a phone held flat, top forward");

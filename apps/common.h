@@ -4,12 +4,15 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
+
 #include <ostream>
 #include <string>
 #include <vector>
 
 #include "core/deployment.h"
 #include "core/pipeline.h"
+#include "core/run_record.h"
 
 namespace reckon::app {
 
@@ -22,5 +25,8 @@ void PrintPrepareSummary(std::ostream& out, const PreparedDeployment& p);
 
 /// The argv of this process, for run records.
 std::vector<std::string>& CommandLine();
+
+/// A run record for subcommand `command` with this process's command line and `seed`, its clock started now.
+RunRecord StartRunRecord(const std::string& command, std::uint64_t seed = 0);
 
 }  // namespace reckon::app

@@ -533,10 +533,7 @@ void PrintCoverage(const Comparison& c, const nlohmann::json& summary) {
 std::size_t RunCompare(const std::string& study_path, const std::string& out_dir, const CompareOptions& o) {
   std::string why;
   if (!o.IsValid(&why)) throw InputError("reckon compare: " + why);
-  RunRecord record;
-  record.command = "compare";
-  record.argv = CommandLine();
-  record.seed = o.seed;
+  RunRecord record = StartRunRecord("compare", o.seed);
   const unsigned threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
 
   const Study study = LoadStudy(study_path);
