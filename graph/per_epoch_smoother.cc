@@ -97,11 +97,7 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
     }
     AddObservations(prep, epochs, fixes, options, fix_nodes, rejected, &spec);
     const ceres::Solver::Summary cs = SolveProblem(spec, &state, options);
-    if (pass == 0) sum.initial_cost = cs.initial_cost;
-    sum.final_cost = cs.final_cost;
-    sum.iterations += static_cast<int>(cs.iterations.size()) - 1;
-    ++sum.passes;
-    DescribeSolver(cs, &sum);
+    RecordSolverPass(cs, pass, &sum);
 
     // The outlier test on the fix nodes, with their covariance from ceres::Covariance.
     ProblemState copy = state;

@@ -98,12 +98,8 @@ SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<Lo
     }
     AddObservations(prep, epochs, fixes, options, fix_nodes, rejected, &spec);
     const ceres::Solver::Summary cs = SolveProblem(spec, &state, options);
-    if (pass == 0) sum.initial_cost = cs.initial_cost;
-    sum.final_cost = cs.final_cost;
-    sum.iterations += static_cast<int>(cs.iterations.size()) - 1;
-    ++sum.passes;
     sum.noise_scale = noise_scale;
-    DescribeSolver(cs, &sum);
+    RecordSolverPass(cs, pass, &sum);
 
     const auto t_unc = std::chrono::steady_clock::now();
     have_marginals = ComputeChainMarginals(InformationMatrix(spec, state), k, &marginals);

@@ -521,7 +521,11 @@ void FillSolution(const Preparation& prep, const std::vector<LocalFix>& fixes, c
   }
 }
 
-void DescribeSolver(const ceres::Solver::Summary& s, SmootherSummary* out) {
+void RecordSolverPass(const ceres::Solver::Summary& s, int pass, SmootherSummary* out) {
+  if (pass == 0) out->initial_cost = s.initial_cost;
+  out->final_cost = s.final_cost;
+  out->iterations += static_cast<int>(s.iterations.size()) - 1;
+  ++out->passes;
   out->linear_solver = ceres::LinearSolverTypeToString(s.linear_solver_type_used);
   out->sparse_backend = ceres::SparseLinearAlgebraLibraryTypeToString(s.sparse_linear_algebra_library_type);
   out->termination = std::string(ceres::TerminationTypeToString(s.termination_type)) + ": " + s.message;

@@ -103,7 +103,8 @@ void FillSolution(const Preparation& prep, const std::vector<LocalFix>& fixes, c
                   const std::vector<double>& innovations, const std::vector<bool>& rejected,
                   const std::vector<double>& bias_sigma_rad, const Eigen::Matrix2d* speed_cov, SmootherResult* result);
 
-/// Ceres' name for its linear solver and sparse library in the summary.
-void DescribeSolver(const ceres::Solver::Summary& s, SmootherSummary* out);
+/// Adds one Ceres solve (pass 0, 1, ...) to the summary: the first pass's initial cost, the last final cost,
+/// iterations, termination, and Ceres' names for its linear solver and sparse library.
+void RecordSolverPass(const ceres::Solver::Summary& s, int pass, SmootherSummary* out);
 
 }  // namespace reckon
