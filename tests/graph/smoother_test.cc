@@ -353,6 +353,17 @@ TEST(Smoother, UncertaintyIsCalibrated) {
   EXPECT_LE(fraction, 0.99);
 }
 
+// A trial whose DR noise is twice the σ of White(): speed 0.4 m/s + 30 %, heading 0.3 rad (4× the variance).
+SyntheticOptions NoisierThanConfigured(std::size_t epochs, std::uint64_t seed) {
+  SyntheticOptions so;
+  so.epochs = epochs;
+  so.speed_sigma_mps = 0.4;
+  so.speed_sigma_fraction = 0.3;
+  so.heading_sigma_rad = 0.3;
+  so.seed = seed;
+  return so;
+}
+
 TEST(Smoother, LearnsTheOdometryNoiseLevel) {
   // The trials' DR noise has twice the σ the smoother is configured with (4× the variance). The variance factor
   // must find that from the fixes, and the 1-σ must stay calibrated. Tolerance: the factor is a median over ~70
@@ -360,12 +371,7 @@ TEST(Smoother, LearnsTheOdometryNoiseLevel) {
   constexpr double kTrueFactor = 4.0;
   std::size_t inside = 0, total = 0;
   for (std::uint64_t seed = 81; seed < 85; ++seed) {
-    SyntheticOptions so;
-    so.epochs = 10800;
-    so.speed_sigma_mps = 0.4;
-    so.speed_sigma_fraction = 0.3;
-    so.heading_sigma_rad = 0.3;
-    so.seed = seed;
+    const SyntheticOptions so = NoisierThanConfigured(10800, seed);
     const SyntheticTrial trial = MakeTrial(so);
     const SmootherResult r = Smooth(trial.epochs, trial.fixes, White(), nullptr);
     EXPECT_GT(r.summary.noise_scale, kTrueFactor / 1.6) << seed;
@@ -380,12 +386,7 @@ TEST(Smoother, LearnsTheOdometryNoiseLevel) {
   SmootherOptions fixed = White();
   fixed.estimate_noise_scale = false;
   for (std::uint64_t seed = 81; seed < 85; ++seed) {
-    SyntheticOptions so;
-    so.epochs = 10800;
-    so.speed_sigma_mps = 0.4;
-    so.speed_sigma_fraction = 0.3;
-    so.heading_sigma_rad = 0.3;
-    so.seed = seed;
+    const SyntheticOptions so = NoisierThanConfigured(10800, seed);
     const SyntheticTrial trial = MakeTrial(so);
     CountCoverage(Smooth(trial.epochs, trial.fixes, fixed, nullptr), trial, &inside_fixed, &total_fixed);
   }
@@ -401,14 +402,9 @@ TEST(Smoother, DenseFixesWithSharedErrorsDoNotTalkTheNoiseLevelDown) {
   // ×/÷1.6 as LearnsTheOdometryNoiseLevel. With the spans switched off the estimate runs low.
   constexpr double kTrueFactor = 4.0;
   for (std::uint64_t seed = 91; seed < 94; ++seed) {
-    SyntheticOptions so;
-    so.epochs = 3600;
-    so.speed_sigma_mps = 0.4;
-    so.speed_sigma_fraction = 0.3;
-    so.heading_sigma_rad = 0.3;
+    SyntheticOptions so = NoisierThanConfigured(3600, seed);
     so.fix_interval_s = 10.0;
     so.fix_error_correlation_s = 60.0;
-    so.seed = seed;
     const SyntheticTrial trial = MakeTrial(so);
     const SmootherResult r = Smooth(trial.epochs, trial.fixes, White(), nullptr);
     SmootherOptions white_fixes = White();
