@@ -78,6 +78,29 @@ struct FixPositionResidual {
   double e_, n_, s_;
 };
 
+/// A fix whose error is correlated with the previous fix's (first-order Gauss–Markov, correlation ρ over the gap):
+/// the Prais–Winsten whitening of the pair, r = ((p − f)/σ − ρ·(p₀ − f₀)/σ₀)/sqrt(1 − ρ²) per axis, on the previous
+/// fix's node p₀ and this fix's node p. With ρ = 0 it is FixPositionResidual. The first fix of a correlated run keeps
+/// FixPositionResidual, so that the whole run has the likelihood of a stationary AR(1) error with per-fix σ.
+struct CorrelatedFixResidual {
+  CorrelatedFixResidual(double east0_m, double north0_m, double sigma0_m, double east_m, double north_m,
+                        double sigma_m, double rho)
+      : e0_(east0_m), n0_(north0_m), s0_(sigma0_m), e_(east_m), n_(north_m), s_(sigma_m), rho_(rho),
+        scale_(1.0 / std::sqrt(1.0 - rho * rho)) {}
+  template <typename T>
+  bool operator()(const T* p0, const T* p, T* r) const {
+    r[0] = ((p[0] - e_) / s_ - rho_ * (p0[0] - e0_) / s0_) * scale_;
+    r[1] = ((p[1] - n_) / s_ - rho_ * (p0[1] - n0_) / s0_) * scale_;
+    return true;
+  }
+  static ceres::CostFunction* Create(double east0_m, double north0_m, double sigma0_m, double east_m, double north_m,
+                                     double sigma_m, double rho) {
+    return new ceres::AutoDiffCostFunction<CorrelatedFixResidual, 2, 2, 2>(
+        new CorrelatedFixResidual(east0_m, north0_m, sigma0_m, east_m, north_m, sigma_m, rho));
+  }
+  double e0_, n0_, s0_, e_, n_, s_, rho_, scale_;
+};
+
 /// Random walk of the heading bias between consecutive fixes: r = (b1 − b0)/(σ_rw·sqrt(Δt)).
 struct BiasWalkResidual {
   explicit BiasWalkResidual(double sigma_rad) : s_(sigma_rad) {}

@@ -59,9 +59,17 @@ void BuildCeresProblem(const ProblemSpec& spec, ProblemState* state, ceres::Prob
     problem->AddResidualBlock(OdometryResidual::Create(l.sums.a, l.sums.b, l.whitening), nullptr, pos + 2 * l.from,
                               pos + 2 * l.to, bias + l.bias, &state->log_m, &state->c_mps);
   }
-  for (const FixObservation& f : spec.fixes) {
-    problem->AddResidualBlock(FixPositionResidual::Create(f.east_m, f.north_m, f.sigma_m),
-                              MakeLoss(spec.loss, spec.loss_scale), pos + 2 * f.node);
+  for (std::size_t i = 0; i < spec.fixes.size(); ++i) {
+    const FixObservation& f = spec.fixes[i];
+    if (f.rho > 0.0 && i > 0) {
+      const FixObservation& g = spec.fixes[i - 1];
+      problem->AddResidualBlock(
+          CorrelatedFixResidual::Create(g.east_m, g.north_m, g.sigma_m, f.east_m, f.north_m, f.sigma_m, f.rho),
+          MakeLoss(spec.loss, spec.loss_scale), pos + 2 * g.node, pos + 2 * f.node);
+    } else {
+      problem->AddResidualBlock(FixPositionResidual::Create(f.east_m, f.north_m, f.sigma_m),
+                                MakeLoss(spec.loss, spec.loss_scale), pos + 2 * f.node);
+    }
   }
   for (const SpeedObservation& s : spec.speeds) {
     problem->AddResidualBlock(FixSpeedResidual::Create(s.vedba_g, s.speed_mps, s.sigma_mps),

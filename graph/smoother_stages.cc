@@ -22,6 +22,9 @@ constexpr std::size_t kMinSegmentsForNoiseScale = 5;
 constexpr std::size_t kMinFixesForRejection = 5;
 // A node whose information is almost all its own fix's has no prediction to test the fix against (relative).
 constexpr double kMinPredictionInformation = 1e-6;
+// Fix error correlations below this are treated as none (fixes more than ~7 correlation times apart): the
+// difference is far below any fix's accuracy, and a plain fix residual keeps such problems as they were.
+constexpr double kMinFixErrorCorrelation = 1e-3;
 
 std::string Num(double v) {
   std::ostringstream s;
@@ -204,7 +207,14 @@ void AddObservations(const Preparation& prep, const std::vector<Epoch>& epochs, 
       spec->walks.push_back({i, i + 1, options.bias_random_walk_rad_per_sqrt_s * std::sqrt(dt)});
     }
     if (rejected[i]) continue;
-    spec->fixes.push_back({fix_nodes[i], prep.used[i], f.east_m, f.north_m, FixSigma(f, options)});
+    // The error is shared with the previous fix when that one is in the problem too; after a rejected fix the run
+    // starts afresh (an AR(1) link across it would couple nodes two apart and leave the chain).
+    double rho = 0.0;
+    if (options.correlate_fix_errors && options.fix_error_correlation_s > 0.0 && i > 0 && !rejected[i - 1]) {
+      rho = std::exp(-(prep.fix_times_s[i] - prep.fix_times_s[i - 1]) / options.fix_error_correlation_s);
+      if (rho < kMinFixErrorCorrelation) rho = 0.0;
+    }
+    spec->fixes.push_back({fix_nodes[i], prep.used[i], f.east_m, f.north_m, FixSigma(f, options), rho});
     const std::size_t e = EpochAt(epochs, f.t_s);
     const bool moving = e != static_cast<std::size_t>(-1) && !epochs[e].stationary;
     if (options.use_fix_speed && moving && std::isfinite(f.speed_mps) && f.speed_mps >= 0.0) {

@@ -46,9 +46,32 @@ Eigen::VectorXd Residuals(const ProblemSpec& spec, const Eigen::VectorXd& x) {
     r.push_back(e.x());
     r.push_back(e.y());
   }
-  for (const FixObservation& f : spec.fixes) {
-    r.push_back((x(2 * f.node) - f.east_m) / f.sigma_m);
-    r.push_back((x(2 * f.node + 1) - f.north_m) / f.sigma_m);
+  // Fixes: each run of correlated fixes (rho > 0 links a fix to the one before) has per-axis error covariance
+  // Σ_jk = σ_j·σ_k·Π rho over the links between them (a first-order Gauss–Markov error); whitened with Σ's Cholesky
+  // factor, not pairwise as graph/residuals.h does, so only eᵀ·Σ⁻¹·e (the cost and JᵀJ) has to agree.
+  for (std::size_t start = 0; start < spec.fixes.size();) {
+    std::size_t end = start + 1;
+    while (end < spec.fixes.size() && spec.fixes[end].rho > 0.0) ++end;
+    const Eigen::Index n = static_cast<Eigen::Index>(end - start);
+    Eigen::MatrixXd cov(n, n);
+    for (Eigen::Index j = 0; j < n; ++j) {
+      double corr = 1.0;
+      for (Eigen::Index k = j; k < n; ++k) {
+        if (k > j) corr *= spec.fixes[start + k].rho;
+        cov(j, k) = cov(k, j) = corr * spec.fixes[start + j].sigma_m * spec.fixes[start + k].sigma_m;
+      }
+    }
+    const Eigen::MatrixXd l = Eigen::LLT<Eigen::MatrixXd>(cov).matrixL();
+    for (int axis = 0; axis < 2; ++axis) {
+      Eigen::VectorXd e(n);
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const FixObservation& f = spec.fixes[start + j];
+        e(j) = x(2 * f.node + axis) - (axis == 0 ? f.east_m : f.north_m);
+      }
+      const Eigen::VectorXd w = l.triangularView<Eigen::Lower>().solve(e);
+      for (Eigen::Index j = 0; j < n; ++j) r.push_back(w(j));
+    }
+    start = end;
   }
   for (const BiasWalk& w : spec.walks) r.push_back((x(nb + w.to) - x(nb + w.from)) / w.sigma_rad);
   r.push_back(WrapPi(x(nb) - spec.bias_prior_mean_rad) / spec.bias_prior_sigma_rad);
@@ -110,6 +133,8 @@ TEST(Problem, CeresSolutionMatchesDenseGaussNewton) {
   TinyProblem t = MakeTiny();
   ASSERT_EQ(t.spec.num_nodes, 4u);
   ASSERT_TRUE(t.spec.speeds.empty());
+  // Fixes 170 s apart with the default 120 s error correlation: the correlated fix residuals are exercised too.
+  ASSERT_GT(t.spec.fixes[1].rho, 0.2);
   Eigen::VectorXd x = Pack(t.state);
   for (int it = 0; it < 50; ++it) {
     const Eigen::MatrixXd j = NumericJacobian(t.spec, x);

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+
 #include <memory>
 #include <vector>
 
@@ -101,6 +103,39 @@ TEST(FixPositionResidual, ZeroAtTrueStateAndJacobian) {
                        new ceres::NumericDiffCostFunction<FixPositionResidual, ceres::CENTRAL, 2, 2>(
                            new FixPositionResidual(12.5, -3.25, 4.0)),
                        {q});
+}
+
+TEST(CorrelatedFixResidual, ZeroAtTrueStateJacobianAndWhitening) {
+  // Errors e0 = (2, −1) at the previous fix (σ0 = 3) and e = ρ·(σ/σ0)·e0 at this one (σ = 4): the expected error
+  // given e0 under a unit-variance AR(1) scaled by each fix's σ, so the residual is zero.
+  const double rho = 0.7, s0 = 3.0, s = 4.0;
+  double p0[2] = {10.0, 20.0}, p[2] = {30.0, -5.0};
+  const double e0[2] = {2.0, -1.0}, e[2] = {rho * s / s0 * 2.0, rho * s / s0 * -1.0};
+  const auto make = [&](double r) {
+    return CorrelatedFixResidual::Create(p0[0] + e0[0], p0[1] + e0[1], s0, p[0] + e[0], p[1] + e[1], s, r);
+  };
+  EXPECT_LT(ResidualNorm(make(rho), {p0, p}), kZeroTolerance);
+  double q0[2] = {11.0, 18.5}, q[2] = {33.0, -2.0};
+  ExpectJacobiansAgree(make(rho),
+                       new ceres::NumericDiffCostFunction<CorrelatedFixResidual, ceres::CENTRAL, 2, 2, 2>(
+                           new CorrelatedFixResidual(p0[0] + e0[0], p0[1] + e0[1], s0, p[0] + e[0], p[1] + e[1], s,
+                                                     rho)),
+                       {q0, q});
+  // With ρ = 0 it is the plain fix residual of this fix.
+  const double plain = ResidualNorm(FixPositionResidual::Create(p[0] + e[0], p[1] + e[1], s), {q});
+  EXPECT_NEAR(ResidualNorm(make(0.0), {q0, q}), plain, kZeroTolerance * (1.0 + plain));
+  // Whitening: the first fix's plain residual plus this one give eᵀ·Σ⁻¹·e for the pair's 2×2 covariance per axis
+  // Σ = [[σ0², ρσ0σ], [ρσ0σ, σ²]] (an independent closed form).
+  Eigen::Matrix2d cov;
+  cov << s0 * s0, rho * s0 * s, rho * s0 * s, s * s;
+  double quad = 0.0;
+  for (int axis = 0; axis < 2; ++axis) {
+    const Eigen::Vector2d err(q0[axis] - (p0[axis] + e0[axis]), q[axis] - (p[axis] + e[axis]));
+    quad += err.dot(cov.inverse() * err);
+  }
+  const double first = ResidualNorm(FixPositionResidual::Create(p0[0] + e0[0], p0[1] + e0[1], s0), {q0});
+  const double second = ResidualNorm(make(rho), {q0, q});
+  EXPECT_NEAR(first * first + second * second, quad, 1e-10 * quad);
 }
 
 TEST(BiasWalkResidual, ZeroAtTrueStateAndJacobian) {

@@ -420,6 +420,33 @@ TEST(Smoother, DenseFixesWithSharedErrorsDoNotTalkTheNoiseLevelDown) {
   }
 }
 
+TEST(Smoother, DenseFixesWithSharedErrorsKeepTheUncertaintyCalibrated) {
+  // Fixes every 10 s whose errors follow a first-order Gauss–Markov process with the default correlation time
+  // (120 s: ρ = 0.92 between neighbours). Modelled as shared, the 2-σ circle holds 85–99 % of the true positions, as
+  // in UncertaintyIsCalibrated; treated as independent, 12 neighbouring fixes seem to average their common error
+  // away and the circle is too small.
+  std::size_t inside = 0, total = 0, inside_white = 0, total_white = 0;
+  SmootherOptions independent = White();
+  independent.correlate_fix_errors = false;
+  for (std::uint64_t seed = 101; seed < 107; ++seed) {
+    SyntheticOptions so;
+    so.epochs = 1800;
+    so.fix_interval_s = 10.0;
+    so.fix_error_correlation_s = White().fix_error_correlation_s;
+    so.seed = seed;
+    const SyntheticTrial trial = MakeTrial(so);
+    CountCoverage(Smooth(trial.epochs, trial.fixes, White(), nullptr), trial, &inside, &total);
+    CountCoverage(Smooth(trial.epochs, trial.fixes, independent, nullptr), trial, &inside_white, &total_white);
+  }
+  const double fraction = static_cast<double>(inside) / static_cast<double>(total);
+  const double fraction_white = static_cast<double>(inside_white) / static_cast<double>(total_white);
+  std::printf("dense correlated fixes, share within 2 sigma: %.3f modelled, %.3f as independent\n", fraction,
+              fraction_white);
+  EXPECT_GE(fraction, 0.85);
+  EXPECT_LE(fraction, 0.99);
+  EXPECT_LT(fraction_white, 0.85);
+}
+
 TEST(Smoother, SigmaIsSmallestAtFixesAndGrowsBetween) {
   SyntheticOptions so;
   so.epochs = 900;
