@@ -10,6 +10,7 @@
 #include <mutex>
 #include <set>
 #include <thread>
+#include <utility>
 
 #include "apps/common.h"
 #include "baselines/dcdr.h"
@@ -119,6 +120,10 @@ void CountCoverage(const Track& track, const std::vector<TrackPoint>& reference,
 struct Item {
   std::size_t trial = 0, rate = 0;
   std::vector<MethodOutcome> methods;
+  // The 1 Hz GPS reference itself against the true path over the same interval (simulated trials only): how far the
+  // paper's ground truth is from the truth, and so how far "vs GPS" and "vs true" can disagree.
+  TrackScore reference_vs_true;
+  bool reference_scored = false;
   std::vector<LocalFix> fixes;  // Kept when tracks are kept.
 };
 
@@ -143,6 +148,10 @@ void RunItem(const std::vector<Trial>& trials, const CompareOptions& o, const st
                            Mix(Mix(o.seed, item->trial), item->rate), &injected);
   }
   const double t0 = fixes.front().t_s, t1 = fixes.back().t_s;
+  if (!t.data.true_path.empty()) {
+    item->reference_vs_true = ScoreTrack(Track{"gps_1hz", t.truth}, t.data.true_path, t0, t1);
+    item->reference_scored = item->reference_vs_true.n_seconds > 0;
+  }
   const std::string context = t.data.id + " at " + RateKey(rate) + " fixes/h";
   for (std::size_t k = 0; k < methods.size(); ++k) {
     const MethodSpec& spec = methods[k];
@@ -330,7 +339,12 @@ void ScoreAll(unsigned threads, Comparison* c) {
   const CompareOptions& o = c->o;
   for (std::size_t i = 0; i < c->trials.size(); ++i) {
     if (!c->trials[i].scored) continue;
-    for (std::size_t r = 0; r < o.fixes_per_hour.size(); ++r) c->items.push_back({i, r, {}, {}});
+    for (std::size_t r = 0; r < o.fixes_per_hour.size(); ++r) {
+      Item item;
+      item.trial = i;
+      item.rate = r;
+      c->items.push_back(std::move(item));
+    }
   }
   c->figure_trial = c->items.empty() ? 0 : c->items.front().trial;
   auto keep = [&](const Item& it) {
@@ -446,6 +460,44 @@ void AddSmootherDiagnostics(const Comparison& c, nlohmann::json* summary) {
                               {"max_m", o.outlier_max_m},        {"injected", injected},
                               {"flagged_by_smoother", flagged},  {"injected_and_flagged", caught}};
   }
+}
+
+// The 1 Hz GPS reference against the true path, pooled per individual like every method (simulated studies only).
+// A track's D_p can be within ±2 % of both references only where the reference's own D_p is within about ±4 %.
+void AddReferenceDiagnostics(const Comparison& c, nlohmann::json* summary) {
+  nlohmann::json out = nlohmann::json::object();
+  for (std::size_t r = 0; r < c.o.fixes_per_hour.size(); ++r) {
+    std::vector<double> rms, dp;
+    for (const auto& [individual, names] : c.by_individual) {
+      std::vector<TrackScore> scores;
+      for (const Item& it : c.items) {
+        if (it.rate == r && it.reference_scored && c.trials[it.trial].individual == individual &&
+            !it.methods.empty() && it.methods.front().scored) {
+          scores.push_back(it.reference_vs_true);
+        }
+      }
+      if (scores.empty()) continue;
+      const TrackScore pooled = Pool(scores);
+      rms.push_back(pooled.rms_m);
+      dp.push_back(pooled.dp);
+    }
+    if (rms.empty()) continue;
+    out[RateKey(c.o.fixes_per_hour[r])] = {
+        {"rms_m", QuartilesJson(rms)}, {"dp", QuartilesJson(dp)}, {"n_individuals", rms.size()}};
+  }
+  if (!out.empty()) (*summary)["reference_vs_true"] = out;
+}
+
+void PrintReference(const Comparison& c, const nlohmann::json& summary) {
+  const auto it = summary.find("reference_vs_true");
+  if (it == summary.end()) return;
+  const std::string key = RateKey(c.o.table_fixes_per_hour);
+  if (!it->contains(key)) return;
+  const nlohmann::json& e = (*it)[key];
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "1 Hz GPS reference against the true path (at %s fixes/h): median 2D-RMS %.2f m, D_p %.3f",
+                key.c_str(), e["rms_m"]["median"].get<double>(), e["dp"]["median"].get<double>());
+  std::cout << buf << "\n";
 }
 
 // Figures 3A/B and 4A/B (sweeps) and a Figure-5-style path plot; returns what went wrong, if anything.
@@ -566,6 +618,7 @@ std::size_t RunCompare(const std::string& study_path, const std::string& out_dir
   for (const Item& it : c.items) unscorable += it.methods.empty() || !it.methods[0].scored ? 1 : 0;
   summary["trial_rates_unscorable"] = unscorable;
   AddSmootherDiagnostics(c, &summary);
+  AddReferenceDiagnostics(c, &summary);
   WriteFileAtomically((fs::path(out_dir) / "summary.json").string(), summary.dump(2) + "\n");
   WriteFileAtomically((fs::path(out_dir) / "sweep.csv").string(), SweepCsv(results, battery));
   const std::vector<std::string> figure_notes = WriteFigures(c, results, out_dir);
@@ -579,6 +632,7 @@ std::size_t RunCompare(const std::string& study_path, const std::string& out_dir
   if (c.has_truth) std::cout << table_true_md << "\n";
   std::cout << SweepText(results, battery) << "\n";
   PrintCoverage(c, summary);
+  PrintReference(c, summary);
   for (const std::string& n : figure_notes) std::cout << "figures: " << n << "\n";
   if (unscorable > 0) {
     std::cout << "note: " << unscorable

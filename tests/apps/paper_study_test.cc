@@ -92,9 +92,19 @@ void SmootherBesideDcdr(const PaperStudy& study) {
                 rate.c_str(), c["circle95_vs_true"].get<double>(), c["circle2drms_vs_true"].get<double>());
   }
   // Issue 5: the 1-σ is calibrated: the region that should hold 95 % holds between 85 % and 99 % of the true
-  // positions at the paper's rate.
-  EXPECT_GT(coverage["12"]["circle95_vs_true"].get<double>(), 0.85);
-  EXPECT_LT(coverage["12"]["circle95_vs_true"].get<double>(), 0.99);
+  // positions, at every rate (at 240-720 fixes/h only because fix errors are modelled as shared: graph/).
+  ASSERT_EQ(coverage.size(), 9u);
+  for (const auto& [rate, c] : coverage.items()) {
+    SCOPED_TRACE(rate);
+    EXPECT_GT(c["circle95_vs_true"].get<double>(), 0.85);
+    EXPECT_LT(c["circle95_vs_true"].get<double>(), 0.99);
+  }
+  // Why D_p cannot be within [0.98, 1.02] against both references (docs/results.md): the 1 Hz GPS reference is
+  // itself more than 4 % longer than the true path (1.02 / 0.98 = 1.041), so no track is within 2 % of both. If
+  // this stops holding, the simulator has changed and the D_p target against the true path must be looked at again.
+  const double reference_dp = study.summary()["reference_vs_true"]["12"]["dp"]["median"].get<double>();
+  std::printf("1 Hz GPS reference against the true path at 12 fixes/h: median D_p %.3f\n", reference_dp);
+  EXPECT_GT(reference_dp, 1.02 / 0.98);
   // Issue 5, "What it must reach", on the default study (same fixes and epochs for both methods):
   // at 12 fixes/h at most 0.7 x DCDR's median 2D-RMS against both references, and D_p within [0.98, 1.02] against
   // the 1 Hz GPS (against the true path it is not: docs/results.md);
