@@ -53,8 +53,15 @@ const SpeedModel* ChooseModel(const RunArgs& a, const PreparedDeployment& p, Spe
   }
   if (!a.train_on.empty()) {
     const PreparedDeployment other = Prepare(ReadDeployment(a.train_on, a.overrides));
-    *storage = FitSpeedModel(other.epochs, other.id + " (--train-on)");
-    *source = "trained on " + a.train_on;
+    if (a.method == "smoother") {
+      // The smoother's prior is fitted as the smoother uses it, to displacement (graph/smoother.h).
+      *storage = TrainSpeedModelByDisplacement(other.epochs, other.truth_1hz, SmootherOptions{},
+                                               other.id + " (--train-on)");
+      *source = "trained on " + a.train_on + " by the smoother on its 1 Hz GPS";
+    } else {
+      *storage = FitSpeedModel(other.epochs, other.id + " (--train-on)");
+      *source = "trained on " + a.train_on;
+    }
     return storage;
   }
   if (a.method == "smoother") {
@@ -88,14 +95,7 @@ void RunOne(const RunArgs& a) {
   const PreparedDeployment p = Prepare(ReadDeployment(a.deployment, a.overrides));
   PrintPrepareSummary(std::cout, p);
   std::vector<LocalFix> all = a.fixes_per_hour > 0.0 ? RegularFixSchedule(p.truth_1hz, a.fixes_per_hour) : p.fixes;
-  // Only fixes inside the sensor window can correct dead reckoning (a GPS file often spans a whole trip).
-  std::vector<LocalFix> fixes;
-  if (!p.epochs.empty()) {
-    const double begin = p.epochs.front().t_s, end = p.epochs.back().t_s + p.epochs.back().dt_s;
-    for (const LocalFix& f : all) {
-      if (f.t_s >= begin && f.t_s <= end) fixes.push_back(f);
-    }
-  }
+  const std::vector<LocalFix> fixes = FixesInsideEpochs(all, p.epochs);
   if (fixes.size() < all.size()) {
     std::cout << "  fixes in window    " << fixes.size() << " of " << all.size()
               << " (the others lie outside the sensor data and are not used)\n";

@@ -47,6 +47,9 @@ bool CompareOptions::IsValid(std::string* error) const {
   if (!(outlier_fraction >= 0.0 && outlier_fraction <= 1.0)) return fail("--outlier-fraction must be in [0, 1]");
   if (!(outlier_min_m >= 0.0 && outlier_min_m <= outlier_max_m)) return fail("need 0 <= outlier min <= max");
   if (tracks != "none" && tracks != "table" && tracks != "all") return fail("--tracks must be none, table or all");
+  if (smoother_prior != "displacement" && smoother_prior != "regression") {
+    return fail("--smoother-prior must be displacement or regression");
+  }
   std::string why;
   if (smoother && !smoother_options.IsValid(&why)) return fail("smoother options: " + why);
   if (make_figures && !figures.IsValid(&why)) return fail("figure options: " + why);
@@ -82,7 +85,8 @@ struct Trial {
   std::vector<TrackPoint> truth;  // The 1 Hz GPS as track points.
   std::string individual, trial;
   bool scored = true;     // False for a training trial (when the individual has others).
-  SpeedModel model;       // Speed model DR-based methods use for it.
+  SpeedModel model;       // Speed model DR and DCDR use for it (the paper's regression on its training trial).
+  SpeedModel smoother_prior;  // The trained smoother's prior on m, c (CompareOptions::smoother_prior).
   SpeedModel own_fit;     // Fit on its own 1 Hz GPS (the self-calibration reference); n = 0 if none.
   std::string training_trial;
 };
@@ -138,7 +142,7 @@ void RunItem(const std::vector<Trial>& trials, const CompareOptions& o, const st
              bool keep_tracks, Item* item) {
   const Trial& t = trials[item->trial];
   const double rate = o.fixes_per_hour[item->rate];
-  const std::vector<LocalFix> fixes = RegularFixSchedule(t.data.truth_1hz, rate);
+  const std::vector<LocalFix> fixes = FixesInsideEpochs(RegularFixSchedule(t.data.truth_1hz, rate), t.data.epochs);
   item->methods.resize(methods.size());
   if (fixes.size() < 2) return;  // Nothing between a first and a last fix to score.
   std::vector<LocalFix> noisy;
@@ -159,7 +163,8 @@ void RunItem(const std::vector<Trial>& trials, const CompareOptions& o, const st
     MethodOutcome& out = item->methods[k];
     try {
       if (spec.smoother) {
-        const SmootherResult r = Smooth(t.data.epochs, use, o.smoother_options, spec.selfcal ? nullptr : &t.model);
+        const SmootherResult r =
+            Smooth(t.data.epochs, use, o.smoother_options, spec.selfcal ? nullptr : &t.smoother_prior);
         out.track = r.track;
         out.m = r.speed_model.m_mps_per_g;
         out.c = r.speed_model.c_mps;
@@ -251,6 +256,7 @@ struct Comparison {
   std::vector<Item> items;
   std::size_t figure_trial = 0;  // The trial drawn in the Figure-5-style path plot.
   bool has_truth = false;        // Some trial has a simulated true path.
+  nlohmann::json speed_models = nlohmann::json::object();  // Per training set: the regression and the smoother prior.
 
   // Index of a method in `methods` and in every Item::methods; methods.size() when it is not run.
   std::size_t MethodIndex(const std::string& name) const {
@@ -300,32 +306,69 @@ void ReadTrials(const Study& study, unsigned threads, Comparison* c, RunRecord* 
 
 // 2. Speed models: the paper's one random training trial per individual (not scored unless it is the only one),
 // or one model from outside for every trial.
-void AssignSpeedModels(Comparison* c, RunRecord* record) {
+// The trained smoother's prior from a training deployment: the regression `model` itself, or the smoother's own fit
+// to the training deployment's 1 Hz GPS. The speed models are recorded per training set in *models.
+SpeedModel SmootherPrior(const CompareOptions& o, const PreparedDeployment& train, const SpeedModel& regression,
+                         const std::string& name, nlohmann::json* models) {
+  SpeedModel prior = regression;
+  if (o.smoother && o.smoother_prior == "displacement") {
+    prior = TrainSpeedModelByDisplacement(train.epochs, train.truth_1hz, o.smoother_options,
+                                          "training deployment " + train.id);
+  }
+  (*models)[name] = {{"training_deployment", train.id},
+                     {"regression", {{"m_mps_per_g", regression.m_mps_per_g},
+                                     {"c_mps", regression.c_mps},
+                                     {"r2", regression.r2}}},
+                     {"smoother_prior", {{"m_mps_per_g", prior.m_mps_per_g},
+                                         {"c_mps", prior.c_mps},
+                                         {"method", o.smoother_prior}}}};
+  return prior;
+}
+
+void AssignSpeedModels(unsigned threads, Comparison* c, RunRecord* record) {
   const CompareOptions& o = c->o;
   if (o.fixed_speed_model) {
-    for (Trial& t : c->trials) t.model = o.speed_model;
+    for (Trial& t : c->trials) t.model = t.smoother_prior = o.speed_model;
     c->model_source = "set with --speed-model";
     return;
   }
   if (!o.train_on.empty()) {
     const PreparedDeployment other = Prepare(ReadDeployment(o.train_on, o.overrides));
     const SpeedModel model = FitSpeedModel(other.epochs, other.id + " (--train-on)");
-    for (Trial& t : c->trials) t.model = model;
+    const SpeedModel prior = SmootherPrior(o, other, model, "all", &c->speed_models);
+    for (Trial& t : c->trials) {
+      t.model = model;
+      t.smoother_prior = prior;
+    }
     c->model_source = "trained on " + o.train_on;
     const std::string folder = fs::is_directory(o.train_on) ? o.train_on : fs::path(o.train_on).parent_path().string();
     for (const std::string& f : FilesUnder(folder)) record->inputs.push_back(f);
     return;
   }
   c->training = ChooseTrainingTrials(c->by_individual, o.seed);
-  for (const auto& [individual, trial] : c->training) {
+  // Fit every individual's models in parallel (the smoother's prior runs the smoother on a whole 1 Hz trial); each
+  // lands at its index and the record is written in order afterwards.
+  const std::vector<std::pair<std::string, std::string>> sets(c->training.begin(), c->training.end());
+  std::vector<SpeedModel> models(sets.size()), priors(sets.size());
+  std::vector<nlohmann::json> records(sets.size(), nlohmann::json::object());
+  Progress progress("training", sets.size());
+  ParallelFor(sets.size(), threads, &progress, [&](std::size_t i) {
     const Trial* train = nullptr;
     for (const Trial& t : c->trials) {
-      if (t.individual == individual && t.trial == trial) train = &t;
+      if (t.individual == sets[i].first && t.trial == sets[i].second) train = &t;
     }
-    const SpeedModel model = FitSpeedModel(train->data.epochs, "training trial " + train->data.id);
+    models[i] = FitSpeedModel(train->data.epochs, "training trial " + train->data.id);
+    priors[i] = SmootherPrior(o, train->data, models[i], sets[i].first, &records[i]);
+  });
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    const auto& [individual, trial] = sets[i];
+    const SpeedModel& model = models[i];
+    const SpeedModel& prior = priors[i];
+    c->speed_models[individual] = records[i][individual];
     for (Trial& t : c->trials) {
       if (t.individual != individual) continue;
       t.model = model;
+      t.smoother_prior = prior;
       t.training_trial = trial;
       t.scored = t.trial != trial || c->by_individual[individual].size() == 1;
     }
@@ -591,7 +634,7 @@ std::size_t RunCompare(const std::string& study_path, const std::string& out_dir
   const Study study = LoadStudy(study_path);
   Comparison c(o);
   ReadTrials(study, threads, &c, &record);
-  AssignSpeedModels(&c, &record);
+  AssignSpeedModels(threads, &c, &record);
   ScoreAll(threads, &c);
   const std::vector<MethodRateResult> results = PoolResults(c);
 
@@ -614,6 +657,7 @@ std::size_t RunCompare(const std::string& study_path, const std::string& out_dir
   nlohmann::json summary = SummaryJson(results, o.seed, battery);
   summary["speed_model_source"] = c.model_source;
   summary["training_trials"] = c.training;
+  summary["speed_models"] = c.speed_models;
   std::size_t unscorable = 0;
   for (const Item& it : c.items) unscorable += it.methods.empty() || !it.methods[0].scored ? 1 : 0;
   summary["trial_rates_unscorable"] = unscorable;

@@ -30,6 +30,11 @@ struct CompareOptions {
   /// Run the smoother (trained, and self-calibrated) beside the baselines.
   bool smoother = true;
   SmootherOptions smoother_options;
+  /// How the trained smoother's prior on m, c is fitted on the training trial (--smoother-prior):
+  /// "displacement" (default): the smoother self-calibrated on the trial's 1 Hz GPS (graph/smoother.h
+  /// TrainSpeedModelByDisplacement), free of the biases of a fit of GPS speed on VeDBA;
+  /// "regression": the paper's fit, the same line DR and DCDR use. --speed-model sets both.
+  std::string smoother_prior = "displacement";
   /// Fraction of each trial's fixes displaced by outliers in the "+outliers" variants; 0 = none.
   double outlier_fraction = 0.0;
   double outlier_min_m = 50.0;   ///< Smallest outlier displacement, metres.

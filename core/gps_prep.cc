@@ -122,6 +122,16 @@ std::vector<LocalFix> GroundTruth1Hz(const std::vector<LocalFix>& fixes) {
   return out;
 }
 
+std::vector<LocalFix> FixesInsideEpochs(const std::vector<LocalFix>& fixes, const std::vector<Epoch>& epochs) {
+  std::vector<LocalFix> inside;
+  if (epochs.empty()) return inside;
+  const double begin = epochs.front().t_s, end = epochs.back().t_s + epochs.back().dt_s;
+  for (const LocalFix& f : fixes) {
+    if (f.t_s >= begin && f.t_s <= end) inside.push_back(f);
+  }
+  return inside;
+}
+
 std::vector<LocalFix> RegularFixSchedule(const std::vector<LocalFix>& truth_1hz, double fixes_per_hour) {
   if (!(fixes_per_hour > 0.0) || !std::isfinite(fixes_per_hour)) {
     std::ostringstream message;

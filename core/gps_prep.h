@@ -32,6 +32,11 @@ inline constexpr double kGroundTruthMaxGap_s = 2.0;
 /// fixes_per_hour > 0; truth_1hz increasing in time.
 std::vector<LocalFix> RegularFixSchedule(const std::vector<LocalFix>& truth_1hz, double fixes_per_hour);
 
+/// The fixes inside the epochs' span, [first epoch start, last epoch end]: only those can correct dead reckoning (a
+/// GPS file often spans a whole trip, the sensors only part of it). Every method of `reckon run` and `reckon compare`
+/// gets the same clipped fixes, so they are scored over the same interval. Empty when epochs is empty.
+std::vector<LocalFix> FixesInsideEpochs(const std::vector<LocalFix>& fixes, const std::vector<Epoch>& epochs);
+
 /// How far a scheduled fix time may be from the ground-truth sample it takes, seconds.
 inline constexpr double kScheduleMatch_s = 0.5;
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iterator>
 
+#include "core/error.h"
 #include "graph/chain_marginals.h"
 #include "graph/smoother_problem.h"
 #include "graph/smoother_stages.h"
@@ -137,6 +138,23 @@ SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<Lo
   sum.time_recover_s = Seconds(t_rec);
   sum.time_total_s = Seconds(t_start);
   return result;
+}
+
+SpeedModel TrainSpeedModelByDisplacement(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
+                                         const SmootherOptions& options, const std::string& context) {
+  SmootherOptions o = options;
+  o.compute_uncertainty = false;  // Only m and c are wanted.
+  SmootherResult r;
+  try {
+    r = Smooth(epochs, fixes, o, nullptr);
+  } catch (const InputError& e) {
+    throw InputError(context + ": cannot train the smoother's speed model: " + e.what());
+  }
+  SpeedModel model;
+  model.m_mps_per_g = r.speed_model.m_mps_per_g;
+  model.c_mps = r.speed_model.c_mps;
+  model.n = epochs.size();
+  return model;
 }
 
 }  // namespace reckon

@@ -2,6 +2,7 @@
 // deployment estimated jointly (Ceres, SPARSE_NORMAL_CHOLESKY on SuiteSparse). docs/smoother.md has the derivation.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "core/types.h"
@@ -23,5 +24,16 @@ namespace reckon {
 /// options.num_threads.
 SmootherResult Smooth(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
                       const SmootherOptions& options, const SpeedModel* prior /* nullptr = self-calibrate */);
+
+/// The smoother's training fit: its speed model self-calibrated on a training deployment with dense fixes (its
+/// whole 1 Hz GPS), i.e. m and c fitted to the displacement between fixes, as the smoother uses them. The paper's
+/// fit (core/speed_model.h FitSpeedModel) regresses the 2 s GPS speed on VeDBA instead, and that line is biased:
+/// the GPS speed is a magnitude, so its noise adds in quadrature and lifts slow and resting epochs (c too high, m
+/// too low), and noise in VeDBA flattens the slope further (regression dilution). A wide prior shrugs this off, but
+/// it pulls a deployment with only one to three segments (2–4 fixes per hour) off course. Displacements carry the
+/// GPS noise as zero-mean vectors. Returns m, c with r2 = NaN and n = the epochs used; throws InputError (naming
+/// `context`) when the smoother cannot run on the training data.
+SpeedModel TrainSpeedModelByDisplacement(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
+                                         const SmootherOptions& options, const std::string& context);
 
 }  // namespace reckon

@@ -48,6 +48,26 @@ if(NOT dp LESS 1.0)
   message(FATAL_ERROR "GPS alone at 12 fixes/h should underestimate distance, got D_p ${dp}")
 endif()
 
+# The speed models each individual's trials used: the paper's regression (DR, DCDR) and the smoother's prior,
+# fitted to displacement by default; with --smoother-prior regression the two are the same line.
+foreach(individual d01 d02)
+  string(JSON m_reg GET "${summary}" speed_models ${individual} regression m_mps_per_g)
+  string(JSON m_prior GET "${summary}" speed_models ${individual} smoother_prior m_mps_per_g)
+  string(JSON how GET "${summary}" speed_models ${individual} smoother_prior method)
+  if(NOT how STREQUAL "displacement" OR m_reg EQUAL m_prior)
+    message(FATAL_ERROR "${individual}: expected a displacement-fitted smoother prior beside the regression, got "
+                        "${how} with m ${m_prior} (regression ${m_reg})")
+  endif()
+endforeach()
+reckon_run(EXPECT_RC 0 ARGS compare ${TMP}/study --out ${TMP}/cmp_reg --fixes-per-hour 12 --no-figures
+           --smoother-prior regression)
+file(READ ${TMP}/cmp_reg/summary.json summary_reg)
+string(JSON m_reg GET "${summary_reg}" speed_models d01 regression m_mps_per_g)
+string(JSON m_prior GET "${summary_reg}" speed_models d01 smoother_prior m_mps_per_g)
+if(NOT m_reg EQUAL m_prior)
+  message(FATAL_ERROR "--smoother-prior regression: the prior m ${m_prior} should be the regression's ${m_reg}")
+endif()
+
 # Determinism: the thread count does not change a byte of the results.
 file(GLOB_RECURSE track_files RELATIVE ${TMP}/cmp1 ${TMP}/cmp1/tracks/*.csv)
 foreach(f summary.json table1.csv sweep.csv ${track_files})

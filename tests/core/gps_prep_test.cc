@@ -125,6 +125,23 @@ TEST(FixScheduleTest, ExactCountsAndTimes) {
   }
 }
 
+TEST(FixesInsideEpochsTest, KeepsTheEpochSpanWithItsEndsAndNothingElse) {
+  std::vector<Epoch> epochs(3);
+  for (int i = 0; i < 3; ++i) {
+    epochs[i].t_s = 100.0 + 2.0 * i;
+    epochs[i].dt_s = 2.0;
+  }
+  // Span [100, 106]: 99.9 and 106.1 lie outside, both ends are inside.
+  std::vector<LocalFix> fixes;
+  for (double t : {99.9, 100.0, 103.0, 106.0, 106.1}) fixes.push_back(At(t, t, 0.0));
+  const std::vector<LocalFix> inside = FixesInsideEpochs(fixes, epochs);
+  ASSERT_EQ(inside.size(), 3u);
+  EXPECT_EQ(inside.front().t_s, 100.0);
+  EXPECT_EQ(inside[1].t_s, 103.0);
+  EXPECT_EQ(inside.back().t_s, 106.0);
+  EXPECT_TRUE(FixesInsideEpochs(fixes, {}).empty());
+}
+
 TEST(FixScheduleTest, AnOutageLosesItsFixWithoutMovingOthers) {
   std::vector<LocalFix> truth;
   for (const LocalFix& f : OneHertzHour(0.0)) {

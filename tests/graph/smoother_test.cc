@@ -13,9 +13,11 @@
 
 #include "baselines/dcdr.h"
 #include "core/error.h"
+#include "core/speed_model.h"
 #include "graph/odometry.h"
 #include "graph/per_epoch_smoother.h"
 #include "synthetic.h"
+#include "tests/test_support.h"
 
 namespace reckon {
 namespace {
@@ -151,6 +153,44 @@ TEST(Smoother, RecoversSpeedModelAndBias) {
     EXPECT_LT(std::abs(r.speed_model.c_mps - so.c_mps), 4.0 * r.c_sigma_mps) << seed;
     for (const BiasSample& b : r.bias) EXPECT_NEAR(WrapPi(b.bias_rad - so.bias_rad), 0.0, kBiasTolerance_rad) << seed;
   }
+}
+
+TEST(Smoother, TrainingByDisplacementIsFreeOfTheSpeedMagnitudeBias) {
+  // A training trial with fixes every 2 s and the GPS speed of each epoch measured as a magnitude with 0.4 m/s of
+  // noise per axis, as a module's Doppler speed is: |v + n| > v on average, most at low speed, so the paper's
+  // regression of speed on VeDBA comes out with c too high and m too low. The smoother's fit to displacement sees
+  // the noise as zero-mean vectors and must recover the true line within the tolerances of RecoversSpeedModelAndBias.
+  constexpr double kRelativeMTolerance = 0.06;
+  constexpr double kCTolerance_mps = 0.12;
+  constexpr double kSpeedNoisePerAxis_mps = 0.4;
+  for (std::uint64_t seed : {21u, 22u}) {
+    SyntheticOptions so;
+    so.epochs = 1800;
+    so.fix_interval_s = 2.0;
+    so.h_acc_m = 1.0;
+    so.m_mps_per_g = 6.0;
+    so.c_mps = 0.3;
+    so.seed = seed;
+    SyntheticTrial trial = MakeTrial(so);
+    testing::Rng noise(seed + 1000);
+    for (Epoch& e : trial.epochs) {
+      e.gps_speed_mps = std::hypot(e.gps_speed_mps + kSpeedNoisePerAxis_mps * noise.Normal(),
+                                   kSpeedNoisePerAxis_mps * noise.Normal());
+    }
+    const SpeedModel regression = FitSpeedModel(trial.epochs, "synthetic");
+    const SpeedModel trained = TrainSpeedModelByDisplacement(trial.epochs, trial.fixes, White(), "synthetic");
+    std::printf("seed %d: regression m %.2f c %.2f; by displacement m %.2f c %.2f (true 6.00, 0.30)\n",
+                static_cast<int>(seed), regression.m_mps_per_g, regression.c_mps, trained.m_mps_per_g, trained.c_mps);
+    EXPECT_NEAR(trained.m_mps_per_g, so.m_mps_per_g, kRelativeMTolerance * so.m_mps_per_g) << seed;
+    EXPECT_NEAR(trained.c_mps, so.c_mps, kCTolerance_mps) << seed;
+    EXPECT_GT(regression.c_mps - so.c_mps, kCTolerance_mps) << seed;  // The bias the training avoids.
+    EXPECT_EQ(trained.n, trial.epochs.size());
+  }
+  // A training deployment the smoother cannot run on is refused, naming it.
+  const SyntheticTrial one = MakeTrial(SyntheticOptions{});
+  const std::string error =
+      test::ErrorOf([&] { TrainSpeedModelByDisplacement(one.epochs, {one.fixes.front()}, White(), "dog7-t2"); });
+  EXPECT_TRUE(test::Contains(error, "dog7-t2")) << error;
 }
 
 TEST(Smoother, OutliersDoNotPullTheTrackAndAreFlagged) {
