@@ -304,14 +304,13 @@ void ReadTrials(const Study& study, unsigned threads, Comparison* c, RunRecord* 
   }
 }
 
-// 2. Speed models: the paper's one random training trial per individual (not scored unless it is the only one),
-// or one model from outside for every trial.
 // The trained smoother's prior from a training deployment: the regression `model` itself, or the smoother's own fit
 // to the training deployment's 1 Hz GPS. The speed models are recorded per training set in *models.
 SpeedModel SmootherPrior(const CompareOptions& o, const PreparedDeployment& train, const SpeedModel& regression,
                          const std::string& name, nlohmann::json* models) {
   SpeedModel prior = regression;
-  if (o.smoother && o.smoother_prior == "displacement") {
+  const bool by_displacement = o.smoother && o.smoother_prior == "displacement";
+  if (by_displacement) {
     prior = TrainSpeedModelByDisplacement(train.epochs, train.truth_1hz, o.smoother_options,
                                           "training deployment " + train.id);
   }
@@ -321,10 +320,12 @@ SpeedModel SmootherPrior(const CompareOptions& o, const PreparedDeployment& trai
                                      {"r2", regression.r2}}},
                      {"smoother_prior", {{"m_mps_per_g", prior.m_mps_per_g},
                                          {"c_mps", prior.c_mps},
-                                         {"method", o.smoother_prior}}}};
+                                         {"method", by_displacement ? "displacement" : "regression"}}}};
   return prior;
 }
 
+// 2. Speed models: the paper's one random training trial per individual (not scored unless it is the only one),
+// or one model from outside for every trial; and the trained smoother's prior from the same training data.
 void AssignSpeedModels(unsigned threads, Comparison* c, RunRecord* record) {
   const CompareOptions& o = c->o;
   if (o.fixed_speed_model) {
@@ -538,8 +539,9 @@ void PrintReference(const Comparison& c, const nlohmann::json& summary) {
   if (!it->contains(key)) return;
   const nlohmann::json& e = (*it)[key];
   char buf[160];
-  std::snprintf(buf, sizeof buf, "1 Hz GPS reference against the true path (at %s fixes/h): median 2D-RMS %.2f m, D_p %.3f",
-                key.c_str(), e["rms_m"]["median"].get<double>(), e["dp"]["median"].get<double>());
+  std::snprintf(buf, sizeof buf,
+                "1 Hz GPS reference against the true path (at %s fixes/h): median 2D-RMS %.2f m, D_p %.3f", key.c_str(),
+                e["rms_m"]["median"].get<double>(), e["dp"]["median"].get<double>());
   std::cout << buf << "\n";
 }
 
