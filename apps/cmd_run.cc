@@ -34,6 +34,7 @@ struct RunArgs {
   std::string out = "out/run";
   std::string speed_model;
   std::string train_on;
+  std::string smoother_prior = "displacement";  // As CompareOptions::smoother_prior, for --train-on.
   double fixes_per_hour = 0.0;
   std::size_t cross_validate = 0;
   ReadOverrides overrides;
@@ -53,7 +54,7 @@ const SpeedModel* ChooseModel(const RunArgs& a, const PreparedDeployment& p, Spe
   }
   if (!a.train_on.empty()) {
     const PreparedDeployment other = Prepare(ReadDeployment(a.train_on, a.overrides));
-    if (a.method == "smoother") {
+    if (a.method == "smoother" && a.smoother_prior == "displacement") {
       // The smoother's prior is fitted as the smoother uses it, to displacement (graph/smoother.h).
       *storage = TrainSpeedModelByDisplacement(other.epochs, other.truth_1hz, SmootherOptions{},
                                                other.id + " (--train-on)");
@@ -90,6 +91,9 @@ Track RunMethod(const RunArgs& a, const PreparedDeployment& p, const std::vector
 void RunOne(const RunArgs& a) {
   if (a.method != "gps" && a.method != "dr" && a.method != "dcdr" && a.method != "smoother") {
     throw InputError("--method '" + a.method + "': choose gps, dr, dcdr or smoother");
+  }
+  if (a.smoother_prior != "displacement" && a.smoother_prior != "regression") {
+    throw InputError("--smoother-prior '" + a.smoother_prior + "': choose displacement or regression");
   }
   RunRecord record = StartRunRecord("run");
   const PreparedDeployment p = Prepare(ReadDeployment(a.deployment, a.overrides));
@@ -201,6 +205,10 @@ void RegisterRun(CLI::App& app) {
   cmd->add_option("--out", args->out, "output folder")->capture_default_str();
   cmd->add_option("--speed-model", args->speed_model, "speed model v = M*VeDBA + C: M,C");
   cmd->add_option("--train-on", args->train_on, "fit the speed model on this deployment's GPS");
+  cmd->add_option("--smoother-prior", args->smoother_prior,
+                  "with --train-on, how the smoother's prior on m, c is fitted: displacement (the smoother on the "
+                  "training deployment's 1 Hz GPS) or regression (the paper's fit, as DR and DCDR)")
+      ->capture_default_str();
   cmd->add_option("--fixes-per-hour", args->fixes_per_hour,
                   "correct with a regular schedule drawn from dense GPS at this rate (default: every kept fix)");
   cmd->add_option("--cross-validate", args->cross_validate,

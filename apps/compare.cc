@@ -204,19 +204,26 @@ template <typename Fn>
 void ParallelFor(std::size_t n, unsigned threads, Progress* progress, Fn fn) {
   std::atomic<std::size_t> next{0};
   std::mutex error_mutex;
-  std::exception_ptr error;  // The first failure, rethrown as it was (bad input stays InputError, a bug stays a bug).
+  // The failure at the lowest index, rethrown as it was (bad input stays InputError, a bug stays a bug). Indices are
+  // claimed in increasing order and only those above a failure are skipped, so every index below it runs and the
+  // error reported does not depend on the thread count.
+  std::exception_ptr error;
+  std::size_t error_index = n;
   auto worker = [&]() {
     for (std::size_t i; (i = next++) < n;) {
       {
         std::lock_guard<std::mutex> lock(error_mutex);
-        if (error) return;
+        if (error_index < i) return;
       }
       try {
         fn(i);
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        return;
+        if (i < error_index) {
+          error = std::current_exception();
+          error_index = i;
+        }
+        continue;
       }
       if (progress) progress->Advance();
     }

@@ -15,6 +15,9 @@ namespace reckon {
 
 namespace {
 
+// Trust-region iterations per pass when training on a whole 1 Hz trial (TrainSpeedModelByDisplacement).
+constexpr int kTrainingMaxIterations = 1000;
+
 // A fix whose segments on both sides the initialiser weights below this starts on the DR path, not on itself.
 constexpr double kInitOutlierWeight = 0.1;
 
@@ -144,16 +147,26 @@ SpeedModel TrainSpeedModelByDisplacement(const std::vector<Epoch>& epochs, const
                                          const SmootherOptions& options, const std::string& context) {
   SmootherOptions o = options;
   o.compute_uncertainty = false;  // Only m and c are wanted.
+  // The module's speed is a magnitude too: as a speed residual it would bring back the bias this fit avoids.
+  o.use_fix_speed = false;
+  // A whole trial of 1 Hz fixes whose errors correlate at ρ ≈ 0.99 is badly conditioned, and the multipath episodes
+  // among them make the robust loss bend: the trust region needs more steps than at sparse rates (up to 260 over
+  // the three passes on the default study's training trials).
+  o.max_iterations = std::max(o.max_iterations, kTrainingMaxIterations);
   SmootherResult r;
   try {
     r = Smooth(epochs, fixes, o, nullptr);
   } catch (const InputError& e) {
     throw InputError(context + ": cannot train the smoother's speed model: " + e.what());
   }
+  if (!r.summary.converged) {
+    throw InputError(context + ": the smoother's speed-model fit did not converge (" + r.summary.termination +
+                     "); train with the paper's regression instead (reckon compare/run --smoother-prior regression)");
+  }
   SpeedModel model;
   model.m_mps_per_g = r.speed_model.m_mps_per_g;
   model.c_mps = r.speed_model.c_mps;
-  model.n = epochs.size();
+  model.n = r.speed_model.n;  // The epochs the smoother used (those with VeDBA and heading).
   return model;
 }
 

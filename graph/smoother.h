@@ -31,8 +31,9 @@ SmootherResult Smooth(const std::vector<Epoch>& epochs, const std::vector<LocalF
 /// the GPS speed is a magnitude, so its noise adds in quadrature and lifts slow and resting epochs (c too high, m
 /// too low), and noise in VeDBA flattens the slope further (regression dilution). A wide prior shrugs this off, but
 /// it pulls a deployment with only one to three segments (2–4 fixes per hour) off course. Displacements carry the
-/// GPS noise as zero-mean vectors. Returns m, c with r2 = NaN and n = the epochs used; throws InputError (naming
-/// `context`) when the smoother cannot run on the training data.
+/// GPS noise as zero-mean vectors, so the module's speed at the fixes is not used here (options.use_fix_speed is
+/// overridden). Returns m, c with r2 = NaN and n = the epochs used; throws InputError (naming `context`) when the
+/// smoother cannot run on the training data or does not converge.
 SpeedModel TrainSpeedModelByDisplacement(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
                                          const SmootherOptions& options, const std::string& context);
 

@@ -27,8 +27,9 @@ struct FixObservation {
   std::size_t node = 0;       ///< Position node at the fix time.
   std::size_t fix_index = 0;  ///< Index into the caller's fixes.
   double east_m = 0.0, north_m = 0.0, sigma_m = 1.0;
-  /// Error correlation with the previous observation in spec.fixes (that fix's error times rho is this fix's
-  /// expected error), 0 = independent; with rho > 0 the residual is CorrelatedFixResidual on both nodes.
+  /// Error correlation with the previous observation in spec.fixes: this fix's expected error is
+  /// rho·(σ/σ_previous) times that fix's error (a unit AR(1) scaled by each fix's σ); 0 = independent. With
+  /// rho > 0 the residual is CorrelatedFixResidual on both nodes.
   double rho = 0.0;
 };
 

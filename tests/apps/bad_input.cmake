@@ -43,7 +43,10 @@ reckon_run(EXPECT_RC 2 ARGS compare ${sample} --out ${TMP}/o5 --outlier-fraction
 reckon_expect_contains("${out}" "--outlier-fraction" "an outlier fraction above 1")
 reckon_run(EXPECT_RC 2 ARGS compare ${sample} --out ${TMP}/o6 --smoother-prior magic OUT_VAR out)
 reckon_expect_contains("${out}" "--smoother-prior" "an unknown smoother prior")
-foreach(o o1 o2 o3 o4 o5 o6)
+reckon_run(EXPECT_RC 2 ARGS run ${DATA}/fixtures/furseal-trackreconstruction/deployment.toml --out ${TMP}/o7
+           --smoother-prior magic OUT_VAR out)
+reckon_expect_contains("${out}" "--smoother-prior" "an unknown smoother prior for run")
+foreach(o o1 o2 o3 o4 o5 o6 o7)
   if(EXISTS ${TMP}/${o})
     message(FATAL_ERROR "a refused compare must not create its output folder (${o})")
   endif()

@@ -48,6 +48,13 @@ if(NOT dp LESS 1.0)
   message(FATAL_ERROR "GPS alone at 12 fixes/h should underestimate distance, got D_p ${dp}")
 endif()
 
+# The 1 Hz GPS reference scored against the simulated true path, at each rate.
+foreach(rate 60 12)
+  string(JSON ref_dp GET "${summary}" reference_vs_true ${rate} dp median)
+  string(JSON ref_rms GET "${summary}" reference_vs_true ${rate} rms_m median)
+endforeach()
+reckon_expect_contains("${out}" "1 Hz GPS reference against the true path" "the reference's own error is printed")
+
 # The speed models each individual's trials used: the paper's regression (DR, DCDR) and the smoother's prior,
 # fitted to displacement by default; with --smoother-prior regression the two are the same line.
 foreach(individual d01 d02)

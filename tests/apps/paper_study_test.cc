@@ -38,9 +38,14 @@ class PaperStudy {
     o.make_figures = false;
     o.tracks = "none";
     std::ostringstream sink;
-    std::streambuf* old = std::cout.rdbuf(sink.rdbuf());
-    RunCompare((dir / "study").string(), (dir / "out").string(), o);
-    std::cout.rdbuf(old);
+    {
+      // Put std::cout back even when RunCompare throws, so that the failure is reported instead of crashing.
+      struct Restore {
+        std::streambuf* old;
+        ~Restore() { std::cout.rdbuf(old); }
+      } restore{std::cout.rdbuf(sink.rdbuf())};
+      RunCompare((dir / "study").string(), (dir / "out").string(), o);
+    }
     std::ifstream in(dir / "out" / "summary.json");
     summary_ = nlohmann::json::parse(in);
   }
@@ -102,7 +107,8 @@ void SmootherBesideDcdr(const PaperStudy& study) {
   // Why D_p cannot be within [0.98, 1.02] against both references (docs/results.md): the 1 Hz GPS reference is
   // itself more than 4 % longer than the true path (1.02 / 0.98 = 1.041), so no track is within 2 % of both. If
   // this stops holding, the simulator has changed and the D_p target against the true path must be looked at again.
-  const double reference_dp = study.summary()["reference_vs_true"]["12"]["dp"]["median"].get<double>();
+  ASSERT_TRUE(study.summary().contains("reference_vs_true"));
+  const double reference_dp = study.summary().at("reference_vs_true").at("12").at("dp").at("median").get<double>();
   std::printf("1 Hz GPS reference against the true path at 12 fixes/h: median D_p %.3f\n", reference_dp);
   EXPECT_GT(reference_dp, 1.02 / 0.98);
   // Issue 5, "What it must reach", on the default study (same fixes and epochs for both methods):

@@ -47,8 +47,8 @@ Eigen::VectorXd Residuals(const ProblemSpec& spec, const Eigen::VectorXd& x) {
     r.push_back(e.y());
   }
   // Fixes: each run of correlated fixes (rho > 0 links a fix to the one before) has per-axis error covariance
-  // Σ_jk = σ_j·σ_k·Π rho over the links between them (a first-order Gauss–Markov error); whitened with Σ's Cholesky
-  // factor, not pairwise as graph/residuals.h does, so only eᵀ·Σ⁻¹·e (the cost and JᵀJ) has to agree.
+  // Σ_jk = σ_j·σ_k·Π rho over the links between them (a first-order Gauss–Markov error), built here from that
+  // definition and whitened with Σ's Cholesky factor rather than by the pairwise formula of graph/residuals.h.
   for (std::size_t start = 0; start < spec.fixes.size();) {
     std::size_t end = start + 1;
     while (end < spec.fixes.size() && spec.fixes[end].rho > 0.0) ++end;
@@ -134,7 +134,7 @@ TEST(Problem, CeresSolutionMatchesDenseGaussNewton) {
   ASSERT_EQ(t.spec.num_nodes, 4u);
   ASSERT_TRUE(t.spec.speeds.empty());
   // Fixes 170 s apart with the default 120 s error correlation: the correlated fix residuals are exercised too.
-  ASSERT_GT(t.spec.fixes[1].rho, 0.2);
+  ASSERT_NEAR(t.spec.fixes[1].rho, std::exp(-170.0 / SmootherOptions{}.fix_error_correlation_s), 1e-12);
   Eigen::VectorXd x = Pack(t.state);
   for (int it = 0; it < 50; ++it) {
     const Eigen::MatrixXd j = NumericJacobian(t.spec, x);
@@ -152,6 +152,34 @@ TEST(Problem, CeresSolutionMatchesDenseGaussNewton) {
   for (Eigen::Index i = 0; i < x.size(); ++i) EXPECT_NEAR(y(i), x(i), kStateTolerance * (1.0 + std::abs(x(i))));
   // Same cost (Ceres reports ½·Σr²).
   EXPECT_NEAR(summary.final_cost, 0.5 * Residuals(t.spec, x).squaredNorm(), 1e-9 * (1.0 + summary.final_cost));
+}
+
+TEST(Problem, FixErrorCorrelationFollowsTheGapAndARejectedFixEndsTheRun) {
+  testing::SyntheticOptions so;
+  so.epochs = 300;
+  so.fix_interval_s = 50.0;
+  const testing::SyntheticTrial trial = testing::MakeTrial(so);
+  SmootherOptions options;
+  const Preparation prep = Prepare(trial.epochs, trial.fixes, options, nullptr, 1);
+  const std::size_t k = prep.used.size();
+  ASSERT_GE(k, 5u);
+  std::vector<std::size_t> nodes(k);
+  for (std::size_t i = 0; i < k; ++i) nodes[i] = i;
+  std::vector<bool> rejected(k, false);
+  rejected[2] = true;
+  ProblemSpec spec;
+  AddObservations(prep, trial.epochs, trial.fixes, options, nodes, rejected, &spec);
+  ASSERT_EQ(spec.fixes.size(), k - 1);
+  const double rho = std::exp(-50.0 / options.fix_error_correlation_s);
+  EXPECT_EQ(spec.fixes[0].rho, 0.0);      // The first fix starts a run.
+  EXPECT_NEAR(spec.fixes[1].rho, rho, 1e-12);
+  EXPECT_EQ(spec.fixes[2].node, 3u);      // Fix 2 is rejected: fix 3 follows fix 1 ...
+  EXPECT_EQ(spec.fixes[2].rho, 0.0);      // ... and starts a new run rather than linking nodes two apart.
+  EXPECT_NEAR(spec.fixes[3].rho, rho, 1e-12);
+  options.correlate_fix_errors = false;
+  ProblemSpec independent;
+  AddObservations(prep, trial.epochs, trial.fixes, options, nodes, rejected, &independent);
+  for (const FixObservation& f : independent.fixes) EXPECT_EQ(f.rho, 0.0);
 }
 
 TEST(Problem, InformationMatrixAndChainMarginalsMatchDenseInverse) {

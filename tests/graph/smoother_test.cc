@@ -156,35 +156,44 @@ TEST(Smoother, RecoversSpeedModelAndBias) {
 }
 
 TEST(Smoother, TrainingByDisplacementIsFreeOfTheSpeedMagnitudeBias) {
-  // A training trial with fixes every 2 s and the GPS speed of each epoch measured as a magnitude with 0.4 m/s of
-  // noise per axis, as a module's Doppler speed is: |v + n| > v on average, most at low speed, so the paper's
-  // regression of speed on VeDBA comes out with c too high and m too low. The smoother's fit to displacement sees
-  // the noise as zero-mean vectors and must recover the true line within the tolerances of RecoversSpeedModelAndBias.
+  // A training trial with fixes every 2 s (errors correlated as the smoother assumes), and every GPS speed, at the
+  // epochs and at the fixes, measured as a magnitude with 0.6 m/s of noise per axis, as a module's Doppler speed is:
+  // |v + n| > v on average, most at low speed, so the paper's regression of speed on VeDBA comes out with c too high
+  // and m too low. The smoother's fit to displacement sees the position noise as zero-mean vectors and must recover
+  // the true line within the tolerances of RecoversSpeedModelAndBias (the biased module speeds at the fixes must
+  // not pull it back).
   constexpr double kRelativeMTolerance = 0.06;
   constexpr double kCTolerance_mps = 0.12;
-  constexpr double kSpeedNoisePerAxis_mps = 0.4;
+  constexpr double kSpeedNoisePerAxis_mps = 0.6;  // A collar module's Doppler speed near walking pace (sAcc ~1 m/s).
+  constexpr double kBiasShareLeft = 0.25;         // At most this share of the regression's bias in c may remain.
   for (std::uint64_t seed : {21u, 22u}) {
     SyntheticOptions so;
     so.epochs = 1800;
     so.fix_interval_s = 2.0;
     so.h_acc_m = 1.0;
+    so.fix_error_correlation_s = White().fix_error_correlation_s;
+    so.speed_and_course = true;
     so.m_mps_per_g = 6.0;
     so.c_mps = 0.3;
     so.seed = seed;
     SyntheticTrial trial = MakeTrial(so);
     testing::Rng noise(seed + 1000);
-    for (Epoch& e : trial.epochs) {
-      e.gps_speed_mps = std::hypot(e.gps_speed_mps + kSpeedNoisePerAxis_mps * noise.Normal(),
-                                   kSpeedNoisePerAxis_mps * noise.Normal());
-    }
+    const auto magnitude = [&](double v) {
+      return std::hypot(v + kSpeedNoisePerAxis_mps * noise.Normal(), kSpeedNoisePerAxis_mps * noise.Normal());
+    };
+    for (Epoch& e : trial.epochs) e.gps_speed_mps = magnitude(e.gps_speed_mps);
+    for (LocalFix& f : trial.fixes) f.speed_mps = magnitude(f.speed_mps);
+    trial.epochs[100].heading_rad = kNaN;  // A sensor fault: not one of the epochs used.
     const SpeedModel regression = FitSpeedModel(trial.epochs, "synthetic");
     const SpeedModel trained = TrainSpeedModelByDisplacement(trial.epochs, trial.fixes, White(), "synthetic");
     std::printf("seed %d: regression m %.2f c %.2f; by displacement m %.2f c %.2f (true 6.00, 0.30)\n",
                 static_cast<int>(seed), regression.m_mps_per_g, regression.c_mps, trained.m_mps_per_g, trained.c_mps);
     EXPECT_NEAR(trained.m_mps_per_g, so.m_mps_per_g, kRelativeMTolerance * so.m_mps_per_g) << seed;
     EXPECT_NEAR(trained.c_mps, so.c_mps, kCTolerance_mps) << seed;
-    EXPECT_GT(regression.c_mps - so.c_mps, kCTolerance_mps) << seed;  // The bias the training avoids.
-    EXPECT_EQ(trained.n, trial.epochs.size());
+    // The bias the training avoids, and how much of it is left.
+    EXPECT_GT(regression.c_mps - so.c_mps, kCTolerance_mps) << seed;
+    EXPECT_LT(std::abs(trained.c_mps - so.c_mps), kBiasShareLeft * (regression.c_mps - so.c_mps)) << seed;
+    EXPECT_EQ(trained.n, trial.epochs.size() - 1);
   }
   // A training deployment the smoother cannot run on is refused, naming it.
   const SyntheticTrial one = MakeTrial(SyntheticOptions{});
