@@ -69,12 +69,14 @@ bool ComputeChainMarginals(const Eigen::SparseMatrix<double>& h, std::size_t num
   }
   // Backward: X = T⁻¹·border, and the selected blocks of T⁻¹.
   std::vector<Mat32> x(n);
-  std::vector<Mat3> t_inv(n), t_inv_next(n > 1 ? n - 1 : 0);
+  std::vector<Mat3> t_inv(n), t_inv_next(n > 1 ? n - 1 : 0), t_inv_next2(n > 2 ? n - 2 : 0);
   x[n - 1] = s_inv[n - 1] * y[n - 1];
   t_inv[n - 1] = s_inv[n - 1];
   for (std::size_t k = n - 1; k-- > 0;) {
     x[k] = s_inv[k] * (y[k] - upper[k] * x[k + 1]);
+    // (T⁻¹)_{k,j} = −s_k⁻¹·U_k·(T⁻¹)_{k+1,j} for every j > k.
     t_inv_next[k] = -s_inv[k] * upper[k] * t_inv[k + 1];
+    if (k + 2 < n) t_inv_next2[k] = -s_inv[k] * upper[k] * t_inv_next[k + 1];
     t_inv[k] = s_inv[k] - t_inv_next[k] * upper[k].transpose() * s_inv[k];
   }
   // Woodbury for the border: Σ_GG = (D − Bᵀ·X)⁻¹, Σ_TG = −X·Σ_GG, Σ_TT = T⁻¹ + X·Σ_GG·Xᵀ.
@@ -85,11 +87,13 @@ bool ComputeChainMarginals(const Eigen::SparseMatrix<double>& h, std::size_t num
   out->speed_model = llt.solve(Eigen::Matrix2d::Identity());
   out->node.resize(n);
   out->next.resize(n > 1 ? n - 1 : 0);
+  out->next2.resize(n > 2 ? n - 2 : 0);
   out->global.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     out->global[k] = -x[k] * out->speed_model;
     out->node[k] = t_inv[k] + x[k] * out->speed_model * x[k].transpose();
     if (k + 1 < n) out->next[k] = t_inv_next[k] + x[k] * out->speed_model * x[k + 1].transpose();
+    if (k + 2 < n) out->next2[k] = t_inv_next2[k] + x[k] * out->speed_model * x[k + 2].transpose();
   }
   return true;
 }

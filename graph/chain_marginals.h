@@ -1,7 +1,7 @@
 // Marginal covariances of the collapsed problem without inverting its information matrix: the fix blocks
 // (east, north, bias) form a chain (block tridiagonal), the speed model (log m, c) couples to all of them (an arrow).
-// A forward elimination and a backward sweep give the chain's diagonal and first off-diagonal blocks of the inverse in
-// O(fixes); the arrow is added back with the Woodbury identity.
+// A forward elimination and a backward sweep give the chain's diagonal, first and second off-diagonal blocks of the
+// inverse in O(fixes); the arrow is added back with the Woodbury identity.
 #pragma once
 
 #include <Eigen/Core>
@@ -13,6 +13,7 @@ namespace reckon {
 struct ChainMarginals {
   std::vector<Eigen::Matrix3d> node;                      ///< Cov of (east_k, north_k, bias_k).
   std::vector<Eigen::Matrix3d> next;                      ///< Cov(block k, block k + 1); size num − 1.
+  std::vector<Eigen::Matrix3d> next2;                     ///< Cov(block k, block k + 2); size num − 2.
   std::vector<Eigen::Matrix<double, 3, 2>> global;        ///< Cov(block k, (log m, c)).
   Eigen::Matrix2d speed_model = Eigen::Matrix2d::Zero();  ///< Cov of (log m, c).
 };

@@ -82,7 +82,7 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
   const auto t_solve = std::chrono::steady_clock::now();
   ProblemSpec spec;
   std::vector<bool> rejected(k, false);
-  std::vector<double> innovations(k, 0.0);
+  std::vector<double> innovations(k, 0.0), weights(k, 0.0);
   for (int pass = 0; pass < options.weight_passes; ++pass) {
     weighting = WeightingModel{state.m(), state.c_mps, noise_scale};
     sum.noise_scale = noise_scale;
@@ -107,22 +107,27 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
     co.algorithm_type = ceres::SPARSE_QR;
     ceres::Covariance covariance(co);
     std::vector<std::pair<const double*, const double*>> blocks;
+    const auto fix_block = [&](std::size_t i) { return &copy.positions[2 * fix_nodes[i]]; };
     for (std::size_t i = 0; i < k; ++i) {
-      blocks.emplace_back(&copy.positions[2 * fix_nodes[i]], &copy.positions[2 * fix_nodes[i]]);
+      for (std::size_t j = i; j < std::min(k, i + 3); ++j) blocks.emplace_back(fix_block(i), fix_block(j));
     }
+    FixNodeView view;
+    for (std::size_t i = 0; i < k; ++i) view.position.emplace_back(fix_block(i)[0], fix_block(i)[1]);
+    weights = FixBlockWeights(prep, spec, view.position);
     if (covariance.Compute(blocks, &problem)) {
-      FixNodeView view;
-      for (std::size_t i = 0; i < k; ++i) {
-        const double* p = &copy.positions[2 * fix_nodes[i]];
-        view.position.emplace_back(p[0], p[1]);
+      const auto block = [&](std::size_t i, std::size_t j) {
         Eigen::Matrix<double, 2, 2, Eigen::RowMajor> c;
-        covariance.GetCovarianceBlock(p, p, c.data());
-        view.covariance.push_back(c);
-        view.weight.push_back(FixWeight(fixes[prep.used[i]], view.position.back(), rejected[i], options));
+        covariance.GetCovarianceBlock(fix_block(i), fix_block(j), c.data());
+        return Eigen::Matrix2d(c);
+      };
+      for (std::size_t i = 0; i < k; ++i) {
+        view.covariance.push_back(block(i, i));
+        if (i + 1 < k) view.cross_next.push_back(block(i, i + 1));
+        if (i + 2 < k) view.cross_next2.push_back(block(i, i + 2));
       }
-      innovations = FixInnovations(prep, fixes, options, view);
+      innovations = FixInnovations(prep, fixes, options, spec, view, weights);
       if (pass + 1 < options.weight_passes) {
-        if (options.reject_outliers) rejected = RejectOutliers(innovations, options);
+        if (options.reject_outliers) rejected = RejectOutliers(prep, innovations, options);
         noise_scale = UpdateNoiseScale(noise_scale, innovations, rejected, prep.fix_times_s, options);
       }
     }
@@ -177,7 +182,7 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
     p.north_m = state.positions[2 * out_nodes[i] + 1];
     p.sigma_m = sigma[i];
   }
-  FillSolution(prep, fixes, options, fix_nodes, state, innovations, rejected, bias_sigma,
+  FillSolution(prep, fixes, options, fix_nodes, state, innovations, weights, rejected, bias_sigma,
                have_cov ? &speed_cov : nullptr, &result);
   result.speed_model.n = epochs.size();
   sum.time_recover_s = Seconds(t_rec);

@@ -88,7 +88,7 @@ SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<Lo
   const auto t_solve = std::chrono::steady_clock::now();
   ProblemSpec spec;
   std::vector<bool> rejected(k, false);
-  std::vector<double> innovations(k, 0.0);
+  std::vector<double> innovations(k, 0.0), weights(k, 0.0);
   ChainMarginals marginals;
   bool have_marginals = false;
   for (int pass = 0; pass < options.weight_passes; ++pass) {
@@ -108,17 +108,19 @@ SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<Lo
     const auto t_unc = std::chrono::steady_clock::now();
     have_marginals = ComputeChainMarginals(InformationMatrix(spec, state), k, &marginals);
     sum.time_uncertainty_s += Seconds(t_unc);
+    FixNodeView view;
+    for (std::size_t i = 0; i < k; ++i) view.position.emplace_back(state.positions[2 * i], state.positions[2 * i + 1]);
+    weights = FixBlockWeights(prep, spec, view.position);
     if (have_marginals) {
-      FixNodeView view;
       for (std::size_t i = 0; i < k; ++i) {
-        view.position.emplace_back(state.positions[2 * i], state.positions[2 * i + 1]);
         view.covariance.push_back(marginals.node[i].block<2, 2>(0, 0));
-        view.weight.push_back(FixWeight(fixes[prep.used[i]], view.position.back(), rejected[i], options));
+        if (i + 1 < k) view.cross_next.push_back(marginals.next[i].block<2, 2>(0, 0));
+        if (i + 2 < k) view.cross_next2.push_back(marginals.next2[i].block<2, 2>(0, 0));
       }
-      innovations = FixInnovations(prep, fixes, options, view);
+      innovations = FixInnovations(prep, fixes, options, spec, view, weights);
     }
     if (pass + 1 < options.weight_passes && have_marginals) {
-      if (options.reject_outliers) rejected = RejectOutliers(innovations, options);
+      if (options.reject_outliers) rejected = RejectOutliers(prep, innovations, options);
       noise_scale = UpdateNoiseScale(noise_scale, innovations, rejected, prep.fix_times_s, options);
     }
   }
@@ -135,7 +137,7 @@ SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<Lo
   if (have_marginals) {
     for (const auto& n : marginals.node) bias_sigma.push_back(std::sqrt(std::max(0.0, n(2, 2))));
   }
-  FillSolution(prep, fixes, options, fix_nodes, state, innovations, rejected, bias_sigma,
+  FillSolution(prep, fixes, options, fix_nodes, state, innovations, weights, rejected, bias_sigma,
                have_marginals ? &marginals.speed_model : nullptr, &result);
   result.speed_model.n = epochs.size();
   sum.time_recover_s = Seconds(t_rec);

@@ -195,6 +195,15 @@ Preparation Prepare(const std::vector<Epoch>& epochs, const std::vector<LocalFix
   return prep;
 }
 
+double FixErrorCorrelation(const Preparation& prep, std::size_t k, const SmootherOptions& options) {
+  if (k == 0 || k >= prep.fix_times_s.size() || !options.correlate_fix_errors ||
+      !(options.fix_error_correlation_s > 0.0)) {
+    return 0.0;
+  }
+  const double rho = std::exp(-(prep.fix_times_s[k] - prep.fix_times_s[k - 1]) / options.fix_error_correlation_s);
+  return rho < kMinFixErrorCorrelation ? 0.0 : rho;
+}
+
 void AddObservations(const Preparation& prep, const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
                      const SmootherOptions& options, const std::vector<std::size_t>& fix_nodes,
                      const std::vector<bool>& rejected, ProblemSpec* spec) {
@@ -209,11 +218,7 @@ void AddObservations(const Preparation& prep, const std::vector<Epoch>& epochs, 
     if (rejected[i]) continue;
     // The error is shared with the previous fix when that one is in the problem too; after a rejected fix the run
     // starts afresh (an AR(1) link across it would couple nodes two apart and leave the chain).
-    double rho = 0.0;
-    if (options.correlate_fix_errors && options.fix_error_correlation_s > 0.0 && i > 0 && !rejected[i - 1]) {
-      rho = std::exp(-(prep.fix_times_s[i] - prep.fix_times_s[i - 1]) / options.fix_error_correlation_s);
-      if (rho < kMinFixErrorCorrelation) rho = 0.0;
-    }
+    const double rho = i > 0 && !rejected[i - 1] ? FixErrorCorrelation(prep, i, options) : 0.0;
     spec->fixes.push_back({fix_nodes[i], prep.used[i], f.east_m, f.north_m, FixSigma(f, options), rho});
     const std::size_t e = EpochAt(epochs, f.t_s);
     const bool moving = e != static_cast<std::size_t>(-1) && !epochs[e].stationary;
@@ -373,33 +378,184 @@ void RecoverPositions(const std::vector<Epoch>& epochs, const std::vector<double
   });
 }
 
-std::vector<double> FixInnovations(const Preparation& prep, const std::vector<LocalFix>& fixes,
-                                   const SmootherOptions& options, const FixNodeView& view) {
-  const std::size_t k = prep.used.size();
-  std::vector<double> z(k, 0.0);
-  if (k < 2) return z;
-  for (std::size_t i = 0; i < k; ++i) {
-    const LocalFix& f = fixes[prep.used[i]];
-    const Eigen::Vector2d fix(f.east_m, f.north_m);
-    const double s2 = std::pow(FixSigma(f, options), 2);
-    // Take the fix's own information out of the node's posterior: what the rest of the problem predicts there.
-    const Eigen::Matrix2d post_info = view.covariance[i].inverse();
-    const Eigen::Matrix2d fix_info = (view.weight[i] / s2) * Eigen::Matrix2d::Identity();
-    const Eigen::Matrix2d pred_info = post_info - fix_info;
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(pred_info);
-    if (eig.eigenvalues().minCoeff() <= kMinPredictionInformation * post_info.trace()) continue;
-    const Eigen::Matrix2d pred_cov = pred_info.inverse();
-    const Eigen::Vector2d pred = pred_cov * (post_info * view.position[i] - fix_info * fix);
-    const Eigen::Vector2d d = fix - pred;
-    z[i] = std::sqrt(std::max(0.0, d.dot((pred_cov + s2 * Eigen::Matrix2d::Identity()).ldlt().solve(d))));
+namespace {
+
+// What fix k's residual blocks look like in the problem: its observation in spec (npos when rejected) and the AR(1)
+// correlations linking it to the previous and the next used fix (0 where the run starts or ends there).
+struct FixLinks {
+  std::size_t obs = static_cast<std::size_t>(-1);
+  double rho_prev = 0.0, rho_next = 0.0;
+};
+
+std::vector<FixLinks> LinksOf(const Preparation& prep, const ProblemSpec& spec) {
+  std::vector<FixLinks> links(prep.used.size());
+  for (std::size_t j = 0; j < spec.fixes.size(); ++j) {
+    const auto it = std::lower_bound(prep.used.begin(), prep.used.end(), spec.fixes[j].fix_index);
+    const std::size_t k = static_cast<std::size_t>(it - prep.used.begin());
+    links[k].obs = j;
+    if (j > 0 && spec.fixes[j].rho > 0.0) {
+      links[k].rho_prev = spec.fixes[j].rho;
+      links[k - 1].rho_next = spec.fixes[j].rho;  // spec.fixes[j − 1] is fix k − 1 (AddObservations).
+    }
   }
-  return z;
+  return links;
 }
 
-double FixWeight(const LocalFix& fix, const Eigen::Vector2d& p, bool rejected, const SmootherOptions& options) {
-  if (rejected) return 0.0;
-  const double z = (Eigen::Vector2d(fix.east_m, fix.north_m) - p).norm() / FixSigma(fix, options);
-  return RobustWeight(options.robust_loss, options.robust_scale_sigma, z * z);
+// One whitened linear fix factor r = Σ_i coeff_i·x_{node_i} − b per axis, on up to two fix nodes (indices k).
+struct FixFactor {
+  std::size_t node[2] = {0, 0};
+  double coeff[2] = {0.0, 0.0};
+  int n = 0;
+  Eigen::Vector2d b = Eigen::Vector2d::Zero();
+  double weight = 1.0;
+};
+
+// The factor of fix k's own block: plain (p − f)/σ, or paired with fix k − 1 at correlation rho.
+FixFactor FixBlock(const std::vector<LocalFix>& fixes, const Preparation& prep, const SmootherOptions& options,
+                   std::size_t k_prev, std::size_t k, double rho) {
+  FixFactor f;
+  const LocalFix& z = fixes[prep.used[k]];
+  const double s = FixSigma(z, options);
+  if (rho <= 0.0) {
+    f.n = 1;
+    f.node[0] = k;
+    f.coeff[0] = 1.0 / s;
+    f.b = Eigen::Vector2d(z.east_m, z.north_m) / s;
+    return f;
+  }
+  const LocalFix& z0 = fixes[prep.used[k_prev]];
+  const double s0 = FixSigma(z0, options), scale = 1.0 / std::sqrt(1.0 - rho * rho);
+  f.n = 2;
+  f.node[0] = k_prev;
+  f.coeff[0] = -rho * scale / s0;
+  f.node[1] = k;
+  f.coeff[1] = scale / s;
+  f.b = scale * (Eigen::Vector2d(z.east_m, z.north_m) / s - rho * Eigen::Vector2d(z0.east_m, z0.north_m) / s0);
+  return f;
+}
+
+Eigen::Vector2d FactorResidual(const FixFactor& f, const std::vector<Eigen::Vector2d>& position) {
+  Eigen::Vector2d r = -f.b;
+  for (int i = 0; i < f.n; ++i) r += f.coeff[i] * position[f.node[i]];
+  return r;
+}
+
+}  // namespace
+
+std::vector<double> FixBlockWeights(const Preparation& prep, const ProblemSpec& spec,
+                                    const std::vector<Eigen::Vector2d>& position) {
+  // Rebuilt from the spec's own numbers, as BuildCeresProblem adds the blocks.
+  std::vector<double> w(prep.used.size(), 0.0);
+  const std::vector<FixLinks> links = LinksOf(prep, spec);
+  for (std::size_t k = 0; k < links.size(); ++k) {
+    if (links[k].obs == static_cast<std::size_t>(-1)) continue;
+    const FixObservation& o = spec.fixes[links[k].obs];
+    Eigen::Vector2d r = (position[k] - Eigen::Vector2d(o.east_m, o.north_m)) / o.sigma_m;
+    if (links[k].rho_prev > 0.0) {
+      const FixObservation& o0 = spec.fixes[links[k].obs - 1];
+      const Eigen::Vector2d r0 = (position[k - 1] - Eigen::Vector2d(o0.east_m, o0.north_m)) / o0.sigma_m;
+      r = (r - o.rho * r0) / std::sqrt(1.0 - o.rho * o.rho);
+    }
+    w[k] = RobustWeight(spec.loss, spec.loss_scale, r.squaredNorm());
+  }
+  return w;
+}
+
+std::vector<double> FixInnovations(const Preparation& prep, const std::vector<LocalFix>& fixes,
+                                   const SmootherOptions& options, const ProblemSpec& spec, const FixNodeView& view,
+                                   const std::vector<double>& weights) {
+  const std::size_t n = prep.used.size();
+  std::vector<double> z(n, 0.0);
+  if (n < 2) return z;
+  const std::vector<FixLinks> links = LinksOf(prep, spec);
+  // Posterior covariance between fix nodes a and b (|a − b| <= 2) from the view.
+  const auto cov = [&](std::size_t a, std::size_t b) -> Eigen::Matrix2d {
+    if (a == b) return view.covariance[a];
+    const std::size_t lo = std::min(a, b), hi = std::max(a, b);
+    const Eigen::Matrix2d c = hi == lo + 1 ? view.cross_next[lo] : view.cross_next2[lo];
+    return a < b ? c : Eigen::Matrix2d(c.transpose());
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    const LocalFix& f = fixes[prep.used[k]];
+    const Eigen::Vector2d fix(f.east_m, f.north_m);
+    const double s = FixSigma(f, options);
+    const bool in_problem = links[k].obs != static_cast<std::size_t>(-1);
+    // A rejected fix is not in the problem: nothing to take out, and its error is predicted from the neighbours that
+    // are in it, as the AR(1) would link them.
+    const auto in = [&](std::size_t j) { return j < n && links[j].obs != static_cast<std::size_t>(-1); };
+    const double ra =
+        in_problem ? links[k].rho_prev : (k > 0 && in(k - 1) ? FixErrorCorrelation(prep, k, options) : 0.0);
+    const double rb =
+        in_problem ? links[k].rho_next : (in(k + 1) ? FixErrorCorrelation(prep, k + 1, options) : 0.0);
+    // The local nodes: the previous and the next fix where the error runs on through fix k.
+    std::vector<std::size_t> local;
+    if (ra > 0.0) local.push_back(k - 1);
+    local.push_back(k);
+    if (rb > 0.0) local.push_back(k + 1);
+    const Eigen::Index dim = 2 * static_cast<Eigen::Index>(local.size());
+    const auto slot = [&](std::size_t node) {
+      return 2 * static_cast<Eigen::Index>(std::find(local.begin(), local.end(), node) - local.begin());
+    };
+    Eigen::MatrixXd p(dim, dim);
+    Eigen::VectorXd x(dim);
+    for (std::size_t a = 0; a < local.size(); ++a) {
+      x.segment<2>(2 * a) = view.position[local[a]];
+      for (std::size_t b = 0; b < local.size(); ++b) p.block<2, 2>(2 * a, 2 * b) = cov(local[a], local[b]);
+    }
+    // Information form of the local posterior, then the fix's blocks out and the bridge across it in.
+    const Eigen::LDLT<Eigen::MatrixXd> p_ldlt(p);
+    Eigen::MatrixXd info = p_ldlt.solve(Eigen::MatrixXd::Identity(dim, dim));
+    Eigen::VectorXd eta = info * x;
+    const auto apply = [&](const FixFactor& ff, double sign) {
+      Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2, dim);
+      for (int i = 0; i < ff.n; ++i) a.block<2, 2>(0, slot(ff.node[i])) = ff.coeff[i] * Eigen::Matrix2d::Identity();
+      info += sign * ff.weight * a.transpose() * a;
+      eta += sign * ff.weight * a.transpose() * ff.b;
+    };
+    if (in_problem) {
+      FixFactor own = FixBlock(fixes, prep, options, k - (ra > 0.0 ? 1 : 0), k, ra);
+      own.weight = weights[k];
+      apply(own, -1.0);
+    }
+    if (in_problem && rb > 0.0) {
+      // Fix k + 1's block is paired with fix k: it goes, and fix k + 1 comes back paired across the gap with fix
+      // k − 1 (correlation ra·rb), or plain when the run started at k.
+      FixFactor next = FixBlock(fixes, prep, options, k, k + 1, rb);
+      next.weight = weights[k + 1];
+      apply(next, -1.0);
+      FixFactor bridge = FixBlock(fixes, prep, options, ra > 0.0 ? k - 1 : k, k + 1, ra * rb);
+      const Eigen::Vector2d r = FactorResidual(bridge, view.position);
+      bridge.weight = RobustWeight(spec.loss, spec.loss_scale, r.squaredNorm());
+      apply(bridge, +1.0);
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(info);
+    if (eig.eigenvalues().minCoeff() <= kMinPredictionInformation * info.trace()) continue;
+    const Eigen::MatrixXd p_loo = info.inverse();
+    const Eigen::VectorXd x_loo = p_loo * eta;
+    // The fix predicted from the rest: its node plus the error its neighbours' errors imply (AR(1) bridge).
+    const double den = 1.0 - ra * ra * rb * rb;
+    const double alpha = ra * (1.0 - rb * rb) / den, beta = rb * (1.0 - ra * ra) / den;
+    const double var = (1.0 - ra * ra) * (1.0 - rb * rb) / den;
+    Eigen::MatrixXd g = Eigen::MatrixXd::Zero(2, dim);
+    Eigen::Vector2d offset = Eigen::Vector2d::Zero();
+    g.block<2, 2>(0, slot(k)) = Eigen::Matrix2d::Identity();
+    if (ra > 0.0) {
+      const LocalFix& fp = fixes[prep.used[k - 1]];
+      const double c = s * alpha / FixSigma(fp, options);
+      g.block<2, 2>(0, slot(k - 1)) = -c * Eigen::Matrix2d::Identity();
+      offset += c * Eigen::Vector2d(fp.east_m, fp.north_m);
+    }
+    if (rb > 0.0) {
+      const LocalFix& fn = fixes[prep.used[k + 1]];
+      const double c = s * beta / FixSigma(fn, options);
+      g.block<2, 2>(0, slot(k + 1)) = -c * Eigen::Matrix2d::Identity();
+      offset += c * Eigen::Vector2d(fn.east_m, fn.north_m);
+    }
+    const Eigen::Vector2d d = fix - (offset + g * x_loo);
+    const Eigen::Matrix2d c = g * p_loo * g.transpose() + s * s * var * Eigen::Matrix2d::Identity();
+    z[k] = std::sqrt(std::max(0.0, d.dot(c.ldlt().solve(d))));
+  }
+  return z;
 }
 
 double EstimateNoiseScale(const Preparation& prep, const std::vector<LocalFix>& fixes, const SmootherOptions& options,
@@ -480,21 +636,31 @@ double UpdateNoiseScale(double f, const std::vector<double>& innovations, const 
   return std::clamp(f * ratio, options.noise_scale_min, options.noise_scale_max);
 }
 
-std::vector<bool> RejectOutliers(const std::vector<double>& innovations, const SmootherOptions& options) {
-  std::vector<bool> out(innovations.size(), false);
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < innovations.size(); ++i) {
-    out[i] = innovations[i] > options.outlier_threshold_sigma;
-    n += out[i];
+std::vector<bool> RejectOutliers(const Preparation& prep, const std::vector<double>& innovations,
+                                 const SmootherOptions& options) {
+  const std::size_t n = innovations.size();
+  std::vector<bool> out(n, false);
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    // A fix whose error is shared with a neighbour's is predicted from that neighbour's error, so one bad fix
+    // lifts its neighbours' innovations too: only the largest of such a cluster is the culprit (the others are
+    // tested again once it is out).
+    const bool beaten_before =
+        i > 0 && FixErrorCorrelation(prep, i, options) > 0.0 && innovations[i - 1] > innovations[i];
+    const bool beaten_after =
+        i + 1 < n && FixErrorCorrelation(prep, i + 1, options) > 0.0 && innovations[i + 1] > innovations[i];
+    out[i] = innovations[i] > options.outlier_threshold_sigma && !beaten_before && !beaten_after;
+    count += out[i];
   }
-  if (2 * n > innovations.size() || innovations.size() < kMinFixesForRejection) out.assign(innovations.size(), false);
+  if (2 * count > n || n < kMinFixesForRejection) out.assign(n, false);
   return out;
 }
 
 void FillSolution(const Preparation& prep, const std::vector<LocalFix>& fixes, const SmootherOptions& options,
                   const std::vector<std::size_t>& fix_nodes, const ProblemState& state,
-                  const std::vector<double>& innovations, const std::vector<bool>& rejected,
-                  const std::vector<double>& bias_sigma_rad, const Eigen::Matrix2d* speed_cov, SmootherResult* result) {
+                  const std::vector<double>& innovations, const std::vector<double>& weights,
+                  const std::vector<bool>& rejected, const std::vector<double>& bias_sigma_rad,
+                  const Eigen::Matrix2d* speed_cov, SmootherResult* result) {
   result->fixes.assign(fixes.size(), FixResidual{});
   for (std::size_t i = 0; i < fixes.size(); ++i) {
     result->fixes[i].fix_index = i;
@@ -512,9 +678,7 @@ void FillSolution(const Preparation& prep, const std::vector<LocalFix>& fixes, c
     fr.north_m = f.north_m - state.positions[2 * fix_nodes[k] + 1];
     fr.normalized = std::hypot(fr.east_m, fr.north_m) / fr.sigma_m;
     fr.rejected = rejected[k];
-    fr.weight = fr.rejected
-                    ? 0.0
-                    : RobustWeight(options.robust_loss, options.robust_scale_sigma, fr.normalized * fr.normalized);
+    fr.weight = fr.rejected || k >= weights.size() ? 0.0 : weights[k];
     fr.innovation = innovations[k];
     fr.outlier = fr.innovation > options.outlier_threshold_sigma;
     if (fr.outlier) ++outliers;

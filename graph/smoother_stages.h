@@ -43,29 +43,43 @@ Preparation Prepare(const std::vector<Epoch>& epochs, const std::vector<LocalFix
 /// Copies what the preparation found (sizes, initialiser) into a run's summary; both formulations report it.
 void SummarizePreparation(const Preparation& prep, std::size_t epochs, SmootherSummary* summary);
 
+/// The error correlation between used fixes k − 1 and k, exp(−Δt/fix_error_correlation_s) (0 for k = 0, with
+/// correlate_fix_errors off, or below 10⁻³).
+double FixErrorCorrelation(const Preparation& prep, std::size_t k, const SmootherOptions& options);
+
 /// Adds fix, speed, course, bias-walk and prior residuals; fix k (of prep.used) sits on node fix_nodes[k] and owns
 /// bias block k. A rejected fix adds no fix, speed or course residual.
 void AddObservations(const Preparation& prep, const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
                      const SmootherOptions& options, const std::vector<std::size_t>& fix_nodes,
                      const std::vector<bool>& rejected, ProblemSpec* spec);
 
-/// The solution as seen at the fixes: position and 2×2 posterior covariance of each fix node, and the weight its
-/// fix carried (0 when rejected, else the robust loss's weight).
+/// The solution as seen at the fixes (index k = the k-th used fix, prep.used[k]): the position of each fix node, its
+/// 2×2 posterior covariance, and its cross-covariance with the next two fix nodes (position blocks).
 struct FixNodeView {
   std::vector<Eigen::Vector2d> position;
   std::vector<Eigen::Matrix2d> covariance;
-  std::vector<double> weight;
+  std::vector<Eigen::Matrix2d> cross_next;   ///< Cov(node k, node k + 1); size k − 1.
+  std::vector<Eigen::Matrix2d> cross_next2;  ///< Cov(node k, node k + 2); size k − 2.
 };
 
-/// Leave-one-out innovation of every used fix, σ units: the fix's own information is taken out of its node's
-/// posterior (Gaussian, at the solution), which leaves what the rest of the problem predicts there; the fix against
-/// that prediction, normalised by the prediction's covariance plus the fix's own (a χ with 2 degrees of freedom for
-/// a clean fix).
-std::vector<double> FixInnovations(const Preparation& prep, const std::vector<LocalFix>& fixes,
-                                   const SmootherOptions& options, const FixNodeView& view);
+/// The robust loss's weight on each used fix's residual block as Ceres sees it (the pair-whitened residual when the
+/// fix's error is correlated with the previous fix's), at fix-node positions `position`; 0 for a fix not in spec
+/// (rejected). Index k = the k-th used fix.
+std::vector<double> FixBlockWeights(const Preparation& prep, const ProblemSpec& spec,
+                                    const std::vector<Eigen::Vector2d>& position);
 
-/// The weight a fix carries at node position p: 0 if rejected, else the robust loss's weight at its residual.
-double FixWeight(const LocalFix& fix, const Eigen::Vector2d& p, bool rejected, const SmootherOptions& options);
+/// Leave-one-out innovation of every used fix, σ units (a χ with 2 degrees of freedom for a clean fix). The fix's
+/// residual blocks are taken out of the joint posterior of its node and its neighbours' (Gaussian, at the solution,
+/// with the weights the other blocks carry), and where its error is correlated with its neighbours' their run is
+/// bridged (the AR(1) correlation across it is the product of the two). What remains predicts the fix: the node's
+/// position plus the error that the neighbouring fixes' errors imply for it (the AR(1) bridge); the fix against that
+/// prediction, normalised by the prediction's covariance plus the fix's own error variance given its neighbours'.
+/// With independent errors this is the fix against the position the rest of the problem predicts, normalised by
+/// that prediction's covariance plus σ². A rejected fix (not in spec) is tested against its node's posterior with
+/// σ² added.
+std::vector<double> FixInnovations(const Preparation& prep, const std::vector<LocalFix>& fixes,
+                                   const SmootherOptions& options, const ProblemSpec& spec, const FixNodeView& view,
+                                   const std::vector<double>& weights);
 
 /// The output times: every epoch boundary (starts, and the end of an epoch that no epoch follows at once).
 std::vector<double> EpochBoundaryTimes(const std::vector<Epoch>& epochs);
@@ -93,14 +107,17 @@ double EstimateNoiseScale(const Preparation& prep, const std::vector<LocalFix>& 
 double UpdateNoiseScale(double f, const std::vector<double>& innovations, const std::vector<bool>& rejected,
                         const std::vector<double>& fix_times_s, const SmootherOptions& options);
 
-/// Fixes whose innovation exceeds options.outlier_threshold_sigma; none when that would be more than half of them
-/// (then the odometry, not the fixes, is what is wrong) or with fewer than 5 fixes.
-std::vector<bool> RejectOutliers(const std::vector<double>& innovations, const SmootherOptions& options);
+/// Fixes whose innovation exceeds options.outlier_threshold_sigma and is not beaten by a neighbour whose error is
+/// correlated with theirs (FixErrorCorrelation > 0); none when that would be more than half of them (then the
+/// odometry, not the fixes, is what is wrong) or with fewer than 5 fixes.
+std::vector<bool> RejectOutliers(const Preparation& prep, const std::vector<double>& innovations,
+                                 const SmootherOptions& options);
 
 /// Fills the per-fix verdicts, the bias series and the speed model of result from the solution.
 void FillSolution(const Preparation& prep, const std::vector<LocalFix>& fixes, const SmootherOptions& options,
                   const std::vector<std::size_t>& fix_nodes, const ProblemState& state,
-                  const std::vector<double>& innovations, const std::vector<bool>& rejected,
+                  const std::vector<double>& innovations, const std::vector<double>& weights,
+                  const std::vector<bool>& rejected,
                   const std::vector<double>& bias_sigma_rad, const Eigen::Matrix2d* speed_cov, SmootherResult* result);
 
 /// Adds one Ceres solve (pass 0, 1, ...) to the summary: the first pass's initial cost, the last final cost,

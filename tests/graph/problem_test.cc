@@ -205,6 +205,9 @@ TEST(Problem, InformationMatrixAndChainMarginalsMatchDenseInverse) {
         if (a + 1 < n) {
           EXPECT_NEAR(m.next[a](r, c), cov(idx(a, r), idx(a + 1, c)), kCovarianceTolerance * scale);
         }
+        if (a + 2 < n) {
+          EXPECT_NEAR(m.next2[a](r, c), cov(idx(a, r), idx(a + 2, c)), kCovarianceTolerance * scale);
+        }
       }
       for (int g = 0; g < 2; ++g) {
         EXPECT_NEAR(m.global[a](r, g), cov(idx(a, r), 3 * n + g), kCovarianceTolerance * scale);
@@ -215,6 +218,102 @@ TEST(Problem, InformationMatrixAndChainMarginalsMatchDenseInverse) {
     for (int c = 0; c < 2; ++c) {
       EXPECT_NEAR(m.speed_model(r, c), cov(3 * n + r, 3 * n + c), kCovarianceTolerance * scale);
     }
+  }
+}
+
+// Gauss-Newton on the test's own residuals (Residuals() above) from x; returns the solution.
+Eigen::VectorXd DenseSolve(const ProblemSpec& spec, Eigen::VectorXd x) {
+  for (int it = 0; it < 50; ++it) {
+    const Eigen::MatrixXd j = NumericJacobian(spec, x);
+    const Eigen::VectorXd step = (j.transpose() * j).ldlt().solve(-j.transpose() * Residuals(spec, x));
+    x += step;
+    if (step.norm() < 1e-12) break;
+  }
+  return x;
+}
+
+// Fix k of spec predicted from a solution y (with covariance cy) of the problem without it: node k plus
+// σ_k·E[ε_k | ε_{k−1}, ε_{k+1}] (a stationary AR(1) conditioned on its neighbours), against the fix, normalised by
+// the prediction's covariance plus σ_k² times the conditional variance. σ units.
+double ExactLeaveOneOut(const ProblemSpec& spec, std::size_t k, const Eigen::VectorXd& y, const Eigen::MatrixXd& cy) {
+  const std::size_t n = spec.fixes.size();
+  const double ra = spec.fixes[k].rho, rb = k + 1 < n ? spec.fixes[k + 1].rho : 0.0;
+  const double den = 1.0 - ra * ra * rb * rb;
+  const double alpha = ra * (1.0 - rb * rb) / den, beta = rb * (1.0 - ra * ra) / den;
+  const double var = (1.0 - ra * ra) * (1.0 - rb * rb) / den;
+  const double s = spec.fixes[k].sigma_m;
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(2, y.size());
+  Eigen::Vector2d pred = y.segment<2>(2 * k);
+  g.block<2, 2>(0, 2 * k) = Eigen::Matrix2d::Identity();
+  if (ra > 0.0) {
+    const FixObservation& o = spec.fixes[k - 1];
+    const double c = s * alpha / o.sigma_m;
+    pred += c * (Eigen::Vector2d(o.east_m, o.north_m) - y.segment<2>(2 * (k - 1)));
+    g.block<2, 2>(0, 2 * (k - 1)) = -c * Eigen::Matrix2d::Identity();
+  }
+  if (rb > 0.0) {
+    const FixObservation& o = spec.fixes[k + 1];
+    const double c = s * beta / o.sigma_m;
+    pred += c * (Eigen::Vector2d(o.east_m, o.north_m) - y.segment<2>(2 * (k + 1)));
+    g.block<2, 2>(0, 2 * (k + 1)) = -c * Eigen::Matrix2d::Identity();
+  }
+  const Eigen::Vector2d d = Eigen::Vector2d(spec.fixes[k].east_m, spec.fixes[k].north_m) - pred;
+  const Eigen::Matrix2d c = g * cy * g.transpose() + s * s * var * Eigen::Matrix2d::Identity();
+  return std::sqrt(d.dot(c.ldlt().solve(d)));
+}
+
+TEST(Problem, LeaveOneOutInnovationsMatchSolvingWithoutTheFix) {
+  // Every fix of the tiny problem (correlated errors, ρ = 0.24) is left out in turn and the dense problem solved
+  // again without it: its AR(1) run is bridged (the next fix's correlation becomes the product across the gap, which
+  // is the exact marginal of the remaining fixes' errors). The fix is then predicted from that solution, its node
+  // plus the error its neighbours' errors imply, and normalised by the covariance of the prediction. FixInnovations
+  // does the same from the full solution by downdating the local posterior. Linearised at the full solution (one
+  // Gauss-Newton step without the fix, its Jacobian there) the two are the same algebra done two ways and agree to
+  // rounding; solved to convergence they differ by the problem's non-linearity (bias, log m) over the change, which
+  // with only four fixes reaches about 1 %.
+  constexpr double kLinearisedTolerance = 1e-6;  // Relative; central differences in the Jacobian.
+  constexpr double kNonLinearTolerance = 0.03;
+  TinyProblem t = MakeTiny();
+  const ProblemSpec& spec = t.spec;
+  const std::size_t n = spec.num_nodes;
+  const Eigen::VectorXd x = DenseSolve(spec, Pack(t.state));
+  // The view the smoother builds, from the dense inverse at the full solution.
+  const Eigen::MatrixXd j = NumericJacobian(spec, x);
+  const Eigen::MatrixXd cov = (j.transpose() * j).inverse();
+  FixNodeView view;
+  for (std::size_t a = 0; a < n; ++a) {
+    view.position.emplace_back(x(2 * a), x(2 * a + 1));
+    view.covariance.push_back(cov.block<2, 2>(2 * a, 2 * a));
+    if (a + 1 < n) view.cross_next.push_back(cov.block<2, 2>(2 * a, 2 * a + 2));
+    if (a + 2 < n) view.cross_next2.push_back(cov.block<2, 2>(2 * a, 2 * a + 4));
+  }
+  // MakeTiny's fixes: the smoother's preparation of the same synthetic trial.
+  testing::SyntheticOptions so;
+  so.epochs = 300;
+  so.fix_interval_s = 170.0;
+  so.seed = 3;
+  const testing::SyntheticTrial trial = testing::MakeTrial(so);
+  SmootherOptions plain;
+  plain.robust_loss = RobustLoss::kNone;
+  const Preparation prep = Prepare(trial.epochs, trial.fixes, plain, nullptr, 1);
+  ASSERT_EQ(prep.used.size(), n);
+  const std::vector<double> weights = FixBlockWeights(prep, spec, view.position);
+  for (double w : weights) EXPECT_EQ(w, 1.0);  // No robust loss.
+  const std::vector<double> z = FixInnovations(prep, trial.fixes, plain, spec, view, weights);
+
+  for (std::size_t k = 0; k < n; ++k) {
+    SCOPED_TRACE(k);
+    ProblemSpec without = spec;
+    without.fixes.erase(without.fixes.begin() + static_cast<long>(k));
+    const double ra = spec.fixes[k].rho, rb = k + 1 < n ? spec.fixes[k + 1].rho : 0.0;
+    if (k + 1 < n) without.fixes[k].rho = ra * rb;  // Bridge the run across the gap (0 if it started at k).
+    const Eigen::MatrixXd jx = NumericJacobian(without, x);
+    const Eigen::VectorXd y_lin = x + (jx.transpose() * jx).ldlt().solve(-jx.transpose() * Residuals(without, x));
+    EXPECT_NEAR(z[k], ExactLeaveOneOut(spec, k, y_lin, (jx.transpose() * jx).inverse()),
+                kLinearisedTolerance * z[k]);
+    const Eigen::VectorXd y = DenseSolve(without, x);
+    const Eigen::MatrixXd jy = NumericJacobian(without, y);
+    EXPECT_NEAR(z[k], ExactLeaveOneOut(spec, k, y, (jy.transpose() * jy).inverse()), kNonLinearTolerance * z[k]);
   }
 }
 
@@ -249,6 +348,9 @@ TEST(ChainMarginals, RandomChainWithBorderAgainstDenseInverse) {
         EXPECT_NEAR(m.node[b](r, c), cov(col(b, r), col(b, c)), kCovarianceTolerance * scale);
         if (b + 1 < n) {
           EXPECT_NEAR(m.next[b](r, c), cov(col(b, r), col(b + 1, c)), kCovarianceTolerance * scale);
+        }
+        if (b + 2 < n) {
+          EXPECT_NEAR(m.next2[b](r, c), cov(col(b, r), col(b + 2, c)), kCovarianceTolerance * scale);
         }
       }
     }

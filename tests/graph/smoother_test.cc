@@ -496,6 +496,42 @@ TEST(Smoother, DenseFixesWithSharedErrorsKeepTheUncertaintyCalibrated) {
   EXPECT_LT(fraction_white, 0.85);
 }
 
+TEST(Smoother, AMultipathJumpAmongDenseSharedErrorFixesIsFlagged) {
+  // Fixes every 5 s whose errors share a 120 s Gauss–Markov process (ρ = 0.96 between neighbours, as at 720 fixes/h),
+  // and one fix displaced by 6σ (12 m, a multipath jump). Its neighbours carry nearly its error, so the leave-one-out
+  // test must use them: the jump stands out far beyond the 4σ threshold, and it alone is flagged and rejected (its
+  // neighbours, whose predictions it spoils, are not). Without the jump, and with the DR noise level the trial was
+  // drawn with (no variance factor, whose estimate from ~30 closures varies ×/÷1.7 between seeds), the innovations
+  // are a χ with 2 degrees of freedom: mean z² = 2, here within ±30 % (measured 1.6–1.8; the statistic is a little
+  // conservative).
+  constexpr double kJumpSigmas = 6.0;
+  constexpr double kMeanZ2Tolerance = 1.3;  // ×/÷
+  SmootherOptions fixed_level = White();
+  fixed_level.estimate_noise_scale = false;
+  for (std::uint64_t seed : {31u, 32u}) {
+    SyntheticOptions so;
+    so.epochs = 1800;
+    so.fix_interval_s = 5.0;
+    so.h_acc_m = 2.0;
+    so.fix_error_correlation_s = White().fix_error_correlation_s;
+    so.seed = seed;
+    SyntheticTrial trial = MakeTrial(so);
+    const SmootherResult clean = Smooth(trial.epochs, trial.fixes, fixed_level, nullptr);
+    double mean_z2 = 0.0;
+    for (const FixResidual& f : clean.fixes) mean_z2 += f.innovation * f.innovation / clean.fixes.size();
+    const std::size_t jumped = trial.fixes.size() / 2;
+    trial.fixes[jumped].east_m += kJumpSigmas * so.h_acc_m;
+    const SmootherResult r = Smooth(trial.epochs, trial.fixes, White(), nullptr);
+    std::printf("seed %d: jumped fix innovation %.1f sigma, %zu flagged; clean trial mean z^2 %.2f (chi2_2: 2)\n",
+                static_cast<int>(seed), r.fixes[jumped].innovation, r.summary.outliers, mean_z2);
+    EXPECT_GT(r.fixes[jumped].innovation, 2.0 * White().outlier_threshold_sigma) << seed;
+    EXPECT_TRUE(r.fixes[jumped].outlier && r.fixes[jumped].rejected) << seed;
+    EXPECT_EQ(r.summary.outliers, 1u) << seed;
+    EXPECT_GT(mean_z2, 2.0 / kMeanZ2Tolerance) << seed;
+    EXPECT_LT(mean_z2, 2.0 * kMeanZ2Tolerance) << seed;
+  }
+}
+
 TEST(Smoother, SigmaIsSmallestAtFixesAndGrowsBetween) {
   SyntheticOptions so;
   so.epochs = 900;
