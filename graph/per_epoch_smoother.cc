@@ -127,7 +127,9 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
       }
       innovations = FixInnovations(prep, fixes, options, spec, view, weights);
       if (pass + 1 < options.weight_passes) {
-        if (options.reject_outliers) rejected = RejectOutliers(prep, innovations, options);
+        if (options.reject_outliers) {
+          rejected = RejectOutliers(prep, innovations, OwnBlockInnovations(prep, fixes, options, view, weights), options);
+        }
         noise_scale = UpdateNoiseScale(noise_scale, innovations, rejected, prep.fix_times_s, options);
       }
     }

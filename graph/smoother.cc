@@ -120,7 +120,9 @@ SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<Lo
       innovations = FixInnovations(prep, fixes, options, spec, view, weights);
     }
     if (pass + 1 < options.weight_passes && have_marginals) {
-      if (options.reject_outliers) rejected = RejectOutliers(prep, innovations, options);
+      if (options.reject_outliers) {
+          rejected = RejectOutliers(prep, innovations, OwnBlockInnovations(prep, fixes, options, view, weights), options);
+        }
       noise_scale = UpdateNoiseScale(noise_scale, innovations, rejected, prep.fix_times_s, options);
     }
   }

@@ -20,7 +20,8 @@ struct FixResidual {
   double normalized = kNaN;  ///< |residual| / sigma_m.
   double weight = 1.0;  ///< The robust loss's weight at the solution (1 = trusted, → 0 = ignored; 0 if rejected).
   double innovation = kNaN;  ///< Leave-one-out: the fix against its neighbours' prediction, σ units.
-  bool outlier = false;      ///< innovation > SmootherOptions::outlier_threshold_sigma.
+  /// innovation > SmootherOptions::outlier_threshold_sigma, and no neighbour sharing its error has a larger one.
+  bool outlier = false;
   bool rejected = false;     ///< Left out of the final solve as an outlier (SmootherOptions::reject_outliers).
   bool used = true;          ///< False when the fix lies outside the epochs' time span (not in the problem).
 };

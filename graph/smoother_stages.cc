@@ -558,6 +558,31 @@ std::vector<double> FixInnovations(const Preparation& prep, const std::vector<Lo
   return z;
 }
 
+std::vector<double> OwnBlockInnovations(const Preparation& prep, const std::vector<LocalFix>& fixes,
+                                        const SmootherOptions& options, const FixNodeView& view,
+                                        const std::vector<double>& weights) {
+  const std::size_t n = prep.used.size();
+  std::vector<double> z(n, 0.0);
+  if (n < 2) return z;
+  for (std::size_t k = 0; k < n; ++k) {
+    const LocalFix& f = fixes[prep.used[k]];
+    const Eigen::Vector2d fix(f.east_m, f.north_m);
+    const double s2 = std::pow(FixSigma(f, options), 2);
+    // Only the fix's own plain information comes out of its node's posterior; what its correlated neighbours
+    // carry of its error stays in, so the prediction leans towards the fix.
+    const Eigen::Matrix2d post_info = view.covariance[k].inverse();
+    const Eigen::Matrix2d fix_info = (weights[k] / s2) * Eigen::Matrix2d::Identity();
+    const Eigen::Matrix2d pred_info = post_info - fix_info;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(pred_info);
+    if (eig.eigenvalues().minCoeff() <= kMinPredictionInformation * post_info.trace()) continue;
+    const Eigen::Matrix2d pred_cov = pred_info.inverse();
+    const Eigen::Vector2d pred = pred_cov * (post_info * view.position[k] - fix_info * fix);
+    const Eigen::Vector2d d = fix - pred;
+    z[k] = std::sqrt(std::max(0.0, d.dot((pred_cov + s2 * Eigen::Matrix2d::Identity()).ldlt().solve(d))));
+  }
+  return z;
+}
+
 double EstimateNoiseScale(const Preparation& prep, const std::vector<LocalFix>& fixes, const SmootherOptions& options,
                           const std::vector<OdometrySums>& segments_unscaled, const std::vector<double>& bias_rad,
                           double m, double c) {
@@ -636,23 +661,31 @@ double UpdateNoiseScale(double f, const std::vector<double>& innovations, const 
   return std::clamp(f * ratio, options.noise_scale_min, options.noise_scale_max);
 }
 
-std::vector<bool> RejectOutliers(const Preparation& prep, const std::vector<double>& innovations,
-                                 const SmootherOptions& options) {
+std::vector<bool> OutlierFlags(const Preparation& prep, const std::vector<double>& innovations,
+                               const SmootherOptions& options) {
   const std::size_t n = innovations.size();
   std::vector<bool> out(n, false);
-  std::size_t count = 0;
   for (std::size_t i = 0; i < n; ++i) {
     // A fix whose error is shared with a neighbour's is predicted from that neighbour's error, so one bad fix
-    // lifts its neighbours' innovations too: only the largest of such a cluster is the culprit (the others are
-    // tested again once it is out).
+    // lifts its neighbours' innovations too: only the largest of such a cluster is the culprit.
     const bool beaten_before =
         i > 0 && FixErrorCorrelation(prep, i, options) > 0.0 && innovations[i - 1] > innovations[i];
     const bool beaten_after =
         i + 1 < n && FixErrorCorrelation(prep, i + 1, options) > 0.0 && innovations[i + 1] > innovations[i];
     out[i] = innovations[i] > options.outlier_threshold_sigma && !beaten_before && !beaten_after;
+  }
+  return out;
+}
+
+std::vector<bool> RejectOutliers(const Preparation& prep, const std::vector<double>& innovations,
+                                 const std::vector<double>& own_block, const SmootherOptions& options) {
+  std::vector<bool> out = OutlierFlags(prep, innovations, options);
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    out[i] = out[i] && own_block[i] > options.outlier_threshold_sigma;
     count += out[i];
   }
-  if (2 * count > n || n < kMinFixesForRejection) out.assign(n, false);
+  if (2 * count > out.size() || out.size() < kMinFixesForRejection) out.assign(out.size(), false);
   return out;
 }
 
@@ -670,6 +703,7 @@ void FillSolution(const Preparation& prep, const std::vector<LocalFix>& fixes, c
   }
   std::size_t outliers = 0;
   result->bias.clear();
+  const std::vector<bool> flags = OutlierFlags(prep, innovations, options);
   for (std::size_t k = 0; k < prep.used.size(); ++k) {
     const LocalFix& f = fixes[prep.used[k]];
     FixResidual& fr = result->fixes[prep.used[k]];
@@ -680,7 +714,7 @@ void FillSolution(const Preparation& prep, const std::vector<LocalFix>& fixes, c
     fr.rejected = rejected[k];
     fr.weight = fr.rejected || k >= weights.size() ? 0.0 : weights[k];
     fr.innovation = innovations[k];
-    fr.outlier = fr.innovation > options.outlier_threshold_sigma;
+    fr.outlier = flags[k];
     if (fr.outlier) ++outliers;
     if (fr.rejected) ++result->summary.rejected;
     result->bias.push_back({f.t_s, WrapPi(state.bias[k]), k < bias_sigma_rad.size() ? bias_sigma_rad[k] : kNaN});

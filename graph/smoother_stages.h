@@ -62,6 +62,15 @@ struct FixNodeView {
   std::vector<Eigen::Matrix2d> cross_next2;  ///< Cov(node k, node k + 2); size k − 2.
 };
 
+/// A conservative version of FixInnovations for rejecting fixes: only the fix's own plain information
+/// (weight/σ²) is taken out of its node's posterior, as if its error were independent; where it is correlated with
+/// its neighbours' their blocks still carry part of it, so the prediction leans towards the fix and a fix whose
+/// error its neighbours share is less readily called an outlier (about 3× less at 1 fix per 5 s). Identical to
+/// FixInnovations for independent errors.
+std::vector<double> OwnBlockInnovations(const Preparation& prep, const std::vector<LocalFix>& fixes,
+                                        const SmootherOptions& options, const FixNodeView& view,
+                                        const std::vector<double>& weights);
+
 /// The robust loss's weight on each used fix's residual block as Ceres sees it (the pair-whitened residual when the
 /// fix's error is correlated with the previous fix's), at fix-node positions `position`; 0 for a fix not in spec
 /// (rejected). Index k = the k-th used fix.
@@ -107,11 +116,18 @@ double EstimateNoiseScale(const Preparation& prep, const std::vector<LocalFix>& 
 double UpdateNoiseScale(double f, const std::vector<double>& innovations, const std::vector<bool>& rejected,
                         const std::vector<double>& fix_times_s, const SmootherOptions& options);
 
-/// Fixes whose innovation exceeds options.outlier_threshold_sigma and is not beaten by a neighbour whose error is
-/// correlated with theirs (FixErrorCorrelation > 0); none when that would be more than half of them (then the
-/// odometry, not the fixes, is what is wrong) or with fewer than 5 fixes.
+/// The outliers: fixes whose leave-one-out innovation exceeds options.outlier_threshold_sigma and that no neighbour
+/// whose error is correlated with theirs (FixErrorCorrelation > 0) beats in innovation.
+std::vector<bool> OutlierFlags(const Preparation& prep, const std::vector<double>& innovations,
+                               const SmootherOptions& options);
+
+/// The outliers to leave out of the next pass: those of OutlierFlags whose OwnBlockInnovations also exceeds the
+/// threshold (the two agree at sparse fixes; at dense, correlated fixes only a gross outlier is rejected, because
+/// a good fix wrongly rejected where dead reckoning erred costs far more than a kept multipath fix, which the robust
+/// loss on its whitened block already down-weights: docs/smoother.md, "Outliers among correlated fixes"); none when
+/// that would be more than half of them (then the odometry, not the fixes, is what is wrong) or with fewer than 5.
 std::vector<bool> RejectOutliers(const Preparation& prep, const std::vector<double>& innovations,
-                                 const SmootherOptions& options);
+                                 const std::vector<double>& own_block, const SmootherOptions& options);
 
 /// Fills the per-fix verdicts, the bias series and the speed model of result from the solution.
 void FillSolution(const Preparation& prep, const std::vector<LocalFix>& fixes, const SmootherOptions& options,

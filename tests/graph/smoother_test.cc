@@ -499,13 +499,14 @@ TEST(Smoother, DenseFixesWithSharedErrorsKeepTheUncertaintyCalibrated) {
 TEST(Smoother, AMultipathJumpAmongDenseSharedErrorFixesIsFlagged) {
   // Fixes every 5 s whose errors share a 120 s Gauss–Markov process (ρ = 0.96 between neighbours, as at 720 fixes/h),
   // and one fix displaced by 6σ (12 m, a multipath jump). Its neighbours carry nearly its error, so the leave-one-out
-  // test must use them: the jump stands out far beyond the 4σ threshold, and it alone is flagged and rejected (its
-  // neighbours, whose predictions it spoils, are not). Without the jump, and with the DR noise level the trial was
+  // test must use them: the jump stands out far beyond the 4σ threshold, and it alone is flagged (its neighbours,
+  // whose predictions it spoils, are not). Without the jump, and with the DR noise level the trial was
   // drawn with (no variance factor, whose estimate from ~30 closures varies ×/÷1.7 between seeds), the innovations
   // are a χ with 2 degrees of freedom: mean z² = 2, here within ±30 % (measured 1.6–1.8; the statistic is a little
   // conservative).
   constexpr double kJumpSigmas = 6.0;
   constexpr double kMeanZ2Tolerance = 1.3;  // ×/÷
+  constexpr double kJumpWeightMax = 0.2;    // Cauchy weight at a whitened residual above ~6σ is below 0.2.
   SmootherOptions fixed_level = White();
   fixed_level.estimate_noise_scale = false;
   for (std::uint64_t seed : {31u, 32u}) {
@@ -525,8 +526,11 @@ TEST(Smoother, AMultipathJumpAmongDenseSharedErrorFixesIsFlagged) {
     std::printf("seed %d: jumped fix innovation %.1f sigma, %zu flagged; clean trial mean z^2 %.2f (chi2_2: 2)\n",
                 static_cast<int>(seed), r.fixes[jumped].innovation, r.summary.outliers, mean_z2);
     EXPECT_GT(r.fixes[jumped].innovation, 2.0 * White().outlier_threshold_sigma) << seed;
-    EXPECT_TRUE(r.fixes[jumped].outlier && r.fixes[jumped].rejected) << seed;
+    EXPECT_TRUE(r.fixes[jumped].outlier) << seed;
     EXPECT_EQ(r.summary.outliers, 1u) << seed;
+    // Kept in the solve (it is not gross: RejectOutliers), but the robust loss on its whitened block all but
+    // ignores it.
+    EXPECT_LT(r.fixes[jumped].weight, kJumpWeightMax) << seed;
     EXPECT_GT(mean_z2, 2.0 / kMeanZ2Tolerance) << seed;
     EXPECT_LT(mean_z2, 2.0 * kMeanZ2Tolerance) << seed;
   }
