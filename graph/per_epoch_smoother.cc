@@ -128,7 +128,8 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
       innovations = FixInnovations(prep, fixes, options, spec, view, weights);
       if (pass + 1 < options.weight_passes) {
         if (options.reject_outliers) {
-          rejected = RejectOutliers(prep, innovations, OwnBlockInnovations(prep, fixes, options, view, weights), options);
+          const std::vector<double> own = OwnBlockInnovations(prep, fixes, options, view, weights);
+          rejected = RejectOutliers(prep, innovations, own, options);
         }
         noise_scale = UpdateNoiseScale(noise_scale, innovations, rejected, prep.fix_times_s, options);
       }

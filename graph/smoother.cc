@@ -121,8 +121,9 @@ SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<Lo
     }
     if (pass + 1 < options.weight_passes && have_marginals) {
       if (options.reject_outliers) {
-          rejected = RejectOutliers(prep, innovations, OwnBlockInnovations(prep, fixes, options, view, weights), options);
-        }
+        const std::vector<double> own = OwnBlockInnovations(prep, fixes, options, view, weights);
+        rejected = RejectOutliers(prep, innovations, own, options);
+      }
       noise_scale = UpdateNoiseScale(noise_scale, innovations, rejected, prep.fix_times_s, options);
     }
   }
