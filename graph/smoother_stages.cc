@@ -493,21 +493,25 @@ std::vector<double> FixInnovations(const Preparation& prep, const std::vector<Lo
     local.push_back(k);
     if (rb > 0.0) local.push_back(k + 1);
     const Eigen::Index dim = 2 * static_cast<Eigen::Index>(local.size());
+    // At most three nodes: fixed-capacity storage keeps these small dense products off the heap.
+    using LocalMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+    using LocalVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+    using RowBlock = Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, 6>;
     const auto slot = [&](std::size_t node) {
       return 2 * static_cast<Eigen::Index>(std::find(local.begin(), local.end(), node) - local.begin());
     };
-    Eigen::MatrixXd p(dim, dim);
-    Eigen::VectorXd x(dim);
+    LocalMat p(dim, dim);
+    LocalVec x(dim);
     for (std::size_t a = 0; a < local.size(); ++a) {
       x.segment<2>(2 * a) = view.position[local[a]];
       for (std::size_t b = 0; b < local.size(); ++b) p.block<2, 2>(2 * a, 2 * b) = cov(local[a], local[b]);
     }
     // Information form of the local posterior, then the fix's blocks out and the bridge across it in.
-    const Eigen::LDLT<Eigen::MatrixXd> p_ldlt(p);
-    Eigen::MatrixXd info = p_ldlt.solve(Eigen::MatrixXd::Identity(dim, dim));
-    Eigen::VectorXd eta = info * x;
+    const Eigen::LDLT<LocalMat> p_ldlt(p);
+    LocalMat info = p_ldlt.solve(LocalMat::Identity(dim, dim));
+    LocalVec eta = info * x;
     const auto apply = [&](const FixFactor& ff, double sign) {
-      Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2, dim);
+      RowBlock a = RowBlock::Zero(2, dim);
       for (int i = 0; i < ff.n; ++i) a.block<2, 2>(0, slot(ff.node[i])) = ff.coeff[i] * Eigen::Matrix2d::Identity();
       info += sign * ff.weight * a.transpose() * a;
       eta += sign * ff.weight * a.transpose() * ff.b;
@@ -528,15 +532,15 @@ std::vector<double> FixInnovations(const Preparation& prep, const std::vector<Lo
       bridge.weight = RobustWeight(spec.loss, spec.loss_scale, r.squaredNorm());
       apply(bridge, +1.0);
     }
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(info);
+    const Eigen::SelfAdjointEigenSolver<LocalMat> eig(info, Eigen::EigenvaluesOnly);
     if (eig.eigenvalues().minCoeff() <= kMinPredictionInformation * info.trace()) continue;
-    const Eigen::MatrixXd p_loo = info.inverse();
-    const Eigen::VectorXd x_loo = p_loo * eta;
+    const LocalMat p_loo = info.inverse();
+    const LocalVec x_loo = p_loo * eta;
     // The fix predicted from the rest: its node plus the error its neighbours' errors imply (AR(1) bridge).
     const double den = 1.0 - ra * ra * rb * rb;
     const double alpha = ra * (1.0 - rb * rb) / den, beta = rb * (1.0 - ra * ra) / den;
     const double var = (1.0 - ra * ra) * (1.0 - rb * rb) / den;
-    Eigen::MatrixXd g = Eigen::MatrixXd::Zero(2, dim);
+    RowBlock g = RowBlock::Zero(2, dim);
     Eigen::Vector2d offset = Eigen::Vector2d::Zero();
     g.block<2, 2>(0, slot(k)) = Eigen::Matrix2d::Identity();
     if (ra > 0.0) {
