@@ -129,7 +129,7 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
       if (pass + 1 < options.weight_passes) {
         if (options.reject_outliers) {
           const std::vector<double> own = OwnBlockInnovations(prep, fixes, options, view, weights);
-          rejected = RejectOutliers(prep, innovations, own, options);
+          rejected = RejectOutliers(prep, innovations, own, rejected, options);
         }
         noise_scale = UpdateNoiseScale(noise_scale, innovations, rejected, prep.fix_times_s, options);
       }

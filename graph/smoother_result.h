@@ -18,7 +18,10 @@ struct FixResidual {
   double north_m = kNaN;
   double sigma_m = kNaN;     ///< Per-axis 1-σ the fix was weighted with, metres.
   double normalized = kNaN;  ///< |residual| / sigma_m.
-  double weight = 1.0;  ///< The robust loss's weight at the solution (1 = trusted, → 0 = ignored; 0 if rejected).
+  /// The robust loss's weight on the fix's residual block at the solution (1 = trusted, → 0 = ignored; 0 if
+  /// rejected). With correlated errors the block is the pair-whitened one, so a clean fix right after a jump
+  /// shares the jump's low weight.
+  double weight = 1.0;
   double innovation = kNaN;  ///< Leave-one-out: the fix against its neighbours' prediction, σ units.
   /// innovation > SmootherOptions::outlier_threshold_sigma, and no neighbour sharing its error has a larger one.
   bool outlier = false;

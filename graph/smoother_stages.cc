@@ -666,24 +666,28 @@ double UpdateNoiseScale(double f, const std::vector<double>& innovations, const 
 }
 
 std::vector<bool> OutlierFlags(const Preparation& prep, const std::vector<double>& innovations,
-                               const SmootherOptions& options) {
+                               const std::vector<bool>& rejected, const SmootherOptions& options) {
   const std::size_t n = innovations.size();
   std::vector<bool> out(n, false);
+  // Fixes a and a + 1 share their error in the problem when both are in it (AddObservations).
+  const auto linked = [&](std::size_t a) {
+    return !rejected[a] && !rejected[a + 1] && FixErrorCorrelation(prep, a + 1, options) > 0.0;
+  };
   for (std::size_t i = 0; i < n; ++i) {
     // A fix whose error is shared with a neighbour's is predicted from that neighbour's error, so one bad fix
-    // lifts its neighbours' innovations too: only the largest of such a cluster is the culprit.
-    const bool beaten_before =
-        i > 0 && FixErrorCorrelation(prep, i, options) > 0.0 && innovations[i - 1] > innovations[i];
-    const bool beaten_after =
-        i + 1 < n && FixErrorCorrelation(prep, i + 1, options) > 0.0 && innovations[i + 1] > innovations[i];
+    // lifts its neighbours' innovations too: a fix is flagged only if no linked neighbour's innovation is larger
+    // (a tie goes to the earlier fix).
+    const bool beaten_before = i > 0 && linked(i - 1) && innovations[i - 1] >= innovations[i];
+    const bool beaten_after = i + 1 < n && linked(i) && innovations[i + 1] > innovations[i];
     out[i] = innovations[i] > options.outlier_threshold_sigma && !beaten_before && !beaten_after;
   }
   return out;
 }
 
 std::vector<bool> RejectOutliers(const Preparation& prep, const std::vector<double>& innovations,
-                                 const std::vector<double>& own_block, const SmootherOptions& options) {
-  std::vector<bool> out = OutlierFlags(prep, innovations, options);
+                                 const std::vector<double>& own_block, const std::vector<bool>& rejected,
+                                 const SmootherOptions& options) {
+  std::vector<bool> out = OutlierFlags(prep, innovations, rejected, options);
   std::size_t count = 0;
   for (std::size_t i = 0; i < out.size(); ++i) {
     out[i] = out[i] && own_block[i] > options.outlier_threshold_sigma;
@@ -707,7 +711,7 @@ void FillSolution(const Preparation& prep, const std::vector<LocalFix>& fixes, c
   }
   std::size_t outliers = 0;
   result->bias.clear();
-  const std::vector<bool> flags = OutlierFlags(prep, innovations, options);
+  const std::vector<bool> flags = OutlierFlags(prep, innovations, rejected, options);
   for (std::size_t k = 0; k < prep.used.size(); ++k) {
     const LocalFix& f = fixes[prep.used[k]];
     FixResidual& fr = result->fixes[prep.used[k]];

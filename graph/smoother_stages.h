@@ -58,8 +58,8 @@ void AddObservations(const Preparation& prep, const std::vector<Epoch>& epochs, 
 struct FixNodeView {
   std::vector<Eigen::Vector2d> position;
   std::vector<Eigen::Matrix2d> covariance;
-  std::vector<Eigen::Matrix2d> cross_next;   ///< Cov(node k, node k + 1); size k − 1.
-  std::vector<Eigen::Matrix2d> cross_next2;  ///< Cov(node k, node k + 2); size k − 2.
+  std::vector<Eigen::Matrix2d> cross_next;   ///< Cov(node k, node k + 1); one fewer than the fixes.
+  std::vector<Eigen::Matrix2d> cross_next2;  ///< Cov(node k, node k + 2); two fewer than the fixes.
 };
 
 /// A conservative version of FixInnovations for rejecting fixes: only the fix's own plain information
@@ -84,8 +84,9 @@ std::vector<double> FixBlockWeights(const Preparation& prep, const ProblemSpec& 
 /// position plus the error that the neighbouring fixes' errors imply for it (the AR(1) bridge); the fix against that
 /// prediction, normalised by the prediction's covariance plus the fix's own error variance given its neighbours'.
 /// With independent errors this is the fix against the position the rest of the problem predicts, normalised by
-/// that prediction's covariance plus σ². A rejected fix (not in spec) is tested against its node's posterior with
-/// σ² added.
+/// that prediction's covariance plus σ². A rejected fix (not in spec) has nothing to take out: it is predicted from
+/// its node's posterior and, through the AR(1) bridge, from the errors of its neighbours that are in the problem
+/// (correlations from FixErrorCorrelation), with σ² times the bridge's conditional variance.
 std::vector<double> FixInnovations(const Preparation& prep, const std::vector<LocalFix>& fixes,
                                    const SmootherOptions& options, const ProblemSpec& spec, const FixNodeView& view,
                                    const std::vector<double>& weights);
@@ -117,9 +118,11 @@ double UpdateNoiseScale(double f, const std::vector<double>& innovations, const 
                         const std::vector<double>& fix_times_s, const SmootherOptions& options);
 
 /// The outliers: fixes whose leave-one-out innovation exceeds options.outlier_threshold_sigma and that no neighbour
-/// whose error is correlated with theirs (FixErrorCorrelation > 0) beats in innovation.
+/// sharing their error in the problem (both in it, `rejected` being the pass's rejections, and
+/// FixErrorCorrelation > 0) beats in innovation (a tie goes to the earlier fix). This is a local maximum: a burst
+/// of bad fixes shows its worst first, and the next once that is out.
 std::vector<bool> OutlierFlags(const Preparation& prep, const std::vector<double>& innovations,
-                               const SmootherOptions& options);
+                               const std::vector<bool>& rejected, const SmootherOptions& options);
 
 /// The outliers to leave out of the next pass: those of OutlierFlags whose OwnBlockInnovations also exceeds the
 /// threshold (the two agree at sparse fixes; at dense, correlated fixes only a gross outlier is rejected, because
@@ -127,7 +130,8 @@ std::vector<bool> OutlierFlags(const Preparation& prep, const std::vector<double
 /// loss on its whitened block already down-weights: docs/smoother.md, "Outliers among correlated fixes"); none when
 /// that would be more than half of them (then the odometry, not the fixes, is what is wrong) or with fewer than 5.
 std::vector<bool> RejectOutliers(const Preparation& prep, const std::vector<double>& innovations,
-                                 const std::vector<double>& own_block, const SmootherOptions& options);
+                                 const std::vector<double>& own_block, const std::vector<bool>& rejected,
+                                 const SmootherOptions& options);
 
 /// Fills the per-fix verdicts, the bias series and the speed model of result from the solution.
 void FillSolution(const Preparation& prep, const std::vector<LocalFix>& fixes, const SmootherOptions& options,

@@ -232,34 +232,52 @@ Eigen::VectorXd DenseSolve(const ProblemSpec& spec, Eigen::VectorXd x) {
   return x;
 }
 
-// Fix k of spec predicted from a solution y (with covariance cy) of the problem without it: node k plus
-// σ_k·E[ε_k | ε_{k−1}, ε_{k+1}] (a stationary AR(1) conditioned on its neighbours), against the fix, normalised by
-// the prediction's covariance plus σ_k² times the conditional variance. σ units.
-double ExactLeaveOneOut(const ProblemSpec& spec, std::size_t k, const Eigen::VectorXd& y, const Eigen::MatrixXd& cy) {
-  const std::size_t n = spec.fixes.size();
-  const double ra = spec.fixes[k].rho, rb = k + 1 < n ? spec.fixes[k + 1].rho : 0.0;
-  const double den = 1.0 - ra * ra * rb * rb;
-  const double alpha = ra * (1.0 - rb * rb) / den, beta = rb * (1.0 - ra * ra) / den;
-  const double var = (1.0 - ra * ra) * (1.0 - rb * rb) / den;
-  const double s = spec.fixes[k].sigma_m;
+// A fix predicted from a solution y (covariance cy) of a problem it is not in: its node plus σ·E[ε | ε_prev, ε_next],
+// the conditional mean of a stationary AR(1) with correlations ra (previous → this) and rb (this → next), found by
+// plain Gaussian conditioning on the 3×3 correlation matrix; against the fix, normalised by the prediction's
+// covariance plus σ² times the conditional variance. Nodes: fix k on node k. σ units.
+struct ObsAt {
+  std::size_t node;
+  double east_m, north_m, sigma_m;
+};
+double ExactLeaveOneOut(const ObsAt* prev, const ObsAt& self, const ObsAt* next, double ra, double rb,
+                        const Eigen::VectorXd& y, const Eigen::MatrixXd& cy) {
+  if (!prev) ra = 0.0;
+  if (!next) rb = 0.0;
+  Eigen::Matrix3d corr;  // (ε_prev, ε, ε_next)
+  corr << 1.0, ra, ra * rb, ra, 1.0, rb, ra * rb, rb, 1.0;
+  const Eigen::RowVector2d cross(corr(1, 0), corr(1, 2));
+  Eigen::Matrix2d others;
+  others << corr(0, 0), corr(0, 2), corr(2, 0), corr(2, 2);
+  const Eigen::RowVector2d coeff = cross * others.inverse();  // (α, β)
+  const double var = 1.0 - coeff.dot(cross);
+  const double s = self.sigma_m;
   Eigen::MatrixXd g = Eigen::MatrixXd::Zero(2, y.size());
-  Eigen::Vector2d pred = y.segment<2>(2 * k);
-  g.block<2, 2>(0, 2 * k) = Eigen::Matrix2d::Identity();
-  if (ra > 0.0) {
-    const FixObservation& o = spec.fixes[k - 1];
-    const double c = s * alpha / o.sigma_m;
-    pred += c * (Eigen::Vector2d(o.east_m, o.north_m) - y.segment<2>(2 * (k - 1)));
-    g.block<2, 2>(0, 2 * (k - 1)) = -c * Eigen::Matrix2d::Identity();
-  }
-  if (rb > 0.0) {
-    const FixObservation& o = spec.fixes[k + 1];
-    const double c = s * beta / o.sigma_m;
-    pred += c * (Eigen::Vector2d(o.east_m, o.north_m) - y.segment<2>(2 * (k + 1)));
-    g.block<2, 2>(0, 2 * (k + 1)) = -c * Eigen::Matrix2d::Identity();
-  }
-  const Eigen::Vector2d d = Eigen::Vector2d(spec.fixes[k].east_m, spec.fixes[k].north_m) - pred;
+  Eigen::Vector2d pred = y.segment<2>(2 * self.node);
+  g.block<2, 2>(0, 2 * self.node) = Eigen::Matrix2d::Identity();
+  const auto add = [&](const ObsAt* o, double k) {
+    if (!o || k == 0.0) return;
+    const double c = s * k / o->sigma_m;
+    pred += c * (Eigen::Vector2d(o->east_m, o->north_m) - y.segment<2>(2 * o->node));
+    g.block<2, 2>(0, 2 * o->node) = -c * Eigen::Matrix2d::Identity();
+  };
+  add(prev, coeff(0));
+  add(next, coeff(1));
+  const Eigen::Vector2d d = Eigen::Vector2d(self.east_m, self.north_m) - pred;
   const Eigen::Matrix2d c = g * cy * g.transpose() + s * s * var * Eigen::Matrix2d::Identity();
   return std::sqrt(d.dot(c.ldlt().solve(d)));
+}
+
+// The same for fix k of spec (all fixes in it, fix k on node k), from a solution of the problem without it.
+double ExactLeaveOneOut(const ProblemSpec& spec, std::size_t k, const Eigen::VectorXd& y, const Eigen::MatrixXd& cy) {
+  const auto at = [&](std::size_t j) {
+    const FixObservation& f = spec.fixes[j];
+    return ObsAt{f.node, f.east_m, f.north_m, f.sigma_m};
+  };
+  const ObsAt self = at(k);
+  const double ra = spec.fixes[k].rho, rb = k + 1 < spec.fixes.size() ? spec.fixes[k + 1].rho : 0.0;
+  const ObsAt prev = k > 0 ? at(k - 1) : self, next = k + 1 < spec.fixes.size() ? at(k + 1) : self;
+  return ExactLeaveOneOut(ra > 0.0 ? &prev : nullptr, self, rb > 0.0 ? &next : nullptr, ra, rb, y, cy);
 }
 
 TEST(Problem, LeaveOneOutInnovationsMatchSolvingWithoutTheFix) {
@@ -287,7 +305,7 @@ TEST(Problem, LeaveOneOutInnovationsMatchSolvingWithoutTheFix) {
     if (a + 1 < n) view.cross_next.push_back(cov.block<2, 2>(2 * a, 2 * a + 2));
     if (a + 2 < n) view.cross_next2.push_back(cov.block<2, 2>(2 * a, 2 * a + 4));
   }
-  // MakeTiny's fixes: the smoother's preparation of the same synthetic trial.
+  // MakeTiny's fixes: the smoother's preparation of the same synthetic trial (no robust loss).
   testing::SyntheticOptions so;
   so.epochs = 300;
   so.fix_interval_s = 170.0;
@@ -315,6 +333,52 @@ TEST(Problem, LeaveOneOutInnovationsMatchSolvingWithoutTheFix) {
     const Eigen::MatrixXd jy = NumericJacobian(without, y);
     EXPECT_NEAR(z[k], ExactLeaveOneOut(spec, k, y, (jy.transpose() * jy).inverse()), kNonLinearTolerance * z[k]);
   }
+
+  // A rejected fix is not in the problem: it is tested against that problem's own solution, predicted through the
+  // AR(1) bridge from its neighbours in it (exact, nothing to downdate).
+  const std::size_t r = 1;
+  std::vector<std::size_t> nodes(n);
+  for (std::size_t i = 0; i < n; ++i) nodes[i] = i;
+  std::vector<bool> rejected(n, false);
+  rejected[r] = true;
+  ProblemSpec rspec;
+  rspec.num_nodes = n;
+  rspec.links = spec.links;
+  AddObservations(prep, trial.epochs, trial.fixes, plain, nodes, rejected, &rspec);
+  const Eigen::VectorXd yr = DenseSolve(rspec, x);
+  const Eigen::MatrixXd jr = NumericJacobian(rspec, yr);
+  const Eigen::MatrixXd cr = (jr.transpose() * jr).inverse();
+  FixNodeView rview;
+  for (std::size_t a = 0; a < n; ++a) {
+    rview.position.emplace_back(yr(2 * a), yr(2 * a + 1));
+    rview.covariance.push_back(cr.block<2, 2>(2 * a, 2 * a));
+    if (a + 1 < n) rview.cross_next.push_back(cr.block<2, 2>(2 * a, 2 * a + 2));
+    if (a + 2 < n) rview.cross_next2.push_back(cr.block<2, 2>(2 * a, 2 * a + 4));
+  }
+  const std::vector<double> rw = FixBlockWeights(prep, rspec, rview.position);
+  EXPECT_EQ(rw[r], 0.0);
+  const std::vector<double> zr = FixInnovations(prep, trial.fixes, plain, rspec, rview, rw);
+  const auto obs = [&](std::size_t fix) {
+    const LocalFix& f = trial.fixes[prep.used[fix]];
+    return ObsAt{fix, f.east_m, f.north_m, FixSigma(f, plain)};
+  };
+  const ObsAt prev = obs(r - 1), self = obs(r), next = obs(r + 1);
+  const double z_rejected = ExactLeaveOneOut(&prev, self, &next, FixErrorCorrelation(prep, r, plain),
+                                             FixErrorCorrelation(prep, r + 1, plain), yr, cr);
+  EXPECT_NEAR(zr[r], z_rejected, kLinearisedTolerance * z_rejected);
+}
+
+TEST(Problem, FixErrorCorrelationUsesTheGapBeforeTheFix) {
+  Preparation prep;
+  prep.fix_times_s = {0.0, 10.0, 40.0, 1000.0};  // Gaps 10, 30 and 960 s.
+  SmootherOptions options;
+  const double tau = options.fix_error_correlation_s;
+  EXPECT_EQ(FixErrorCorrelation(prep, 0, options), 0.0);  // The first fix has none before it.
+  EXPECT_NEAR(FixErrorCorrelation(prep, 1, options), std::exp(-10.0 / tau), 1e-15);
+  EXPECT_NEAR(FixErrorCorrelation(prep, 2, options), std::exp(-30.0 / tau), 1e-15);
+  EXPECT_EQ(FixErrorCorrelation(prep, 3, options), 0.0);  // exp(−960/120) = 3.4e-4, below the 1e-3 cut.
+  options.correlate_fix_errors = false;
+  EXPECT_EQ(FixErrorCorrelation(prep, 1, options), 0.0);
 }
 
 TEST(ChainMarginals, RandomChainWithBorderAgainstDenseInverse) {

@@ -126,7 +126,15 @@ TEST(Smoother, CollapsedAgreesWithPerEpochOracle) {
     EXPECT_NEAR(a.bias[k].bias_rad, b.bias[k].bias_rad, kParameterAgreement);
     EXPECT_NEAR(a.bias[k].sigma_rad, b.bias[k].sigma_rad, kParameterAgreement);
   }
-  for (std::size_t k = 0; k < a.fixes.size(); ++k) EXPECT_EQ(a.fixes[k].outlier, b.fixes[k].outlier);
+  // The outlier test sees the same posterior (node, next and next-but-one covariance blocks) in both.
+  constexpr double kInnovationAgreement = 1e-4;
+  for (std::size_t k = 0; k < a.fixes.size(); ++k) {
+    EXPECT_EQ(a.fixes[k].outlier, b.fixes[k].outlier) << "fix " << k;
+    EXPECT_EQ(a.fixes[k].rejected, b.fixes[k].rejected) << "fix " << k;
+    EXPECT_NEAR(a.fixes[k].innovation, b.fixes[k].innovation, kInnovationAgreement * (1.0 + a.fixes[k].innovation))
+        << "fix " << k;
+    EXPECT_NEAR(a.fixes[k].weight, b.fixes[k].weight, kInnovationAgreement) << "fix " << k;
+  }
   EXPECT_NEAR(a.summary.final_cost, b.summary.final_cost, 1e-6 * a.summary.final_cost);
 }
 
@@ -530,6 +538,8 @@ TEST(Smoother, AMultipathJumpAmongDenseSharedErrorFixesIsFlagged) {
     EXPECT_EQ(r.summary.outliers, 1u) << seed;
     // Kept in the solve (it is not gross: RejectOutliers), but the robust loss on its whitened block all but
     // ignores it.
+    EXPECT_FALSE(r.fixes[jumped].rejected) << seed;
+    EXPECT_GT(r.fixes[jumped].weight, 0.0) << seed;
     EXPECT_LT(r.fixes[jumped].weight, kJumpWeightMax) << seed;
     EXPECT_GT(mean_z2, 2.0 / kMeanZ2Tolerance) << seed;
     EXPECT_LT(mean_z2, 2.0 * kMeanZ2Tolerance) << seed;
