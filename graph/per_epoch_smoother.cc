@@ -127,11 +127,7 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
       }
       innovations = FixInnovations(prep, fixes, options, spec, view, weights);
       if (pass + 1 < options.weight_passes) {
-        if (options.reject_outliers) {
-          const std::vector<double> own = OwnBlockInnovations(prep, fixes, options, view, weights);
-          rejected = RejectOutliers(prep, innovations, own, rejected, options);
-        }
-        noise_scale = UpdateNoiseScale(noise_scale, innovations, rejected, prep.fix_times_s, options);
+        PrepareNextPass(prep, fixes, options, view, weights, innovations, &rejected, &noise_scale);
       }
     }
   }

@@ -120,11 +120,7 @@ SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<Lo
       innovations = FixInnovations(prep, fixes, options, spec, view, weights);
     }
     if (pass + 1 < options.weight_passes && have_marginals) {
-      if (options.reject_outliers) {
-        const std::vector<double> own = OwnBlockInnovations(prep, fixes, options, view, weights);
-        rejected = RejectOutliers(prep, innovations, own, rejected, options);
-      }
-      noise_scale = UpdateNoiseScale(noise_scale, innovations, rejected, prep.fix_times_s, options);
+      PrepareNextPass(prep, fixes, options, view, weights, innovations, &rejected, &noise_scale);
     }
   }
   sum.speed_residuals = spec.speeds.size();

@@ -697,6 +697,16 @@ std::vector<bool> RejectOutliers(const Preparation& prep, const std::vector<doub
   return out;
 }
 
+void PrepareNextPass(const Preparation& prep, const std::vector<LocalFix>& fixes, const SmootherOptions& options,
+                     const FixNodeView& view, const std::vector<double>& weights,
+                     const std::vector<double>& innovations, std::vector<bool>* rejected, double* noise_scale) {
+  if (options.reject_outliers) {
+    const std::vector<double> own = OwnBlockInnovations(prep, fixes, options, view, weights);
+    *rejected = RejectOutliers(prep, innovations, own, *rejected, options);
+  }
+  *noise_scale = UpdateNoiseScale(*noise_scale, innovations, *rejected, prep.fix_times_s, options);
+}
+
 void FillSolution(const Preparation& prep, const std::vector<LocalFix>& fixes, const SmootherOptions& options,
                   const std::vector<std::size_t>& fix_nodes, const ProblemState& state,
                   const std::vector<double>& innovations, const std::vector<double>& weights,

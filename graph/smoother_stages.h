@@ -133,6 +133,12 @@ std::vector<bool> RejectOutliers(const Preparation& prep, const std::vector<doub
                                  const std::vector<double>& own_block, const std::vector<bool>& rejected,
                                  const SmootherOptions& options);
 
+/// Between passes: the fixes to leave out of the next one (RejectOutliers, when options.reject_outliers) and the
+/// refined variance factor (UpdateNoiseScale), from this pass's innovations.
+void PrepareNextPass(const Preparation& prep, const std::vector<LocalFix>& fixes, const SmootherOptions& options,
+                     const FixNodeView& view, const std::vector<double>& weights,
+                     const std::vector<double>& innovations, std::vector<bool>* rejected, double* noise_scale);
+
 /// Fills the per-fix verdicts, the bias series and the speed model of result from the solution.
 void FillSolution(const Preparation& prep, const std::vector<LocalFix>& fixes, const SmootherOptions& options,
                   const std::vector<std::size_t>& fix_nodes, const ProblemState& state,

@@ -182,6 +182,25 @@ TEST(Problem, FixErrorCorrelationFollowsTheGapAndARejectedFixEndsTheRun) {
   for (const FixObservation& f : independent.fixes) EXPECT_EQ(f.rho, 0.0);
 }
 
+// The chain's node, next and next-but-one 3×3 blocks against a dense inverse; col(block, slot) is the dense column.
+template <typename Col>
+void ExpectChainBlocksMatch(const ChainMarginals& m, const Eigen::MatrixXd& cov, std::size_t n, Col col) {
+  const double scale = cov.norm();
+  for (std::size_t b = 0; b < n; ++b) {
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(m.node[b](r, c), cov(col(b, r), col(b, c)), kCovarianceTolerance * scale);
+        if (b + 1 < n) {
+          EXPECT_NEAR(m.next[b](r, c), cov(col(b, r), col(b + 1, c)), kCovarianceTolerance * scale);
+        }
+        if (b + 2 < n) {
+          EXPECT_NEAR(m.next2[b](r, c), cov(col(b, r), col(b + 2, c)), kCovarianceTolerance * scale);
+        }
+      }
+    }
+  }
+}
+
 TEST(Problem, InformationMatrixAndChainMarginalsMatchDenseInverse) {
   TinyProblem t = MakeTiny();
   SmootherOptions options;
@@ -198,17 +217,9 @@ TEST(Problem, InformationMatrixAndChainMarginalsMatchDenseInverse) {
   const Eigen::MatrixXd cov = h.inverse();
   const auto idx = [n](std::size_t node, int slot) { return slot < 2 ? 2 * node + slot : 2 * n + node; };
   const double scale = cov.norm();
+  ExpectChainBlocksMatch(m, cov, n, idx);
   for (std::size_t a = 0; a < n; ++a) {
     for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) {
-        EXPECT_NEAR(m.node[a](r, c), cov(idx(a, r), idx(a, c)), kCovarianceTolerance * scale);
-        if (a + 1 < n) {
-          EXPECT_NEAR(m.next[a](r, c), cov(idx(a, r), idx(a + 1, c)), kCovarianceTolerance * scale);
-        }
-        if (a + 2 < n) {
-          EXPECT_NEAR(m.next2[a](r, c), cov(idx(a, r), idx(a + 2, c)), kCovarianceTolerance * scale);
-        }
-      }
       for (int g = 0; g < 2; ++g) {
         EXPECT_NEAR(m.global[a](r, g), cov(idx(a, r), 3 * n + g), kCovarianceTolerance * scale);
       }
@@ -405,20 +416,7 @@ TEST(ChainMarginals, RandomChainWithBorderAgainstDenseInverse) {
   ChainMarginals m;
   ASSERT_TRUE(ComputeChainMarginals(h.sparseView(), n, &m));
   const Eigen::MatrixXd cov = h.inverse();
-  const double scale = cov.norm();
-  for (std::size_t b = 0; b < n; ++b) {
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) {
-        EXPECT_NEAR(m.node[b](r, c), cov(col(b, r), col(b, c)), kCovarianceTolerance * scale);
-        if (b + 1 < n) {
-          EXPECT_NEAR(m.next[b](r, c), cov(col(b, r), col(b + 1, c)), kCovarianceTolerance * scale);
-        }
-        if (b + 2 < n) {
-          EXPECT_NEAR(m.next2[b](r, c), cov(col(b, r), col(b + 2, c)), kCovarianceTolerance * scale);
-        }
-      }
-    }
-  }
+  ExpectChainBlocksMatch(m, cov, n, col);
   // An entry two blocks away breaks the chain: refused, not silently wrong.
   Eigen::MatrixXd bad = h;
   bad(col(0, 0), col(2, 0)) = bad(col(2, 0), col(0, 0)) = 0.5;
