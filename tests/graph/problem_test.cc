@@ -97,6 +97,9 @@ Eigen::MatrixXd NumericJacobian(const ProblemSpec& spec, const Eigen::VectorXd& 
 struct TinyProblem {
   ProblemSpec spec;
   ProblemState state;
+  testing::SyntheticTrial trial;  // What it was built from, with the smoother's preparation of it and its options.
+  Preparation prep;
+  SmootherOptions options;
 };
 
 // Four fixes over 10 minutes, built with the smoother's own stages, plain least squares (no robust loss, no module
@@ -106,12 +109,14 @@ TinyProblem MakeTiny() {
   so.epochs = 300;
   so.fix_interval_s = 170.0;
   so.seed = 3;
-  const testing::SyntheticTrial trial = testing::MakeTrial(so);
-  SmootherOptions options;
-  options.robust_loss = RobustLoss::kNone;
-  const Preparation prep = Prepare(trial.epochs, trial.fixes, options, nullptr, 1);
-  const std::size_t k = prep.used.size();
   TinyProblem t;
+  t.trial = testing::MakeTrial(so);
+  t.options.robust_loss = RobustLoss::kNone;
+  t.prep = Prepare(t.trial.epochs, t.trial.fixes, t.options, nullptr, 1);
+  const testing::SyntheticTrial& trial = t.trial;
+  const SmootherOptions& options = t.options;
+  const Preparation& prep = t.prep;
+  const std::size_t k = prep.used.size();
   const WeightingModel w{prep.init.m_mps_per_g, prep.init.c_mps};
   const std::vector<OdometrySums> segs = CollapseSegments(trial.epochs, prep.fix_times_s, w, options, 1);
   t.spec.num_nodes = k;
@@ -316,15 +321,9 @@ TEST(Problem, LeaveOneOutInnovationsMatchSolvingWithoutTheFix) {
     if (a + 1 < n) view.cross_next.push_back(cov.block<2, 2>(2 * a, 2 * a + 2));
     if (a + 2 < n) view.cross_next2.push_back(cov.block<2, 2>(2 * a, 2 * a + 4));
   }
-  // MakeTiny's fixes: the smoother's preparation of the same synthetic trial (no robust loss).
-  testing::SyntheticOptions so;
-  so.epochs = 300;
-  so.fix_interval_s = 170.0;
-  so.seed = 3;
-  const testing::SyntheticTrial trial = testing::MakeTrial(so);
-  SmootherOptions plain;
-  plain.robust_loss = RobustLoss::kNone;
-  const Preparation prep = Prepare(trial.epochs, trial.fixes, plain, nullptr, 1);
+  const testing::SyntheticTrial& trial = t.trial;
+  const SmootherOptions& plain = t.options;  // No robust loss.
+  const Preparation& prep = t.prep;
   ASSERT_EQ(prep.used.size(), n);
   const std::vector<double> weights = FixBlockWeights(prep, spec, view.position);
   for (double w : weights) EXPECT_EQ(w, 1.0);  // No robust loss.
