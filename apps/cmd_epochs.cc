@@ -44,8 +44,7 @@ void WriteEpochsCsv(const std::string& path, const std::vector<Epoch>& epochs) {
 
 void RunEpochs(const EpochsArgs& args) {
   RunRecord record = StartRunRecord("epochs");
-  const Deployment deployment = ReadDeployment(args.deployment, args.overrides);
-  const PreparedDeployment prepared = Prepare(deployment);
+  const PreparedDeployment prepared = ReadAndPrepare(args.deployment, args.overrides);
   PrintPrepareSummary(std::cout, prepared);
 
   nlohmann::json results = {{"epochs", prepared.epochs.size()},

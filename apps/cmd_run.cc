@@ -20,6 +20,7 @@
 #include "core/output.h"
 #include "core/pipeline.h"
 #include "core/run_record.h"
+#include "core/progress.h"
 #include "core/speed_model.h"
 #include "core/time_parse.h"
 #include "graph/smoother.h"
@@ -53,7 +54,7 @@ const SpeedModel* ChooseModel(const RunArgs& a, const PreparedDeployment& p, Spe
     return storage;
   }
   if (!a.train_on.empty()) {
-    const PreparedDeployment other = Prepare(ReadDeployment(a.train_on, a.overrides));
+    const PreparedDeployment other = ReadAndPrepare(a.train_on, a.overrides);
     if (a.method == "smoother" && a.smoother_prior == "displacement") {
       // The smoother's prior is fitted as the smoother uses it, to displacement (graph/smoother.h).
       *storage = TrainSpeedModelByDisplacement(other.epochs, other.truth_1hz, SmootherOptions{},
@@ -96,7 +97,7 @@ void RunOne(const RunArgs& a) {
     throw InputError("--smoother-prior '" + a.smoother_prior + "': choose displacement or regression");
   }
   RunRecord record = StartRunRecord("run");
-  const PreparedDeployment p = Prepare(ReadDeployment(a.deployment, a.overrides));
+  const PreparedDeployment p = ReadAndPrepare(a.deployment, a.overrides);
   PrintPrepareSummary(std::cout, p);
   std::vector<LocalFix> all = a.fixes_per_hour > 0.0 ? RegularFixSchedule(p.truth_1hz, a.fixes_per_hour) : p.fixes;
   const std::vector<LocalFix> fixes = FixesInsideEpochs(all, p.epochs);
@@ -114,7 +115,11 @@ void RunOne(const RunArgs& a) {
 
   fs::create_directories(a.out);
   SmootherResult smoothed;
-  Track track = RunMethod(a, p, fixes, model, &smoothed);
+  Track track;
+  {
+    Progress progress("running " + a.method, 1);
+    track = RunMethod(a, p, fixes, model, &smoothed);
+  }
   track.method = a.method;
   std::cout << "  method             " << a.method << " with " << fixes.size() << " fixes";
   if (!model_source.empty()) std::cout << "; speed model " << model_source;

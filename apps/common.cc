@@ -1,5 +1,7 @@
 #include "apps/common.h"
 
+#include "core/progress.h"
+
 #include <cmath>
 #include <cstdio>
 
@@ -69,6 +71,15 @@ void PrintPrepareSummary(std::ostream& out, const PreparedDeployment& p) {
       << s.epochs_with_gps_speed << " with GPS speed)\n";
   if (s.true_path_seconds > 0) out << "  true path          " << s.true_path_seconds << " s (simulated)\n";
   for (const std::string& note : p.read_report.notes) out << "  note: " << note << "\n";
+}
+
+PreparedDeployment ReadAndPrepare(const std::string& path, const ReadOverrides& overrides) {
+  Progress progress("reading " + path, 2);
+  const Deployment deployment = ReadDeployment(path, overrides);
+  progress.Advance("read; calibrating and making epochs");
+  PreparedDeployment prepared = Prepare(deployment);
+  progress.Advance("prepared");
+  return prepared;
 }
 
 }  // namespace reckon::app

@@ -29,4 +29,9 @@ std::vector<std::string>& CommandLine();
 /// A run record for subcommand `command` with this process's command line and `seed`, its clock started now.
 RunRecord StartRunRecord(const std::string& command, std::uint64_t seed = 0);
 
+/// Reads and prepares one deployment (ReadDeployment, then Prepare), with a progress line on a terminal: a
+/// deployment of months takes tens of seconds to read and calibrate. The line is cleared before returning, so that
+/// the caller's summary prints on a clean line.
+PreparedDeployment ReadAndPrepare(const std::string& path, const ReadOverrides& overrides);
+
 }  // namespace reckon::app

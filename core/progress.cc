@@ -9,7 +9,12 @@ namespace reckon {
 bool Progress::Enabled() { return isatty(fileno(stderr)) != 0; }
 
 Progress::Progress(std::string label, std::size_t total)
-    : label_(std::move(label)), total_(total), enabled_(total > 0 && Enabled()) {}
+    : label_(std::move(label)), total_(total), enabled_(total > 0 && Enabled()) {
+  // Shown at once, so that work whose first unit is long (reading a deployment of months) is visible from the start.
+  if (!enabled_) return;
+  std::fprintf(stderr, "\r\033[K%s 0/%zu", label_.c_str(), total_);
+  std::fflush(stderr);
+}
 
 Progress::~Progress() { Finish(); }
 

@@ -11,7 +11,8 @@ namespace reckon {
 
 class Progress {
  public:
-  /// `label` is printed before the count; `total` is the number of units of work (0 hides the display).
+  /// `label` is printed before the count; `total` is the number of units of work (0 hides the display). The line
+  /// is drawn at once, with 0 done.
   Progress(std::string label, std::size_t total);
   ~Progress();
   Progress(const Progress&) = delete;
