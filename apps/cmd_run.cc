@@ -169,6 +169,8 @@ void RunOne(const RunArgs& a) {
   }
 
   nlohmann::json results = {{"method", a.method}, {"fixes", fixes.size()}, {"points", track.points.size()}};
+  // The speed model the method was given (the smoother's prior; DR's and DCDR's model), so that a rerun can check it.
+  if (model) results["speed_model_given"] = {{"m_mps_per_g", model->m_mps_per_g}, {"c_mps", model->c_mps}};
   if (!p.truth_1hz.empty() && fixes.size() >= 2 && a.fixes_per_hour > 0.0) {
     const TrackScore s = ScoreTrack(track, AsTrackPoints(p.truth_1hz), fixes.front().t_s, fixes.back().t_s);
     std::printf("  vs 1 Hz GPS        2D-RMS %.2f m, d_a %.3f km, d_t %.3f km, D_p %.3f\n", s.rms_m, s.d_a_m / 1000,
@@ -188,7 +190,8 @@ void RunOne(const RunArgs& a) {
             << ",run.json}\n";
   record.options = {{"deployment", a.deployment},       {"method", a.method},
                     {"fixes_per_hour", a.fixes_per_hour}, {"speed_model_source", model_source},
-                    {"cross_validate", a.cross_validate}};
+                    {"speed_model", a.speed_model},       {"train_on", a.train_on},
+                    {"smoother_prior", a.smoother_prior}, {"cross_validate", a.cross_validate}};
   for (const std::string& used : {a.deployment, a.train_on}) {
     if (used.empty()) continue;
     for (const std::string& f : FilesUnder(fs::is_directory(used) ? used : fs::path(used).parent_path().string())) {
