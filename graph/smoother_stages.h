@@ -119,8 +119,8 @@ double UpdateNoiseScale(double f, const std::vector<double>& innovations, const 
 
 /// The outliers: fixes whose leave-one-out innovation exceeds options.outlier_threshold_sigma and that no neighbour
 /// sharing their error in the problem (both in it, `rejected` being the pass's rejections, and
-/// FixErrorCorrelation > 0) beats in innovation (a tie goes to the earlier fix). This is a local maximum: a burst
-/// of bad fixes shows its worst first, and the next once that is out.
+/// FixErrorCorrelation > 0) beats in innovation (a tie goes to the earlier fix). This is a local maximum: of a
+/// burst of bad fixes the worst is flagged, and the next once the worst is rejected (RejectOutliers).
 std::vector<bool> OutlierFlags(const Preparation& prep, const std::vector<double>& innovations,
                                const std::vector<bool>& rejected, const SmootherOptions& options);
 
