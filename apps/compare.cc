@@ -126,8 +126,7 @@ struct Item {
   std::vector<MethodOutcome> methods;
   // The 1 Hz GPS reference itself against the true path over the same interval (simulated trials only): how far the
   // paper's ground truth is from the truth, and so how far "vs GPS" and "vs true" can disagree.
-  TrackScore reference_vs_true;
-  bool reference_scored = false;
+  TrackScore reference_vs_true;  // n_seconds = 0 where there is no true path.
   std::vector<LocalFix> fixes;  // Kept when tracks are kept.
 };
 
@@ -154,7 +153,6 @@ void RunItem(const std::vector<Trial>& trials, const CompareOptions& o, const st
   const double t0 = fixes.front().t_s, t1 = fixes.back().t_s;
   if (!t.data.true_path.empty()) {
     item->reference_vs_true = ScoreTrack(Track{"gps_1hz", t.truth}, t.data.true_path, t0, t1);
-    item->reference_scored = item->reference_vs_true.n_seconds > 0;
   }
   const std::string context = t.data.id + " at " + RateKey(rate) + " fixes/h";
   for (std::size_t k = 0; k < methods.size(); ++k) {
@@ -522,7 +520,7 @@ void AddReferenceDiagnostics(const Comparison& c, nlohmann::json* summary) {
     for (const auto& [individual, names] : c.by_individual) {
       std::vector<TrackScore> scores;
       for (const Item& it : c.items) {
-        if (it.rate == r && it.reference_scored && c.trials[it.trial].individual == individual &&
+        if (it.rate == r && it.reference_vs_true.n_seconds > 0 && c.trials[it.trial].individual == individual &&
             !it.methods.empty() && it.methods.front().scored) {
           scores.push_back(it.reference_vs_true);
         }

@@ -410,27 +410,28 @@ struct FixFactor {
   double weight = 1.0;
 };
 
-// The factor of fix k's own block: plain (p − f)/σ, or paired with fix k − 1 at correlation rho.
-FixFactor FixBlock(const std::vector<LocalFix>& fixes, const Preparation& prep, const SmootherOptions& options,
-                   std::size_t k_prev, std::size_t k, double rho) {
+// Fix k's whitened block as BuildCeresProblem adds it (graph/residuals.h): plain (p − f)/σ, or paired with fix k_prev
+// at correlation rho. Built from the spec's observations (fix k must be in the problem, and k_prev too if rho > 0).
+FixFactor FixBlock(const ProblemSpec& spec, const std::vector<FixLinks>& links, std::size_t k_prev, std::size_t k,
+                   double rho) {
   FixFactor f;
-  const LocalFix& z = fixes[prep.used[k]];
-  const double s = FixSigma(z, options);
+  const FixObservation& z = spec.fixes[links[k].obs];
+  const Eigen::Vector2d zk(z.east_m, z.north_m);
   if (rho <= 0.0) {
     f.n = 1;
     f.node[0] = k;
-    f.coeff[0] = 1.0 / s;
-    f.b = Eigen::Vector2d(z.east_m, z.north_m) / s;
+    f.coeff[0] = 1.0 / z.sigma_m;
+    f.b = zk / z.sigma_m;
     return f;
   }
-  const LocalFix& z0 = fixes[prep.used[k_prev]];
-  const double s0 = FixSigma(z0, options), scale = 1.0 / std::sqrt(1.0 - rho * rho);
+  const FixObservation& z0 = spec.fixes[links[k_prev].obs];
+  const double scale = 1.0 / std::sqrt(1.0 - rho * rho);
   f.n = 2;
   f.node[0] = k_prev;
-  f.coeff[0] = -rho * scale / s0;
+  f.coeff[0] = -rho * scale / z0.sigma_m;
   f.node[1] = k;
-  f.coeff[1] = scale / s;
-  f.b = scale * (Eigen::Vector2d(z.east_m, z.north_m) / s - rho * Eigen::Vector2d(z0.east_m, z0.north_m) / s0);
+  f.coeff[1] = scale / z.sigma_m;
+  f.b = scale * (zk / z.sigma_m - rho * Eigen::Vector2d(z0.east_m, z0.north_m) / z0.sigma_m);
   return f;
 }
 
@@ -444,18 +445,12 @@ Eigen::Vector2d FactorResidual(const FixFactor& f, const std::vector<Eigen::Vect
 
 std::vector<double> FixBlockWeights(const Preparation& prep, const ProblemSpec& spec,
                                     const std::vector<Eigen::Vector2d>& position) {
-  // Rebuilt from the spec's own numbers, as BuildCeresProblem adds the blocks.
   std::vector<double> w(prep.used.size(), 0.0);
   const std::vector<FixLinks> links = LinksOf(prep, spec);
   for (std::size_t k = 0; k < links.size(); ++k) {
     if (links[k].obs == static_cast<std::size_t>(-1)) continue;
-    const FixObservation& o = spec.fixes[links[k].obs];
-    Eigen::Vector2d r = (position[k] - Eigen::Vector2d(o.east_m, o.north_m)) / o.sigma_m;
-    if (links[k].rho_prev > 0.0) {
-      const FixObservation& o0 = spec.fixes[links[k].obs - 1];
-      const Eigen::Vector2d r0 = (position[k - 1] - Eigen::Vector2d(o0.east_m, o0.north_m)) / o0.sigma_m;
-      r = (r - o.rho * r0) / std::sqrt(1.0 - o.rho * o.rho);
-    }
+    const double rho = links[k].rho_prev;
+    const Eigen::Vector2d r = FactorResidual(FixBlock(spec, links, rho > 0.0 ? k - 1 : k, k, rho), position);
     w[k] = RobustWeight(spec.loss, spec.loss_scale, r.squaredNorm());
   }
   return w;
@@ -517,17 +512,17 @@ std::vector<double> FixInnovations(const Preparation& prep, const std::vector<Lo
       eta += sign * ff.weight * a.transpose() * ff.b;
     };
     if (in_problem) {
-      FixFactor own = FixBlock(fixes, prep, options, k - (ra > 0.0 ? 1 : 0), k, ra);
+      FixFactor own = FixBlock(spec, links, ra > 0.0 ? k - 1 : k, k, ra);
       own.weight = weights[k];
       apply(own, -1.0);
     }
     if (in_problem && rb > 0.0) {
       // Fix k + 1's block is paired with fix k: it goes, and fix k + 1 comes back paired across the gap with fix
       // k − 1 (correlation ra·rb), or plain when the run started at k.
-      FixFactor next = FixBlock(fixes, prep, options, k, k + 1, rb);
+      FixFactor next = FixBlock(spec, links, k, k + 1, rb);
       next.weight = weights[k + 1];
       apply(next, -1.0);
-      FixFactor bridge = FixBlock(fixes, prep, options, ra > 0.0 ? k - 1 : k, k + 1, ra * rb);
+      FixFactor bridge = FixBlock(spec, links, ra > 0.0 ? k - 1 : k, k + 1, ra * rb);
       const Eigen::Vector2d r = FactorResidual(bridge, view.position);
       bridge.weight = RobustWeight(spec.loss, spec.loss_scale, r.squaredNorm());
       apply(bridge, +1.0);

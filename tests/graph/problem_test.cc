@@ -296,6 +296,22 @@ double ExactLeaveOneOut(const ProblemSpec& spec, std::size_t k, const Eigen::Vec
   return ExactLeaveOneOut(ra > 0.0 ? &prev : nullptr, self, rb > 0.0 ? &next : nullptr, ra, rb, y, cy);
 }
 
+// Gauss-Newton covariance of the dense problem at x, and the view of it the smoother builds (fix k on node k).
+Eigen::MatrixXd DenseCovariance(const ProblemSpec& spec, const Eigen::VectorXd& x) {
+  const Eigen::MatrixXd j = NumericJacobian(spec, x);
+  return (j.transpose() * j).inverse();
+}
+FixNodeView DenseView(const Eigen::VectorXd& x, const Eigen::MatrixXd& cov, std::size_t n) {
+  FixNodeView view;
+  for (std::size_t a = 0; a < n; ++a) {
+    view.position.emplace_back(x(2 * a), x(2 * a + 1));
+    view.covariance.push_back(cov.block<2, 2>(2 * a, 2 * a));
+    if (a + 1 < n) view.cross_next.push_back(cov.block<2, 2>(2 * a, 2 * a + 2));
+    if (a + 2 < n) view.cross_next2.push_back(cov.block<2, 2>(2 * a, 2 * a + 4));
+  }
+  return view;
+}
+
 TEST(Problem, LeaveOneOutInnovationsMatchSolvingWithoutTheFix) {
   // Every fix of the tiny problem (correlated errors, ρ = 0.24) is left out in turn and the dense problem solved
   // again without it: its AR(1) run is bridged (the next fix's correlation becomes the product across the gap, which
@@ -312,15 +328,7 @@ TEST(Problem, LeaveOneOutInnovationsMatchSolvingWithoutTheFix) {
   const std::size_t n = spec.num_nodes;
   const Eigen::VectorXd x = DenseSolve(spec, Pack(t.state));
   // The view the smoother builds, from the dense inverse at the full solution.
-  const Eigen::MatrixXd j = NumericJacobian(spec, x);
-  const Eigen::MatrixXd cov = (j.transpose() * j).inverse();
-  FixNodeView view;
-  for (std::size_t a = 0; a < n; ++a) {
-    view.position.emplace_back(x(2 * a), x(2 * a + 1));
-    view.covariance.push_back(cov.block<2, 2>(2 * a, 2 * a));
-    if (a + 1 < n) view.cross_next.push_back(cov.block<2, 2>(2 * a, 2 * a + 2));
-    if (a + 2 < n) view.cross_next2.push_back(cov.block<2, 2>(2 * a, 2 * a + 4));
-  }
+  const FixNodeView view = DenseView(x, DenseCovariance(spec, x), n);
   const testing::SyntheticTrial& trial = t.trial;
   const SmootherOptions& plain = t.options;  // No robust loss.
   const Preparation& prep = t.prep;
@@ -340,8 +348,7 @@ TEST(Problem, LeaveOneOutInnovationsMatchSolvingWithoutTheFix) {
     EXPECT_NEAR(z[k], ExactLeaveOneOut(spec, k, y_lin, (jx.transpose() * jx).inverse()),
                 kLinearisedTolerance * z[k]);
     const Eigen::VectorXd y = DenseSolve(without, x);
-    const Eigen::MatrixXd jy = NumericJacobian(without, y);
-    EXPECT_NEAR(z[k], ExactLeaveOneOut(spec, k, y, (jy.transpose() * jy).inverse()), kNonLinearTolerance * z[k]);
+    EXPECT_NEAR(z[k], ExactLeaveOneOut(spec, k, y, DenseCovariance(without, y)), kNonLinearTolerance * z[k]);
   }
 
   // A rejected fix is not in the problem: it is tested against that problem's own solution, predicted through the
@@ -356,15 +363,8 @@ TEST(Problem, LeaveOneOutInnovationsMatchSolvingWithoutTheFix) {
   rspec.links = spec.links;
   AddObservations(prep, trial.epochs, trial.fixes, plain, nodes, rejected, &rspec);
   const Eigen::VectorXd yr = DenseSolve(rspec, x);
-  const Eigen::MatrixXd jr = NumericJacobian(rspec, yr);
-  const Eigen::MatrixXd cr = (jr.transpose() * jr).inverse();
-  FixNodeView rview;
-  for (std::size_t a = 0; a < n; ++a) {
-    rview.position.emplace_back(yr(2 * a), yr(2 * a + 1));
-    rview.covariance.push_back(cr.block<2, 2>(2 * a, 2 * a));
-    if (a + 1 < n) rview.cross_next.push_back(cr.block<2, 2>(2 * a, 2 * a + 2));
-    if (a + 2 < n) rview.cross_next2.push_back(cr.block<2, 2>(2 * a, 2 * a + 4));
-  }
+  const Eigen::MatrixXd cr = DenseCovariance(rspec, yr);
+  const FixNodeView rview = DenseView(yr, cr, n);
   const std::vector<double> rw = FixBlockWeights(prep, rspec, rview.position);
   EXPECT_EQ(rw[r], 0.0);
   const std::vector<double> zr = FixInnovations(prep, trial.fixes, plain, rspec, rview, rw);
