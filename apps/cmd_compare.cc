@@ -34,7 +34,12 @@ void RunCompareCommand(CompareArgs& args) {
   }
   o.smoother = !args.no_smoother;
   o.make_figures = !args.no_figures;
-  RunCompare(args.study, args.out, o);
+  const CompareOutcome outcome = RunCompare(args.study, args.out, o);
+  if (outcome.failures > 0) {
+    throw PartialFailure("compare: " + std::to_string(outcome.failures) +
+                         " deployment(s) or rates left out (listed above and in summary.json \"failures\"); the "
+                         "outputs hold the rest");
+  }
 }
 
 }  // namespace

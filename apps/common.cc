@@ -60,7 +60,11 @@ void PrintPrepareSummary(std::ostream& out, const PreparedDeployment& p) {
   if (s.gps_filter.missing_accuracy > 0) out << ", " << s.gps_filter.missing_accuracy << " without accuracy (kept)";
   out << "\n";
   if (s.gps_rate_hz > 1.5) {
-    out << "  ground truth       " << s.truth_seconds << " s at 1 Hz (low-passed at 0.5 Hz and decimated)\n";
+    out << "  ground truth       " << s.truth_seconds << " s at 1 Hz (low-passed at 0.5 Hz and decimated)";
+    if (s.truth_seconds_unfiltered > 0) {
+      out << ", " << s.truth_seconds_unfiltered << " s left out (an isolated fix between gaps cannot be low-passed)";
+    }
+    out << "\n";
   } else {
     out << "  ground truth       " << s.truth_seconds << " fixes as they are (not faster than 1 Hz)\n";
   }

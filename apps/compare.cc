@@ -89,7 +89,26 @@ struct Trial {
   SpeedModel smoother_prior;  // The trained smoother's prior on m, c (CompareOptions::smoother_prior).
   SpeedModel own_fit;     // Fit on its own 1 Hz GPS (the self-calibration reference); n = 0 if none.
   std::string training_trial;
+  std::string path;       // As the study lists it: names the deployment when reading it failed.
+  std::string failure;    // Why this deployment left the study ("" = it did not); see Failure.
 };
+
+// One deployment (or one deployment at one rate) that could not be used, and why: reported, and the study goes on
+// without it.
+struct Failure {
+  std::string deployment;  // Its id, or its path when it could not be read.
+  std::string stage;       // "reading", "training" or "scoring".
+  double fixes_per_hour = kNaN;  // The rate, for a scoring failure.
+  std::string reason;
+};
+
+// The message of whatever was thrown: bad input and bugs alike leave one deployment out, not the study.
+std::string ReasonOf(const std::exception& e) {
+  if (dynamic_cast<const InputError*>(&e) != nullptr || dynamic_cast<const fs::filesystem_error*>(&e) != nullptr) {
+    return e.what();
+  }
+  return std::string("internal error: ") + e.what() + " (please report it with the command line)";
+}
 
 struct MethodOutcome {
   bool scored = false;
@@ -128,6 +147,7 @@ struct Item {
   // paper's ground truth is from the truth, and so how far "vs GPS" and "vs true" can disagree.
   TrackScore reference_vs_true;  // n_seconds = 0 where there is no true path.
   std::vector<LocalFix> fixes;  // Kept when tracks are kept.
+  std::string failure;  // Why a method could not run here; then no method is scored, so all score the same trials.
 };
 
 std::uint64_t Mix(std::uint64_t a, std::uint64_t b) {
@@ -182,6 +202,8 @@ void RunItem(const std::vector<Trial>& trials, const CompareOptions& o, const st
       }
     } catch (const InputError& e) {
       throw InputError(context + ": " + spec.name + ": " + e.what());
+    } catch (const std::exception& e) {
+      throw std::runtime_error(context + ": " + spec.name + ": " + e.what());
     }
     out.track.method = spec.name;
     if (spec.outliers) out.outliers_injected = std::count(injected.begin(), injected.end(), true);
@@ -261,6 +283,7 @@ struct Comparison {
   std::vector<Item> items;
   std::size_t figure_trial = 0;  // The trial drawn in the Figure-5-style path plot.
   bool has_truth = false;        // Some trial has a simulated true path.
+  std::vector<Failure> failures;  // In study order, then by rate: the same whatever the thread count.
   nlohmann::json speed_models = nlohmann::json::object();  // Per training set: the regression and the smoother prior.
 
   // Index of a method in `methods` and in every Item::methods; methods.size() when it is not run.
@@ -279,7 +302,14 @@ void ReadTrials(const Study& study, unsigned threads, Comparison* c, RunRecord* 
   ParallelFor(c->trials.size(), threads, &progress, [&](std::size_t i) {
     const StudyEntry& e = study.entries[i];
     Trial& t = c->trials[i];
-    t.data = Prepare(ReadDeployment(e.path, c->o.overrides));
+    t.path = e.path;
+    try {
+      t.data = Prepare(ReadDeployment(e.path, c->o.overrides));
+    } catch (const std::exception& error) {
+      t.failure = ReasonOf(error);
+      t.scored = false;
+      return;
+    }
     t.individual = !e.individual.empty() ? e.individual : t.data.individual;
     t.trial = !e.trial.empty() ? e.trial : (!t.data.trial.empty() ? t.data.trial : t.data.id);
     t.truth = AsTrackPoints(t.data.truth_1hz);
@@ -296,6 +326,11 @@ void ReadTrials(const Study& study, unsigned threads, Comparison* c, RunRecord* 
   std::set<std::pair<std::string, std::string>> seen;
   std::set<std::string> ids;
   for (const Trial& t : c->trials) {
+    if (!t.failure.empty()) {
+      c->failures.push_back({t.path, "reading", kNaN, t.failure});
+      continue;
+    }
+    // A duplicate id or trial is the manifest's fault, not one deployment's: it stops the study.
     if (!ids.insert(t.data.id).second) {
       throw InputError("study " + study.source + ": two deployments have the id '" + t.data.id +
                        "' (their outputs would overwrite each other); give each a distinct `id`");
@@ -306,6 +341,11 @@ void ReadTrials(const Study& study, unsigned threads, Comparison* c, RunRecord* 
     }
     c->by_individual[t.individual].push_back(t.trial);
     c->has_truth = c->has_truth || !t.data.true_path.empty();
+  }
+  if (c->by_individual.empty()) {
+    std::string reasons;
+    for (const Failure& f : c->failures) reasons += "\n  " + f.deployment + ": " + f.reason;
+    throw InputError("study " + study.source + ": no deployment could be read:" + reasons);
   }
 }
 
@@ -357,17 +397,34 @@ void AssignSpeedModels(unsigned threads, Comparison* c, RunRecord* record) {
   const std::vector<std::pair<std::string, std::string>> sets(c->training.begin(), c->training.end());
   std::vector<SpeedModel> models(sets.size()), priors(sets.size());
   std::vector<nlohmann::json> records(sets.size(), nlohmann::json::object());
+  std::vector<std::string> failures(sets.size());
   Progress progress("training", sets.size());
   ParallelFor(sets.size(), threads, &progress, [&](std::size_t i) {
     const Trial* train = nullptr;
     for (const Trial& t : c->trials) {
-      if (t.individual == sets[i].first && t.trial == sets[i].second) train = &t;
+      if (t.failure.empty() && t.individual == sets[i].first && t.trial == sets[i].second) train = &t;
     }
-    models[i] = FitSpeedModel(train->data.epochs, "training trial " + train->data.id);
-    priors[i] = SmootherPrior(o, train->data, models[i], sets[i].first, &records[i]);
+    try {
+      models[i] = FitSpeedModel(train->data.epochs, "training trial " + train->data.id);
+      priors[i] = SmootherPrior(o, train->data, models[i], sets[i].first, &records[i]);
+    } catch (const std::exception& error) {
+      failures[i] = "training deployment " + train->data.id + ": " + ReasonOf(error);
+    }
   });
   for (std::size_t i = 0; i < sets.size(); ++i) {
     const auto& [individual, trial] = sets[i];
+    if (!failures[i].empty()) {
+      // Without its speed model no trial of this individual can be scored by the trained methods; the individual
+      // leaves the study, reported once per deployment.
+      for (Trial& t : c->trials) {
+        if (!t.failure.empty() || t.individual != individual) continue;
+        t.failure = failures[i];
+        t.scored = false;
+        c->failures.push_back({t.data.id, "training", kNaN, failures[i]});
+      }
+      c->by_individual.erase(individual);
+      continue;
+    }
     const SpeedModel& model = models[i];
     const SpeedModel& prior = priors[i];
     c->speed_models[individual] = records[i][individual];
@@ -387,7 +444,7 @@ void AssignSpeedModels(unsigned threads, Comparison* c, RunRecord* record) {
 void ScoreAll(unsigned threads, Comparison* c) {
   const CompareOptions& o = c->o;
   for (std::size_t i = 0; i < c->trials.size(); ++i) {
-    if (!c->trials[i].scored) continue;
+    if (!c->trials[i].scored || !c->trials[i].failure.empty()) continue;
     for (std::size_t r = 0; r < o.fixes_per_hour.size(); ++r) {
       Item item;
       item.trial = i;
@@ -402,8 +459,19 @@ void ScoreAll(unsigned threads, Comparison* c) {
     return o.make_figures && it.trial == c->figure_trial && (rate == 2.0 || rate == 12.0);
   };
   Progress progress("scoring", c->items.size());
-  ParallelFor(c->items.size(), threads, &progress,
-              [&](std::size_t i) { RunItem(c->trials, o, c->methods, keep(c->items[i]), &c->items[i]); });
+  ParallelFor(c->items.size(), threads, &progress, [&](std::size_t i) {
+    Item& item = c->items[i];
+    try {
+      RunItem(c->trials, o, c->methods, keep(item), &item);
+    } catch (const std::exception& error) {
+      item.failure = ReasonOf(error);
+      item.methods.assign(c->methods.size(), MethodOutcome{});  // None scored: every method keeps the same trials.
+    }
+  });
+  for (const Item& item : c->items) {
+    if (item.failure.empty()) continue;
+    c->failures.push_back({c->trials[item.trial].data.id, "scoring", o.fixes_per_hour[item.rate], item.failure});
+  }
 }
 
 // 4. Pool per individual (in the individuals' sorted order), one result per method and rate. Every method scores
@@ -613,6 +681,28 @@ void WriteTracks(const Comparison& c, const std::string& out_dir) {
   }
 }
 
+nlohmann::json FailuresJson(const std::vector<Failure>& failures) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Failure& f : failures) {
+    nlohmann::json e = {{"deployment", f.deployment}, {"stage", f.stage}, {"reason", f.reason}};
+    if (std::isfinite(f.fixes_per_hour)) e["fixes_per_hour"] = f.fixes_per_hour;
+    out.push_back(e);
+  }
+  return out;
+}
+
+// On standard error, so that a piped table stays clean; summary.json has the same list.
+void PrintFailures(const std::vector<Failure>& failures) {
+  if (failures.empty()) return;
+  std::cerr << "reckon compare: " << failures.size()
+            << " deployment(s) or (deployment, rate) pairs left out of the study (the rest were scored):\n";
+  for (const Failure& f : failures) {
+    std::cerr << "  " << f.deployment << " (" << f.stage;
+    if (std::isfinite(f.fixes_per_hour)) std::cerr << " at " << RateKey(f.fixes_per_hour) << " fixes/h";
+    std::cerr << "): " << f.reason << "\n";
+  }
+}
+
 void PrintCoverage(const Comparison& c, const nlohmann::json& summary) {
   if (!summary.contains("smoother_coverage")) return;
   const nlohmann::json& all = summary["smoother_coverage"];
@@ -632,7 +722,7 @@ void PrintCoverage(const Comparison& c, const nlohmann::json& summary) {
 
 }  // namespace
 
-std::size_t RunCompare(const std::string& study_path, const std::string& out_dir, const CompareOptions& o) {
+CompareOutcome RunCompare(const std::string& study_path, const std::string& out_dir, const CompareOptions& o) {
   std::string why;
   if (!o.IsValid(&why)) throw InputError("reckon compare: " + why);
   RunRecord record = StartRunRecord("compare", o.seed);
@@ -670,6 +760,7 @@ std::size_t RunCompare(const std::string& study_path, const std::string& out_dir
   summary["trial_rates_unscorable"] = unscorable;
   AddSmootherDiagnostics(c, &summary);
   AddReferenceDiagnostics(c, &summary);
+  summary["failures"] = FailuresJson(c.failures);
   WriteFileAtomically((fs::path(out_dir) / "summary.json").string(), summary.dump(2) + "\n");
   WriteFileAtomically((fs::path(out_dir) / "sweep.csv").string(), SweepCsv(results, battery));
   const std::vector<std::string> figure_notes = WriteFigures(c, results, out_dir);
@@ -690,6 +781,7 @@ std::size_t RunCompare(const std::string& study_path, const std::string& out_dir
               << " (trial, rate) pairs had fewer than two fixes (trial shorter than the fix interval) and were not "
                  "scored\n";
   }
+  PrintFailures(c.failures);
   std::cout << "wrote " << out_dir << "/{table1.md,table1.csv,summary.json,sweep.csv,run.json"
             << (o.make_figures ? ",figures/" : "") << (o.tracks != "none" ? ",tracks/" : "") << "}\n";
 
@@ -707,9 +799,12 @@ std::size_t RunCompare(const std::string& study_path, const std::string& out_dir
                          {"tracks", o.tracks}};
   if (o.fixed_speed_model) opts["speed_model"] = {o.speed_model.m_mps_per_g, o.speed_model.c_mps};
   record.options = opts;
-  record.results = {{"trials_scored", scored}, {"deployments", c.trials.size()}};
+  record.results = {{"trials_scored", scored}, {"deployments", c.trials.size()}, {"failures", c.failures.size()}};
   WriteRunRecord(record, (fs::path(out_dir) / "run.json").string());
-  return scored;
+  CompareOutcome outcome;
+  outcome.trials_scored = scored;
+  outcome.failures = c.failures.size();
+  return outcome;
 }
 
 }  // namespace reckon::app

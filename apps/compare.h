@@ -50,8 +50,17 @@ struct CompareOptions {
   bool IsValid(std::string* error) const;
 };
 
+/// What one comparison did.
+struct CompareOutcome {
+  std::size_t trials_scored = 0;
+  /// Deployments (or deployment-rate pairs) left out with their reason (summary.json "failures"): one that cannot be
+  /// read, trained on or scored never stops the study.
+  std::size_t failures = 0;
+};
+
 /// Runs the comparison on `study_path` and writes every output into `out_dir` (created if missing). Prints Table 1,
-/// the sweep and a summary to standard output. Returns the number of trials scored.
-std::size_t RunCompare(const std::string& study_path, const std::string& out_dir, const CompareOptions& options);
+/// the sweep and a summary to standard output, and what was left out to standard error. Throws InputError only for
+/// what stops the whole study (invalid options, an unreadable manifest, duplicate ids, no readable deployment).
+CompareOutcome RunCompare(const std::string& study_path, const std::string& out_dir, const CompareOptions& options);
 
 }  // namespace reckon::app

@@ -22,6 +22,9 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const reckon::PartialFailure& e) {
+    std::cerr << "reckon: " << e.what() << "\n";
+    return 3;
   } catch (const reckon::InputError& e) {
     std::cerr << "reckon: " << e.what() << "\n";
     return 2;

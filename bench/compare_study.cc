@@ -51,7 +51,8 @@ int main(int argc, char** argv) {
     std::streambuf* old = std::cout.rdbuf(sink.rdbuf());
     t0 = std::chrono::steady_clock::now();
     const std::size_t scored = reckon::app::RunCompare((dir / "study").string(),
-                                                       (dir / ("out" + std::to_string(threads))).string(), o);
+                                                       (dir / ("out" + std::to_string(threads))).string(), o)
+                                   .trials_scored;
     const double compare_s = Seconds(t0);
     std::cout.rdbuf(old);
     std::printf("compare (%s, 9 rates, %zu trials scored), %u thread(s): %.2f s\n",

@@ -14,6 +14,13 @@ class InputError : public std::runtime_error {
   explicit InputError(const std::string& message) : std::runtime_error(message) {}
 };
 
+/// A study or batch finished with some of its deployments left out (each reported with its reason; the outputs hold
+/// the rest). The command line prints it and exits with status 3, so that a script sees that something failed.
+class PartialFailure : public std::runtime_error {
+ public:
+  explicit PartialFailure(const std::string& message) : std::runtime_error(message) {}
+};
+
 /// "FILE:LINE: WHAT" (LINE is 1-based as an editor shows it; 0 means the file as a whole).
 inline std::string At(const std::string& file, std::size_t line, const std::string& what) {
   return line == 0 ? file + ": " + what : file + ":" + std::to_string(line) + ": " + what;

@@ -70,7 +70,8 @@ double DetectRateHz(const std::vector<double>& t_s) {
   return median > 0.0 ? 1.0 / median : kNaN;
 }
 
-std::vector<LocalFix> GroundTruth1Hz(const std::vector<LocalFix>& fixes) {
+std::vector<LocalFix> GroundTruth1Hz(const std::vector<LocalFix>& fixes, std::size_t* unfiltered_seconds) {
+  if (unfiltered_seconds != nullptr) *unfiltered_seconds = 0;
   std::vector<double> t(fixes.size());
   for (std::size_t i = 0; i < fixes.size(); ++i) t[i] = fixes[i].t_s;
   const double rate_hz = DetectRateHz(t);
@@ -109,6 +110,12 @@ std::vector<LocalFix> GroundTruth1Hz(const std::vector<LocalFix>& fixes) {
         fix.east_m = (1.0 - f) * east_f[a] + f * east_f[a + 1];
         fix.north_m = (1.0 - f) * north_f[a] + f * north_f[a + 1];
         fix.speed_mps = (1.0 - f) * speed_f[a] + f * speed_f[a + 1];
+      }
+      if (!std::isfinite(fix.east_m) || !std::isfinite(fix.north_m)) {
+        // Too short a run to low-pass: a NaN position here once reached the methods as a fix and stopped a
+        // whole study ("fix N: time or position is not finite").
+        if (unfiltered_seconds != nullptr) ++*unfiltered_seconds;
+        continue;
       }
       const std::size_t nearest = (a + 1 < end && t[a + 1] - s < s - t[a]) ? a + 1 : a;
       fix.h_acc_m = fixes[nearest].h_acc_m;

@@ -16,10 +16,12 @@ double DetectRateHz(const std::vector<double>& t_s);
 /// filter). Fixes faster than kGroundTruthFilterAboveHz are split into runs at gaps > kGroundTruthMaxGap_s; in each
 /// run east, north and speed are low-passed at 0.5 Hz with a zero-phase FIR (a Blackman-windowed sinc, ±4 s, its
 /// weights renormalised where it overhangs a run's ends), then interpolated linearly at the whole seconds inside
-/// the run; accuracy and course are taken from the nearest fix. No sample is invented in a gap. Slower data
+/// the run; accuracy and course are taken from the nearest fix. No sample is invented in a gap. A second whose
+/// filtered position is undefined (a run of a single fix between two gaps carries less than a quarter of the
+/// filter's weight) is not ground truth and is left out, counted in *unfiltered_seconds when given. Slower data
 /// (~1 Hz or less) are returned unchanged. The filter runs on sample index, so it assumes near-regular sampling
 /// within a run (as a GPS module's); fixes: increasing times.
-std::vector<LocalFix> GroundTruth1Hz(const std::vector<LocalFix>& fixes);
+std::vector<LocalFix> GroundTruth1Hz(const std::vector<LocalFix>& fixes, std::size_t* unfiltered_seconds = nullptr);
 
 /// Rates above this are filtered and resampled by GroundTruth1Hz, Hz.
 inline constexpr double kGroundTruthFilterAboveHz = 1.5;

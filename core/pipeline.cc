@@ -76,7 +76,7 @@ PreparedDeployment Prepare(const Deployment& d) {
   fix_times.reserve(p.fixes.size());
   for (const LocalFix& f : p.fixes) fix_times.push_back(f.t_s);
   s.gps_rate_hz = fix_times.size() >= 2 ? DetectRateHz(fix_times) : kNaN;
-  p.truth_1hz = GroundTruth1Hz(p.fixes);
+  p.truth_1hz = GroundTruth1Hz(p.fixes, &s.truth_seconds_unfiltered);
   s.truth_seconds = p.truth_1hz.size();
 
   if (d.accel_g.empty() && d.collar_epochs.empty()) {

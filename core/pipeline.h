@@ -21,6 +21,9 @@ struct PrepareSummary {
   double gps_rate_hz = kNaN;     ///< Detected rate of the kept fixes.
   GpsFilterSummary gps_filter;   ///< Fixes kept and dropped by the accuracy threshold.
   std::size_t truth_seconds = 0; ///< Samples in the 1 Hz ground truth.
+  /// Whole seconds left out of the ground truth because the fixes around them were too few to low-pass (an
+  /// isolated fix between two gaps).
+  std::size_t truth_seconds_unfiltered = 0;
   EpochSummary epochs;           ///< Epochs made and windows skipped.
   std::size_t stationary_epochs = 0;
   std::size_t epochs_with_gps_speed = 0;

@@ -89,6 +89,24 @@ TEST(GroundTruthTest, GapsSplitRunsAndInventNothing) {
   for (const LocalFix& f : truth) EXPECT_TRUE(f.t_s <= 30.0 || f.t_s >= 43.0) << f.t_s;
 }
 
+TEST(GroundTruthTest, AnIsolatedFixBetweenGapsIsLeftOutAndCounted) {
+  // A lone 5 Hz fix on a whole second, with gaps longer than kGroundTruthMaxGap_s on both sides (two GPS outages
+  // close together): the low-pass has less than a quarter of its weight there, so that second is undefined. It
+  // once came out as a NaN position that stopped `reckon compare` (simulated study seeds 5 and 7).
+  std::vector<LocalFix> fixes;
+  for (int i = 0; i <= 5 * 20; ++i) fixes.push_back(At(0.2 * i, i, 0.0));         // 0 .. 20 s
+  fixes.push_back(At(25.0, 3.0, 4.0));                                            // alone at 25 s
+  for (int i = 0; i <= 5 * 20; ++i) fixes.push_back(At(30.0 + 0.2 * i, i, 0.0));  // 30 .. 50 s
+  std::size_t unfiltered = 99;
+  const std::vector<LocalFix> truth = GroundTruth1Hz(fixes, &unfiltered);
+  EXPECT_EQ(unfiltered, 1u);
+  ASSERT_EQ(truth.size(), 21u + 21u);  // 0..20 and 30..50, not 25
+  for (const LocalFix& f : truth) {
+    EXPECT_NE(f.t_s, 25.0);
+    EXPECT_TRUE(std::isfinite(f.east_m) && std::isfinite(f.north_m)) << f.t_s;
+  }
+}
+
 TEST(GroundTruthTest, OneHertzDataPassThrough) {
   std::vector<LocalFix> fixes;
   for (int i = 0; i < 30; ++i) fixes.push_back(At(10.3 + i, std::sin(i), std::cos(i)));

@@ -1,0 +1,203 @@
+// The smoother against the paper's method on studies it was not tuned on (docs/protocol.md): simulates the default
+// study for each seed of a panel, runs the comparison on it (every method, every rate, the paper's protocol), and
+// prints per seed and rate the ratio of the smoother's median 2D-RMS to DCDR's, against the simulated true path
+// and the 1 Hz GPS, then the median and range over the panel, the smoother's D_p against the true path and the
+// coverage of its 95 % circle, and whether each target of docs/protocol.md holds.
+//   build/bench/bench_seed_panel                 the reporting panel, seeds 101-110
+//   build/bench/bench_seed_panel --tuning        the tuning seeds 1-3
+//   build/bench/bench_seed_panel --seeds 5,7     any seeds
+//   ... [--set FIELD=VALUE ...]                  a smoother option changed (a tuning experiment; see --help)
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/compare.h"
+#include "core/evaluator.h"
+#include "core/report.h"
+#include "sim/simulate.h"
+
+namespace {
+namespace fs = std::filesystem;
+
+// The seeds docs/protocol.md names: choices are made on the tuning seeds only, and reported on the others.
+const std::vector<std::uint64_t> kTuningSeeds = {1, 2, 3};
+const std::vector<std::uint64_t> kReportingSeeds = {101, 102, 103, 104, 105, 106, 107, 108, 109, 110};
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// The smoother options a tuning experiment may change with --set, by their field names in smoother_options.h.
+std::map<std::string, double*> SettableFields(reckon::SmootherOptions* o) {
+  return {{"bias_prior_sigma_rad", &o->bias_prior_sigma_rad},
+          {"m_prior_sigma_log", &o->m_prior_sigma_log},
+          {"c_prior_sigma_mps", &o->c_prior_sigma_mps},
+          {"speed_sigma_mps", &o->speed_sigma_mps},
+          {"speed_sigma_fraction", &o->speed_sigma_fraction},
+          {"heading_sigma_rad", &o->heading_sigma_rad},
+          {"speed_error_correlation_s", &o->speed_error_correlation_s},
+          {"heading_error_correlation_s", &o->heading_error_correlation_s},
+          {"noise_scale_min", &o->noise_scale_min},
+          {"outlier_threshold_sigma", &o->outlier_threshold_sigma},
+          {"fix_error_correlation_s", &o->fix_error_correlation_s},
+          {"bias_random_walk_rad_per_sqrt_s", &o->bias_random_walk_rad_per_sqrt_s}};
+}
+
+std::vector<std::uint64_t> ParseSeeds(const std::string& list) {
+  std::vector<std::uint64_t> seeds;
+  std::stringstream in(list);
+  for (std::string item; std::getline(in, item, ',');) seeds.push_back(std::stoull(item));
+  return seeds;
+}
+
+double MedianOf(std::vector<double> v) {
+  if (v.empty()) return reckon::kNaN;
+  return reckon::ComputeQuartiles(v).median;
+}
+
+double At(const nlohmann::json& summary, const char* table, const char* method, const std::string& rate,
+          const char* what) {
+  const nlohmann::json* v = &summary;
+  for (const std::string& key : {std::string(table), std::string(method), rate, std::string(what)}) {
+    if (!v->contains(key)) return reckon::kNaN;
+    v = &(*v)[key];
+  }
+  return v->contains("median") && (*v)["median"].is_number() ? (*v)["median"].get<double>() : reckon::kNaN;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::uint64_t> seeds = kReportingSeeds;
+  std::string panel = "reporting";
+  reckon::app::CompareOptions o;
+  o.make_figures = false;
+  o.tracks = "none";
+  std::map<std::string, double*> fields = SettableFields(&o.smoother_options);
+  std::vector<std::string> changed;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--tuning") {
+      seeds = kTuningSeeds;
+      panel = "tuning";
+    } else if (arg == "--seeds" && i + 1 < argc) {
+      seeds = ParseSeeds(argv[++i]);
+      panel = "chosen";
+    } else if (arg == "--set" && i + 1 < argc) {
+      const std::string kv = argv[++i];
+      const std::size_t eq = kv.find('=');
+      if (eq == std::string::npos || fields.count(kv.substr(0, eq)) == 0) {
+        std::fprintf(stderr, "--set %s: expected FIELD=VALUE with FIELD one of:", kv.c_str());
+        for (const auto& [name, ptr] : fields) std::fprintf(stderr, " %s", name.c_str());
+        std::fprintf(stderr, "\n");
+        return 2;
+      }
+      *fields[kv.substr(0, eq)] = std::stod(kv.substr(eq + 1));
+      changed.push_back(kv);
+    } else {
+      std::fprintf(stderr, "usage: bench_seed_panel [--tuning | --seeds S1,S2,...] [--set FIELD=VALUE ...]\n");
+      return 2;
+    }
+  }
+  std::string why;
+  if (!o.IsValid(&why)) {
+    std::fprintf(stderr, "invalid options: %s\n", why.c_str());
+    return 2;
+  }
+  const fs::path dir = fs::temp_directory_path() / "reckon-bench-seed-panel";
+  std::printf("panel: %s seeds", panel.c_str());
+  for (std::uint64_t s : seeds) std::printf(" %llu", static_cast<unsigned long long>(s));
+  std::printf("; smoother options changed: %s\n", changed.empty() ? "none (the defaults)" : "");
+  for (const std::string& c : changed) std::printf("  %s\n", c.c_str());
+
+  std::vector<std::string> rates;
+  for (double r : o.fixes_per_hour) rates.push_back(reckon::RateKey(r));
+  // ratio[reference][rate] over seeds; dp and coverage at every rate over seeds.
+  std::map<std::string, std::map<std::string, std::vector<double>>> ratio;
+  std::map<std::string, std::vector<double>> dp_true, coverage;
+  std::printf("\nper seed: smoother / DCDR median 2D-RMS vs the true path (vs the 1 Hz GPS)\n%-6s", "seed");
+  for (const std::string& r : rates) std::printf(" %13s", (r + "/h").c_str());
+  std::printf("  failures  time\n");
+  for (std::uint64_t seed : seeds) {
+    const auto t0 = std::chrono::steady_clock::now();
+    fs::remove_all(dir);
+    reckon::sim::SimulationOptions sim;
+    sim.seed = seed;
+    reckon::sim::SimulateStudy(sim, (dir / "study").string());
+    std::ostringstream sink;
+    std::streambuf* old = std::cout.rdbuf(sink.rdbuf());
+    reckon::app::CompareOutcome outcome;
+    try {
+      outcome = reckon::app::RunCompare((dir / "study").string(), (dir / "out").string(), o);
+    } catch (const std::exception& e) {
+      std::cout.rdbuf(old);
+      std::printf("%-6llu compare failed: %s\n", static_cast<unsigned long long>(seed), e.what());
+      continue;
+    }
+    std::cout.rdbuf(old);
+    std::ifstream in(dir / "out" / "summary.json");
+    const nlohmann::json summary = nlohmann::json::parse(in);
+    std::printf("%-6llu", static_cast<unsigned long long>(seed));
+    for (const std::string& r : rates) {
+      const double vs_true = At(summary, "methods_vs_true", "smoother", r, "rms_m") /
+                             At(summary, "methods_vs_true", "dcdr", r, "rms_m");
+      const double vs_gps =
+          At(summary, "methods", "smoother", r, "rms_m") / At(summary, "methods", "dcdr", r, "rms_m");
+      ratio["true"][r].push_back(vs_true);
+      ratio["gps"][r].push_back(vs_gps);
+      dp_true[r].push_back(At(summary, "methods_vs_true", "smoother", r, "dp"));
+      const auto& cov = summary["smoother_coverage"];
+      if (cov.contains(r) && cov[r].contains("circle95_vs_true")) {
+        coverage[r].push_back(cov[r]["circle95_vs_true"].get<double>());
+      }
+      char cell[32];
+      std::snprintf(cell, sizeof cell, "%.2f (%.2f)", vs_true, vs_gps);
+      std::printf(" %13s", cell);
+    }
+    std::printf("  %8zu  %4.0f s\n", outcome.failures, Seconds(t0));
+  }
+  fs::remove_all(dir);
+
+  std::printf("\nover the panel: median [min, max]\n%-22s", "");
+  for (const std::string& r : rates) std::printf(" %17s", (r + "/h").c_str());
+  auto row = [&](const char* name, const std::map<std::string, std::vector<double>>& by_rate, const char* fmt) {
+    std::printf("\n%-22s", name);
+    for (const std::string& r : rates) {
+      const auto it = by_rate.find(r);
+      if (it == by_rate.end() || it->second.empty()) {
+        std::printf(" %17s", "-");
+        continue;
+      }
+      const auto [lo, hi] = std::minmax_element(it->second.begin(), it->second.end());
+      char cell[48];
+      std::snprintf(cell, sizeof cell, fmt, MedianOf(it->second), *lo, *hi);
+      std::printf(" %17s", cell);
+    }
+  };
+  row("ratio vs true", ratio["true"], "%.2f [%.2f,%.2f]");
+  row("ratio vs 1 Hz GPS", ratio["gps"], "%.2f [%.2f,%.2f]");
+  row("smoother D_p vs true", dp_true, "%.3f [%.2f,%.2f]");
+  row("95% circle coverage", coverage, "%.3f [%.2f,%.2f]");
+  std::printf("\n\ntargets (docs/protocol.md):\n");
+  bool no_worse = true;
+  for (const std::string& r : rates) {
+    for (double v : ratio["true"][r]) no_worse = no_worse && !(v > 1.0);
+  }
+  std::printf("  smoother no worse than DCDR vs true at every rate on every seed: %s\n", no_worse ? "yes" : "NO");
+  std::printf("  median ratio at 12/h <= 0.6: %.2f (%s)\n", MedianOf(ratio["true"]["12"]),
+              MedianOf(ratio["true"]["12"]) <= 0.6 ? "yes" : "NO");
+  const double dp12 = MedianOf(dp_true["12"]);
+  std::printf("  median D_p vs true at 12/h in [0.97, 1.03]: %.3f (%s)\n", dp12,
+              dp12 >= 0.97 && dp12 <= 1.03 ? "yes" : "NO");
+  return 0;
+}

@@ -1,0 +1,38 @@
+# One deployment that cannot be read never stops a study: `reckon compare` scores the rest, reports the one left out
+# with its reason (standard error and summary.json "failures"), and exits with status 3 so that a script notices.
+include(${CMAKE_CURRENT_LIST_DIR}/lib/cli.cmake)
+file(COPY ${DATA}/sample/ DESTINATION ${TMP}/study)
+# d02/t2's GPS file loses its header: a reading error naming the file.
+file(WRITE ${TMP}/study/d02/t2/gps.csv "not,a,gps,file\n1,2,3,4\n")
+reckon_run(EXPECT_RC 3 ARGS compare ${TMP}/study/study.toml --out ${TMP}/out --fixes-per-hour 12 --no-figures
+           --no-smoother OUT_VAR out)
+reckon_expect_contains("${out}" "left out of the study" "the failure is reported")
+reckon_expect_contains("${out}" "d02/t2/deployment.toml" "the failed deployment is named")
+reckon_expect_contains("${out}" "gps.csv" "the reason names the file")
+reckon_expect_contains("${out}" "Table 1" "the rest are still scored and printed")
+foreach(f table1.md summary.json sweep.csv run.json)
+  reckon_expect_file(${TMP}/out/${f})
+endforeach()
+file(READ ${TMP}/out/summary.json summary)
+string(JSON n LENGTH "${summary}" failures)
+if(NOT n EQUAL 1)
+  message(FATAL_ERROR "expected one failure in summary.json, got ${n}")
+endif()
+string(JSON stage GET "${summary}" failures 0 stage)
+string(JSON who GET "${summary}" failures 0 deployment)
+if(NOT stage STREQUAL "reading" OR NOT who MATCHES "d02/t2/deployment.toml$")
+  message(FATAL_ERROR "failure recorded as ${stage} of ${who}")
+endif()
+# d01 and d03 keep one scored trial each beside their training trial; d02's remaining trial is its only one, so it
+# trains and is scored.
+string(JSON scored GET "${summary}" trials_scored)
+if(NOT scored EQUAL 3)
+  message(FATAL_ERROR "expected 3 trials scored without d02/t2, got ${scored}")
+endif()
+
+# When nothing can be read, there is no study: exit 2 with every reason.
+file(COPY ${DATA}/sample/d01/t1/ DESTINATION ${TMP}/bad/only)
+file(WRITE ${TMP}/bad/only/gps.csv "not,a,gps,file\n")
+reckon_run(EXPECT_RC 2 ARGS compare ${TMP}/bad/only/deployment.toml --out ${TMP}/out_bad --no-figures OUT_VAR out)
+reckon_expect_contains("${out}" "no deployment could be read" "an empty study is an error")
+reckon_expect_contains("${out}" "gps.csv" "and gives the reason")
