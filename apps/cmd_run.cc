@@ -43,7 +43,7 @@ struct RunArgs {
 
 // The speed model a DR-based method uses: given, trained on another deployment, or fitted on this one's GPS.
 const SpeedModel* ChooseModel(const RunArgs& a, const PreparedDeployment& p, SpeedModel* storage,
-                              std::string* source) {
+                              std::string* source, NoiseScaleCurve* noise) {
   if (!a.speed_model.empty()) {
     std::istringstream in(a.speed_model);
     char comma = 0;
@@ -57,8 +57,11 @@ const SpeedModel* ChooseModel(const RunArgs& a, const PreparedDeployment& p, Spe
     const PreparedDeployment other = ReadAndPrepare(a.train_on, a.overrides);
     if (a.method == "smoother" && a.smoother_prior == "displacement") {
       // The smoother's prior is fitted as the smoother uses it, to displacement (graph/smoother.h).
-      *storage = TrainSpeedModelByDisplacement(other.epochs, other.truth_1hz, SmootherOptions{},
-                                               other.id + " (--train-on)");
+      // ... and the DR noise level measured on the same 1 Hz GPS (graph/noise_calibration.h).
+      const SmootherTraining training =
+          TrainSmoother(other.epochs, other.truth_1hz, SmootherOptions{}, other.id + " (--train-on)");
+      *storage = training.speed_model;
+      *noise = training.noise;
       *source = "trained on " + a.train_on + " by the smoother on its 1 Hz GPS";
     } else {
       *storage = FitSpeedModel(other.epochs, other.id + " (--train-on)");
@@ -76,14 +79,14 @@ const SpeedModel* ChooseModel(const RunArgs& a, const PreparedDeployment& p, Spe
 }
 
 Track RunMethod(const RunArgs& a, const PreparedDeployment& p, const std::vector<LocalFix>& fixes,
-                const SpeedModel* model, SmootherResult* smoother_out) {
+                const SpeedModel* model, const SmootherOptions& smoother_options, SmootherResult* smoother_out) {
   if (a.method == "gps") return GpsAlone(fixes);
   if (a.method == "dr") return DeadReckon(p.epochs, *model, fixes.front());
   if (a.method == "dcdr") {
     DcdrSummary summary;
     return Dcdr(p.epochs, *model, fixes, &summary, p.id);
   }
-  SmootherResult r = Smooth(p.epochs, fixes, SmootherOptions{}, model);
+  SmootherResult r = Smooth(p.epochs, fixes, smoother_options, model);
   Track t = r.track;
   if (smoother_out) *smoother_out = std::move(r);
   return t;
@@ -111,14 +114,26 @@ void RunOne(const RunArgs& a) {
   }
   SpeedModel storage;
   std::string model_source;
-  const SpeedModel* model = a.method == "gps" ? nullptr : ChooseModel(a, p, &storage, &model_source);
+  NoiseScaleCurve noise;
+  const SpeedModel* model = a.method == "gps" ? nullptr : ChooseModel(a, p, &storage, &model_source, &noise);
+  // With a training trial, the DR noise level measured there at this deployment's median fix spacing stands in
+  // where the deployment's own closures are too few to set it.
+  SmootherOptions smoother_options;
+  double median_spacing_s = kNaN;
+  if (fixes.size() >= 2) {
+    std::vector<double> gaps;
+    for (std::size_t i = 1; i < fixes.size(); ++i) gaps.push_back(fixes[i].t_s - fixes[i - 1].t_s);
+    std::nth_element(gaps.begin(), gaps.begin() + static_cast<long>(gaps.size() / 2), gaps.end());
+    median_spacing_s = gaps[gaps.size() / 2];
+    smoother_options.fallback_noise_scale = noise.At(median_spacing_s);
+  }
 
   fs::create_directories(a.out);
   SmootherResult smoothed;
   Track track;
   {
     Progress progress("running " + a.method, 1);
-    track = RunMethod(a, p, fixes, model, &smoothed);
+    track = RunMethod(a, p, fixes, model, smoother_options, &smoothed);
   }
   track.method = a.method;
   std::cout << "  method             " << a.method << " with " << fixes.size() << " fixes";
@@ -129,6 +144,14 @@ void RunOne(const RunArgs& a) {
                 smoothed.speed_model.m_mps_per_g, smoothed.m_sigma_mps_per_g, smoothed.speed_model.c_mps,
                 smoothed.c_sigma_mps, smoothed.summary.outliers);
     std::cout << "  solver             " << smoothed.summary.BriefReport() << "\n";
+    std::printf("  DR noise level     variance factor %.3f (%s)\n", smoothed.summary.noise_scale,
+                noise.empty() ? "from the deployment's own fixes, 1 where they are too few"
+                              : "from its own fixes, or where too few the training trial's level at the median fix "
+                                "spacing");
+    for (std::size_t i = 0; i < noise.span_s.size(); ++i) {
+      std::printf("    training trial   factor %.3f over %.0f s spans (%zu windows)\n", noise.factor[i],
+                  noise.span_s[i], noise.windows[i]);
+    }
   }
 
   // The track in local and geodetic coordinates.
@@ -171,6 +194,16 @@ void RunOne(const RunArgs& a) {
   nlohmann::json results = {{"method", a.method}, {"fixes", fixes.size()}, {"points", track.points.size()}};
   // The speed model the method was given (the smoother's prior; DR's and DCDR's model), so that a rerun can check it.
   if (model) results["speed_model_given"] = {{"m_mps_per_g", model->m_mps_per_g}, {"c_mps", model->c_mps}};
+  if (a.method == "smoother") {
+    nlohmann::json curve = nlohmann::json::array();
+    for (std::size_t i = 0; i < noise.span_s.size(); ++i) {
+      curve.push_back({{"span_s", noise.span_s[i]}, {"factor", noise.factor[i]}, {"windows", noise.windows[i]}});
+    }
+    results["dr_noise"] = {{"variance_factor", smoothed.summary.noise_scale},
+                           {"fallback_variance_factor", smoother_options.fallback_noise_scale},
+                           {"median_fix_spacing_s", median_spacing_s},
+                           {"training_trial_by_span", curve}};
+  }
   if (!p.truth_1hz.empty() && fixes.size() >= 2 && a.fixes_per_hour > 0.0) {
     const TrackScore s = ScoreTrack(track, AsTrackPoints(p.truth_1hz), fixes.front().t_s, fixes.back().t_s);
     std::printf("  vs 1 Hz GPS        2D-RMS %.2f m, d_a %.3f km, d_t %.3f km, D_p %.3f\n", s.rms_m, s.d_a_m / 1000,
@@ -179,7 +212,7 @@ void RunOne(const RunArgs& a) {
   }
   if (a.cross_validate > 0) {
     const CrossValidationScore cv = CrossValidate(fixes, a.cross_validate, [&](const std::vector<LocalFix>& kept) {
-      return RunMethod(a, p, kept, model, nullptr);
+      return RunMethod(a, p, kept, model, smoother_options, nullptr);
     });
     std::printf("  cross-validation   every %zu-th fix held out: %zu scored, RMS %.1f m, median %.1f m, max %.1f m\n",
                 cv.k, cv.n_held_out, cv.rms_m, cv.median_m, cv.max_m);

@@ -88,6 +88,7 @@ struct Trial {
   SpeedModel model;       // Speed model DR and DCDR use for it (the paper's regression on its training trial).
   SpeedModel smoother_prior;  // The trained smoother's prior on m, c (CompareOptions::smoother_prior).
   SpeedModel own_fit;     // Fit on its own 1 Hz GPS (the self-calibration reference); n = 0 if none.
+  NoiseScaleCurve noise;  // The DR noise level measured on its training trial (empty without one).
   std::string training_trial;
   std::string path;       // As the study lists it: names the deployment when reading it failed.
   std::string failure;    // Why this deployment left the study ("" = it did not); see Failure.
@@ -181,8 +182,11 @@ void RunItem(const std::vector<Trial>& trials, const CompareOptions& o, const st
     MethodOutcome& out = item->methods[k];
     try {
       if (spec.smoother) {
-        const SmootherResult r =
-            Smooth(t.data.epochs, use, o.smoother_options, spec.selfcal ? nullptr : &t.smoother_prior);
+        // The trained smoother also takes its DR noise level from the training trial, at this rate's fix spacing,
+        // where its own few closures cannot set it; the self-calibrated one learns from its own fixes only.
+        SmootherOptions so = o.smoother_options;
+        if (!spec.selfcal) so.fallback_noise_scale = t.noise.At(3600.0 / rate);
+        const SmootherResult r = Smooth(t.data.epochs, use, so, spec.selfcal ? nullptr : &t.smoother_prior);
         out.track = r.track;
         out.m = r.speed_model.m_mps_per_g;
         out.c = r.speed_model.c_mps;
@@ -349,15 +353,26 @@ void ReadTrials(const Study& study, unsigned threads, Comparison* c, RunRecord* 
   }
 }
 
+nlohmann::json NoiseCurveJson(const NoiseScaleCurve& curve) {
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t i = 0; i < curve.span_s.size(); ++i) {
+    out.push_back({{"span_s", curve.span_s[i]}, {"factor", curve.factor[i]}, {"windows", curve.windows[i]}});
+  }
+  return out;
+}
+
 // The trained smoother's prior from a training deployment: the regression `model` itself, or the smoother's own fit
-// to the training deployment's 1 Hz GPS. The speed models are recorded per training set in *models.
+// to the training deployment's 1 Hz GPS; and the DR noise level measured there (*noise). The speed models are
+// recorded per training set in *models.
 SpeedModel SmootherPrior(const CompareOptions& o, const PreparedDeployment& train, const SpeedModel& regression,
-                         const std::string& name, nlohmann::json* models) {
+                         const std::string& name, NoiseScaleCurve* noise, nlohmann::json* models) {
   SpeedModel prior = regression;
   const bool by_displacement = o.smoother && o.smoother_prior == "displacement";
-  if (by_displacement) {
-    prior = TrainSpeedModelByDisplacement(train.epochs, train.truth_1hz, o.smoother_options,
-                                          "training deployment " + train.id);
+  if (o.smoother) {
+    const SmootherTraining training =
+        TrainSmoother(train.epochs, train.truth_1hz, o.smoother_options, "training deployment " + train.id);
+    if (by_displacement) prior = training.speed_model;
+    *noise = training.noise;
   }
   (*models)[name] = {{"training_deployment", train.id},
                      {"regression", {{"m_mps_per_g", regression.m_mps_per_g},
@@ -365,7 +380,8 @@ SpeedModel SmootherPrior(const CompareOptions& o, const PreparedDeployment& trai
                                      {"r2", regression.r2}}},
                      {"smoother_prior", {{"m_mps_per_g", prior.m_mps_per_g},
                                          {"c_mps", prior.c_mps},
-                                         {"method", by_displacement ? "displacement" : "regression"}}}};
+                                         {"method", by_displacement ? "displacement" : "regression"}}},
+                     {"noise_scale_by_span", NoiseCurveJson(*noise)}};
   return prior;
 }
 
@@ -381,10 +397,12 @@ void AssignSpeedModels(unsigned threads, Comparison* c, RunRecord* record) {
   if (!o.train_on.empty()) {
     const PreparedDeployment other = Prepare(ReadDeployment(o.train_on, o.overrides));
     const SpeedModel model = FitSpeedModel(other.epochs, other.id + " (--train-on)");
-    const SpeedModel prior = SmootherPrior(o, other, model, "all", &c->speed_models);
+    NoiseScaleCurve noise;
+    const SpeedModel prior = SmootherPrior(o, other, model, "all", &noise, &c->speed_models);
     for (Trial& t : c->trials) {
       t.model = model;
       t.smoother_prior = prior;
+      t.noise = noise;
     }
     c->model_source = "trained on " + o.train_on;
     const std::string folder = fs::is_directory(o.train_on) ? o.train_on : fs::path(o.train_on).parent_path().string();
@@ -396,6 +414,7 @@ void AssignSpeedModels(unsigned threads, Comparison* c, RunRecord* record) {
   // lands at its index and the record is written in order afterwards.
   const std::vector<std::pair<std::string, std::string>> sets(c->training.begin(), c->training.end());
   std::vector<SpeedModel> models(sets.size()), priors(sets.size());
+  std::vector<NoiseScaleCurve> noises(sets.size());
   std::vector<nlohmann::json> records(sets.size(), nlohmann::json::object());
   std::vector<std::string> failures(sets.size());
   Progress progress("training", sets.size());
@@ -406,7 +425,7 @@ void AssignSpeedModels(unsigned threads, Comparison* c, RunRecord* record) {
     }
     try {
       models[i] = FitSpeedModel(train->data.epochs, "training trial " + train->data.id);
-      priors[i] = SmootherPrior(o, train->data, models[i], sets[i].first, &records[i]);
+      priors[i] = SmootherPrior(o, train->data, models[i], sets[i].first, &noises[i], &records[i]);
     } catch (const std::exception& error) {
       failures[i] = "training deployment " + train->data.id + ": " + ReasonOf(error);
     }
@@ -432,6 +451,7 @@ void AssignSpeedModels(unsigned threads, Comparison* c, RunRecord* record) {
       if (t.individual != individual) continue;
       t.model = model;
       t.smoother_prior = prior;
+      t.noise = noises[i];
       t.training_trial = trial;
       t.scored = t.trial != trial || c->by_individual[individual].size() == 1;
     }

@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
 #include "apps/compare.h"
@@ -114,7 +116,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "invalid options: %s\n", why.c_str());
     return 2;
   }
-  const fs::path dir = fs::temp_directory_path() / "reckon-bench-seed-panel";
+  // One folder per process: two panels may run side by side.
+  const fs::path dir = fs::temp_directory_path() / ("reckon-bench-seed-panel-" + std::to_string(getpid()));
   std::printf("panel: %s seeds", panel.c_str());
   for (std::uint64_t s : seeds) std::printf(" %llu", static_cast<unsigned long long>(s));
   std::printf("; smoother options changed: %s\n", changed.empty() ? "none (the defaults)" : "");

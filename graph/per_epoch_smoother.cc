@@ -127,7 +127,7 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
       }
       innovations = FixInnovations(prep, fixes, options, spec, view, weights);
       if (pass + 1 < options.weight_passes) {
-        PrepareNextPass(prep, fixes, options, view, weights, innovations, &rejected, &noise_scale);
+        PrepareNextPass(prep, epochs, fixes, options, state, view, weights, innovations, &rejected, &noise_scale);
       }
     }
   }

@@ -120,7 +120,7 @@ SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<Lo
       innovations = FixInnovations(prep, fixes, options, spec, view, weights);
     }
     if (pass + 1 < options.weight_passes && have_marginals) {
-      PrepareNextPass(prep, fixes, options, view, weights, innovations, &rejected, &noise_scale);
+      PrepareNextPass(prep, epochs, fixes, options, state, view, weights, innovations, &rejected, &noise_scale);
     }
   }
   sum.speed_residuals = spec.speeds.size();
@@ -144,10 +144,13 @@ SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<Lo
   return result;
 }
 
-SpeedModel TrainSpeedModelByDisplacement(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
-                                         const SmootherOptions& options, const std::string& context) {
+namespace {
+
+// The self-calibrated solve on a training deployment's dense fixes that both training functions start from.
+SmootherResult SolveOnDenseFixes(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
+                                 const SmootherOptions& options, const std::string& context) {
   SmootherOptions o = options;
-  o.compute_uncertainty = false;  // Only m and c are wanted.
+  o.compute_uncertainty = false;  // Only m, c and the bias are wanted.
   // The module's speed is a magnitude too: as a speed residual it would bring back the bias this fit avoids.
   o.use_fix_speed = false;
   // A whole trial of 1 Hz fixes whose errors correlate at ρ ≈ 0.99 is badly conditioned, and the multipath episodes
@@ -164,11 +167,37 @@ SpeedModel TrainSpeedModelByDisplacement(const std::vector<Epoch>& epochs, const
     throw InputError(context + ": the smoother's speed-model fit did not converge (" + r.summary.termination +
                      "); train with the paper's regression instead (reckon compare/run --smoother-prior regression)");
   }
+  return r;
+}
+
+SpeedModel SpeedModelOf(const SmootherResult& r) {
   SpeedModel model;
   model.m_mps_per_g = r.speed_model.m_mps_per_g;
   model.c_mps = r.speed_model.c_mps;
   model.n = r.speed_model.n;  // The epochs the smoother used (those with VeDBA and heading).
   return model;
+}
+
+}  // namespace
+
+SpeedModel TrainSpeedModelByDisplacement(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
+                                         const SmootherOptions& options, const std::string& context) {
+  return SpeedModelOf(SolveOnDenseFixes(epochs, fixes, options, context));
+}
+
+SmootherTraining TrainSmoother(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
+                               const SmootherOptions& options, const std::string& context) {
+  const SmootherResult r = SolveOnDenseFixes(epochs, fixes, options, context);
+  SmootherTraining training;
+  training.speed_model = SpeedModelOf(r);
+  std::vector<double> bias_t, bias;
+  for (const BiasSample& b : r.bias) {
+    bias_t.push_back(b.t_s);
+    bias.push_back(b.bias_rad);
+  }
+  training.noise = MeasureNoiseScale(epochs, fixes, training.speed_model, bias_t, bias, options,
+                                     kNoiseCalibrationSpans_s, context);
+  return training;
 }
 
 }  // namespace reckon

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/types.h"
+#include "graph/noise_calibration.h"
 #include "graph/smoother_options.h"
 #include "graph/smoother_result.h"
 
@@ -36,5 +37,17 @@ SmootherResult Smooth(const std::vector<Epoch>& epochs, const std::vector<LocalF
 /// smoother cannot run on the training data or does not converge.
 SpeedModel TrainSpeedModelByDisplacement(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
                                          const SmootherOptions& options, const std::string& context);
+
+/// What a training deployment with dense GPS teaches the smoother about one individual.
+struct SmootherTraining {
+  SpeedModel speed_model;   ///< TrainSpeedModelByDisplacement's fit.
+  NoiseScaleCurve noise;    ///< The DR noise level against span on the same data (MeasureNoiseScale).
+};
+
+/// TrainSpeedModelByDisplacement, and the DR noise level measured on the same dense fixes with that speed model
+/// and the heading bias the same solve found (graph/noise_calibration.h). Throws InputError as the former, or when
+/// the trial is too short to hold a minute-long span three times.
+SmootherTraining TrainSmoother(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
+                               const SmootherOptions& options, const std::string& context);
 
 }  // namespace reckon

@@ -35,6 +35,7 @@ bool SmootherOptions::IsValid(std::string* error) const {
     if (error) *error = "noise_scale_max must be finite and >= noise_scale_min";
     return false;
   }
+  if (!Positive(fallback_noise_scale, "fallback_noise_scale", error)) return false;
   if (!Positive(bias_random_walk_rad_per_sqrt_s, "bias_random_walk_rad_per_sqrt_s", error)) return false;
   if (!std::isfinite(bias_prior_mean_rad)) {
     if (error) *error = "bias_prior_mean_rad must be finite";

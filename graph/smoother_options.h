@@ -43,6 +43,11 @@ struct SmootherOptions {
   /// fix_error_correlation_s); letting it fall to 0.02 doubled the 2D-RMS at 240–720 fixes/h on the simulator.
   double noise_scale_min = 0.25;
   double noise_scale_max = 1e4;
+  /// The factor used where the deployment's own closures are too few to estimate it (fewer than 5 spans): 1 keeps
+  /// the noise model as configured. `reckon compare` and `run --train-on` set it, per individual and fix rate, to
+  /// the factor measured on the training trial's 1 Hz GPS at the fix spacing (graph/noise_calibration.h), so that
+  /// with a handful of fixes the DR noise level is still the animal's, not the defaults'.
+  double fallback_noise_scale = 1.0;
   /// Fixes closer together than this share their position error (GNSS multipath and atmospheric errors correlate
   /// over tens of seconds to minutes), seconds. The variance factor is estimated from closures over spans at least
   /// this long, and not refined from leave-one-out innovations when the median fix spacing is shorter: neighbouring

@@ -1,6 +1,8 @@
 // Stages shared by both smoother formulations (graph/smoother_stages.h).
 #include "graph/smoother_stages.h"
 
+#include "graph/noise_calibration.h"
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -611,31 +613,9 @@ double EstimateNoiseScale(const Preparation& prep, const std::vector<LocalFix>& 
     span = OdometrySums{};
   }
   const std::size_t n = e.size();
-  if (n < kMinSegmentsForNoiseScale) return 1.0;
-  const double target = 2.0 * std::log(2.0);
-  std::vector<double> z(n);
-  const auto median_at = [&](double f) {
-    for (std::size_t k = 0; k < n; ++k) {
-      const Eigen::Matrix2d s = f * q[k] + r2[k] * Eigen::Matrix2d::Identity();
-      z[k] = e[k].dot(s.ldlt().solve(e[k]));
-    }
-    std::nth_element(z.begin(), z.begin() + n / 2, z.end());
-    return z[n / 2];
-  };
-  // The median falls as f grows: bisect on log f.
-  double lo = std::log(options.noise_scale_min), hi = std::log(options.noise_scale_max);
-  double f = 0.0;
-  if (median_at(std::exp(lo)) <= target) {
-    f = options.noise_scale_min;
-  } else if (median_at(std::exp(hi)) >= target) {
-    f = options.noise_scale_max;
-  } else {
-    for (int it = 0; it < 60; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      (median_at(std::exp(mid)) > target ? lo : hi) = mid;
-    }
-    f = std::exp(0.5 * (lo + hi));
-  }
+  // Too few closures to say: the level measured elsewhere for this individual (a training trial), or 1.
+  if (n < kMinSegmentsForNoiseScale) return options.fallback_noise_scale;
+  const double f = MedianChiSquareScale(e, q, r2, options);
   const double dof = 2.0 * static_cast<double>(n);
   return std::clamp(f * dof / (dof - 4.0), options.noise_scale_min, options.noise_scale_max);
 }
@@ -679,25 +659,58 @@ std::vector<bool> OutlierFlags(const Preparation& prep, const std::vector<double
   return out;
 }
 
+std::vector<double> BridgeClosures(const Preparation& prep, const std::vector<Epoch>& epochs,
+                                   const std::vector<LocalFix>& fixes, const SmootherOptions& options,
+                                   const ProblemState& state, double noise_scale, const std::vector<bool>& rejected) {
+  const std::size_t n = prep.used.size();
+  std::vector<double> z(n, kNaN);
+  const WeightingModel weighting{state.m(), state.c_mps, noise_scale};
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    std::size_t a = i, c = i;
+    while (a > 0 && rejected[--a]) {
+    }
+    while (c + 1 < n && rejected[++c]) {
+    }
+    if (a == i || c == i || rejected[a] || rejected[c]) continue;
+    PieceWalker walker(epochs, prep.fix_times_s[a]);
+    const OdometrySums span = walker.SumTo(prep.fix_times_s[c], weighting, options);
+    const LocalFix& fa = fixes[prep.used[a]];
+    const LocalFix& fc = fixes[prep.used[c]];
+    const Eigen::Vector2d e = Rotation(state.bias[a]).transpose() *
+                                  Eigen::Vector2d(fc.east_m - fa.east_m, fc.north_m - fa.north_m) -
+                              span.Mean(state.m(), state.c_mps);
+    const double r2 = std::pow(FixSigma(fa, options), 2) + std::pow(FixSigma(fc, options), 2);
+    z[i] = std::sqrt(std::max(0.0, e.dot((span.q + r2 * Eigen::Matrix2d::Identity()).ldlt().solve(e))));
+  }
+  return z;
+}
+
 std::vector<bool> RejectOutliers(const Preparation& prep, const std::vector<double>& innovations,
-                                 const std::vector<double>& own_block, const std::vector<bool>& rejected,
-                                 const SmootherOptions& options) {
+                                 const std::vector<double>& own_block, const std::vector<double>& bridge,
+                                 const std::vector<bool>& rejected, const SmootherOptions& options) {
   std::vector<bool> out = OutlierFlags(prep, innovations, rejected, options);
   std::size_t count = 0;
   for (std::size_t i = 0; i < out.size(); ++i) {
-    out[i] = out[i] && own_block[i] > options.outlier_threshold_sigma;
+    // Redundancy: the neighbours on both sides must agree with each other through dead reckoning (their bridge
+    // closure inside the threshold) while this fix disagrees with them. Where they do not, dead reckoning erred
+    // between them, and the fix that disagrees with it is the evidence, not the fault.
+    const bool neighbours_agree = std::isfinite(bridge[i]) && bridge[i] <= options.outlier_threshold_sigma;
+    out[i] = out[i] && own_block[i] > options.outlier_threshold_sigma && neighbours_agree;
     count += out[i];
   }
   if (2 * count > out.size() || out.size() < kMinFixesForRejection) out.assign(out.size(), false);
   return out;
 }
 
-void PrepareNextPass(const Preparation& prep, const std::vector<LocalFix>& fixes, const SmootherOptions& options,
-                     const FixNodeView& view, const std::vector<double>& weights,
-                     const std::vector<double>& innovations, std::vector<bool>* rejected, double* noise_scale) {
+void PrepareNextPass(const Preparation& prep, const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
+                     const SmootherOptions& options, const ProblemState& state, const FixNodeView& view,
+                     const std::vector<double>& weights, const std::vector<double>& innovations,
+                     std::vector<bool>* rejected, double* noise_scale) {
   if (options.reject_outliers) {
     const std::vector<double> own = OwnBlockInnovations(prep, fixes, options, view, weights);
-    *rejected = RejectOutliers(prep, innovations, own, *rejected, options);
+    const std::vector<double> bridge =
+        BridgeClosures(prep, epochs, fixes, options, state, *noise_scale, *rejected);
+    *rejected = RejectOutliers(prep, innovations, own, bridge, *rejected, options);
   }
   *noise_scale = UpdateNoiseScale(*noise_scale, innovations, *rejected, prep.fix_times_s, options);
 }

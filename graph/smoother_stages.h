@@ -124,20 +124,33 @@ double UpdateNoiseScale(double f, const std::vector<double>& innovations, const 
 std::vector<bool> OutlierFlags(const Preparation& prep, const std::vector<double>& innovations,
                                const std::vector<bool>& rejected, const SmootherOptions& options);
 
+/// The redundancy behind a rejection: for every used fix with a fix in the problem on each side (the nearest not
+/// `rejected`), the closure of dead reckoning between those two neighbours, skipping the fix, against their own
+/// positions, σ units (eᵀ(Q + R)⁻¹e with e = R(−b_a)·(F_c − F_a) − (m·A + c·B) over [t_a, t_c], Q the odometry
+/// covariance at noise_scale, R the two fixes' variances); NaN for the first and last fix, or where no neighbour
+/// is left on a side. Small: the neighbours agree through DR, so a fix that disagrees with both is the fault.
+std::vector<double> BridgeClosures(const Preparation& prep, const std::vector<Epoch>& epochs,
+                                   const std::vector<LocalFix>& fixes, const SmootherOptions& options,
+                                   const ProblemState& state, double noise_scale, const std::vector<bool>& rejected);
+
 /// The outliers to leave out of the next pass: those of OutlierFlags whose OwnBlockInnovations also exceeds the
 /// threshold (the two agree at sparse fixes; at dense, correlated fixes only a gross outlier is rejected, because
 /// a good fix wrongly rejected where dead reckoning erred costs far more than a kept multipath fix, which the robust
-/// loss on its whitened block already down-weights: docs/smoother.md, "Outliers among correlated fixes"); none when
-/// that would be more than half of them (then the odometry, not the fixes, is what is wrong) or with fewer than 5.
+/// loss on its whitened block already down-weights: docs/smoother.md, "Outliers among correlated fixes") and whose
+/// neighbours agree with each other (BridgeClosures within the threshold: with few fixes and dead reckoning tens of
+/// metres off, a fix that disagrees with DR is usually DR's fault, and a fix at the ends has only one side to be
+/// judged by); none when that would be more than half of them (then the odometry, not the fixes, is what is wrong)
+/// or with fewer than 5.
 std::vector<bool> RejectOutliers(const Preparation& prep, const std::vector<double>& innovations,
-                                 const std::vector<double>& own_block, const std::vector<bool>& rejected,
-                                 const SmootherOptions& options);
+                                 const std::vector<double>& own_block, const std::vector<double>& bridge,
+                                 const std::vector<bool>& rejected, const SmootherOptions& options);
 
 /// Between passes: the fixes to leave out of the next one (RejectOutliers, when options.reject_outliers) and the
-/// refined variance factor (UpdateNoiseScale), from this pass's innovations.
-void PrepareNextPass(const Preparation& prep, const std::vector<LocalFix>& fixes, const SmootherOptions& options,
-                     const FixNodeView& view, const std::vector<double>& weights,
-                     const std::vector<double>& innovations, std::vector<bool>* rejected, double* noise_scale);
+/// refined variance factor (UpdateNoiseScale), from this pass's solution and innovations.
+void PrepareNextPass(const Preparation& prep, const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
+                     const SmootherOptions& options, const ProblemState& state, const FixNodeView& view,
+                     const std::vector<double>& weights, const std::vector<double>& innovations,
+                     std::vector<bool>* rejected, double* noise_scale);
 
 /// Fills the per-fix verdicts, the bias series and the speed model of result from the solution.
 void FillSolution(const Preparation& prep, const std::vector<LocalFix>& fixes, const SmootherOptions& options,

@@ -667,3 +667,66 @@ TEST(SmootherOptions, DefaultsAreValidAndEachRangeIsChecked) {
 
 }  // namespace
 }  // namespace reckon
+
+namespace reckon {
+namespace {
+
+// A 9-minute walk east then north with 5 fixes 2 minutes apart (30 per hour), its magnetometer disturbed by 0.8 rad
+// for the 2 minutes before the corner, so that DR cuts the corner by over 100 m: as the real phone walk where a
+// genuine fix at the corner was rejected and the track passed 50 m from it. The fixes are exact (h_acc 2 m).
+struct CornerWalk {
+  std::vector<Epoch> epochs;
+  std::vector<LocalFix> fixes;
+};
+CornerWalk MakeCornerWalk() {
+  constexpr double kT0 = 1.7e9, kSpeed = 1.4, kCorner_s = 270.0, kDisturbance_rad = 0.8;
+  CornerWalk w;
+  for (int i = 0; i < 270; ++i) {
+    Epoch e;
+    e.t_s = kT0 + 2.0 * i;
+    e.vedba_g = (kSpeed - 0.2) / 5.0;  // v = 5·VeDBA + 0.2
+    const double t = 2.0 * i;
+    e.heading_rad = t < kCorner_s ? kPi / 2 : 0.0;
+    if (t >= kCorner_s - 120.0 && t < kCorner_s) e.heading_rad += kDisturbance_rad;
+    w.epochs.push_back(e);
+  }
+  for (double t : {1.0, 121.0, 241.0, 361.0, 481.0}) {
+    LocalFix f;
+    f.t_s = kT0 + t;
+    f.east_m = kSpeed * std::min(t, kCorner_s);
+    f.north_m = kSpeed * std::max(0.0, t - kCorner_s);
+    f.h_acc_m = 2.0;
+    w.fixes.push_back(f);
+  }
+  return w;
+}
+
+TEST(Smoother, AFixThatDisagreesWithDeadReckoningAtACornerIsKept) {
+  const CornerWalk w = MakeCornerWalk();
+  const SpeedModel prior{5.0, 0.2, kNaN, 0};
+  const SmootherResult r = Smooth(w.epochs, w.fixes, SmootherOptions{}, &prior);
+  ASSERT_EQ(r.fixes.size(), 5u);
+  // The fix before the corner disagrees with DR far beyond the threshold (the leave-one-out test alone would reject
+  // it), but its neighbours disagree with each other through DR just as much: DR is at fault, and the fix stays.
+  EXPECT_GT(r.fixes[2].innovation, SmootherOptions{}.outlier_threshold_sigma);
+  for (const FixResidual& f : r.fixes) EXPECT_FALSE(f.rejected) << "fix at " << f.t_s;
+  // So the track goes through the corner's fix instead of cutting the corner (the real walk: 50 m off).
+  constexpr double kThroughTheFix_m = 5.0;
+  EXPECT_LT(std::hypot(r.fixes[2].east_m, r.fixes[2].north_m), kThroughTheFix_m);
+}
+
+TEST(Smoother, AnIsolatedOutlierAmongNeighboursThatAgreeIsStillRejected) {
+  // The same walk without the disturbance, and the fix before the corner displaced 80 m: its neighbours agree
+  // through DR, so the redundancy is there and the fix is left out.
+  CornerWalk w = MakeCornerWalk();
+  for (Epoch& e : w.epochs) e.heading_rad = e.t_s - w.epochs.front().t_s < 270.0 ? kPi / 2 : 0.0;
+  w.fixes[2].north_m += 80.0;
+  const SpeedModel prior{5.0, 0.2, kNaN, 0};
+  const SmootherResult r = Smooth(w.epochs, w.fixes, SmootherOptions{}, &prior);
+  ASSERT_EQ(r.fixes.size(), 5u);
+  EXPECT_TRUE(r.fixes[2].rejected);
+  for (std::size_t i : {0u, 1u, 3u, 4u}) EXPECT_FALSE(r.fixes[i].rejected) << i;
+}
+
+}  // namespace
+}  // namespace reckon
