@@ -89,6 +89,9 @@ struct Trial {
   SpeedModel smoother_prior;  // The trained smoother's prior on m, c (CompareOptions::smoother_prior).
   SpeedModel own_fit;     // Fit on its own 1 Hz GPS (the self-calibration reference); n = 0 if none.
   NoiseScaleCurve noise;  // The DR noise level measured on its training trial (empty without one).
+  // The trained smoother's prior widths on log m and c: the split-half spread of the training fits, pooled over the
+  // study's individuals (NaN: the options' defaults).
+  double prior_m_sigma_log = kNaN, prior_c_sigma_mps = kNaN;
   std::string training_trial;
   std::string path;       // As the study lists it: names the deployment when reading it failed.
   std::string failure;    // Why this deployment left the study ("" = it did not); see Failure.
@@ -185,7 +188,11 @@ void RunItem(const std::vector<Trial>& trials, const CompareOptions& o, const st
         // The trained smoother also takes its DR noise level from the training trial, at this rate's fix spacing,
         // where its own few closures cannot set it; the self-calibrated one learns from its own fixes only.
         SmootherOptions so = o.smoother_options;
-        if (!spec.selfcal) so.fallback_noise_scale = t.noise.At(3600.0 / rate);
+        if (!spec.selfcal) {
+          so.fallback_noise_scale = t.noise.At(3600.0 / rate);
+          if (std::isfinite(t.prior_m_sigma_log)) so.m_prior_sigma_log = t.prior_m_sigma_log;
+          if (std::isfinite(t.prior_c_sigma_mps)) so.c_prior_sigma_mps = t.prior_c_sigma_mps;
+        }
         const SmootherResult r = Smooth(t.data.epochs, use, so, spec.selfcal ? nullptr : &t.smoother_prior);
         out.track = r.track;
         out.m = r.speed_model.m_mps_per_g;
@@ -289,6 +296,7 @@ struct Comparison {
   bool has_truth = false;        // Some trial has a simulated true path.
   std::vector<Failure> failures;  // In study order, then by rate: the same whatever the thread count.
   nlohmann::json speed_models = nlohmann::json::object();  // Per training set: the regression and the smoother prior.
+  nlohmann::json prior_spread;  // The trained smoother's prior widths (PooledSpread), null with a fixed model.
 
   // Index of a method in `methods` and in every Item::methods; methods.size() when it is not run.
   std::size_t MethodIndex(const std::string& name) const {
@@ -361,19 +369,35 @@ nlohmann::json NoiseCurveJson(const NoiseScaleCurve& curve) {
   return out;
 }
 
+// The trained smoother's prior widths on log m and c: the root mean square of the individuals' split-half spreads
+// (one degree of freedom each, so pooled over the study rather than taken one by one), floored at
+// kMinPriorSpread; NaN (the options' defaults) where no training trial was long enough to split.
+constexpr double kMinPriorSpread = 0.01;
+std::pair<double, double> PooledSpread(const std::vector<SmootherTraining>& trainings) {
+  double sm = 0.0, sc = 0.0;
+  std::size_t n = 0;
+  for (const SmootherTraining& t : trainings) {
+    if (!std::isfinite(t.m_sigma_log) || !std::isfinite(t.c_sigma_mps)) continue;
+    sm += t.m_sigma_log * t.m_sigma_log;
+    sc += t.c_sigma_mps * t.c_sigma_mps;
+    ++n;
+  }
+  if (n == 0) return {kNaN, kNaN};
+  return {std::max(kMinPriorSpread, std::sqrt(sm / n)), std::max(kMinPriorSpread, std::sqrt(sc / n))};
+}
+
 // The trained smoother's prior from a training deployment: the regression `model` itself, or the smoother's own fit
 // to the training deployment's 1 Hz GPS; and the DR noise level measured there (*noise). The speed models are
 // recorded per training set in *models.
 SpeedModel SmootherPrior(const CompareOptions& o, const PreparedDeployment& train, const SpeedModel& regression,
-                         const std::string& name, NoiseScaleCurve* noise, nlohmann::json* models) {
+                         const std::string& name, SmootherTraining* training, nlohmann::json* models) {
   SpeedModel prior = regression;
   const bool by_displacement = o.smoother && o.smoother_prior == "displacement";
   if (o.smoother) {
-    const SmootherTraining training =
-        TrainSmoother(train.epochs, train.truth_1hz, o.smoother_options, "training deployment " + train.id);
-    if (by_displacement) prior = training.speed_model;
-    *noise = training.noise;
+    *training = TrainSmoother(train.epochs, train.truth_1hz, o.smoother_options, "training deployment " + train.id);
+    if (by_displacement) prior = training->speed_model;
   }
+  const NoiseScaleCurve* noise = &training->noise;
   (*models)[name] = {{"training_deployment", train.id},
                      {"regression", {{"m_mps_per_g", regression.m_mps_per_g},
                                      {"c_mps", regression.c_mps},
@@ -381,7 +405,9 @@ SpeedModel SmootherPrior(const CompareOptions& o, const PreparedDeployment& trai
                      {"smoother_prior", {{"m_mps_per_g", prior.m_mps_per_g},
                                          {"c_mps", prior.c_mps},
                                          {"method", by_displacement ? "displacement" : "regression"}}},
-                     {"noise_scale_by_span", NoiseCurveJson(*noise)}};
+                     {"noise_scale_by_span", NoiseCurveJson(*noise)},
+                     {"split_half_spread", {{"m_sigma_log", training->m_sigma_log},
+                                            {"c_sigma_mps", training->c_sigma_mps}}}};
   return prior;
 }
 
@@ -397,12 +423,15 @@ void AssignSpeedModels(unsigned threads, Comparison* c, RunRecord* record) {
   if (!o.train_on.empty()) {
     const PreparedDeployment other = Prepare(ReadDeployment(o.train_on, o.overrides));
     const SpeedModel model = FitSpeedModel(other.epochs, other.id + " (--train-on)");
-    NoiseScaleCurve noise;
-    const SpeedModel prior = SmootherPrior(o, other, model, "all", &noise, &c->speed_models);
+    SmootherTraining training;
+    const SpeedModel prior = SmootherPrior(o, other, model, "all", &training, &c->speed_models);
+    const auto [m_sigma, c_sigma] = PooledSpread({training});
     for (Trial& t : c->trials) {
       t.model = model;
       t.smoother_prior = prior;
-      t.noise = noise;
+      t.noise = training.noise;
+      t.prior_m_sigma_log = m_sigma;
+      t.prior_c_sigma_mps = c_sigma;
     }
     c->model_source = "trained on " + o.train_on;
     const std::string folder = fs::is_directory(o.train_on) ? o.train_on : fs::path(o.train_on).parent_path().string();
@@ -414,7 +443,7 @@ void AssignSpeedModels(unsigned threads, Comparison* c, RunRecord* record) {
   // lands at its index and the record is written in order afterwards.
   const std::vector<std::pair<std::string, std::string>> sets(c->training.begin(), c->training.end());
   std::vector<SpeedModel> models(sets.size()), priors(sets.size());
-  std::vector<NoiseScaleCurve> noises(sets.size());
+  std::vector<SmootherTraining> trainings(sets.size());
   std::vector<nlohmann::json> records(sets.size(), nlohmann::json::object());
   std::vector<std::string> failures(sets.size());
   Progress progress("training", sets.size());
@@ -425,11 +454,17 @@ void AssignSpeedModels(unsigned threads, Comparison* c, RunRecord* record) {
     }
     try {
       models[i] = FitSpeedModel(train->data.epochs, "training trial " + train->data.id);
-      priors[i] = SmootherPrior(o, train->data, models[i], sets[i].first, &noises[i], &records[i]);
+      priors[i] = SmootherPrior(o, train->data, models[i], sets[i].first, &trainings[i], &records[i]);
     } catch (const std::exception& error) {
       failures[i] = "training deployment " + train->data.id + ": " + ReasonOf(error);
     }
   });
+  std::vector<SmootherTraining> trained;
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    if (failures[i].empty()) trained.push_back(trainings[i]);
+  }
+  const auto [m_sigma, c_sigma] = PooledSpread(trained);
+  c->prior_spread = {{"m_sigma_log", m_sigma}, {"c_sigma_mps", c_sigma}, {"individuals", trained.size()}};
   for (std::size_t i = 0; i < sets.size(); ++i) {
     const auto& [individual, trial] = sets[i];
     if (!failures[i].empty()) {
@@ -451,7 +486,9 @@ void AssignSpeedModels(unsigned threads, Comparison* c, RunRecord* record) {
       if (t.individual != individual) continue;
       t.model = model;
       t.smoother_prior = prior;
-      t.noise = noises[i];
+      t.noise = trainings[i].noise;
+      t.prior_m_sigma_log = m_sigma;
+      t.prior_c_sigma_mps = c_sigma;
       t.training_trial = trial;
       t.scored = t.trial != trial || c->by_individual[individual].size() == 1;
     }
@@ -775,6 +812,7 @@ CompareOutcome RunCompare(const std::string& study_path, const std::string& out_
   summary["speed_model_source"] = c.model_source;
   summary["training_trials"] = c.training;
   summary["speed_models"] = c.speed_models;
+  summary["smoother_prior_spread"] = c.prior_spread;
   std::size_t unscorable = 0;
   for (const Item& it : c.items) unscorable += it.methods.empty() || !it.methods[0].scored ? 1 : 0;
   summary["trial_rates_unscorable"] = unscorable;

@@ -197,6 +197,20 @@ SmootherTraining TrainSmoother(const std::vector<Epoch>& epochs, const std::vect
   }
   training.noise = MeasureNoiseScale(epochs, fixes, training.speed_model, bias_t, bias, options,
                                      kNoiseCalibrationSpans_s, context);
+  // The speed model's own variability: the same fit on each half of the trial.
+  const std::size_t half = fixes.size() / 2;
+  if (half >= kMinFixesPerHalf) {
+    const std::vector<LocalFix> first(fixes.begin(), fixes.begin() + static_cast<long>(half));
+    const std::vector<LocalFix> second(fixes.begin() + static_cast<long>(half), fixes.end());
+    try {
+      const SpeedModel a = SpeedModelOf(SolveOnDenseFixes(epochs, first, options, context + " (first half)"));
+      const SpeedModel b = SpeedModelOf(SolveOnDenseFixes(epochs, second, options, context + " (second half)"));
+      training.m_sigma_log = std::fabs(std::log(a.m_mps_per_g / b.m_mps_per_g)) / std::sqrt(2.0);
+      training.c_sigma_mps = std::fabs(a.c_mps - b.c_mps) / std::sqrt(2.0);
+    } catch (const InputError&) {
+      // A half the smoother cannot fit leaves the spread unmeasured (NaN): the defaults stand.
+    }
+  }
   return training;
 }
 

@@ -42,11 +42,19 @@ SpeedModel TrainSpeedModelByDisplacement(const std::vector<Epoch>& epochs, const
 struct SmootherTraining {
   SpeedModel speed_model;   ///< TrainSpeedModelByDisplacement's fit.
   NoiseScaleCurve noise;    ///< The DR noise level against span on the same data (MeasureNoiseScale).
+  /// How much the speed model itself varies within the individual: the same fit on each half of the trial,
+  /// |log m₁ − log m₂|/√2 and |c₁ − c₂|/√2 (the 1-σ of one half's fit about their mean, one degree of freedom).
+  /// NaN where a half is too short to fit (fewer than kMinFixesPerHalf fixes) or does not converge.
+  double m_sigma_log = kNaN;
+  double c_sigma_mps = kNaN;
 };
 
-/// TrainSpeedModelByDisplacement, and the DR noise level measured on the same dense fixes with that speed model
-/// and the heading bias the same solve found (graph/noise_calibration.h). Throws InputError as the former, or when
-/// the trial is too short to hold a minute-long span three times.
+/// Fewest dense fixes in each half of a training trial for the split-half spread of the speed model.
+inline constexpr std::size_t kMinFixesPerHalf = 300;
+
+/// TrainSpeedModelByDisplacement, the DR noise level measured on the same dense fixes with that speed model and the
+/// heading bias the same solve found (graph/noise_calibration.h), and the split-half spread of the speed model.
+/// Throws InputError as the former.
 SmootherTraining TrainSmoother(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
                                const SmootherOptions& options, const std::string& context);
 

@@ -17,3 +17,19 @@ foreach(method dcdr smoother)
 endforeach()
 reckon_expect_file(${TMP}/smoother/fixes.csv)
 reckon_expect_file(${TMP}/smoother/bias.csv)
+
+# The real fixture's verdict (issue 9: on the shipped real recordings the smoother at most 0.9 x DCDR): the same
+# speed model, the same kept fixes, scored at the same held-out fixes.
+file(READ ${TMP}/dcdr/run.json dcdr_record)
+file(READ ${TMP}/smoother/run.json smoother_record)
+string(JSON dcdr_rms GET "${dcdr_record}" results cross_validation rms_m)
+string(JSON smoother_rms GET "${smoother_record}" results cross_validation rms_m)
+execute_process(COMMAND ${CMAKE_COMMAND} -E echo "fur seal: smoother ${smoother_rms} m, DCDR ${dcdr_rms} m")
+# 0.9 x DCDR in whole metres (CMake's math is integer): 10 x smoother <= 9 x DCDR.
+string(REGEX REPLACE "\\..*" "" s_int "${smoother_rms}")
+string(REGEX REPLACE "\\..*" "" d_int "${dcdr_rms}")
+math(EXPR s10 "${s_int} * 10")
+math(EXPR d9 "${d_int} * 9")
+if(s10 GREATER d9)
+  message(FATAL_ERROR "fur seal cross-validation: smoother ${smoother_rms} m is above 0.9 x DCDR's ${dcdr_rms} m")
+endif()
