@@ -43,7 +43,7 @@ struct RunArgs {
 
 // The speed model a DR-based method uses: given, trained on another deployment, or fitted on this one's GPS.
 const SpeedModel* ChooseModel(const RunArgs& a, const PreparedDeployment& p, SpeedModel* storage,
-                              std::string* source, NoiseScaleCurve* noise) {
+                              std::string* source, SmootherTraining* training) {
   if (!a.speed_model.empty()) {
     std::istringstream in(a.speed_model);
     char comma = 0;
@@ -58,10 +58,8 @@ const SpeedModel* ChooseModel(const RunArgs& a, const PreparedDeployment& p, Spe
     if (a.method == "smoother" && a.smoother_prior == "displacement") {
       // The smoother's prior is fitted as the smoother uses it, to displacement (graph/smoother.h).
       // ... and the DR noise level measured on the same 1 Hz GPS (graph/noise_calibration.h).
-      const SmootherTraining training =
-          TrainSmoother(other.epochs, other.truth_1hz, SmootherOptions{}, other.id + " (--train-on)");
-      *storage = training.speed_model;
-      *noise = training.noise;
+      *training = TrainSmoother(other.epochs, other.truth_1hz, SmootherOptions{}, other.id + " (--train-on)");
+      *storage = training->speed_model;
       *source = "trained on " + a.train_on + " by the smoother on its 1 Hz GPS";
     } else {
       *storage = FitSpeedModel(other.epochs, other.id + " (--train-on)");
@@ -114,11 +112,18 @@ void RunOne(const RunArgs& a) {
   }
   SpeedModel storage;
   std::string model_source;
-  NoiseScaleCurve noise;
-  const SpeedModel* model = a.method == "gps" ? nullptr : ChooseModel(a, p, &storage, &model_source, &noise);
+  SmootherTraining training;
+  const SpeedModel* model = a.method == "gps" ? nullptr : ChooseModel(a, p, &storage, &model_source, &training);
+  const NoiseScaleCurve& noise = training.noise;
   // With a training trial, the DR noise level measured there at this deployment's median fix spacing stands in
   // where the deployment's own closures are too few to set it.
   SmootherOptions smoother_options;
+  // ... and the prior's widths on m and c from the training trial's split-half spread (one individual, one degree
+  // of freedom: floored as compare's pooled value is).
+  if (std::isfinite(training.m_sigma_log)) {
+    smoother_options.m_prior_sigma_log = std::max(kMinSpeedModelSpread, training.m_sigma_log);
+    smoother_options.c_prior_sigma_mps = std::max(kMinSpeedModelSpread, training.c_sigma_mps);
+  }
   double median_spacing_s = kNaN;
   if (fixes.size() >= 2) {
     std::vector<double> gaps;
@@ -203,6 +208,10 @@ void RunOne(const RunArgs& a) {
                            {"fallback_variance_factor", smoother_options.fallback_noise_scale},
                            {"median_fix_spacing_s", median_spacing_s},
                            {"training_trial_by_span", curve}};
+    results["prior_widths"] = {{"m_sigma_log", smoother_options.m_prior_sigma_log},
+                               {"c_sigma_mps", smoother_options.c_prior_sigma_mps},
+                               {"source", std::isfinite(training.m_sigma_log) ? "training trial's split-half spread"
+                                                                              : "defaults (smoother_options.h)"}};
   }
   if (!p.truth_1hz.empty() && fixes.size() >= 2 && a.fixes_per_hour > 0.0) {
     const TrackScore s = ScoreTrack(track, AsTrackPoints(p.truth_1hz), fixes.front().t_s, fixes.back().t_s);

@@ -371,8 +371,7 @@ nlohmann::json NoiseCurveJson(const NoiseScaleCurve& curve) {
 
 // The trained smoother's prior widths on log m and c: the root mean square of the individuals' split-half spreads
 // (one degree of freedom each, so pooled over the study rather than taken one by one), floored at
-// kMinPriorSpread; NaN (the options' defaults) where no training trial was long enough to split.
-constexpr double kMinPriorSpread = 0.01;
+// kMinSpeedModelSpread; NaN (the options' defaults) where no training trial was long enough to split.
 std::pair<double, double> PooledSpread(const std::vector<SmootherTraining>& trainings) {
   double sm = 0.0, sc = 0.0;
   std::size_t n = 0;
@@ -383,7 +382,7 @@ std::pair<double, double> PooledSpread(const std::vector<SmootherTraining>& trai
     ++n;
   }
   if (n == 0) return {kNaN, kNaN};
-  return {std::max(kMinPriorSpread, std::sqrt(sm / n)), std::max(kMinPriorSpread, std::sqrt(sc / n))};
+  return {std::max(kMinSpeedModelSpread, std::sqrt(sm / n)), std::max(kMinSpeedModelSpread, std::sqrt(sc / n))};
 }
 
 // The trained smoother's prior from a training deployment: the regression `model` itself, or the smoother's own fit

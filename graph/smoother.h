@@ -49,6 +49,10 @@ struct SmootherTraining {
   double c_sigma_mps = kNaN;
 };
 
+/// Floor on a prior width taken from split-half spreads (log m, and c in m/s): one degree of freedom can come out
+/// near zero by chance, and a zero width would pin the speed model.
+inline constexpr double kMinSpeedModelSpread = 0.01;
+
 /// Fewest dense fixes in each half of a training trial for the split-half spread of the speed model.
 inline constexpr std::size_t kMinFixesPerHalf = 300;
 

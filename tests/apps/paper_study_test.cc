@@ -112,15 +112,18 @@ void SmootherBesideDcdr(const PaperStudy& study) {
   std::printf("1 Hz GPS reference against the true path at 12 fixes/h: median D_p %.3f\n", reference_dp);
   EXPECT_GT(reference_dp, 1.02 / 0.98);
   // Issue 5, "What it must reach", on the default study (same fixes and epochs for both methods):
-  // at 12 fixes/h at most 0.7 x DCDR's median 2D-RMS against both references, and D_p within [0.98, 1.02] against
-  // the 1 Hz GPS (against the true path it is not: docs/results.md);
+  // at 12 fixes/h at most 0.7 x DCDR's median 2D-RMS against both references, and (issue 9: on simulated data D_p is
+  // judged against the true path, since the 1 Hz GPS is itself longer than the path) D_p within [0.97, 1.03]
+  // against the true path;
   for (const char* reference : {"methods", "methods_vs_true"}) {
     SCOPED_TRACE(reference);
     EXPECT_LE(study.Median(reference, "smoother", 12, "rms_m"),
               kSmootherRatioAt12 * study.Median(reference, "dcdr", 12, "rms_m"));
   }
-  EXPECT_GE(study.Median("methods", "smoother", 12, "dp"), 0.98);
-  EXPECT_LE(study.Median("methods", "smoother", 12, "dp"), 1.02);
+  std::printf("smoother D_p at 12 fixes/h: %.3f against the true path, %.3f against the 1 Hz GPS\n",
+              study.Median("methods_vs_true", "smoother", 12, "dp"), study.Median("methods", "smoother", 12, "dp"));
+  EXPECT_GE(study.Median("methods_vs_true", "smoother", 12, "dp"), 0.97);
+  EXPECT_LE(study.Median("methods_vs_true", "smoother", 12, "dp"), 1.03);
   // no worse than DCDR at every rate from 2 to 120 per hour against the 1 Hz GPS, and at every rate against the true
   // path (at 720 per hour DCDR nearly copies the 1 Hz GPS that is also the reference);
   for (double rate : {720.0, 360.0, 240.0, 120.0, 60.0, 12.0, 6.0, 4.0, 2.0}) {

@@ -730,3 +730,35 @@ TEST(Smoother, AnIsolatedOutlierAmongNeighboursThatAgreeIsStillRejected) {
 
 }  // namespace
 }  // namespace reckon
+
+namespace reckon {
+namespace {
+
+TEST(Smoother, TrainingMeasuresTheSpeedModelsSpreadAndTheNoiseLevel) {
+  // One speed model throughout (v = 6·VeDBA + 0.3): each half of the trial must find it again, so the split-half
+  // spread is the sampling error of a half-hour fit on dense fixes, a few per cent at most; the DR noise drawn from
+  // the model as configured (White) measures near 1 at every span (noise_calibration_test.cc checks the level).
+  constexpr double kMaxSpreadLog = 0.05, kMaxSpread_mps = 0.1;
+  SyntheticOptions so;
+  so.epochs = 1800;  // 1 hour
+  so.fix_interval_s = 2.0;
+  so.h_acc_m = 1.0;
+  so.m_mps_per_g = 6.0;
+  so.c_mps = 0.3;
+  so.seed = 5;
+  const SyntheticTrial trial = MakeTrial(so);
+  const SmootherTraining t = TrainSmoother(trial.epochs, trial.fixes, White(), "synthetic");
+  ASSERT_TRUE(std::isfinite(t.m_sigma_log) && std::isfinite(t.c_sigma_mps));
+  EXPECT_LT(t.m_sigma_log, kMaxSpreadLog);
+  EXPECT_LT(t.c_sigma_mps, kMaxSpread_mps);
+  EXPECT_FALSE(t.noise.empty());
+  // A training trial too short to split leaves the spread unmeasured (the defaults stand).
+  SyntheticOptions short_trial = so;
+  short_trial.epochs = 200;  // 400 s of fixes every 2 s: 100 per half
+  const SyntheticTrial s = MakeTrial(short_trial);
+  const SmootherTraining ts = TrainSmoother(s.epochs, s.fixes, White(), "short");
+  EXPECT_TRUE(std::isnan(ts.m_sigma_log));
+}
+
+}  // namespace
+}  // namespace reckon
