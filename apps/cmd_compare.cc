@@ -1,12 +1,13 @@
 // reckon compare: the paper's study (Table 1, the fix-rate sweep, figures) on any study, with the smoother beside
 // DCDR on identical inputs.
 #include <memory>
-#include <sstream>
 
 #include "apps/commands.h"
 #include "apps/common.h"
 #include "apps/compare.h"
+#include "apps/options.h"
 #include "core/error.h"
+#include "core/output_folder.h"
 
 namespace reckon::app {
 namespace {
@@ -25,16 +26,17 @@ void RunCompareCommand(CompareArgs& args) {
   CompareOptions& o = args.options;
   if (!args.rates.empty()) o.fixes_per_hour = args.rates;
   if (!args.speed_model.empty()) {
-    std::istringstream in(args.speed_model);
-    char comma = 0;
-    if (!(in >> o.speed_model.m_mps_per_g >> comma >> o.speed_model.c_mps) || comma != ',' || !in.eof()) {
-      throw InputError("--speed-model '" + args.speed_model + "': expected M,C (e.g. 6.2,0.3) in (m/s)/g and m/s");
-    }
+    o.speed_model = ParseSpeedModelOption(args.speed_model);
     o.fixed_speed_model = true;
   }
   o.smoother = !args.no_smoother;
   o.make_figures = !args.no_figures;
-  RunCompare(args.study, args.out, o);
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError("reckon compare: " + why);  // Before the output folder is touched.
+  OutputFolder out(args.out, {args.study, o.train_on}, std::cout);
+  RunCompare(args.study, out.path(), o);
+  out.Commit();
+  std::cout << "moved the outputs into " << args.out << " (replacing the previous run's as a whole)\n";
 }
 
 }  // namespace
@@ -49,11 +51,12 @@ void RegisterCompare(CLI::App& app) {
                   "study manifest (TOML), folder of deployments, or one deployment (TOML or phyphox folder)")
       ->required();
   cmd->add_option("--out", args->out, "output folder")->capture_default_str();
-  cmd->add_option("--fixes-per-hour", args->rates, "fix rates of the sweep (default 720,360,240,120,60,12,6,4,2)")
-      ->delimiter(',');
-  cmd->add_option("--table-fixes-per-hour", o.table_fixes_per_hour, "the rate Table 1 is drawn at")
+  AddNumberListOption(cmd, "--fixes-per-hour", &args->rates, kFixRateRange_per_h, "fixes/h",
+                      "fix rates of the sweep (default 720,360,240,120,60,12,6,4,2)");
+  AddNumberOption(cmd, "--table-fixes-per-hour", &o.table_fixes_per_hour, kFixRateRange_per_h, "fixes/h",
+                  "the rate Table 1 is drawn at")
       ->capture_default_str();
-  cmd->add_option("--seed", o.seed, "seed of the training-trial choice and outlier injection")->capture_default_str();
+  AddCountOption(cmd, "--seed", &o.seed, 0, UINT64_MAX, "seed of the training-trial choice and outlier injection");
   cmd->add_option("--speed-model", args->speed_model, "set the speed model v = M*VeDBA + C for every trial: M,C");
   cmd->add_option("--train-on", o.train_on, "train the speed model on this deployment's 1 Hz GPS for every trial");
   cmd->add_flag("--no-smoother", args->no_smoother, "run only the baselines (GPS alone, DR, DCDR)");
@@ -61,13 +64,17 @@ void RegisterCompare(CLI::App& app) {
                   "how the trained smoother's prior on m, c is fitted on the training trial: displacement (the "
                   "smoother on its 1 Hz GPS) or regression (the paper's fit, as DR and DCDR)")
       ->capture_default_str();
-  cmd->add_option("--outlier-fraction", o.outlier_fraction,
+  AddNumberOption(cmd, "--outlier-fraction", &o.outlier_fraction, kFractionRange, "",
                   "also score variants with this fraction of fixes displaced by outliers")
       ->capture_default_str();
-  cmd->add_option("--outlier-min-m", o.outlier_min_m, "smallest outlier displacement, m")->capture_default_str();
-  cmd->add_option("--outlier-max-m", o.outlier_max_m, "largest outlier displacement, m")->capture_default_str();
-  cmd->add_option("--threads", o.threads, "worker threads across trials (0 = all cores; results do not change)")
+  AddNumberOption(cmd, "--outlier-min-m", &o.outlier_min_m, kOutlierDisplacementRange_m, "m",
+                  "smallest outlier displacement, m")
       ->capture_default_str();
+  AddNumberOption(cmd, "--outlier-max-m", &o.outlier_max_m, kOutlierDisplacementRange_m, "m",
+                  "largest outlier displacement, m")
+      ->capture_default_str();
+  AddCountOption(cmd, "--threads", &o.threads, 0, 1024,
+                 "worker threads across trials (0 = all cores; results do not change)");
   cmd->add_option("--tracks", o.tracks, "which tracks to write: none, table (at the Table 1 rate) or all")
       ->capture_default_str();
   cmd->add_flag("--no-figures", args->no_figures, "skip the gnuplot figures");

@@ -7,9 +7,11 @@
 
 #include "apps/commands.h"
 #include "apps/common.h"
+#include "apps/options.h"
 #include "core/deployment.h"
 #include "core/error.h"
 #include "core/output.h"
+#include "core/output_folder.h"
 #include "core/pipeline.h"
 #include "core/run_record.h"
 #include "core/speed_model.h"
@@ -24,9 +26,9 @@ struct EpochsArgs {
   ReadOverrides overrides;
 };
 
-void WriteEpochsCsv(const std::string& path, const std::vector<Epoch>& epochs) {
-  AtomicFile file(path);
-  CsvWriter csv(&file);
+// Writes the epochs under the file's temporary name; the caller commits.
+void WriteEpochsCsv(const std::vector<Epoch>& epochs, AtomicFile* file) {
+  CsvWriter csv(file);
   csv.Header({"time", "t_s", "dt_s", "vedba_g", "heading_deg", "stationary", "gps_speed_mps"});
   for (const Epoch& e : epochs) {
     csv.Text(FormatIso8601(e.t_s))
@@ -39,10 +41,15 @@ void WriteEpochsCsv(const std::string& path, const std::vector<Epoch>& epochs) {
     csv.EndRow();
   }
   csv.Flush();
-  file.Commit();
 }
 
 void RunEpochs(const EpochsArgs& args) {
+  // The run owns FILE and FILE.run.json until it ends: a second run into the same file stops here.
+  const OutputLock lock(args.out);
+  for (const std::string& action : CleanUpKilledRuns(args.out)) std::cout << "note: " << action << "\n";
+  const std::string record_path = args.out + ".run.json";
+  CheckOutputFilePath(args.out);
+  CheckOutputFilePath(record_path);
   RunRecord record = StartRunRecord("epochs");
   const PreparedDeployment prepared = ReadAndPrepare(args.deployment, args.overrides);
   PrintPrepareSummary(std::cout, prepared);
@@ -63,8 +70,6 @@ void RunEpochs(const EpochsArgs& args) {
   } else {
     std::cout << "  speed model        not fitted: fewer than 3 epochs have GPS speed\n";
   }
-  WriteEpochsCsv(args.out, prepared.epochs);
-  std::cout << "wrote " << prepared.epochs.size() << " epochs to " << args.out << "\n";
 
   record.options = {{"deployment", args.deployment},
                     {"epoch_s", prepared.settings.epoch_s},
@@ -77,7 +82,16 @@ void RunEpochs(const EpochsArgs& args) {
   record.inputs = FilesUnder(fs::is_directory(args.deployment) ? args.deployment
                                                                 : fs::path(args.deployment).parent_path().string());
   record.results = results;
-  WriteRunRecord(record, args.out + ".run.json");
+  // Both files are written in full before either is renamed into place, so that a failure (a full disk) leaves
+  // the previous pair, not a new table beside an old record.
+  const std::string record_text = RunRecordText(record);  // Hashes the inputs before the temporaries exist.
+  AtomicFile csv_file(args.out);
+  WriteEpochsCsv(prepared.epochs, &csv_file);
+  AtomicFile record_file(record_path);
+  record_file.Write(record_text);
+  csv_file.Commit();
+  record_file.Commit();
+  std::cout << "wrote " << prepared.epochs.size() << " epochs to " << args.out << "\n";
 }
 
 }  // namespace

@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "apps/commands.h"
 #include "apps/common.h"
+#include "apps/options.h"
 #include "baselines/dcdr.h"
 #include "baselines/dead_reckoning.h"
 #include "baselines/gps_alone.h"
@@ -18,6 +18,7 @@
 #include "core/evaluator.h"
 #include "core/gps_prep.h"
 #include "core/output.h"
+#include "core/output_folder.h"
 #include "core/pipeline.h"
 #include "core/run_record.h"
 #include "core/progress.h"
@@ -45,11 +46,7 @@ struct RunArgs {
 const SpeedModel* ChooseModel(const RunArgs& a, const PreparedDeployment& p, SpeedModel* storage,
                               std::string* source) {
   if (!a.speed_model.empty()) {
-    std::istringstream in(a.speed_model);
-    char comma = 0;
-    if (!(in >> storage->m_mps_per_g >> comma >> storage->c_mps) || comma != ',' || !in.eof()) {
-      throw InputError("--speed-model '" + a.speed_model + "': expected M,C (e.g. 6.2,0.3) in (m/s)/g and m/s");
-    }
+    *storage = ParseSpeedModelOption(a.speed_model);
     *source = "--speed-model";
     return storage;
   }
@@ -96,6 +93,9 @@ void RunOne(const RunArgs& a) {
   if (a.smoother_prior != "displacement" && a.smoother_prior != "regression") {
     throw InputError("--smoother-prior '" + a.smoother_prior + "': choose displacement or regression");
   }
+  if (!a.speed_model.empty()) ParseSpeedModelOption(a.speed_model);  // Refused before any work.
+  OutputFolder out(a.out, {a.deployment, a.train_on}, std::cout);
+  const fs::path dir(out.path());  // Written here, put in place of --out by Commit().
   RunRecord record = StartRunRecord("run");
   const PreparedDeployment p = ReadAndPrepare(a.deployment, a.overrides);
   PrintPrepareSummary(std::cout, p);
@@ -113,7 +113,6 @@ void RunOne(const RunArgs& a) {
   std::string model_source;
   const SpeedModel* model = a.method == "gps" ? nullptr : ChooseModel(a, p, &storage, &model_source);
 
-  fs::create_directories(a.out);
   SmootherResult smoothed;
   Track track;
   {
@@ -133,7 +132,7 @@ void RunOne(const RunArgs& a) {
 
   // The track in local and geodetic coordinates.
   {
-    AtomicFile file((fs::path(a.out) / "track.csv").string());
+    AtomicFile file((dir / "track.csv").string());
     CsvWriter csv(&file);
     csv.Header({"time", "t_s", "lat_deg", "lon_deg", "east_m", "north_m", "sigma_m"});
     for (const TrackPoint& q : track.points) {
@@ -147,7 +146,7 @@ void RunOne(const RunArgs& a) {
     file.Commit();
   }
   if (a.method == "smoother") {
-    AtomicFile file((fs::path(a.out) / "fixes.csv").string());
+    AtomicFile file((dir / "fixes.csv").string());
     CsvWriter csv(&file);
     csv.Header({"t_s", "residual_east_m", "residual_north_m", "sigma_m", "normalized", "weight", "outlier", "used"});
     for (const FixResidual& f : smoothed.fixes) {
@@ -157,7 +156,7 @@ void RunOne(const RunArgs& a) {
     }
     csv.Flush();
     file.Commit();
-    AtomicFile bias_file((fs::path(a.out) / "bias.csv").string());
+    AtomicFile bias_file((dir / "bias.csv").string());
     CsvWriter bias(&bias_file);
     bias.Header({"t_s", "bias_deg", "sigma_deg"});
     for (const BiasSample& b : smoothed.bias) {
@@ -186,8 +185,6 @@ void RunOne(const RunArgs& a) {
     results["cross_validation"] = {{"k", cv.k},           {"held_out", cv.n_held_out}, {"rms_m", cv.rms_m},
                                    {"median_m", cv.median_m}, {"max_m", cv.max_m}};
   }
-  std::cout << "wrote " << a.out << "/{track.csv" << (a.method == "smoother" ? ",fixes.csv,bias.csv" : "")
-            << ",run.json}\n";
   record.options = {{"deployment", a.deployment},       {"method", a.method},
                     {"fixes_per_hour", a.fixes_per_hour}, {"speed_model_source", model_source},
                     {"speed_model", a.speed_model},       {"train_on", a.train_on},
@@ -199,7 +196,10 @@ void RunOne(const RunArgs& a) {
     }
   }
   record.results = results;
-  WriteRunRecord(record, (fs::path(a.out) / "run.json").string());
+  WriteRunRecord(record, (dir / "run.json").string());
+  out.Commit();
+  std::cout << "wrote " << a.out << "/{track.csv" << (a.method == "smoother" ? ",fixes.csv,bias.csv" : "")
+            << ",run.json}\n";
 }
 
 }  // namespace
@@ -217,10 +217,10 @@ void RegisterRun(CLI::App& app) {
                   "with --train-on, how the smoother's prior on m, c is fitted: displacement (the smoother on the "
                   "training deployment's 1 Hz GPS) or regression (the paper's fit, as DR and DCDR)")
       ->capture_default_str();
-  cmd->add_option("--fixes-per-hour", args->fixes_per_hour,
+  AddNumberOption(cmd, "--fixes-per-hour", &args->fixes_per_hour, kFixRateRange_per_h, "fixes/h",
                   "correct with a regular schedule drawn from dense GPS at this rate (default: every kept fix)");
-  cmd->add_option("--cross-validate", args->cross_validate,
-                  "hold out every K-th fix, correct with the rest and score at the held-out fixes");
+  AddCountOption(cmd, "--cross-validate", &args->cross_validate, 2, 1000000,
+                 "hold out every K-th fix, correct with the rest and score at the held-out fixes (default: off)");
   AddReadOverrideOptions(cmd, &args->overrides);
   cmd->callback([args]() { RunOne(*args); });
 }

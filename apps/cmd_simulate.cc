@@ -1,12 +1,15 @@
 // reckon simulate: simulated collar deployments with ground truth (one trial, a study with its manifest, or long
 // deployments of epoch summaries), deterministic from a seed. The model is described in docs/simulator.md.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 
 #include "apps/commands.h"
 #include "apps/common.h"
+#include "apps/options.h"
 #include "core/error.h"
+#include "core/output_folder.h"
 #include "core/progress.h"
 #include "core/run_record.h"
 #include "sim/simulate.h"
@@ -14,10 +17,13 @@
 namespace reckon::app {
 namespace {
 
+// A trial of a minute to a day (SimulationOptions::IsValid holds the same bounds).
+constexpr ValueRange kTrialMinutesRange{1.0, 24 * 60.0};
+
 struct SimulateArgs {
   std::string out;
   bool study = false;
-  double minutes = 0.0;
+  double minutes = kNaN;  // Not given: trial lengths drawn in [min_trial_min, max_trial_min].
   sim::SimulationOptions options;
   bool no_multipath = false, no_outages = false;
   long long start_unix_s = static_cast<long long>(sim::SimulationOptions().start_unix_s);
@@ -50,13 +56,14 @@ nlohmann::json OptionsJson(const sim::SimulationOptions& o, bool study) {
 
 void RunSimulate(SimulateArgs args) {
   sim::SimulationOptions& o = args.options;
-  if (args.minutes > 0.0) o.min_trial_min = o.max_trial_min = args.minutes;
+  if (!std::isnan(args.minutes)) o.min_trial_min = o.max_trial_min = args.minutes;
   if (args.no_multipath) o.multipath = false;
   if (args.no_outages) o.outages = false;
   o.start_unix_s = static_cast<double>(args.start_unix_s);
   std::string error;
   if (!o.IsValid(&error)) throw InputError("simulate: " + error);
 
+  OutputFolder out(args.out, {}, std::cout);
   RunRecord record = StartRunRecord("simulate", o.seed);
   record.options = OptionsJson(o, args.study);
   std::printf("reckon simulate: seed %llu\n", static_cast<unsigned long long>(o.seed));
@@ -64,11 +71,17 @@ void RunSimulate(SimulateArgs args) {
   sim::Summary summary;
   if (args.study) {
     Progress progress("simulate", sim::PlanStudy(o).size());
-    summary = sim::SimulateStudy(o, args.out, [&](const sim::DeploymentSummary& d) { progress.Advance(d.id); });
+    summary = sim::SimulateStudy(o, out.path(), [&](const sim::DeploymentSummary& d) { progress.Advance(d.id); });
     progress.Finish();
   } else {
-    summary = sim::SimulateOne(o, args.out);
+    summary = sim::SimulateOne(o, out.path());
   }
+  // The summary names files by where they were written; report them where they will be.
+  const auto final_name = [&](std::string* path) {
+    if (path->rfind(out.path(), 0) == 0) *path = args.out + path->substr(out.path().size());
+  };
+  final_name(&summary.manifest_path);
+  for (sim::DeploymentSummary& d : summary.deployments) final_name(&d.toml_path);
   std::cout << summary.BriefReport();
   nlohmann::json deployments = nlohmann::json::array();
   for (const sim::DeploymentSummary& d : summary.deployments) {
@@ -81,7 +94,8 @@ void RunSimulate(SimulateArgs args) {
                            {"epoch_rows", d.epoch_rows}});
   }
   record.results = {{"deployments", deployments}, {"manifest", summary.manifest_path}};
-  WriteRunRecord(record, args.out + "/run.json");
+  WriteRunRecord(record, out.path() + "/run.json");
+  out.Commit();
   std::cout << "wrote " << args.out << "/run.json\n";
 }
 
@@ -100,35 +114,51 @@ void RegisterSimulate(CLI::App& app) {
       "  reckon simulate --out study --seed 1 --study            9 dogs x 3-8 trials, study.toml manifest\n"
       "  reckon simulate --out year --long-days 365 --fixes-per-hour 12   on-collar 2 s epochs + fixes");
   cmd->add_option("--out", args->out, "Output folder (created if missing)")->required();
-  cmd->add_option("--seed", o.seed, "Seed of every random choice")->capture_default_str();
+  // Ranges of the physical settings are SimulationOptions::IsValid's; here every number is checked to be one.
+  AddCountOption(cmd, "--seed", &o.seed, 0, UINT64_MAX, "Seed of every random choice");
   cmd->add_flag("--study", args->study, "Write a study (individuals x trials) and its manifest study.toml");
-  cmd->add_option("--individuals", o.individuals, "Individuals in a study")->capture_default_str();
-  cmd->add_option("--min-trials", o.min_trials, "Fewest trials per individual")->capture_default_str();
-  cmd->add_option("--max-trials", o.max_trials, "Most trials per individual")->capture_default_str();
-  cmd->add_option("--minutes", args->minutes, "Every trial this long, minutes (else uniform in min..max)");
-  cmd->add_option("--min-minutes", o.min_trial_min, "Shortest trial, minutes")->capture_default_str();
-  cmd->add_option("--max-minutes", o.max_trial_min, "Longest trial, minutes")->capture_default_str();
-  cmd->add_option("--long-days", o.long_days,
+  AddCountOption(cmd, "--individuals", &o.individuals, 1, 99, "Individuals in a study");
+  AddCountOption(cmd, "--min-trials", &o.min_trials, 1, 99, "Fewest trials per individual");
+  AddCountOption(cmd, "--max-trials", &o.max_trials, 1, 99, "Most trials per individual");
+  AddNumberOption(cmd, "--minutes", &args->minutes, kTrialMinutesRange, "min",
+                  "Every trial this long, minutes (else uniform in min..max)");
+  AddNumberOption(cmd, "--min-minutes", &o.min_trial_min, kTrialMinutesRange, "min", "Shortest trial, minutes")
+      ->capture_default_str();
+  AddNumberOption(cmd, "--max-minutes", &o.max_trial_min, kTrialMinutesRange, "min", "Longest trial, minutes")
+      ->capture_default_str();
+  AddNumberOption(cmd, "--long-days", &o.long_days, kAnyFinite, "days",
                   "Long deployments of this many days: epochs.csv (2 s summaries) + gps.csv, no raw streams");
-  cmd->add_option("--fixes-per-hour", o.fixes_per_hour, "Fix schedule of long deployments")->capture_default_str();
-  cmd->add_option("--walks-per-day", o.walks_per_day, "Walks per day in long deployments")->capture_default_str();
-  cmd->add_option("--collar-turn-deg", o.collar_turn_deg,
+  AddNumberOption(cmd, "--fixes-per-hour", &o.fixes_per_hour, kFixRateRange_per_h, "fixes/h",
+                  "Fix schedule of long deployments")
+      ->capture_default_str();
+  AddCountOption(cmd, "--walks-per-day", &o.walks_per_day, 0, 6, "Walks per day in long deployments");
+  AddNumberOption(cmd, "--collar-turn-deg", &o.collar_turn_deg, kAnyFinite, "degrees",
                   "Sudden rotation of the collar round the neck halfway through each trial, degrees")
       ->capture_default_str();
-  cmd->add_option("--outlier-fraction", o.outlier_fraction,
-                  "Share of GPS fixes replaced by gross outliers (robustness tests)")->capture_default_str();
-  cmd->add_option("--outlier-min-m", o.outlier_min_m, "Smallest outlier displacement, m")->capture_default_str();
-  cmd->add_option("--outlier-max-m", o.outlier_max_m, "Largest outlier displacement, m")->capture_default_str();
+  AddNumberOption(cmd, "--outlier-fraction", &o.outlier_fraction, kFractionRange, "",
+                  "Share of GPS fixes replaced by gross outliers (robustness tests)")
+      ->capture_default_str();
+  AddNumberOption(cmd, "--outlier-min-m", &o.outlier_min_m, kOutlierDisplacementRange_m, "m",
+                  "Smallest outlier displacement, m")
+      ->capture_default_str();
+  AddNumberOption(cmd, "--outlier-max-m", &o.outlier_max_m, kOutlierDisplacementRange_m, "m",
+                  "Largest outlier displacement, m")
+      ->capture_default_str();
   cmd->add_flag("--no-multipath", args->no_multipath, "No multipath episodes in the GPS");
   cmd->add_flag("--no-outages", args->no_outages, "No GPS outages");
-  cmd->add_option("--lat", o.origin_lat_deg, "Site latitude, degrees")->capture_default_str();
-  cmd->add_option("--lon", o.origin_lon_deg, "Site longitude, degrees")->capture_default_str();
-  cmd->add_option("--declination-deg", o.declination_deg, "Magnetic declination, degrees east")
+  AddNumberOption(cmd, "--lat", &o.origin_lat_deg, kAnyFinite, "degrees", "Site latitude, degrees")
       ->capture_default_str();
-  cmd->add_option("--inclination-deg", o.inclination_deg, "Magnetic inclination, degrees")->capture_default_str();
-  cmd->add_option("--field-ut", o.field_ut, "Field strength, microtesla")->capture_default_str();
-  cmd->add_option("--start", args->start_unix_s, "Start of the first trial, Unix seconds (whole)")
+  AddNumberOption(cmd, "--lon", &o.origin_lon_deg, kAnyFinite, "degrees", "Site longitude, degrees")
       ->capture_default_str();
+  AddNumberOption(cmd, "--declination-deg", &o.declination_deg, kAnyFinite, "degrees",
+                  "Magnetic declination, degrees east")
+      ->capture_default_str();
+  AddNumberOption(cmd, "--inclination-deg", &o.inclination_deg, kAnyFinite, "degrees", "Magnetic inclination, degrees")
+      ->capture_default_str();
+  AddNumberOption(cmd, "--field-ut", &o.field_ut, kAnyFinite, "uT", "Field strength, microtesla")
+      ->capture_default_str();
+  AddCountOption(cmd, "--start", &args->start_unix_s, 0, static_cast<std::uint64_t>(kMaxTime_s),
+                 "Start of the first trial, Unix seconds (whole)");
   cmd->callback([args]() { RunSimulate(*args); });
 }
 

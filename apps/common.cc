@@ -20,21 +20,6 @@ RunRecord StartRunRecord(const std::string& command, std::uint64_t seed) {
   return record;
 }
 
-void AddReadOverrideOptions(CLI::App* command, ReadOverrides* o) {
-  command->add_option("--accel-axes", o->accel_axes,
-                      "collar x,y,z = these accelerometer axes, e.g. +y,+x,-z for a phone held flat, top forward");
-  command->add_option("--mag-axes", o->mag_axes, "collar x,y,z = these magnetometer axes (default: as --accel-axes)");
-  command->add_option("--accel-units", o->accel_units, "accelerometer units: g or m/s2");
-  command->add_option("--mag-calibration", o->mag_calibration,
-                      "where the magnetometer calibration comes from: recording, deployment or none");
-  command->add_option("--epoch-s", o->epoch_s, "epoch length, seconds (default 2)");
-  command->add_option("--max-h-acc-m", o->max_h_acc_m,
-                      "drop fixes whose horizontal accuracy estimate exceeds this, metres (default 10)");
-  command->add_option("--gap-s", o->gap_s, "a sensor gap longer than this is counted and no epoch spans it (default 5)");
-  command->add_option("--stationary-vedba-g", o->stationary_vedba_g,
-                      "epochs with VeDBA below this are flagged stationary, g (default 0.02)");
-}
-
 namespace {
 std::string Num(double v, int decimals) {
   if (!std::isfinite(v)) return "n/a";

@@ -16,10 +16,6 @@
 
 namespace reckon::app {
 
-/// Adds --accel-axes, --mag-axes, --accel-units, --mag-calibration, --epoch-s, --max-h-acc-m: the description keys
-/// as options, used when a phyphox folder is given in place of a TOML file (they override a TOML's values too).
-void AddReadOverrideOptions(CLI::App* command, ReadOverrides* overrides);
-
 /// Prints what Prepare() found: duration, rates, fixes kept and dropped, calibration, epochs, read handling.
 void PrintPrepareSummary(std::ostream& out, const PreparedDeployment& p);
 

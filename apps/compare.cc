@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "apps/common.h"
+#include "apps/options.h"
 #include "baselines/dcdr.h"
 #include "baselines/dead_reckoning.h"
 #include "baselines/gps_alone.h"
@@ -37,15 +38,22 @@ bool CompareOptions::IsValid(std::string* error) const {
   };
   if (fixes_per_hour.empty()) return fail("--fixes-per-hour needs at least one rate");
   for (double r : fixes_per_hour) {
-    if (!(r > 0.0) || r > 3600.0) return fail("fix rates must be in (0, 3600] per hour");
+    if (!kFixRateRange_per_h.Contains(r)) return fail("fix rates must be in " + kFixRateRange_per_h.Text() + " per hour");
   }
   if (std::find(fixes_per_hour.begin(), fixes_per_hour.end(), table_fixes_per_hour) == fixes_per_hour.end()) {
     return fail("--table-fixes-per-hour must be one of --fixes-per-hour");
   }
   if (fixed_speed_model && !train_on.empty()) return fail("give --speed-model or --train-on, not both");
-  if (fixed_speed_model && !(speed_model.m_mps_per_g > 0.0)) return fail("--speed-model M,C needs M > 0");
-  if (!(outlier_fraction >= 0.0 && outlier_fraction <= 1.0)) return fail("--outlier-fraction must be in [0, 1]");
-  if (!(outlier_min_m >= 0.0 && outlier_min_m <= outlier_max_m)) return fail("need 0 <= outlier min <= max");
+  if (fixed_speed_model && !(kSpeedSlopeRange_mps_per_g.Contains(speed_model.m_mps_per_g) &&
+                             kSpeedInterceptRange_mps.Contains(speed_model.c_mps))) {
+    return fail("--speed-model M,C needs M in " + kSpeedSlopeRange_mps_per_g.Text() + " and C in " +
+                kSpeedInterceptRange_mps.Text());
+  }
+  if (!kFractionRange.Contains(outlier_fraction)) return fail("--outlier-fraction must be in [0, 1]");
+  if (!(kOutlierDisplacementRange_m.Contains(outlier_min_m) && kOutlierDisplacementRange_m.Contains(outlier_max_m) &&
+        outlier_min_m <= outlier_max_m)) {
+    return fail("need 0 <= --outlier-min-m <= --outlier-max-m <= 100000 m");
+  }
   if (tracks != "none" && tracks != "table" && tracks != "all") return fail("--tracks must be none, table or all");
   if (smoother_prior != "displacement" && smoother_prior != "regression") {
     return fail("--smoother-prior must be displacement or regression");

@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; every usage error (an unknown option, a bad value) is bad input: status 2.
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const reckon::InputError& e) {
     std::cerr << "reckon: " << e.what() << "\n";
     return 2;

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/types.h"
 
 namespace reckon {
@@ -34,13 +35,6 @@ bool EqualsIgnoreCase(std::string_view a, std::string_view b) {
     if (ca != cb) return false;
   }
   return true;
-}
-
-// Shortens a field for an error message so that a corrupt binary line does not flood the terminal.
-std::string Shown(std::string_view field) {
-  constexpr std::size_t kMaxShown = 40;
-  if (field.size() <= kMaxShown) return std::string(field);
-  return std::string(field.substr(0, kMaxShown)) + "...";
 }
 
 }  // namespace
@@ -95,15 +89,11 @@ void AdviseHugePages(const void* p, std::size_t bytes) {
 }
 
 CsvReader::CsvReader(std::string path) : path_(std::move(path)) {
-  const int fd = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    throw InputError(At(path_, 0, "cannot open the file: " + std::string(std::strerror(errno)) +
-                                      "; check the path (relative paths in a description are relative to it)"));
-  }
+  const int fd = OpenInputFile(path_);  // Refuses a FIFO or device before a read could block.
   struct stat info;
-  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
+  if (::fstat(fd, &info) != 0) {
     ::close(fd);
-    throw InputError(At(path_, 0, "not a regular file; give the path of a CSV file"));
+    throw InputError(At(path_, 0, "cannot read the file's size: " + std::string(std::strerror(errno))));
   }
   const std::size_t size = static_cast<std::size_t>(info.st_size);
   buffer_.reset(new char[size + 1]);
@@ -120,7 +110,9 @@ CsvReader::CsvReader(std::string path) : path_(std::move(path)) {
   }
   ::close(fd);
   data_ = std::string_view(buffer_.get(), size);
-  if (data_.empty()) throw InputError(At(path_, 0, "the file is empty; expected a header line and data rows"));
+  // Excel's "CSV UTF-8" starts with a byte order mark, which would otherwise become part of the first column name.
+  if (data_.substr(0, 3) == "\xEF\xBB\xBF") pos_ = 3;
+  if (data_.size() == pos_) throw InputError(At(path_, 0, "the file is empty; expected a header line and data rows"));
 
   // The header is the first line that is not blank or a comment.
   if (!NextRow()) {
@@ -217,7 +209,7 @@ double CsvReader::Number(std::size_t column) const {
   double v;
   if (ParseCsvNumber(f, &v)) return v;
   const std::string name = column < header_.size() ? header_[column] : std::to_string(column + 1);
-  throw InputError(Where("column '" + name + "': cannot read '" + Shown(f) +
+  throw InputError(Where("column '" + name + "': cannot read '" + ShownText(f) +
                          "' as a number; write a decimal number, or leave the field empty (or NaN) for missing"));
 }
 
@@ -237,10 +229,21 @@ int CsvReader::FindAnyColumn(const std::vector<std::string>& candidates) const {
 }
 
 std::string CsvReader::ColumnList() const {
+  // A file that is not CSV at all (a binary, another program's file) has one huge or unprintable "column"; a
+  // message quotes a short, sanitised form of the first few only.
+  constexpr std::size_t kMaxColumnsShown = 12;
+  // A first line without a comma is no CSV header (a system file, another program's format): quoting it would
+  // only print someone else's data.
+  if (header_.size() < 2) return "none: the first line has no comma, so this is not a CSV file; is it the right file?";
+  std::size_t shown = 0;
   std::string s;
   for (const std::string& h : header_) {
     if (!s.empty()) s += ", ";
-    s += "'" + h + "'";
+    if (++shown > kMaxColumnsShown) {
+      s += ", ... (" + std::to_string(header_.size()) + " columns)";
+      break;
+    }
+    s += "'" + ShownText(h) + "'";
   }
   return s;
 }

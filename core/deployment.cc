@@ -9,11 +9,12 @@
 #include <utility>
 #include <vector>
 
-#include <toml++/toml.h>
 
 #include "core/axes.h"
 #include "core/error.h"
+#include "core/ranges.h"
 #include "core/readers.h"
+#include "core/toml_file.h"
 
 namespace reckon {
 namespace {
@@ -24,123 +25,6 @@ std::string Fmt(double v) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%g", v);
   return buffer;
-}
-
-std::string Joined(const std::vector<std::string>& items) {
-  std::string s;
-  for (const std::string& i : items) s += (s.empty() ? "" : ", ") + i;
-  return s;
-}
-
-const char* TypeName(const toml::node& node) {
-  if (node.is_string()) return "a string";
-  if (node.is_integer()) return "an integer";
-  if (node.is_floating_point()) return "a number";
-  if (node.is_boolean()) return "a boolean";
-  if (node.is_array()) return "an array";
-  if (node.is_table()) return "a table";
-  return "a date or time";
-}
-
-// One TOML table of the description with its name ("" for the top level) for messages.
-class Section {
- public:
-  Section(const toml::table* table, std::string name, const std::string* file)
-      : table_(table), name_(std::move(name)), file_(file) {}
-
-  bool present() const { return table_ != nullptr; }
-
-  // Unknown keys are typos until proven otherwise: stop and list the valid ones.
-  void CheckKeys(const std::vector<std::string>& valid, const std::string& context) const {
-    if (table_ == nullptr) return;
-    for (auto&& [key, node] : *table_) {
-      bool known = false;
-      for (const std::string& v : valid) known = known || key.str() == v;
-      if (!known) {
-        throw InputError(At(*file_, key.source().begin.line,
-                            "unknown key '" + std::string(key.str()) + "'" + Where() + context +
-                                "; valid keys: " + Joined(valid)));
-      }
-    }
-  }
-
-  const toml::node* Get(const char* key) const { return table_ == nullptr ? nullptr : table_->get(key); }
-
-  std::optional<std::string> String(const char* key) const {
-    const toml::node* n = Get(key);
-    if (n == nullptr) return std::nullopt;
-    if (!n->is_string()) TypeError(*n, key, "a string");
-    return *n->value<std::string>();
-  }
-
-  std::optional<double> Number(const char* key) const {
-    const toml::node* n = Get(key);
-    if (n == nullptr) return std::nullopt;
-    if (!n->is_number()) TypeError(*n, key, "a number");
-    return *n->value<double>();
-  }
-
-  std::optional<std::vector<std::string>> StringList(const char* key) const {
-    const toml::node* n = Get(key);
-    if (n == nullptr) return std::nullopt;
-    if (n->is_string()) return std::vector<std::string>{*n->value<std::string>()};
-    if (!n->is_array()) TypeError(*n, key, "an array of strings");
-    std::vector<std::string> out;
-    for (const toml::node& item : *n->as_array()) {
-      if (!item.is_string()) TypeError(item, key, "an array of strings");
-      out.push_back(*item.value<std::string>());
-    }
-    return out;
-  }
-
-  // Axes as ["+y","+x","-z"] or "+y,+x,-z", returned as the comma-joined spec.
-  std::optional<std::string> Axes(const char* key) const {
-    std::optional<std::vector<std::string>> list = StringList(key);
-    if (!list) return std::nullopt;
-    std::string spec;
-    for (std::size_t i = 0; i < list->size(); ++i) spec += (i > 0 ? "," : "") + (*list)[i];
-    return spec;
-  }
-
-  std::vector<std::size_t> Lines(const char* key) const {
-    const toml::node* n = Get(key);
-    if (n == nullptr) return {};
-    if (!n->is_array()) TypeError(*n, key, "an array of line numbers");
-    std::vector<std::size_t> out;
-    for (const toml::node& item : *n->as_array()) {
-      if (!item.is_integer() || *item.value<std::int64_t>() < 1) TypeError(item, key, "an array of line numbers");
-      out.push_back(static_cast<std::size_t>(*item.value<std::int64_t>()));
-    }
-    return out;
-  }
-
-  std::size_t Line(const char* key) const {
-    const toml::node* n = Get(key);
-    return n == nullptr ? 0 : n->source().begin.line;
-  }
-  std::string Where() const { return name_.empty() ? "" : " in [" + name_ + "]"; }
-  std::string Key(const char* key) const { return name_.empty() ? key : "[" + name_ + "] " + key; }
-  const std::string& file() const { return *file_; }
-
- private:
-  [[noreturn]] void TypeError(const toml::node& node, const char* key, const char* wanted) const {
-    throw InputError(At(*file_, node.source().begin.line,
-                        Key(key) + " must be " + wanted + ", not " + TypeName(node)));
-  }
-
-  const toml::table* table_;
-  std::string name_;
-  const std::string* file_;
-};
-
-Section SubSection(const toml::table& root, const char* name, const std::string* file) {
-  const toml::node* n = root.get(name);
-  if (n == nullptr) return Section(nullptr, name, file);
-  if (!n->is_table()) {
-    throw InputError(At(*file, n->source().begin.line,
-                        std::string(name) + " must be a table ([" + name + "]), not " + TypeName(*n)));
-  }
-  return Section(n->as_table(), name, file);
 }
 
 std::string Resolve(const fs::path& base, const std::string& relative) {
@@ -248,20 +132,15 @@ const std::vector<std::string> kTopKeys = {"id",     "individual", "trial", "for
 }  // namespace
 
 bool IsValidSettings(const DeploymentSettings& s, std::string* error) {
-  if (!(s.epoch_s > 0.0) || !std::isfinite(s.epoch_s)) {
-    *error = "epoch_s must be > 0 s (the paper uses 2 s), not " + Fmt(s.epoch_s);
+  const auto check = [error](const char* key, double v, const ValueRange& range, const char* unit) {
+    if (range.Contains(v)) return true;
+    *error = std::string(key) + ": " + OutOfRangeText(v, range, unit);
     return false;
-  }
-  if (!(s.max_h_acc_m > 0.0)) {
-    *error = "max_h_acc_m must be > 0 m (the paper uses 10 m), not " + Fmt(s.max_h_acc_m);
-    return false;
-  }
-  if (!(s.stationary_vedba_g >= 0.0) || !std::isfinite(s.stationary_vedba_g)) {
-    *error = "stationary_vedba_g must be >= 0 g, not " + Fmt(s.stationary_vedba_g);
-    return false;
-  }
-  if (!(s.gap_s > 0.0)) {
-    *error = "gap_s must be > 0 s, not " + Fmt(s.gap_s);
+  };
+  if (!check("epoch_s", s.epoch_s, kEpochRange_s, "s") ||
+      !check("max_h_acc_m", s.max_h_acc_m, kMaxHorizontalAccuracyRange_m, "m") ||
+      !check("stationary_vedba_g", s.stationary_vedba_g, kStationaryVedbaRange_g, "g") ||
+      !check("gap_s", s.gap_s, kGapRange_s, "s")) {
     return false;
   }
   if (s.gap_s < s.epoch_s) {
@@ -295,15 +174,10 @@ Deployment ReadDeployment(const std::string& path, const ReadOverrides& override
     throw InputError(At(path, 0, "no such file or folder; give a deployment description (.toml) or a phyphox "
                                  "export folder"));
   }
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw InputError(At(path, e.source().begin.line, "not valid TOML: " + std::string(e.description())));
-  }
+  const toml::table root = ParseTomlFile(path, "a deployment description");
   const std::string file = path;
   const fs::path base = fs::path(path).parent_path();
-  Section top(&root, "", &file);
+  TomlSection top(&root, "", &file);
   top.CheckKeys(kTopKeys, "");
 
   Deployment d;
@@ -320,17 +194,18 @@ Deployment ReadDeployment(const std::string& path, const ReadOverrides& override
     throw InputError(At(path, top.Line("format"),
                         "format '" + format + "' is not one of \"reckon\", \"columns\", \"phyphox\""));
   }
-  d.settings.epoch_s = top.Number("epoch_s").value_or(d.settings.epoch_s);
-  d.settings.max_h_acc_m = top.Number("max_h_acc_m").value_or(d.settings.max_h_acc_m);
-  d.settings.stationary_vedba_g = top.Number("stationary_vedba_g").value_or(d.settings.stationary_vedba_g);
-  d.settings.gap_s = top.Number("gap_s").value_or(d.settings.gap_s);
+  d.settings.epoch_s = top.Number("epoch_s", kEpochRange_s, "s").value_or(d.settings.epoch_s);
+  d.settings.max_h_acc_m = top.Number("max_h_acc_m", kMaxHorizontalAccuracyRange_m, "m").value_or(d.settings.max_h_acc_m);
+  d.settings.stationary_vedba_g =
+      top.Number("stationary_vedba_g", kStationaryVedbaRange_g, "g").value_or(d.settings.stationary_vedba_g);
+  d.settings.gap_s = top.Number("gap_s", kGapRange_s, "s").value_or(d.settings.gap_s);
   ApplySettingsOverrides(overrides, &d.settings);
   CheckSettings(d.settings, path);
 
-  const Section files = SubSection(root, "files", &file);
-  const Section accel = SubSection(root, "accel", &file);
-  const Section mag = SubSection(root, "mag", &file);
-  const Section gps = SubSection(root, "gps", &file);
+  const TomlSection files = TomlSubSection(root, "files", &file);
+  const TomlSection accel = TomlSubSection(root, "accel", &file);
+  const TomlSection mag = TomlSubSection(root, "mag", &file);
+  const TomlSection gps = TomlSubSection(root, "gps", &file);
   const std::string for_format = " (format = \"" + format + "\")";
   if (format == "phyphox") {
     files.CheckKeys({"folder", "mag_calibration", "truth"}, for_format);
@@ -401,7 +276,7 @@ Deployment ReadDeployment(const std::string& path, const ReadOverrides& override
   } else {
     const bool columns = format == "columns";
     // A stream's file: [stream] file, else [files] stream.
-    auto stream_file = [&](const Section& section, const char* key) -> std::optional<std::string> {
+    auto stream_file = [&](const TomlSection& section, const char* key) -> std::optional<std::string> {
       std::optional<std::string> own = section.String("file");
       std::optional<std::string> listed = files.String(key);
       if (own && listed) {
@@ -412,7 +287,7 @@ Deployment ReadDeployment(const std::string& path, const ReadOverrides& override
       if (listed) return Resolve(base, *listed);
       return std::nullopt;
     };
-    auto vec3_options = [&](const Section& section, const char* stream) {
+    auto vec3_options = [&](const TomlSection& section, const char* stream) {
       Vec3ReadOptions o;
       o.stream = stream;
       o.gap_s = d.settings.gap_s;

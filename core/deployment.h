@@ -20,8 +20,9 @@ struct ReadOverrides {
   double stationary_vedba_g = kNaN;  ///< Replaces stationary_vedba_g, g.
 };
 
-/// Checks settings a method can run with: epoch_s > 0, max_h_acc_m > 0, stationary_vedba_g >= 0, gap_s > 0 and
-/// gap_s >= epoch_s (an epoch must fit between two gaps). On failure writes what is wrong to *error.
+/// Checks settings a method can run with: each inside its range of core/ranges.h (epoch_s in [0.01, 3600] s,
+/// max_h_acc_m in (0, 10000] m, stationary_vedba_g in [0, 500] g, gap_s in [0.01, 1e7] s) and gap_s >= epoch_s (an
+/// epoch must fit between two gaps). On failure writes what is wrong to *error.
 bool IsValidSettings(const DeploymentSettings& settings, std::string* error);
 
 /// "recording" / "deployment" / "none" -> MagCalibrationSource; throws InputError prefixed by `where` otherwise.

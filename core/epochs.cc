@@ -103,7 +103,9 @@ std::vector<Epoch> ComputeEpochs(const Vec3Series& accel_g, const Vec3Series& ma
     return k;
   };
   const long long last_window = window_of(ta.back());
-  epochs.reserve(static_cast<std::size_t>(last_window + 1));
+  // Every epoch holds at least one sample, so the sample count bounds the epochs; the time span does not (one far
+  // stamp would make it astronomically large).
+  epochs.reserve(std::min(static_cast<std::size_t>(last_window + 1), ta.size()));
 
   Cursor ca, cm;
   long long k = 0;

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace reckon {
 
@@ -17,6 +18,20 @@ class InputError : public std::runtime_error {
 /// "FILE:LINE: WHAT" (LINE is 1-based as an editor shows it; 0 means the file as a whole).
 inline std::string At(const std::string& file, std::size_t line, const std::string& what) {
   return line == 0 ? file + ": " + what : file + ":" + std::to_string(line) + ": " + what;
+}
+
+/// Text from an input file as a message may quote it: at most `max_chars` bytes (then "..."), and every byte that
+/// is not printable ASCII or part of UTF-8 shown as '?', so that a binary or huge field cannot flood the terminal.
+inline std::string ShownText(std::string_view text, std::size_t max_chars = 40) {
+  std::string shown;
+  const std::size_t n = text.size() < max_chars ? text.size() : max_chars;
+  shown.reserve(n + 3);
+  for (std::size_t i = 0; i < n; ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    shown.push_back((c >= 0x20 && c < 0x7f) || c >= 0x80 ? static_cast<char>(c) : '?');
+  }
+  if (text.size() > max_chars) shown += "...";
+  return shown;
 }
 
 }  // namespace reckon

@@ -85,7 +85,8 @@ std::vector<LocalFix> GroundTruth1Hz(const std::vector<LocalFix>& fixes) {
   }
   std::vector<double> east_f(fixes.size()), north_f(fixes.size()), speed_f(fixes.size());
   std::vector<LocalFix> out;
-  out.reserve(static_cast<std::size_t>((t.back() - t.front()) + 2.0));
+  // Dense GPS gives fewer seconds than fixes; the span is no bound (one stray stamp years away would size it).
+  out.reserve(std::min(static_cast<std::size_t>(t.back() - t.front()) + 2, fixes.size() + 2));
   std::size_t begin = 0;
   while (begin < fixes.size()) {
     std::size_t end = begin + 1;

@@ -12,6 +12,7 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "core/output_folder.h"
 
 namespace reckon {
 namespace {
@@ -25,6 +26,7 @@ constexpr double kMaxScaled = 9.0e15;
 }  // namespace
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
+  CheckOutputFilePath(path_);  // Not over a device, FIFO, link or folder, nor over an input of this run.
   temp_path_ = path_ + ".tmp." + std::to_string(static_cast<long>(::getpid()));
   fd_ = ::open(temp_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) {

@@ -16,7 +16,7 @@ namespace reckon {
 class AtomicFile {
  public:
   /// Opens `PATH.tmp.<pid>` for writing (truncating it). Throws InputError if it cannot be created (missing or
-  /// unwritable directory).
+  /// unwritable directory), or if PATH is not a regular file or is an input of this run (CheckOutputFilePath).
   explicit AtomicFile(std::string path);
   ~AtomicFile();
   AtomicFile(const AtomicFile&) = delete;

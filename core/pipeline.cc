@@ -1,6 +1,7 @@
 #include "core/pipeline.h"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "core/error.h"
 #include "core/gps_prep.h"
@@ -44,6 +45,18 @@ MagCalibration Calibrate(const Deployment& d) {
       return FitEllipsoid(CollarEpochMeansAsSeries(d.collar_epochs), options, d.id + " epoch mean fields");
   }
   return MagCalibration{};
+}
+
+// Why a deployment gave no epoch at all, with what to check: the rates detected and the settings a window needs.
+std::string NoEpochsMessage(const Deployment& d, const EpochSummary& e) {
+  char buffer[400];
+  std::snprintf(buffer, sizeof buffer,
+                "no complete epoch of %g s: %zu window(s) skipped (detected rates: accelerometer %.3g Hz, "
+                "magnetometer %.3g Hz). A window needs both streams to cover it without a step longer than gap_s "
+                "(%g s); check gap_s, epoch_s and the streams' rate_hz, and that the magnetometer's stamps are "
+                "regular",
+                d.settings.epoch_s, e.windows_skipped, e.accel_rate_hz, e.mag_rate_hz, d.settings.gap_s);
+  return "deployment " + d.id + " (" + d.source + "): " + buffer;
 }
 
 }  // namespace
@@ -112,6 +125,7 @@ PreparedDeployment Prepare(const Deployment& d) {
   }
   s.accel_rate_hz = s.epochs.accel_rate_hz;
   s.mag_rate_hz = s.epochs.mag_rate_hz;
+  if (p.epochs.empty()) throw InputError(NoEpochsMessage(d, s.epochs));
   AttachGpsMeanSpeed(p.fixes, &p.epochs);
   for (const Epoch& e : p.epochs) {
     s.stationary_epochs += e.stationary ? 1 : 0;

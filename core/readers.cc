@@ -10,6 +10,7 @@
 
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/ranges.h"
 #include "core/time_parse.h"
 
 namespace reckon {
@@ -18,7 +19,28 @@ namespace {
 struct ColumnSpec {
   std::string name;
   bool required = true;
+  ValueRange range;  // Valid values in the file's own units (core/ranges.h).
+  std::string unit;  // For messages.
+  std::string hint = "correct the row, or list its line in the stream's skip_lines";
+  bool negative_means_missing = false;  // phyphox writes -1 for "no value".
 };
+
+// One value of the current row: NaN when missing (or negative where the format writes -1 for missing). A value
+// outside the column's valid range stops the read with the file, the line and what to do.
+double ReadValue(const CsvReader& csv, int index, const ColumnSpec& spec, std::size_t* negatives) {
+  if (index < 0) return kNaN;
+  const double v = csv.Number(static_cast<std::size_t>(index));
+  if (std::isnan(v)) return v;
+  if (spec.negative_means_missing && v < 0.0) {
+    ++*negatives;
+    return kNaN;
+  }
+  if (!spec.range.Contains(v)) {
+    throw InputError(csv.Where("column '" + ShownText(csv.header()[static_cast<std::size_t>(index)]) + "': " +
+                               OutOfRangeText(v, spec.range, spec.unit) + "; " + spec.hint));
+  }
+  return v;
+}
 
 // How ReadTable treats rows.
 struct RowRules {
@@ -74,7 +96,7 @@ Table ReadTable(const std::string& path, const std::vector<std::string>& time_co
     AdviseHugePages(v.data(), guess * sizeof(double));
   }
 
-  std::size_t rows = 0, missing_time = 0;
+  std::size_t rows = 0, missing_time = 0, negatives = 0;
   double previous_raw_t = -INFINITY;
   std::size_t previous_line = 0;
   // Whole-second spreading state.
@@ -149,7 +171,7 @@ Table ReadTable(const std::string& path, const std::vector<std::string>& time_co
     }
     table.t_s.push_back(t);
     for (std::size_t c = 0; c < columns.size(); ++c) {
-      table.values[c].push_back(index[c] < 0 ? kNaN : csv.Number(static_cast<std::size_t>(index[c])));
+      table.values[c].push_back(ReadValue(csv, index[c], columns[c], &negatives));
     }
   }
   if (rate > 0 && !std::isnan(group_stamp)) close_group();
@@ -210,6 +232,10 @@ Table ReadTable(const std::string& path, const std::vector<std::string>& time_co
     report->notes.push_back(name + ": " + std::to_string(gaps) + " gap(s) longer than " + Fmt("%g", rules.gap_s) +
                             " s (longest " + Fmt("%.1f", longest_gap) + " s); data kept, no epoch spans a gap");
   }
+  if (negatives > 0) {
+    report->notes.push_back(name + ": " + std::to_string(negatives) +
+                            " negative speed/course/accuracy value(s) read as missing (this format writes -1)");
+  }
   if (rate > 0) {
     report->notes.push_back(name + ": whole-second stamps spread at " + std::to_string(rate) + " Hz" +
                             (shifted_seconds > 0 ? "; " + std::to_string(shifted_seconds) +
@@ -233,7 +259,8 @@ double MedianNorm(const std::vector<double>& x, const std::vector<double>& y, co
   return norms[norms.size() / 2];
 }
 
-std::string NotesName(const std::string& path, const std::string& stream) { return path + " (" + stream + ")"; }
+// Below this median |a| a stream holds no gravity: all zeros, or linear acceleration with gravity removed.
+constexpr double kMinGravity_g = 0.1;
 
 }  // namespace
 
@@ -283,10 +310,16 @@ std::vector<GpsFix> ReadGpsCsv(const std::string& path, ReadReport* report) {
 std::vector<GpsFix> ReadGpsCsv(const std::string& path, const GpsReadOptions& options, ReadReport* report) {
   std::string error;
   if (!options.IsValid(&error)) throw InputError(At(path, 0, error));
-  const std::vector<ColumnSpec> columns = {
-      {options.lat_column, true},        {options.lon_column, true},    {options.h_acc_column, false},
-      {options.speed_column, false},     {options.speed_acc_column, false}, {options.course_column, false},
-      {options.course_acc_column, false}};
+  const std::string swapped = "are the latitude and longitude columns swapped, or not in degrees?";
+  std::vector<ColumnSpec> columns = {
+      {options.lat_column, true, kLatitudeRange, "degrees", swapped},
+      {options.lon_column, true, kLongitudeRange, "degrees", swapped},
+      {options.h_acc_column, false, kHorizontalAccuracyRange, "m"},
+      {options.speed_column, false, kGroundSpeedRange, "m/s"},
+      {options.speed_acc_column, false, kSpeedAccuracyRange, "m/s"},
+      {options.course_column, false, kCourseRange, "degrees"},
+      {options.course_acc_column, false, kCourseAccuracyRange, "degrees"}};
+  for (std::size_t k = 2; k < columns.size(); ++k) columns[k].negative_means_missing = options.negative_means_missing;
   RowRules rules;
   rules.stream = "gps";
   rules.gap_s = 0.0;
@@ -296,33 +329,16 @@ std::vector<GpsFix> ReadGpsCsv(const std::string& path, const GpsReadOptions& op
 
   constexpr double kDegToRad = kPi / 180.0;
   std::vector<GpsFix> fixes(table.t_s.size());
-  std::size_t negatives = 0;
   for (std::size_t i = 0; i < fixes.size(); ++i) {
     GpsFix& f = fixes[i];
     f.t_s = table.t_s[i];
     f.lat_deg = table.values[0][i];
     f.lon_deg = table.values[1][i];
-    if (std::abs(f.lat_deg) > 90.0 || std::abs(f.lon_deg) > 180.0) {
-      throw InputError(At(path, 0, "fix at " + FormatIso8601(f.t_s) + " has latitude " + Fmt("%g", f.lat_deg) +
-                                       ", longitude " + Fmt("%g", f.lon_deg) +
-                                       ": out of range; are the latitude and longitude columns swapped or "
-                                       "not in degrees?"));
-    }
-    double* optional[5] = {&f.h_acc_m, &f.speed_mps, &f.speed_acc_mps, &f.course_rad, &f.course_acc_rad};
-    for (int k = 0; k < 5; ++k) {
-      double v = table.values[2 + k][i];
-      if (options.negative_means_missing && v < 0.0) {
-        v = kNaN;
-        ++negatives;
-      }
-      *optional[k] = v;
-    }
-    if (!std::isnan(f.course_rad)) f.course_rad = WrapTwoPi(f.course_rad * kDegToRad);
-    f.course_acc_rad *= kDegToRad;
-  }
-  if (negatives > 0) {
-    report->notes.push_back(NotesName(path, "gps") + ": " + std::to_string(negatives) +
-                            " negative speed/course/accuracy value(s) read as missing");
+    f.h_acc_m = table.values[2][i];
+    f.speed_mps = table.values[3][i];
+    f.speed_acc_mps = table.values[4][i];
+    if (!std::isnan(table.values[5][i])) f.course_rad = WrapTwoPi(table.values[5][i] * kDegToRad);
+    f.course_acc_rad = table.values[6][i] * kDegToRad;
   }
   return fixes;
 }
@@ -330,8 +346,15 @@ std::vector<GpsFix> ReadGpsCsv(const std::string& path, const GpsReadOptions& op
 Vec3Series ReadVec3Csv(const std::string& path, const Vec3ReadOptions& options, ReadReport* report) {
   std::string error;
   if (!options.IsValid(&error)) throw InputError(At(path, 0, error));
+  // Values are checked in the file's units: an m/s² stream against the acceleration range times g.
+  const bool accelerometer = !options.units.empty();
+  const double scale = options.units == "m/s2" ? kStandardGravity_mps2 : 1.0;
+  const ValueRange range = accelerometer ? ValueRange{kAccelerationRange_g.min * scale, kAccelerationRange_g.max * scale}
+                                         : kMagneticRange;
   std::vector<ColumnSpec> columns;
-  for (const std::string& c : options.value_columns) columns.push_back({c, true});
+  for (const std::string& c : options.value_columns) {
+    columns.push_back({c, true, range, accelerometer ? options.units : "(any unit)"});
+  }
   RowRules rules;
   rules.stream = options.stream;
   rules.rate_hz = options.rate_hz;
@@ -345,10 +368,14 @@ Vec3Series ReadVec3Csv(const std::string& path, const Vec3ReadOptions& options, 
   series.y = std::move(table.values[1]);
   series.z = std::move(table.values[2]);
 
-  if (!options.units.empty()) {
+  const double median = MedianNorm(series.x, series.y, series.z);
+  if (median == 0.0) {
+    throw InputError(At(path, 0, "at least half the rows read 0 on every axis: the " + options.stream +
+                                     " sensor was not recording; check the file, or leave the stream out"));
+  }
+  if (accelerometer) {
     // Wrong-units guard: gravity alone makes the median |a| about 1 g = 9.8 m/s² for any animal that is not in
     // free fall most of the time, so the two unit choices are a factor 9.8 apart and cannot be confused.
-    const double median = MedianNorm(series.x, series.y, series.z);
     const bool looks_like_mps2 = median > 5.0 && median < 20.0;
     const bool looks_like_g = median > 0.5 && median < 2.0;
     if (options.units == "g" && looks_like_mps2) {
@@ -361,6 +388,12 @@ Vec3Series ReadVec3Csv(const std::string& path, const Vec3ReadOptions& options, 
                                        ", which looks like g (gravity = 1); set " + options.units_key +
                                        " to \"g\""));
     }
+    if (median / scale < kMinGravity_g) {
+      throw InputError(At(path, 0, "the median |a| is " + Fmt("%.3f", median / scale) +
+                                       " g, but an accelerometer on a collar reads about 1 g (gravity): without "
+                                       "gravity there is no tilt; export the raw accelerometer, not linear "
+                                       "acceleration"));
+    }
     if (options.units == "m/s2") {
       constexpr double kInvG = 1.0 / kStandardGravity_mps2;
       for (std::vector<double>* v : {&series.x, &series.y, &series.z}) {
@@ -372,8 +405,11 @@ Vec3Series ReadVec3Csv(const std::string& path, const Vec3ReadOptions& options, 
 }
 
 std::vector<CollarEpoch> ReadCollarEpochsCsv(const std::string& path, ReadReport* report, double gap_s) {
-  const std::vector<ColumnSpec> columns = {{"vedba_g"}, {"acc_x_g"}, {"acc_y_g"}, {"acc_z_g"},
-                                           {"mag_x"},   {"mag_y"},   {"mag_z"}};
+  const std::vector<ColumnSpec> columns = {
+      {"vedba_g", true, kVedbaRange_g, "g"},         {"acc_x_g", true, kAccelerationRange_g, "g"},
+      {"acc_y_g", true, kAccelerationRange_g, "g"},  {"acc_z_g", true, kAccelerationRange_g, "g"},
+      {"mag_x", true, kMagneticRange, "(any unit)"}, {"mag_y", true, kMagneticRange, "(any unit)"},
+      {"mag_z", true, kMagneticRange, "(any unit)"}};
   RowRules rules;
   rules.stream = "epochs";
   rules.gap_s = gap_s;
@@ -387,117 +423,6 @@ std::vector<CollarEpoch> ReadCollarEpochsCsv(const std::string& path, ReadReport
     e.mean_mag = {table.values[4][i], table.values[5][i], table.values[6][i]};
   }
   return epochs;
-}
-
-namespace {
-
-// The START events of phyphox's meta/time.csv: (experiment time, Unix system time) pairs.
-std::vector<std::pair<double, double>> ReadPhyphoxStarts(const std::string& path) {
-  CsvReader csv(path);
-  const std::size_t event = csv.RequireColumn("event");
-  const std::size_t experiment = csv.RequireColumn("experiment time");
-  const std::size_t system = csv.RequireColumn("system time");
-  std::vector<std::pair<double, double>> starts;
-  while (csv.NextRow()) {
-    if (csv.Field(event) != "START") continue;
-    const double e = csv.Number(experiment), s = csv.Number(system);
-    if (std::isnan(e) || std::isnan(s)) throw InputError(csv.Where("START event without its times"));
-    starts.emplace_back(e, s);
-  }
-  if (starts.empty()) throw InputError(At(path, 0, "no START event; the recording's start time is unknown"));
-  return starts;
-}
-
-// Experiment time to Unix time: the last START at or before t sets the offset.
-double PhyphoxUnixTime(const std::vector<std::pair<double, double>>& starts, double t) {
-  std::size_t k = 0;
-  while (k + 1 < starts.size() && starts[k + 1].first <= t) ++k;
-  return starts[k].second + (t - starts[k].first);
-}
-
-}  // namespace
-
-PhyphoxRecording ReadPhyphoxFolder(const std::string& folder, double gap_s, ReadReport* report) {
-  namespace fs = std::filesystem;
-  if (!fs::is_directory(folder)) {
-    throw InputError(At(folder, 0, "not a folder; a phyphox export is a folder holding Accelerometer.csv"));
-  }
-  const fs::path dir(folder);
-  const std::string accel_path = (dir / "Accelerometer.csv").string();
-  if (!fs::exists(accel_path)) {
-    throw InputError(At(folder, 0, "no Accelerometer.csv: not a phyphox export, or the accelerometer was not "
-                                   "recorded; export the experiment with the accelerometer"));
-  }
-
-  // Header candidates: older phyphox first, newer second.
-  auto find_columns = [](const std::string& path, const std::vector<std::vector<std::string>>& candidates) {
-    CsvReader csv(path);
-    std::array<std::string, 3> names;
-    for (int i = 0; i < 3; ++i) names[i] = csv.header()[csv.RequireAnyColumn(candidates[i])];
-    return names;
-  };
-
-  PhyphoxRecording rec;
-  Vec3ReadOptions accel;
-  accel.stream = "accel";
-  accel.time_columns = {"Time (s)"};
-  accel.value_columns = find_columns(accel_path, {{"X (m/s^2)", "Acceleration x (m/s^2)"},
-                                                  {"Y (m/s^2)", "Acceleration y (m/s^2)"},
-                                                  {"Z (m/s^2)", "Acceleration z (m/s^2)"}});
-  accel.units = "m/s2";
-  accel.gap_s = gap_s;
-  accel.units_key = "--accel-units (phyphox writes m/s², is this Linear Acceleration.csv renamed?)";
-  rec.accel_g = ReadVec3Csv(accel_path, accel, report);
-
-  const std::string mag_path = (dir / "Magnetometer.csv").string();
-  if (fs::exists(mag_path)) {
-    Vec3ReadOptions mag;
-    mag.stream = "mag";
-    mag.time_columns = {"Time (s)"};
-    mag.value_columns = find_columns(mag_path, {{"X (µT)", "Magnetic field x (µT)"},
-                                                {"Y (µT)", "Magnetic field y (µT)"},
-                                                {"Z (µT)", "Magnetic field z (µT)"}});
-    mag.gap_s = gap_s;
-    rec.mag = ReadVec3Csv(mag_path, mag, report);
-  } else {
-    report->notes.push_back(folder + ": no Magnetometer.csv (no heading from this recording)");
-  }
-
-  const std::string location_path = (dir / "Location.csv").string();
-  if (fs::exists(location_path)) {
-    GpsReadOptions gps;
-    gps.time_columns = {"Time (s)"};
-    gps.lat_column = "Latitude (°)";
-    gps.lon_column = "Longitude (°)";
-    gps.h_acc_column = "Horizontal Accuracy (m)";
-    gps.speed_column = "Velocity (m/s)";
-    gps.speed_acc_column = "";
-    gps.course_column = "Direction (°)";
-    gps.course_acc_column = "";
-    gps.require_named_columns = false;
-    gps.negative_means_missing = true;
-    rec.gps = ReadGpsCsv(location_path, gps, report);
-  } else {
-    report->notes.push_back(folder + ": no Location.csv (no GPS fixes)");
-  }
-
-  const std::string time_path = (dir / "meta" / "time.csv").string();
-  if (fs::exists(time_path)) {
-    const auto starts = ReadPhyphoxStarts(time_path);
-    for (std::vector<double>* t : {&rec.accel_g.t_s, &rec.mag.t_s}) {
-      for (double& v : *t) v = PhyphoxUnixTime(starts, v);
-    }
-    for (GpsFix& f : rec.gps) f.t_s = PhyphoxUnixTime(starts, f.t_s);
-    rec.absolute_time = true;
-    if (starts.size() > 1) {
-      report->notes.push_back(time_path + ": " + std::to_string(starts.size()) +
-                              " START events (paused recording); each START's system time sets the clock after it");
-    }
-  } else {
-    report->notes.push_back(folder + ": no meta/time.csv, so times are seconds since the recording started "
-                                     "(absolute start unknown; times start near 0)");
-  }
-  return rec;
 }
 
 }  // namespace reckon

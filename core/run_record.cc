@@ -38,6 +38,19 @@ std::string Sha256OfFile(const std::string& path) {
   return hex;
 }
 
+namespace {
+
+// An output lock (".NAME.lock") or a file being written ("NAME.tmp.PID"): reckon's own bookkeeping beside an
+// output that may lie in a deployment's folder, not a recording.
+bool IsRunBookkeeping(const std::string& name) {
+  if (name.size() > 6 && name[0] == '.' && name.compare(name.size() - 5, 5, ".lock") == 0) return true;
+  const std::size_t at = name.rfind(".tmp.");
+  return at != std::string::npos && at + 5 < name.size() &&
+         name.find_first_not_of("0123456789", at + 5) == std::string::npos;
+}
+
+}  // namespace
+
 std::vector<std::string> FilesUnder(const std::string& path) {
   namespace fs = std::filesystem;
   std::vector<std::string> files;
@@ -45,14 +58,16 @@ std::vector<std::string> FilesUnder(const std::string& path) {
     files.push_back(path);
   } else if (fs::is_directory(path)) {
     for (const auto& entry : fs::recursive_directory_iterator(path)) {
-      if (entry.is_regular_file()) files.push_back(entry.path().string());
+      if (entry.is_regular_file() && !IsRunBookkeeping(entry.path().filename().string())) {
+        files.push_back(entry.path().string());
+      }
     }
   }
   std::sort(files.begin(), files.end());
   return files;
 }
 
-void WriteRunRecord(const RunRecord& record, const std::string& path) {
+std::string RunRecordText(const RunRecord& record) {
   nlohmann::json j;
   j["reckon_version"] = kVersion;
   j["command"] = record.command;
@@ -71,7 +86,11 @@ void WriteRunRecord(const RunRecord& record, const std::string& path) {
   }
   j["inputs"] = inputs;
   j["results"] = record.results;
-  WriteFileAtomically(path, j.dump(2) + "\n");
+  return j.dump(2) + "\n";
+}
+
+void WriteRunRecord(const RunRecord& record, const std::string& path) {
+  WriteFileAtomically(path, RunRecordText(record));
 }
 
 }  // namespace reckon

@@ -31,5 +31,7 @@ struct RunRecord {
 /// Writes `record` as JSON to `path` atomically (temporary name, then rename): version, command line, options, seed,
 /// inputs with SHA-256, wall time since record.start, and the results.
 void WriteRunRecord(const RunRecord& record, const std::string& path);
+/// The JSON WriteRunRecord writes (inputs hashed now), for a caller that commits it together with other outputs.
+std::string RunRecordText(const RunRecord& record);
 
 }  // namespace reckon

@@ -1,11 +1,10 @@
 #include "core/study.h"
 
-#include <toml++/toml.h>
-
 #include <algorithm>
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/toml_file.h"
 
 namespace reckon {
 namespace fs = std::filesystem;
@@ -17,35 +16,38 @@ bool IsPhyphoxFolder(const std::string& folder) {
 
 namespace {
 
-toml::table ParseToml(const std::string& path) {
-  try {
-    return toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw InputError(At(path, e.source().begin.line, std::string("not valid TOML: ") + std::string(e.description())));
-  }
-}
+constexpr const char* kManifest = "a study manifest ([[deployment]] tables with a path each)";
 
+// Every key of the manifest is checked: a typo such as `individal` would otherwise silently change which trials
+// share a speed-model training.
 Study FromManifest(const std::string& source, const std::string& manifest_path, const toml::table& table) {
   Study study;
   study.source = source;
-  study.name = table["name"].value_or(fs::path(manifest_path).parent_path().filename().string());
-  const toml::array* list = table["deployment"].as_array();
+  const TomlSection top(&table, "", &manifest_path);
+  top.CheckKeys({"name", "deployment"}, " of the study manifest");
+  study.name = top.String("name").value_or(fs::path(manifest_path).parent_path().filename().string());
+  const toml::node* list_node = table.get("deployment");
+  const toml::array* list = list_node == nullptr ? nullptr : list_node->as_array();
+  if (list_node != nullptr && (list == nullptr || !list->is_array_of_tables())) {
+    throw InputError(At(manifest_path, list_node->source().begin.line,
+                        "deployment must be tables written [[deployment]], not " + std::string(TomlTypeName(*list_node))));
+  }
   if (list == nullptr || list->empty()) {
     throw InputError(At(manifest_path, 0, "a study manifest needs at least one [[deployment]] table with a path"));
   }
   const fs::path base = fs::path(manifest_path).parent_path();
   for (const toml::node& node : *list) {
-    const toml::table* entry = node.as_table();
     const std::size_t line = node.source().begin.line;
-    if (entry == nullptr) throw InputError(At(manifest_path, line, "each deployment entry must be a table"));
-    const std::optional<std::string> rel = (*entry)["path"].value<std::string>();
+    const TomlSection entry(node.as_table(), "[deployment]", &manifest_path);
+    entry.CheckKeys({"path", "individual", "trial"}, "");
+    const std::optional<std::string> rel = entry.String("path");
     if (!rel) throw InputError(At(manifest_path, line, "[[deployment]] without `path`; add path = \"dir/x.toml\""));
     StudyEntry e;
     e.path = (base / *rel).lexically_normal().string();
-    e.individual = (*entry)["individual"].value_or(std::string());
-    e.trial = (*entry)["trial"].value_or(std::string());
+    e.individual = entry.String("individual").value_or(std::string());
+    e.trial = entry.String("trial").value_or(std::string());
     if (!fs::exists(e.path)) {
-      throw InputError(At(manifest_path, line, "deployment '" + e.path + "' does not exist; fix its path"));
+      throw InputError(At(manifest_path, entry.Line("path"), "deployment '" + e.path + "' does not exist; fix its path"));
     }
     study.entries.push_back(e);
   }
@@ -61,9 +63,13 @@ Study LoadStudy(const std::string& path) {
   Study study;
   study.source = path;
   study.name = fs::path(path).lexically_normal().filename().string();
-  if (fs::is_regular_file(path)) {
-    const toml::table table = ParseToml(path);
+  if (!fs::is_directory(path)) {
+    const toml::table table = ParseTomlFile(path, kManifest + std::string(" or a deployment description"));
     if (table.contains("deployment")) return FromManifest(path, path, table);
+    if (!table.contains("id")) {
+      throw InputError(At(path, 0, "neither a study manifest (no [[deployment]] tables) nor a deployment "
+                                   "description (no id); add [[deployment]] tables with a path each"));
+    }
     study.name = fs::path(path).stem().string();
     study.entries.push_back({path, "", ""});
     return study;
@@ -71,7 +77,7 @@ Study LoadStudy(const std::string& path) {
   const fs::path dir(path);
   if (fs::exists(dir / "study.toml")) {
     const std::string manifest = (dir / "study.toml").string();
-    return FromManifest(path, manifest, ParseToml(manifest));
+    return FromManifest(path, manifest, ParseTomlFile(manifest, kManifest));
   }
   if (IsPhyphoxFolder(path)) {
     study.entries.push_back({path, "", ""});

@@ -8,6 +8,7 @@
 
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/ranges.h"
 #include "core/types.h"
 
 namespace reckon {
@@ -236,13 +237,23 @@ TimeColumnParser::TimeColumnParser(const std::string& format, const std::string&
 }
 
 double TimeColumnParser::Parse(std::string_view text, const std::string& file, std::size_t line) {
+  const double t = ParseStamp(text, file, line);
+  if (!std::isnan(t) && !kTimeRange.Contains(t)) {
+    throw InputError(At(file, line, "time '" + ShownText(text) +
+                                        "' is outside 1970-01-01 to 2099-12-31 UTC, the valid range; is it in "
+                                        "milliseconds, or is the row corrupt (list it in skip_lines)?"));
+  }
+  return t;
+}
+
+double TimeColumnParser::ParseStamp(std::string_view text, const std::string& file, std::size_t line) {
   double t = kNaN;
   // Fast path for the common case, a file of Unix seconds: one from_chars and done.
   if (kind_ == Kind::kUnixSeconds && ParseCsvNumber(text, &t)) return t;
   if (IsMissingField(text)) return kNaN;
   if (format_) {
     if (!format_->Parse(text, &t)) {
-      throw InputError(At(file, line, "cannot read time '" + std::string(text) + "' with the declared format '" +
+      throw InputError(At(file, line, "cannot read time '" + ShownText(text) + "' with the declared format '" +
                                           format_->format() + "'; check time_format"));
     }
     return t;
@@ -254,7 +265,7 @@ double TimeColumnParser::Parse(std::string_view text, const std::string& file, s
   }
   const Kind kind = iso ? Kind::kIso8601 : Kind::kUnixSeconds;
   if (kind != kind_) {
-    throw InputError(At(file, line, "time '" + std::string(text) + "' is " +
+    throw InputError(At(file, line, "time '" + ShownText(text) + "' is " +
                                         (iso ? "ISO 8601" : "not ISO 8601") + " but line " +
                                         std::to_string(first_line_) + " is " +
                                         (iso ? "Unix seconds" : "ISO 8601") +
@@ -262,7 +273,7 @@ double TimeColumnParser::Parse(std::string_view text, const std::string& file, s
   }
   const bool ok = iso ? ParseIso8601(text, &t) : (ParseCsvNumber(text, &t) && std::isfinite(t));
   if (!ok) {
-    throw InputError(At(file, line, "cannot read time '" + std::string(text) +
+    throw InputError(At(file, line, "cannot read time '" + ShownText(text) +
                                         "'; expected Unix seconds (1700000000.02) or ISO 8601 UTC "
                                         "(2023-11-14T22:13:20.02Z)"));
   }

@@ -63,13 +63,15 @@ class TimeColumnParser {
   explicit TimeColumnParser(const std::string& format = "", const std::string& where = "");
 
   /// Parses one stamp. Missing text (empty, NaN, NA) gives NaN. Throws InputError "FILE:LINE: ..." when the stamp
-  /// cannot be read or is of the other kind than the file's first stamp.
+  /// cannot be read, is of the other kind than the file's first stamp, or lies outside kTimeRange (core/ranges.h).
   double Parse(std::string_view text, const std::string& file, std::size_t line);
 
   enum class Kind { kUnknown, kUnixSeconds, kIso8601, kDeclared };
   Kind kind() const { return kind_; }
 
  private:
+  double ParseStamp(std::string_view text, const std::string& file, std::size_t line);
+
   Kind kind_ = Kind::kUnknown;
   std::size_t first_line_ = 0;
   std::optional<TimeFormat> format_;

@@ -4,6 +4,7 @@
 
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/ranges.h"
 #include "core/time_parse.h"
 
 namespace reckon {
@@ -21,6 +22,11 @@ std::vector<TrackPoint> ReadTruePath(const std::string& path, const LocalFrame& 
     const double lon = csv.Number(lon_col);
     if (!std::isfinite(t) || !std::isfinite(lat) || !std::isfinite(lon)) {
       throw InputError(csv.Where("the true path has a missing value; regenerate it with `reckon simulate`"));
+    }
+    if (!kLatitudeRange.Contains(lat) || !kLongitudeRange.Contains(lon)) {
+      throw InputError(csv.Where("latitude " + ShownText(csv.Field(lat_col)) + ", longitude " +
+                                 ShownText(csv.Field(lon_col)) +
+                                 " is outside [-90, 90] x [-180, 180] degrees; regenerate it with `reckon simulate`"));
     }
     if (!points.empty() && t <= points.back().t_s) {
       throw InputError(csv.Where("time does not increase; the true path must be sorted by time"));

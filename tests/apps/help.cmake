@@ -6,5 +6,5 @@ foreach(cmd epochs run compare simulate)
   reckon_run(EXPECT_RC 0 ARGS ${cmd} --help OUT_VAR out)
   reckon_expect_contains("${out}" "Usage" "${cmd} --help")
 endforeach()
-# No subcommand is a usage error, not a crash.
-reckon_run(EXPECT_RC 106 ARGS OUT_VAR out)
+# No subcommand is a usage error (bad input: status 2, as every other), not a crash.
+reckon_run(EXPECT_RC 2 ARGS OUT_VAR out)

@@ -76,7 +76,7 @@ TEST(DeploymentTest, PhyphoxFolderDefaultsAndBadOverrides) {
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(folder, bad_axes); }), "--accel-axes"));
   ReadOverrides bad_epoch;
   bad_epoch.epoch_s = 0.0;
-  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(folder, bad_epoch); }), "epoch_s must be > 0"));
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(folder, bad_epoch); }), "epoch_s: value 0 is outside the valid range [0.01, 3600] s"));
   ReadOverrides bad_units;
   bad_units.accel_units = "g";
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(folder, bad_units); }), "m/s²"));

@@ -2,10 +2,12 @@
 # and checks its exit status, its output and the files it writes. -DDATA, -DSHARED and -DTMP are set by CTest.
 
 # reckon_run(EXPECT_RC <rc> ARGS <args...> [OUT_VAR <var>]): runs reckon, fails unless the exit status matches;
-# stdout and stderr together go to OUT_VAR.
+# stdout and stderr together go to OUT_VAR. Every run is stopped after 120 s, so that a hang fails the test (its
+# status is then "Process terminated due to timeout").
 function(reckon_run)
   cmake_parse_arguments(R "" "EXPECT_RC;OUT_VAR" "ARGS" ${ARGN})
-  execute_process(COMMAND ${RECKON} ${R_ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  execute_process(COMMAND ${RECKON} ${R_ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err
+                  TIMEOUT 120)
   if(NOT rc STREQUAL R_EXPECT_RC)
     message(FATAL_ERROR "reckon ${R_ARGS}: exit status ${rc}, expected ${R_EXPECT_RC}\nstdout:\n${out}\nstderr:\n${err}")
   endif()
@@ -35,6 +37,40 @@ function(reckon_expect_file path)
   file(GLOB temps "${dir}/*.tmp.*")
   if(temps)
     message(FATAL_ERROR "temporary files left behind: ${temps}")
+  endif()
+endfunction()
+
+# reckon_copy_trial(<dir>): a fresh copy of the sample study's first trial (data/sample/d01/t1) in <dir>, to spoil.
+function(reckon_copy_trial dir)
+  file(REMOVE_RECURSE "${dir}")
+  file(COPY "${DATA}/sample/d01/t1/" DESTINATION "${dir}")
+endfunction()
+
+# reckon_edit_line(<file> <line> <regex> <replacement>): replaces <regex> in 1-based line <line> of <file>; line 0
+# means the last line.
+function(reckon_edit_line path line regex replacement)
+  file(STRINGS "${path}" lines)
+  list(LENGTH lines n)
+  if(line EQUAL 0)
+    math(EXPR index "${n} - 1")
+  else()
+    math(EXPR index "${line} - 1")
+  endif()
+  list(GET lines ${index} text)
+  string(REGEX REPLACE "${regex}" "${replacement}" edited "${text}")
+  if(edited STREQUAL text)
+    message(FATAL_ERROR "reckon_edit_line: '${regex}' does not match line ${line} of ${path}: ${text}")
+  endif()
+  list(REMOVE_AT lines ${index})
+  list(INSERT lines ${index} "${edited}")
+  list(JOIN lines "\n" joined)
+  file(WRITE "${path}" "${joined}\n")
+endfunction()
+
+# reckon_expect_absent(<path> <what>): nothing exists at <path>.
+function(reckon_expect_absent path what)
+  if(EXISTS "${path}" OR IS_SYMLINK "${path}")
+    message(FATAL_ERROR "${what}: ${path} should not exist")
   endif()
 endfunction()
 

@@ -1,0 +1,94 @@
+#include "apps/options.h"
+
+#include <charconv>
+#include <cmath>
+
+#include "core/error.h"
+
+namespace reckon::app {
+namespace {
+
+// "" if `text` is a finite decimal inside `range` (then in *value), else what is wrong (CLI11 prefixes the option's
+// name).
+std::string CheckNumber(const std::string& text, const ValueRange& range, const std::string& unit,
+                        double* value = nullptr) {
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  if (first != last && *first == '+') ++first;
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(first, last, v);
+  if (ec != std::errc() || ptr != last || first == last || !std::isfinite(v)) {
+    return "'" + ShownText(text) + "' is not a finite decimal number";
+  }
+  if (!range.Contains(v)) return OutOfRangeText(v, range, unit);
+  if (value != nullptr) *value = v;
+  return "";
+}
+
+CLI::Validator NumberValidator(const ValueRange& range, const std::string& unit) {
+  return CLI::Validator([range, unit](std::string& text) { return CheckNumber(text, range, unit); },
+                        "NUMBER in " + range.Text(), "");
+}
+
+}  // namespace
+
+CLI::Validator CountValidator(std::uint64_t min, std::uint64_t max) {
+  return CLI::Validator(
+      [min, max](std::string& text) -> std::string {
+        std::uint64_t v = 0;
+        const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (text.empty() || ec != std::errc() || ptr != text.data() + text.size()) {
+          return "'" + ShownText(text) + "' is not a whole number of at most 20 digits (no sign)";
+        }
+        if (v < min || v > max) {
+          return std::to_string(v) + " is outside [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+        }
+        return "";
+      },
+      "COUNT in [" + std::to_string(min) + ", " + std::to_string(max) + "]", "");
+}
+
+CLI::Option* AddNumberOption(CLI::App* command, const std::string& name, double* value, const ValueRange& range,
+                             const std::string& unit, const std::string& help) {
+  return command->add_option(name, *value, help)->check(NumberValidator(range, unit));
+}
+
+CLI::Option* AddNumberListOption(CLI::App* command, const std::string& name, std::vector<double>* values,
+                                 const ValueRange& range, const std::string& unit, const std::string& help) {
+  return command->add_option(name, *values, help)->delimiter(',')->check(NumberValidator(range, unit));
+}
+
+void AddReadOverrideOptions(CLI::App* command, ReadOverrides* o) {
+  command->add_option("--accel-axes", o->accel_axes,
+                      "collar x,y,z = these accelerometer axes, e.g. +y,+x,-z for a phone held flat, top forward");
+  command->add_option("--mag-axes", o->mag_axes, "collar x,y,z = these magnetometer axes (default: as --accel-axes)");
+  command->add_option("--accel-units", o->accel_units, "accelerometer units: g or m/s2")
+      ->check(CLI::IsMember({"g", "m/s2"}));
+  command->add_option("--mag-calibration", o->mag_calibration,
+                      "where the magnetometer calibration comes from: recording, deployment or none")
+      ->check(CLI::IsMember({"recording", "deployment", "none"}));
+  AddNumberOption(command, "--epoch-s", &o->epoch_s, kEpochRange_s, "s", "epoch length, seconds (default 2)");
+  AddNumberOption(command, "--max-h-acc-m", &o->max_h_acc_m, kMaxHorizontalAccuracyRange_m, "m",
+                  "drop fixes whose horizontal accuracy estimate exceeds this, metres (default 10)");
+  AddNumberOption(command, "--gap-s", &o->gap_s, kGapRange_s, "s",
+                  "a sensor gap longer than this is counted and no epoch spans it (default 5)");
+  AddNumberOption(command, "--stationary-vedba-g", &o->stationary_vedba_g, kStationaryVedbaRange_g, "g",
+                  "epochs with VeDBA below this are flagged stationary, g (default 0.02)");
+}
+
+SpeedModel ParseSpeedModelOption(const std::string& text) {
+  const std::size_t comma = text.find(',');
+  const std::string m = text.substr(0, comma);
+  const std::string c = comma == std::string::npos ? "" : text.substr(comma + 1);
+  SpeedModel model;
+  std::string why =
+      comma == std::string::npos ? "expected M,C" : CheckNumber(m, kSpeedSlopeRange_mps_per_g, "(m/s)/g", &model.m_mps_per_g);
+  if (why.empty()) why = CheckNumber(c, kSpeedInterceptRange_mps, "m/s", &model.c_mps);
+  if (!why.empty()) {
+    throw InputError("--speed-model '" + ShownText(text) + "': " + why +
+                     "; give M,C (e.g. 6.2,0.3): M > 0 in (m/s)/g, C in m/s");
+  }
+  return model;
+}
+
+}  // namespace reckon::app
