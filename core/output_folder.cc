@@ -157,6 +157,7 @@ OutputFolder::OutputFolder(std::string final_path, const std::vector<std::string
       staging_(final_ + ".tmp." + std::to_string(static_cast<long>(::getpid()))),
       lock_(WithParentFolder(final_)) {
   for (const std::string& action : CleanUpKilledRuns(final_)) log << "note: " << action << "\n";
+  RefuseInputsInside(final_, inputs);
   std::error_code ec;
   const fs::file_status status = fs::symlink_status(final_, ec);
   if (fs::exists(status)) {
@@ -169,7 +170,6 @@ OutputFolder::OutputFolder(std::string final_path, const std::vector<std::string
                                      "output folder as a whole; choose a new or empty folder as --out"));
     }
   }
-  RefuseInputsInside(final_, inputs);
   fs::remove_all(staging_, ec);
   fs::create_directory(staging_);
 }

@@ -383,5 +383,47 @@ TEST(ReadersTest, RealFurSealGps) {
   EXPECT_TRUE(std::isnan(fixes.front().h_acc_m));
 }
 
+TEST(ReadersTest, ValuesOutsideTheirColumnsRangeStopAtTheirLine) {
+  ReadReport report;
+  const std::string gps = WriteFile("range_gps.csv", "time,lat_deg,lon_deg,speed_mps\n1,10,20,1\n2,10,200,1\n");
+  const std::string lon = ErrorOf([&] { ReadGpsCsv(gps, &report); });
+  EXPECT_TRUE(Contains(lon, "range_gps.csv:3: column 'lon_deg': value 200 is outside the valid range")) << lon;
+  EXPECT_TRUE(Contains(lon, "swapped")) << lon;
+  const std::string speed = WriteFile("range_speed.csv", "time,lat_deg,lon_deg,speed_mps\n1,10,20,-0.5\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadGpsCsv(speed, &report); }), "range_speed.csv:2: column 'speed_mps'"));
+  // An m/s² stream is held to the range in its own unit: 1000 m/s² (102 g) passes, 1e6 does not.
+  const std::string accel = WriteFile("range_accel.csv", "time,x,y,z\n1,0,0,9.8\n2,0,0,1000\n3,0,0,9.8\n");
+  EXPECT_EQ(ReadVec3Csv(accel, Accel("m/s2"), &report).size(), 3u);
+  const std::string shock = WriteFile("range_shock.csv", "time,x,y,z\n1,0,0,9.8\n2,0,0,1e6\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadVec3Csv(shock, Accel("m/s2"), &report); }), "range_shock.csv:3:"));
+}
+
+TEST(ReadersTest, StreamsWithoutSignalAreRefused) {
+  ReadReport report;
+  const std::string zeros = WriteFile("zeros.csv", "time,x,y,z\n1,0,0,0\n2,0,0,0\n3,0,0,0.1\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadVec3Csv(zeros, Vec3ReadOptions{}, &report); }), "not recording"));
+  const std::string linear = WriteFile("linear.csv", "time,x,y,z\n1,0.01,0,0\n2,0,0.02,0\n3,0,0,0.01\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadVec3Csv(linear, Accel("g"), &report); }), "without gravity"));
+}
+
+TEST(ReadersTest, AByteOrderMarkIsNotPartOfTheFirstColumn) {
+  ReadReport report;
+  const std::string path = WriteFile("bom.csv", "\xEF\xBB\xBFtime,x,y,z\n1,0,0,-1\n2,0,0,-1\n");
+  EXPECT_EQ(ReadVec3Csv(path, Accel("g"), &report).size(), 2u);
+}
+
+TEST(ReadersTest, APhyphoxStartBackInTimeIsRefused) {
+  const std::string dir = Tmp("phyphox_back");
+  WriteFile("phyphox_back/Accelerometer.csv", "\"Time (s)\",\"X (m/s^2)\",\"Y (m/s^2)\",\"Z (m/s^2)\"\n"
+                                             "0,0,0,9.8\n1,0,0,9.8\n3,0,0,9.8\n");
+  // The second START's system time runs 1 s for 2 s of experiment: the clock was set back.
+  WriteFile("phyphox_back/meta/time.csv",
+            "\"event\",\"experiment time\",\"system time\",\"system time text\"\n"
+            "\"START\",0.0,1700000000.0,\"x\"\n\"START\",2.0,1700000001.0,\"x\"\n");
+  ReadReport report;
+  const std::string error = ErrorOf([&] { ReadPhyphoxFolder(dir, 5.0, &report); });
+  EXPECT_TRUE(Contains(error, "time.csv:3: this START's system time is earlier")) << error;
+}
+
 }  // namespace
 }  // namespace reckon

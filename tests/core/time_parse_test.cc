@@ -15,6 +15,7 @@ namespace reckon {
 namespace {
 
 using test::ErrorOf;
+using test::Contains;
 
 // Doubles near 1.7e9 s carry about 2.4e-7 s of resolution; parsed fractions must land within that.
 constexpr double kToleranceTime_s = 1e-6;
@@ -129,6 +130,21 @@ TEST(TimeParseTest, ColumnParserDetectsKindAndRejectsMixing) {
   EXPECT_EQ(declared.Parse("22-Jul-2009 01:18:55", "r.csv", 2), 1248225535.0);
   EXPECT_NE(ErrorOf([&] { declared.Parse("2009-07-22 01:18:55", "r.csv", 3); }).find("declared format"),
             std::string::npos);
+}
+
+TEST(TimeParseTest, StampsOutsideTheValidRangeNameTheLine) {
+  TimeColumnParser unix_seconds;
+  EXPECT_EQ(unix_seconds.Parse("4102444799", "f.csv", 2), 4102444799.0);  // 2099-12-31T23:59:59Z: the last second.
+  const std::string far = ErrorOf([&] { unix_seconds.Parse("4102444800", "f.csv", 3); });
+  EXPECT_TRUE(Contains(far, "f.csv:3: time '4102444800' is outside 1970-01-01 to 2099-12-31")) << far;
+  EXPECT_TRUE(Contains(ErrorOf([&] { unix_seconds.Parse("1e20", "f.csv", 4); }), "f.csv:4:"));
+  EXPECT_TRUE(Contains(ErrorOf([&] { unix_seconds.Parse("-1", "f.csv", 5); }), "f.csv:5:"));
+  TimeColumnParser iso;
+  EXPECT_TRUE(Contains(ErrorOf([&] { iso.Parse("9999-01-01T00:00:00Z", "g.csv", 2); }), "g.csv:2:"));
+  // A huge field is quoted short.
+  TimeColumnParser garbage;
+  const std::string huge = ErrorOf([&] { garbage.Parse(std::string(100000, '7') + "x", "h.csv", 2); });
+  EXPECT_LT(huge.size(), 400u);
 }
 
 }  // namespace
