@@ -48,6 +48,9 @@ int OpenInputFile(const std::string& path) {
   const int flags = ::fcntl(fd, F_GETFL);
   if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
   std::lock_guard<std::mutex> lock(RegistryMutex());
+  for (const InputIdentity& in : Registry()) {
+    if (in.device == info.st_dev && in.inode == info.st_ino) return fd;  // Read before (a rerun in-process).
+  }
   Registry().push_back({info.st_dev, info.st_ino, path});
   return fd;
 }

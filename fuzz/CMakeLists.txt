@@ -1,0 +1,12 @@
+# One libFuzzer executable per reader: fuzz/<name>.cc -> fuzz_<name>. `make fuzzers` builds them all;
+# fuzz/run.sh builds, seeds from data/ and runs each for a bounded time.
+file(GLOB fuzz_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+list(REMOVE_ITEM fuzz_srcs ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_support.cc)
+add_custom_target(fuzzers)
+foreach(src ${fuzz_srcs})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(fuzz_${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_support.cc)
+  target_link_libraries(fuzz_${name} PRIVATE reckon_core)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  add_dependencies(fuzzers fuzz_${name})
+endforeach()

@@ -1,0 +1,87 @@
+// Every CSV reader on arbitrary bytes: the first byte picks the reader and its layout, the rest is the file. A
+// reader may refuse the file (InputError); anything else (a crash, a sanitizer report, another exception, a hang)
+// is a bug. What a reader returns is checked against its contract: times sorted and inside the valid range.
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+#include <string_view>
+
+#include "core/error.h"
+#include "core/geodesy.h"
+#include "core/ranges.h"
+#include "core/readers.h"
+#include "core/truth.h"
+#include "fuzz/fuzz_support.h"
+
+namespace {
+
+using namespace reckon;
+
+void CheckTimes(const std::vector<double>& t) {
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (!(t[i] >= kMinTime_s - 1.0 && t[i] <= kMaxTime_s + 1.0)) std::abort();
+    if (i > 0 && !(t[i] > t[i - 1])) std::abort();
+  }
+}
+
+void ReadOne(std::uint8_t choice, const std::string& path) {
+  ReadReport report;
+  switch (choice % 8) {
+    case 0: {
+      const std::vector<GpsFix> fixes = ReadGpsCsv(path, &report);
+      for (const GpsFix& f : fixes) {
+        if (!kLatitudeRange.Contains(f.lat_deg) || !kLongitudeRange.Contains(f.lon_deg)) std::abort();
+      }
+      break;
+    }
+    case 1: {
+      GpsReadOptions o;  // phyphox's Location.csv: -1 means missing.
+      o.negative_means_missing = true;
+      o.skip_lines = {3, 5};
+      ReadGpsCsv(path, o, &report);
+      break;
+    }
+    case 2:
+    case 3: {
+      Vec3ReadOptions o;
+      o.units = choice % 8 == 2 ? "g" : "m/s2";
+      CheckTimes(ReadVec3Csv(path, o, &report).t_s);
+      break;
+    }
+    case 4: {
+      Vec3ReadOptions o;  // Whole-second stamps spread at 16 Hz, as the fur seal's logger writes them.
+      o.stream = "mag";
+      o.rate_hz = 16;
+      CheckTimes(ReadVec3Csv(path, o, &report).t_s);
+      break;
+    }
+    case 5: {
+      Vec3ReadOptions o;  // Declared columns and time format (the "columns" layout).
+      o.time_columns = {"Date", "Time"};
+      o.time_format = "%d-%b-%Y %H:%M:%S";
+      o.value_columns = {"A", "B", "C"};
+      o.units = "m/s2";
+      o.rate_hz = 2;
+      CheckTimes(ReadVec3Csv(path, o, &report).t_s);
+      break;
+    }
+    case 6:
+      ReadCollarEpochsCsv(path, &report, 5.0);
+      break;
+    default:
+      ReadTruePath(path, LocalFrame(51.76, -0.24));
+      break;
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return 0;
+  const std::string path = reckon::fuzz::AsFile(std::string_view(reinterpret_cast<const char*>(data) + 1, size - 1));
+  try {
+    ReadOne(data[0], path);
+  } catch (const reckon::InputError&) {
+  }
+  return 0;
+}
