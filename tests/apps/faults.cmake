@@ -70,6 +70,13 @@ file(WRITE ${TMP}/two/study.toml "[[deployment]]\npath = \"d01/t1/deployment.tom
 reckon_run(EXPECT_RC 0 ARGS compare ${TMP}/two --out ${TMP}/rerun ${fast} --speed-model 4.6,0.25)
 reckon_run(EXPECT_RC 0 ARGS compare ${study} --out ${TMP}/rerun ${fast} --seed 1)
 expect_complete(${TMP}/rerun "a rerun over a study of other deployments")
+# Figures of a run with figures do not survive a rerun with --no-figures.
+reckon_run(EXPECT_RC 0 ARGS compare ${study} --out ${TMP}/figures --fixes-per-hour 12 --threads 1 --seed 1)
+if(NOT IS_DIRECTORY ${TMP}/figures/figures)
+  message(FATAL_ERROR "the run with figures wrote no figures/ folder")
+endif()
+reckon_run(EXPECT_RC 0 ARGS compare ${study} --out ${TMP}/figures ${fast} --seed 1)
+expect_complete(${TMP}/figures "a --no-figures rerun over a run with figures")
 reckon_run(EXPECT_RC 0 ARGS run ${trial} --method smoother --out ${TMP}/run-rerun)
 reckon_run(EXPECT_RC 0 ARGS run ${trial} --method gps --out ${TMP}/run-rerun)
 listing(${TMP}/run-rerun files)
