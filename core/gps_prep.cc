@@ -160,9 +160,17 @@ std::vector<LocalFix> RegularFixSchedule(const std::vector<LocalFix>& truth_1hz,
         best = c;
       }
     }
-    if (best == truth_1hz.size() || best == last_taken) continue;  // an outage, or a rate above the truth's
-    out.push_back(truth_1hz[best]);
-    last_taken = best;
+    if (best != truth_1hz.size() && best != last_taken) {  // else an outage, or a rate above the truth's
+      out.push_back(truth_1hz[best]);
+      last_taken = best;
+    }
+    // Across a gap in the truth, go straight to the slot before the first one that can match its next sample
+    // (one earlier, against rounding): the loop then runs per sample, not per slot of a span that one stray stamp
+    // can make decades long.
+    if (j < truth_1hz.size()) {
+      const double next_slot = std::ceil((truth_1hz[j].t_s - kScheduleMatch_s - t0) / interval_s);
+      if (next_slot - 2.0 > static_cast<double>(k)) k = static_cast<long long>(next_slot) - 2;
+    }
   }
   return out;
 }

@@ -34,6 +34,10 @@ foreach(case clean clock2000)
   endif()
   set(inside_${case} ${CMAKE_MATCH_1})
 endforeach()
+# A regular schedule over the 23 years from the stray fix to the trial is drawn per sample, not per slot.
+reckon_run(EXPECT_RC 0 ARGS run ${TMP}/clock2000/deployment.toml --method gps --fixes-per-hour 3600
+           --out ${TMP}/clock2000-schedule OUT_VAR out)
+reckon_expect_contains("${out}" "vs 1 Hz GPS" "a schedule across the stray fix's gap is scored")
 math(EXPR expected "${inside_clean} - 1")
 if(NOT inside_clock2000 EQUAL expected)
   message(FATAL_ERROR "the fix stamped 2000 should be counted outside: ${inside_clock2000} vs ${inside_clean}")

@@ -108,6 +108,22 @@ std::vector<LocalFix> OneHertzHour(double t0) {
   return truth;
 }
 
+TEST(FixScheduleTest, AGapOfDecadesIsCrossedWithoutLosingTheHourAfterIt) {
+  // Two hours of 1 Hz truth 60 years apart (a stray stamp): every slot of both hours is filled, as for each alone.
+  std::vector<LocalFix> truth = OneHertzHour(5000.0);
+  const double later = 5000.0 + 60 * 365.25 * 86400.0;
+  for (const LocalFix& f : OneHertzHour(later)) truth.push_back(f);
+  for (double rate : {3600.0, 720.0, 7.0}) {
+    const std::vector<LocalFix> both = RegularFixSchedule(truth, rate);
+    std::size_t in_later_hour = 0;
+    for (const LocalFix& f : both) in_later_hour += f.t_s >= later ? 1 : 0;
+    EXPECT_EQ(both.size() - in_later_hour, RegularFixSchedule(OneHertzHour(5000.0), rate).size()) << rate;
+    // The later hour's slots are those of the schedule that started 60 years earlier: as many as fit in it.
+    EXPECT_GE(in_later_hour, static_cast<std::size_t>(rate) - 1) << rate;
+    EXPECT_LE(in_later_hour, static_cast<std::size_t>(rate) + 1) << rate;
+  }
+}
+
 TEST(FixScheduleTest, ExactCountsAndTimes) {
   const std::vector<LocalFix> truth = OneHertzHour(5000.0);
   for (double rate : {720.0, 360.0, 240.0, 120.0, 60.0, 12.0, 6.0, 4.0, 2.0}) {
