@@ -21,10 +21,10 @@ for m in dcdr smoother; do
 done
 awk -F, 'NR>1 {print $5/1000, $6/1000}' "$O/gps/track.csv" > "$O/fixes.dat"
 gnuplot <<GP
-set terminal pngcairo size 900,700 font ",11"
+set terminal pngcairo size 1000,420 font ",11"
 set output "docs/figures/furseal_tracks.png"
 set title "Northern fur seal (TrackReconstruction, July 2009): 2.3 h, six Fastloc fixes"
-set xlabel "east (km)"; set ylabel "north (km)"; set size ratio -1; set grid; set key top left
+set xlabel "east (km)"; set ylabel "north (km)"; set size ratio -1; set grid; set key bottom left
 plot "$O/dcdr.dat" w l lw 2 lc rgb "#d95f02" t "DCDR (the paper)", \
      "$O/smoother.dat" w l lw 2 lc rgb "#1b9e77" t "smoother", \
      "$O/fixes.dat" w p pt 7 ps 1.5 lc rgb "black" t "Fastloc fixes"

@@ -21,8 +21,11 @@ echo "== A collar that turns 30 degrees on the neck halfway through every trial"
 $R simulate --study --seed 1 --collar-turn-deg 30 --out "$O/study-turn" > /dev/null
 $R compare "$O/study-turn" --out "$O/turn" --fixes-per-hour 12 --no-figures | tee "$O/turn.txt"
 
-echo "== Benchmarks"
-for b in parse_csv simulate baselines smoother compare_study; do
+echo "== The real fur seal: DCDR and the smoother at held-out fixes (docs/figures/furseal_tracks.png)"
+scripts/furseal_figure.sh "$O/furseal" | tee "$O/furseal.txt"
+
+echo "== Benchmarks (bench_seed_panel: the reporting panel, docs/protocol.md)"
+for b in parse_csv simulate baselines smoother compare_study seed_panel; do
   echo "-- bench_$b"
   build/bench/bench_$b | tee "$O/bench_$b.txt"
 done
