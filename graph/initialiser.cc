@@ -20,12 +20,6 @@ constexpr double kMaxFallbackScale = 3.0;
 // Below this the 4×4 normal matrix is treated as singular (relative to its largest eigenvalue).
 constexpr double kMinRelativeEigenvalue = 1e-12;
 
-Eigen::Matrix2d Rotation(double b) {
-  Eigen::Matrix2d r;
-  r << std::cos(b), std::sin(b), -std::sin(b), std::cos(b);
-  return r;
-}
-
 // Expected per-axis variance of segment k's misfit: odometry (half the trace) plus the fixes.
 double SegmentVariance(const OdometrySums& s, double sigma2) { return 0.5 * s.q.trace() + sigma2 + 1e-6; }
 

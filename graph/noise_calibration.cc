@@ -48,12 +48,6 @@ double MedianChiSquareScale(const std::vector<Eigen::Vector2d>& e, const std::ve
 
 namespace {
 
-Eigen::Matrix2d Rotation(double b) {
-  Eigen::Matrix2d r;
-  r << std::cos(b), std::sin(b), -std::sin(b), std::cos(b);
-  return r;
-}
-
 // The bias in force at t: the estimate at the latest bias time not after t (the first before them all).
 double BiasAt(const std::vector<double>& t_s, const std::vector<double>& bias_rad, double t) {
   const auto it = std::upper_bound(t_s.begin(), t_s.end(), t);

@@ -25,12 +25,6 @@ double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
-Eigen::Matrix2d Rotation(double b) {
-  Eigen::Matrix2d r;
-  r << std::cos(b), std::sin(b), -std::sin(b), std::cos(b);
-  return r;
-}
-
 }  // namespace
 
 SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<LocalFix>& fixes,

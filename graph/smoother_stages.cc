@@ -1,8 +1,6 @@
 // Stages shared by both smoother formulations (graph/smoother_stages.h).
 #include "graph/smoother_stages.h"
 
-#include "graph/noise_calibration.h"
-
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -11,6 +9,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "graph/noise_calibration.h"
 
 namespace reckon {
 
@@ -33,12 +32,6 @@ std::string Num(double v) {
   s.precision(15);
   s << v;
   return s.str();
-}
-
-Eigen::Matrix2d Rotation(double b) {
-  Eigen::Matrix2d r;
-  r << std::cos(b), std::sin(b), -std::sin(b), std::cos(b);
-  return r;
 }
 
 // The generator of R: dR(b)/db = K·R(b).
@@ -661,11 +654,13 @@ std::vector<bool> OutlierFlags(const Preparation& prep, const std::vector<double
 
 std::vector<double> BridgeClosures(const Preparation& prep, const std::vector<Epoch>& epochs,
                                    const std::vector<LocalFix>& fixes, const SmootherOptions& options,
-                                   const ProblemState& state, double noise_scale, const std::vector<bool>& rejected) {
+                                   const ProblemState& state, double noise_scale, const std::vector<bool>& rejected,
+                                   const std::vector<bool>& candidates) {
   const std::size_t n = prep.used.size();
   std::vector<double> z(n, kNaN);
   const WeightingModel weighting{state.m(), state.c_mps, noise_scale};
   for (std::size_t i = 1; i + 1 < n; ++i) {
+    if (!candidates[i]) continue;  // Each bridge walks two segments' epochs: only where a rejection is in question.
     std::size_t a = i, c = i;
     while (a > 0 && rejected[--a]) {
     }
@@ -708,8 +703,8 @@ void PrepareNextPass(const Preparation& prep, const std::vector<Epoch>& epochs, 
                      std::vector<bool>* rejected, double* noise_scale) {
   if (options.reject_outliers) {
     const std::vector<double> own = OwnBlockInnovations(prep, fixes, options, view, weights);
-    const std::vector<double> bridge =
-        BridgeClosures(prep, epochs, fixes, options, state, *noise_scale, *rejected);
+    const std::vector<double> bridge = BridgeClosures(prep, epochs, fixes, options, state, *noise_scale, *rejected,
+                                                      OutlierFlags(prep, innovations, *rejected, options));
     *rejected = RejectOutliers(prep, innovations, own, bridge, *rejected, options);
   }
   *noise_scale = UpdateNoiseScale(*noise_scale, innovations, *rejected, prep.fix_times_s, options);

@@ -128,10 +128,12 @@ std::vector<bool> OutlierFlags(const Preparation& prep, const std::vector<double
 /// `rejected`), the closure of dead reckoning between those two neighbours, skipping the fix, against their own
 /// positions, σ units (eᵀ(Q + R)⁻¹e with e = R(−b_a)·(F_c − F_a) − (m·A + c·B) over [t_a, t_c], Q the odometry
 /// covariance at noise_scale, R the two fixes' variances); NaN for the first and last fix, or where no neighbour
-/// is left on a side. Small: the neighbours agree through DR, so a fix that disagrees with both is the fault.
+/// is left on a side, and for every fix that is not one of `candidates` (the work is two segments' epochs a fix).
+/// Small: the neighbours agree through DR, so a fix that disagrees with both is the fault.
 std::vector<double> BridgeClosures(const Preparation& prep, const std::vector<Epoch>& epochs,
                                    const std::vector<LocalFix>& fixes, const SmootherOptions& options,
-                                   const ProblemState& state, double noise_scale, const std::vector<bool>& rejected);
+                                   const ProblemState& state, double noise_scale, const std::vector<bool>& rejected,
+                                   const std::vector<bool>& candidates);
 
 /// The outliers to leave out of the next pass: those of OutlierFlags whose OwnBlockInnovations also exceeds the
 /// threshold (the two agree at sparse fixes; at dense, correlated fixes only a gross outlier is rejected, because
