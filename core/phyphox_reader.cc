@@ -50,6 +50,19 @@ double PhyphoxUnixTime(const std::vector<std::pair<double, double>>& starts, dou
   return starts[k].second + (t - starts[k].first);
 }
 
+// A three-axis phyphox file's layout: "Time (s)" and the x, y, z columns, found among `candidates` (per axis, older
+// phyphox's header first, newer second).
+Vec3ReadOptions PhyphoxStream(const std::string& stream, const std::string& path,
+                              const std::vector<std::vector<std::string>>& candidates, double gap_s) {
+  const CsvReader csv(path);
+  Vec3ReadOptions o;
+  o.stream = stream;
+  o.time_columns = {"Time (s)"};
+  for (int i = 0; i < 3; ++i) o.value_columns[i] = csv.header()[csv.RequireAnyColumn(candidates[i])];
+  o.gap_s = gap_s;
+  return o;
+}
+
 }  // namespace
 
 PhyphoxRecording ReadPhyphoxFolder(const std::string& folder, double gap_s, ReadReport* report) {
@@ -64,35 +77,19 @@ PhyphoxRecording ReadPhyphoxFolder(const std::string& folder, double gap_s, Read
                                    "recorded; export the experiment with the accelerometer"));
   }
 
-  // Header candidates: older phyphox first, newer second.
-  auto find_columns = [](const std::string& path, const std::vector<std::vector<std::string>>& candidates) {
-    CsvReader csv(path);
-    std::array<std::string, 3> names;
-    for (int i = 0; i < 3; ++i) names[i] = csv.header()[csv.RequireAnyColumn(candidates[i])];
-    return names;
-  };
-
   PhyphoxRecording rec;
-  Vec3ReadOptions accel;
-  accel.stream = "accel";
-  accel.time_columns = {"Time (s)"};
-  accel.value_columns = find_columns(accel_path, {{"X (m/s^2)", "Acceleration x (m/s^2)"},
-                                                  {"Y (m/s^2)", "Acceleration y (m/s^2)"},
-                                                  {"Z (m/s^2)", "Acceleration z (m/s^2)"}});
+  Vec3ReadOptions accel = PhyphoxStream("accel", accel_path, {{"X (m/s^2)", "Acceleration x (m/s^2)"},
+                                                              {"Y (m/s^2)", "Acceleration y (m/s^2)"},
+                                                              {"Z (m/s^2)", "Acceleration z (m/s^2)"}}, gap_s);
   accel.units = "m/s2";
-  accel.gap_s = gap_s;
   accel.units_key = "--accel-units (phyphox writes m/s², is this Linear Acceleration.csv renamed?)";
   rec.accel_g = ReadVec3Csv(accel_path, accel, report);
 
   const std::string mag_path = (dir / "Magnetometer.csv").string();
   if (fs::exists(mag_path)) {
-    Vec3ReadOptions mag;
-    mag.stream = "mag";
-    mag.time_columns = {"Time (s)"};
-    mag.value_columns = find_columns(mag_path, {{"X (µT)", "Magnetic field x (µT)"},
-                                                {"Y (µT)", "Magnetic field y (µT)"},
-                                                {"Z (µT)", "Magnetic field z (µT)"}});
-    mag.gap_s = gap_s;
+    const Vec3ReadOptions mag = PhyphoxStream("mag", mag_path, {{"X (µT)", "Magnetic field x (µT)"},
+                                                                {"Y (µT)", "Magnetic field y (µT)"},
+                                                                {"Z (µT)", "Magnetic field z (µT)"}}, gap_s);
     rec.mag = ReadVec3Csv(mag_path, mag, report);
   } else {
     report->notes.push_back(folder + ": no Magnetometer.csv (no heading from this recording)");
