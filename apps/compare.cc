@@ -840,6 +840,15 @@ CompareOutcome RunCompare(const std::string& study_path, const std::string& out_
   std::cout << SweepText(results, battery) << "\n";
   PrintCoverage(c, summary);
   PrintReference(c, summary);
+  if (c.prior_spread.is_object() && c.prior_spread["m_sigma_log"].is_number()) {
+    char buf[240];
+    std::snprintf(buf, sizeof buf,
+                  "trained smoother: prior widths from %zu training trials' split-half spread: %.3f in log m, "
+                  "%.3f m/s in c; DR noise level per individual in summary.json (speed_models)",
+                  c.prior_spread["individuals"].get<std::size_t>(), c.prior_spread["m_sigma_log"].get<double>(),
+                  c.prior_spread["c_sigma_mps"].get<double>());
+    std::cout << buf << "\n";
+  }
   for (const std::string& n : figure_notes) std::cout << "figures: " << n << "\n";
   if (unscorable > 0) {
     std::cout << "note: " << unscorable
@@ -864,7 +873,9 @@ CompareOutcome RunCompare(const std::string& study_path, const std::string& out_
                          {"tracks", o.tracks}};
   if (o.fixed_speed_model) opts["speed_model"] = {o.speed_model.m_mps_per_g, o.speed_model.c_mps};
   record.options = opts;
-  record.results = {{"trials_scored", scored}, {"deployments", c.trials.size()}, {"failures", c.failures.size()}};
+  record.results = {{"trials_scored", scored}, {"deployments", c.trials.size()}, {"failures", c.failures.size()},
+                    // What the training trials taught the trained smoother (per individual in summary.json).
+                    {"smoother_prior_spread", c.prior_spread}};
   WriteRunRecord(record, (fs::path(out_dir) / "run.json").string());
   CompareOutcome outcome;
   outcome.trials_scored = scored;
