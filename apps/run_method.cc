@@ -1,0 +1,266 @@
+// The method dispatch and output writing of `reckon run`, used by `run` on one deployment and by `batch` on many.
+#include "apps/run_method.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "apps/common.h"
+#include "baselines/dcdr.h"
+#include "baselines/dead_reckoning.h"
+#include "baselines/gps_alone.h"
+#include "core/error.h"
+#include "core/evaluator.h"
+#include "core/gps_prep.h"
+#include "core/output.h"
+#include "core/progress.h"
+#include "core/run_record.h"
+#include "core/speed_model.h"
+#include "core/time_parse.h"
+#include "graph/smoother.h"
+
+namespace reckon::app {
+namespace fs = std::filesystem;
+
+const std::vector<std::string>& KnownMethods() {
+  static const std::vector<std::string> methods = {"gps", "dr", "dcdr", "smoother"};
+  return methods;
+}
+
+bool RunOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  const std::vector<std::string>& known = KnownMethods();
+  if (std::find(known.begin(), known.end(), method) == known.end()) {
+    return fail("--method '" + method + "': choose gps, dr, dcdr or smoother");
+  }
+  if (smoother_prior != "displacement" && smoother_prior != "regression") {
+    return fail("--smoother-prior '" + smoother_prior + "': choose displacement or regression");
+  }
+  if (!(fixes_per_hour >= 0.0) || fixes_per_hour > 3600.0) {
+    return fail("--fixes-per-hour must be in (0, 3600] per hour (or not given: every kept fix)");
+  }
+  return true;
+}
+
+nlohmann::json RunOptions::ToJson(const std::string& deployment) const {
+  const ReadOverrides& o = overrides;
+  // NaN (not given) is stored as null: JSON has no NaN.
+  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  return {{"deployment", deployment},
+          {"method", method},
+          {"fixes_per_hour", fixes_per_hour},
+          {"speed_model", speed_model},
+          {"train_on", train_on},
+          {"smoother_prior", smoother_prior},
+          {"cross_validate", cross_validate},
+          {"overrides",
+           {{"accel_axes", o.accel_axes}, {"mag_axes", o.mag_axes}, {"mag_calibration", o.mag_calibration},
+            {"accel_units", o.accel_units}, {"epoch_s", number(o.epoch_s)}, {"max_h_acc_m", number(o.max_h_acc_m)},
+            {"gap_s", number(o.gap_s)}, {"stationary_vedba_g", number(o.stationary_vedba_g)}}}};
+}
+
+void AddRunOptions(CLI::App* cmd, RunOptions* o) {
+  cmd->add_option("--speed-model", o->speed_model, "speed model v = M*VeDBA + C: M,C");
+  cmd->add_option("--train-on", o->train_on, "fit the speed model on this deployment's GPS");
+  cmd->add_option("--smoother-prior", o->smoother_prior,
+                  "with --train-on, how the smoother's prior on m, c is fitted: displacement (the smoother on the "
+                  "training deployment's 1 Hz GPS) or regression (the paper's fit, as DR and DCDR)")
+      ->capture_default_str();
+  cmd->add_option("--fixes-per-hour", o->fixes_per_hour,
+                  "correct with a regular schedule drawn from dense GPS at this rate (default: every kept fix)");
+  cmd->add_option("--cross-validate", o->cross_validate,
+                  "hold out every K-th fix, correct with the rest and score at the held-out fixes");
+  AddReadOverrideOptions(cmd, &o->overrides);
+}
+
+GivenModel ChooseGivenModel(const RunOptions& a) {
+  GivenModel given;
+  if (!a.speed_model.empty()) {
+    std::istringstream in(a.speed_model);
+    char comma = 0;
+    if (!(in >> given.model.m_mps_per_g >> comma >> given.model.c_mps) || comma != ',' || !in.eof()) {
+      throw InputError("--speed-model '" + a.speed_model + "': expected M,C (e.g. 6.2,0.3) in (m/s)/g and m/s");
+    }
+    given.set = true;
+    given.source = "--speed-model";
+  } else if (!a.train_on.empty() && a.method != "gps") {
+    const PreparedDeployment other = Prepare(ReadDeployment(a.train_on, a.overrides));
+    if (a.method == "smoother" && a.smoother_prior == "displacement") {
+      // The smoother's prior is fitted as the smoother uses it, to displacement (graph/smoother.h).
+      given.model = TrainSpeedModelByDisplacement(other.epochs, other.truth_1hz, SmootherOptions{},
+                                                  other.id + " (--train-on)");
+      given.source = "trained on " + a.train_on + " by the smoother on its 1 Hz GPS";
+    } else {
+      given.model = FitSpeedModel(other.epochs, other.id + " (--train-on)");
+      given.source = "trained on " + a.train_on;
+    }
+    given.set = true;
+  }
+  return given;
+}
+
+namespace {
+
+std::string Printf(const char* format, ...) __attribute__((format(printf, 1, 2)));
+std::string Printf(const char* format, ...) {
+  char buf[512];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(buf, sizeof buf, format, args);
+  va_end(args);
+  return buf;
+}
+
+Track RunMethod(const std::string& method, const PreparedDeployment& p, const std::vector<LocalFix>& fixes,
+                const SpeedModel* model, SmootherResult* smoother_out) {
+  if (method == "gps") return GpsAlone(fixes);
+  if (method == "dr") return DeadReckon(p.epochs, *model, fixes.front());
+  if (method == "dcdr") {
+    DcdrSummary summary;
+    return Dcdr(p.epochs, *model, fixes, &summary, p.id);
+  }
+  SmootherResult r = Smooth(p.epochs, fixes, SmootherOptions{}, model);
+  Track t = r.track;
+  if (smoother_out) *smoother_out = std::move(r);
+  return t;
+}
+
+void WriteTrackCsv(const std::string& path, const Track& track, const LocalFrame& frame) {
+  AtomicFile file(path);
+  CsvWriter csv(&file);
+  csv.Header({"time", "t_s", "lat_deg", "lon_deg", "east_m", "north_m", "sigma_m"});
+  for (const TrackPoint& q : track.points) {
+    double lat, lon;
+    frame.Reverse(q.east_m, q.north_m, &lat, &lon);
+    csv.Text(FormatIso8601(q.t_s)).Fixed(q.t_s, 3).Fixed(lat, 8).Fixed(lon, 8).Fixed(q.east_m, 3);
+    csv.Fixed(q.north_m, 3).Fixed(q.sigma_m, 3);
+    csv.EndRow();
+  }
+  csv.Flush();
+  file.Commit();
+}
+
+// The smoother's per-fix residuals (fixes.csv) and heading bias (bias.csv).
+void WriteSmootherCsvs(const std::string& out_dir, const SmootherResult& smoothed) {
+  AtomicFile file((fs::path(out_dir) / "fixes.csv").string());
+  CsvWriter csv(&file);
+  csv.Header({"t_s", "residual_east_m", "residual_north_m", "sigma_m", "normalized", "weight", "outlier", "used"});
+  for (const FixResidual& f : smoothed.fixes) {
+    csv.Fixed(f.t_s, 3).Fixed(f.east_m, 3).Fixed(f.north_m, 3).Fixed(f.sigma_m, 3).Fixed(f.normalized, 3);
+    csv.Fixed(f.weight, 4).Int(f.outlier ? 1 : 0).Int(f.used ? 1 : 0);
+    csv.EndRow();
+  }
+  csv.Flush();
+  file.Commit();
+  AtomicFile bias_file((fs::path(out_dir) / "bias.csv").string());
+  CsvWriter bias(&bias_file);
+  bias.Header({"t_s", "bias_deg", "sigma_deg"});
+  for (const BiasSample& b : smoothed.bias) {
+    bias.Fixed(b.t_s, 3).Fixed(b.bias_rad * 180.0 / kPi, 3).Fixed(b.sigma_rad * 180.0 / kPi, 3);
+    bias.EndRow();
+  }
+  bias.Flush();
+  bias_file.Commit();
+}
+
+// The fixes the method corrects with: the kept fixes or a regular schedule, those inside the sensor data.
+std::vector<LocalFix> ChooseFixes(const RunOptions& a, const PreparedDeployment& p, std::ostream& log) {
+  const std::vector<LocalFix> all =
+      a.fixes_per_hour > 0.0 ? RegularFixSchedule(p.truth_1hz, a.fixes_per_hour) : p.fixes;
+  std::vector<LocalFix> fixes = FixesInsideEpochs(all, p.epochs);
+  if (fixes.size() < all.size()) {
+    log << "  fixes in window    " << fixes.size() << " of " << all.size()
+        << " (the others lie outside the sensor data and are not used)\n";
+  }
+  if (fixes.empty()) {
+    throw InputError("deployment " + p.id + ": no GPS fix lies inside the sensor data's time span; check that the GPS "
+                     "and sensor files belong together (and their time zones)");
+  }
+  return fixes;
+}
+
+}  // namespace
+
+RunOutcome RunPrepared(const RunOptions& a, const GivenModel& given, const PreparedDeployment& p,
+                       const std::string& out_dir, std::ostream& log, bool progress) {
+  const std::vector<LocalFix> fixes = ChooseFixes(a, p, log);
+  RunOutcome outcome;
+  SpeedModel own;
+  const SpeedModel* model = nullptr;
+  if (a.method == "gps") {
+  } else if (given.set) {
+    model = &given.model;
+    outcome.model_source = given.source;
+  } else if (a.method == "smoother") {
+    outcome.model_source = "self-calibrated by the smoother";
+  } else {
+    own = FitSpeedModel(p.epochs, p.id + " (its own GPS; give --speed-model M,C or --train-on for sparse GPS)");
+    model = &own;
+    outcome.model_source = "fitted on the deployment's own GPS speed";
+  }
+
+  SmootherResult smoothed;
+  Track track;
+  {
+    Progress line("running " + a.method, progress ? 1 : 0);
+    track = RunMethod(a.method, p, fixes, model, &smoothed);
+  }
+  track.method = a.method;
+  log << "  method             " << a.method << " with " << fixes.size() << " fixes";
+  if (!outcome.model_source.empty()) log << "; speed model " << outcome.model_source;
+  log << "\n";
+  if (a.method == "smoother") {
+    log << Printf("  estimated          m = %.4f +- %.4f (m/s)/g, c = %.4f +- %.4f m/s, %zu fixes flagged as outliers\n",
+                  smoothed.speed_model.m_mps_per_g, smoothed.m_sigma_mps_per_g, smoothed.speed_model.c_mps,
+                  smoothed.c_sigma_mps, smoothed.summary.outliers);
+    log << "  solver             " << smoothed.summary.BriefReport() << "\n";
+  }
+
+  WriteTrackCsv((fs::path(out_dir) / "track.csv").string(), track, *p.frame);
+  outcome.outputs.push_back("track.csv");
+  if (a.method == "smoother") {
+    WriteSmootherCsvs(out_dir, smoothed);
+    outcome.outputs.insert(outcome.outputs.end(), {"fixes.csv", "bias.csv"});
+  }
+
+  nlohmann::json& results = outcome.results;
+  results = {{"method", a.method}, {"fixes", fixes.size()}, {"points", track.points.size()},
+             {"epochs", p.epochs.size()}};
+  // The speed model the method was given (the smoother's prior; DR's and DCDR's model), so that a rerun can check it.
+  if (model) results["speed_model_given"] = {{"m_mps_per_g", model->m_mps_per_g}, {"c_mps", model->c_mps}};
+  if (!p.truth_1hz.empty() && fixes.size() >= 2 && a.fixes_per_hour > 0.0) {
+    const TrackScore s = ScoreTrack(track, AsTrackPoints(p.truth_1hz), fixes.front().t_s, fixes.back().t_s);
+    log << Printf("  vs 1 Hz GPS        2D-RMS %.2f m, d_a %.3f km, d_t %.3f km, D_p %.3f\n", s.rms_m, s.d_a_m / 1000,
+                  s.d_t_m / 1000, s.dp);
+    results["vs_gps"] = {{"rms_m", s.rms_m}, {"dp", s.dp}};
+  }
+  if (a.cross_validate > 0) {
+    const CrossValidationScore cv = CrossValidate(fixes, a.cross_validate, [&](const std::vector<LocalFix>& kept) {
+      return RunMethod(a.method, p, kept, model, nullptr);
+    });
+    log << Printf("  cross-validation   every %zu-th fix held out: %zu scored, RMS %.1f m, median %.1f m, max %.1f m\n",
+                  cv.k, cv.n_held_out, cv.rms_m, cv.median_m, cv.max_m);
+    results["cross_validation"] = {{"k", cv.k},           {"held_out", cv.n_held_out}, {"rms_m", cv.rms_m},
+                                   {"median_m", cv.median_m}, {"max_m", cv.max_m}};
+  }
+  return outcome;
+}
+
+std::vector<std::string> RunInputs(const RunOptions& a, const std::string& deployment) {
+  std::vector<std::string> inputs;
+  for (const std::string& used : {deployment, a.train_on}) {
+    if (used.empty()) continue;
+    for (const std::string& f : FilesUnder(fs::is_directory(used) ? used : fs::path(used).parent_path().string())) {
+      inputs.push_back(f);
+    }
+  }
+  return inputs;
+}
+
+}  // namespace reckon::app

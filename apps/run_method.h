@@ -1,0 +1,78 @@
+// One method on one prepared deployment, with its outputs written: the work of `reckon run`, shared with
+// `reckon batch` so that a batch's outputs are exactly those of `run` on each deployment.
+#pragma once
+
+#include <cstddef>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "core/deployment.h"
+#include "core/pipeline.h"
+#include "core/types.h"
+
+namespace reckon::app {
+
+/// What `run` does to a deployment. Defaults are run's.
+struct RunOptions {
+  /// gps, dr, dcdr or smoother.
+  std::string method = "smoother";
+  /// The speed model v = M·VeDBA + C as "M,C" in (m/s)/g and m/s; empty = not given.
+  std::string speed_model;
+  /// A deployment whose GPS trains the speed model; empty = none.
+  std::string train_on;
+  /// With train_on, how the smoother's prior on m, c is fitted: "displacement" or "regression"
+  /// (CompareOptions::smoother_prior).
+  std::string smoother_prior = "displacement";
+  /// Correct with a regular schedule drawn from dense GPS at this rate, fixes per hour; 0 = every kept fix.
+  double fixes_per_hour = 0.0;
+  /// Hold out every K-th fix and score there; 0 = no cross-validation.
+  std::size_t cross_validate = 0;
+  ReadOverrides overrides;
+
+  /// True when every choice is one of the known ones; otherwise *error says which option is wrong.
+  bool IsValid(std::string* error) const;
+  /// The options as the run record stores them (with `deployment`), so that a rerun can compare them.
+  nlohmann::json ToJson(const std::string& deployment) const;
+};
+
+/// Adds run's options other than --method and --out (--speed-model, --train-on, --smoother-prior,
+/// --fixes-per-hour, --cross-validate and the read overrides) to `command`, filling `options`.
+void AddRunOptions(CLI::App* command, RunOptions* options);
+
+/// The methods RunOptions::method accepts, in the order `batch` reports them.
+const std::vector<std::string>& KnownMethods();
+
+/// A speed model set from outside the deployment being run (--speed-model, or trained by --train-on).
+struct GivenModel {
+  bool set = false;
+  SpeedModel model;
+  std::string source;  ///< How it was obtained, for the printed summary and the run record.
+};
+
+/// The speed model options.speed_model or options.train_on give (reading the training deployment); unset when
+/// neither is given. It does not depend on the deployment run, so `batch` finds it once for all of them.
+/// Throws InputError for a malformed --speed-model or an unreadable training deployment.
+GivenModel ChooseGivenModel(const RunOptions& options);
+
+/// What RunPrepared produced.
+struct RunOutcome {
+  nlohmann::json results;            ///< method, fixes, points, speed_model_given, vs_gps, cross_validation.
+  std::string model_source;          ///< Where the speed model came from ("" for gps).
+  std::vector<std::string> outputs;  ///< File names written into the output folder, in writing order.
+};
+
+/// Runs options.method on `p` with the model `given` (or the deployment's own fit, or the smoother's
+/// self-calibration when unset) and writes track.csv (and for the smoother fixes.csv and bias.csv) into `out_dir`,
+/// which must exist. Prints what it did to `log`; shows a progress line while the method runs if `progress`.
+/// Throws InputError when no fix lies inside the sensor data or the method cannot run.
+RunOutcome RunPrepared(const RunOptions& options, const GivenModel& given, const PreparedDeployment& p,
+                       const std::string& out_dir, std::ostream& log, bool progress);
+
+/// The input files of a run, to be checksummed: every file in the folder of `deployment` and of options.train_on.
+std::vector<std::string> RunInputs(const RunOptions& options, const std::string& deployment);
+
+}  // namespace reckon::app
