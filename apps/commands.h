@@ -10,5 +10,6 @@ void RegisterEpochs(CLI::App& app);    // reckon epochs DEPLOYMENT --out FILE
 void RegisterSimulate(CLI::App& app);  // reckon simulate ...
 void RegisterCompare(CLI::App& app);   // reckon compare STUDY --out DIR
 void RegisterRun(CLI::App& app);       // reckon run DEPLOYMENT --method M --out DIR
+void RegisterBatch(CLI::App& app);     // reckon batch STUDY --out DIR
 
 }  // namespace reckon::app

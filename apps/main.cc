@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   reckon::app::RegisterEpochs(app);
   reckon::app::RegisterRun(app);
+  reckon::app::RegisterBatch(app);
   reckon::app::RegisterCompare(app);
   reckon::app::RegisterSimulate(app);
   try {

@@ -1,0 +1,324 @@
+// reckon batch: the plan (which deployments, under which names), the resume check against each run record, and
+// each deployment's run, isolated so that one failure is a row of the summary and not the end of the batch.
+#include "apps/batch.h"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include <toml++/toml.h>
+
+#include "apps/common.h"
+#include "core/error.h"
+#include "core/output.h"
+#include "core/parallel.h"
+#include "core/progress.h"
+#include "core/run_record.h"
+#include "core/study.h"
+
+namespace reckon::app {
+namespace fs = std::filesystem;
+
+bool BatchOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (methods.empty()) return fail("--method needs at least one of gps, dr, dcdr, smoother");
+  for (std::size_t k = 0; k < methods.size(); ++k) {
+    RunOptions one = run;
+    one.method = methods[k];
+    if (!one.IsValid(error)) return false;
+    if (std::find(methods.begin(), methods.begin() + k, methods[k]) != methods.begin() + k) {
+      return fail("--method lists '" + methods[k] + "' twice");
+    }
+  }
+  if (shard_count == 0 || shard_index >= shard_count) return fail("--shard K/N needs 0 <= K < N");
+  return true;
+}
+
+std::string BatchOptions::SummaryName() const {
+  if (shard_count == 1) return "summary.csv";
+  return "summary.shard-" + std::to_string(shard_index) + "-of-" + std::to_string(shard_count) + ".csv";
+}
+
+std::string BatchOptions::RecordName() const {
+  if (shard_count == 1) return "batch.run.json";
+  return "batch.shard-" + std::to_string(shard_index) + "-of-" + std::to_string(shard_count) + ".run.json";
+}
+
+void ParseShard(const std::string& text, BatchOptions* o) {
+  std::istringstream in(text);
+  long long k = -1, n = 0;
+  char slash = 0;
+  if (!(in >> k >> slash >> n) || slash != '/' || !in.eof() || k < 0 || n < 1 || k >= n) {
+    throw InputError("--shard '" + text + "': expected K/N with 0 <= K < N, e.g. 0/3 for the first of three shards "
+                     "(with a Slurm job array: --shard $SLURM_ARRAY_TASK_ID/N and --array=0-(N-1))");
+  }
+  o->shard_index = static_cast<std::size_t>(k);
+  o->shard_count = static_cast<std::size_t>(n);
+}
+
+namespace {
+
+// The summary keeps one line per row: a line break in a message becomes a space.
+std::string OneLine(std::string text) {
+  for (char& ch : text) {
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  }
+  return text;
+}
+
+// The deployment's id as ReadDeployment will give it, read cheaply (the TOML's `id`, a phyphox folder's name), so
+// that the output folder and the resume check are known before the recordings are read.
+std::string PeekId(const std::string& path) {
+  if (fs::is_directory(path)) {
+    fs::path p(path);
+    if (!p.has_filename()) p = p.parent_path();
+    return p.filename().string();
+  }
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(At(path, e.source().begin.line, "not valid TOML: " + std::string(e.description())));
+  }
+  const std::optional<std::string> id = root["id"].value<std::string>();
+  if (!id || id->empty()) {
+    throw InputError(At(path, 0, "missing key 'id': every deployment needs a unique name, e.g. id = \"dog3-t2\""));
+  }
+  return *id;
+}
+
+// Every deployment of the study with its id (or why it has none), the ids checked for clashes.
+struct Plan {
+  Study study;
+  std::vector<std::string> ids;     // Per entry; empty when unreadable.
+  std::vector<std::string> errors;  // Per entry; why the id could not be read.
+  std::vector<std::size_t> selected;
+};
+
+Plan MakePlan(const std::string& study_path, const BatchOptions& o) {
+  Plan plan;
+  plan.study = LoadStudy(study_path);
+  const std::size_t n = plan.study.entries.size();
+  plan.ids.resize(n);
+  plan.errors.resize(n);
+  std::map<std::string, std::size_t> seen;
+  // Every entry, not only this shard's: shards must agree on the names whichever of them runs.
+  for (std::size_t i = 0; i < n; ++i) {
+    try {
+      plan.ids[i] = OneLine(PeekId(plan.study.entries[i].path));
+    } catch (const InputError& e) {
+      plan.errors[i] = OneLine(e.what());
+      continue;
+    }
+    const auto [it, inserted] = seen.emplace(plan.ids[i], i);
+    if (!inserted) {
+      throw InputError("study " + study_path + ": two deployments have the id '" + plan.ids[i] + "' (" +
+                       plan.study.entries[it->second].path + " and " + plan.study.entries[i].path +
+                       "); their outputs would overwrite each other: give each a unique id");
+    }
+  }
+  for (std::size_t i = o.shard_index; i < n; i += o.shard_count) plan.selected.push_back(i);
+  return plan;
+}
+
+// The inputs with their checksums, as the run record stores them.
+nlohmann::json Checksums(const std::vector<std::string>& files) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const std::string& f : files) list.push_back({{"path", f}, {"sha256", Sha256OfFile(f)}});
+  return list;
+}
+
+// The results of an earlier run of the same work in `dir`, or null when it must be redone: no record, other
+// options or inputs, or an output missing or changed since.
+nlohmann::json UpToDate(const fs::path& dir, const nlohmann::json& options, const nlohmann::json& inputs) {
+  std::ifstream in(dir / "run.json");
+  if (!in) return nullptr;
+  const nlohmann::json record = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (record.is_discarded() || !record.contains("options") || !record.contains("results")) return nullptr;
+  nlohmann::json recorded_options = record["options"];
+  recorded_options.erase("speed_model_source");
+  if (recorded_options != options || record.value("inputs", nlohmann::json()) != inputs) return nullptr;
+  const nlohmann::json outputs = record["results"].value("outputs", nlohmann::json::array());
+  if (outputs.empty()) return nullptr;
+  for (const nlohmann::json& out : outputs) {
+    const fs::path file = dir / out.value("file", std::string());
+    if (!fs::is_regular_file(file) || Sha256OfFile(file.string()) != out.value("sha256", std::string())) {
+      return nullptr;
+    }
+  }
+  nlohmann::json results = record["results"];
+  results["wall_time_s"] = record.value("wall_time_s", kNaN);
+  return results;
+}
+
+void FillFromResults(const nlohmann::json& results, BatchRow* row) {
+  row->epochs = results.value("epochs", std::size_t{0});
+  row->fixes = results.value("fixes", std::size_t{0});
+  row->points = results.value("points", std::size_t{0});
+  auto number = [](const nlohmann::json& j, const char* key) {
+    return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : kNaN;
+  };
+  const nlohmann::json none;
+  row->rms_m = number(results.value("vs_gps", none), "rms_m");
+  row->dp = number(results.value("vs_gps", none), "dp");
+  row->cv_rms_m = number(results.value("cross_validation", none), "rms_m");
+}
+
+// Files a run of one method may leave in its folder; removed before it is redone so that nothing stale remains.
+const char* const kRunFiles[] = {"run.json", "track.csv", "fixes.csv", "bias.csv"};
+
+// Runs one method on a prepared deployment into `dir` and writes its run record, with the log in it.
+void RunMethodInto(const RunOptions& run, const GivenModel& given, const PreparedDeployment& p,
+                   const std::string& deployment, const fs::path& dir, RunRecord* record, BatchRow* row) {
+  fs::create_directories(dir);
+  std::ostringstream log;
+  PrintPrepareSummary(log, p);
+  const RunOutcome outcome = RunPrepared(run, given, p, dir.string(), log, /*progress=*/false);
+  record->options = run.ToJson(deployment);
+  record->options["speed_model_source"] = outcome.model_source;
+  record->inputs = RunInputs(run, deployment);
+  record->results = outcome.results;
+  nlohmann::json outputs = nlohmann::json::array();
+  for (const std::string& f : outcome.outputs) {
+    outputs.push_back({{"file", f}, {"sha256", Sha256OfFile((dir / f).string())}});
+  }
+  record->results["outputs"] = outputs;
+  // What `run` would have printed. In the record, not a file of its own: it holds the solver's times.
+  nlohmann::json lines = nlohmann::json::array();
+  std::istringstream text(log.str());
+  for (std::string line; std::getline(text, line);) lines.push_back(line);
+  record->results["log"] = lines;
+  // Written last: a run killed before this point has no record and is redone.
+  WriteRunRecord(*record, (dir / "run.json").string());
+  FillFromResults(outcome.results, row);
+  row->status = "ok";
+}
+
+// Every method on one deployment: those up to date are taken from their records, the rest share one reading.
+std::vector<BatchRow> RunDeployment(const Plan& plan, std::size_t i, const BatchOptions& o,
+                                    const std::vector<GivenModel>& given, const fs::path& out_dir) {
+  const StudyEntry& entry = plan.study.entries[i];
+  std::vector<BatchRow> rows(o.methods.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    rows[k].index = i;
+    rows[k].id = plan.ids[i].empty() ? OneLine(entry.path) : plan.ids[i];
+    rows[k].method = o.methods[k];
+    rows[k].status = "failed";
+  }
+  if (!plan.errors[i].empty()) {
+    for (BatchRow& r : rows) r.reason = plan.errors[i];
+    return rows;
+  }
+  std::vector<RunOptions> runs(rows.size(), o.run);
+  std::vector<std::size_t> todo;
+  try {
+    const nlohmann::json inputs = Checksums(RunInputs(o.run, entry.path));
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      runs[k].method = o.methods[k];
+      const nlohmann::json results =
+          o.resume ? UpToDate(out_dir / plan.ids[i] / o.methods[k], runs[k].ToJson(entry.path), inputs) : nullptr;
+      if (results.is_null()) {
+        todo.push_back(k);
+        continue;
+      }
+      FillFromResults(results, &rows[k]);
+      rows[k].status = "ok";
+      rows[k].skipped = true;
+      rows[k].wall_s = results.value("wall_time_s", kNaN);
+    }
+  } catch (const std::exception& e) {
+    for (BatchRow& r : rows) r.reason = OneLine(e.what());
+    return rows;
+  }
+  if (todo.empty()) return rows;
+  for (std::size_t k : todo) {
+    for (const char* f : kRunFiles) fs::remove(out_dir / plan.ids[i] / o.methods[k] / f);
+  }
+  RunRecord first = StartRunRecord("batch");  // The reading counts with the first method that runs.
+  PreparedDeployment p;
+  try {
+    p = Prepare(ReadDeployment(entry.path, o.run.overrides));
+  } catch (const std::exception& e) {
+    for (std::size_t k : todo) rows[k].reason = OneLine(e.what());
+    return rows;
+  }
+  for (std::size_t k : todo) {
+    RunRecord record = k == todo.front() ? first : StartRunRecord("batch");
+    try {
+      RunMethodInto(runs[k], given[k], p, entry.path, out_dir / plan.ids[i] / o.methods[k], &record, &rows[k]);
+    } catch (const std::exception& e) {
+      rows[k].reason = OneLine(e.what());
+    }
+    rows[k].wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - record.start).count();
+  }
+  return rows;
+}
+
+// The first comment line of the summary: what the batch ran, the same for every shard and thread count.
+std::string Describe(const Plan& plan, const std::string& study_path, const BatchOptions& o) {
+  nlohmann::json options = o.run.ToJson("");
+  options.erase("deployment");
+  options.erase("method");
+  options["methods"] = o.methods;
+  return "reckon batch of study '" + plan.study.name + "' (" + study_path + "), " +
+         std::to_string(plan.study.entries.size()) + " deployment(s); options " + options.dump();
+}
+
+}  // namespace
+
+std::vector<BatchRow> RunBatch(const std::string& study_path, const std::string& out_dir, const BatchOptions& o) {
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError(why);
+  RunRecord record = StartRunRecord("batch");
+  const Plan plan = MakePlan(study_path, o);
+  std::vector<GivenModel> given;
+  for (const std::string& method : o.methods) {
+    RunOptions run = o.run;
+    run.method = method;
+    given.push_back(ChooseGivenModel(run));
+  }
+  fs::create_directories(out_dir);
+  const unsigned threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+  std::cout << "batch: " << plan.selected.size() << " of " << plan.study.entries.size() << " deployment(s)";
+  if (o.shard_count > 1) std::cout << " (shard " << o.shard_index << "/" << o.shard_count << ")";
+  std::cout << " x " << o.methods.size() << " method(s) on " << threads << " thread(s) into " << out_dir << "\n";
+
+  std::vector<std::vector<BatchRow>> per_deployment(plan.selected.size());
+  {
+    Progress progress("batch", plan.selected.size());
+    ParallelFor(plan.selected.size(), threads, &progress, [&](std::size_t s) {
+      per_deployment[s] = RunDeployment(plan, plan.selected[s], o, given, out_dir);
+    });
+  }
+  std::vector<BatchRow> rows;
+  for (const std::vector<BatchRow>& d : per_deployment) rows.insert(rows.end(), d.begin(), d.end());
+
+  const std::string shard_comment = o.shard_count > 1 ? "shard " + std::to_string(o.shard_index) + "/" +
+                                                            std::to_string(o.shard_count)
+                                                      : "";
+  WriteSummary((fs::path(out_dir) / o.SummaryName()).string(), Describe(plan, study_path, o), shard_comment, rows);
+  PrintSummaryTable(std::cout, rows);
+  record.options = {{"study", study_path},     {"methods", o.methods},         {"run", o.run.ToJson("")},
+                    {"threads", threads},      {"shard_index", o.shard_index}, {"shard_count", o.shard_count},
+                    {"resume", o.resume}};
+  nlohmann::json results = nlohmann::json::array();
+  for (const BatchRow& r : rows) {
+    results.push_back({{"id", r.id}, {"method", r.method}, {"status", r.status}, {"skipped", r.skipped},
+                       {"wall_s", std::isfinite(r.wall_s) ? nlohmann::json(r.wall_s) : nlohmann::json()},
+                       {"reason", r.reason}});
+  }
+  record.results = results;
+  WriteRunRecord(record, (fs::path(out_dir) / o.RecordName()).string());
+  std::cout << "wrote " << out_dir << "/{<id>/<method>/...," << o.SummaryName() << "," << o.RecordName() << "}\n";
+  return rows;
+}
+
+}  // namespace reckon::app

@@ -1,0 +1,138 @@
+// reckon batch --merge: the shards of a job array joined into the summary a single process would have written.
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+
+#include "apps/batch.h"
+#include "apps/common.h"
+#include "core/error.h"
+#include "core/run_record.h"
+
+namespace reckon::app {
+namespace fs = std::filesystem;
+namespace {
+
+struct ShardFile {
+  std::string path;
+  std::string dir;
+  std::size_t k = 0, n = 0;
+};
+
+// Every summary.shard-K-of-N.csv in the folders given.
+std::vector<ShardFile> FindShards(const std::vector<std::string>& dirs) {
+  std::vector<ShardFile> shards;
+  for (const std::string& dir : dirs) {
+    if (!fs::is_directory(dir)) throw InputError(dir + ": no such folder; give the --out folders of batch --shard");
+    std::size_t found = 0;
+    for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+      ShardFile s;
+      unsigned long k = 0, n = 0;
+      int end = 0;
+      const std::string name = e.path().filename().string();
+      if (std::sscanf(name.c_str(), "summary.shard-%lu-of-%lu.csv%n", &k, &n, &end) != 2 ||
+          static_cast<std::size_t>(end) != name.size()) {
+        continue;
+      }
+      shards.push_back({e.path().string(), dir, k, n});
+      ++found;
+    }
+    if (found == 0) {
+      throw InputError(dir + ": no summary.shard-K-of-N.csv in it; give the --out folders of batch --shard");
+    }
+  }
+  std::sort(shards.begin(), shards.end(), [](const ShardFile& a, const ShardFile& b) { return a.k < b.k; });
+  return shards;
+}
+
+void CheckShardSet(const std::vector<ShardFile>& shards) {
+  const std::size_t n = shards.front().n;
+  for (std::size_t i = 0; i < shards.size(); ++i) {
+    if (shards[i].n != n) {
+      throw InputError(shards[i].path + ": a shard of " + std::to_string(shards[i].n) + " where " +
+                       shards.front().path + " is one of " + std::to_string(n) + "; merge the shards of one batch");
+    }
+    if (i > 0 && shards[i].k == shards[i - 1].k) {
+      throw InputError(shards[i].path + " and " + shards[i - 1].path + " are both shard " +
+                       std::to_string(shards[i].k) + "; give each shard's folder once");
+    }
+  }
+  for (std::size_t k = 0, i = 0; k < n; ++k, ++i) {
+    if (i >= shards.size() || shards[i].k != k) {
+      throw InputError("shard " + std::to_string(k) + "/" + std::to_string(n) +
+                       " is missing (no summary.shard-" + std::to_string(k) + "-of-" + std::to_string(n) +
+                       ".csv); run it, or give its folder too");
+    }
+  }
+}
+
+// Copies `from` onto `to` under a temporary name, then renames, so that a killed merge leaves no partial file.
+void CopyFileAtomically(const fs::path& from, const fs::path& to) {
+  const fs::path temp = to.string() + ".tmp.merge";
+  fs::copy_file(from, temp, fs::copy_options::overwrite_existing);
+  fs::rename(temp, to);
+}
+
+double RecordedWallTime(const fs::path& record_path) {
+  std::ifstream in(record_path);
+  if (!in) return kNaN;
+  const nlohmann::json record = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  return record.is_object() && record.contains("wall_time_s") ? record["wall_time_s"].get<double>() : kNaN;
+}
+
+}  // namespace
+
+std::vector<BatchRow> MergeBatches(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
+  RunRecord record = StartRunRecord("batch");
+  std::vector<ShardFile> shards = FindShards(shard_dirs);
+  CheckShardSet(shards);
+  std::string header;
+  std::vector<BatchRow> rows;
+  std::map<std::size_t, const ShardFile*> shard_of_index;
+  for (const ShardFile& s : shards) {
+    std::string this_header, extra;
+    std::vector<BatchRow> part = ReadSummary(s.path, &this_header, &extra);
+    if (header.empty()) header = this_header;
+    if (this_header != header) {
+      throw InputError(s.path + ": ran another batch than " + shards.front().path +
+                       " (their first lines differ); merge the shards of one batch");
+    }
+    for (BatchRow& r : part) {
+      if (r.index % s.n != s.k) {
+        throw InputError(At(s.path, 0, "deployment " + std::to_string(r.index) + " does not belong to this shard"));
+      }
+      shard_of_index[r.index] = &s;
+      rows.push_back(r);
+    }
+  }
+  std::stable_sort(rows.begin(), rows.end(), [](const BatchRow& a, const BatchRow& b) { return a.index < b.index; });
+  fs::create_directories(out_dir);
+  for (BatchRow& r : rows) {
+    const fs::path from = fs::path(shard_of_index[r.index]->dir) / r.id / r.method;
+    const fs::path to = fs::path(out_dir) / r.id / r.method;
+    const bool elsewhere = !fs::exists(to) || !fs::equivalent(from, to);
+    if (r.status == "ok" && fs::is_directory(from) && elsewhere) {
+      fs::create_directories(to);
+      // run.json last, as batch writes it: its presence says the folder is complete.
+      for (const fs::directory_entry& e : fs::directory_iterator(from)) {
+        if (e.is_regular_file() && e.path().filename() != "run.json") {
+          CopyFileAtomically(e.path(), to / e.path().filename());
+        }
+      }
+      if (fs::exists(from / "run.json")) CopyFileAtomically(from / "run.json", to / "run.json");
+    }
+    r.wall_s = RecordedWallTime(to / "run.json");
+  }
+  WriteSummary((fs::path(out_dir) / "summary.csv").string(), header, "", rows);
+  PrintSummaryTable(std::cout, rows);
+  record.options = {{"merge", shard_dirs}, {"out", out_dir}};
+  for (const ShardFile& s : shards) record.inputs.push_back(s.path);
+  record.results = {{"shards", shards.size()}, {"rows", rows.size()}};
+  WriteRunRecord(record, (fs::path(out_dir) / "batch.run.json").string());
+  std::cout << "merged " << shards.size() << " shard(s) into " << out_dir << "/summary.csv\n";
+  return rows;
+}
+
+}  // namespace reckon::app

@@ -1,0 +1,64 @@
+// reckon batch: `run` on every deployment of a study (apps/batch.h), and --merge to join a job array's shards.
+#include <iostream>
+#include <memory>
+
+#include "apps/batch.h"
+#include "apps/commands.h"
+#include "core/error.h"
+
+namespace reckon::app {
+namespace {
+
+// Exit status when the batch ran but some deployment failed (2 is bad input before any work, 1 an internal error).
+constexpr int kSomeFailed = 3;
+
+struct BatchArgs {
+  std::string study;
+  std::string out;
+  std::string shard;
+  std::vector<std::string> merge;
+  bool no_resume = false;
+  BatchOptions options;
+};
+
+void RunBatchCommand(BatchArgs& a) {
+  if (a.out.empty()) throw InputError("batch needs --out DIR (the folder the outputs and summary go to)");
+  std::vector<BatchRow> rows;
+  if (!a.merge.empty()) {
+    if (!a.study.empty()) throw InputError("batch --merge takes shard folders, not a study ('" + a.study + "')");
+    rows = MergeBatches(a.merge, a.out);
+  } else {
+    if (a.study.empty()) throw InputError("batch needs a study (manifest, folder or deployment) or --merge DIR...");
+    if (!a.shard.empty()) ParseShard(a.shard, &a.options);
+    a.options.resume = !a.no_resume;
+    rows = RunBatch(a.study, a.out, a.options);
+  }
+  for (const BatchRow& r : rows) {
+    if (r.status != "ok") throw CLI::RuntimeError(kSomeFailed);
+  }
+}
+
+}  // namespace
+
+void RegisterBatch(CLI::App& app) {
+  auto args = std::make_shared<BatchArgs>();
+  BatchOptions& o = args->options;
+  CLI::App* cmd = app.add_subcommand(
+      "batch", "Run one or several methods on every deployment of a study, in parallel, resumable and shardable "
+               "(exit status 3 if a deployment failed)");
+  cmd->add_option("study", args->study,
+                  "study manifest (TOML), folder of deployments, or one deployment (TOML or phyphox folder)");
+  cmd->add_option("--out", args->out, "output folder (one subfolder per deployment id and method)")->required();
+  cmd->add_option("--method", o.methods, "methods to run, comma separated: gps, dr, dcdr, smoother")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--threads", o.threads, "worker threads across deployments (0 = all cores; outputs do not change)")
+      ->capture_default_str();
+  cmd->add_option("--shard", args->shard, "run only deployments K, K+N, K+2N, ... of the study (0 <= K < N)");
+  cmd->add_option("--merge", args->merge, "join the summaries of these shard folders into --out")->expected(1, -1);
+  cmd->add_flag("--no-resume", args->no_resume, "redo every deployment, even those whose outputs are up to date");
+  AddRunOptions(cmd, &o.run);
+  cmd->callback([args]() { RunBatchCommand(*args); });
+}
+
+}  // namespace reckon::app

@@ -1,0 +1,35 @@
+# `reckon batch` gives the same outputs, byte for byte (run records aside), on 1 and on 2 worker threads, and they
+# are those `reckon run` writes for each deployment and method.
+include(${CMAKE_CURRENT_LIST_DIR}/lib/batch.cmake)
+set(s ${DATA}/sample)
+reckon_write_manifest(${TMP}/study.toml ${s}/d01/t1/deployment.toml ${s}/d02/t2/deployment.toml
+                      ${s}/d03/t1/deployment.toml)
+set(common ${TMP}/study.toml --method dcdr,smoother --fixes-per-hour 12)
+reckon_run(EXPECT_RC 0 ARGS batch ${common} --threads 1 --out ${TMP}/one OUT_VAR out1)
+reckon_run(EXPECT_RC 0 ARGS batch ${common} --threads 2 --out ${TMP}/two OUT_VAR out2)
+reckon_expect_contains("${out2}" "on 2 thread(s)" "the second batch ran on two threads")
+reckon_expect_same_outputs(${TMP}/one ${TMP}/two "1 vs 2 threads")
+
+# Six rows, each ok and scored against the 1 Hz GPS.
+reckon_summary_rows(${TMP}/one/summary.csv rows)
+list(LENGTH rows n)
+if(NOT n EQUAL 6)
+  message(FATAL_ERROR "expected 6 summary rows (3 deployments x 2 methods), got ${n}:\n${rows}")
+endif()
+foreach(row ${rows})
+  if(NOT row MATCHES "^[0-9]+,[^,]+,(dcdr|smoother),ok,[1-9][0-9]*,[1-9][0-9]*,[1-9][0-9]*,[0-9.]+,[0-9.]+,,$")
+    message(FATAL_ERROR "summary row not ok or not scored: ${row}")
+  endif()
+endforeach()
+reckon_expect_contains("${out1}" "6 ok" "the table counts six ok runs")
+
+# The batch's smoother output for one deployment equals `reckon run` on it.
+reckon_run(EXPECT_RC 0 ARGS run ${s}/d02/t2/deployment.toml --method smoother --fixes-per-hour 12
+           --out ${TMP}/single)
+foreach(f track.csv fixes.csv bias.csv)
+  file(SHA256 ${TMP}/single/${f} h_run)
+  file(SHA256 ${TMP}/one/d02-t2/smoother/${f} h_batch)
+  if(NOT h_run STREQUAL h_batch)
+    message(FATAL_ERROR "batch's d02-t2/smoother/${f} differs from run's")
+  endif()
+endforeach()
