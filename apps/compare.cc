@@ -20,6 +20,7 @@
 #include "core/evaluator.h"
 #include "core/gps_prep.h"
 #include "core/output.h"
+#include "core/parallel.h"
 #include "core/progress.h"
 #include "core/run_record.h"
 #include "core/speed_model.h"
@@ -195,43 +196,6 @@ void RunItem(const std::vector<Trial>& trials, const CompareOptions& o, const st
     if (!keep_tracks) out.track.points.clear();
   }
   if (keep_tracks) item->fixes = fixes;
-}
-
-// Runs fn(i) for i in [0, n) on `threads` workers; the first exception is rethrown after all stop.
-template <typename Fn>
-void ParallelFor(std::size_t n, unsigned threads, Progress* progress, Fn fn) {
-  std::atomic<std::size_t> next{0};
-  std::mutex error_mutex;
-  // The failure at the lowest index, rethrown as it was (bad input stays InputError, a bug stays a bug). Indices are
-  // claimed in increasing order and only those above a failure are skipped, so every index below it runs and the
-  // error reported does not depend on the thread count.
-  std::exception_ptr error;
-  std::size_t error_index = n;
-  auto worker = [&]() {
-    for (std::size_t i; (i = next++) < n;) {
-      {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (error_index < i) return;
-      }
-      try {
-        fn(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (i < error_index) {
-          error = std::current_exception();
-          error_index = i;
-        }
-        continue;
-      }
-      if (progress) progress->Advance();
-    }
-  };
-  std::vector<std::thread> pool;
-  const unsigned count = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(n)));
-  for (unsigned k = 1; k < count; ++k) pool.emplace_back(worker);
-  worker();
-  for (std::thread& th : pool) th.join();
-  if (error) std::rethrow_exception(error);
 }
 
 void WriteTrackCsv(const std::string& path, const Track& track, const LocalFrame& frame) {
