@@ -35,6 +35,7 @@ reckon_require_package(nlohmann_json nlohmann-json3-dev 3)
 reckon_require_package(GTest libgtest-dev "")
 reckon_require_package(benchmark libbenchmark-dev "")
 reckon_require_package(OpenSSL libssl-dev "")  # SHA-256 of inputs in run records (checkable with sha256sum)
+reckon_require_package(netCDF libnetcdf-dev 4.7)  # epochs and tracks in netCDF-4 beside CSV (docs/formats.md)
 find_package(Threads REQUIRED)
 
 # Ceres must have SuiteSparse: the smoother's SPARSE_NORMAL_CHOLESKY runs on CHOLMOD.
@@ -64,7 +65,7 @@ function(reckon_library name dir)
 endfunction()
 
 reckon_library(reckon_core core Eigen3::Eigen GeographicLib::GeographicLib tomlplusplus::tomlplusplus
-               nlohmann_json::nlohmann_json OpenSSL::Crypto Threads::Threads)
+               nlohmann_json::nlohmann_json OpenSSL::Crypto netCDF::netcdf Threads::Threads)
 reckon_library(reckon_sim sim reckon_core)
 reckon_library(reckon_baselines baselines reckon_core)
 reckon_library(reckon_graph graph reckon_core reckon_baselines Ceres::ceres)

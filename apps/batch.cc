@@ -173,7 +173,7 @@ void FillFromResults(const nlohmann::json& results, BatchRow* row) {
 }
 
 // Files a run of one method may leave in its folder; removed before it is redone so that nothing stale remains.
-const char* const kRunFiles[] = {"run.json", "track.csv", "fixes.csv", "bias.csv"};
+const char* const kRunFiles[] = {"run.json", "track.csv", "track.nc", "fixes.csv", "bias.csv"};
 
 // Runs one method on a prepared deployment into `dir` and writes its run record, with the log in it.
 void RunMethodInto(const RunOptions& run, const GivenModel& given, const PreparedDeployment& p,

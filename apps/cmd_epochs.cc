@@ -9,6 +9,8 @@
 #include "apps/common.h"
 #include "core/deployment.h"
 #include "core/error.h"
+#include "core/netcdf_io.h"
+#include "core/netcdf_tables.h"
 #include "core/output.h"
 #include "core/pipeline.h"
 #include "core/run_record.h"
@@ -21,6 +23,7 @@ namespace {
 struct EpochsArgs {
   std::string deployment;
   std::string out;
+  std::string format = "csv";  // or "netcdf" (core/netcdf_tables.h EpochsTable)
   ReadOverrides overrides;
 };
 
@@ -43,6 +46,9 @@ void WriteEpochsCsv(const std::string& path, const std::vector<Epoch>& epochs) {
 }
 
 void RunEpochs(const EpochsArgs& args) {
+  if (args.format != "csv" && args.format != "netcdf") {
+    throw InputError("--format '" + args.format + "': choose csv or netcdf");
+  }
   RunRecord record = StartRunRecord("epochs");
   const PreparedDeployment prepared = ReadAndPrepare(args.deployment, args.overrides);
   PrintPrepareSummary(std::cout, prepared);
@@ -63,7 +69,11 @@ void RunEpochs(const EpochsArgs& args) {
   } else {
     std::cout << "  speed model        not fitted: fewer than 3 epochs have GPS speed\n";
   }
-  WriteEpochsCsv(args.out, prepared.epochs);
+  if (args.format == "netcdf") {
+    WriteNetcdf(args.out, EpochsTable(prepared.epochs, prepared.id));
+  } else {
+    WriteEpochsCsv(args.out, prepared.epochs);
+  }
   std::cout << "wrote " << prepared.epochs.size() << " epochs to " << args.out << "\n";
 
   record.options = {{"deployment", args.deployment},
@@ -71,7 +81,8 @@ void RunEpochs(const EpochsArgs& args) {
                     {"max_h_acc_m", prepared.settings.max_h_acc_m},
                     {"stationary_vedba_g", prepared.settings.stationary_vedba_g},
                     {"gap_s", prepared.settings.gap_s},
-                    {"mag_calibration", prepared.summary.magcal_source}};
+                    {"mag_calibration", prepared.summary.magcal_source},
+                    {"format", args.format}};
   // Every file of the deployment's folder (the description and the recordings it names).
   namespace fs = std::filesystem;
   record.inputs = FilesUnder(fs::is_directory(args.deployment) ? args.deployment
@@ -88,8 +99,10 @@ void RegisterEpochs(CLI::App& app) {
       "epochs", "Read one deployment and write its calibrated 2 s epochs (VeDBA, heading, stationary, GPS speed)");
   cmd->add_option("deployment", args->deployment, "deployment description (TOML) or a phyphox export folder")
       ->required();
-  cmd->add_option("--out", args->out, "CSV file to write (a run record FILE.run.json is written beside it)")
+  cmd->add_option("--out", args->out, "file to write (a run record FILE.run.json is written beside it)")
       ->required();
+  cmd->add_option("--format", args->format, "csv, or netcdf (netCDF-4, compressed, with units; name it .nc)")
+      ->capture_default_str();
   AddReadOverrideOptions(cmd, &args->overrides);
   cmd->callback([args]() { RunEpochs(*args); });
 }

@@ -15,6 +15,8 @@
 #include "core/error.h"
 #include "core/evaluator.h"
 #include "core/gps_prep.h"
+#include "core/netcdf_io.h"
+#include "core/netcdf_tables.h"
 #include "core/output.h"
 #include "core/progress.h"
 #include "core/run_record.h"
@@ -42,6 +44,7 @@ bool RunOptions::IsValid(std::string* error) const {
   if (smoother_prior != "displacement" && smoother_prior != "regression") {
     return fail("--smoother-prior '" + smoother_prior + "': choose displacement or regression");
   }
+  if (format != "csv" && format != "netcdf") return fail("--format '" + format + "': choose csv or netcdf");
   if (!(fixes_per_hour >= 0.0) || fixes_per_hour > 3600.0) {
     return fail("--fixes-per-hour must be in (0, 3600] per hour (or not given: every kept fix)");
   }
@@ -59,6 +62,7 @@ nlohmann::json RunOptions::ToJson(const std::string& deployment) const {
           {"train_on", train_on},
           {"smoother_prior", smoother_prior},
           {"cross_validate", cross_validate},
+          {"format", format},
           {"overrides",
            {{"accel_axes", o.accel_axes}, {"mag_axes", o.mag_axes}, {"mag_calibration", o.mag_calibration},
             {"accel_units", o.accel_units}, {"epoch_s", number(o.epoch_s)}, {"max_h_acc_m", number(o.max_h_acc_m)},
@@ -76,6 +80,8 @@ void AddRunOptions(CLI::App* cmd, RunOptions* o) {
                   "correct with a regular schedule drawn from dense GPS at this rate (default: every kept fix)");
   cmd->add_option("--cross-validate", o->cross_validate,
                   "hold out every K-th fix, correct with the rest and score at the held-out fixes");
+  cmd->add_option("--format", o->format, "the track's format: csv (track.csv) or netcdf (track.nc)")
+      ->capture_default_str();
   AddReadOverrideOptions(cmd, &o->overrides);
 }
 
@@ -222,8 +228,13 @@ RunOutcome RunPrepared(const RunOptions& a, const GivenModel& given, const Prepa
     log << "  solver             " << smoothed.summary.BriefReport() << "\n";
   }
 
-  WriteTrackCsv((fs::path(out_dir) / "track.csv").string(), track, *p.frame);
-  outcome.outputs.push_back("track.csv");
+  if (a.format == "netcdf") {
+    WriteNetcdf((fs::path(out_dir) / "track.nc").string(), TrackTable(track, *p.frame, p.id));
+    outcome.outputs.push_back("track.nc");
+  } else {
+    WriteTrackCsv((fs::path(out_dir) / "track.csv").string(), track, *p.frame);
+    outcome.outputs.push_back("track.csv");
+  }
   if (a.method == "smoother") {
     WriteSmootherCsvs(out_dir, smoothed);
     outcome.outputs.insert(outcome.outputs.end(), {"fixes.csv", "bias.csv"});

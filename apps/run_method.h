@@ -31,6 +31,9 @@ struct RunOptions {
   double fixes_per_hour = 0.0;
   /// Hold out every K-th fix and score there; 0 = no cross-validation.
   std::size_t cross_validate = 0;
+  /// The track's format: "csv" (track.csv) or "netcdf" (track.nc, core/netcdf_tables.h). The smoother's small
+  /// per-fix files stay CSV.
+  std::string format = "csv";
   ReadOverrides overrides;
 
   /// True when every choice is one of the known ones; otherwise *error says which option is wrong.
@@ -40,7 +43,7 @@ struct RunOptions {
 };
 
 /// Adds run's options other than --method and --out (--speed-model, --train-on, --smoother-prior,
-/// --fixes-per-hour, --cross-validate and the read overrides) to `command`, filling `options`.
+/// --fixes-per-hour, --cross-validate, --format and the read overrides) to `command`, filling `options`.
 void AddRunOptions(CLI::App* command, RunOptions* options);
 
 /// The methods RunOptions::method accepts, in the order `batch` reports them.
@@ -66,7 +69,7 @@ struct RunOutcome {
 };
 
 /// Runs options.method on `p` with the model `given` (or the deployment's own fit, or the smoother's
-/// self-calibration when unset) and writes track.csv (and for the smoother fixes.csv and bias.csv) into `out_dir`,
+/// self-calibration when unset) and writes track.csv or track.nc (and for the smoother fixes.csv and bias.csv) into `out_dir`,
 /// which must exist. Prints what it did to `log`; shows a progress line while the method runs if `progress`.
 /// Throws InputError when no fix lies inside the sensor data or the method cannot run.
 RunOutcome RunPrepared(const RunOptions& options, const GivenModel& given, const PreparedDeployment& p,

@@ -13,6 +13,7 @@
 
 #include "core/axes.h"
 #include "core/error.h"
+#include "core/netcdf_io.h"
 #include "core/readers.h"
 
 namespace reckon {
@@ -466,7 +467,9 @@ Deployment ReadDeployment(const std::string& path, const ReadOverrides& override
       d.gps = ReadGpsCsv(*f, o, &d.report);
     }
     if (const std::optional<std::string> f = files.String("epochs")) {
-      d.collar_epochs = ReadCollarEpochsCsv(Resolve(base, *f), &d.report, d.settings.gap_s);
+      const std::string epochs = Resolve(base, *f);
+      d.collar_epochs = IsNetcdfPath(epochs) ? ReadCollarEpochsNetcdf(epochs, &d.report, d.settings.gap_s)
+                                             : ReadCollarEpochsCsv(epochs, &d.report, d.settings.gap_s);
     }
   }
   ApplyAxisMapping(accel_axes, &d.accel_g);
