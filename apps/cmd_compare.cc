@@ -1,11 +1,11 @@
 // reckon compare: the paper's study (Table 1, the fix-rate sweep, figures) on any study, with the smoother beside
 // DCDR on identical inputs.
 #include <memory>
-#include <sstream>
 
 #include "apps/commands.h"
 #include "apps/common.h"
 #include "apps/compare.h"
+#include "apps/run_method.h"
 #include "core/error.h"
 
 namespace reckon::app {
@@ -25,11 +25,7 @@ void RunCompareCommand(CompareArgs& args) {
   CompareOptions& o = args.options;
   if (!args.rates.empty()) o.fixes_per_hour = args.rates;
   if (!args.speed_model.empty()) {
-    std::istringstream in(args.speed_model);
-    char comma = 0;
-    if (!(in >> o.speed_model.m_mps_per_g >> comma >> o.speed_model.c_mps) || comma != ',' || !in.eof()) {
-      throw InputError("--speed-model '" + args.speed_model + "': expected M,C (e.g. 6.2,0.3) in (m/s)/g and m/s");
-    }
+    o.speed_model = ParseSpeedModelOption(args.speed_model);
     o.fixed_speed_model = true;
   }
   o.smoother = !args.no_smoother;

@@ -11,7 +11,7 @@
 #include "core/error.h"
 #include "core/netcdf_io.h"
 #include "core/netcdf_tables.h"
-#include "core/output.h"
+#include "core/output_tables.h"
 #include "core/pipeline.h"
 #include "core/run_record.h"
 #include "core/speed_model.h"
@@ -26,24 +26,6 @@ struct EpochsArgs {
   std::string format = "csv";  // or "netcdf" (core/netcdf_tables.h EpochsTable)
   ReadOverrides overrides;
 };
-
-void WriteEpochsCsv(const std::string& path, const std::vector<Epoch>& epochs) {
-  AtomicFile file(path);
-  CsvWriter csv(&file);
-  csv.Header({"time", "t_s", "dt_s", "vedba_g", "heading_deg", "stationary", "gps_speed_mps"});
-  for (const Epoch& e : epochs) {
-    csv.Text(FormatIso8601(e.t_s))
-        .Fixed(e.t_s, 3)
-        .Fixed(e.dt_s, 3)
-        .Fixed(e.vedba_g, 5)
-        .Fixed(e.heading_rad * 180.0 / kPi, 3)
-        .Int(e.stationary ? 1 : 0)
-        .Fixed(e.gps_speed_mps, 4);
-    csv.EndRow();
-  }
-  csv.Flush();
-  file.Commit();
-}
 
 void RunEpochs(const EpochsArgs& args) {
   if (args.format != "csv" && args.format != "netcdf") {

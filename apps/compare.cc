@@ -20,6 +20,7 @@
 #include "core/evaluator.h"
 #include "core/gps_prep.h"
 #include "core/output.h"
+#include "core/output_tables.h"
 #include "core/parallel.h"
 #include "core/progress.h"
 #include "core/run_record.h"
@@ -196,21 +197,6 @@ void RunItem(const std::vector<Trial>& trials, const CompareOptions& o, const st
     if (!keep_tracks) out.track.points.clear();
   }
   if (keep_tracks) item->fixes = fixes;
-}
-
-void WriteTrackCsv(const std::string& path, const Track& track, const LocalFrame& frame) {
-  AtomicFile file(path);
-  CsvWriter csv(&file);
-  csv.Header({"time", "t_s", "lat_deg", "lon_deg", "east_m", "north_m", "sigma_m"});
-  for (const TrackPoint& p : track.points) {
-    double lat, lon;
-    frame.Reverse(p.east_m, p.north_m, &lat, &lon);
-    csv.Text(FormatIso8601(p.t_s)).Fixed(p.t_s, 3).Fixed(lat, 8).Fixed(lon, 8).Fixed(p.east_m, 3);
-    csv.Fixed(p.north_m, 3).Fixed(p.sigma_m, 3);
-    csv.EndRow();
-  }
-  csv.Flush();
-  file.Commit();
 }
 
 // Everything one comparison carries from stage to stage.

@@ -18,6 +18,7 @@
 #include "core/netcdf_io.h"
 #include "core/netcdf_tables.h"
 #include "core/output.h"
+#include "core/output_tables.h"
 #include "core/progress.h"
 #include "core/run_record.h"
 #include "core/speed_model.h"
@@ -85,14 +86,20 @@ void AddRunOptions(CLI::App* cmd, RunOptions* o) {
   AddReadOverrideOptions(cmd, &o->overrides);
 }
 
+SpeedModel ParseSpeedModelOption(const std::string& text) {
+  SpeedModel model;
+  std::istringstream in(text);
+  char comma = 0;
+  if (!(in >> model.m_mps_per_g >> comma >> model.c_mps) || comma != ',' || !in.eof()) {
+    throw InputError("--speed-model '" + text + "': expected M,C (e.g. 6.2,0.3) in (m/s)/g and m/s");
+  }
+  return model;
+}
+
 GivenModel ChooseGivenModel(const RunOptions& a) {
   GivenModel given;
   if (!a.speed_model.empty()) {
-    std::istringstream in(a.speed_model);
-    char comma = 0;
-    if (!(in >> given.model.m_mps_per_g >> comma >> given.model.c_mps) || comma != ',' || !in.eof()) {
-      throw InputError("--speed-model '" + a.speed_model + "': expected M,C (e.g. 6.2,0.3) in (m/s)/g and m/s");
-    }
+    given.model = ParseSpeedModelOption(a.speed_model);
     given.set = true;
     given.source = "--speed-model";
   } else if (!a.train_on.empty() && a.method != "gps") {
@@ -135,21 +142,6 @@ Track RunMethod(const std::string& method, const PreparedDeployment& p, const st
   Track t = r.track;
   if (smoother_out) *smoother_out = std::move(r);
   return t;
-}
-
-void WriteTrackCsv(const std::string& path, const Track& track, const LocalFrame& frame) {
-  AtomicFile file(path);
-  CsvWriter csv(&file);
-  csv.Header({"time", "t_s", "lat_deg", "lon_deg", "east_m", "north_m", "sigma_m"});
-  for (const TrackPoint& q : track.points) {
-    double lat, lon;
-    frame.Reverse(q.east_m, q.north_m, &lat, &lon);
-    csv.Text(FormatIso8601(q.t_s)).Fixed(q.t_s, 3).Fixed(lat, 8).Fixed(lon, 8).Fixed(q.east_m, 3);
-    csv.Fixed(q.north_m, 3).Fixed(q.sigma_m, 3);
-    csv.EndRow();
-  }
-  csv.Flush();
-  file.Commit();
 }
 
 // The smoother's per-fix residuals (fixes.csv) and heading bias (bias.csv).

@@ -56,6 +56,9 @@ struct GivenModel {
   std::string source;  ///< How it was obtained, for the printed summary and the run record.
 };
 
+/// Parses --speed-model's "M,C" ((m/s)/g and m/s); throws InputError naming the option otherwise.
+SpeedModel ParseSpeedModelOption(const std::string& text);
+
 /// The speed model options.speed_model or options.train_on give (reading the training deployment); unset when
 /// neither is given. It does not depend on the deployment run, so `batch` finds it once for all of them.
 /// Throws InputError for a malformed --speed-model or an unreadable training deployment.

@@ -1,0 +1,19 @@
+// The CSV layouts of reckon's large outputs, one home each: tracks (run, batch, compare) and calibrated epochs
+// (epochs). Their netCDF layouts are in core/netcdf_tables.h.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/geodesy.h"
+#include "core/types.h"
+
+namespace reckon {
+
+/// time, t_s, lat_deg, lon_deg, east_m, north_m, sigma_m; written atomically (core/output.h).
+void WriteTrackCsv(const std::string& path, const Track& track, const LocalFrame& frame);
+
+/// time, t_s, dt_s, vedba_g, heading_deg, stationary, gps_speed_mps; written atomically.
+void WriteEpochsCsv(const std::string& path, const std::vector<Epoch>& epochs);
+
+}  // namespace reckon
