@@ -186,6 +186,7 @@ void RunMethodInto(const RunOptions& run, const GivenModel& given, const Prepare
   record->options["speed_model_source"] = outcome.model_source;
   record->inputs = RunInputs(run, deployment);
   record->results = outcome.results;
+  record->results["stage_s"] = outcome.stage_s;
   nlohmann::json outputs = nlohmann::json::array();
   for (const std::string& f : outcome.outputs) {
     outputs.push_back({{"file", f}, {"sha256", Sha256OfFile((dir / f).string())}});

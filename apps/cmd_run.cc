@@ -2,6 +2,7 @@
 // dense GPS), writing the track and, for the smoother, its per-fix residuals and heading bias. --cross-validate K
 // scores the method at held-out fixes where there is no dense ground truth. The work itself is RunPrepared
 // (apps/run_method.h), which `batch` shares.
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -27,6 +28,7 @@ void RunOne(const RunArgs& a) {
   if (!a.options.IsValid(&why)) throw InputError(why);
   RunRecord record = StartRunRecord("run");
   const PreparedDeployment p = ReadAndPrepare(a.deployment, a.options.overrides);
+  const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - record.start).count();
   PrintPrepareSummary(std::cout, p);
   const GivenModel given = ChooseGivenModel(a.options);
   fs::create_directories(a.out);
@@ -38,6 +40,9 @@ void RunOne(const RunArgs& a) {
   record.options["speed_model_source"] = outcome.model_source;
   record.inputs = RunInputs(a.options, a.deployment);
   record.results = outcome.results;
+  // Where the time went, for the scaling benchmark (bench/scaling.cc) and the reader of a slow run.
+  record.results["stage_s"] = outcome.stage_s;
+  record.results["stage_s"]["read_prepare"] = read_s;
   WriteRunRecord(record, (fs::path(a.out) / "run.json").string());
 }
 

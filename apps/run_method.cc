@@ -2,6 +2,7 @@
 #include "apps/run_method.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -167,6 +168,28 @@ void WriteSmootherCsvs(const std::string& out_dir, const SmootherResult& smoothe
   bias_file.Commit();
 }
 
+double Seconds(std::chrono::steady_clock::time_point from, std::chrono::steady_clock::time_point to) {
+  return std::chrono::duration<double>(to - from).count();
+}
+
+// Writes the track (in options.format) and the smoother's per-fix files; returns the file names.
+std::vector<std::string> WriteOutputs(const RunOptions& a, const PreparedDeployment& p, const Track& track,
+                                      const SmootherResult& smoothed, const std::string& out_dir) {
+  std::vector<std::string> outputs;
+  if (a.format == "netcdf") {
+    WriteNetcdf((fs::path(out_dir) / "track.nc").string(), TrackTable(track, *p.frame, p.id));
+    outputs.push_back("track.nc");
+  } else {
+    WriteTrackCsv((fs::path(out_dir) / "track.csv").string(), track, *p.frame);
+    outputs.push_back("track.csv");
+  }
+  if (a.method == "smoother") {
+    WriteSmootherCsvs(out_dir, smoothed);
+    outputs.insert(outputs.end(), {"fixes.csv", "bias.csv"});
+  }
+  return outputs;
+}
+
 // The fixes the method corrects with: the kept fixes or a regular schedule, those inside the sensor data.
 std::vector<LocalFix> ChooseFixes(const RunOptions& a, const PreparedDeployment& p, std::ostream& log) {
   const std::vector<LocalFix> all =
@@ -205,6 +228,7 @@ RunOutcome RunPrepared(const RunOptions& a, const GivenModel& given, const Prepa
 
   SmootherResult smoothed;
   Track track;
+  const auto start = std::chrono::steady_clock::now();
   {
     Progress line("running " + a.method, progress ? 1 : 0);
     track = RunMethod(a.method, p, fixes, model, &smoothed);
@@ -220,17 +244,10 @@ RunOutcome RunPrepared(const RunOptions& a, const GivenModel& given, const Prepa
     log << "  solver             " << smoothed.summary.BriefReport() << "\n";
   }
 
-  if (a.format == "netcdf") {
-    WriteNetcdf((fs::path(out_dir) / "track.nc").string(), TrackTable(track, *p.frame, p.id));
-    outcome.outputs.push_back("track.nc");
-  } else {
-    WriteTrackCsv((fs::path(out_dir) / "track.csv").string(), track, *p.frame);
-    outcome.outputs.push_back("track.csv");
-  }
-  if (a.method == "smoother") {
-    WriteSmootherCsvs(out_dir, smoothed);
-    outcome.outputs.insert(outcome.outputs.end(), {"fixes.csv", "bias.csv"});
-  }
+  const auto written = std::chrono::steady_clock::now();
+  outcome.outputs = WriteOutputs(a, p, track, smoothed, out_dir);
+  const auto done = std::chrono::steady_clock::now();
+  outcome.stage_s = {{"method", Seconds(start, written)}, {"write", Seconds(written, done)}};
 
   nlohmann::json& results = outcome.results;
   results = {{"method", a.method}, {"fixes", fixes.size()}, {"points", track.points.size()},

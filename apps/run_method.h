@@ -69,6 +69,7 @@ struct RunOutcome {
   nlohmann::json results;            ///< method, fixes, points, speed_model_given, vs_gps, cross_validation.
   std::string model_source;          ///< Where the speed model came from ("" for gps).
   std::vector<std::string> outputs;  ///< File names written into the output folder, in writing order.
+  nlohmann::json stage_s;            ///< Wall time of each stage, seconds: method, write (not cross-validation).
 };
 
 /// Runs options.method on `p` with the model `given` (or the deployment's own fit, or the smoother's

@@ -7,3 +7,6 @@ foreach(src ${bench_srcs})
   target_link_libraries(bench_${name} PRIVATE reckon_app reckon_graph reckon_baselines reckon_sim reckon_core
                         benchmark::benchmark)
 endforeach()
+# The scaling benchmark runs the real binary in child processes, so that each size's peak memory is its own.
+target_compile_definitions(bench_scaling PRIVATE RECKON_BINARY="$<TARGET_FILE:reckon>")
+add_dependencies(bench_scaling reckon)

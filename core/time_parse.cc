@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include "core/csv.h"
 #include "core/error.h"
@@ -151,8 +152,11 @@ bool ParseIso8601(std::string_view text, double* t_s) {
   return true;
 }
 
-std::string FormatIso8601(double t_s) {
-  if (!std::isfinite(t_s)) return "NaN";
+std::size_t FormatIso8601(double t_s, char* out) {
+  if (!std::isfinite(t_s)) {
+    std::memcpy(out, "NaN", 3);
+    return 3;
+  }
   const std::int64_t total_ms = std::llround(t_s * 1000.0);
   // Floor division so that times before 1970 format correctly.
   std::int64_t days = total_ms / (kSecondsPerDay * 1000);
@@ -168,10 +172,35 @@ std::string FormatIso8601(double t_s) {
   const int minute = static_cast<int>(ms_of_day / 60000 % 60);
   const int second = static_cast<int>(ms_of_day / 1000 % 60);
   const int ms = static_cast<int>(ms_of_day % 1000);
-  char buffer[48];
-  std::snprintf(buffer, sizeof buffer, "%04lld-%02d-%02dT%02d:%02d:%02d.%03dZ", static_cast<long long>(year), month,
-                day, hour, minute, second, ms);
-  return buffer;
+  if (year < 0 || year > 9999) {  // Outside four digits: the general formatter.
+    return static_cast<std::size_t>(std::snprintf(out, kMaxIso8601Chars, "%04lld-%02d-%02dT%02d:%02d:%02d.%03dZ",
+                                                  static_cast<long long>(year), month, day, hour, minute, second,
+                                                  ms));
+  }
+  auto digits = [](char* p, int value, int n) {
+    for (int k = n - 1; k >= 0; --k, value /= 10) p[k] = static_cast<char>('0' + value % 10);
+  };
+  char* p = out;
+  digits(p, static_cast<int>(year), 4);
+  p[4] = '-';
+  digits(p + 5, month, 2);
+  p[7] = '-';
+  digits(p + 8, day, 2);
+  p[10] = 'T';
+  digits(p + 11, hour, 2);
+  p[13] = ':';
+  digits(p + 14, minute, 2);
+  p[16] = ':';
+  digits(p + 17, second, 2);
+  p[19] = '.';
+  digits(p + 20, ms, 3);
+  p[23] = 'Z';
+  return 24;
+}
+
+std::string FormatIso8601(double t_s) {
+  char buffer[kMaxIso8601Chars];
+  return std::string(buffer, FormatIso8601(t_s, buffer));
 }
 
 TimeFormat::TimeFormat(const std::string& format, const std::string& where) : format_(format) {

@@ -28,8 +28,14 @@ bool ParseIso8601(std::string_view text, double* t_s);
 /// True if the text starts like an ISO 8601 date ("dddd-dd-dd"), which is how a file's time kind is detected.
 bool LooksLikeIso8601(std::string_view text);
 
-/// Formats Unix seconds as "YYYY-MM-DDThh:mm:ss.sssZ", rounded to the nearest millisecond.
+/// Formats Unix seconds as "YYYY-MM-DDThh:mm:ss.sssZ", rounded to the nearest millisecond ("NaN" if not finite).
 std::string FormatIso8601(double t_s);
+
+/// The most characters the buffer form of FormatIso8601 writes.
+inline constexpr std::size_t kMaxIso8601Chars = 48;
+/// As FormatIso8601, into `out` (room for kMaxIso8601Chars), returning the characters written. Without a printf or
+/// a string per call: the CSV writers call it once per row, 16 million times for a year of epochs.
+std::size_t FormatIso8601(double t_s, char* out);
 
 /// A declared time format, strptime-like but locale-free. Conversions:
 ///   %Y four-digit year   %m month 1-12 (1-2 digits)   %d day (1-2 digits)   %b English month abbreviation

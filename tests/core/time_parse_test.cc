@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <random>
 #include <string>
 
 #include "core/error.h"
@@ -99,6 +102,29 @@ TEST(TimeParseTest, DeclaredFormat) {
   EXPECT_NE(ErrorOf([] { TimeFormat f("%Y-%m-%d %q", "x.toml: "); }).find("unknown conversion %q"),
             std::string::npos);
   EXPECT_NE(ErrorOf([] { TimeFormat f("%H:%M:%S", "x.toml: "); }).find("must give the date"), std::string::npos);
+}
+
+// The buffer form writes its digits by hand; printf of the same fields is the reference, over 1900-2100 and beyond
+// four-digit years (where it falls back to printf itself).
+TEST(TimeParseTest, FormatIso8601AgreesWithPrintf) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> t(-2.3e9, 4.2e9);
+  for (int i = 0; i < 20000; ++i) {
+    const double t_s = i == 0 ? 253402300800.0 : i == 1 ? -62167219201.0 : t(rng);
+    const std::int64_t total_ms = std::llround(t_s * 1000.0);
+    const std::int64_t ms_of_day = ((total_ms % 86400000) + 86400000) % 86400000;
+    const std::time_t whole = static_cast<std::time_t>((total_ms - ms_of_day) / 1000);
+    std::tm tm{};
+    gmtime_r(&whole, &tm);
+    char want[64];
+    std::snprintf(want, sizeof want, "%04lld-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900LL, tm.tm_mon + 1,
+                  tm.tm_mday, static_cast<int>(ms_of_day / 3600000), static_cast<int>(ms_of_day / 60000 % 60),
+                  static_cast<int>(ms_of_day / 1000 % 60), static_cast<int>(ms_of_day % 1000));
+    char got[kMaxIso8601Chars];
+    EXPECT_EQ(std::string(got, FormatIso8601(t_s, got)), want) << t_s;
+  }
+  char nan[kMaxIso8601Chars];
+  EXPECT_EQ(std::string(nan, FormatIso8601(kNaN, nan)), "NaN");
 }
 
 TEST(TimeParseTest, FormatIso8601RoundsToMilliseconds) {
