@@ -32,6 +32,12 @@ class LocalFrame {
   double lat0_deg_;
   double lon0_deg_;
   GeographicLib::LocalCartesian cartesian_;
+  // For Reverse: the ellipsoid x²/a² + y²/a² + z²/b² = 1 seen from the frame. With the origin O (geocentric) and
+  // the east, north, up unit vectors E, N, U, a point (e, n, u) is O + eE + nN + uU; these are the products with
+  // D = diag(1/a², 1/a², 1/b²) that the quadratic in u needs.
+  double ode_ = 0.0, odn_ = 0.0, odu_ = 0.0;             // OᵀDE, OᵀDN, OᵀDU
+  double ede_ = 0.0, edn_ = 0.0, ndn_ = 0.0;             // EᵀDE, EᵀDN, NᵀDN
+  double edu_ = 0.0, ndu_ = 0.0, udu_ = 0.0;             // EᵀDU, NᵀDU, UᵀDU
 };
 
 /// What the quality filter did to one GPS stream.

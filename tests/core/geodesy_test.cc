@@ -51,6 +51,23 @@ TEST(LocalFrameTest, RoundTripWithinAMillimetreOver50Km) {
   }
 }
 
+// Reverse solves for the ellipsoid point in closed form: the round trip is exact to far below the millimetre the
+// outputs print, at every latitude (poles included) and over 200 km.
+TEST(LocalFrameTest, RoundTripWithinAMicrometreOver200Km) {
+  for (double lat0 : {-90.0, -45.0, 0.0, 33.3, 89.9, 90.0}) {
+    LocalFrame frame(lat0, -120.0);
+    for (double east : {-200000.0, -0.001, 0.0, 1234.5, 200000.0}) {
+      for (double north : {-200000.0, 0.0, 0.25, 99999.0}) {
+        double lat = 0.0, lon = 0.0, e2 = 0.0, n2 = 0.0;
+        frame.Reverse(east, north, &lat, &lon);
+        frame.Forward(lat, lon, &e2, &n2);
+        EXPECT_NEAR(e2, east, 1e-6) << lat0 << " " << east << " " << north;
+        EXPECT_NEAR(n2, north, 1e-6) << lat0 << " " << east << " " << north;
+      }
+    }
+  }
+}
+
 TEST(LocalFrameTest, ReverseGivesThePointOnTheEllipsoidAtTheGeodesicDistance) {
   // A point 1 km due north along the geodesic: its frame coordinates must be (0, ~1000).
   const double lat0 = 51.7, lon0 = -0.2;
