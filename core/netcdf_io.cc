@@ -9,11 +9,19 @@
 #include <cstdio>
 #include <iterator>
 #include <limits>
+#include <mutex>
 
 #include "core/error.h"
 
 namespace reckon {
 namespace {
+
+// netCDF-C (and the HDF5 beneath it, as Debian builds it) is not thread-safe: `batch` writes tracks from several
+// workers, so every use of the library, from open to close, holds this lock.
+std::recursive_mutex& LibraryLock() {
+  static std::recursive_mutex lock;
+  return lock;
+}
 
 // Throws InputError for a failed netCDF call, naming the file and what was being done.
 void Check(int status, const std::string& path, const std::string& doing) {
@@ -106,6 +114,7 @@ bool IsNetcdfPath(const std::string& path) {
 void WriteNetcdf(const std::string& path, const NetcdfTable& table, const NetcdfWriteOptions& o) {
   std::string why;
   if (!o.IsValid(&why)) throw InputError(why);
+  const std::lock_guard<std::recursive_mutex> lock(LibraryLock());
   TempNetcdf file(path);
   const int ncid = file.id();
   // (A length of 0 makes the dimension unlimited in netCDF; it reads back as 0 rows all the same.)
@@ -145,7 +154,7 @@ void WriteNetcdf(const std::string& path, const NetcdfTable& table, const Netcdf
   file.Commit();
 }
 
-NetcdfReader::NetcdfReader(const std::string& path) : path_(path) {
+NetcdfReader::NetcdfReader(const std::string& path) : path_(path), lock_(LibraryLock()) {
   const int status = nc_open(path.c_str(), NC_NOWRITE, &ncid_);
   if (status != NC_NOERR) {
     ncid_ = -1;

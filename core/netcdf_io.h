@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <mutex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -55,7 +56,8 @@ void WriteNetcdf(const std::string& path, const NetcdfTable& table, const Netcdf
 /// True if `path` names a netCDF file (ends in .nc).
 bool IsNetcdfPath(const std::string& path);
 
-/// Reads a netCDF file's double variables along one dimension. Throws InputError naming the file (and the variable)
+/// Reads a netCDF file's double variables along one dimension. A reader holds the library to its thread (netCDF-C is
+/// not thread-safe): other threads wait until it is destroyed. Throws InputError naming the file (and the variable)
 /// when it cannot be opened, a variable is missing (listing those present) or not one-dimensional.
 class NetcdfReader {
  public:
@@ -75,6 +77,7 @@ class NetcdfReader {
  private:
   int VariableId(const std::string& name) const;
   std::string path_;
+  std::unique_lock<std::recursive_mutex> lock_;  // Held for the reader's life (netCDF-C is not thread-safe).
   int ncid_ = -1;
 };
 

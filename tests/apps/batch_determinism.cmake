@@ -33,3 +33,11 @@ foreach(f track.csv fixes.csv bias.csv)
     message(FATAL_ERROR "batch's d02-t2/smoother/${f} differs from run's")
   endif()
 endforeach()
+
+# netCDF tracks too: HDF5 writes no time stamps into them (netCDF-4 turns object time tracking off).
+set(nc ${TMP}/study.toml --method dcdr --fixes-per-hour 12 --format netcdf)
+reckon_run(EXPECT_RC 0 ARGS batch ${nc} --threads 1 --out ${TMP}/nc1)
+execute_process(COMMAND ${CMAKE_COMMAND} -E sleep 1.1)  # A time stamp in seconds would differ.
+reckon_run(EXPECT_RC 0 ARGS batch ${nc} --threads 2 --out ${TMP}/nc2)
+reckon_expect_file(${TMP}/nc1/d01-t1/dcdr/track.nc)
+reckon_expect_same_outputs(${TMP}/nc1 ${TMP}/nc2 "netCDF, 1 vs 2 threads")
