@@ -39,8 +39,8 @@ struct NetcdfTable {
 };
 
 struct NetcdfWriteOptions {
-  /// zlib level, 1..9: 1 compresses a track to about the size of level 9 (after the shuffle filter) at a fraction
-  /// of the time, since the bytes of nearby doubles are what repeats.
+  /// zlib level, 1..9. After the shuffle filter level 1 comes within 2-4 % of level 9's size at a third to two
+  /// thirds of its time (docs/performance.md).
   int deflate_level = 1;
   /// Rows per chunk (and per write): 65,536 doubles are 512 KiB, large enough for deflate, small enough that
   /// reading a day of a year-long file touches few chunks.
