@@ -177,25 +177,20 @@ std::size_t FormatIso8601(double t_s, char* out) {
                                                   static_cast<long long>(year), month, day, hour, minute, second,
                                                   ms));
   }
-  auto digits = [](char* p, int value, int n) {
-    for (int k = n - 1; k >= 0; --k, value /= 10) p[k] = static_cast<char>('0' + value % 10);
-  };
+  // Each field's digits, then the character after it.
+  const struct {
+    int value, width;
+    char after;
+  } fields[] = {{static_cast<int>(year), 4, '-'}, {month, 2, '-'}, {day, 2, 'T'}, {hour, 2, ':'},
+                {minute, 2, ':'},             {second, 2, '.'}, {ms, 3, 'Z'}};
   char* p = out;
-  digits(p, static_cast<int>(year), 4);
-  p[4] = '-';
-  digits(p + 5, month, 2);
-  p[7] = '-';
-  digits(p + 8, day, 2);
-  p[10] = 'T';
-  digits(p + 11, hour, 2);
-  p[13] = ':';
-  digits(p + 14, minute, 2);
-  p[16] = ':';
-  digits(p + 17, second, 2);
-  p[19] = '.';
-  digits(p + 20, ms, 3);
-  p[23] = 'Z';
-  return 24;
+  for (const auto& f : fields) {
+    int value = f.value;
+    for (int k = f.width - 1; k >= 0; --k, value /= 10) p[k] = static_cast<char>('0' + value % 10);
+    p += f.width;
+    *p++ = f.after;
+  }
+  return static_cast<std::size_t>(p - out);
 }
 
 std::string FormatIso8601(double t_s) {
