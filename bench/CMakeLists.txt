@@ -7,6 +7,8 @@ foreach(src ${bench_srcs})
   target_link_libraries(bench_${name} PRIVATE reckon_app reckon_graph reckon_baselines reckon_sim reckon_core
                         benchmark::benchmark)
 endforeach()
-# The scaling benchmark runs the real binary in child processes, so that each size's peak memory is its own.
-target_compile_definitions(bench_scaling PRIVATE RECKON_BINARY="$<TARGET_FILE:reckon>")
-add_dependencies(bench_scaling reckon)
+# The scaling and netCDF-input benchmarks run the real binary in child processes, so that each size's peak memory is its own.
+foreach(name scaling netcdf_input)
+  target_compile_definitions(bench_${name} PRIVATE RECKON_BINARY="$<TARGET_FILE:reckon>")
+  add_dependencies(bench_${name} reckon)
+endforeach()

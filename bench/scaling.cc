@@ -3,11 +3,8 @@
 // run in its own process so that its peak RSS is its own. Stages come from the run record (run.json stage_s) and,
 // for the smoother, from its solver summary. Issue 10 asks for linear growth: the ns/epoch column should not rise.
 // Usage: bench_scaling [--year] [--format csv|netcdf] [DIR] (default DIR: a folder under /tmp, removed afterwards).
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -17,40 +14,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench/child_process.h"
+
 namespace {
 namespace fs = std::filesystem;
 
-struct Measured {
-  double wall_s = 0.0;
-  double peak_mb = 0.0;
-  int status = -1;
-};
+using reckon::bench::Measured;
 
-// Runs the reckon binary with `args` in a child process, its standard output to `log`; wall time and the child's
-// own peak resident set.
 Measured Run(const std::vector<std::string>& args, const std::string& log) {
-  std::vector<char*> argv;
-  std::string binary = RECKON_BINARY;
-  argv.push_back(binary.data());
-  std::vector<std::string> copy = args;
-  for (std::string& a : copy) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const auto t0 = std::chrono::steady_clock::now();
-  std::fflush(stdout);  // Or the child would print what is buffered once more.
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (!std::freopen(log.c_str(), "w", stdout)) _exit(127);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  Measured m;
-  struct rusage usage {};
-  int status = 0;
-  wait4(pid, &status, 0, &usage);
-  m.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  m.peak_mb = usage.ru_maxrss / 1024.0;  // Linux reports kilobytes.
-  m.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return m;
+  return reckon::bench::RunChild(RECKON_BINARY, args, log);
 }
 
 nlohmann::json ReadJson(const std::string& path) {

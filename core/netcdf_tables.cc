@@ -94,6 +94,33 @@ NetcdfTable EpochsTable(const std::vector<Epoch>& e, const std::string& deployme
   return t;
 }
 
+NetcdfTable CollarEpochsTable(const std::vector<CollarEpoch>& e, const std::string& deployment_id) {
+  NetcdfTable t;
+  t.rows = e.size();
+  t.attributes = GlobalAttributes("on-collar 2 s epochs", deployment_id);
+  t.columns.push_back(TimeColumn("start of the epoch window", [&e](std::size_t i) { return e[i].t_s; }));
+  t.columns.push_back({"vedba_g", false, {{"long_name", "VeDBA over the window, in g"}, {"units", "9.80665 m s-2"}},
+                       [&e](std::size_t i) { return e[i].vedba_g; }});
+  const char* const axes[] = {"x", "y", "z"};
+  for (int k = 0; k < 3; ++k) {
+    auto pick = [k](const Vec3& v) { return k == 0 ? v.x : k == 1 ? v.y : v.z; };
+    t.columns.push_back({std::string("acc_") + axes[k] + "_g",
+                         false,
+                         {{"long_name", std::string("mean acceleration along collar ") + axes[k] + ", in g"},
+                          {"units", "9.80665 m s-2"}},
+                         [&e, pick](std::size_t i) { return pick(e[i].mean_acc_g); }});
+  }
+  for (int k = 0; k < 3; ++k) {
+    auto pick = [k](const Vec3& v) { return k == 0 ? v.x : k == 1 ? v.y : v.z; };
+    t.columns.push_back({std::string("mag_") + axes[k],
+                         false,
+                         {{"long_name", std::string("mean raw magnetic field along collar ") + axes[k] +
+                                            " (sensor units, uncalibrated)"}},
+                         [&e, pick](std::size_t i) { return pick(e[i].mean_mag); }});
+  }
+  return t;
+}
+
 NetcdfTable TrackTable(const Track& track, const LocalFrame& frame, const std::string& deployment_id) {
   NetcdfTable t;
   t.rows = track.points.size();

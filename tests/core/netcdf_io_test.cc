@@ -156,6 +156,27 @@ TEST(NetcdfIoTest, CollarEpochsOutOfOrderOrInOtherUnitsAreRefused) {
   }
 }
 
+TEST(NetcdfTablesTest, CollarEpochsTableIsWhatTheReaderReads) {
+  std::vector<CollarEpoch> epochs;
+  for (int i = 0; i < 100; ++i) {
+    epochs.push_back({1.7e9 + 2.0 * i, 0.01 * i, {0.1 * i, -0.2 * i, -1.0 + 0.001 * i}, {300.0 - i, 20.0 + i, -1.0 * i}});
+  }
+  const std::string path = TmpPath("collar_table.nc");
+  WriteNetcdf(path, CollarEpochsTable(epochs, "dog-2"));
+  ReadReport report;
+  const std::vector<CollarEpoch> back = ReadCollarEpochsNetcdf(path, &report);
+  ASSERT_EQ(back.size(), epochs.size());
+  for (std::size_t i = 0; i < epochs.size(); ++i) {
+    EXPECT_EQ(back[i].t_s, epochs[i].t_s);
+    EXPECT_EQ(back[i].vedba_g, epochs[i].vedba_g);
+    EXPECT_EQ(back[i].mean_acc_g.y, epochs[i].mean_acc_g.y);
+    EXPECT_EQ(back[i].mean_acc_g.z, epochs[i].mean_acc_g.z);
+    EXPECT_EQ(back[i].mean_mag.x, epochs[i].mean_mag.x);
+    EXPECT_EQ(back[i].mean_mag.z, epochs[i].mean_mag.z);
+  }
+  EXPECT_TRUE(report.notes.empty());
+}
+
 TEST(NetcdfTablesTest, TrackLatLonAreTheFramesReverse) {
   const LocalFrame frame(51.5, -0.25);
   Track track;
