@@ -79,6 +79,9 @@ std::vector<int> DefineColumns(int ncid, int dim, const NetcdfTable& table, cons
     Check(nc_def_var(ncid, c.name.c_str(), c.is_flag ? NC_BYTE : NC_DOUBLE, 1, &dim, &var), path,
           "defining variable " + c.name);
     Check(nc_def_var_chunking(ncid, var, NC_CHUNKED, &chunk), path, "chunking " + c.name);
+    // Rows are written a chunk at a time, so a cache of one chunk does; netCDF's default (4 MiB per variable) would
+    // be 28 MB for a track.
+    Check(nc_set_var_chunk_cache(ncid, var, chunk * sizeof(double) + 4096, 7, 0.75f), path, "caching " + c.name);
     Check(nc_def_var_deflate(ncid, var, /*shuffle=*/1, /*deflate=*/1, o.deflate_level), path, "compressing " + c.name);
     if (c.is_flag) {
       const signed char values[] = {0, 1};
@@ -154,6 +157,29 @@ void WriteNetcdf(const std::string& path, const NetcdfTable& table, const Netcdf
   file.Commit();
 }
 
+namespace {
+
+// Reads go a block at a time in row order, so each variable's cache need hold only the chunk being read (twice
+// that, for a block that straddles two), not netCDF's default 4 MiB per variable.
+// Best effort: a variable whose cache cannot be set keeps the default.
+void LimitChunkCaches(int ncid) {
+  int n = 0;
+  if (nc_inq_nvars(ncid, &n) != NC_NOERR) return;
+  for (int v = 0; v < n; ++v) {
+    int ndims = 0, storage = 0;
+    nc_type type = NC_NAT;
+    if (nc_inq_varndims(ncid, v, &ndims) != NC_NOERR || ndims != 1) continue;
+    std::size_t chunk = 0, type_bytes = 0;
+    if (nc_inq_var_chunking(ncid, v, &storage, &chunk) != NC_NOERR || storage != NC_CHUNKED) continue;
+    if (nc_inq_vartype(ncid, v, &type) != NC_NOERR || nc_inq_type(ncid, type, nullptr, &type_bytes) != NC_NOERR) {
+      continue;
+    }
+    nc_set_var_chunk_cache(ncid, v, 2 * chunk * type_bytes + 4096, 7, 0.75f);
+  }
+}
+
+}  // namespace
+
 NetcdfReader::NetcdfReader(const std::string& path) : path_(path), lock_(LibraryLock()) {
   const int status = nc_open(path.c_str(), NC_NOWRITE, &ncid_);
   if (status != NC_NOERR) {
@@ -161,6 +187,7 @@ NetcdfReader::NetcdfReader(const std::string& path) : path_(path), lock_(Library
     throw InputError(At(path, 0, std::string("cannot open as netCDF (") + nc_strerror(status) +
                                      "); check that the file exists and is netCDF"));
   }
+  LimitChunkCaches(ncid_);
 }
 
 NetcdfReader::~NetcdfReader() {
