@@ -175,6 +175,21 @@ void FillFromResults(const nlohmann::json& results, BatchRow* row) {
 // Files a run of one method may leave in its folder; removed before it is redone so that nothing stale remains.
 const char* const kRunFiles[] = {"run.json", "track.csv", "track.nc", "fixes.csv", "bias.csv"};
 
+// Clears a folder before its run is redone: the files a run writes, and the temporary files of a run that was
+// killed (AtomicFile's NAME.tmp.PID, which only a clean exit removes).
+void RemoveStale(const fs::path& dir) {
+  for (const char* f : kRunFiles) fs::remove(dir / f);
+  if (!fs::is_directory(dir)) return;
+  std::vector<fs::path> temporary;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    for (const char* f : kRunFiles) {
+      if (name.rfind(std::string(f) + ".tmp.", 0) == 0) temporary.push_back(e.path());
+    }
+  }
+  for (const fs::path& t : temporary) fs::remove(t);
+}
+
 // Runs one method on a prepared deployment into `dir` and writes its run record, with the log in it.
 void RunMethodInto(const RunOptions& run, const GivenModel& given, const PreparedDeployment& p,
                    const std::string& deployment, const fs::path& dir, RunRecord* record, BatchRow* row) {
@@ -240,9 +255,7 @@ std::vector<BatchRow> RunDeployment(const Plan& plan, std::size_t i, const Batch
     return rows;
   }
   if (todo.empty()) return rows;
-  for (std::size_t k : todo) {
-    for (const char* f : kRunFiles) fs::remove(out_dir / plan.ids[i] / o.methods[k] / f);
-  }
+  for (std::size_t k : todo) RemoveStale(out_dir / plan.ids[i] / o.methods[k]);
   RunRecord first = StartRunRecord("batch");  // The reading counts with the first method that runs.
   PreparedDeployment p;
   try {

@@ -55,3 +55,10 @@ foreach(o o1 o2 o3 o4)
     message(FATAL_ERROR "a refused batch must not create its output folder (${o})")
   endif()
 endforeach()
+
+# One deployment given alone (not a manifest), with cross-validation: the summary has its CV score.
+reckon_run(EXPECT_RC 0 ARGS batch ${s}/d02/t1/deployment.toml --method dcdr --cross-validate 4 --out ${TMP}/cv)
+file(READ ${TMP}/cv/summary.csv summary)
+if(NOT summary MATCHES "\n0,d02-t1,dcdr,ok,[0-9]+,[0-9]+,[0-9]+,,,[0-9.]+,\n")
+  message(FATAL_ERROR "a cross-validated batch row without its score:\n${summary}")
+endif()

@@ -30,10 +30,11 @@ list(JOIN gps "\n" gps)
 file(WRITE ${TMP}/data/d01/t1/gps.csv "${gps}\n")
 file(REMOVE ${TMP}/out/d02-t1/dcdr/track.csv)
 file(REMOVE ${TMP}/out/d03-t2/dcdr/run.json)
+file(WRITE ${TMP}/out/d03-t2/dcdr/track.csv.tmp.99999 "half a track, from a killed run")
 reckon_run(EXPECT_RC 0 ARGS batch ${common} OUT_VAR third)
 reckon_expect_contains("${third}" "3 ok (0 up to date" "changed input, lost output and missing record are redone")
 reckon_expect_file(${TMP}/out/d02-t1/dcdr/track.csv)
-reckon_expect_file(${TMP}/out/d03-t2/dcdr/run.json)
+reckon_expect_file(${TMP}/out/d03-t2/dcdr/run.json)  # also: no temporary file left beside it
 
 # Only one changed since: one redone.
 file(STRINGS ${TMP}/data/d02/t1/gps.csv gps2)
