@@ -2,7 +2,7 @@
 include(${CMAKE_CURRENT_LIST_DIR}/lib/cli.cmake)
 reckon_run(EXPECT_RC 0 ARGS --version OUT_VAR out)
 reckon_expect_contains("${out}" "reckon " "--version")
-foreach(cmd epochs run compare simulate)
+foreach(cmd epochs run batch compare simulate)
   reckon_run(EXPECT_RC 0 ARGS ${cmd} --help OUT_VAR out)
   reckon_expect_contains("${out}" "Usage" "${cmd} --help")
 endforeach()
