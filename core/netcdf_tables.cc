@@ -101,22 +101,20 @@ NetcdfTable CollarEpochsTable(const std::vector<CollarEpoch>& e, const std::stri
   t.columns.push_back(TimeColumn("start of the epoch window", [&e](std::size_t i) { return e[i].t_s; }));
   t.columns.push_back({"vedba_g", false, {{"long_name", "VeDBA over the window, in g"}, {"units", "9.80665 m s-2"}},
                        [&e](std::size_t i) { return e[i].vedba_g; }});
+  // The mean acceleration (g) and the raw field (sensor units), each along the collar's x, y, z.
   const char* const axes[] = {"x", "y", "z"};
-  for (int k = 0; k < 3; ++k) {
-    auto pick = [k](const Vec3& v) { return k == 0 ? v.x : k == 1 ? v.y : v.z; };
-    t.columns.push_back({std::string("acc_") + axes[k] + "_g",
-                         false,
-                         {{"long_name", std::string("mean acceleration along collar ") + axes[k] + ", in g"},
-                          {"units", "9.80665 m s-2"}},
-                         [&e, pick](std::size_t i) { return pick(e[i].mean_acc_g); }});
-  }
-  for (int k = 0; k < 3; ++k) {
-    auto pick = [k](const Vec3& v) { return k == 0 ? v.x : k == 1 ? v.y : v.z; };
-    t.columns.push_back({std::string("mag_") + axes[k],
-                         false,
-                         {{"long_name", std::string("mean raw magnetic field along collar ") + axes[k] +
-                                            " (sensor units, uncalibrated)"}},
-                         [&e, pick](std::size_t i) { return pick(e[i].mean_mag); }});
+  for (const bool acc : {true, false}) {
+    for (int k = 0; k < 3; ++k) {
+      NetcdfAttributes attributes = {
+          {"long_name", std::string(acc ? "mean acceleration" : "mean raw magnetic field (sensor units)") +
+                            " along collar " + axes[k]}};
+      if (acc) attributes.push_back({"units", "9.80665 m s-2"});
+      t.columns.push_back({std::string(acc ? "acc_" : "mag_") + axes[k] + (acc ? "_g" : ""), false, attributes,
+                           [&e, acc, k](std::size_t i) {
+                             const Vec3& v = acc ? e[i].mean_acc_g : e[i].mean_mag;
+                             return k == 0 ? v.x : k == 1 ? v.y : v.z;
+                           }});
+    }
   }
   return t;
 }
