@@ -193,7 +193,6 @@ void RemoveStale(const fs::path& dir) {
 // Runs one method on a prepared deployment into `dir` and writes its run record, with the log in it.
 void RunMethodInto(const RunOptions& run, const GivenModel& given, const PreparedDeployment& p,
                    const std::string& deployment, const fs::path& dir, RunRecord* record, BatchRow* row) {
-  fs::create_directories(dir);
   std::ostringstream log;
   PrintPrepareSummary(log, p);
   const RunOutcome outcome = RunPrepared(run, given, p, dir.string(), log, /*progress=*/false);

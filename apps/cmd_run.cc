@@ -31,7 +31,6 @@ void RunOne(const RunArgs& a) {
   const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - record.start).count();
   PrintPrepareSummary(std::cout, p);
   const GivenModel given = ChooseGivenModel(a.options);
-  fs::create_directories(a.out);
   const RunOutcome outcome = RunPrepared(a.options, given, p, a.out, std::cout, /*progress=*/true);
   std::cout << "wrote " << a.out << "/{";
   for (const std::string& f : outcome.outputs) std::cout << f << ",";

@@ -245,6 +245,9 @@ RunOutcome RunPrepared(const RunOptions& a, const GivenModel& given, const Prepa
   }
 
   const auto written = std::chrono::steady_clock::now();
+  // Made only now, so that a run that fails (no fix in the window, a speed model that cannot be fitted) leaves no
+  // folder behind.
+  fs::create_directories(out_dir);
   outcome.outputs = WriteOutputs(a, p, track, smoothed, out_dir);
   const auto done = std::chrono::steady_clock::now();
   outcome.stage_s = {{"method", Seconds(start, written)}, {"write", Seconds(written, done)}};

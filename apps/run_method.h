@@ -74,7 +74,7 @@ struct RunOutcome {
 
 /// Runs options.method on `p` with the model `given` (or the deployment's own fit, or the smoother's
 /// self-calibration when unset) and writes track.csv or track.nc (and for the smoother fixes.csv and bias.csv) into `out_dir`,
-/// which must exist. Prints what it did to `log`; shows a progress line while the method runs if `progress`.
+/// created if missing. Prints what it did to `log`; shows a progress line while the method runs if `progress`.
 /// Throws InputError when no fix lies inside the sensor data or the method cannot run.
 RunOutcome RunPrepared(const RunOptions& options, const GivenModel& given, const PreparedDeployment& p,
                        const std::string& out_dir, std::ostream& log, bool progress);

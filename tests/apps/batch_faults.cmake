@@ -62,3 +62,14 @@ file(READ ${TMP}/cv/summary.csv summary)
 if(NOT summary MATCHES "\n0,d02-t1,dcdr,ok,[0-9]+,[0-9]+,[0-9]+,,,[0-9.]+,\n")
   message(FATAL_ERROR "a cross-validated batch row without its score:\n${summary}")
 endif()
+
+# `run` that cannot fit a speed model (the fur seal's sparse Fastloc fixes give no GPS speed) fails before writing:
+# no output folder is left behind, and batch reports the same reason.
+set(seal ${DATA}/fixtures/furseal-trackreconstruction/deployment.toml)
+reckon_run(EXPECT_RC 2 ARGS run ${seal} --method dcdr --out ${TMP}/nofit OUT_VAR out)
+reckon_expect_contains("${out}" "--speed-model" "the message says how to give a model")
+if(EXISTS ${TMP}/nofit)
+  message(FATAL_ERROR "a run that failed before writing left its output folder")
+endif()
+reckon_run(EXPECT_RC 3 ARGS batch ${seal} --method dcdr --out ${TMP}/nofit-batch OUT_VAR out)
+reckon_expect_contains("${out}" "cannot fit the speed model" "batch reports the reason")
