@@ -10,8 +10,11 @@
 #include "apps/options.h"
 #include "core/deployment.h"
 #include "core/error.h"
+#include "core/netcdf_io.h"
+#include "core/netcdf_tables.h"
 #include "core/output.h"
 #include "core/output_folder.h"
+#include "core/output_tables.h"
 #include "core/pipeline.h"
 #include "core/run_record.h"
 #include "core/speed_model.h"
@@ -23,27 +26,14 @@ namespace {
 struct EpochsArgs {
   std::string deployment;
   std::string out;
+  std::string format = "csv";  // or "netcdf" (core/netcdf_tables.h EpochsTable)
   ReadOverrides overrides;
 };
 
-// Writes the epochs under the file's temporary name; the caller commits.
-void WriteEpochsCsv(const std::vector<Epoch>& epochs, AtomicFile* file) {
-  CsvWriter csv(file);
-  csv.Header({"time", "t_s", "dt_s", "vedba_g", "heading_deg", "stationary", "gps_speed_mps"});
-  for (const Epoch& e : epochs) {
-    csv.Text(FormatIso8601(e.t_s))
-        .Fixed(e.t_s, 3)
-        .Fixed(e.dt_s, 3)
-        .Fixed(e.vedba_g, 5)
-        .Fixed(e.heading_rad * 180.0 / kPi, 3)
-        .Int(e.stationary ? 1 : 0)
-        .Fixed(e.gps_speed_mps, 4);
-    csv.EndRow();
-  }
-  csv.Flush();
-}
-
 void RunEpochs(const EpochsArgs& args) {
+  if (args.format != "csv" && args.format != "netcdf") {
+    throw InputError("--format '" + args.format + "': choose csv or netcdf");
+  }
   // The run owns FILE and FILE.run.json until it ends: a second run into the same file stops here.
   const OutputLock lock(args.out);
   for (const std::string& action : CleanUpKilledRuns(args.out)) std::cout << "note: " << action << "\n";
@@ -76,7 +66,8 @@ void RunEpochs(const EpochsArgs& args) {
                     {"max_h_acc_m", prepared.settings.max_h_acc_m},
                     {"stationary_vedba_g", prepared.settings.stationary_vedba_g},
                     {"gap_s", prepared.settings.gap_s},
-                    {"mag_calibration", prepared.summary.magcal_source}};
+                    {"mag_calibration", prepared.summary.magcal_source},
+                    {"format", args.format}};
   // Every file of the deployment's folder (the description and the recordings it names).
   namespace fs = std::filesystem;
   record.inputs = FilesUnder(fs::is_directory(args.deployment) ? args.deployment
@@ -84,13 +75,19 @@ void RunEpochs(const EpochsArgs& args) {
   record.results = results;
   // Both files are written in full before either is renamed into place, so that a failure (a full disk) leaves
   // the previous pair, not a new table beside an old record.
+  // (A netCDF file is written and renamed by the library's own writer first, then the record.)
   const std::string record_text = RunRecordText(record);  // Hashes the inputs before the temporaries exist.
-  AtomicFile csv_file(args.out);
-  WriteEpochsCsv(prepared.epochs, &csv_file);
-  AtomicFile record_file(record_path);
-  record_file.Write(record_text);
-  csv_file.Commit();
-  record_file.Commit();
+  if (args.format == "netcdf") {
+    WriteNetcdf(args.out, EpochsTable(prepared.epochs, prepared.id));
+    WriteFileAtomically(record_path, record_text);
+  } else {
+    AtomicFile csv_file(args.out);
+    WriteEpochsCsv(prepared.epochs, &csv_file);
+    AtomicFile record_file(record_path);
+    record_file.Write(record_text);
+    csv_file.Commit();
+    record_file.Commit();
+  }
   std::cout << "wrote " << prepared.epochs.size() << " epochs to " << args.out << "\n";
 }
 
@@ -102,8 +99,10 @@ void RegisterEpochs(CLI::App& app) {
       "epochs", "Read one deployment and write its calibrated 2 s epochs (VeDBA, heading, stationary, GPS speed)");
   cmd->add_option("deployment", args->deployment, "deployment description (TOML) or a phyphox export folder")
       ->required();
-  cmd->add_option("--out", args->out, "CSV file to write (a run record FILE.run.json is written beside it)")
+  cmd->add_option("--out", args->out, "file to write (a run record FILE.run.json is written beside it)")
       ->required();
+  cmd->add_option("--format", args->format, "csv, or netcdf (netCDF-4, compressed, with units; name it .nc)")
+      ->capture_default_str();
   AddReadOverrideOptions(cmd, &args->overrides);
   cmd->callback([args]() { RunEpochs(*args); });
 }

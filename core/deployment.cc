@@ -12,6 +12,7 @@
 
 #include "core/axes.h"
 #include "core/error.h"
+#include "core/netcdf_io.h"
 #include "core/ranges.h"
 #include "core/readers.h"
 #include "core/toml_file.h"
@@ -341,7 +342,9 @@ Deployment ReadDeployment(const std::string& path, const ReadOverrides& override
       d.gps = ReadGpsCsv(*f, o, &d.report);
     }
     if (const std::optional<std::string> f = files.String("epochs")) {
-      d.collar_epochs = ReadCollarEpochsCsv(Resolve(base, *f), &d.report, d.settings.gap_s);
+      const std::string epochs = Resolve(base, *f);
+      d.collar_epochs = IsNetcdfPath(epochs) ? ReadCollarEpochsNetcdf(epochs, &d.report, d.settings.gap_s)
+                                             : ReadCollarEpochsCsv(epochs, &d.report, d.settings.gap_s);
     }
   }
   ApplyAxisMapping(accel_axes, &d.accel_g);
