@@ -52,6 +52,29 @@ TEST(SmootherOnRealData, APhoneWalkWithBadGpsNeitherFailsNorFollowsTheFixes) {
               PathLength(r.track), fastest, PathLength(gps), fixes.size());
   EXPECT_LT(fastest, kMaxWalkingSpeed_mps);
   EXPECT_LT(PathLength(r.track), PathLength(gps));  // it does not chase the fixes' wander
+  // Issue 9: no fix the recording's own accuracy column calls better than its median is left out.
+  std::vector<double> h_acc;
+  for (const LocalFix& f : fixes) h_acc.push_back(f.h_acc_m);
+  std::nth_element(h_acc.begin(), h_acc.begin() + static_cast<long>(h_acc.size() / 2), h_acc.end());
+  for (const FixResidual& f : r.fixes) {
+    if (fixes[f.fix_index].h_acc_m <= h_acc[h_acc.size() / 2]) {
+      EXPECT_FALSE(f.rejected) << "fix at " << f.t_s;
+    }
+  }
+}
+
+TEST(SmootherOnRealData, NoFastlocFixOfTheFurSealIsRejected) {
+  // The fur seal's six Fastloc fixes inside the sensor window (data/fixtures/furseal-trackreconstruction) carry no
+  // accuracy estimate, so none is known to be bad; DR between them is kilometres long and uncertain, and the
+  // smoother must not blame a fix for it (issue 9).
+  const PreparedDeployment p =
+      Prepare(ReadDeployment(std::string(RECKON_DATA_DIR) + "/fixtures/furseal-trackreconstruction/deployment.toml"));
+  const std::vector<LocalFix> fixes = FixesInsideEpochs(p.fixes, p.epochs);
+  ASSERT_EQ(fixes.size(), 6u);  // counted outside reckon (data/fixtures/README.md)
+  const SpeedModel given{1.5, 0.5, kNaN, 0};  // the CLI test's speed model
+  const SmootherResult r = Smooth(p.epochs, fixes, SmootherOptions{}, &given);
+  EXPECT_EQ(r.summary.rejected, 0u);
+  for (const FixResidual& f : r.fixes) EXPECT_FALSE(f.rejected) << "fix at " << f.t_s;
 }
 
 }  // namespace
