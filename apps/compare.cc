@@ -806,7 +806,8 @@ CompareOutcome RunCompare(const std::string& study_path, const std::string& out_
                  "scored\n";
   }
   PrintFailures(c.failures);
-  std::cout << "wrote " << out_dir << "/{table1.md,table1.csv,summary.json,sweep.csv,run.json"
+  // out_dir may be the command line's staging folder (core/output_folder.h); the command says where it lands.
+  std::cout << "wrote {table1.md,table1.csv,summary.json,sweep.csv,run.json"
             << (o.make_figures ? ",figures/" : "") << (o.tracks != "none" ? ",tracks/" : "") << "}\n";
 
   std::sort(record.inputs.begin(), record.inputs.end());
