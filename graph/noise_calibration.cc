@@ -25,6 +25,7 @@ double NoiseScaleCurve::At(double span) const {
 double MedianChiSquareScale(const std::vector<Eigen::Vector2d>& e, const std::vector<Eigen::Matrix2d>& q,
                             const std::vector<double>& r2, const SmootherOptions& options) {
   const std::size_t n = e.size();
+  if (n == 0) return 1.0;  // Nothing measured: the noise model as configured.
   const double target = 2.0 * std::log(2.0);
   std::vector<double> z(n);
   const auto median_at = [&](double f) {

@@ -35,7 +35,8 @@ inline constexpr std::size_t kMinCalibrationWindows = 3;
 /// χ² with 2 degrees of freedom), clamped to [options.noise_scale_min, options.noise_scale_max]. closures e (metres,
 /// magnetic frame), q their odometry covariances at scale 1 (m²), r2 the summed per-axis fix variances at the two
 /// ends (m²). Robust: a few closures spoilt by a gross fix error move the median little. The shared estimator of
-/// the smoother's own closures (EstimateNoiseScale) and of a training trial's (MeasureNoiseScale).
+/// the smoother's own closures (EstimateNoiseScale) and of a training trial's (MeasureNoiseScale). 1 without
+/// closures.
 double MedianChiSquareScale(const std::vector<Eigen::Vector2d>& e, const std::vector<Eigen::Matrix2d>& q,
                             const std::vector<double>& r2, const SmootherOptions& options);
 
