@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Reruns every table and figure in docs/results.md from nothing but this repository: simulates the default study
 # (and its variants), runs `reckon compare` on each, and runs the benchmarks. Outputs go to out/results/; each
-# run writes run.json (version, options, seed, input checksums) beside its outputs. 74 s on 2 cores once built.
+# run writes run.json (version, options, seed, input checksums) beside its outputs. About 2 minutes on 2 cores once
+# built, plus 5-10 minutes for the reporting panel (bench_seed_panel, docs/protocol.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > /dev/null
