@@ -13,6 +13,7 @@
 #include "core/deployment.h"
 #include "core/pipeline.h"
 #include "core/run_record.h"
+#include "graph/noise_calibration.h"
 
 namespace reckon::app {
 
@@ -29,5 +30,8 @@ RunRecord StartRunRecord(const std::string& command, std::uint64_t seed = 0);
 /// deployment of months takes tens of seconds to read and calibrate. The line is cleared before returning, so that
 /// the caller's summary prints on a clean line.
 PreparedDeployment ReadAndPrepare(const std::string& path, const ReadOverrides& overrides);
+
+/// The DR noise level against span as summary.json and run.json record it: [{span_s, factor, windows}, ...].
+nlohmann::json NoiseCurveJson(const NoiseScaleCurve& curve);
 
 }  // namespace reckon::app

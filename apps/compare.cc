@@ -98,10 +98,9 @@ struct Trial {
   SpeedModel model;       // Speed model DR and DCDR use for it (the paper's regression on its training trial).
   SpeedModel smoother_prior;  // The trained smoother's prior on m, c (CompareOptions::smoother_prior).
   SpeedModel own_fit;     // Fit on its own 1 Hz GPS (the self-calibration reference); n = 0 if none.
-  NoiseScaleCurve noise;  // The DR noise level measured on its training trial (empty without one).
-  // The trained smoother's prior widths on log m and c: the split-half spread of the training fits, pooled over the
-  // study's individuals (NaN: the options' defaults).
-  double prior_m_sigma_log = kNaN, prior_c_sigma_mps = kNaN;
+  // What its training trial taught the trained smoother (graph/smoother.h ApplyTraining): the DR noise level, and
+  // the speed model's spread pooled over the study's individuals (PooledSpread). Empty without a training trial.
+  SmootherTraining training;
   std::string training_trial;
   std::string path;       // As the study lists it: names the deployment when reading it failed.
   std::string failure;    // Why this deployment left the study ("" = it did not); see Failure.
@@ -198,11 +197,7 @@ void RunItem(const std::vector<Trial>& trials, const CompareOptions& o, const st
         // The trained smoother also takes its DR noise level from the training trial, at this rate's fix spacing,
         // where its own few closures cannot set it; the self-calibrated one learns from its own fixes only.
         SmootherOptions so = o.smoother_options;
-        if (!spec.selfcal) {
-          so.fallback_noise_scale = t.noise.At(3600.0 / rate);
-          if (std::isfinite(t.prior_m_sigma_log)) so.m_prior_sigma_log = t.prior_m_sigma_log;
-          if (std::isfinite(t.prior_c_sigma_mps)) so.c_prior_sigma_mps = t.prior_c_sigma_mps;
-        }
+        if (!spec.selfcal) ApplyTraining(t.training, 3600.0 / rate, &so);
         const SmootherResult r = Smooth(t.data.epochs, use, so, spec.selfcal ? nullptr : &t.smoother_prior);
         out.track = r.track;
         out.m = r.speed_model.m_mps_per_g;
@@ -319,17 +314,9 @@ void ReadTrials(const Study& study, unsigned threads, Comparison* c, RunRecord* 
   }
 }
 
-nlohmann::json NoiseCurveJson(const NoiseScaleCurve& curve) {
-  nlohmann::json out = nlohmann::json::array();
-  for (std::size_t i = 0; i < curve.span_s.size(); ++i) {
-    out.push_back({{"span_s", curve.span_s[i]}, {"factor", curve.factor[i]}, {"windows", curve.windows[i]}});
-  }
-  return out;
-}
-
 // The trained smoother's prior widths on log m and c: the root mean square of the individuals' split-half spreads
-// (one degree of freedom each, so pooled over the study rather than taken one by one), floored at
-// kMinSpeedModelSpread; NaN (the options' defaults) where no training trial was long enough to split.
+// (one degree of freedom each, so pooled over the study rather than taken one by one; ApplyTraining floors them);
+// NaN (the options' defaults) where no training trial was long enough to split.
 std::pair<double, double> PooledSpread(const std::vector<SmootherTraining>& trainings) {
   double sm = 0.0, sc = 0.0;
   std::size_t n = 0;
@@ -340,11 +327,11 @@ std::pair<double, double> PooledSpread(const std::vector<SmootherTraining>& trai
     ++n;
   }
   if (n == 0) return {kNaN, kNaN};
-  return {std::max(kMinSpeedModelSpread, std::sqrt(sm / n)), std::max(kMinSpeedModelSpread, std::sqrt(sc / n))};
+  return {std::sqrt(sm / n), std::sqrt(sc / n)};
 }
 
 // The trained smoother's prior from a training deployment: the regression `model` itself, or the smoother's own fit
-// to the training deployment's 1 Hz GPS; and the DR noise level measured there (*noise). The speed models are
+// to the training deployment's 1 Hz GPS; and what else the training taught (*training). The speed models are
 // recorded per training set in *models.
 SpeedModel SmootherPrior(const CompareOptions& o, const PreparedDeployment& train, const SpeedModel& regression,
                          const std::string& name, SmootherTraining* training, nlohmann::json* models) {
@@ -354,7 +341,6 @@ SpeedModel SmootherPrior(const CompareOptions& o, const PreparedDeployment& trai
     *training = TrainSmoother(train.epochs, train.truth_1hz, o.smoother_options, "training deployment " + train.id);
     if (by_displacement) prior = training->speed_model;
   }
-  const NoiseScaleCurve* noise = &training->noise;
   (*models)[name] = {{"training_deployment", train.id},
                      {"regression", {{"m_mps_per_g", regression.m_mps_per_g},
                                      {"c_mps", regression.c_mps},
@@ -362,7 +348,7 @@ SpeedModel SmootherPrior(const CompareOptions& o, const PreparedDeployment& trai
                      {"smoother_prior", {{"m_mps_per_g", prior.m_mps_per_g},
                                          {"c_mps", prior.c_mps},
                                          {"method", by_displacement ? "displacement" : "regression"}}},
-                     {"noise_scale_by_span", NoiseCurveJson(*noise)},
+                     {"noise_scale_by_span", NoiseCurveJson(training->noise)},
                      {"split_half_spread", {{"m_sigma_log", training->m_sigma_log},
                                             {"c_sigma_mps", training->c_sigma_mps}}}};
   return prior;
@@ -382,13 +368,10 @@ void AssignSpeedModels(unsigned threads, Comparison* c, RunRecord* record) {
     const SpeedModel model = FitSpeedModel(other.epochs, other.id + " (--train-on)");
     SmootherTraining training;
     const SpeedModel prior = SmootherPrior(o, other, model, "all", &training, &c->speed_models);
-    const auto [m_sigma, c_sigma] = PooledSpread({training});
     for (Trial& t : c->trials) {
       t.model = model;
       t.smoother_prior = prior;
-      t.noise = training.noise;
-      t.prior_m_sigma_log = m_sigma;
-      t.prior_c_sigma_mps = c_sigma;
+      t.training = training;
     }
     c->model_source = "trained on " + o.train_on;
     const std::string folder = fs::is_directory(o.train_on) ? o.train_on : fs::path(o.train_on).parent_path().string();
@@ -443,9 +426,9 @@ void AssignSpeedModels(unsigned threads, Comparison* c, RunRecord* record) {
       if (t.individual != individual) continue;
       t.model = model;
       t.smoother_prior = prior;
-      t.noise = trainings[i].noise;
-      t.prior_m_sigma_log = m_sigma;
-      t.prior_c_sigma_mps = c_sigma;
+      t.training = trainings[i];
+      t.training.m_sigma_log = m_sigma;  // The study's pooled spread, not the one degree of freedom of this trial.
+      t.training.c_sigma_mps = c_sigma;
       t.training_trial = trial;
       t.scored = t.trial != trial || c->by_individual[individual].size() == 1;
     }

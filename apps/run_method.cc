@@ -198,41 +198,23 @@ std::vector<LocalFix> ChooseFixes(const RunOptions& a, const PreparedDeployment&
   return fixes;
 }
 
-// The smoother's options for this deployment: with a training deployment, the DR noise level measured there at
-// this deployment's median fix spacing stands in where its own closures are too few, and the prior's widths on m
-// and c are the training trial's split-half spread (one individual, one degree of freedom: floored as compare's
-// pooled value is). *median_spacing_s is set when there are two fixes or more.
-SmootherOptions TrainedSmootherOptions(const SmootherTraining& training, const std::vector<LocalFix>& fixes,
-                                       double* median_spacing_s) {
-  SmootherOptions o;
-  if (std::isfinite(training.m_sigma_log)) {
-    o.m_prior_sigma_log = std::max(kMinSpeedModelSpread, training.m_sigma_log);
-    o.c_prior_sigma_mps = std::max(kMinSpeedModelSpread, training.c_sigma_mps);
-  }
-  *median_spacing_s = kNaN;
-  if (fixes.size() >= 2) {
-    std::vector<double> gaps;
-    for (std::size_t i = 1; i < fixes.size(); ++i) gaps.push_back(fixes[i].t_s - fixes[i - 1].t_s);
-    std::nth_element(gaps.begin(), gaps.begin() + static_cast<long>(gaps.size() / 2), gaps.end());
-    *median_spacing_s = gaps[gaps.size() / 2];
-    o.fallback_noise_scale = training.noise.At(*median_spacing_s);
-  }
-  return o;
+// The median interval between fixes, seconds; NaN with fewer than two.
+double MedianSpacing(const std::vector<LocalFix>& fixes) {
+  if (fixes.size() < 2) return kNaN;
+  std::vector<double> gaps;
+  for (std::size_t i = 1; i < fixes.size(); ++i) gaps.push_back(fixes[i].t_s - fixes[i - 1].t_s);
+  std::nth_element(gaps.begin(), gaps.begin() + static_cast<long>(gaps.size() / 2), gaps.end());
+  return gaps[gaps.size() / 2];
 }
 
 // What the smoother was given and found of the DR noise and its priors, for run.json.
 nlohmann::json SmootherNoiseJson(const SmootherTraining& training, const SmootherOptions& o,
                                  const SmootherResult& smoothed, double median_spacing_s) {
-  nlohmann::json curve = nlohmann::json::array();
-  const NoiseScaleCurve& noise = training.noise;
-  for (std::size_t i = 0; i < noise.span_s.size(); ++i) {
-    curve.push_back({{"span_s", noise.span_s[i]}, {"factor", noise.factor[i]}, {"windows", noise.windows[i]}});
-  }
   return {{"dr_noise",
            {{"variance_factor", smoothed.summary.noise_scale},
             {"fallback_variance_factor", o.fallback_noise_scale},
             {"median_fix_spacing_s", std::isfinite(median_spacing_s) ? nlohmann::json(median_spacing_s) : nullptr},
-            {"training_trial_by_span", curve}}},
+            {"training_trial_by_span", NoiseCurveJson(training.noise)}}},
           {"prior_widths",
            {{"m_sigma_log", o.m_prior_sigma_log},
             {"c_sigma_mps", o.c_prior_sigma_mps},
@@ -260,8 +242,10 @@ RunOutcome RunPrepared(const RunOptions& a, const GivenModel& given, const Prepa
     outcome.model_source = "fitted on the deployment's own GPS speed";
   }
 
-  double median_spacing_s = kNaN;
-  const SmootherOptions smoother_options = TrainedSmootherOptions(given.training, fixes, &median_spacing_s);
+  // With a training deployment, its DR noise level at this deployment's fix spacing and its prior widths.
+  const double median_spacing_s = MedianSpacing(fixes);
+  SmootherOptions smoother_options;
+  ApplyTraining(given.training, median_spacing_s, &smoother_options);
   SmootherResult smoothed;
   Track track;
   const auto start = std::chrono::steady_clock::now();

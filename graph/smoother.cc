@@ -179,6 +179,14 @@ SpeedModel TrainSpeedModelByDisplacement(const std::vector<Epoch>& epochs, const
   return SpeedModelOf(SolveOnDenseFixes(epochs, fixes, options, context));
 }
 
+void ApplyTraining(const SmootherTraining& training, double fix_spacing_s, SmootherOptions* options) {
+  if (std::isfinite(fix_spacing_s)) options->fallback_noise_scale = training.noise.At(fix_spacing_s);
+  if (std::isfinite(training.m_sigma_log) && std::isfinite(training.c_sigma_mps)) {
+    options->m_prior_sigma_log = std::max(kMinSpeedModelSpread, training.m_sigma_log);
+    options->c_prior_sigma_mps = std::max(kMinSpeedModelSpread, training.c_sigma_mps);
+  }
+}
+
 SmootherTraining TrainSmoother(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
                                const SmootherOptions& options, const std::string& context) {
   const SmootherResult r = SolveOnDenseFixes(epochs, fixes, options, context);

@@ -56,6 +56,13 @@ inline constexpr double kMinSpeedModelSpread = 0.01;
 /// Fewest dense fixes in each half of a training trial for the split-half spread of the speed model.
 inline constexpr std::size_t kMinFixesPerHalf = 300;
 
+/// What a training deployment gives a trained smoother's options, for a deployment with fixes about
+/// `fix_spacing_s` apart: the DR noise level measured at that span where the deployment's own closures are too few
+/// (`fallback_noise_scale`), and the prior widths on log m and c from the split-half spread, floored at
+/// kMinSpeedModelSpread (left as they are where the spread is NaN). The one place both `run --train-on` and
+/// `compare` turn a training into options.
+void ApplyTraining(const SmootherTraining& training, double fix_spacing_s, SmootherOptions* options);
+
 /// TrainSpeedModelByDisplacement, the DR noise level measured on the same dense fixes with that speed model and the
 /// heading bias the same solve found (graph/noise_calibration.h), and the split-half spread of the speed model.
 /// Throws InputError as the former.

@@ -680,10 +680,9 @@ std::vector<double> BridgeClosures(const Preparation& prep, const std::vector<Ep
   return z;
 }
 
-std::vector<bool> RejectOutliers(const Preparation& prep, const std::vector<double>& innovations,
-                                 const std::vector<double>& own_block, const std::vector<double>& bridge,
-                                 const std::vector<bool>& rejected, const SmootherOptions& options) {
-  std::vector<bool> out = OutlierFlags(prep, innovations, rejected, options);
+std::vector<bool> RejectOutliers(const std::vector<bool>& flags, const std::vector<double>& own_block,
+                                 const std::vector<double>& bridge, const SmootherOptions& options) {
+  std::vector<bool> out = flags;
   std::size_t count = 0;
   for (std::size_t i = 0; i < out.size(); ++i) {
     // Redundancy: the neighbours on both sides must agree with each other through dead reckoning (their bridge
@@ -702,10 +701,11 @@ void PrepareNextPass(const Preparation& prep, const std::vector<Epoch>& epochs, 
                      const std::vector<double>& weights, const std::vector<double>& innovations,
                      std::vector<bool>* rejected, double* noise_scale) {
   if (options.reject_outliers) {
+    const std::vector<bool> flags = OutlierFlags(prep, innovations, *rejected, options);
     const std::vector<double> own = OwnBlockInnovations(prep, fixes, options, view, weights);
-    const std::vector<double> bridge = BridgeClosures(prep, epochs, fixes, options, state, *noise_scale, *rejected,
-                                                      OutlierFlags(prep, innovations, *rejected, options));
-    *rejected = RejectOutliers(prep, innovations, own, bridge, *rejected, options);
+    const std::vector<double> bridge =
+        BridgeClosures(prep, epochs, fixes, options, state, *noise_scale, *rejected, flags);
+    *rejected = RejectOutliers(flags, own, bridge, options);
   }
   *noise_scale = UpdateNoiseScale(*noise_scale, innovations, *rejected, prep.fix_times_s, options);
 }

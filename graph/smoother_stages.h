@@ -135,7 +135,7 @@ std::vector<double> BridgeClosures(const Preparation& prep, const std::vector<Ep
                                    const ProblemState& state, double noise_scale, const std::vector<bool>& rejected,
                                    const std::vector<bool>& candidates);
 
-/// The outliers to leave out of the next pass: those of OutlierFlags whose OwnBlockInnovations also exceeds the
+/// The outliers to leave out of the next pass: those `flags` (OutlierFlags) whose OwnBlockInnovations also exceeds the
 /// threshold (the two agree at sparse fixes; at dense, correlated fixes only a gross outlier is rejected, because
 /// a good fix wrongly rejected where dead reckoning erred costs far more than a kept multipath fix, which the robust
 /// loss on its whitened block already down-weights: docs/smoother.md, "Outliers among correlated fixes") and whose
@@ -143,9 +143,8 @@ std::vector<double> BridgeClosures(const Preparation& prep, const std::vector<Ep
 /// metres off, a fix that disagrees with DR is usually DR's fault, and a fix at the ends has only one side to be
 /// judged by); none when that would be more than half of them (then the odometry, not the fixes, is what is wrong)
 /// or with fewer than 5.
-std::vector<bool> RejectOutliers(const Preparation& prep, const std::vector<double>& innovations,
-                                 const std::vector<double>& own_block, const std::vector<double>& bridge,
-                                 const std::vector<bool>& rejected, const SmootherOptions& options);
+std::vector<bool> RejectOutliers(const std::vector<bool>& flags, const std::vector<double>& own_block,
+                                 const std::vector<double>& bridge, const SmootherOptions& options);
 
 /// Between passes: the fixes to leave out of the next one (RejectOutliers, when options.reject_outliers) and the
 /// refined variance factor (UpdateNoiseScale), from this pass's solution and innovations.
