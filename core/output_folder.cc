@@ -131,9 +131,14 @@ std::vector<std::string> CleanUpKilledRuns(const std::string& path) {
   for (const fs::directory_entry& entry : fs::directory_iterator(dir.empty() ? "." : dir, ec)) {
     const std::string n = entry.path().filename().string();
     if (n.rfind(name + ".", 0) != 0) continue;
-    // The caller holds the lock, so no other run writes here now: every temporary is a dead run's. (Its process
-    // may still show as a zombie, so the lock, not the process table, is the test.)
-    if (PidOfSuffix(n, "tmp") > 0 && PidOfSuffix(n, "tmp") != ::getpid()) stale.push_back(dir / n);
+    // The caller holds the lock of NAME, so no other run writes NAME's own temporaries now: those are a dead run's.
+    // (Its process may still show as a zombie, so the lock, not the process table, is the test.) Only NAME.tmp.PID
+    // and NAME.run.json.tmp.PID (a single-file output's record) are NAME's: out.csv.tmp.PID belongs to the output
+    // out.csv, whose live run holds another lock.
+    const long pid = PidOfSuffix(n, "tmp");
+    const std::string stem = n.substr(0, n.rfind(".tmp."));
+    const bool owned = stem == name || stem == name + ".run.json";
+    if (owned && pid > 0 && pid != ::getpid()) stale.push_back(dir / n);
     if (n.rfind(name + ".old.", 0) == 0 && PidOfSuffix(n, "old") > 0) restore.push_back(dir / n);
   }
   // A run killed between its two renames left the previous outputs as NAME.old.PID and no NAME: restore them.

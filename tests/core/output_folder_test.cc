@@ -95,6 +95,7 @@ TEST(OutputFolderTest, AKilledRunsTemporariesAreRemovedAndListed) {
   EXPECT_FALSE(fs::exists(dir + "/out.tmp.999999"));
   EXPECT_TRUE(Contains(log.str(), "removed " + dir + "/out.tmp.999999, left by a killed run"));
   EXPECT_TRUE(fs::exists(dir + "/outx.tmp.5"));
+  EXPECT_TRUE(fs::exists(dir + "/out.csv.tmp.123"));  // out.csv's, under its own lock
 }
 
 TEST(OutputFolderTest, OldOutputsOfARunKilledBetweenItsRenamesAreRestored) {
