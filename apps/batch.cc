@@ -20,6 +20,7 @@
 #include "core/progress.h"
 #include "core/run_record.h"
 #include "core/study.h"
+#include "core/toml_file.h"
 
 namespace reckon::app {
 namespace fs = std::filesystem;
@@ -82,16 +83,14 @@ std::string PeekId(const std::string& path) {
     if (!p.has_filename()) p = p.parent_path();
     return p.filename().string();
   }
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw InputError(At(path, e.source().begin.line, "not valid TOML: " + std::string(e.description())));
-  }
-  const std::optional<std::string> id = root["id"].value<std::string>();
+  // The same reader and checks as ReadDeployment (regular file, size, BOM, the id a plain name), without the rest.
+  const toml::table root = ParseTomlFile(path, "a deployment description");
+  const TomlSection top(&root, "", &path);
+  const std::optional<std::string> id = top.String("id");
   if (!id || id->empty()) {
     throw InputError(At(path, 0, "missing key 'id': every deployment needs a unique name, e.g. id = \"dog3-t2\""));
   }
+  CheckDeploymentId(*id, path, top.Line("id"));
   return *id;
 }
 

@@ -2,6 +2,7 @@
 // streams are read by core/readers and mapped into the collar frame by core/axes.
 #include "core/deployment.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -169,6 +170,15 @@ std::string ToString(MagCalibrationSource source) {
   return "?";
 }
 
+void CheckDeploymentId(const std::string& id, const std::string& path, std::size_t line) {
+  const bool control = std::any_of(id.begin(), id.end(), [](char ch) { return static_cast<unsigned char>(ch) < 0x20; });
+  if (id.empty() || id == "." || id == ".." || id.find_first_of("/\\") != std::string::npos || control) {
+    throw InputError(At(path, line, "id '" + ShownText(id) + "' is not a plain name: it names the output folders, so "
+                                    "it may not be empty, '.' or '..', or hold '/', '\\' or control characters; "
+                                    "give a name like id = \"dog3-t2\""));
+  }
+}
+
 Deployment ReadDeployment(const std::string& path, const ReadOverrides& overrides) {
   if (fs::is_directory(path)) return ReadPhyphoxDirect(path, overrides);
   if (!fs::exists(path)) {
@@ -187,6 +197,7 @@ Deployment ReadDeployment(const std::string& path, const ReadOverrides& override
   if (!id || id->empty()) {
     throw InputError(At(path, 0, "missing key 'id': every deployment needs a unique name, e.g. id = \"dog3-t2\""));
   }
+  CheckDeploymentId(*id, path, top.Line("id"));
   d.id = *id;
   d.individual = top.String("individual").value_or(d.id);
   d.trial = top.String("trial").value_or("");

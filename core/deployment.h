@@ -41,4 +41,9 @@ std::string ToString(MagCalibrationSource source);
 /// A deployment without GPS is accepted (noted in report): the pipeline decides whether it can run without fixes.
 Deployment ReadDeployment(const std::string& path, const ReadOverrides& overrides = {});
 
+/// A deployment's id names its output folders (`batch`: OUT/ID/METHOD, `compare`: tracks/ID), so it must be one
+/// plain name: not empty, not "." or "..", without '/', '\\' or control characters. Throws InputError naming
+/// `path` and `line` otherwise.
+void CheckDeploymentId(const std::string& id, const std::string& path, std::size_t line);
+
 }  // namespace reckon

@@ -73,3 +73,23 @@ if(EXISTS ${TMP}/nofit)
 endif()
 reckon_run(EXPECT_RC 3 ARGS batch ${seal} --method dcdr --out ${TMP}/nofit-batch OUT_VAR out)
 reckon_expect_contains("${out}" "cannot fit the speed model" "batch reports the reason")
+
+# An id that is not a plain name would put a deployment's outputs outside --out (OUT/ID/METHOD): refused with the
+# file and line, the others still run, nothing is written beside --out.
+file(READ ${s}/d01/t2/deployment.toml escape)
+string(REGEX REPLACE "id = \"[^\"]*\"" "id = \"../escaped\"" escape "${escape}")
+file(MAKE_DIRECTORY ${TMP}/escape)
+foreach(f accel.csv gps.csv mag.csv mag_cal.csv truth.csv)
+  file(COPY ${s}/d01/t2/${f} DESTINATION ${TMP}/escape)
+endforeach()
+file(WRITE ${TMP}/escape/deployment.toml "${escape}")
+reckon_write_manifest(${TMP}/study_escape.toml ${s}/d01/t1/deployment.toml ${TMP}/escape/deployment.toml)
+reckon_run(EXPECT_RC 3 ARGS batch ${TMP}/study_escape.toml --method dcdr --out ${TMP}/out_escape OUT_VAR out)
+reckon_expect_contains("${out}" "is not a plain name" "the id is refused")
+reckon_expect_contains("${out}" "escape/deployment.toml:" "with the file and line")
+if(EXISTS ${TMP}/escaped)
+  message(FATAL_ERROR "an id with '..' wrote outside --out")
+endif()
+reckon_run(EXPECT_RC 2 ARGS run ${TMP}/escape/deployment.toml --method dcdr --speed-model 5,0.2 --out ${TMP}/run_escape
+           OUT_VAR out)
+reckon_expect_contains("${out}" "is not a plain name" "run refuses the id too")
