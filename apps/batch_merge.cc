@@ -36,6 +36,10 @@ std::vector<ShardFile> FindShards(const std::vector<std::string>& dirs) {
           static_cast<std::size_t>(end) != name.size()) {
         continue;
       }
+      if (n == 0 || k >= n) {
+        throw InputError(e.path().string() + ": shard " + std::to_string(k) + " of " + std::to_string(n) +
+                         " is impossible (need 0 <= K < N); it was not written by batch --shard K/N");
+      }
       shards.push_back({e.path().string(), dir, k, n});
       ++found;
     }

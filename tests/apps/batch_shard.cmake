@@ -28,3 +28,14 @@ reckon_expect_same_outputs(${TMP}/single ${TMP}/shared "3 shards in one folder, 
 reckon_run(EXPECT_RC 0 ARGS batch --merge ${TMP}/own0 ${TMP}/own1 ${TMP}/own2 --out ${TMP}/merged OUT_VAR out)
 reckon_expect_contains("${out}" "6 ok" "the merged table has every deployment")
 reckon_expect_same_outputs(${TMP}/single ${TMP}/merged "3 shards in their own folders, merged")
+
+# A shard summary named for an impossible shard (N = 0, or K >= N) is refused by name, not divided by.
+foreach(bad "0-of-0" "3-of-3")
+  file(MAKE_DIRECTORY ${TMP}/bad_${bad})
+  file(COPY ${TMP}/own0/ DESTINATION ${TMP}/bad_${bad})
+  file(GLOB shard_files ${TMP}/bad_${bad}/summary.shard-*.csv)
+  list(GET shard_files 0 one)
+  file(RENAME ${one} ${TMP}/bad_${bad}/summary.shard-${bad}.csv)
+  reckon_run(EXPECT_RC 2 ARGS batch --merge ${TMP}/bad_${bad} --out ${TMP}/merged_${bad} OUT_VAR out)
+  reckon_expect_contains("${out}" "is impossible (need 0 <= K < N)" "shard ${bad} is refused")
+endforeach()
