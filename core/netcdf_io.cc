@@ -12,6 +12,7 @@
 #include <mutex>
 
 #include "core/error.h"
+#include "core/output_folder.h"
 
 namespace reckon {
 namespace {
@@ -35,6 +36,7 @@ class TempNetcdf {
  public:
   explicit TempNetcdf(std::string path)
       : path_(std::move(path)), temp_(path_ + ".tmp." + std::to_string(static_cast<long>(::getpid()))) {
+    CheckOutputFilePath(path_);  // As AtomicFile: not a special file, not an input of this run.
     const int status = nc_create(temp_.c_str(), NC_NETCDF4 | NC_CLOBBER, &ncid_);
     if (status != NC_NOERR) {
       throw InputError(At(path_, 0, std::string("cannot create output file (") + nc_strerror(status) +

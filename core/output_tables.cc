@@ -21,12 +21,6 @@ void WriteTrackCsv(const std::string& path, const Track& track, const LocalFrame
   file.Commit();
 }
 
-void WriteEpochsCsv(const std::string& path, const std::vector<Epoch>& epochs) {
-  AtomicFile file(path);
-  WriteEpochsCsv(epochs, &file);
-  file.Commit();
-}
-
 void WriteEpochsCsv(const std::vector<Epoch>& epochs, AtomicFile* file) {
   CsvWriter csv(file);
   csv.Header({"time", "t_s", "dt_s", "vedba_g", "heading_deg", "stationary", "gps_speed_mps"});

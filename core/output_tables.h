@@ -14,10 +14,8 @@ namespace reckon {
 /// time, t_s, lat_deg, lon_deg, east_m, north_m, sigma_m; written atomically (core/output.h).
 void WriteTrackCsv(const std::string& path, const Track& track, const LocalFrame& frame);
 
-/// time, t_s, dt_s, vedba_g, heading_deg, stationary, gps_speed_mps; written atomically.
-void WriteEpochsCsv(const std::string& path, const std::vector<Epoch>& epochs);
-/// The same rows into `file` under its temporary name; the caller commits (so that several files of one run can be
-/// written in full before any is renamed into place).
+/// time, t_s, dt_s, vedba_g, heading_deg, stationary, gps_speed_mps, into `file` under its temporary name; the
+/// caller commits (so that several files of one run can be written in full before any is renamed into place).
 void WriteEpochsCsv(const std::vector<Epoch>& epochs, AtomicFile* file);
 
 }  // namespace reckon
