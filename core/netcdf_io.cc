@@ -12,6 +12,7 @@
 #include <mutex>
 
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/output_folder.h"
 
 namespace reckon {
@@ -183,6 +184,9 @@ void LimitChunkCaches(int ncid) {
 }  // namespace
 
 NetcdfReader::NetcdfReader(const std::string& path) : path_(path), lock_(LibraryLock()) {
+  // Through the one input gate first: a FIFO or device is refused before the library could block on it, and the
+  // file is remembered as an input of this run (so that no output may overwrite it).
+  ::close(OpenInputFile(path));
   const int status = nc_open(path.c_str(), NC_NOWRITE, &ncid_);
   if (status != NC_NOERR) {
     ncid_ = -1;

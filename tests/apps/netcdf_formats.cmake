@@ -124,3 +124,11 @@ file(WRITE ${TMP}/long/bad.toml "${t}")
 reckon_run(EXPECT_RC 2 ARGS epochs ${TMP}/long/bad.toml --out ${TMP}/bad.csv OUT_VAR out)
 reckon_expect_contains("${out}" "bad.nc" "the file is named")
 reckon_expect_contains("${out}" "no variable 'vedba_g'" "the missing variable is named")
+
+# A FIFO named as the netCDF epochs goes through the one input gate: refused at once, never opened by the library.
+execute_process(COMMAND mkfifo ${TMP}/long/fifo.nc)
+string(REPLACE "epochs.csv" "fifo.nc" t "${toml}")
+file(WRITE ${TMP}/long/fifo.toml "${t}")
+reckon_run(EXPECT_RC 2 ARGS epochs ${TMP}/long/fifo.toml --out ${TMP}/fifo.csv OUT_VAR out)
+reckon_expect_contains("${out}" "fifo.nc: not a regular file" "a FIFO as the netCDF epochs")
+file(REMOVE ${TMP}/long/fifo.nc)
