@@ -120,6 +120,18 @@ PhyphoxRecording ReadPhyphoxFolder(const std::string& folder, double gap_s, Read
       for (double& v : *t) v = PhyphoxUnixTime(starts, v);
     }
     for (GpsFix& f : rec.gps) f.t_s = PhyphoxUnixTime(starts, f.t_s);
+    // Each part was in range, but START time + experiment time can leave it: the readers' promise holds for the
+    // sums too. The times are increasing, so each stream's last one is enough.
+    const auto check_last = [&](double last) {
+      if (!kTimeRange.Contains(last)) {
+        throw InputError(At(time_path, 0, "START time plus experiment time gives " + std::to_string(last) +
+                                              " s, outside the valid time range " + kTimeRange.Text() +
+                                              " (Unix seconds); check the START rows' system times"));
+      }
+    };
+    if (!rec.accel_g.t_s.empty()) check_last(rec.accel_g.t_s.back());
+    if (!rec.mag.t_s.empty()) check_last(rec.mag.t_s.back());
+    if (!rec.gps.empty()) check_last(rec.gps.back().t_s);
     rec.absolute_time = true;
     if (starts.size() > 1) {
       report->notes.push_back(time_path + ": " + std::to_string(starts.size()) +

@@ -425,5 +425,18 @@ TEST(ReadersTest, APhyphoxStartBackInTimeIsRefused) {
   EXPECT_TRUE(Contains(error, "time.csv:3: this START's system time is earlier")) << error;
 }
 
+TEST(ReadersTest, APhyphoxStartPlusExperimentTimeOutOfRangeIsRefused) {
+  // Each part is in range (START in 2099, experiment time 4e9 s), but their sum lies past 2099.
+  const std::string dir = Tmp("phyphox_sum");
+  WriteFile("phyphox_sum/Accelerometer.csv", "\"Time (s)\",\"X (m/s^2)\",\"Y (m/s^2)\",\"Z (m/s^2)\"\n"
+                                            "0,0,0,9.8\n4000000000,0,0,9.8\n");
+  WriteFile("phyphox_sum/meta/time.csv",
+            "\"event\",\"experiment time\",\"system time\",\"system time text\"\n"
+            "\"START\",0.0,4000000000.0,\"x\"\n");
+  ReadReport report;
+  const std::string error = ErrorOf([&] { ReadPhyphoxFolder(dir, 5.0, &report); });
+  EXPECT_TRUE(Contains(error, "time.csv: START time plus experiment time gives")) << error;
+}
+
 }  // namespace
 }  // namespace reckon
