@@ -577,49 +577,6 @@ std::vector<double> OwnBlockInnovations(const Preparation& prep, const std::vect
   return z;
 }
 
-namespace {
-
-// The median-χ² factor of n closures corrected for the 4 parameters fitted to their 2·n coordinates (one constant
-// bias, m, c: docs/smoother.md, "Noise levels from the data"); f itself when too few closures to correct.
-double DegreesOfFreedomCorrected(double f, std::size_t n) {
-  const double dof = 2.0 * static_cast<double>(n);
-  return dof > 4.0 ? f * dof / (dof - 4.0) : f;
-}
-
-// A deployment with fewer than kMinSegmentsForNoiseScale closures of at least fix_error_correlation_s: its closures
-// between consecutive fixes, whatever their span, with the fixes' shared error taken out of the closure's fix
-// variance (per axis σa² + σb² − 2ρ·σa·σb, ρ the correlation the problem gives the pair), so that short closures do
-// not understate DR's error. The n factors of those closures and the level measured elsewhere (the training trial's
-// curve at this spacing, options.fallback_noise_scale) are combined in log, the latter counting as
-// kMinSegmentsForNoiseScale closures: a handful of the deployment's own closures moves the level, but a single odd
-// one cannot set it. No closure at all: the fallback alone.
-double FewClosuresNoiseScale(const Preparation& prep, const std::vector<LocalFix>& fixes,
-                             const SmootherOptions& options, const std::vector<OdometrySums>& segments_unscaled,
-                             const std::vector<double>& bias_rad, double m, double c) {
-  std::vector<Eigen::Vector2d> e;
-  std::vector<double> r2;
-  std::vector<Eigen::Matrix2d> q;
-  for (std::size_t k = 0; k < segments_unscaled.size(); ++k) {
-    const LocalFix& a = fixes[prep.used[k]];
-    const LocalFix& b = fixes[prep.used[k + 1]];
-    const Eigen::Vector2d d(b.east_m - a.east_m, b.north_m - a.north_m);
-    e.push_back(Rotation(bias_rad[k]).transpose() * d - segments_unscaled[k].Mean(m, c));
-    const double sa = FixSigma(a, options), sb = FixSigma(b, options);
-    const double rho = FixErrorCorrelation(prep, k + 1, options);
-    r2.push_back(sa * sa + sb * sb - 2.0 * rho * sa * sb);
-    q.push_back(segments_unscaled[k].q);
-  }
-  const double fallback = options.fallback_noise_scale;
-  if (e.empty()) return fallback;
-  const double own = DegreesOfFreedomCorrected(MedianChiSquareScale(e, q, r2, options), e.size());
-  const double n_own = static_cast<double>(e.size());
-  const double n_fallback = static_cast<double>(kMinSegmentsForNoiseScale);
-  const double log_f = (n_own * std::log(own) + n_fallback * std::log(fallback)) / (n_own + n_fallback);
-  return std::clamp(std::exp(log_f), options.noise_scale_min, options.noise_scale_max);
-}
-
-}  // namespace
-
 double EstimateNoiseScale(const Preparation& prep, const std::vector<LocalFix>& fixes, const SmootherOptions& options,
                           const std::vector<OdometrySums>& segments_unscaled, const std::vector<double>& bias_rad,
                           double m, double c) {
@@ -649,11 +606,11 @@ double EstimateNoiseScale(const Preparation& prep, const std::vector<LocalFix>& 
     span = OdometrySums{};
   }
   const std::size_t n = e.size();
-  if (n >= kMinSegmentsForNoiseScale) {
-    const double f = MedianChiSquareScale(e, q, r2, options);
-    return std::clamp(DegreesOfFreedomCorrected(f, n), options.noise_scale_min, options.noise_scale_max);
-  }
-  return FewClosuresNoiseScale(prep, fixes, options, segments_unscaled, bias_rad, m, c);
+  // Too few closures to say: the level measured elsewhere for this individual (a training trial), or 1.
+  if (n < kMinSegmentsForNoiseScale) return options.fallback_noise_scale;
+  const double f = MedianChiSquareScale(e, q, r2, options);
+  const double dof = 2.0 * static_cast<double>(n);
+  return std::clamp(f * dof / (dof - 4.0), options.noise_scale_min, options.noise_scale_max);
 }
 
 double UpdateNoiseScale(double f, const std::vector<double>& innovations, const std::vector<bool>& rejected,

@@ -452,33 +452,6 @@ TEST(Smoother, LearnsTheOdometryNoiseLevel) {
               static_cast<double>(inside_fixed) / static_cast<double>(total_fixed));
 }
 
-TEST(Smoother, AShortWalkSetsItsOwnNoiseLevelFromItsFewClosures) {
-  // A 10-minute walk with a fix every 30 s (the real hand-held walks at 120 per hour): 19 closures, none as long as
-  // fix_error_correlation_s (120 s), so fewer than 5 spans of that length. Its DR noise is twice the configured σ
-  // (4× the variance). The level must come from its own closures, pooled with the level measured elsewhere
-  // (fallback_noise_scale) counting as 5 closures: from a fallback of 1 the factor rises towards 4, from 16 it
-  // falls towards 4, and in both cases it ends up on the data's side of the geometric middle. Tolerance: a median
-  // of 19 closures is good to about ×/÷2; the pooled value is then at least 4^(19/24)/2 ≈ 1.5 from 1 (and at most
-  // 4^(19/24)·16^(5/24)·2 ≈ 11 from 16).
-  for (std::uint64_t seed = 61; seed < 64; ++seed) {
-    SyntheticOptions so = NoisierThanConfigured(300, seed);
-    so.fix_interval_s = 30.0;
-    so.h_acc_m = 1.0;
-    const SyntheticTrial trial = MakeTrial(so);
-    SmootherOptions from_one = White();
-    from_one.fallback_noise_scale = 1.0;
-    SmootherOptions from_sixteen = White();
-    from_sixteen.fallback_noise_scale = 16.0;
-    const double low = Smooth(trial.epochs, trial.fixes, from_one, nullptr).summary.noise_scale;
-    const double high = Smooth(trial.epochs, trial.fixes, from_sixteen, nullptr).summary.noise_scale;
-    std::printf("seed %d: factor %.2f from a fallback of 1, %.2f from 16\n", static_cast<int>(seed), low, high);
-    EXPECT_GT(low, 1.5) << seed;
-    EXPECT_LT(high, 11.0) << seed;
-    EXPECT_GT(high, 2.0) << seed;  // sqrt(1 · 16) = 4 is the middle of the two fallbacks; both sides move.
-    EXPECT_LT(low, 8.0) << seed;
-  }
-}
-
 TEST(Smoother, DenseFixesWithSharedErrorsDoNotTalkTheNoiseLevelDown) {
   // Fixes every 10 s whose errors are correlated over 60 s (as GNSS errors are), and DR noise twice the configured
   // σ. Neighbouring fixes share their error, so closures between them and leave-one-out innovations understate DR's
