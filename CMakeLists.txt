@@ -68,7 +68,9 @@ message(STATUS "Ceres ${Ceres_VERSION}: built with SuiteSparse (SPARSE_NORMAL_CH
 set(RECKON_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 configure_file(core/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.h @ONLY)
 
-# One library per top-level folder; sources are globbed so that each folder is its own unit of work.
+# One library per source folder (core/, core/io/, core/prep/, eval/, ...), each linking only what it uses; sources
+# are globbed per folder (not recursively), so that each folder is its own unit of work. docs/architecture.md
+# draws the graph these lines make.
 function(reckon_library name dir)
   file(GLOB srcs CONFIGURE_DEPENDS ${dir}/*.cc)
   add_library(${name} STATIC ${srcs})
@@ -76,11 +78,18 @@ function(reckon_library name dir)
   target_link_libraries(${name} PUBLIC ${ARGN})
 endfunction()
 
-reckon_library(reckon_core core Eigen3::Eigen GeographicLib::GeographicLib tomlplusplus::tomlplusplus
-               nlohmann_json::nlohmann_json OpenSSL::Crypto netCDF::netcdf Threads::Threads)
-reckon_library(reckon_sim sim reckon_core)
+# The ground: types, errors, the local frame, track interpolation, progress and the thread pool.
+reckon_library(reckon_core core GeographicLib::GeographicLib Threads::Threads)
+# Readers, writers, deployment and study descriptions, run records.
+reckon_library(reckon_io core/io reckon_core tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+               OpenSSL::Crypto netCDF::netcdf)
+# Sensor preparation: GPS filter and ground truth, magnetometer calibration, heading, epochs, speed model.
+reckon_library(reckon_prep core/prep reckon_io reckon_core Eigen3::Eigen)
+reckon_library(reckon_sim sim reckon_io reckon_core Eigen3::Eigen)
 reckon_library(reckon_baselines baselines reckon_core)
-reckon_library(reckon_graph graph reckon_core reckon_baselines Ceres::ceres)
+reckon_library(reckon_graph graph reckon_core Eigen3::Eigen Ceres::ceres)
+# The study evaluation above the methods: scoring, the method dispatch, the comparison, reports.
+reckon_library(reckon_eval eval reckon_graph reckon_baselines reckon_prep reckon_io reckon_core)
 
 add_subdirectory(apps)
 

@@ -15,12 +15,12 @@
 
 #include "apps/common.h"
 #include "core/error.h"
-#include "core/output.h"
+#include "core/io/output.h"
 #include "core/parallel.h"
 #include "core/progress.h"
-#include "core/run_record.h"
-#include "core/study.h"
-#include "core/toml_file.h"
+#include "core/io/run_record.h"
+#include "core/io/study.h"
+#include "core/io/toml_file.h"
 
 namespace reckon::app {
 namespace fs = std::filesystem;

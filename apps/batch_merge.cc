@@ -9,7 +9,7 @@
 #include "apps/batch.h"
 #include "apps/common.h"
 #include "core/error.h"
-#include "core/run_record.h"
+#include "core/io/run_record.h"
 
 namespace reckon::app {
 namespace fs = std::filesystem;

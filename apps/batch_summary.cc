@@ -6,9 +6,9 @@
 #include <ostream>
 
 #include "apps/batch.h"
-#include "core/csv.h"
+#include "core/io/csv.h"
 #include "core/error.h"
-#include "core/output.h"
+#include "core/io/output.h"
 
 namespace reckon::app {
 namespace {

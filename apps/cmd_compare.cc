@@ -7,7 +7,7 @@
 #include "apps/compare.h"
 #include "apps/options.h"
 #include "core/error.h"
-#include "core/output_folder.h"
+#include "core/io/output_folder.h"
 
 namespace reckon::app {
 namespace {

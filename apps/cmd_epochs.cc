@@ -8,17 +8,17 @@
 #include "apps/commands.h"
 #include "apps/common.h"
 #include "apps/options.h"
-#include "core/deployment.h"
+#include "core/io/deployment.h"
 #include "core/error.h"
-#include "core/netcdf_io.h"
-#include "core/netcdf_tables.h"
-#include "core/output.h"
-#include "core/output_folder.h"
-#include "core/output_tables.h"
-#include "core/pipeline.h"
-#include "core/run_record.h"
-#include "core/speed_model.h"
-#include "core/time_parse.h"
+#include "core/io/netcdf_io.h"
+#include "core/io/netcdf_tables.h"
+#include "core/io/output.h"
+#include "core/io/output_folder.h"
+#include "core/io/output_tables.h"
+#include "core/prep/pipeline.h"
+#include "core/io/run_record.h"
+#include "core/prep/speed_model.h"
+#include "core/io/time_parse.h"
 
 namespace reckon::app {
 namespace {
@@ -26,7 +26,7 @@ namespace {
 struct EpochsArgs {
   std::string deployment;
   std::string out;
-  std::string format = "csv";  // or "netcdf" (core/netcdf_tables.h EpochsTable)
+  std::string format = "csv";  // or "netcdf" (core/io/netcdf_tables.h EpochsTable)
   ReadOverrides overrides;
 };
 

@@ -12,8 +12,8 @@
 #include "apps/options.h"
 #include "apps/run_method.h"
 #include "core/error.h"
-#include "core/output_folder.h"
-#include "core/run_record.h"
+#include "core/io/output_folder.h"
+#include "core/io/run_record.h"
 
 namespace reckon::app {
 namespace {

@@ -9,9 +9,9 @@
 #include "apps/common.h"
 #include "apps/options.h"
 #include "core/error.h"
-#include "core/output_folder.h"
+#include "core/io/output_folder.h"
 #include "core/progress.h"
-#include "core/run_record.h"
+#include "core/io/run_record.h"
 #include "sim/simulate.h"
 
 namespace reckon::app {

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "core/deployment.h"
-#include "core/pipeline.h"
-#include "core/run_record.h"
+#include "core/io/deployment.h"
+#include "core/prep/pipeline.h"
+#include "core/io/run_record.h"
 #include "graph/noise_calibration.h"
 
 namespace reckon::app {

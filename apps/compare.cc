@@ -18,16 +18,16 @@
 #include "baselines/dead_reckoning.h"
 #include "baselines/gps_alone.h"
 #include "core/error.h"
-#include "core/evaluator.h"
-#include "core/gps_prep.h"
-#include "core/output.h"
-#include "core/output_tables.h"
+#include "eval/evaluator.h"
+#include "core/prep/gps_prep.h"
+#include "core/io/output.h"
+#include "core/io/output_tables.h"
 #include "core/parallel.h"
 #include "core/progress.h"
-#include "core/run_record.h"
-#include "core/speed_model.h"
-#include "core/study.h"
-#include "core/time_parse.h"
+#include "core/io/run_record.h"
+#include "core/prep/speed_model.h"
+#include "core/io/study.h"
+#include "core/io/time_parse.h"
 #include "graph/smoother.h"
 
 namespace reckon::app {
@@ -789,7 +789,7 @@ CompareOutcome RunCompare(const std::string& study_path, const std::string& out_
                  "scored\n";
   }
   PrintFailures(c.failures);
-  // out_dir may be the command line's staging folder (core/output_folder.h); the command says where it lands.
+  // out_dir may be the command line's staging folder (core/io/output_folder.h); the command says where it lands.
   std::cout << "wrote {table1.md,table1.csv,summary.json,sweep.csv,run.json"
             << (o.make_figures ? ",figures/" : "") << (o.tracks != "none" ? ",tracks/" : "") << "}\n";
 

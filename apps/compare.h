@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "core/deployment.h"
-#include "core/pipeline.h"
-#include "core/report.h"
+#include "core/io/deployment.h"
+#include "core/prep/pipeline.h"
+#include "eval/report.h"
 #include "core/types.h"
 #include "graph/smoother_options.h"
 

@@ -1,7 +1,7 @@
 // The command line's numbers, checked in one place. Every numeric option of every subcommand is added through
 // these helpers, which refuse NaN, infinities, a sign or fraction where a count is meant, and a value outside the
 // option's range, naming the option: a usage error, exit status 2, before any work. The deployment settings'
-// options (--epoch-s, ...) use the ranges of core/ranges.h, the same ones their TOML keys are held to.
+// options (--epoch-s, ...) use the ranges of core/io/ranges.h, the same ones their TOML keys are held to.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "core/deployment.h"
-#include "core/ranges.h"
+#include "core/io/deployment.h"
+#include "core/io/ranges.h"
 #include "core/types.h"
 
 namespace reckon::app {

@@ -10,8 +10,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "core/deployment.h"
-#include "core/pipeline.h"
+#include "core/io/deployment.h"
+#include "core/prep/pipeline.h"
 #include "core/types.h"
 #include "graph/smoother.h"
 
@@ -32,7 +32,7 @@ struct RunOptions {
   double fixes_per_hour = 0.0;
   /// Hold out every K-th fix and score there; 0 = no cross-validation.
   std::size_t cross_validate = 0;
-  /// The track's format: "csv" (track.csv) or "netcdf" (track.nc, core/netcdf_tables.h). The smoother's small
+  /// The track's format: "csv" (track.csv) or "netcdf" (track.nc, core/io/netcdf_tables.h). The smoother's small
   /// per-fix files stay CSV.
   std::string format = "csv";
   ReadOverrides overrides;

@@ -8,7 +8,7 @@
 
 #include "baselines/gps_alone.h"
 #include "core/error.h"
-#include "core/evaluator.h"
+#include "core/track.h"
 
 namespace reckon {
 namespace {

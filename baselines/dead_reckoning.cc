@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "core/error.h"
-#include "core/evaluator.h"
+#include "core/track.h"
 
 namespace reckon {
 namespace {

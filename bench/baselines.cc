@@ -9,7 +9,7 @@
 
 #include "baselines/dcdr.h"
 #include "baselines/dead_reckoning.h"
-#include "core/evaluator.h"
+#include "eval/evaluator.h"
 
 namespace {
 

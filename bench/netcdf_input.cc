@@ -13,9 +13,9 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/child_process.h"
-#include "core/netcdf_io.h"
-#include "core/netcdf_tables.h"
-#include "core/readers.h"
+#include "core/io/netcdf_io.h"
+#include "core/io/netcdf_tables.h"
+#include "core/io/readers.h"
 
 namespace {
 namespace fs = std::filesystem;

@@ -10,7 +10,7 @@
 
 #include <unistd.h>
 
-#include "core/readers.h"
+#include "core/io/readers.h"
 
 int main(int argc, char** argv) {
   constexpr std::size_t kRows = 86400 * 50;

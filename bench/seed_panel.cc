@@ -24,8 +24,8 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/compare.h"
-#include "core/evaluator.h"
-#include "core/report.h"
+#include "eval/evaluator.h"
+#include "eval/report.h"
 #include "sim/simulate.h"
 
 namespace {

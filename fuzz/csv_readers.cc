@@ -7,10 +7,10 @@
 #include <string_view>
 
 #include "core/error.h"
-#include "core/geodesy.h"
-#include "core/ranges.h"
-#include "core/readers.h"
-#include "core/truth.h"
+#include "core/local_frame.h"
+#include "core/io/ranges.h"
+#include "core/io/readers.h"
+#include "core/io/truth.h"
 #include "fuzz/fuzz_support.h"
 
 namespace {

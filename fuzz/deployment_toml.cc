@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "core/deployment.h"
+#include "core/io/deployment.h"
 #include "core/error.h"
 #include "fuzz/fuzz_support.h"
 

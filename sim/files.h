@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/geodesy.h"
+#include "core/local_frame.h"
 #include "core/types.h"
 #include "sim/individual.h"
 #include "sim/options.h"

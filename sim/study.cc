@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "core/error.h"
-#include "core/output.h"
+#include "core/io/output.h"
 #include "sim/random.h"
 #include "sim/simulate.h"
 

@@ -10,8 +10,8 @@
 #include <Eigen/Geometry>
 
 #include "core/error.h"
-#include "core/geodesy.h"
-#include "core/output.h"
+#include "core/local_frame.h"
+#include "core/io/output.h"
 #include "sim/collar.h"
 #include "sim/gps_model.h"
 #include "sim/motion.h"

@@ -10,7 +10,7 @@
 #include "baselines/dead_reckoning.h"
 #include "baselines/gps_alone.h"
 #include "core/error.h"
-#include "core/evaluator.h"
+#include "eval/evaluator.h"
 #include "test_paths.h"
 
 namespace reckon {

@@ -9,9 +9,9 @@
 
 #include "baselines/dcdr.h"
 #include "baselines/gps_alone.h"
-#include "core/deployment.h"
-#include "core/evaluator.h"
-#include "core/pipeline.h"
+#include "core/io/deployment.h"
+#include "eval/evaluator.h"
+#include "core/prep/pipeline.h"
 
 namespace reckon {
 namespace {

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "core/evaluator.h"
+#include "eval/evaluator.h"
 #include "test_paths.h"
 
 namespace reckon {

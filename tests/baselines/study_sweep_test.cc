@@ -11,8 +11,8 @@
 #include "baselines/dcdr.h"
 #include "baselines/dead_reckoning.h"
 #include "baselines/gps_alone.h"
-#include "core/evaluator.h"
-#include "core/report.h"
+#include "eval/evaluator.h"
+#include "eval/report.h"
 
 namespace reckon {
 namespace {

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "baselines/gps_alone.h"
-#include "core/deployment.h"
-#include "core/gps_prep.h"
-#include "core/pipeline.h"
+#include "core/io/deployment.h"
+#include "core/prep/gps_prep.h"
+#include "core/prep/pipeline.h"
 #include "graph/smoother.h"
 
 namespace reckon {

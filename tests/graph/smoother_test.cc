@@ -13,7 +13,7 @@
 
 #include "baselines/dcdr.h"
 #include "core/error.h"
-#include "core/speed_model.h"
+#include "core/prep/speed_model.h"
 #include "graph/odometry.h"
 #include "graph/per_epoch_smoother.h"
 #include "synthetic.h"

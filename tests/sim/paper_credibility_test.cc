@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "baselines/gps_alone.h"
-#include "core/evaluator.h"
-#include "core/geodesy.h"
-#include "core/gps_prep.h"
-#include "core/pipeline.h"
+#include "eval/evaluator.h"
+#include "core/prep/geodesy.h"
+#include "core/prep/gps_prep.h"
+#include "core/prep/pipeline.h"
 #include "sim/simulate.h"
 
 namespace reckon::sim {

@@ -11,13 +11,13 @@
 #include <string>
 #include <vector>
 
-#include "core/deployment.h"
+#include "core/io/deployment.h"
 #include "core/error.h"
-#include "core/geodesy.h"
-#include "core/heading.h"
-#include "core/magcal.h"
-#include "core/pipeline.h"
-#include "core/study.h"
+#include "core/prep/geodesy.h"
+#include "core/prep/heading.h"
+#include "core/prep/magcal.h"
+#include "core/prep/pipeline.h"
+#include "core/io/study.h"
 #include "sim/collar.h"
 #include "sim/simulate.h"
 

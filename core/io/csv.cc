@@ -1,0 +1,272 @@
+// The CSV reader: one read into memory, then a scan of each line with memchr-speed splitting.
+#include "core/io/csv.h"
+
+#include <charconv>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <cstdint>
+#include <memory>
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "core/error.h"
+#include "core/io/input_file.h"
+#include "core/types.h"
+
+namespace reckon {
+namespace {
+
+std::string_view Trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+bool EqualsIgnoreCase(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    char ca = a[i], cb = b[i];
+    if (ca >= 'A' && ca <= 'Z') ca = static_cast<char>(ca - 'A' + 'a');
+    if (cb >= 'A' && cb <= 'Z') cb = static_cast<char>(cb - 'A' + 'a');
+    if (ca != cb) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool IsMissingField(std::string_view field) {
+  field = Trim(field);
+  return field.empty() || EqualsIgnoreCase(field, "nan") || EqualsIgnoreCase(field, "na");
+}
+
+bool ParseCsvNumber(std::string_view field, double* value) {
+  // Fast path first: the common field is a plain number without blanks.
+  const char* first = field.data();
+  const char* last = field.data() + field.size();
+  if (first != last && *first == '+') {
+    ++first;
+    if (first != last && *first == '-') return false;
+  }
+  double v = 0.0;
+  auto [ptr, ec] = std::from_chars(first, last, v);
+  if (ec == std::errc() && ptr == last && first != last) {
+    if (std::isfinite(v)) {
+      *value = v;
+      return true;
+    }
+    if (std::isnan(v)) {
+      *value = kNaN;
+      return true;
+    }
+    return false;  // An infinity.
+  }
+  // Out of range (|v| > 1.8e308 or below the smallest subnormal) is not a sensor reading: unreadable.
+  if (ec == std::errc::result_out_of_range) return false;
+  const std::string_view trimmed = Trim(field);
+  if (trimmed.size() != field.size()) return ParseCsvNumber(trimmed, value);
+  if (IsMissingField(field)) {
+    *value = kNaN;
+    return true;
+  }
+  return false;
+}
+
+void AdviseHugePages(const void* p, std::size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t kHugePage = std::uintptr_t{1} << 21;
+  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(p) + kHugePage - 1) & ~(kHugePage - 1);
+  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHugePage - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // Advice only: ignore errors.
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
+CsvReader::CsvReader(std::string path) : path_(std::move(path)) {
+  const int fd = OpenInputFile(path_);  // Refuses a FIFO or device before a read could block.
+  struct stat info;
+  if (::fstat(fd, &info) != 0) {
+    ::close(fd);
+    throw InputError(At(path_, 0, "cannot read the file's size: " + std::string(std::strerror(errno))));
+  }
+  const std::size_t size = static_cast<std::size_t>(info.st_size);
+  buffer_.reset(new char[size + 1]);
+  AdviseHugePages(buffer_.get(), size);
+  std::size_t done = 0;
+  while (done < size) {  // One read() unless the kernel returns the file in pieces.
+    const ssize_t n = ::read(fd, buffer_.get() + done, size - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      ::close(fd);
+      throw InputError(At(path_, 0, "read error: " + std::string(n < 0 ? std::strerror(errno) : "file shrank")));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  data_ = std::string_view(buffer_.get(), size);
+  // Excel's "CSV UTF-8" starts with a byte order mark, which would otherwise become part of the first column name.
+  if (data_.substr(0, 3) == "\xEF\xBB\xBF") pos_ = 3;
+  if (data_.size() == pos_) throw InputError(At(path_, 0, "the file is empty; expected a header line and data rows"));
+
+  // The header is the first line that is not blank or a comment.
+  if (!NextRow()) {
+    throw InputError(At(path_, 0, "no header line (the file has only blank or comment lines)"));
+  }
+  header_.reserve(fields_.size());
+  for (std::string_view f : fields_) header_.emplace_back(Trim(f));
+}
+
+bool CsvReader::SplitLine(std::size_t begin, std::size_t end) {
+  fields_.clear();
+  unescaped_.clear();
+  if (end > begin && data_[end - 1] == '\r') --end;
+  // Blank or comment line?
+  std::size_t first = begin;
+  while (first < end && (data_[first] == ' ' || data_[first] == '\t')) ++first;
+  if (first == end || data_[first] == '#') return false;
+
+  const char* base = data_.data();
+  std::size_t i = begin;
+  while (true) {
+    // Skip blanks before a possible opening quote.
+    std::size_t j = i;
+    while (j < end && (base[j] == ' ' || base[j] == '\t')) ++j;
+    if (j < end && base[j] == '"') {
+      // Quoted field: up to the closing quote; "" is an escaped quote.
+      std::size_t k = j + 1;
+      bool escaped = false;
+      while (true) {
+        const void* q = std::memchr(base + k, '"', end - k);
+        if (q == nullptr) {
+          throw InputError(Where("a quoted field has no closing quote (quoted fields may not span lines)"));
+        }
+        k = static_cast<const char*>(q) - base;
+        if (k + 1 < end && base[k + 1] == '"') {
+          escaped = true;
+          k += 2;
+          continue;
+        }
+        break;
+      }
+      std::string_view inside(base + j + 1, k - j - 1);
+      if (escaped) {
+        std::string& s = unescaped_.emplace_back();
+        s.reserve(inside.size());
+        for (std::size_t m = 0; m < inside.size(); ++m) {
+          s.push_back(inside[m]);
+          if (inside[m] == '"') ++m;  // Skip the second quote of a pair.
+        }
+        inside = s;
+      }
+      fields_.push_back(inside);
+      // After the closing quote only blanks may come before the separator.
+      std::size_t m = k + 1;
+      while (m < end && (base[m] == ' ' || base[m] == '\t')) ++m;
+      if (m == end) break;
+      if (base[m] != ',') throw InputError(Where("unexpected text after a closing quote"));
+      i = m + 1;
+    } else {
+      const void* c = std::memchr(base + i, ',', end - i);
+      const std::size_t stop = c == nullptr ? end : static_cast<std::size_t>(static_cast<const char*>(c) - base);
+      fields_.emplace_back(base + i, stop - i);
+      if (c == nullptr) break;
+      i = stop + 1;
+    }
+  }
+  return true;
+}
+
+bool CsvReader::NextRow() {
+  while (pos_ < data_.size()) {
+    const std::size_t begin = pos_;
+    const void* nl = std::memchr(data_.data() + begin, '\n', data_.size() - begin);
+    const std::size_t end = nl == nullptr ? data_.size() : static_cast<const char*>(nl) - data_.data();
+    pos_ = nl == nullptr ? data_.size() : end + 1;
+    ++line_;
+    if (SplitLine(begin, end)) return true;
+  }
+  fields_.clear();
+  return false;
+}
+
+std::string_view CsvReader::Field(std::size_t column) const {
+  if (column >= fields_.size()) {
+    const std::string name = column < header_.size() ? header_[column] : std::to_string(column + 1);
+    throw InputError(Where("the row has " + std::to_string(fields_.size()) + " fields but column '" + name +
+                           "' is field " + std::to_string(column + 1) + "; is the line truncated?"));
+  }
+  return fields_[column];
+}
+
+double CsvReader::Number(std::size_t column) const {
+  const std::string_view f = Field(column);
+  double v;
+  if (ParseCsvNumber(f, &v)) return v;
+  const std::string name = column < header_.size() ? header_[column] : std::to_string(column + 1);
+  throw InputError(Where("column '" + name + "': cannot read '" + ShownText(f) +
+                         "' as a number; write a decimal number, or leave the field empty (or NaN) for missing"));
+}
+
+int CsvReader::FindColumn(std::string_view name) const {
+  for (std::size_t i = 0; i < header_.size(); ++i) {
+    if (header_[i] == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int CsvReader::FindAnyColumn(const std::vector<std::string>& candidates) const {
+  for (const std::string& c : candidates) {
+    const int i = FindColumn(c);
+    if (i >= 0) return i;
+  }
+  return -1;
+}
+
+std::string CsvReader::ColumnList() const {
+  // A file that is not CSV at all (a binary, another program's file) has one huge or unprintable "column"; a
+  // message quotes a short, sanitised form of the first few only.
+  constexpr std::size_t kMaxColumnsShown = 12;
+  // A first line without a comma is no CSV header (a system file, another program's format): quoting it would
+  // only print someone else's data.
+  if (header_.size() < 2) return "none: the first line has no comma, so this is not a CSV file; is it the right file?";
+  std::size_t shown = 0;
+  std::string s;
+  for (const std::string& h : header_) {
+    if (!s.empty()) s += ", ";
+    if (++shown > kMaxColumnsShown) {
+      s += ", ... (" + std::to_string(header_.size()) + " columns)";
+      break;
+    }
+    s += "'" + ShownText(h) + "'";
+  }
+  return s;
+}
+
+std::size_t CsvReader::RequireColumn(std::string_view name) const {
+  const int i = FindColumn(name);
+  if (i < 0) {
+    throw InputError(At(path_, 0, "no column '" + std::string(name) + "' (columns found: " + ColumnList() +
+                                      "); rename the header or declare the column in the description"));
+  }
+  return static_cast<std::size_t>(i);
+}
+
+std::size_t CsvReader::RequireAnyColumn(const std::vector<std::string>& candidates) const {
+  const int i = FindAnyColumn(candidates);
+  if (i < 0) {
+    std::string wanted;
+    for (const std::string& c : candidates) wanted += (wanted.empty() ? "'" : " or '") + c + "'";
+    throw InputError(At(path_, 0, "no column " + wanted + " (columns found: " + ColumnList() + ")"));
+  }
+  return static_cast<std::size_t>(i);
+}
+
+std::string CsvReader::Where(const std::string& what) const { return At(path_, line_, what); }
+
+}  // namespace reckon

@@ -1,0 +1,374 @@
+// ReadDeployment: the TOML description is checked key by key (typos and wrong types stop with the TOML line), the
+// streams are read by core/readers and mapped into the collar frame by core/axes.
+#include "core/io/deployment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <utility>
+#include <vector>
+
+
+#include "core/io/axes.h"
+#include "core/error.h"
+#include "core/io/netcdf_io.h"
+#include "core/io/ranges.h"
+#include "core/io/readers.h"
+#include "core/io/toml_file.h"
+
+namespace reckon {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Fmt(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", v);
+  return buffer;
+}
+
+std::string Resolve(const fs::path& base, const std::string& relative) {
+  const fs::path p(relative);
+  return (p.is_absolute() ? p : base / p).lexically_normal().string();
+}
+
+void ApplySettingsOverrides(const ReadOverrides& o, DeploymentSettings* s) {
+  if (!std::isnan(o.epoch_s)) s->epoch_s = o.epoch_s;
+  if (!std::isnan(o.max_h_acc_m)) s->max_h_acc_m = o.max_h_acc_m;
+  if (!std::isnan(o.gap_s)) s->gap_s = o.gap_s;
+  if (!std::isnan(o.stationary_vedba_g)) s->stationary_vedba_g = o.stationary_vedba_g;
+}
+
+void CheckSettings(const DeploymentSettings& s, const std::string& where) {
+  std::string error;
+  if (!IsValidSettings(s, &error)) throw InputError(where + ": " + error);
+}
+
+// The checks every deployment passes, whatever it was read from.
+void CheckStreams(const Deployment& d) {
+  const std::string who = "deployment '" + d.id + "' (" + d.source + ")";
+  const bool accel = !d.accel_g.empty(), mag = !d.mag.empty(), epochs = !d.collar_epochs.empty();
+  if (accel && !mag && !epochs) {
+    throw InputError(who + ": an accelerometer but no magnetometer; heading needs the magnetometer: add "
+                           "files.mag (or give on-collar epochs with files.epochs)");
+  }
+  if (mag && !accel && !epochs) {
+    throw InputError(who + ": a magnetometer but no accelerometer; speed and tilt need the accelerometer: add "
+                           "files.accel (or give on-collar epochs with files.epochs)");
+  }
+  if (!accel && !mag && !epochs) {
+    throw InputError(who + ": no sensor data for dead reckoning; add files.accel and files.mag, or files.epochs");
+  }
+}
+
+void NoteAxes(const std::string& stream, const AxisMapping& m, Deployment* d) {
+  d->report.notes.push_back(d->source + ": " + stream + " axes " + ToString(m) + " (collar x, y, z = these sensor axes)" +
+                            (m.IsIdentity() ? "; identity: set axes if the sensor is not mounted x forward, z down"
+                                            : ""));
+}
+
+void NoteNoGps(Deployment* d) {
+  if (d->gps.empty()) {
+    d->report.notes.push_back(d->source + ": no GPS fixes; positions are unobservable without at least one fix");
+  }
+}
+
+// Which calibration source, given what was declared and whether a recording file exists.
+MagCalibrationSource ChooseCalibration(const std::optional<std::string>& declared, const std::string& where,
+                                       bool has_recording) {
+  if (declared) return ParseMagCalibrationSource(*declared, where);
+  return has_recording ? MagCalibrationSource::kSeparateRecording : MagCalibrationSource::kDeployment;
+}
+
+Vec3Series ReadCalibrationRecording(const std::string& path, const AxisMapping& mag_axes, double gap_s,
+                                    ReadReport* report) {
+  Vec3ReadOptions o;
+  o.stream = "mag_calibration";
+  o.gap_s = gap_s;
+  Vec3Series s = ReadVec3Csv(path, o, report);
+  ApplyAxisMapping(mag_axes, &s);
+  return s;
+}
+
+Deployment ReadPhyphoxDirect(const std::string& folder, const ReadOverrides& overrides) {
+  Deployment d;
+  fs::path p = fs::path(folder).lexically_normal();
+  if (!p.has_filename()) p = p.parent_path();  // "walk/" -> "walk".
+  d.id = p.filename().string();
+  d.individual = d.id;
+  d.source = folder;
+  ApplySettingsOverrides(overrides, &d.settings);
+  CheckSettings(d.settings, folder);
+  if (!overrides.accel_units.empty() && overrides.accel_units != "m/s2") {
+    throw InputError(folder + ": phyphox writes acceleration in m/s²; drop --accel-units " + overrides.accel_units);
+  }
+  d.settings.mag_calibration = overrides.mag_calibration.empty()
+                                   ? MagCalibrationSource::kDeployment
+                                   : ParseMagCalibrationSource(overrides.mag_calibration, "--mag-calibration");
+  if (d.settings.mag_calibration == MagCalibrationSource::kSeparateRecording) {
+    throw InputError(folder + ": --mag-calibration recording needs a calibration file, which a phyphox folder "
+                              "does not name; write a TOML description with files.mag_calibration");
+  }
+  const AxisMapping accel_axes =
+      overrides.accel_axes.empty() ? AxisMapping{} : ParseAxisMapping(overrides.accel_axes, "--accel-axes");
+  const AxisMapping mag_axes =
+      overrides.mag_axes.empty() ? accel_axes : ParseAxisMapping(overrides.mag_axes, "--mag-axes");
+  PhyphoxRecording rec = ReadPhyphoxFolder(folder, d.settings.gap_s, &d.report);
+  d.gps = std::move(rec.gps);
+  d.accel_g = std::move(rec.accel_g);
+  d.mag = std::move(rec.mag);
+  ApplyAxisMapping(accel_axes, &d.accel_g);
+  ApplyAxisMapping(mag_axes, &d.mag);
+  NoteAxes("accel", accel_axes, &d);
+  NoteAxes("mag", mag_axes, &d);
+  NoteNoGps(&d);
+  CheckStreams(d);
+  return d;
+}
+
+const std::vector<std::string> kTopKeys = {"id",     "individual", "trial", "format", "epoch_s", "max_h_acc_m",
+                                           "stationary_vedba_g", "gap_s", "files", "accel", "mag", "gps"};
+
+}  // namespace
+
+bool IsValidSettings(const DeploymentSettings& s, std::string* error) {
+  const auto check = [error](const char* key, double v, const ValueRange& range, const char* unit) {
+    if (range.Contains(v)) return true;
+    *error = std::string(key) + ": " + OutOfRangeText(v, range, unit);
+    return false;
+  };
+  if (!check("epoch_s", s.epoch_s, kEpochRange_s, "s") ||
+      !check("max_h_acc_m", s.max_h_acc_m, kMaxHorizontalAccuracyRange_m, "m") ||
+      !check("stationary_vedba_g", s.stationary_vedba_g, kStationaryVedbaRange_g, "g") ||
+      !check("gap_s", s.gap_s, kGapRange_s, "s")) {
+    return false;
+  }
+  if (s.gap_s < s.epoch_s) {
+    *error = "gap_s (" + Fmt(s.gap_s) + " s) is shorter than epoch_s (" + Fmt(s.epoch_s) +
+             " s): an epoch must fit between two gaps; raise gap_s";
+    return false;
+  }
+  return true;
+}
+
+MagCalibrationSource ParseMagCalibrationSource(const std::string& text, const std::string& where) {
+  if (text == "recording") return MagCalibrationSource::kSeparateRecording;
+  if (text == "deployment") return MagCalibrationSource::kDeployment;
+  if (text == "none") return MagCalibrationSource::kNone;
+  throw InputError(where + ": magnetometer calibration '" + text +
+                   "' is not one of \"recording\", \"deployment\", \"none\"");
+}
+
+std::string ToString(MagCalibrationSource source) {
+  switch (source) {
+    case MagCalibrationSource::kSeparateRecording: return "recording";
+    case MagCalibrationSource::kDeployment: return "deployment";
+    case MagCalibrationSource::kNone: return "none";
+  }
+  return "?";
+}
+
+void CheckDeploymentId(const std::string& id, const std::string& path, std::size_t line) {
+  const bool control = std::any_of(id.begin(), id.end(), [](char ch) { return static_cast<unsigned char>(ch) < 0x20; });
+  if (id.empty() || id == "." || id == ".." || id.find_first_of("/\\") != std::string::npos || control) {
+    throw InputError(At(path, line, "id '" + ShownText(id) + "' is not a plain name: it names the output folders, so "
+                                    "it may not be empty, '.' or '..', or hold '/', '\\' or control characters; "
+                                    "give a name like id = \"dog3-t2\""));
+  }
+}
+
+Deployment ReadDeployment(const std::string& path, const ReadOverrides& overrides) {
+  if (fs::is_directory(path)) return ReadPhyphoxDirect(path, overrides);
+  if (!fs::exists(path)) {
+    throw InputError(At(path, 0, "no such file or folder; give a deployment description (.toml) or a phyphox "
+                                 "export folder"));
+  }
+  const toml::table root = ParseTomlFile(path, "a deployment description");
+  const std::string file = path;
+  const fs::path base = fs::path(path).parent_path();
+  TomlSection top(&root, "", &file);
+  top.CheckKeys(kTopKeys, "");
+
+  Deployment d;
+  d.source = path;
+  const std::optional<std::string> id = top.String("id");
+  if (!id || id->empty()) {
+    throw InputError(At(path, 0, "missing key 'id': every deployment needs a unique name, e.g. id = \"dog3-t2\""));
+  }
+  CheckDeploymentId(*id, path, top.Line("id"));
+  d.id = *id;
+  d.individual = top.String("individual").value_or(d.id);
+  d.trial = top.String("trial").value_or("");
+  const std::string format = top.String("format").value_or("reckon");
+  if (format != "reckon" && format != "columns" && format != "phyphox") {
+    throw InputError(At(path, top.Line("format"),
+                        "format '" + format + "' is not one of \"reckon\", \"columns\", \"phyphox\""));
+  }
+  d.settings.epoch_s = top.Number("epoch_s", kEpochRange_s, "s").value_or(d.settings.epoch_s);
+  d.settings.max_h_acc_m = top.Number("max_h_acc_m", kMaxHorizontalAccuracyRange_m, "m").value_or(d.settings.max_h_acc_m);
+  d.settings.stationary_vedba_g =
+      top.Number("stationary_vedba_g", kStationaryVedbaRange_g, "g").value_or(d.settings.stationary_vedba_g);
+  d.settings.gap_s = top.Number("gap_s", kGapRange_s, "s").value_or(d.settings.gap_s);
+  ApplySettingsOverrides(overrides, &d.settings);
+  CheckSettings(d.settings, path);
+
+  const TomlSection files = TomlSubSection(root, "files", &file);
+  const TomlSection accel = TomlSubSection(root, "accel", &file);
+  const TomlSection mag = TomlSubSection(root, "mag", &file);
+  const TomlSection gps = TomlSubSection(root, "gps", &file);
+  const std::string for_format = " (format = \"" + format + "\")";
+  if (format == "phyphox") {
+    files.CheckKeys({"folder", "mag_calibration", "truth"}, for_format);
+    accel.CheckKeys({"axes"}, for_format);
+    mag.CheckKeys({"axes", "calibration"}, for_format);
+    gps.CheckKeys({}, for_format);
+  } else {
+    files.CheckKeys({"gps", "accel", "mag", "epochs", "mag_calibration", "truth"}, for_format);
+    const bool columns = format == "columns";
+    std::vector<std::string> accel_keys = {"file", "units", "axes", "rate_hz", "skip_lines"};
+    std::vector<std::string> mag_keys = {"file", "axes", "rate_hz", "calibration", "skip_lines"};
+    std::vector<std::string> gps_keys = {"file", "skip_lines"};
+    if (columns) {
+      for (const char* k : {"time_columns", "time_format", "columns"}) {
+        accel_keys.push_back(k);
+        mag_keys.push_back(k);
+      }
+      for (const char* k : {"time_columns", "time_format", "lat_column", "lon_column", "h_acc_column",
+                            "speed_column", "speed_acc_column", "course_column", "course_acc_column"}) {
+        gps_keys.push_back(k);
+      }
+    }
+    accel.CheckKeys(accel_keys, for_format);
+    mag.CheckKeys(mag_keys, for_format);
+    gps.CheckKeys(gps_keys, for_format);
+  }
+
+  // Axes: the command line wins; the magnetometer follows the accelerometer unless its own axes are given.
+  const std::optional<std::string> accel_spec =
+      !overrides.accel_axes.empty() ? std::optional<std::string>(overrides.accel_axes) : accel.Axes("axes");
+  const std::optional<std::string> mag_spec =
+      !overrides.mag_axes.empty() ? std::optional<std::string>(overrides.mag_axes) : mag.Axes("axes");
+  const std::string accel_where =
+      !overrides.accel_axes.empty() ? "--accel-axes" : At(path, accel.Line("axes"), "[accel] axes");
+  const std::string mag_where = !overrides.mag_axes.empty() ? "--mag-axes" : At(path, mag.Line("axes"), "[mag] axes");
+  const AxisMapping accel_axes = accel_spec ? ParseAxisMapping(*accel_spec, accel_where) : AxisMapping{};
+  const AxisMapping mag_axes = mag_spec ? ParseAxisMapping(*mag_spec, mag_where) : accel_axes;
+
+  const std::optional<std::string> calibration_declared =
+      !overrides.mag_calibration.empty() ? std::optional<std::string>(overrides.mag_calibration)
+                                         : mag.String("calibration");
+  const std::string calibration_where =
+      !overrides.mag_calibration.empty() ? "--mag-calibration" : At(path, mag.Line("calibration"), "[mag] calibration");
+  const std::optional<std::string> calibration_file = files.String("mag_calibration");
+  d.settings.mag_calibration =
+      ChooseCalibration(calibration_declared, calibration_where, calibration_file.has_value());
+  if (d.settings.mag_calibration == MagCalibrationSource::kSeparateRecording && !calibration_file) {
+    throw InputError(At(path, mag.Line("calibration"),
+                        "[mag] calibration = \"recording\" but [files] has no mag_calibration; add the calibration "
+                        "recording's file or set calibration = \"deployment\""));
+  }
+  if (const std::optional<std::string> truth = files.String("truth")) {
+    d.truth_file = Resolve(base, *truth);
+    if (!fs::exists(d.truth_file)) {
+      throw InputError(At(path, files.Line("truth"), "[files] truth: no file " + d.truth_file));
+    }
+  }
+
+  if (format == "phyphox") {
+    if (!overrides.accel_units.empty() && overrides.accel_units != "m/s2") {
+      throw InputError(path + ": phyphox writes acceleration in m/s²; drop --accel-units " + overrides.accel_units);
+    }
+    const std::string folder = Resolve(base, files.String("folder").value_or("."));
+    PhyphoxRecording rec = ReadPhyphoxFolder(folder, d.settings.gap_s, &d.report);
+    d.gps = std::move(rec.gps);
+    d.accel_g = std::move(rec.accel_g);
+    d.mag = std::move(rec.mag);
+  } else {
+    const bool columns = format == "columns";
+    // A stream's file: [stream] file, else [files] stream.
+    auto stream_file = [&](const TomlSection& section, const char* key) -> std::optional<std::string> {
+      std::optional<std::string> own = section.String("file");
+      std::optional<std::string> listed = files.String(key);
+      if (own && listed) {
+        throw InputError(At(path, section.Line("file"), section.Key("file") + " and [files] " + key +
+                                                            " both name a file; keep one"));
+      }
+      if (own) return Resolve(base, *own);
+      if (listed) return Resolve(base, *listed);
+      return std::nullopt;
+    };
+    auto vec3_options = [&](const TomlSection& section, const char* stream) {
+      Vec3ReadOptions o;
+      o.stream = stream;
+      o.gap_s = d.settings.gap_s;
+      o.rate_hz = section.Number("rate_hz").value_or(0.0);
+      o.skip_lines = section.Lines("skip_lines");
+      if (columns) {
+        o.time_columns = section.StringList("time_columns").value_or(std::vector<std::string>{"time"});
+        o.time_format = section.String("time_format").value_or("");
+        const std::optional<std::vector<std::string>> names = section.StringList("columns");
+        if (!names || names->size() != 3) {
+          throw InputError(At(path, section.Line("columns"),
+                              section.Key("columns") + ": format = \"columns\" needs the three value columns, "
+                                                       "e.g. columns = [\"AccX\", \"AccY\", \"AccZ\"]"));
+        }
+        o.value_columns = {(*names)[0], (*names)[1], (*names)[2]};
+      }
+      std::string error;
+      if (!o.IsValid(&error)) throw InputError(At(path, section.Line("rate_hz"), error));
+      return o;
+    };
+
+    if (const std::optional<std::string> f = stream_file(accel, "accel")) {
+      Vec3ReadOptions o = vec3_options(accel, "accel");
+      o.units = !overrides.accel_units.empty() ? overrides.accel_units : accel.String("units").value_or("g");
+      o.units_key = !overrides.accel_units.empty() ? "--accel-units" : "[accel] units in " + path;
+      if (o.units != "g" && o.units != "m/s2") {
+        throw InputError(At(path, accel.Line("units"), "[accel] units '" + o.units + "' is not \"g\" or \"m/s2\""));
+      }
+      d.accel_g = ReadVec3Csv(*f, o, &d.report);
+    }
+    if (const std::optional<std::string> f = stream_file(mag, "mag")) {
+      d.mag = ReadVec3Csv(*f, vec3_options(mag, "mag"), &d.report);
+    }
+    if (const std::optional<std::string> f = stream_file(gps, "gps")) {
+      GpsReadOptions o;
+      o.skip_lines = gps.Lines("skip_lines");
+      if (columns) {
+        o.time_columns = gps.StringList("time_columns").value_or(std::vector<std::string>{"time"});
+        o.time_format = gps.String("time_format").value_or("");
+        o.lat_column = gps.String("lat_column").value_or(o.lat_column);
+        o.lon_column = gps.String("lon_column").value_or(o.lon_column);
+        // Declared layouts name what they have: an optional column is absent unless declared, and a declared
+        // one must exist.
+        o.h_acc_column = gps.String("h_acc_column").value_or("");
+        o.speed_column = gps.String("speed_column").value_or("");
+        o.speed_acc_column = gps.String("speed_acc_column").value_or("");
+        o.course_column = gps.String("course_column").value_or("");
+        o.course_acc_column = gps.String("course_acc_column").value_or("");
+        o.require_named_columns = true;
+      }
+      d.gps = ReadGpsCsv(*f, o, &d.report);
+    }
+    if (const std::optional<std::string> f = files.String("epochs")) {
+      const std::string epochs = Resolve(base, *f);
+      d.collar_epochs = IsNetcdfPath(epochs) ? ReadCollarEpochsNetcdf(epochs, &d.report, d.settings.gap_s)
+                                             : ReadCollarEpochsCsv(epochs, &d.report, d.settings.gap_s);
+    }
+  }
+  ApplyAxisMapping(accel_axes, &d.accel_g);
+  ApplyAxisMapping(mag_axes, &d.mag);
+  if (calibration_file) {
+    d.mag_calibration = ReadCalibrationRecording(Resolve(base, *calibration_file), mag_axes, d.settings.gap_s,
+                                                 &d.report);
+  }
+  if (!d.accel_g.empty()) NoteAxes("accel", accel_axes, &d);
+  if (!d.mag.empty()) NoteAxes("mag", mag_axes, &d);
+  NoteNoGps(&d);
+  CheckStreams(d);
+  return d;
+}
+
+}  // namespace reckon

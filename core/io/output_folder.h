@@ -1,0 +1,67 @@
+// Owning an output for the length of a run. A run locks what it writes (a file, or a folder), removes what killed
+// runs left beside it, and writes a folder's outputs into a staging folder that replaces the old one in one step:
+// two runs into one --out cannot mix their files, a rerun leaves no stale files of the previous one, and a run that
+// fails or is killed leaves the previous complete outputs (or nothing), never a mixed set.
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace reckon {
+
+/// Refuses an output path that is not a regular file (a symbolic link, device, FIFO, folder or socket, which the
+/// temporary-name-and-rename would replace) or that is one of this run's inputs (core/io/input_file.h). An absent
+/// path passes. Throws InputError naming the path and what to do.
+void CheckOutputFilePath(const std::string& path);
+
+/// An exclusive lock on one output (`DIR/NAME` is locked through the file `DIR/.NAME.lock`, which is kept: deleting
+/// a lock file races with a run opening it). Held until destruction; the kernel drops it when the process dies,
+/// however it dies.
+class OutputLock {
+ public:
+  /// Throws InputError if another run holds the lock (naming its process id) or the lock cannot be created.
+  explicit OutputLock(const std::string& path);
+  ~OutputLock();
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+/// Removes what killed runs left beside `path` (whose lock the caller holds): `NAME.tmp.PID` and `NAME.*.tmp.PID`
+/// files or folders, and restores `NAME.old.PID` when a run died between moving the old outputs aside and putting
+/// the new ones in place (only where the rename-exchange is not available). Returns one line per action.
+std::vector<std::string> CleanUpKilledRuns(const std::string& path);
+
+/// A run's output folder. Construction locks FINAL, cleans up after killed runs (listing what it removed on `log`),
+/// and creates the staging folder `FINAL.tmp.PID` that every output is written into (path()). Commit() puts it in
+/// place of FINAL in one step; without Commit() (an error, an exception) the staging folder is removed and FINAL
+/// keeps the previous run's complete outputs.
+class OutputFolder {
+ public:
+  /// `inputs`: what the run reads (positional arguments). FINAL may not be one of them nor hold one, because
+  /// replacing it would delete them; an existing FINAL must be a folder of reckon's outputs (it has a run.json) or
+  /// empty, so that --out on a folder of other files never deletes them. Throws InputError otherwise.
+  OutputFolder(std::string final_path, const std::vector<std::string>& inputs, std::ostream& log);
+  ~OutputFolder();
+  OutputFolder(const OutputFolder&) = delete;
+  OutputFolder& operator=(const OutputFolder&) = delete;
+
+  /// The staging folder to write into.
+  const std::string& path() const { return staging_; }
+  const std::string& final_path() const { return final_; }
+
+  /// Replaces FINAL by the staging folder (renameat2 RENAME_EXCHANGE, or two renames where the file system has
+  /// no exchange) and removes the previous outputs. Throws InputError if an input of this run lies inside FINAL.
+  void Commit();
+
+ private:
+  std::string final_;
+  std::string staging_;
+  OutputLock lock_;
+  bool committed_ = false;
+};
+
+}  // namespace reckon

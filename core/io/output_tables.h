@@ -1,0 +1,21 @@
+// The CSV layouts of reckon's large outputs, one home each: tracks (run, batch, compare) and calibrated epochs
+// (epochs). Their netCDF layouts are in core/io/netcdf_tables.h.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/local_frame.h"
+#include "core/io/output.h"
+#include "core/types.h"
+
+namespace reckon {
+
+/// time, t_s, lat_deg, lon_deg, east_m, north_m, sigma_m; written atomically (core/io/output.h).
+void WriteTrackCsv(const std::string& path, const Track& track, const LocalFrame& frame);
+
+/// time, t_s, dt_s, vedba_g, heading_deg, stationary, gps_speed_mps, into `file` under its temporary name; the
+/// caller commits (so that several files of one run can be written in full before any is renamed into place).
+void WriteEpochsCsv(const std::vector<Epoch>& epochs, AtomicFile* file);
+
+}  // namespace reckon

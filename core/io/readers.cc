@@ -1,0 +1,428 @@
+// The stream readers. All of them go through ReadTable(), which applies the row rules of readers.h once, so that
+// every stream and every format is handled the same way.
+#include "core/io/readers.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <utility>
+
+#include "core/io/csv.h"
+#include "core/error.h"
+#include "core/io/ranges.h"
+#include "core/io/time_parse.h"
+
+namespace reckon {
+namespace {
+
+struct ColumnSpec {
+  std::string name;
+  bool required = true;
+  ValueRange range;  // Valid values in the file's own units (core/io/ranges.h).
+  std::string unit;  // For messages.
+  std::string hint = "correct the row, or list its line in the stream's skip_lines";
+  bool negative_means_missing = false;  // phyphox writes -1 for "no value".
+};
+
+// One value of the current row: NaN when missing (or negative where the format writes -1 for missing). A value
+// outside the column's valid range stops the read with the file, the line and what to do.
+double ReadValue(const CsvReader& csv, int index, const ColumnSpec& spec, std::size_t* negatives) {
+  if (index < 0) return kNaN;
+  const double v = csv.Number(static_cast<std::size_t>(index));
+  if (std::isnan(v)) return v;
+  if (spec.negative_means_missing && v < 0.0) {
+    ++*negatives;
+    return kNaN;
+  }
+  if (!spec.range.Contains(v)) {
+    throw InputError(csv.Where("column '" + ShownText(csv.header()[static_cast<std::size_t>(index)]) + "': " +
+                               OutOfRangeText(v, spec.range, spec.unit) + "; " + spec.hint));
+  }
+  return v;
+}
+
+// How ReadTable treats rows.
+struct RowRules {
+  std::string stream;                  // For notes.
+  double rate_hz = 0.0;                // Whole-second spreading; 0 = off.
+  double gap_s = 0.0;                  // <= 0: gaps are not counted.
+  bool require_named_columns = true;   // Optional columns that are named must exist.
+  std::vector<std::size_t> skip_lines; // Any order.
+};
+
+// Columns of numbers with their times, after the row rules.
+struct Table {
+  std::vector<double> t_s;
+  std::vector<std::vector<double>> values;  // One vector per ColumnSpec, NaN where an optional value is missing.
+};
+
+std::string Fmt(const char* format, double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, v);
+  return buffer;
+}
+
+Table ReadTable(const std::string& path, const std::vector<std::string>& time_columns,
+                const std::string& time_format, const std::vector<ColumnSpec>& columns, const RowRules& rules,
+                ReadReport* report) {
+  CsvReader csv(path);
+  std::vector<std::size_t> time_index;
+  for (const std::string& c : time_columns) time_index.push_back(csv.RequireColumn(c));
+  std::vector<int> index;
+  for (const ColumnSpec& c : columns) {
+    if (c.name.empty()) {
+      index.push_back(-1);
+    } else if (c.required || rules.require_named_columns) {
+      index.push_back(static_cast<int>(csv.RequireColumn(c.name)));
+    } else {
+      index.push_back(csv.FindColumn(c.name));
+    }
+  }
+
+  TimeColumnParser time_parser(time_format, path + ": ");
+  std::vector<std::size_t> skip = rules.skip_lines;
+  std::sort(skip.begin(), skip.end());
+  std::size_t next_skip = 0, skipped = 0;
+
+  Table table;
+  table.values.resize(columns.size());
+  // A rough row count from the file size keeps the vectors from regrowing on a long file.
+  const std::size_t guess = csv.bytes() / 32 + 16;
+  table.t_s.reserve(guess);
+  AdviseHugePages(table.t_s.data(), guess * sizeof(double));
+  for (auto& v : table.values) {
+    v.reserve(guess);
+    AdviseHugePages(v.data(), guess * sizeof(double));
+  }
+
+  std::size_t rows = 0, missing_time = 0, negatives = 0;
+  double previous_raw_t = -INFINITY;
+  std::size_t previous_line = 0;
+  // Whole-second spreading state.
+  const int rate = static_cast<int>(std::lround(rules.rate_hz));
+  double group_stamp = kNaN;
+  std::size_t group_begin = 0;
+  int group_count = 0;
+  bool group_starts_run = false;
+  std::size_t shifted_seconds = 0;
+  auto close_group = [&] {
+    if (group_starts_run && group_count < rate) {
+      const double shift = static_cast<double>(rate - group_count) / rate;
+      for (std::size_t i = group_begin; i < table.t_s.size(); ++i) table.t_s[i] += shift;
+      ++shifted_seconds;
+    }
+  };
+
+  std::string joined;
+  while (csv.NextRow()) {
+    if (next_skip < skip.size()) {
+      while (next_skip < skip.size() && skip[next_skip] < csv.line()) ++next_skip;
+      if (next_skip < skip.size() && skip[next_skip] == csv.line()) {
+        ++skipped;
+        continue;
+      }
+    }
+    ++rows;
+    double t;
+    if (time_index.size() == 1) {
+      t = time_parser.Parse(csv.Field(time_index[0]), path, csv.line());
+    } else {
+      joined.clear();
+      for (std::size_t k = 0; k < time_index.size(); ++k) {
+        if (k > 0) joined.push_back(' ');
+        joined.append(csv.Field(time_index[k]));
+      }
+      t = time_parser.Parse(joined, path, csv.line());
+    }
+    if (std::isnan(t)) {
+      ++missing_time;
+      continue;
+    }
+    if (t < previous_raw_t) {
+      throw InputError(csv.Where("time " + Fmt("%.6f", t) + " (" + FormatIso8601(t) + ") is earlier than " +
+                                 Fmt("%.6f", previous_raw_t) + " (" + FormatIso8601(previous_raw_t) +
+                                 ") on line " + std::to_string(previous_line) +
+                                 "; sort the file by time (or, for a single corrupt row, list its line in "
+                                 "skip_lines)"));
+    }
+    previous_raw_t = t;
+    previous_line = csv.line();
+    if (rate > 0) {
+      if (t != std::floor(t)) {
+        throw InputError(csv.Where("time " + Fmt("%.6f", t) + " has a fraction of a second, but rate_hz = " +
+                                   std::to_string(rate) +
+                                   " says the stamps are whole seconds; remove rate_hz for this stream"));
+      }
+      if (!(t == group_stamp)) {
+        if (!std::isnan(group_stamp)) close_group();
+        group_starts_run = std::isnan(group_stamp) || t != group_stamp + 1.0;
+        group_stamp = t;
+        group_begin = table.t_s.size();
+        group_count = 0;
+      }
+      if (group_count == rate) {
+        throw InputError(csv.Where("more than " + std::to_string(rate) + " rows share the time stamp " +
+                                   FormatIso8601(t) + ", but rate_hz = " + std::to_string(rate) +
+                                   " allows at most that many per second; check rate_hz"));
+      }
+      t += static_cast<double>(group_count) / rate;
+      ++group_count;
+    }
+    table.t_s.push_back(t);
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      table.values[c].push_back(ReadValue(csv, index[c], columns[c], &negatives));
+    }
+  }
+  if (rate > 0 && !std::isnan(group_stamp)) close_group();
+  if (rows == 0) {
+    throw InputError(At(path, 0, "the file has a header but no data rows; add rows or remove the file from the "
+                                 "description"));
+  }
+
+  // Compaction: drop rows missing a required value and exact duplicates; count gaps.
+  std::size_t kept = 0, missing_value = 0, duplicates = 0, gaps = 0;
+  double longest_gap = 0.0;
+  for (std::size_t i = 0; i < table.t_s.size(); ++i) {
+    bool complete = true;
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      if (columns[c].required && std::isnan(table.values[c][i])) complete = false;
+    }
+    if (!complete) {
+      ++missing_value;
+      continue;
+    }
+    if (kept > 0) {
+      const double step = table.t_s[i] - table.t_s[kept - 1];
+      if (step == 0.0) {
+        ++duplicates;
+        continue;
+      }
+      if (rules.gap_s > 0.0 && step > rules.gap_s) {
+        ++gaps;
+        longest_gap = std::max(longest_gap, step);
+      }
+    }
+    table.t_s[kept] = table.t_s[i];
+    for (auto& v : table.values) v[kept] = v[i];
+    ++kept;
+  }
+  table.t_s.resize(kept);
+  for (auto& v : table.values) v.resize(kept);
+
+  report->rows_read += rows;
+  const std::size_t dropped_nan = missing_time + missing_value;
+  report->nan_rows_dropped += dropped_nan;
+  report->duplicate_rows_dropped += duplicates;
+  report->gaps += gaps;
+  report->longest_gap_s = std::max(report->longest_gap_s, longest_gap);
+  const std::string name = path + " (" + rules.stream + ")";
+  if (skipped > 0) {
+    report->notes.push_back(name + ": skipped " + std::to_string(skipped) + " line(s) listed in skip_lines");
+  }
+  if (dropped_nan > 0) {
+    report->notes.push_back(name + ": dropped " + std::to_string(dropped_nan) +
+                            " row(s) with a missing time or required value");
+  }
+  if (duplicates > 0) {
+    report->notes.push_back(name + ": dropped " + std::to_string(duplicates) +
+                            " row(s) repeating the previous row's time");
+  }
+  if (gaps > 0) {
+    report->notes.push_back(name + ": " + std::to_string(gaps) + " gap(s) longer than " + Fmt("%g", rules.gap_s) +
+                            " s (longest " + Fmt("%.1f", longest_gap) + " s); data kept, no epoch spans a gap");
+  }
+  if (negatives > 0) {
+    report->notes.push_back(name + ": " + std::to_string(negatives) +
+                            " negative speed/course/accuracy value(s) read as missing (this format writes -1)");
+  }
+  if (rate > 0) {
+    report->notes.push_back(name + ": whole-second stamps spread at " + std::to_string(rate) + " Hz" +
+                            (shifted_seconds > 0 ? "; " + std::to_string(shifted_seconds) +
+                                                       " partial first second(s) of a run aligned to end"
+                                                 : ""));
+  }
+  if (kept == 0) {
+    throw InputError(At(path, 0, "no usable rows: every row lacks a time or a required value"));
+  }
+  return table;
+}
+
+// Median of |v| over (up to ~200k evenly strided) samples: enough to tell g from m/s².
+double MedianNorm(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z) {
+  const std::size_t stride = std::max<std::size_t>(1, x.size() / 200000);
+  std::vector<double> norms;
+  norms.reserve(x.size() / stride + 1);
+  for (std::size_t i = 0; i < x.size(); i += stride) norms.push_back(std::sqrt(x[i] * x[i] + y[i] * y[i] + z[i] * z[i]));
+  if (norms.empty()) return kNaN;
+  std::nth_element(norms.begin(), norms.begin() + norms.size() / 2, norms.end());
+  return norms[norms.size() / 2];
+}
+
+// Below this median |a| a stream holds no gravity: all zeros, or linear acceleration with gravity removed.
+constexpr double kMinGravity_g = 0.1;
+
+}  // namespace
+
+bool Vec3ReadOptions::IsValid(std::string* error) const {
+  if (time_columns.empty()) {
+    *error = stream + ": time_columns is empty; name at least one column holding the time";
+    return false;
+  }
+  for (const std::string& c : value_columns) {
+    if (c.empty()) {
+      *error = stream + ": a value column name is empty; name the x, y and z columns";
+      return false;
+    }
+  }
+  if (!(units.empty() || units == "g" || units == "m/s2")) {
+    *error = stream + ": units '" + units + "' is not \"g\" or \"m/s2\"";
+    return false;
+  }
+  if (!(rate_hz >= 0.0) || (rate_hz > 0.0 && (rate_hz != std::floor(rate_hz) || rate_hz > 100000.0))) {
+    *error = stream + ": rate_hz must be 0 (times as written) or a whole number of samples per second, not " +
+             Fmt("%g", rate_hz);
+    return false;
+  }
+  if (!(gap_s > 0.0)) {
+    *error = stream + ": gap_s must be > 0 s";
+    return false;
+  }
+  return true;
+}
+
+bool GpsReadOptions::IsValid(std::string* error) const {
+  if (time_columns.empty()) {
+    *error = "gps: time_columns is empty; name at least one column holding the time";
+    return false;
+  }
+  if (lat_column.empty() || lon_column.empty()) {
+    *error = "gps: the latitude and longitude columns must be named";
+    return false;
+  }
+  return true;
+}
+
+std::vector<GpsFix> ReadGpsCsv(const std::string& path, ReadReport* report) {
+  return ReadGpsCsv(path, GpsReadOptions{}, report);
+}
+
+std::vector<GpsFix> ReadGpsCsv(const std::string& path, const GpsReadOptions& options, ReadReport* report) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError(At(path, 0, error));
+  const std::string swapped = "are the latitude and longitude columns swapped, or not in degrees?";
+  std::vector<ColumnSpec> columns = {
+      {options.lat_column, true, kLatitudeRange, "degrees", swapped},
+      {options.lon_column, true, kLongitudeRange, "degrees", swapped},
+      {options.h_acc_column, false, kHorizontalAccuracyRange, "m"},
+      {options.speed_column, false, kGroundSpeedRange, "m/s"},
+      {options.speed_acc_column, false, kSpeedAccuracyRange, "m/s"},
+      {options.course_column, false, kCourseRange, "degrees"},
+      {options.course_acc_column, false, kCourseAccuracyRange, "degrees"}};
+  for (std::size_t k = 2; k < columns.size(); ++k) columns[k].negative_means_missing = options.negative_means_missing;
+  RowRules rules;
+  rules.stream = "gps";
+  rules.gap_s = 0.0;
+  rules.require_named_columns = options.require_named_columns;
+  rules.skip_lines = options.skip_lines;
+  Table table = ReadTable(path, options.time_columns, options.time_format, columns, rules, report);
+
+  constexpr double kDegToRad = kPi / 180.0;
+  std::vector<GpsFix> fixes(table.t_s.size());
+  for (std::size_t i = 0; i < fixes.size(); ++i) {
+    GpsFix& f = fixes[i];
+    f.t_s = table.t_s[i];
+    f.lat_deg = table.values[0][i];
+    f.lon_deg = table.values[1][i];
+    f.h_acc_m = table.values[2][i];
+    f.speed_mps = table.values[3][i];
+    f.speed_acc_mps = table.values[4][i];
+    if (!std::isnan(table.values[5][i])) f.course_rad = WrapTwoPi(table.values[5][i] * kDegToRad);
+    f.course_acc_rad = table.values[6][i] * kDegToRad;
+  }
+  return fixes;
+}
+
+Vec3Series ReadVec3Csv(const std::string& path, const Vec3ReadOptions& options, ReadReport* report) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError(At(path, 0, error));
+  // Values are checked in the file's units: an m/s² stream against the acceleration range times g.
+  const bool accelerometer = !options.units.empty();
+  const double scale = options.units == "m/s2" ? kStandardGravity_mps2 : 1.0;
+  const ValueRange range = accelerometer ? ValueRange{kAccelerationRange_g.min * scale, kAccelerationRange_g.max * scale}
+                                         : kMagneticRange;
+  std::vector<ColumnSpec> columns;
+  for (const std::string& c : options.value_columns) {
+    columns.push_back({c, true, range, accelerometer ? options.units : "(any unit)"});
+  }
+  RowRules rules;
+  rules.stream = options.stream;
+  rules.rate_hz = options.rate_hz;
+  rules.gap_s = options.gap_s;
+  rules.skip_lines = options.skip_lines;
+  Table table = ReadTable(path, options.time_columns, options.time_format, columns, rules, report);
+
+  Vec3Series series;
+  series.t_s = std::move(table.t_s);
+  series.x = std::move(table.values[0]);
+  series.y = std::move(table.values[1]);
+  series.z = std::move(table.values[2]);
+
+  const double median = MedianNorm(series.x, series.y, series.z);
+  if (median == 0.0) {
+    throw InputError(At(path, 0, "at least half the rows read 0 on every axis: the " + options.stream +
+                                     " sensor was not recording; check the file, or leave the stream out"));
+  }
+  if (accelerometer) {
+    // Wrong-units guard: gravity alone makes the median |a| about 1 g = 9.8 m/s² for any animal that is not in
+    // free fall most of the time, so the two unit choices are a factor 9.8 apart and cannot be confused.
+    const bool looks_like_mps2 = median > 5.0 && median < 20.0;
+    const bool looks_like_g = median > 0.5 && median < 2.0;
+    if (options.units == "g" && looks_like_mps2) {
+      throw InputError(At(path, 0, "accelerometer declared in g, but the median |a| is " + Fmt("%.2f", median) +
+                                       ", which looks like m/s² (gravity = 9.81); set " + options.units_key +
+                                       " to \"m/s2\""));
+    }
+    if (options.units == "m/s2" && looks_like_g) {
+      throw InputError(At(path, 0, "accelerometer declared in m/s², but the median |a| is " + Fmt("%.2f", median) +
+                                       ", which looks like g (gravity = 1); set " + options.units_key +
+                                       " to \"g\""));
+    }
+    if (median / scale < kMinGravity_g) {
+      throw InputError(At(path, 0, "the median |a| is " + Fmt("%.3f", median / scale) +
+                                       " g, but an accelerometer on a collar reads about 1 g (gravity): without "
+                                       "gravity there is no tilt; export the raw accelerometer, not linear "
+                                       "acceleration"));
+    }
+    if (options.units == "m/s2") {
+      constexpr double kInvG = 1.0 / kStandardGravity_mps2;
+      for (std::vector<double>* v : {&series.x, &series.y, &series.z}) {
+        for (double& a : *v) a *= kInvG;
+      }
+    }
+  }
+  return series;
+}
+
+std::vector<CollarEpoch> ReadCollarEpochsCsv(const std::string& path, ReadReport* report, double gap_s) {
+  const std::vector<ColumnSpec> columns = {
+      {"vedba_g", true, kVedbaRange_g, "g"},         {"acc_x_g", true, kAccelerationRange_g, "g"},
+      {"acc_y_g", true, kAccelerationRange_g, "g"},  {"acc_z_g", true, kAccelerationRange_g, "g"},
+      {"mag_x", true, kMagneticRange, "(any unit)"}, {"mag_y", true, kMagneticRange, "(any unit)"},
+      {"mag_z", true, kMagneticRange, "(any unit)"}};
+  RowRules rules;
+  rules.stream = "epochs";
+  rules.gap_s = gap_s;
+  Table table = ReadTable(path, {"time"}, "", columns, rules, report);
+  std::vector<CollarEpoch> epochs(table.t_s.size());
+  for (std::size_t i = 0; i < epochs.size(); ++i) {
+    CollarEpoch& e = epochs[i];
+    e.t_s = table.t_s[i];
+    e.vedba_g = table.values[0][i];
+    e.mean_acc_g = {table.values[1][i], table.values[2][i], table.values[3][i]};
+    e.mean_mag = {table.values[4][i], table.values[5][i], table.values[6][i]};
+  }
+  return epochs;
+}
+
+}  // namespace reckon

@@ -1,0 +1,86 @@
+// Time stamps in and out: ISO 8601 UTC, Unix seconds, and strptime-like declared formats, all to double Unix
+// seconds with our own calendar arithmetic (no timegm, no locale), so a file parses the same everywhere.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace reckon {
+
+/// Days from 1970-01-01 to the proleptic Gregorian date y-m-d (negative before 1970). month 1..12, day 1..31.
+std::int64_t DaysFromCivil(std::int64_t year, int month, int day);
+
+/// The inverse of DaysFromCivil.
+void CivilFromDays(std::int64_t days, std::int64_t* year, int* month, int* day);
+
+/// Number of days in a month of a year (Gregorian leap rule).
+int DaysInMonth(std::int64_t year, int month);
+
+/// Parses ISO 8601 UTC: "YYYY-MM-DD", then `T` or a space, then "hh:mm:ss" with an optional fraction of any
+/// length, then an optional `Z`, `+00:00`, `+0000` or `+00`. Other offsets are rejected (reckon's files are UTC).
+/// Returns false if the text is not such a stamp or a field is out of range (month 13, 30 February, 24:00).
+bool ParseIso8601(std::string_view text, double* t_s);
+
+/// True if the text starts like an ISO 8601 date ("dddd-dd-dd"), which is how a file's time kind is detected.
+bool LooksLikeIso8601(std::string_view text);
+
+/// Formats Unix seconds as "YYYY-MM-DDThh:mm:ss.sssZ", rounded to the nearest millisecond ("NaN" if not finite).
+std::string FormatIso8601(double t_s);
+
+/// The most characters the buffer form of FormatIso8601 writes.
+inline constexpr std::size_t kMaxIso8601Chars = 48;
+/// As FormatIso8601, into `out` (room for kMaxIso8601Chars), returning the characters written. Without a printf or
+/// a string per call: the CSV writers call it once per row, 16 million times for a year of epochs.
+std::size_t FormatIso8601(double t_s, char* out);
+
+/// A declared time format, strptime-like but locale-free. Conversions:
+///   %Y four-digit year   %m month 1-12 (1-2 digits)   %d day (1-2 digits)   %b English month abbreviation
+///   (Jan..Dec, any case)   %H hour 0-23   %M minute 0-59   %S second 0-59 with an optional decimal fraction
+///   %% a literal percent sign. Every other character must appear literally. The stamp is taken as UTC.
+class TimeFormat {
+ public:
+  /// Compiles the format; throws InputError (prefixed by `where`) for an unknown conversion or a format that does
+  /// not give at least a year, a month and a day.
+  TimeFormat(const std::string& format, const std::string& where);
+
+  /// Parses the whole text; false if it does not match or a field is out of range.
+  bool Parse(std::string_view text, double* t_s) const;
+
+  const std::string& format() const { return format_; }
+
+ private:
+  struct Piece {
+    char conversion = 0;  // 'Y', 'm', ... or 0 for a literal.
+    char literal = 0;
+  };
+  std::string format_;
+  std::vector<Piece> pieces_;
+};
+
+/// Parses a file's time column row by row. With no declared format the first stamp decides the kind (ISO 8601 or
+/// Unix seconds) and every later row must be of the same kind: a file may not mix the two (docs/formats.md).
+class TimeColumnParser {
+ public:
+  /// `format` empty: ISO 8601 / Unix seconds, detected; otherwise a TimeFormat. `where` prefixes format errors.
+  explicit TimeColumnParser(const std::string& format = "", const std::string& where = "");
+
+  /// Parses one stamp. Missing text (empty, NaN, NA) gives NaN. Throws InputError "FILE:LINE: ..." when the stamp
+  /// cannot be read, is of the other kind than the file's first stamp, or lies outside kTimeRange (core/io/ranges.h).
+  double Parse(std::string_view text, const std::string& file, std::size_t line);
+
+  enum class Kind { kUnknown, kUnixSeconds, kIso8601, kDeclared };
+  Kind kind() const { return kind_; }
+
+ private:
+  double ParseStamp(std::string_view text, const std::string& file, std::size_t line);
+
+  Kind kind_ = Kind::kUnknown;
+  std::size_t first_line_ = 0;
+  std::optional<TimeFormat> format_;
+};
+
+}  // namespace reckon

@@ -1,0 +1,16 @@
+// Track interpolation: the one way every method and the evaluator read a track between its points.
+#pragma once
+
+#include <vector>
+
+#include "core/types.h"
+
+namespace reckon {
+
+/// Position of a track at time t_s, linear in time between its neighbouring points (a track's points are
+/// straight-line steps, so this is exact for GPS alone and for dead reckoning). Outside the track's time span the
+/// nearest end point is held (no extrapolation). sigma_m is interpolated the same way. Points must be in
+/// non-decreasing time order. Throws InputError for an empty track.
+TrackPoint InterpolateTrack(const std::vector<TrackPoint>& points, double t_s);
+
+}  // namespace reckon

@@ -1,0 +1,130 @@
+// Tests of the CSV reader: splitting, quoting, comments, header lookup, numbers, and each bad-input message.
+#include "core/io/csv.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include "core/error.h"
+#include "tests/test_support.h"
+
+namespace reckon {
+namespace {
+
+using test::ErrorOf;
+
+std::string WriteFile(const std::string& name, const std::string& text) {
+  return test::WriteTestFile(std::string(RECKON_TEST_TMP) + "/csv_" + name, text);
+}
+
+TEST(CsvTest, SplitsQuotedAndPlainFieldsAndSkipsCommentsAndBlankLines) {
+  const std::string path = WriteFile("basic.csv",
+                                     "# a comment before the header\n"
+                                     "\"Time (s)\",name,value\r\n"
+                                     "\n"
+                                     "1.5,\"a, b\",-2e3\r\n"
+                                     "# a comment between rows\n"
+                                     "2.5,\"say \"\"hi\"\"\",+7\n"
+                                     "   \n"
+                                     "3.5,,NaN");  // No final newline, as phyphox writes it.
+  CsvReader csv(path);
+  ASSERT_EQ(csv.header().size(), 3u);
+  EXPECT_EQ(csv.header()[0], "Time (s)");
+  EXPECT_EQ(csv.RequireColumn("value"), 2u);
+
+  ASSERT_TRUE(csv.NextRow());
+  EXPECT_EQ(csv.line(), 4u);
+  EXPECT_EQ(csv.Field(1), "a, b");
+  EXPECT_EQ(csv.Number(0), 1.5);
+  EXPECT_EQ(csv.Number(2), -2000.0);
+
+  ASSERT_TRUE(csv.NextRow());
+  EXPECT_EQ(csv.line(), 6u);
+  EXPECT_EQ(csv.Field(1), "say \"hi\"");
+  EXPECT_EQ(csv.Number(2), 7.0);
+
+  ASSERT_TRUE(csv.NextRow());
+  EXPECT_EQ(csv.line(), 8u);
+  EXPECT_TRUE(std::isnan(csv.Number(1)));  // Empty = missing.
+  EXPECT_TRUE(std::isnan(csv.Number(2)));  // NaN = missing.
+  EXPECT_FALSE(csv.NextRow());
+}
+
+TEST(CsvTest, HeaderLookupIsExactAndCandidatesGoInOrder) {
+  const std::string path = WriteFile("header.csv", "X (m/s^2),x,Acceleration x (m/s^2)\n1,2,3\n");
+  CsvReader csv(path);
+  EXPECT_EQ(csv.FindColumn("x"), 1);
+  EXPECT_EQ(csv.FindColumn("X"), -1);  // Case-sensitive.
+  EXPECT_EQ(csv.FindAnyColumn({"Acceleration x (m/s^2)", "X (m/s^2)"}), 2);
+  EXPECT_EQ(csv.FindAnyColumn({"nope", "X (m/s^2)"}), 0);
+  EXPECT_EQ(csv.FindAnyColumn({"nope", "neither"}), -1);
+  const std::string message = ErrorOf([&] { csv.RequireAnyColumn({"nope", "neither"}); });
+  EXPECT_NE(message.find("'nope' or 'neither'"), std::string::npos) << message;
+}
+
+TEST(CsvTest, NumbersAgreeWithTheirDecimalMeaning) {
+  double v = 0.0;
+  ASSERT_TRUE(ParseCsvNumber("1.004350185E-1", &v));
+  EXPECT_EQ(v, 0.1004350185);
+  ASSERT_TRUE(ParseCsvNumber("1700000000.02", &v));
+  EXPECT_EQ(v, 1700000000.02);
+  ASSERT_TRUE(ParseCsvNumber(" 3.25 ", &v));
+  EXPECT_EQ(v, 3.25);
+  ASSERT_TRUE(ParseCsvNumber("NA", &v));
+  EXPECT_TRUE(std::isnan(v));
+  ASSERT_TRUE(ParseCsvNumber("nan", &v));
+  EXPECT_TRUE(std::isnan(v));
+  EXPECT_FALSE(ParseCsvNumber("abc", &v));
+  EXPECT_FALSE(ParseCsvNumber("1.5x", &v));
+  EXPECT_FALSE(ParseCsvNumber("inf", &v));
+  EXPECT_FALSE(ParseCsvNumber("1e999", &v));
+  EXPECT_FALSE(ParseCsvNumber("+-1", &v));
+}
+
+TEST(CsvTest, UnparsableNumberNamesFileLineColumnAndValue) {
+  const std::string path = WriteFile("bad_number.csv", "time,x\n1,2\n2,abc\n");
+  CsvReader csv(path);
+  ASSERT_TRUE(csv.NextRow());
+  ASSERT_TRUE(csv.NextRow());
+  const std::string message = ErrorOf([&] { csv.Number(1); });
+  EXPECT_NE(message.find(path + ":3: column 'x': cannot read 'abc' as a number"), std::string::npos) << message;
+}
+
+TEST(CsvTest, MissingFileNamesThePath) {
+  const std::string path = std::string(RECKON_TEST_TMP) + "/csv_does_not_exist.csv";
+  const std::string message = ErrorOf([&] { CsvReader csv(path); });
+  EXPECT_NE(message.find(path), std::string::npos) << message;
+  EXPECT_NE(message.find("cannot open"), std::string::npos) << message;
+}
+
+TEST(CsvTest, EmptyFileAndCommentOnlyFileAreErrors) {
+  const std::string empty = WriteFile("empty.csv", "");
+  EXPECT_NE(ErrorOf([&] { CsvReader csv(empty); }).find("empty"), std::string::npos);
+  const std::string comments = WriteFile("comments.csv", "# only\n\n# comments\n");
+  EXPECT_NE(ErrorOf([&] { CsvReader csv(comments); }).find("no header"), std::string::npos);
+}
+
+TEST(CsvTest, MissingColumnListsTheColumnsFound) {
+  const std::string path = WriteFile("missing_column.csv", "time,a,b\n1,2,3\n");
+  CsvReader csv(path);
+  const std::string message = ErrorOf([&] { csv.RequireColumn("x"); });
+  EXPECT_NE(message.find("no column 'x'"), std::string::npos) << message;
+  EXPECT_NE(message.find("'time', 'a', 'b'"), std::string::npos) << message;
+}
+
+TEST(CsvTest, ShortRowAndUnclosedQuoteAreErrorsWithTheLine) {
+  const std::string path = WriteFile("short.csv", "time,x,y\n1,2\n\"3,4\n");
+  CsvReader csv(path);
+  ASSERT_TRUE(csv.NextRow());
+  const std::string message = ErrorOf([&] { csv.Field(2); });
+  EXPECT_NE(message.find(path + ":2:"), std::string::npos) << message;
+  EXPECT_NE(message.find("'y'"), std::string::npos) << message;
+  const std::string unclosed = ErrorOf([&] { csv.NextRow(); });
+  EXPECT_NE(unclosed.find(path + ":3:"), std::string::npos) << unclosed;
+  EXPECT_NE(unclosed.find("closing quote"), std::string::npos) << unclosed;
+}
+
+}  // namespace
+}  // namespace reckon

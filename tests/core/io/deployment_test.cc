@@ -1,0 +1,296 @@
+// Tests of ReadDeployment: the real fixtures (phyphox folder given directly, the fur seal TOMLs), reckon's own
+// layout with every stream, overrides, and each bad description with its message.
+#include "core/io/deployment.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/error.h"
+#include "tests/test_support.h"
+
+namespace reckon {
+namespace {
+
+using test::ErrorOf;
+using test::Contains;
+
+// m/s² to g and an axis swap are exact up to a few ulps.
+constexpr double kToleranceUnits = 1e-12;
+// A hand-held phone "flat" at the start of a walk tilts by up to ~12°: sin 12° = 0.21 g off the vertical axis,
+// 1 − cos 12° = 0.022 g less on it; hand jitter averages down over 1 s.
+constexpr double kToleranceFlatTilt_g = 0.21;
+constexpr double kToleranceFlatVertical_g = 0.05;
+
+const std::string kFixtures = std::string(RECKON_DATA_DIR) + "/fixtures";
+
+std::string Tmp(const std::string& name) { return std::string(RECKON_TEST_TMP) + "/deployment_" + name; }
+
+std::string WriteFile(const std::string& name, const std::string& text) {
+  return test::WriteTestFile(Tmp(name), text);
+}
+
+TEST(DeploymentTest, PhyphoxFolderDirectlyWithAxesOverride) {
+  ReadOverrides o;
+  o.accel_axes = "+y,+x,-z";
+  const Deployment d = ReadDeployment(kFixtures + "/phyphox-walk-toulouse", o);
+  EXPECT_EQ(d.id, "phyphox-walk-toulouse");
+  EXPECT_EQ(d.individual, d.id);
+  EXPECT_EQ(d.settings.mag_calibration, MagCalibrationSource::kDeployment);
+  EXPECT_EQ(d.settings.epoch_s, 2.0);
+  EXPECT_EQ(d.gps.size(), 35u);
+  ASSERT_EQ(d.accel_g.size(), 10577u);
+  ASSERT_EQ(d.mag.size(), 10575u);
+  // First rows of the files: accel (-0.4806504822, 1.707798615, 9.449848938) m/s², mag (18.39072609, 3.549049377,
+  // -35.46667480) µT. Collar = (+y, +x, −z) of the phone, the magnetometer following the accelerometer's axes.
+  EXPECT_NEAR(d.accel_g.x[0], 1.707798615 / kStandardGravity_mps2, kToleranceUnits);
+  EXPECT_NEAR(d.accel_g.y[0], -0.4806504822 / kStandardGravity_mps2, kToleranceUnits);
+  EXPECT_NEAR(d.accel_g.z[0], -9.449848938 / kStandardGravity_mps2, kToleranceUnits);
+  EXPECT_EQ(d.mag.x[0], 3.549049377);
+  EXPECT_EQ(d.mag.y[0], 18.39072609);
+  EXPECT_EQ(d.mag.z[0], 35.46667480);
+  // The phone lies nearly flat at the start: the mean over the first second is close to (0, 0, −1) g.
+  double sx = 0, sy = 0, sz = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < d.accel_g.size() && d.accel_g.t_s[i] < d.accel_g.t_s[0] + 1.0; ++i, ++n) {
+    sx += d.accel_g.x[i];
+    sy += d.accel_g.y[i];
+    sz += d.accel_g.z[i];
+  }
+  ASSERT_GT(n, 50u);
+  EXPECT_NEAR(sx / n, 0.0, kToleranceFlatTilt_g);
+  EXPECT_NEAR(sy / n, 0.0, kToleranceFlatTilt_g);
+  EXPECT_NEAR(sz / n, -1.0, kToleranceFlatVertical_g);
+}
+
+TEST(DeploymentTest, PhyphoxFolderDefaultsAndBadOverrides) {
+  const std::string folder = kFixtures + "/phyphox-walk-toulouse/";  // A trailing slash still gives the name.
+  const Deployment d = ReadDeployment(folder);
+  EXPECT_EQ(d.id, "phyphox-walk-toulouse");
+  EXPECT_EQ(d.accel_g.z[0], 9.449848938 / kStandardGravity_mps2);  // Identity axes by default.
+  ReadOverrides bad_axes;
+  bad_axes.accel_axes = "+y,+y,-z";
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(folder, bad_axes); }), "--accel-axes"));
+  ReadOverrides bad_epoch;
+  bad_epoch.epoch_s = 0.0;
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(folder, bad_epoch); }), "epoch_s: value 0 is outside the valid range [0.01, 3600] s"));
+  ReadOverrides bad_units;
+  bad_units.accel_units = "g";
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(folder, bad_units); }), "m/s²"));
+}
+
+TEST(DeploymentTest, FurSealToml) {
+  const Deployment d = ReadDeployment(kFixtures + "/furseal-trackreconstruction/deployment.toml");
+  EXPECT_EQ(d.id, "furseal-2009-07-22");
+  EXPECT_EQ(d.individual, "furseal");
+  EXPECT_EQ(d.settings.mag_calibration, MagCalibrationSource::kDeployment);
+  ASSERT_EQ(d.accel_g.size(), 133100u);
+  ASSERT_EQ(d.mag.size(), 133100u);
+  ASSERT_EQ(d.gps.size(), 276u);
+  EXPECT_EQ(d.gps.front().t_s, 1248168600.0);  // 21-Jul-2009 09:30:00 (readers_test.cc, by hand).
+  EXPECT_EQ(d.accel_g.t_s.front(), 1248225535.0);
+  EXPECT_EQ(d.accel_g.t_s[8], 1248225535.5);  // 16 Hz: row 8 of a full second is half-way.
+  // First row: AccSurge −0.428, AccSway −0.34, AccHeave 9.095 m/s²; MagSurge 14.72, MagSway −16.12, MagHeave 63.6.
+  EXPECT_NEAR(d.accel_g.x[0], -0.428 / kStandardGravity_mps2, kToleranceUnits);
+  EXPECT_NEAR(d.accel_g.y[0], 0.34 / kStandardGravity_mps2, kToleranceUnits);
+  EXPECT_NEAR(d.accel_g.z[0], -9.095 / kStandardGravity_mps2, kToleranceUnits);
+  EXPECT_EQ(d.mag.x[0], 14.72);
+  EXPECT_EQ(d.mag.y[0], 16.12);
+  EXPECT_EQ(d.mag.z[0], -63.6);
+  // Mean AccHeave over the file is +4.210025845 m/s² (Python's statistics.mean): collar z mean −0.42930 g.
+  double sum_z = 0.0;
+  for (double z : d.accel_g.z) sum_z += z;
+  constexpr double kToleranceMean_g = 1e-9;
+  EXPECT_NEAR(sum_z / d.accel_g.size(), -4.210025845229151 / kStandardGravity_mps2, kToleranceMean_g);
+}
+
+TEST(DeploymentTest, FurSealGapToml) {
+  const Deployment d = ReadDeployment(kFixtures + "/furseal-trackreconstruction/deployment-gap.toml");
+  EXPECT_EQ(d.accel_g.size(), 13737u);  // 13,738 rows less the skipped corrupt one.
+  EXPECT_EQ(d.mag.size(), 13737u);
+  EXPECT_EQ(d.report.gaps, 2u);  // One in each stream.
+  constexpr double kToleranceGap_s = 1e-6;
+  EXPECT_NEAR(d.report.longest_gap_s, 37.5, kToleranceGap_s);
+  bool noted = false;
+  for (const std::string& note : d.report.notes) noted = noted || Contains(note, "skip_lines");
+  EXPECT_TRUE(noted);
+}
+
+// A complete deployment in reckon's layout, written into the scratch folder.
+std::string WriteReckonDeployment(const std::string& dir, const std::string& toml) {
+  WriteFile(dir + "/gps.csv", "time,lat_deg,lon_deg,h_acc_m\n1700000000,43.5,1.39,3\n1700000010,43.5001,1.39,4\n");
+  WriteFile(dir + "/accel.csv", "time,x,y,z\n1700000000.00,0.1,0.2,1.0\n1700000000.02,0.1,0.2,1.0\n");
+  WriteFile(dir + "/mag.csv", "time,x,y,z\n1700000000.00,20,5,-40\n1700000000.02,20,5,-40\n");
+  WriteFile(dir + "/mag_cal.csv", "time,x,y,z\n1699999000,1,2,3\n1699999001,4,5,6\n");
+  WriteFile(dir + "/epochs.csv", "time,vedba_g,acc_x_g,acc_y_g,acc_z_g,mag_x,mag_y,mag_z\n1700000000,0.1,0,0,-1,20,0,-40\n");
+  WriteFile(dir + "/truth.csv", "time,lat_deg,lon_deg,east_m,north_m,speed_mps\n");
+  return WriteFile(dir + "/deployment.toml", toml);
+}
+
+const char* kFullToml = R"(id = "dog3-t2"
+individual = "dog3"
+trial = "t2"
+epoch_s = 2
+max_h_acc_m = 8.5
+gap_s = 6.0
+
+[files]
+gps = "gps.csv"
+accel = "accel.csv"
+mag = "mag.csv"
+epochs = "epochs.csv"
+mag_calibration = "mag_cal.csv"
+truth = "truth.csv"
+
+[accel]
+units = "g"
+axes = ["+x", "+y", "-z"]
+
+[mag]
+axes = "-y,+x,+z"
+)";
+
+TEST(DeploymentTest, ReckonLayoutWithEveryStream) {
+  const std::string path = WriteReckonDeployment("full", kFullToml);
+  const Deployment d = ReadDeployment(path);
+  EXPECT_EQ(d.id, "dog3-t2");
+  EXPECT_EQ(d.individual, "dog3");
+  EXPECT_EQ(d.trial, "t2");
+  EXPECT_EQ(d.settings.epoch_s, 2.0);  // An integer in TOML is accepted as a number.
+  EXPECT_EQ(d.settings.max_h_acc_m, 8.5);
+  EXPECT_EQ(d.settings.gap_s, 6.0);
+  EXPECT_EQ(d.settings.mag_calibration, MagCalibrationSource::kSeparateRecording);  // A recording is named.
+  ASSERT_EQ(d.gps.size(), 2u);
+  EXPECT_EQ(d.gps[1].h_acc_m, 4.0);
+  ASSERT_EQ(d.accel_g.size(), 2u);
+  EXPECT_EQ(d.accel_g.z[0], -1.0);  // Sensor z up mapped to collar z down.
+  EXPECT_EQ(d.accel_g.y[0], 0.2);
+  ASSERT_EQ(d.mag.size(), 2u);
+  EXPECT_EQ(d.mag.x[0], -5.0);  // Collar x = −sensor y.
+  EXPECT_EQ(d.mag.y[0], 20.0);
+  ASSERT_EQ(d.mag_calibration.size(), 2u);
+  EXPECT_EQ(d.mag_calibration.x[1], -5.0);  // The calibration recording is mapped with the magnetometer's axes.
+  EXPECT_EQ(d.mag_calibration.y[1], 4.0);
+  ASSERT_EQ(d.collar_epochs.size(), 1u);
+  EXPECT_EQ(d.collar_epochs[0].mean_mag.z, -40.0);  // Epochs are already in the collar frame: not mapped.
+  EXPECT_EQ(d.truth_file, (std::filesystem::path(Tmp("full")) / "truth.csv").lexically_normal().string());
+}
+
+TEST(DeploymentTest, OverridesWinOverTheDescription) {
+  const std::string path = WriteReckonDeployment("override", kFullToml);
+  ReadOverrides o;
+  o.epoch_s = 1.0;
+  o.max_h_acc_m = 20.0;
+  o.mag_calibration = "none";
+  o.mag_axes = "+x,+y,+z";
+  const Deployment d = ReadDeployment(path, o);
+  EXPECT_EQ(d.settings.epoch_s, 1.0);
+  EXPECT_EQ(d.settings.max_h_acc_m, 20.0);
+  EXPECT_EQ(d.settings.mag_calibration, MagCalibrationSource::kNone);
+  EXPECT_EQ(d.mag.x[0], 20.0);
+  o.accel_units = "m/s2";  // The data are in g: the wrong-units guard names the option.
+  const std::string message = ErrorOf([&] { ReadDeployment(path, o); });
+  EXPECT_TRUE(Contains(message, "looks like g")) << message;
+  EXPECT_TRUE(Contains(message, "--accel-units")) << message;
+}
+
+TEST(DeploymentTest, NoGpsIsAcceptedAndNoted) {
+  const std::string path = WriteReckonDeployment("nogps", "id = \"x\"\n[files]\naccel = \"accel.csv\"\nmag = \"mag.csv\"\n");
+  const Deployment d = ReadDeployment(path);
+  EXPECT_TRUE(d.gps.empty());
+  EXPECT_EQ(d.settings.mag_calibration, MagCalibrationSource::kDeployment);  // No recording named.
+  bool noted = false;
+  for (const std::string& note : d.report.notes) noted = noted || Contains(note, "no GPS");
+  EXPECT_TRUE(noted);
+}
+
+TEST(DeploymentTest, UnknownKeysListTheValidOnes) {
+  const std::string top = WriteReckonDeployment("typo_top", "id = \"x\"\nepoch = 2\n[files]\naccel = \"accel.csv\"\n");
+  const std::string m1 = ErrorOf([&] { ReadDeployment(top); });
+  EXPECT_TRUE(Contains(m1, top + ":2: unknown key 'epoch'")) << m1;
+  EXPECT_TRUE(Contains(m1, "epoch_s")) << m1;
+  const std::string nested =
+      WriteReckonDeployment("typo_accel", "id = \"x\"\n[files]\naccel = \"accel.csv\"\n[accel]\nunit = \"g\"\n");
+  const std::string m2 = ErrorOf([&] { ReadDeployment(nested); });
+  EXPECT_TRUE(Contains(m2, nested + ":5: unknown key 'unit' in [accel]")) << m2;
+  EXPECT_TRUE(Contains(m2, "units")) << m2;
+  // A key of the columns format is not valid in the reckon format.
+  const std::string other = WriteReckonDeployment("typo_format", "id = \"x\"\n[accel]\ncolumns = [\"a\",\"b\",\"c\"]\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(other); }), "(format = \"reckon\")"));
+}
+
+TEST(DeploymentTest, MissingIdWrongTypeAndSyntaxError) {
+  const std::string no_id = WriteReckonDeployment("no_id", "individual = \"x\"\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(no_id); }), "missing key 'id'"));
+  const std::string wrong = WriteReckonDeployment("wrong_type", "id = \"x\"\n\nepoch_s = \"2\"\n");
+  const std::string m = ErrorOf([&] { ReadDeployment(wrong); });
+  EXPECT_TRUE(Contains(m, wrong + ":3: epoch_s must be a number, not a string")) << m;
+  const std::string wrong_axes = WriteReckonDeployment("wrong_axes", "id = \"x\"\n[accel]\naxes = [1, 2, 3]\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(wrong_axes); }), ":3: [accel] axes must be an array of strings"));
+  const std::string syntax = WriteReckonDeployment("syntax", "id = \"x\"\nepoch_s = = 2\n");
+  const std::string s = ErrorOf([&] { ReadDeployment(syntax); });
+  EXPECT_TRUE(Contains(s, syntax + ":2: not valid TOML")) << s;
+  const std::string absent = Tmp("absent.toml");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(absent); }), absent));
+}
+
+TEST(DeploymentTest, BadValuesAreRejected) {
+  const std::string axes = WriteReckonDeployment(
+      "bad_axes", "id = \"x\"\n[files]\naccel = \"accel.csv\"\nmag = \"mag.csv\"\n[accel]\naxes = [\"+x\", \"+x\", \"+z\"]\n");
+  const std::string m = ErrorOf([&] { ReadDeployment(axes); });
+  EXPECT_TRUE(Contains(m, axes + ":6: [accel] axes")) << m;
+  EXPECT_TRUE(Contains(m, "twice")) << m;
+  const std::string gap = WriteReckonDeployment("bad_gap", "id = \"x\"\nepoch_s = 2\ngap_s = 1\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(gap); }), "shorter than epoch_s"));
+  const std::string cal = WriteReckonDeployment(
+      "bad_cal", "id = \"x\"\n[files]\naccel = \"accel.csv\"\nmag = \"mag.csv\"\n[mag]\ncalibration = \"recording\"\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(cal); }), "no mag_calibration"));
+  const std::string cal_word = WriteReckonDeployment(
+      "bad_cal_word", "id = \"x\"\n[files]\naccel = \"accel.csv\"\nmag = \"mag.csv\"\n[mag]\ncalibration = \"self\"\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(cal_word); }), "'self' is not one of"));
+  const std::string truth =
+      WriteReckonDeployment("bad_truth", "id = \"x\"\n[files]\naccel = \"accel.csv\"\nmag = \"mag.csv\"\ntruth = \"t.csv\"\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(truth); }), "[files] truth: no file"));
+  const std::string columns = WriteReckonDeployment(
+      "bad_columns", "id = \"x\"\nformat = \"columns\"\n[accel]\nfile = \"accel.csv\"\ncolumns = [\"x\", \"y\"]\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(columns); }), "needs the three value columns"));
+}
+
+TEST(DeploymentTest, MissingSensorStreamsNameTheDeploymentAndTheRemedy) {
+  const std::string none = WriteReckonDeployment("no_sensors", "id = \"lonely\"\n[files]\ngps = \"gps.csv\"\n");
+  const std::string m = ErrorOf([&] { ReadDeployment(none); });
+  EXPECT_TRUE(Contains(m, "deployment 'lonely'")) << m;
+  EXPECT_TRUE(Contains(m, "add files.accel and files.mag, or files.epochs")) << m;
+  const std::string accel_only = WriteReckonDeployment("accel_only", "id = \"a\"\n[files]\naccel = \"accel.csv\"\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(accel_only); }), "no magnetometer"));
+  const std::string epochs_only = WriteReckonDeployment("epochs_only", "id = \"e\"\n[files]\nepochs = \"epochs.csv\"\n");
+  EXPECT_EQ(ReadDeployment(epochs_only).collar_epochs.size(), 1u);
+}
+
+TEST(DeploymentTest, PhyphoxFormatToml) {
+  const std::string path = WriteFile("phyphox_toml/walk.toml",
+                                     "id = \"walk\"\nformat = \"phyphox\"\nepoch_s = 1.0\n[files]\nfolder = \"" +
+                                         kFixtures + "/phyphox-walk-toulouse\"\n[accel]\naxes = [\"+y\", \"+x\", \"-z\"]\n"
+                                                     "[mag]\ncalibration = \"none\"\n");
+  const Deployment d = ReadDeployment(path);
+  EXPECT_EQ(d.id, "walk");
+  EXPECT_EQ(d.settings.epoch_s, 1.0);
+  EXPECT_EQ(d.settings.mag_calibration, MagCalibrationSource::kNone);
+  ASSERT_EQ(d.accel_g.size(), 10577u);
+  EXPECT_NEAR(d.accel_g.z[0], -9.449848938 / kStandardGravity_mps2, kToleranceUnits);
+  EXPECT_EQ(d.mag.x[0], 3.549049377);  // The mag follows the accel axes.
+  const std::string bad = WriteFile("phyphox_toml/bad.toml", "id = \"walk\"\nformat = \"phyphox\"\n[accel]\nunits = \"g\"\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(bad); }), "unknown key 'units' in [accel] (format = \"phyphox\")"));
+}
+
+TEST(DeploymentTest, AStreamFileGivenTwiceIsAnError) {
+  const std::string path = WriteReckonDeployment(
+      "file_twice", "id = \"x\"\n[files]\naccel = \"accel.csv\"\nmag = \"mag.csv\"\n[accel]\nfile = \"accel.csv\"\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(path); }), "both name a file"));
+}
+
+}  // namespace
+}  // namespace reckon

@@ -1,0 +1,149 @@
+// AtomicFile and CsvWriter: committed files appear whole, abandoned ones leave nothing, errors name the path, and
+// fixed-decimal formatting agrees with the C library's printf.
+#include "core/io/output.h"
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "core/error.h"
+
+namespace reckon {
+namespace {
+
+std::string TmpPath(const std::string& name) {
+  const std::string dir = std::string(RECKON_TEST_TMP) + "/output_test";
+  ::mkdir(dir.c_str(), 0755);
+  return dir + "/" + name;
+}
+
+bool Exists(const std::string& path) {
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(AtomicFileTest, CommitWritesTheWholeFileUnderItsName) {
+  const std::string path = TmpPath("commit.txt");
+  std::remove(path.c_str());
+  {
+    AtomicFile file(path);
+    file.Write("hello ");
+    EXPECT_FALSE(Exists(path)) << "the final name must not appear before Commit()";
+    EXPECT_TRUE(Exists(file.temp_path()));
+    file.Write("world\n");
+    file.Commit();
+    EXPECT_FALSE(Exists(file.temp_path()));
+  }
+  EXPECT_EQ(Slurp(path), "hello world\n");
+}
+
+TEST(AtomicFileTest, AbandonedWriteLeavesNoFile) {
+  const std::string path = TmpPath("abandoned.txt");
+  std::remove(path.c_str());
+  std::string temp;
+  try {
+    AtomicFile file(path);
+    temp = file.temp_path();
+    file.Write("half a file");
+    throw std::runtime_error("stage failed");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_FALSE(Exists(path));
+  EXPECT_FALSE(Exists(temp));
+}
+
+TEST(AtomicFileTest, AbandonedRewriteKeepsTheOldFile) {
+  const std::string path = TmpPath("keep.txt");
+  WriteFileAtomically(path, "old\n");
+  { AtomicFile file(path); file.Write("new but unfinished"); }
+  EXPECT_EQ(Slurp(path), "old\n");
+}
+
+TEST(AtomicFileTest, UnwritableDirectoryIsAnInputErrorNamingThePath) {
+  const std::string path = TmpPath("no_such_dir/out.csv");
+  try {
+    AtomicFile file(path);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("directory"), std::string::npos) << e.what();
+  }
+}
+
+TEST(FormatFixedTest, AgreesWithPrintf) {
+  // Oracle: the C library's correctly rounded %.*f. Random values are never exact ties, where the two roundings
+  // could legitimately differ.
+  std::mt19937_64 engine(7);
+  char ours[kMaxFixedChars];
+  char theirs[512];
+  for (int i = 0; i < 20000; ++i) {
+    const int decimals = static_cast<int>(engine() % 10);
+    const double magnitude = std::pow(10.0, static_cast<double>(engine() % 12) - 4.0);
+    const double u = static_cast<double>(engine() >> 11) * 0x1.0p-53 * 2.0 - 1.0;
+    const double v = u * magnitude;
+    const std::size_t n = FormatFixed(v, decimals, ours);
+    std::snprintf(theirs, sizeof(theirs), "%.*f", decimals, v);
+    std::string expected(theirs);
+    if (expected.find_first_not_of("-0.") == std::string::npos && expected[0] == '-') expected.erase(0, 1);
+    ASSERT_EQ(std::string(ours, n), expected) << "value " << v << " decimals " << decimals;
+  }
+}
+
+TEST(FormatFixedTest, HugeValuesUseTheGeneralPathAndNanIsEmpty) {
+  char ours[kMaxFixedChars];
+  char theirs[512];
+  const double big = 1.5e300;
+  std::snprintf(theirs, sizeof(theirs), "%.3f", big);
+  EXPECT_EQ(std::string(ours, FormatFixed(big, 3, ours)), theirs);
+  EXPECT_EQ(FormatFixed(std::nan(""), 3, ours), 0u);
+  EXPECT_EQ(std::string(ours, FormatFixed(-0.0, 2, ours)), "0.00");
+  EXPECT_EQ(std::string(ours, FormatFixed(-0.004, 2, ours)), "0.00");
+}
+
+TEST(CsvWriterTest, RowsSurviveManyBufferFlushes) {
+  const std::string path = TmpPath("rows.csv");
+  const int kRows = 5000;
+  {
+    AtomicFile file(path);
+    CsvWriter csv(&file, 1024);  // tiny buffer: many flushes
+    csv.Comment("test file");
+    csv.Header({"time", "x", "gait"});
+    for (int i = 0; i < kRows; ++i) csv.Fixed(1700000000.0 + i * 0.02, 2).Fixed(-i * 0.5, 1).Text("walk").EndRow();
+    csv.Flush();
+    EXPECT_EQ(csv.rows(), static_cast<std::uint64_t>(kRows));
+    file.Commit();
+  }
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "# test file");
+  std::getline(in, line);
+  EXPECT_EQ(line, "time,x,gait");
+  int n = 0;
+  while (std::getline(in, line)) {
+    char expected[128];
+    std::snprintf(expected, sizeof(expected), "%.2f,%.1f,walk", 1700000000.0 + n * 0.02, -n * 0.5);
+    std::string e(expected);
+    if (n == 0) e = "1700000000.00,0.0,walk";  // printf writes -0.0 for -0*0.5; CsvWriter drops the sign of zero
+    ASSERT_EQ(line, e) << "row " << n;
+    ++n;
+  }
+  EXPECT_EQ(n, kRows);
+}
+
+}  // namespace
+}  // namespace reckon

@@ -1,0 +1,64 @@
+// Study loading: a manifest, a folder of deployments, a single deployment, and the errors of each.
+#include "core/io/study.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/error.h"
+#include "tests/test_support.h"
+
+namespace reckon {
+namespace {
+
+using test::Contains;
+using test::ErrorOf;
+using test::WriteTestFile;
+
+const std::string kTmp = std::string(RECKON_TEST_TMP) + "/study_test";
+
+TEST(StudyTest, ManifestListsDeploymentsWithTheirIndividualAndTrial) {
+  WriteTestFile(kTmp + "/m/a/deployment.toml", "id = \"a\"\n");
+  WriteTestFile(kTmp + "/m/b.toml", "id = \"b\"\n");
+  const std::string manifest = WriteTestFile(kTmp + "/m/study.toml",
+                                             "name = \"dogs\"\n[[deployment]]\npath = \"a/deployment.toml\"\n"
+                                             "individual = \"d1\"\ntrial = \"t1\"\n[[deployment]]\npath = \"b.toml\"\n");
+  for (const std::string& given : {manifest, kTmp + "/m"}) {  // The file, or the folder that holds study.toml.
+    const Study s = LoadStudy(given);
+    EXPECT_EQ(s.name, "dogs");
+    ASSERT_EQ(s.entries.size(), 2u);
+    EXPECT_EQ(s.entries[0].individual, "d1");
+    EXPECT_EQ(s.entries[0].trial, "t1");
+    EXPECT_TRUE(std::filesystem::exists(s.entries[0].path));
+    EXPECT_EQ(s.entries[1].individual, "");
+  }
+}
+
+TEST(StudyTest, FolderOfDeploymentsAndSingleDeployments) {
+  WriteTestFile(kTmp + "/f/z.toml", "id = \"z\"\n");
+  WriteTestFile(kTmp + "/f/y/deployment.toml", "id = \"y\"\n");
+  WriteTestFile(kTmp + "/f/x/Accelerometer.csv", "\"Time (s)\",\"X (m/s^2)\"\n");
+  const Study folder = LoadStudy(kTmp + "/f");
+  ASSERT_EQ(folder.entries.size(), 3u);  // Sorted by path: x (phyphox), y/deployment.toml, z.toml.
+  EXPECT_TRUE(Contains(folder.entries[0].path, "/f/x"));
+  EXPECT_TRUE(Contains(folder.entries[1].path, "y/deployment.toml"));
+  EXPECT_TRUE(Contains(folder.entries[2].path, "z.toml"));
+  EXPECT_EQ(LoadStudy(kTmp + "/f/z.toml").entries.size(), 1u);
+  EXPECT_EQ(LoadStudy(kTmp + "/f/x").entries.size(), 1u);
+  EXPECT_TRUE(IsPhyphoxFolder(kTmp + "/f/x"));
+}
+
+TEST(StudyTest, BadStudiesAreErrorsNamingThePath) {
+  EXPECT_TRUE(Contains(ErrorOf([] { LoadStudy(kTmp + "/nothing"); }), "/nothing"));
+  std::filesystem::create_directories(kTmp + "/empty");
+  EXPECT_TRUE(Contains(ErrorOf([] { LoadStudy(kTmp + "/empty"); }), "no deployments found"));
+  const std::string missing = WriteTestFile(kTmp + "/bad/study.toml", "[[deployment]]\npath = \"gone.toml\"\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { LoadStudy(missing); }), "does not exist"));
+  const std::string no_path = WriteTestFile(kTmp + "/bad2/study.toml", "[[deployment]]\ntrial = \"t\"\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { LoadStudy(no_path); }), "without `path`"));
+  const std::string broken = WriteTestFile(kTmp + "/bad3/study.toml", "[[deployment]\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { LoadStudy(broken); }), "study.toml:1"));
+}
+
+}  // namespace
+}  // namespace reckon
