@@ -1,4 +1,5 @@
-# The subcommands form a library (reckon_app) so that benchmarks can drive them in-process; the executable is main().
+# The subcommands form a library (reckon_app) so that tests/apps can drive them in-process; the executable is main().
+# They only parse options, call the libraries (the study engine is eval/) and print.
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 list(REMOVE_ITEM app_srcs ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
 add_library(reckon_app STATIC ${app_srcs})

@@ -24,6 +24,16 @@
 
 namespace reckon::app {
 namespace fs = std::filesystem;
+namespace {
+
+// As the run records and summary name them.
+std::vector<std::string> MethodNames(const std::vector<Method>& methods) {
+  std::vector<std::string> names;
+  for (Method m : methods) names.push_back(ToString(m));
+  return names;
+}
+
+}  // namespace
 
 bool BatchOptions::IsValid(std::string* error) const {
   auto fail = [error](const std::string& why) {
@@ -36,7 +46,7 @@ bool BatchOptions::IsValid(std::string* error) const {
     one.method = methods[k];
     if (!one.IsValid(error)) return false;
     if (std::find(methods.begin(), methods.begin() + k, methods[k]) != methods.begin() + k) {
-      return fail("--method lists '" + methods[k] + "' twice");
+      return fail("--method lists '" + ToString(methods[k]) + "' twice");
     }
   }
   if (shard_count == 0 || shard_index >= shard_count) return fail("--shard K/N needs 0 <= K < N");
@@ -189,9 +199,10 @@ void RemoveStale(const fs::path& dir) {
   for (const fs::path& t : temporary) fs::remove(t);
 }
 
-// Runs one method on a prepared deployment into `dir` and writes its run record, with the log in it.
-void RunMethodInto(const RunOptions& run, const GivenModel& given, const PreparedDeployment& p,
-                   const std::string& deployment, const fs::path& dir, RunRecord* record, BatchRow* row) {
+// Runs one method on a prepared deployment into `dir` and writes its run record, with the log in it; returns the
+// run's results (RunOutcome::results).
+nlohmann::json RunMethodInto(const RunOptions& run, const GivenModel& given, const PreparedDeployment& p,
+                             const std::string& deployment, const fs::path& dir, RunRecord* record) {
   std::ostringstream log;
   PrintPrepareSummary(log, p);
   const RunOutcome outcome = RunPrepared(run, given, p, dir.string(), log, /*progress=*/false);
@@ -212,8 +223,7 @@ void RunMethodInto(const RunOptions& run, const GivenModel& given, const Prepare
   record->results["log"] = lines;
   // Written last: a run killed before this point has no record and is redone.
   WriteRunRecord(*record, (dir / "run.json").string());
-  FillFromResults(outcome.results, row);
-  row->status = "ok";
+  return outcome.results;
 }
 
 // Every method on one deployment: those up to date are taken from their records, the rest share one reading.
@@ -224,7 +234,7 @@ std::vector<BatchRow> RunDeployment(const Plan& plan, std::size_t i, const Batch
   for (std::size_t k = 0; k < rows.size(); ++k) {
     rows[k].index = i;
     rows[k].id = plan.ids[i].empty() ? OneLine(entry.path) : plan.ids[i];
-    rows[k].method = o.methods[k];
+    rows[k].method = ToString(o.methods[k]);
     rows[k].status = "failed";
   }
   if (!plan.errors[i].empty()) {
@@ -238,7 +248,7 @@ std::vector<BatchRow> RunDeployment(const Plan& plan, std::size_t i, const Batch
     for (std::size_t k = 0; k < rows.size(); ++k) {
       runs[k].method = o.methods[k];
       const nlohmann::json results =
-          o.resume ? UpToDate(out_dir / plan.ids[i] / o.methods[k], runs[k].ToJson(entry.path), inputs) : nullptr;
+          o.resume ? UpToDate(out_dir / plan.ids[i] / ToString(o.methods[k]), runs[k].ToJson(entry.path), inputs) : nullptr;
       if (results.is_null()) {
         todo.push_back(k);
         continue;
@@ -253,7 +263,7 @@ std::vector<BatchRow> RunDeployment(const Plan& plan, std::size_t i, const Batch
     return rows;
   }
   if (todo.empty()) return rows;
-  for (std::size_t k : todo) RemoveStale(out_dir / plan.ids[i] / o.methods[k]);
+  for (std::size_t k : todo) RemoveStale(out_dir / plan.ids[i] / ToString(o.methods[k]));
   RunRecord first = StartRunRecord("batch");  // The reading counts with the first method that runs.
   PreparedDeployment p;
   try {
@@ -265,7 +275,9 @@ std::vector<BatchRow> RunDeployment(const Plan& plan, std::size_t i, const Batch
   for (std::size_t k : todo) {
     RunRecord record = k == todo.front() ? first : StartRunRecord("batch");
     try {
-      RunMethodInto(runs[k], given[k], p, entry.path, out_dir / plan.ids[i] / o.methods[k], &record, &rows[k]);
+      const fs::path dir = out_dir / plan.ids[i] / ToString(o.methods[k]);
+      FillFromResults(RunMethodInto(runs[k], given[k], p, entry.path, dir, &record), &rows[k]);
+      rows[k].status = "ok";
     } catch (const std::exception& e) {
       rows[k].reason = OneLine(e.what());
     }
@@ -279,7 +291,7 @@ std::string Describe(const Plan& plan, const std::string& study_path, const Batc
   nlohmann::json options = o.run.ToJson("");
   options.erase("deployment");
   options.erase("method");
-  options["methods"] = o.methods;
+  options["methods"] = MethodNames(o.methods);
   return "reckon batch of study '" + plan.study.name + "' (" + study_path + "), " +
          std::to_string(plan.study.entries.size()) + " deployment(s); options " + options.dump();
 }
@@ -292,7 +304,7 @@ std::vector<BatchRow> RunBatch(const std::string& study_path, const std::string&
   RunRecord record = StartRunRecord("batch");
   const Plan plan = MakePlan(study_path, o);
   std::vector<GivenModel> given;
-  for (const std::string& method : o.methods) {
+  for (Method method : o.methods) {
     RunOptions run = o.run;
     run.method = method;
     given.push_back(ChooseGivenModel(run));
@@ -318,7 +330,7 @@ std::vector<BatchRow> RunBatch(const std::string& study_path, const std::string&
                                                       : "";
   WriteSummary((fs::path(out_dir) / o.SummaryName()).string(), Describe(plan, study_path, o), shard_comment, rows);
   PrintSummaryTable(std::cout, rows);
-  record.options = {{"study", study_path},     {"methods", o.methods},         {"run", o.run.ToJson("")},
+  record.options = {{"study", study_path},     {"methods", MethodNames(o.methods)},         {"run", o.run.ToJson("")},
                     {"threads", threads},      {"shard_index", o.shard_index}, {"shard_count", o.shard_count},
                     {"resume", o.resume}};
   nlohmann::json results = nlohmann::json::array();

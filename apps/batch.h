@@ -17,7 +17,7 @@ namespace reckon::app {
 
 struct BatchOptions {
   /// The methods run on each deployment, in the order given (--method dcdr,smoother). Default: the smoother.
-  std::vector<std::string> methods = {"smoother"};
+  std::vector<Method> methods = {Method::kSmoother};
   /// Everything else `run` takes; its `method` is replaced by each of `methods` in turn.
   RunOptions run;
   /// Worker threads across deployments (0 = all cores). Outputs do not depend on it.

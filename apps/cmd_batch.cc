@@ -16,6 +16,8 @@ struct BatchArgs {
   std::vector<std::string> merge;
   bool no_resume = false;
   BatchOptions options;
+  std::vector<std::string> methods = {"smoother"};  // --method, parsed into options.methods.
+  RunChoiceText choices;
 };
 
 void RunBatchCommand(BatchArgs& a) {
@@ -28,6 +30,9 @@ void RunBatchCommand(BatchArgs& a) {
     if (a.study.empty()) throw InputError("batch needs a study (manifest, folder or deployment) or --merge DIR...");
     if (!a.shard.empty()) ParseShard(a.shard, &a.options);
     a.options.resume = !a.no_resume;
+    a.options.methods.clear();
+    for (const std::string& m : a.methods) a.options.methods.push_back(ParseMethodOption(m));
+    ParseRunChoices(a.choices, &a.options.run);
     rows = RunBatch(a.study, a.out, a.options);
   }
   // The batch ran but some deployment failed: exit status 3 (core/error.h PartialFailure; 2 is bad input before any
@@ -51,7 +56,7 @@ void RegisterBatch(CLI::App& app) {
   cmd->add_option("study", args->study,
                   "study manifest (TOML), folder of deployments, or one deployment (TOML or phyphox folder)");
   cmd->add_option("--out", args->out, "output folder (one subfolder per deployment id and method)")->required();
-  cmd->add_option("--method", o.methods, "methods to run, comma separated: gps, dr, dcdr, smoother")
+  cmd->add_option("--method", args->methods, "methods to run, comma separated: gps, dr, dcdr, smoother")
       ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--threads", o.threads, "worker threads across deployments (0 = all cores; outputs do not change)")
@@ -59,7 +64,7 @@ void RegisterBatch(CLI::App& app) {
   cmd->add_option("--shard", args->shard, "run only deployments K, K+N, K+2N, ... of the study (0 <= K < N)");
   cmd->add_option("--merge", args->merge, "join the summaries of these shard folders into --out")->expected(1, -1);
   cmd->add_flag("--no-resume", args->no_resume, "redo every deployment, even those whose outputs are up to date");
-  AddRunOptions(cmd, &o.run);
+  AddRunOptions(cmd, &o.run, &args->choices);
   cmd->callback([args]() { RunBatchCommand(*args); });
 }
 

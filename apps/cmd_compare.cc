@@ -19,6 +19,8 @@ struct CompareArgs {
   std::string speed_model;
   bool no_smoother = false;
   bool no_figures = false;
+  std::string smoother_prior = "displacement";
+  std::string tracks = "table";
   CompareOptions options;
 };
 
@@ -31,6 +33,10 @@ void RunCompareCommand(CompareArgs& args) {
   }
   o.smoother = !args.no_smoother;
   o.make_figures = !args.no_figures;
+  if (!ParseTrackSelection(args.tracks, &o.tracks)) throw InputError("reckon compare: --tracks must be none, table or all");
+  if (!ParseSmootherPriorFit(args.smoother_prior, &o.smoother_prior)) {
+    throw InputError("reckon compare: --smoother-prior must be displacement or regression");
+  }
   std::string why;
   if (!o.IsValid(&why)) throw InputError("reckon compare: " + why);  // Before the output folder is touched.
   OutputFolder out(args.out, {args.study, o.train_on}, std::cout);
@@ -66,7 +72,7 @@ void RegisterCompare(CLI::App& app) {
   cmd->add_option("--speed-model", args->speed_model, "set the speed model v = M*VeDBA + C for every trial: M,C");
   cmd->add_option("--train-on", o.train_on, "train the speed model on this deployment's 1 Hz GPS for every trial");
   cmd->add_flag("--no-smoother", args->no_smoother, "run only the baselines (GPS alone, DR, DCDR)");
-  cmd->add_option("--smoother-prior", o.smoother_prior,
+  cmd->add_option("--smoother-prior", args->smoother_prior,
                   "how the trained smoother's prior on m, c is fitted on the training trial: displacement (the "
                   "smoother on its 1 Hz GPS) or regression (the paper's fit, as DR and DCDR)")
       ->capture_default_str();
@@ -81,7 +87,7 @@ void RegisterCompare(CLI::App& app) {
       ->capture_default_str();
   AddCountOption(cmd, "--threads", &o.threads, 0, 1024,
                  "worker threads across trials (0 = all cores; results do not change)");
-  cmd->add_option("--tracks", o.tracks, "which tracks to write: none, table (at the Table 1 rate) or all")
+  cmd->add_option("--tracks", args->tracks, "which tracks to write: none, table (at the Table 1 rate) or all")
       ->capture_default_str();
   cmd->add_flag("--no-figures", args->no_figures, "skip the gnuplot figures");
   cmd->add_option("--figure-format", o.figures.format, "png or svg")->capture_default_str();

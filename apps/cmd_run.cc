@@ -22,10 +22,14 @@ namespace fs = std::filesystem;
 struct RunArgs {
   std::string deployment;
   std::string out = "out/run";
+  std::string method = "smoother";
+  RunChoiceText choices;
   RunOptions options;
 };
 
-void RunOne(const RunArgs& a) {
+void RunOne(RunArgs& a) {
+  a.options.method = ParseMethodOption(a.method);
+  ParseRunChoices(a.choices, &a.options);
   std::string why;
   if (!a.options.IsValid(&why)) throw InputError(why);
   if (!a.options.speed_model.empty()) ParseSpeedModelOption(a.options.speed_model);  // Refused before any work.
@@ -59,9 +63,9 @@ void RegisterRun(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("run", "Reconstruct one deployment's path with one method");
   cmd->add_option("deployment", args->deployment, "deployment description (TOML) or a phyphox export folder")
       ->required();
-  cmd->add_option("--method", o.method, "gps, dr, dcdr or smoother")->capture_default_str();
+  cmd->add_option("--method", args->method, "gps, dr, dcdr or smoother")->capture_default_str();
   cmd->add_option("--out", args->out, "output folder")->capture_default_str();
-  AddRunOptions(cmd, &o);
+  AddRunOptions(cmd, &o, &args->choices);
   cmd->callback([args]() { RunOne(*args); });
 }
 

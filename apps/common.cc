@@ -71,12 +71,4 @@ PreparedDeployment ReadAndPrepare(const std::string& path, const ReadOverrides& 
   return prepared;
 }
 
-nlohmann::json NoiseCurveJson(const NoiseScaleCurve& curve) {
-  nlohmann::json out = nlohmann::json::array();
-  for (std::size_t i = 0; i < curve.span_s.size(); ++i) {
-    out.push_back({{"span_s", curve.span_s[i]}, {"factor", curve.factor[i]}, {"windows", curve.windows[i]}});
-  }
-  return out;
-}
-
 }  // namespace reckon::app

@@ -13,7 +13,7 @@
 #include "core/io/deployment.h"
 #include "core/prep/pipeline.h"
 #include "core/io/run_record.h"
-#include "graph/noise_calibration.h"
+#include "eval/report.h"
 
 namespace reckon::app {
 
@@ -30,8 +30,5 @@ RunRecord StartRunRecord(const std::string& command, std::uint64_t seed = 0);
 /// deployment of months takes tens of seconds to read and calibrate. The line is cleared before returning, so that
 /// the caller's summary prints on a clean line.
 PreparedDeployment ReadAndPrepare(const std::string& path, const ReadOverrides& overrides);
-
-/// The DR noise level against span as summary.json and run.json record it: [{span_s, factor, windows}, ...].
-nlohmann::json NoiseCurveJson(const NoiseScaleCurve& curve);
 
 }  // namespace reckon::app

@@ -17,12 +17,6 @@
 
 namespace reckon::app {
 
-// Ranges of options that are not deployment settings, shared by `run` and `compare`.
-inline constexpr ValueRange kFixRateRange_per_h{0.0, 3600.0, /*min_open=*/true};  // At most one fix a second.
-inline constexpr ValueRange kSpeedSlopeRange_mps_per_g{0.0, 100.0, /*min_open=*/true};
-inline constexpr ValueRange kSpeedInterceptRange_mps{-10.0, 10.0};
-inline constexpr ValueRange kFractionRange{0.0, 1.0};
-inline constexpr ValueRange kOutlierDisplacementRange_m{0.0, 1.0e5};  // 100 km: beyond it a "fix" is no outlier.
 /// A finite number, bounded only by what the options struct's IsValid() decides (simulate's physical settings).
 inline constexpr ValueRange kAnyFinite{-1.0e300, 1.0e300};
 

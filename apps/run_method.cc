@@ -11,9 +11,6 @@
 
 #include "apps/common.h"
 #include "apps/options.h"
-#include "baselines/dcdr.h"
-#include "baselines/dead_reckoning.h"
-#include "baselines/gps_alone.h"
 #include "core/error.h"
 #include "eval/evaluator.h"
 #include "core/prep/gps_prep.h"
@@ -22,6 +19,7 @@
 #include "core/io/output.h"
 #include "core/io/output_tables.h"
 #include "core/progress.h"
+#include "core/time.h"
 #include "core/io/run_record.h"
 #include "core/prep/speed_model.h"
 #include "core/io/time_parse.h"
@@ -30,9 +28,16 @@
 namespace reckon::app {
 namespace fs = std::filesystem;
 
-const std::vector<std::string>& KnownMethods() {
-  static const std::vector<std::string> methods = {"gps", "dr", "dcdr", "smoother"};
-  return methods;
+Method ParseMethodOption(const std::string& text) {
+  Method method = Method::kSmoother;
+  if (!ParseMethod(text, &method)) throw InputError("--method '" + text + "': choose gps, dr, dcdr or smoother");
+  return method;
+}
+
+void ParseRunChoices(const RunChoiceText& text, RunOptions* options) {
+  if (!ParseSmootherPriorFit(text.smoother_prior, &options->smoother_prior)) {
+    throw InputError("--smoother-prior '" + text.smoother_prior + "': choose displacement or regression");
+  }
 }
 
 bool RunOptions::IsValid(std::string* error) const {
@@ -40,13 +45,6 @@ bool RunOptions::IsValid(std::string* error) const {
     if (error) *error = why;
     return false;
   };
-  const std::vector<std::string>& known = KnownMethods();
-  if (std::find(known.begin(), known.end(), method) == known.end()) {
-    return fail("--method '" + method + "': choose gps, dr, dcdr or smoother");
-  }
-  if (smoother_prior != "displacement" && smoother_prior != "regression") {
-    return fail("--smoother-prior '" + smoother_prior + "': choose displacement or regression");
-  }
   if (format != "csv" && format != "netcdf") return fail("--format '" + format + "': choose csv or netcdf");
   if (!(fixes_per_hour >= 0.0) || fixes_per_hour > 3600.0) {
     return fail("--fixes-per-hour must be in (0, 3600] per hour (or not given: every kept fix)");
@@ -59,11 +57,11 @@ nlohmann::json RunOptions::ToJson(const std::string& deployment) const {
   // NaN (not given) is stored as null: JSON has no NaN.
   auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
   return {{"deployment", deployment},
-          {"method", method},
+          {"method", ToString(method)},
           {"fixes_per_hour", fixes_per_hour},
           {"speed_model", speed_model},
           {"train_on", train_on},
-          {"smoother_prior", smoother_prior},
+          {"smoother_prior", ToString(smoother_prior)},
           {"cross_validate", cross_validate},
           {"format", format},
           {"overrides",
@@ -72,10 +70,10 @@ nlohmann::json RunOptions::ToJson(const std::string& deployment) const {
             {"gap_s", number(o.gap_s)}, {"stationary_vedba_g", number(o.stationary_vedba_g)}}}};
 }
 
-void AddRunOptions(CLI::App* cmd, RunOptions* o) {
+void AddRunOptions(CLI::App* cmd, RunOptions* o, RunChoiceText* text) {
   cmd->add_option("--speed-model", o->speed_model, "speed model v = M*VeDBA + C: M,C");
   cmd->add_option("--train-on", o->train_on, "fit the speed model on this deployment's GPS");
-  cmd->add_option("--smoother-prior", o->smoother_prior,
+  cmd->add_option("--smoother-prior", text->smoother_prior,
                   "with --train-on, how the smoother's prior on m, c is fitted: displacement (the smoother on the "
                   "training deployment's 1 Hz GPS) or regression (the paper's fit, as DR and DCDR)")
       ->capture_default_str();
@@ -94,9 +92,9 @@ GivenModel ChooseGivenModel(const RunOptions& a) {
     given.model = ParseSpeedModelOption(a.speed_model);
     given.set = true;
     given.source = "--speed-model";
-  } else if (!a.train_on.empty() && a.method != "gps") {
+  } else if (!a.train_on.empty() && a.method != Method::kGps) {
     const PreparedDeployment other = Prepare(ReadDeployment(a.train_on, a.overrides));
-    if (a.method == "smoother" && a.smoother_prior == "displacement") {
+    if (a.method == Method::kSmoother && a.smoother_prior == SmootherPriorFit::kDisplacement) {
       // The smoother's prior is fitted as the smoother uses it, to displacement (graph/smoother.h), and the DR noise
       // level and the speed model's spread are measured on the same 1 Hz GPS.
       given.training = TrainSmoother(other.epochs, other.truth_1hz, SmootherOptions{}, other.id + " (--train-on)");
@@ -123,20 +121,6 @@ std::string Printf(const char* format, ...) {
   return buf;
 }
 
-Track RunMethod(const std::string& method, const PreparedDeployment& p, const std::vector<LocalFix>& fixes,
-                const SpeedModel* model, const SmootherOptions& smoother_options, SmootherResult* smoother_out) {
-  if (method == "gps") return GpsAlone(fixes);
-  if (method == "dr") return DeadReckon(p.epochs, *model, fixes.front());
-  if (method == "dcdr") {
-    DcdrSummary summary;
-    return Dcdr(p.epochs, *model, fixes, &summary, p.id);
-  }
-  SmootherResult r = Smooth(p.epochs, fixes, smoother_options, model);
-  Track t = r.track;
-  if (smoother_out) *smoother_out = std::move(r);
-  return t;
-}
-
 // The smoother's per-fix residuals (fixes.csv) and heading bias (bias.csv).
 void WriteSmootherCsvs(const std::string& out_dir, const SmootherResult& smoothed) {
   AtomicFile file((fs::path(out_dir) / "fixes.csv").string());
@@ -160,10 +144,6 @@ void WriteSmootherCsvs(const std::string& out_dir, const SmootherResult& smoothe
   bias_file.Commit();
 }
 
-double Seconds(std::chrono::steady_clock::time_point from, std::chrono::steady_clock::time_point to) {
-  return std::chrono::duration<double>(to - from).count();
-}
-
 // Writes the track (in options.format) and the smoother's per-fix files; returns the file names.
 std::vector<std::string> WriteOutputs(const RunOptions& a, const PreparedDeployment& p, const Track& track,
                                       const SmootherResult& smoothed, const std::string& out_dir) {
@@ -175,7 +155,7 @@ std::vector<std::string> WriteOutputs(const RunOptions& a, const PreparedDeploym
     WriteTrackCsv((fs::path(out_dir) / "track.csv").string(), track, *p.frame);
     outputs.push_back("track.csv");
   }
-  if (a.method == "smoother") {
+  if (a.method == Method::kSmoother) {
     WriteSmootherCsvs(out_dir, smoothed);
     outputs.insert(outputs.end(), {"fixes.csv", "bias.csv"});
   }
@@ -230,11 +210,11 @@ RunOutcome RunPrepared(const RunOptions& a, const GivenModel& given, const Prepa
   RunOutcome outcome;
   SpeedModel own;
   const SpeedModel* model = nullptr;
-  if (a.method == "gps") {
+  if (a.method == Method::kGps) {
   } else if (given.set) {
     model = &given.model;
     outcome.model_source = given.source;
-  } else if (a.method == "smoother") {
+  } else if (a.method == Method::kSmoother) {
     outcome.model_source = "self-calibrated by the smoother";
   } else {
     own = FitSpeedModel(p.epochs, p.id + " (its own GPS; give --speed-model M,C or --train-on for sparse GPS)");
@@ -250,14 +230,14 @@ RunOutcome RunPrepared(const RunOptions& a, const GivenModel& given, const Prepa
   Track track;
   const auto start = std::chrono::steady_clock::now();
   {
-    Progress line("running " + a.method, progress ? 1 : 0);
+    Progress line("running " + ToString(a.method), progress ? 1 : 0);
     track = RunMethod(a.method, p, fixes, model, smoother_options, &smoothed);
   }
-  track.method = a.method;
-  log << "  method             " << a.method << " with " << fixes.size() << " fixes";
+  track.method = ToString(a.method);
+  log << "  method             " << track.method << " with " << fixes.size() << " fixes";
   if (!outcome.model_source.empty()) log << "; speed model " << outcome.model_source;
   log << "\n";
-  if (a.method == "smoother") {
+  if (a.method == Method::kSmoother) {
     log << Printf("  estimated          m = %.4f +- %.4f (m/s)/g, c = %.4f +- %.4f m/s, %zu fixes flagged as outliers\n",
                   smoothed.speed_model.m_mps_per_g, smoothed.m_sigma_mps_per_g, smoothed.speed_model.c_mps,
                   smoothed.c_sigma_mps, smoothed.summary.outliers);
@@ -282,11 +262,11 @@ RunOutcome RunPrepared(const RunOptions& a, const GivenModel& given, const Prepa
   outcome.stage_s = {{"method", Seconds(start, written)}, {"write", Seconds(written, done)}};
 
   nlohmann::json& results = outcome.results;
-  results = {{"method", a.method}, {"fixes", fixes.size()}, {"points", track.points.size()},
+  results = {{"method", track.method}, {"fixes", fixes.size()}, {"points", track.points.size()},
              {"epochs", p.epochs.size()}};
   // The speed model the method was given (the smoother's prior; DR's and DCDR's model), so that a rerun can check it.
   if (model) results["speed_model_given"] = {{"m_mps_per_g", model->m_mps_per_g}, {"c_mps", model->c_mps}};
-  if (a.method == "smoother") results.update(SmootherNoiseJson(given.training, smoother_options, smoothed, median_spacing_s));
+  if (a.method == Method::kSmoother) results.update(SmootherNoiseJson(given.training, smoother_options, smoothed, median_spacing_s));
   if (!p.truth_1hz.empty() && fixes.size() >= 2 && a.fixes_per_hour > 0.0) {
     const TrackScore s = ScoreTrack(track, AsTrackPoints(p.truth_1hz), fixes.front().t_s, fixes.back().t_s);
     log << Printf("  vs 1 Hz GPS        2D-RMS %.2f m, d_a %.3f km, d_t %.3f km, D_p %.3f\n", s.rms_m, s.d_a_m / 1000,

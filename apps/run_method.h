@@ -13,21 +13,20 @@
 #include "core/io/deployment.h"
 #include "core/prep/pipeline.h"
 #include "core/types.h"
+#include "eval/method.h"
 #include "graph/smoother.h"
 
 namespace reckon::app {
 
 /// What `run` does to a deployment. Defaults are run's.
 struct RunOptions {
-  /// gps, dr, dcdr or smoother.
-  std::string method = "smoother";
+  Method method = Method::kSmoother;
   /// The speed model v = M·VeDBA + C as "M,C" in (m/s)/g and m/s; empty = not given.
   std::string speed_model;
   /// A deployment whose GPS trains the speed model; empty = none.
   std::string train_on;
-  /// With train_on, how the smoother's prior on m, c is fitted: "displacement" or "regression"
-  /// (CompareOptions::smoother_prior).
-  std::string smoother_prior = "displacement";
+  /// With train_on, how the smoother's prior on m, c is fitted (CompareOptions::smoother_prior).
+  SmootherPriorFit smoother_prior = SmootherPriorFit::kDisplacement;
   /// Correct with a regular schedule drawn from dense GPS at this rate, fixes per hour; 0 = every kept fix.
   double fixes_per_hour = 0.0;
   /// Hold out every K-th fix and score there; 0 = no cross-validation.
@@ -43,12 +42,20 @@ struct RunOptions {
   nlohmann::json ToJson(const std::string& deployment) const;
 };
 
-/// Adds run's options other than --method and --out (--speed-model, --train-on, --smoother-prior,
-/// --fixes-per-hour, --cross-validate, --format and the read overrides) to `command`, filling `options`.
-void AddRunOptions(CLI::App* command, RunOptions* options);
+/// The choices of run's options as the command line gives them, parsed once into RunOptions by ParseRunChoices.
+struct RunChoiceText {
+  std::string smoother_prior = "displacement";
+};
 
-/// The methods RunOptions::method accepts, in the order `batch` reports them.
-const std::vector<std::string>& KnownMethods();
+/// Adds run's options other than --method and --out (--speed-model, --train-on, --smoother-prior,
+/// --fixes-per-hour, --cross-validate, --format and the read overrides) to `command`, filling `options` and, for
+/// the choices, `text`.
+void AddRunOptions(CLI::App* command, RunOptions* options, RunChoiceText* text);
+
+/// Parses --method's name; throws InputError naming the option and the choices otherwise.
+Method ParseMethodOption(const std::string& text);
+/// Parses the choices in `text` into `options`; throws InputError naming the option otherwise.
+void ParseRunChoices(const RunChoiceText& text, RunOptions* options);
 
 /// A speed model set from outside the deployment being run (--speed-model, or trained by --train-on).
 struct GivenModel {

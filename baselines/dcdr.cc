@@ -8,6 +8,7 @@
 
 #include "baselines/gps_alone.h"
 #include "core/error.h"
+#include "core/time.h"
 #include "core/track.h"
 
 namespace reckon {
@@ -32,6 +33,36 @@ std::string DcdrSummary::BriefReport() const {
   for (const std::string& n : notes) os << "; " << n;
   return os.str();
 }
+
+namespace {
+
+// The summary's notes on the tail after the last fix, gaps, fixes past the epochs and epochs held over.
+void AddNotes(const std::vector<LocalFix>& fixes, const std::vector<TrackPoint>& pt, DcdrSummary* s) {
+  if (pt.back().t_s > fixes.back().t_s) {
+    s->uncorrected_tail_s = pt.back().t_s - fixes.back().t_s;
+    std::ostringstream os;
+    os << "dead reckoning continues uncorrected for " << s->uncorrected_tail_s << " s after the last fix";
+    s->notes.push_back(os.str());
+  }
+  if (s->dead_reckoning.gaps > 0) {
+    std::ostringstream os;
+    os << s->dead_reckoning.gaps << " gaps without epochs (" << s->dead_reckoning.gap_s
+       << " s): position held by DR, corrected linearly";
+    s->notes.push_back(os.str());
+  }
+  const std::size_t fixes_after_epochs = static_cast<std::size_t>(std::count_if(
+      fixes.begin(), fixes.end(), [&](const LocalFix& f) { return f.t_s > pt.back().t_s + kMergeSlack_s; }));
+  if (fixes_after_epochs > 0) {
+    s->notes.push_back(std::to_string(fixes_after_epochs) +
+                       " fixes after the last epoch: joined by straight lines there (DR holds position)");
+  }
+  if (s->dead_reckoning.epochs_not_finite > 0) {
+    s->notes.push_back(std::to_string(s->dead_reckoning.epochs_not_finite) +
+                       " epochs with NaN VeDBA or heading held over");
+  }
+}
+
+}  // namespace
 
 Track Dcdr(const std::vector<Epoch>& epochs, const SpeedModel& model, const std::vector<LocalFix>& fixes,
            DcdrSummary* summary, const std::string& deployment_id) {
@@ -93,30 +124,9 @@ Track Dcdr(const std::vector<Epoch>& epochs, const SpeedModel& model, const std:
   out.points.push_back(TrackPoint{last.t_s, pl.east_m + vx, pl.north_m + vy, kNaN});
   while (j < pt.size() && pt[j].t_s <= last.t_s + kMergeSlack_s) ++j;
   for (; j < pt.size(); ++j) out.points.push_back(TrackPoint{pt[j].t_s, pt[j].east_m + vx, pt[j].north_m + vy, kNaN});
-  if (pt.back().t_s > last.t_s) {
-    s.uncorrected_tail_s = pt.back().t_s - last.t_s;
-    std::ostringstream os;
-    os << "dead reckoning continues uncorrected for " << s.uncorrected_tail_s << " s after the last fix";
-    s.notes.push_back(os.str());
-  }
-  if (s.dead_reckoning.gaps > 0) {
-    std::ostringstream os;
-    os << s.dead_reckoning.gaps << " gaps without epochs (" << s.dead_reckoning.gap_s
-       << " s): position held by DR, corrected linearly";
-    s.notes.push_back(os.str());
-  }
-  const std::size_t fixes_after_epochs = static_cast<std::size_t>(std::count_if(
-      fixes.begin(), fixes.end(), [&](const LocalFix& f) { return f.t_s > pt.back().t_s + kMergeSlack_s; }));
-  if (fixes_after_epochs > 0) {
-    s.notes.push_back(std::to_string(fixes_after_epochs) +
-                      " fixes after the last epoch: joined by straight lines there (DR holds position)");
-  }
-  if (s.dead_reckoning.epochs_not_finite > 0) {
-    s.notes.push_back(std::to_string(s.dead_reckoning.epochs_not_finite) +
-                      " epochs with NaN VeDBA or heading held over");
-  }
+  AddNotes(fixes, pt, &s);
   s.points = out.points.size();
-  s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  s.wall_s = Seconds(started);
   if (summary != nullptr) *summary = s;
   return out;
 }

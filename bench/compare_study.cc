@@ -11,14 +11,12 @@
 #include <string>
 #include <thread>
 
-#include "apps/compare.h"
+#include "eval/compare.h"
+#include "core/time.h"
 #include "sim/simulate.h"
 
-namespace {
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
-}  // namespace
+
+using reckon::Seconds;
 
 int main(int argc, char** argv) {
   std::uint64_t seed = 1;
@@ -42,19 +40,18 @@ int main(int argc, char** argv) {
 
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   for (unsigned threads : {1u, cores}) {
-    reckon::app::CompareOptions o;
+    reckon::CompareOptions o;
     o.threads = threads;
     o.smoother = smoother;
     o.make_figures = false;
-    o.tracks = "none";
-    std::ostringstream sink;
-    std::streambuf* old = std::cout.rdbuf(sink.rdbuf());
+    o.tracks = reckon::TrackSelection::kNone;
     t0 = std::chrono::steady_clock::now();
-    const std::size_t scored = reckon::app::RunCompare((dir / "study").string(),
-                                                       (dir / ("out" + std::to_string(threads))).string(), o)
-                                   .trials_scored;
+    const reckon::CompareResult result = reckon::CompareStudy((dir / "study").string(), o);
+    const fs::path out = dir / ("out" + std::to_string(threads));
+    fs::create_directories(out);
+    reckon::WriteComparison(result, out.string());
+    const std::size_t scored = result.scored;
     const double compare_s = Seconds(t0);
-    std::cout.rdbuf(old);
     std::printf("compare (%s, 9 rates, %zu trials scored), %u thread(s): %.2f s\n",
                 smoother ? "gps, dr, dcdr, smoother, smoother_selfcal" : "gps, dr, dcdr", scored, threads,
                 compare_s);

@@ -23,21 +23,21 @@
 
 #include <nlohmann/json.hpp>
 
-#include "apps/compare.h"
+#include "core/time.h"
+#include "eval/compare.h"
 #include "eval/evaluator.h"
 #include "eval/report.h"
+#include "core/time.h"
 #include "sim/simulate.h"
 
 namespace {
 namespace fs = std::filesystem;
+using reckon::Seconds;
 
 // The seeds docs/protocol.md names: choices are made on the tuning seeds only, and reported on the others.
 const std::vector<std::uint64_t> kTuningSeeds = {1, 2, 3};
 const std::vector<std::uint64_t> kReportingSeeds = {101, 102, 103, 104, 105, 106, 107, 108, 109, 110};
 
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
 
 // The smoother options a tuning experiment may change with --set, by their field names in smoother_options.h.
 std::map<std::string, double*> SettableFields(reckon::SmootherOptions* o) {
@@ -82,9 +82,9 @@ double At(const nlohmann::json& summary, const char* table, const char* method, 
 int main(int argc, char** argv) {
   std::vector<std::uint64_t> seeds = kReportingSeeds;
   std::string panel = "reporting";
-  reckon::app::CompareOptions o;
+  reckon::CompareOptions o;
   o.make_figures = false;
-  o.tracks = "none";
+  o.tracks = reckon::TrackSelection::kNone;
   std::map<std::string, double*> fields = SettableFields(&o.smoother_options);
   std::vector<std::string> changed;
   for (int i = 1; i < argc; ++i) {
@@ -137,19 +137,16 @@ int main(int argc, char** argv) {
     reckon::sim::SimulationOptions sim;
     sim.seed = seed;
     reckon::sim::SimulateStudy(sim, (dir / "study").string());
-    std::ostringstream sink;
-    std::streambuf* old = std::cout.rdbuf(sink.rdbuf());
-    reckon::app::CompareOutcome outcome;
+    std::size_t failures = 0;
+    nlohmann::json summary;
     try {
-      outcome = reckon::app::RunCompare((dir / "study").string(), (dir / "out").string(), o);
+      const reckon::CompareResult result = reckon::CompareStudy((dir / "study").string(), o);
+      failures = result.c.failures.size();
+      summary = result.summary;
     } catch (const std::exception& e) {
-      std::cout.rdbuf(old);
       std::printf("%-6llu compare failed: %s\n", static_cast<unsigned long long>(seed), e.what());
       continue;
     }
-    std::cout.rdbuf(old);
-    std::ifstream in(dir / "out" / "summary.json");
-    const nlohmann::json summary = nlohmann::json::parse(in);
     std::printf("%-6llu", static_cast<unsigned long long>(seed));
     for (const std::string& r : rates) {
       const double vs_true = At(summary, "methods_vs_true", "smoother", r, "rms_m") /
@@ -167,7 +164,7 @@ int main(int argc, char** argv) {
       std::snprintf(cell, sizeof cell, "%.2f (%.2f)", vs_true, vs_gps);
       std::printf(" %13s", cell);
     }
-    std::printf("  %8zu  %4.0f s\n", outcome.failures, Seconds(t0));
+    std::printf("  %8zu  %4.0f s\n", failures, Seconds(t0));
   }
   fs::remove_all(dir);
 

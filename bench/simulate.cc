@@ -8,15 +8,15 @@
 #include <filesystem>
 #include <string>
 
+#include "core/time.h"
 #include "sim/simulate.h"
 
 namespace {
 
-double Seconds(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 }  // namespace
+
+using reckon::Seconds;
 
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;

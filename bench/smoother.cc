@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "baselines/dcdr.h"
-#include "tests/graph/synthetic.h"
+#include "sim/synthetic.h"
 
 namespace {
 
@@ -38,8 +38,8 @@ double MedianSeconds(int repeats, F&& f) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  using reckon::testing::MakeTrial;
-  using reckon::testing::SyntheticOptions;
+  using reckon::sim::MakeTrial;
+  using reckon::sim::SyntheticOptions;
   const double max_days = argc > 1 ? std::atof(argv[1]) : 30.0;
   const int threads = argc > 2 ? std::atoi(argv[2]) : 1;
   struct Size {
@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
     SyntheticOptions so;
     so.epochs = size.epochs;
     so.seed = 2026;
-    const reckon::testing::SyntheticTrial trial = MakeTrial(so);
+    const reckon::sim::SyntheticTrial trial = MakeTrial(so);
     const int repeats = size.epochs <= 43200 ? 7 : 3;
     reckon::SmootherOptions options;
     options.num_threads = threads;

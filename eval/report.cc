@@ -1,8 +1,6 @@
-// The report writers of `reckon compare`: Table 1, summary.json, the sweep, and gnuplot figures.
+// The report formatters of `reckon compare`: Table 1, summary.json and the sweep (the figures are
+// eval/figures.cc).
 #include "eval/report.h"
-
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <charconv>
@@ -17,15 +15,10 @@
 
 #include "core/error.h"
 #include "core/io/output.h"
+#include "eval/report_internal.h"
 
 namespace reckon {
-namespace {
-
-// Two rates are the same rate when they agree to this (rates are small numbers given by people).
-constexpr double kRateSlack = 1e-9;
-// d_t of one individual from two methods that scored the same trials agrees to round-off; more means different
-// trials (or intervals) were scored and the shared d_t column would mislead.
-constexpr double kDistanceMismatch = 1e-6;
+namespace report_internal {
 
 const TrackScore* Pick(const IndividualScore& s, Reference reference) {
   if (reference == Reference::kGps1Hz) return &s.vs_gps;
@@ -42,36 +35,6 @@ std::string Fixed(double value, int decimals) {
   return std::string(buf, FormatFixed(value, decimals, buf));
 }
 
-// Markdown cells show a dash for a missing number (CSV leaves it empty).
-std::string Cell(double value, int decimals) {
-  const std::string s = Fixed(value, decimals);
-  return s.empty() ? "–" : s;
-}
-
-bool SameRate(double a, double b) { return std::fabs(a - b) <= kRateSlack * std::max(1.0, std::fabs(a)); }
-
-std::string ShellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      out += "'\\''";
-    } else {
-      out += c;
-    }
-  }
-  return out + "'";
-}
-
-// gnuplot single-quoted string: a quote is doubled.
-std::string GpQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    out += c;
-    if (c == '\'') out += '\'';
-  }
-  return out + "'";
-}
-
 std::string SafeName(const std::string& s) {
   std::string out;
   for (char c : s) {
@@ -82,15 +45,6 @@ std::string SafeName(const std::string& s) {
   return out.empty() ? std::string("_") : out;
 }
 
-std::string MethodColour(const std::string& method, std::size_t index) {
-  static const std::map<std::string, std::string> kKnown = {
-      {"gps", "#377eb8"}, {"dr", "#4daf4a"}, {"dcdr", "#e41a1c"}, {"smoother", "#984ea3"}};
-  static const char* kOthers[] = {"#ff7f00", "#a65628", "#f781bf", "#999999", "#66c2a5"};
-  auto it = kKnown.find(method);
-  if (it != kKnown.end()) return it->second;
-  return kOthers[index % (sizeof(kOthers) / sizeof(kOthers[0]))];
-}
-
 // The methods in order of first appearance.
 std::vector<std::string> MethodsInOrder(const std::vector<MethodRateResult>& results) {
   std::vector<std::string> methods;
@@ -99,12 +53,6 @@ std::vector<std::string> MethodsInOrder(const std::vector<MethodRateResult>& res
   }
   return methods;
 }
-
-// Per-individual values of one score set: pooled RMS, D_p, d_a (km).
-struct Columns {
-  std::vector<double> rms_m, dp, d_a_km;
-  std::size_t n = 0;
-};
 
 Columns Collect(const MethodRateResult& r, Reference reference) {
   Columns c;
@@ -119,73 +67,25 @@ Columns Collect(const MethodRateResult& r, Reference reference) {
   return c;
 }
 
-nlohmann::json QuartilesJson(const std::vector<double>& values) {
-  const Quartiles q = ComputeQuartiles(values);
-  return nlohmann::json{{"p25", q.p25}, {"median", q.median}, {"p75", q.p75}};
+}  // namespace report_internal
+
+using namespace report_internal;
+
+namespace {
+
+// Two rates are the same rate when they agree to this (rates are small numbers given by people).
+constexpr double kRateSlack = 1e-9;
+// d_t of one individual from two methods that scored the same trials agrees to round-off; more means different
+// trials (or intervals) were scored and the shared d_t column would mislead.
+constexpr double kDistanceMismatch = 1e-6;
+
+// Markdown cells show a dash for a missing number (CSV leaves it empty).
+std::string Cell(double value, int decimals) {
+  const std::string s = Fixed(value, decimals);
+  return s.empty() ? "–" : s;
 }
 
-void CheckReady(const std::string& out_dir, const FigureOptions& options) {
-  std::string error;
-  if (!options.IsValid(&error)) throw InputError(error);
-  if (!std::filesystem::is_directory(out_dir)) {
-    throw InputError(out_dir + ": the figure folder does not exist; create it first");
-  }
-}
-
-std::string TerminalLine(const FigureOptions& options) {
-  std::ostringstream os;
-  if (options.format == "svg") {
-    os << "set terminal svg size " << options.width_px << "," << options.height_px
-       << " dynamic noenhanced font 'Sans,14' background rgb 'white'\n";
-  } else {
-    os << "set terminal pngcairo size " << options.width_px << "," << options.height_px
-       << " noenhanced font 'Sans,12' background rgb 'white'\n";
-  }
-  return os.str();
-}
-
-// gnuplot draws each image under this temporary name; RunGnuplot renames it once the image is complete, so a
-// failed or killed gnuplot never leaves a half-drawn figure under the final name.
-std::string PartialImage(const std::string& image) { return image + ".tmp." + std::to_string(getpid()); }
-
-// Runs gnuplot on `script` inside `dir`; fills ok/message; images must then exist and be non-empty.
-void RunGnuplot(const std::string& dir, const std::string& script, const FigureOptions& options,
-                FigureSummary* summary) {
-  const std::string log = script + ".log";
-  const std::string command = "cd " + ShellQuote(dir) + " && " + ShellQuote(options.gnuplot) + " " +
-                              ShellQuote(script) + " > " + ShellQuote(log) + " 2>&1";
-  const int status = std::system(command.c_str());
-  const std::filesystem::path log_path = std::filesystem::path(dir) / log;
-  std::string output;
-  {
-    std::ifstream in(log_path);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    output = ss.str();
-  }
-  std::error_code ec;
-  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    for (const std::string& image : summary->images) std::filesystem::remove(PartialImage(image), ec);
-    summary->ok = false;
-    summary->message = "gnuplot (" + options.gnuplot + ") failed on " + (std::filesystem::path(dir) / script).string() +
-                       (WIFEXITED(status) && WEXITSTATUS(status) == 127 ? ": program not found (install gnuplot)"
-                                                                        : "") +
-                       (output.empty() ? "" : ": " + output);
-    return;
-  }
-  std::filesystem::remove(log_path, ec);  // an empty log of a good run is noise in the output folder
-  for (const std::string& image : summary->images) {
-    const std::string partial = PartialImage(image);
-    if (!std::filesystem::exists(partial) || std::filesystem::file_size(partial) == 0) {
-      for (const std::string& other : summary->images) std::filesystem::remove(PartialImage(other), ec);
-      summary->ok = false;
-      summary->message = "gnuplot ran but did not write " + image + (output.empty() ? "" : ": " + output);
-      return;
-    }
-  }
-  for (const std::string& image : summary->images) std::filesystem::rename(PartialImage(image), image);
-  summary->ok = true;
-}
+bool SameRate(double a, double b) { return std::fabs(a - b) <= kRateSlack * std::max(1.0, std::fabs(a)); }
 
 // The Table 1 model both writers format: rows of numbers per individual and the percentile rows.
 struct Table1 {
@@ -200,9 +100,10 @@ struct Table1 {
   std::vector<std::vector<double>> percentiles;  // 3 rows
 };
 
-Table1 BuildTable1(const std::vector<MethodRateResult>& results, const Table1Options& options) {
-  std::string error;
-  if (!options.IsValid(&error)) throw InputError(error);
+// The results at the table's rate, one per method in table order (*methods: options.methods, or every method at
+// that rate in order of appearance). Throws InputError when the rate or a requested method has no result.
+std::vector<const MethodRateResult*> MethodBlocks(const std::vector<MethodRateResult>& results,
+                                                  const Table1Options& options, std::vector<std::string>* methods) {
   std::vector<const MethodRateResult*> at_rate;
   for (const MethodRateResult& r : results) {
     if (SameRate(r.fixes_per_hour, options.fixes_per_hour)) at_rate.push_back(&r);
@@ -211,15 +112,14 @@ Table1 BuildTable1(const std::vector<MethodRateResult>& results, const Table1Opt
     throw InputError("Table 1: no result at " + RateKey(options.fixes_per_hour) +
                      " fixes per hour; choose one of the rates the sweep ran");
   }
-  Table1 t;
-  t.methods = options.methods;
-  if (t.methods.empty()) {
+  *methods = options.methods;
+  if (methods->empty()) {
     for (const MethodRateResult* r : at_rate) {
-      if (std::find(t.methods.begin(), t.methods.end(), r->method) == t.methods.end()) t.methods.push_back(r->method);
+      if (std::find(methods->begin(), methods->end(), r->method) == methods->end()) methods->push_back(r->method);
     }
   }
   std::vector<const MethodRateResult*> blocks;
-  for (const std::string& m : t.methods) {
+  for (const std::string& m : *methods) {
     auto it = std::find_if(at_rate.begin(), at_rate.end(), [&](const MethodRateResult* r) { return r->method == m; });
     if (it == at_rate.end()) {
       throw InputError("Table 1: method '" + m + "' has no result at " + RateKey(options.fixes_per_hour) +
@@ -227,6 +127,14 @@ Table1 BuildTable1(const std::vector<MethodRateResult>& results, const Table1Opt
     }
     blocks.push_back(*it);
   }
+  return blocks;
+}
+
+Table1 BuildTable1(const std::vector<MethodRateResult>& results, const Table1Options& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError(error);
+  Table1 t;
+  const std::vector<const MethodRateResult*> blocks = MethodBlocks(results, options, &t.methods);
   for (const MethodRateResult* b : blocks) {
     for (const IndividualScore& s : b->individuals) {
       if (Pick(s, options.reference) == nullptr) continue;
@@ -284,6 +192,19 @@ Table1 BuildTable1(const std::vector<MethodRateResult>& results, const Table1Opt
 
 }  // namespace
 
+nlohmann::json QuartilesJson(const std::vector<double>& values) {
+  const Quartiles q = ComputeQuartiles(values);
+  return nlohmann::json{{"p25", q.p25}, {"median", q.median}, {"p75", q.p75}};
+}
+
+nlohmann::json NoiseCurveJson(const NoiseScaleCurve& curve) {
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t i = 0; i < curve.span_s.size(); ++i) {
+    out.push_back({{"span_s", curve.span_s[i]}, {"factor", curve.factor[i]}, {"windows", curve.windows[i]}});
+  }
+  return out;
+}
+
 std::string RateKey(double fixes_per_hour) {
   if (std::isfinite(fixes_per_hour) && fixes_per_hour == std::floor(fixes_per_hour) &&
       std::fabs(fixes_per_hour) < 1e15) {
@@ -312,16 +233,6 @@ bool Table1Options::IsValid(std::string* error) const {
     return false;
   }
   return true;
-}
-
-bool FigureOptions::IsValid(std::string* error) const {
-  std::string e;
-  if (format != "png" && format != "svg") e = "figure format '" + format + "' is not one of png, svg";
-  if (width_px <= 0 || height_px <= 0) e = "figure size must be positive pixels";
-  if (gnuplot.empty()) e = "the gnuplot program name is empty";
-  if (e.empty()) return true;
-  if (error != nullptr) *error = e;
-  return false;
 }
 
 std::string Table1Markdown(const std::vector<MethodRateResult>& results, const Table1Options& options) {
@@ -490,146 +401,6 @@ std::string SweepText(const std::vector<MethodRateResult>& results, const Batter
     os << line;
   }
   return os.str();
-}
-
-FigureSummary WriteSweepFigures(const std::vector<MethodRateResult>& results, const std::string& out_dir,
-                                const std::string& stem, const FigureOptions& options) {
-  CheckReady(out_dir, options);
-  if (results.empty()) throw InputError("sweep figures: no results to draw; run at least one method and rate");
-  const std::filesystem::path dir(out_dir);
-  FigureSummary summary;
-  const std::vector<std::string> methods = MethodsInOrder(results);
-  std::set<double> rates;
-  struct Curve {
-    std::string method, file, colour;
-  };
-  std::vector<Curve> curves;
-  for (std::size_t mi = 0; mi < methods.size(); ++mi) {
-    std::vector<const MethodRateResult*> rows;
-    for (const MethodRateResult& r : results) {
-      if (r.method == methods[mi]) rows.push_back(&r);
-    }
-    std::sort(rows.begin(), rows.end(), [](const MethodRateResult* a, const MethodRateResult* b) {
-      return a->fixes_per_hour < b->fixes_per_hour;
-    });
-    std::ostringstream data;
-    data << "# " << methods[mi] << " against " << ReferenceName(options.reference)
-         << ": fixes_per_hour rms_p25_m rms_median_m rms_p75_m dp_p25 dp_median dp_p75\n";
-    std::size_t n = 0;
-    for (const MethodRateResult* r : rows) {
-      const Columns c = Collect(*r, options.reference);
-      if (c.n == 0) continue;
-      const Quartiles rms = ComputeQuartiles(c.rms_m);
-      const Quartiles dp = ComputeQuartiles(c.dp);
-      auto num = [](double v) { return std::isfinite(v) ? Fixed(v, 6) : std::string("NaN"); };
-      data << RateKey(r->fixes_per_hour) << " " << num(rms.p25) << " " << num(rms.median) << " " << num(rms.p75)
-           << " " << num(dp.p25) << " " << num(dp.median) << " " << num(dp.p75) << "\n";
-      rates.insert(r->fixes_per_hour);
-      ++n;
-    }
-    if (n == 0) continue;
-    const std::string file = stem + "_" + SafeName(methods[mi]) + ".dat";
-    WriteFileAtomically((dir / file).string(), data.str());
-    summary.files.push_back((dir / file).string());
-    curves.push_back({methods[mi], file, MethodColour(methods[mi], mi)});
-  }
-  if (curves.empty()) throw InputError("sweep figures: no individual has scores for the chosen reference");
-
-  const double lo = *rates.begin();
-  const double hi = *rates.rbegin();
-  std::ostringstream tics;
-  for (double r : rates) tics << (tics.tellp() > 0 ? ", " : "") << "'" << RateKey(r) << "' " << RateKey(r);
-  const std::string ext = options.format;
-  const std::string rms_image = stem + "_rms." + ext;
-  const std::string dp_image = stem + "_dp." + ext;
-  const std::string against =
-      options.reference == Reference::kGps1Hz ? "against 1 Hz GPS ground truth" : "against the true path";
-
-  std::ostringstream gp;
-  gp << "# Figures in the manner of Dewhurst et al. (2016) Figs 3A/B and 4A/B, written by reckon.\n"
-     << "# Rerun with: gnuplot " << stem << ".gp\n"
-     << TerminalLine(options) << "set logscale x\nset xrange [" << lo / 1.4 << ":" << hi * 1.4 << "]\n"
-     << "set xtics (" << tics.str() << ")\nset grid lc rgb '#dddddd'\nset border lw 1.2\n"
-     << "set xlabel 'GPS fixes per hour'\nset key top right box opaque\nset style fill transparent solid 0.18 "
-        "noborder\n";
-  auto plot = [&](const std::string& image, int lo_col, int mid_col, int hi_col, const std::string& extra) {
-    gp << "set output " << GpQuote(PartialImage(image)) << "\nplot ";
-    bool first = true;
-    for (const Curve& c : curves) {
-      gp << (first ? "" : ", \\\n     ") << GpQuote(c.file) << " using 1:" << lo_col << ":" << hi_col
-         << " with filledcurves lc rgb '" << c.colour << "' notitle, \\\n     " << GpQuote(c.file) << " using 1:"
-         << mid_col << " with linespoints lw 2.5 pt 7 ps 1.1 lc rgb '" << c.colour << "' title "
-         << GpQuote(MethodLabel(c.method) + " (median, 25th–75th percentile)");
-      first = false;
-    }
-    gp << extra << "\nunset output\n";
-  };
-  gp << "set title " << GpQuote("2D-RMS position error " + against) << "\nset logscale y\n"
-     << "set ylabel '2D-RMS position error (m)'\nset format y '%g'\n";
-  plot(rms_image, 2, 3, 4, "");
-  gp << "unset logscale y\nset title " << GpQuote("Proportional accuracy D_p = d_a / d_t " + against)
-     << "\nset ylabel 'Proportional accuracy D_p'\nset yrange [0:*]\nset key bottom right\n";
-  plot(dp_image, 5, 6, 7, ", \\\n     1 with lines dt 2 lw 1.5 lc rgb '#555555' title 'D_p = 1'");
-  const std::string script = stem + ".gp";
-  WriteFileAtomically((dir / script).string(), gp.str());
-  summary.files.push_back((dir / script).string());
-  summary.images = {(dir / rms_image).string(), (dir / dp_image).string()};
-  RunGnuplot(out_dir, script, options, &summary);
-  return summary;
-}
-
-FigureSummary WritePathFigure(const std::string& title, const std::vector<PathSeries>& series,
-                              const std::string& out_dir, const std::string& stem, const FigureOptions& options) {
-  CheckReady(out_dir, options);
-  const bool any = std::any_of(series.begin(), series.end(), [](const PathSeries& s) { return !s.points.empty(); });
-  if (!any) throw InputError("path figure '" + title + "': no series has a point to draw");
-  static const char* kPalette[] = {"#000000", "#377eb8", "#4daf4a", "#ff7f00", "#e41a1c", "#984ea3", "#a65628"};
-  const std::filesystem::path dir(out_dir);
-  FigureSummary summary;
-  std::ostringstream gp;
-  const std::string image = stem + "." + options.format;
-  gp << "# A path figure in the manner of Dewhurst et al. (2016) Fig. 5, written by reckon.\n"
-     << "# Rerun with: gnuplot " << stem << ".gp\n"
-     << TerminalLine(options) << "set output " << GpQuote(PartialImage(image)) << "\nset title " << GpQuote(title)
-     << "\nset size ratio -1\nset xlabel 'East (m)'\nset ylabel 'North (m)'\nset grid lc rgb '#e5e5e5'\n"
-     << "set key below\nplot ";
-  std::size_t colour = 0;
-  bool first = true;
-  for (std::size_t i = 0; i < series.size(); ++i) {
-    const PathSeries& s = series[i];
-    if (s.points.empty()) continue;
-    std::ostringstream data;
-    data << "# " << s.label << ": east_m north_m\n";
-    for (const TrackPoint& p : s.points) {
-      if (!std::isfinite(p.east_m) || !std::isfinite(p.north_m)) continue;
-      data << Fixed(p.east_m, 3) << " " << Fixed(p.north_m, 3) << "\n";
-    }
-    const std::string file = stem + "_" + std::to_string(i) + ".dat";
-    WriteFileAtomically((dir / file).string(), data.str());
-    summary.files.push_back((dir / file).string());
-    gp << (first ? "" : ", \\\n     ") << GpQuote(file) << " using 1:2 ";
-    switch (s.style) {
-      case PathStyle::kLine:
-        gp << "with lines lw " << (colour == 0 ? 2.5 : 1.6) << " lc rgb '" << kPalette[colour % 7] << "'";
-        ++colour;
-        break;
-      case PathStyle::kLinePoints:
-        gp << "with linespoints lw 1.5 pt 7 ps 0.7 lc rgb '" << kPalette[colour++ % 7] << "'";
-        break;
-      case PathStyle::kMarkers:
-        gp << "with points pt 6 ps 1.8 lw 2 lc rgb '#e000e0'";
-        break;
-    }
-    gp << " title " << GpQuote(s.label);
-    first = false;
-  }
-  gp << "\nunset output\n";
-  const std::string script = stem + ".gp";
-  WriteFileAtomically((dir / script).string(), gp.str());
-  summary.files.push_back((dir / script).string());
-  summary.images = {(dir / image).string()};
-  RunGnuplot(out_dir, script, options, &summary);
-  return summary;
 }
 
 }  // namespace reckon

@@ -11,6 +11,7 @@
 
 #include "eval/battery.h"
 #include "eval/evaluator.h"
+#include "graph/noise_calibration.h"
 #include "core/types.h"
 
 namespace reckon {
@@ -71,7 +72,7 @@ std::string Table1Markdown(const std::vector<MethodRateResult>& results, const T
 /// M: M_rms_m, M_d_a_km, M_diff_km, M_diff_pct, M_dp.
 std::string Table1Csv(const std::vector<MethodRateResult>& results, const Table1Options& options);
 
-/// summary.json, in the shape issue 4 fixes so that other programs can read it:
+/// summary.json, in a fixed shape so that other programs can read it (tests/apps/compare_simulated.cmake holds it):
 ///   {"methods": {"gps": {"12": {"rms_m": {"p25", "median", "p75"}, "dp": {…}, "distance_km": {…},
 ///                                "n_individuals": n, "battery_life_days": d, "mean_current_ma": i}, …}, …},
 ///    "methods_vs_true": {… the same, against the true path; present only when some individual has one …},
@@ -81,6 +82,12 @@ std::string Table1Csv(const std::vector<MethodRateResult>& results, const Table1
 nlohmann::json SummaryJson(const std::vector<MethodRateResult>& results, std::uint64_t seed,
                            const BatteryModel& battery);
 
+/// {"p25", "median", "p75"} of `values` (ComputeQuartiles), as summary.json gives every spread; NaN becomes null.
+nlohmann::json QuartilesJson(const std::vector<double>& values);
+
+/// The DR noise level against span as summary.json and run.json record it: [{span_s, factor, windows}, ...].
+nlohmann::json NoiseCurveJson(const NoiseScaleCurve& curve);
+
 /// The sweep as CSV, one row per (reference, method, rate) in the results' order: reference ("gps_1hz" or
 /// "true_path"), method, fixes_per_hour, n_individuals, rms_p25_m, rms_median_m, rms_p75_m, dp_p25, dp_median,
 /// dp_p75, distance_median_km, battery_life_days.
@@ -89,49 +96,5 @@ std::string SweepCsv(const std::vector<MethodRateResult>& results, const Battery
 /// A short sweep table for the terminal (fixed-width text): per method and rate, median 2D-RMS with quartiles,
 /// median D_p and battery life.
 std::string SweepText(const std::vector<MethodRateResult>& results, const BatteryModel& battery);
-
-struct FigureOptions {
-  std::string gnuplot = "gnuplot";  ///< The gnuplot program (found on PATH unless a path is given).
-  std::string format = "png";       ///< "png" (pngcairo terminal) or "svg".
-  int width_px = 1000;              ///< Image width, pixels (> 0).
-  int height_px = 700;              ///< Image height, pixels (> 0).
-  Reference reference = Reference::kGps1Hz;  ///< Which scores the sweep figures show.
-  bool IsValid(std::string* error) const;
-};
-
-/// What a figure writer did. Figures are an extra: when gnuplot is missing or fails, the data and the script are
-/// still written (so a person can run it) and ok is false with the reason.
-struct FigureSummary {
-  bool ok = false;                  ///< gnuplot ran and every image exists.
-  std::vector<std::string> images;  ///< Images written (absolute or as given, under out_dir).
-  std::vector<std::string> files;   ///< Data files and scripts written.
-  std::string message;              ///< Why it failed (gnuplot's output), or empty.
-};
-
-/// Figures 3A/B and 4A/B in one pair: `<stem>_rms.<fmt>` (2D-RMS against fixes per hour, log–log) and
-/// `<stem>_dp.<fmt>` (D_p against fixes per hour, log x), one line per method at its median across individuals
-/// with a shaded band from the 25th to the 75th percentile. Writes `<stem>_<method>.dat` and `<stem>.gp` into
-/// out_dir (which must exist) and runs gnuplot there. Throws InputError for invalid options or no results.
-FigureSummary WriteSweepFigures(const std::vector<MethodRateResult>& results, const std::string& out_dir,
-                                const std::string& stem, const FigureOptions& options);
-
-enum class PathStyle {
-  kLine,        ///< A line (paths).
-  kLinePoints,  ///< A line with a small mark at every point (down-sampled GPS).
-  kMarkers,     ///< Open magenta circles only (the drift-correction fixes, as the paper's Figure 5).
-};
-
-/// One curve of a path figure.
-struct PathSeries {
-  std::string label;               ///< Legend text, e.g. "DCDR (12 fixes/h)".
-  std::vector<TrackPoint> points;  ///< East/north metres; times are not drawn.
-  PathStyle style = PathStyle::kLine;
-};
-
-/// A Figure-5-style map of one trial: east against north in metres with equal scales, the series drawn in order
-/// (the first one underneath). Writes `<stem>_<i>.dat`, `<stem>.gp` and `<stem>.<fmt>` into out_dir and runs
-/// gnuplot. Throws InputError for invalid options or when no series has a point.
-FigureSummary WritePathFigure(const std::string& title, const std::vector<PathSeries>& series,
-                              const std::string& out_dir, const std::string& stem, const FigureOptions& options);
 
 }  // namespace reckon

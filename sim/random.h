@@ -8,6 +8,8 @@
 #include <random>
 #include <string_view>
 
+#include "core/splitmix.h"
+
 namespace reckon::sim {
 
 class Rng {
@@ -51,11 +53,7 @@ inline std::uint64_t MixSeed(std::uint64_t seed, std::string_view label) {
     h ^= static_cast<unsigned char>(c);
     h *= 1099511628211ull;
   }
-  std::uint64_t z = seed ^ h;
-  z += 0x9e3779b97f4a7c15ull;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
+  return SplitMix64((seed ^ h) + 0x9e3779b97f4a7c15ull);
 }
 
 }  // namespace reckon::sim

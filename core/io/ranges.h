@@ -54,4 +54,12 @@ inline constexpr ValueRange kMaxHorizontalAccuracyRange_m{0.0, 1.0e4, /*min_open
 inline constexpr ValueRange kStationaryVedbaRange_g{0.0, 500.0};
 inline constexpr ValueRange kGapRange_s{0.01, 1.0e7};
 
+// Ranges of run and study options that are not deployment settings, shared by `run`, `batch` and `compare`
+// (eval/compare.h checks its options against them too).
+inline constexpr ValueRange kFixRateRange_per_h{0.0, 3600.0, /*min_open=*/true};  // At most one fix a second.
+inline constexpr ValueRange kSpeedSlopeRange_mps_per_g{0.0, 100.0, /*min_open=*/true};
+inline constexpr ValueRange kSpeedInterceptRange_mps{-10.0, 10.0};
+inline constexpr ValueRange kFractionRange{0.0, 1.0};
+inline constexpr ValueRange kOutlierDisplacementRange_m{0.0, 1.0e5};  // 100 km: beyond it a "fix" is no outlier.
+
 }  // namespace reckon

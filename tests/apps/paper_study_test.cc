@@ -36,7 +36,7 @@ class PaperStudy {
     sim::SimulateStudy(sim, (dir / "study").string());
     CompareOptions o;
     o.make_figures = false;
-    o.tracks = "none";
+    o.tracks = TrackSelection::kNone;
     std::ostringstream sink;
     {
       // Put std::cout back even when RunCompare throws, so that the failure is reported instead of crashing.

@@ -12,6 +12,7 @@
 #include "baselines/dead_reckoning.h"
 #include "baselines/gps_alone.h"
 #include "eval/evaluator.h"
+#include "eval/figures.h"
 #include "eval/report.h"
 
 namespace reckon {

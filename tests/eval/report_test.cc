@@ -1,5 +1,6 @@
 // Tests for the report writers: Table 1 rebuilt from the paper's own per-dog numbers must print the paper's
 // percentile rows; summary.json has issue 4's shape; the sweep CSV and the figures are written (gnuplot runs).
+#include "eval/figures.h"
 #include "eval/report.h"
 
 #include <gtest/gtest.h>

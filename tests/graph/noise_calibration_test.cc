@@ -1,5 +1,5 @@
 // The DR noise level measured on dense GPS (graph/noise_calibration.h), against trials whose DR noise is drawn from
-// the smoother's own model at a known scale (tests/graph/synthetic.h): the measured factor must be that scale.
+// the smoother's own model at a known scale (sim/synthetic.h): the measured factor must be that scale.
 #include "graph/noise_calibration.h"
 
 #include <gtest/gtest.h>
@@ -8,14 +8,14 @@
 #include <vector>
 
 #include "graph/smoother.h"
-#include "synthetic.h"
+#include "sim/synthetic.h"
 
 namespace reckon {
 namespace {
 
-using testing::MakeTrial;
-using testing::SyntheticOptions;
-using testing::SyntheticTrial;
+using sim::MakeTrial;
+using sim::SyntheticOptions;
+using sim::SyntheticTrial;
 
 // A median over tens of closures per span: good to about ±40 %, as the smoother's own factor
 // (smoother_test.cc, LearnsTheOdometryNoiseLevel).

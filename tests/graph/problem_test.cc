@@ -11,7 +11,7 @@
 #include "graph/chain_marginals.h"
 #include "graph/smoother_problem.h"
 #include "graph/smoother_stages.h"
-#include "synthetic.h"
+#include "sim/synthetic.h"
 
 namespace reckon {
 namespace {
@@ -97,7 +97,7 @@ Eigen::MatrixXd NumericJacobian(const ProblemSpec& spec, const Eigen::VectorXd& 
 struct TinyProblem {
   ProblemSpec spec;
   ProblemState state;
-  testing::SyntheticTrial trial;  // What it was built from, with the smoother's preparation of it and its options.
+  sim::SyntheticTrial trial;  // What it was built from, with the smoother's preparation of it and its options.
   Preparation prep;
   SmootherOptions options;
 };
@@ -105,15 +105,15 @@ struct TinyProblem {
 // Four fixes over 10 minutes, built with the smoother's own stages, plain least squares (no robust loss, no module
 // speed or course), so that the normal equations are exactly Gauss-Newton's.
 TinyProblem MakeTiny() {
-  testing::SyntheticOptions so;
+  sim::SyntheticOptions so;
   so.epochs = 300;
   so.fix_interval_s = 170.0;
   so.seed = 3;
   TinyProblem t;
-  t.trial = testing::MakeTrial(so);
+  t.trial = sim::MakeTrial(so);
   t.options.robust_loss = RobustLoss::kNone;
   t.prep = Prepare(t.trial.epochs, t.trial.fixes, t.options, nullptr, 1);
-  const testing::SyntheticTrial& trial = t.trial;
+  const sim::SyntheticTrial& trial = t.trial;
   const SmootherOptions& options = t.options;
   const Preparation& prep = t.prep;
   const std::size_t k = prep.used.size();
@@ -160,10 +160,10 @@ TEST(Problem, CeresSolutionMatchesDenseGaussNewton) {
 }
 
 TEST(Problem, FixErrorCorrelationFollowsTheGapAndARejectedFixEndsTheRun) {
-  testing::SyntheticOptions so;
+  sim::SyntheticOptions so;
   so.epochs = 300;
   so.fix_interval_s = 50.0;
-  const testing::SyntheticTrial trial = testing::MakeTrial(so);
+  const sim::SyntheticTrial trial = sim::MakeTrial(so);
   SmootherOptions options;
   const Preparation prep = Prepare(trial.epochs, trial.fixes, options, nullptr, 1);
   const std::size_t k = prep.used.size();
@@ -256,10 +256,18 @@ struct ObsAt {
   std::size_t node;
   double east_m, north_m, sigma_m;
 };
-double ExactLeaveOneOut(const ObsAt* prev, const ObsAt& self, const ObsAt* next, double ra, double rb,
-                        const Eigen::VectorXd& y, const Eigen::MatrixXd& cy) {
-  if (!prev) ra = 0.0;
-  if (!next) rb = 0.0;
+// The fixes either side of the one left out (nullptr: none) and their error correlations with it.
+struct Neighbours {
+  const ObsAt* prev = nullptr;
+  const ObsAt* next = nullptr;
+  double ra = 0.0, rb = 0.0;
+};
+double ExactLeaveOneOut(const Neighbours& around, const ObsAt& self, const Eigen::VectorXd& y,
+                        const Eigen::MatrixXd& cy) {
+  const ObsAt* prev = around.prev;
+  const ObsAt* next = around.next;
+  const double ra = prev ? around.ra : 0.0;
+  const double rb = next ? around.rb : 0.0;
   Eigen::Matrix3d corr;  // (ε_prev, ε, ε_next)
   corr << 1.0, ra, ra * rb, ra, 1.0, rb, ra * rb, rb, 1.0;
   const Eigen::RowVector2d cross(corr(1, 0), corr(1, 2));
@@ -293,7 +301,7 @@ double ExactLeaveOneOut(const ProblemSpec& spec, std::size_t k, const Eigen::Vec
   const ObsAt self = at(k);
   const double ra = spec.fixes[k].rho, rb = k + 1 < spec.fixes.size() ? spec.fixes[k + 1].rho : 0.0;
   const ObsAt prev = k > 0 ? at(k - 1) : self, next = k + 1 < spec.fixes.size() ? at(k + 1) : self;
-  return ExactLeaveOneOut(ra > 0.0 ? &prev : nullptr, self, rb > 0.0 ? &next : nullptr, ra, rb, y, cy);
+  return ExactLeaveOneOut({ra > 0.0 ? &prev : nullptr, rb > 0.0 ? &next : nullptr, ra, rb}, self, y, cy);
 }
 
 // Gauss-Newton covariance of the dense problem at x, and the view of it the smoother builds (fix k on node k).
@@ -329,7 +337,7 @@ TEST(Problem, LeaveOneOutInnovationsMatchSolvingWithoutTheFix) {
   const Eigen::VectorXd x = DenseSolve(spec, Pack(t.state));
   // The view the smoother builds, from the dense inverse at the full solution.
   const FixNodeView view = DenseView(x, DenseCovariance(spec, x), n);
-  const testing::SyntheticTrial& trial = t.trial;
+  const sim::SyntheticTrial& trial = t.trial;
   const SmootherOptions& plain = t.options;  // No robust loss.
   const Preparation& prep = t.prep;
   ASSERT_EQ(prep.used.size(), n);
@@ -373,8 +381,8 @@ TEST(Problem, LeaveOneOutInnovationsMatchSolvingWithoutTheFix) {
     return ObsAt{fix, f.east_m, f.north_m, FixSigma(f, plain)};
   };
   const ObsAt prev = obs(r - 1), self = obs(r), next = obs(r + 1);
-  const double z_rejected = ExactLeaveOneOut(&prev, self, &next, FixErrorCorrelation(prep, r, plain),
-                                             FixErrorCorrelation(prep, r + 1, plain), yr, cr);
+  const Neighbours around{&prev, &next, FixErrorCorrelation(prep, r, plain), FixErrorCorrelation(prep, r + 1, plain)};
+  const double z_rejected = ExactLeaveOneOut(around, self, yr, cr);
   EXPECT_NEAR(zr[r], z_rejected, kLinearisedTolerance * z_rejected);
 }
 
@@ -393,7 +401,7 @@ TEST(Problem, FixErrorCorrelationUsesTheGapBeforeTheFix) {
 
 TEST(ChainMarginals, RandomChainWithBorderAgainstDenseInverse) {
   // A random symmetric positive definite block-tridiagonal matrix (3×3 blocks) with a 2-column border.
-  testing::Rng rng(5);
+  sim::SyntheticRng rng(5);
   const std::size_t n = 9;
   const int dim = static_cast<int>(3 * n + 2);
   Eigen::MatrixXd j = Eigen::MatrixXd::Zero(4 * dim, dim);

@@ -10,7 +10,7 @@
 
 #include "graph/odometry.h"
 #include "graph/smoother_problem.h"
-#include "synthetic.h"
+#include "sim/synthetic.h"
 
 namespace reckon {
 namespace {
@@ -200,9 +200,9 @@ TEST(FixCourseResidual, ZeroAtTrueStateAcrossTheWrapAndJacobian) {
 // The collapsed sums: splitting an epoch at a fix keeps the totals (white noise in time), and the sums are the closed
 // form VeDBA·dt·u(φ), dt·u(φ) of whole epochs.
 TEST(Odometry, SplittingAnEpochKeepsTheTotals) {
-  testing::SyntheticOptions so;
+  sim::SyntheticOptions so;
   so.epochs = 50;
-  const testing::SyntheticTrial trial = testing::MakeTrial(so);
+  const sim::SyntheticTrial trial = sim::MakeTrial(so);
   SmootherOptions options;
   const WeightingModel w{5.0, 0.2};
   const double t0 = trial.epochs.front().t_s, t1 = SpanEnd(trial.epochs);

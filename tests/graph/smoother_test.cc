@@ -1,6 +1,6 @@
 // The collapsed smoother on synthetic trials: agreement with the per-epoch oracle, recovery of the speed model and
 // bias, outliers, a turning collar, determinism, the mirror solution, bad input, and calibration of the 1-σ.
-// Every trial is made in the test from a known path (tests/graph/synthetic.h), so the truth is known exactly.
+// Every trial is made in the test from a known path (sim/synthetic.h), so the truth is known exactly.
 #include "graph/smoother.h"
 
 #include <gtest/gtest.h>
@@ -16,17 +16,17 @@
 #include "core/prep/speed_model.h"
 #include "graph/odometry.h"
 #include "graph/per_epoch_smoother.h"
-#include "synthetic.h"
+#include "sim/synthetic.h"
 #include "tests/test_support.h"
 
 namespace reckon {
 namespace {
 
-using testing::MakeTrial;
-using testing::SyntheticOptions;
-using testing::SyntheticTrial;
+using sim::MakeTrial;
+using sim::SyntheticOptions;
+using sim::SyntheticTrial;
 
-// The synthetic trials draw white speed and heading noise (tests/graph/synthetic.h): the smoother is told so.
+// The synthetic trials draw white speed and heading noise (sim/synthetic.h): the smoother is told so.
 SmootherOptions White() {
   SmootherOptions o;
   o.speed_error_correlation_s = 0.0;
@@ -185,7 +185,7 @@ TEST(Smoother, TrainingByDisplacementIsFreeOfTheSpeedMagnitudeBias) {
     so.c_mps = 0.3;
     so.seed = seed;
     SyntheticTrial trial = MakeTrial(so);
-    testing::Rng noise(seed + 1000);
+    sim::SyntheticRng noise(seed + 1000);
     const auto magnitude = [&](double v) {
       return std::hypot(v + kSpeedNoisePerAxis_mps * noise.Normal(), kSpeedNoisePerAxis_mps * noise.Normal());
     };
@@ -244,7 +244,7 @@ TEST(Smoother, OutliersDoNotPullTheTrackAndAreFlagged) {
   // The track passes within a few metres of the true position at each outlier's time, not near the outlier.
   for (std::size_t k : bad) {
     const double t = dirty.fixes[k].t_s;
-    const TrackPoint truth = testing::TruthAt(clean, t);
+    const TrackPoint truth = sim::TruthAt(clean, t);
     const TrackPoint& fix_est = *std::lower_bound(rd.track.points.begin(), rd.track.points.end(), t,
                                                   [](const TrackPoint& p, double x) { return p.t_s < x; });
     EXPECT_LT(std::hypot(fix_est.east_m - truth.east_m, fix_est.north_m - truth.north_m), 30.0) << "fix " << k;

@@ -1,6 +1,8 @@
-// Synthetic trials for the smoother's tests: a known path from a known speed model and heading bias, epochs with
-// speed and heading noise drawn to the smoother's noise model, and fixes with Gaussian noise. Own Box-Muller on the
-// raw mt19937_64 output so that a seed gives the same trial with every standard library.
+// Synthetic trials for the smoother's tests and benchmark (bench/smoother.cc): a known path from a known speed
+// model and heading bias, epochs with speed and heading noise drawn to the smoother's noise model, and fixes with
+// Gaussian noise. Its own Box-Muller on the raw mt19937_64 output (not sim/random.h's Rng, whose draws differ), so
+// that a seed gives the same trial with every standard library and the tests' tolerances keep the draws they were
+// set on.
 #pragma once
 
 #include <cmath>
@@ -10,11 +12,11 @@
 
 #include "core/types.h"
 
-namespace reckon::testing {
+namespace reckon::sim {
 
-class Rng {
+class SyntheticRng {
  public:
-  explicit Rng(std::uint64_t seed) : engine_(seed) {}
+  explicit SyntheticRng(std::uint64_t seed) : engine_(seed) {}
   /// Uniform in (0, 1): 53 random bits, never exactly 0.
   double Uniform() { return (static_cast<double>(engine_() >> 11) + 0.5) * (1.0 / 9007199254740992.0); }
   double Normal() {
@@ -64,7 +66,7 @@ struct SyntheticTrial {
 };
 
 inline SyntheticTrial MakeTrial(const SyntheticOptions& o) {
-  Rng rng(o.seed);
+  SyntheticRng rng(o.seed);
   SyntheticTrial trial;
   double e = 0.0, n = 0.0, course = 2.0 * kPi * rng.Uniform();
   int gait = 1;  // 0 rest, 1 walk, 2 trot.
@@ -150,4 +152,4 @@ inline TrackPoint TruthAt(const SyntheticTrial& trial, double t) {
           tr[i].north_m + f * (tr[i + 1].north_m - tr[i].north_m), 0.0};
 }
 
-}  // namespace reckon::testing
+}  // namespace reckon::sim

@@ -1,0 +1,105 @@
+#include <cmath>
+
+#include "eval/compare_stages.h"
+#include "eval/report.h"
+
+namespace reckon::compare_stages {
+
+// The smoother's own diagnostics for summary.json: self-calibration against a fit on the 1 Hz GPS, the 2-σ
+// coverage, and what it made of injected outliers.
+void AddSmootherDiagnostics(const Comparison& c, nlohmann::json* summary) {
+  const CompareOptions& o = c.o;
+  const std::size_t k_trained = c.MethodIndex("smoother"), k_self = c.MethodIndex("smoother_selfcal");
+  const std::size_t k_outliers = c.MethodIndex("smoother_outliers");
+  if (k_trained == c.methods.size()) return;
+  nlohmann::json selfcal, coverage;
+  for (std::size_t r = 0; r < o.fixes_per_hour.size(); ++r) {
+    // Self-calibration: how far the smoother's own m, c land from a fit on the trial's 1 Hz GPS.
+    std::vector<double> dm, dc;
+    // Calibration of the 1-σ: the share of reference seconds inside the 95 % circle (95 % if it is right) and inside
+    // the 2DRMS circle (95.4-98.2 %), against the true path where there is one and against the 1 Hz GPS always.
+    std::size_t n_gps = 0, n_true = 0, in2_gps = 0, in2_true = 0, in95_gps = 0, in95_true = 0;
+    for (const Item& it : c.items) {
+      if (it.rate != r || it.methods.empty()) continue;
+      const Trial& t = c.trials[it.trial];
+      const MethodOutcome& self = it.methods[k_self];
+      if (self.scored && t.own_fit.n > 0) {
+        dm.push_back(self.m - t.own_fit.m_mps_per_g);
+        dc.push_back(self.c - t.own_fit.c_mps);
+      }
+      const MethodOutcome& trained = it.methods[k_trained];
+      n_gps += trained.coverage_gps.seconds;
+      n_true += trained.coverage_true.seconds;
+      in2_gps += trained.coverage_gps.in_2drms;
+      in2_true += trained.coverage_true.in_2drms;
+      in95_gps += trained.coverage_gps.in_95;
+      in95_true += trained.coverage_true.in_95;
+    }
+    const std::string key = RateKey(o.fixes_per_hour[r]);
+    if (!dm.empty()) {
+      selfcal[key] = {{"m_minus_fit", QuartilesJson(dm)}, {"c_minus_fit", QuartilesJson(dc)}, {"trials", dm.size()}};
+    }
+    if (n_gps > 0) {
+      coverage[key] = {{"circle95_vs_gps", static_cast<double>(in95_gps) / n_gps},
+                       {"circle2drms_vs_gps", static_cast<double>(in2_gps) / n_gps},
+                       {"seconds_vs_gps", n_gps}};
+      if (n_true > 0) {
+        coverage[key]["circle95_vs_true"] = static_cast<double>(in95_true) / n_true;
+        coverage[key]["circle2drms_vs_true"] = static_cast<double>(in2_true) / n_true;
+        coverage[key]["seconds_vs_true"] = n_true;
+      }
+    }
+  }
+  (*summary)["smoother_selfcal_vs_1hz_fit"] = selfcal;
+  (*summary)["smoother_coverage"] = coverage;
+  if (k_outliers < c.methods.size()) {
+    std::size_t injected = 0, caught = 0, flagged = 0;
+    for (const Item& it : c.items) {
+      if (it.methods.empty()) continue;
+      injected += it.methods[k_outliers].outliers_injected;
+      caught += it.methods[k_outliers].outliers_caught;
+      flagged += it.methods[k_outliers].outliers_flagged;
+    }
+    (*summary)["outliers"] = {{"fraction", o.outlier_fraction}, {"min_m", o.outlier_min_m},
+                              {"max_m", o.outlier_max_m},        {"injected", injected},
+                              {"flagged_by_smoother", flagged},  {"injected_and_flagged", caught}};
+  }
+}
+
+// The 1 Hz GPS reference against the true path, pooled per individual like every method (simulated studies only).
+// A track's D_p can be within ±2 % of both references only where the reference's own D_p is within about ±4 %.
+void AddReferenceDiagnostics(const Comparison& c, nlohmann::json* summary) {
+  nlohmann::json out = nlohmann::json::object();
+  for (std::size_t r = 0; r < c.o.fixes_per_hour.size(); ++r) {
+    std::vector<double> rms, dp;
+    for (const auto& [individual, names] : c.by_individual) {
+      std::vector<TrackScore> scores;
+      for (const Item& it : c.items) {
+        if (it.rate == r && it.reference_vs_true.n_seconds > 0 && c.trials[it.trial].individual == individual &&
+            !it.methods.empty() && it.methods.front().scored) {
+          scores.push_back(it.reference_vs_true);
+        }
+      }
+      if (scores.empty()) continue;
+      const TrackScore pooled = Pool(scores);
+      rms.push_back(pooled.rms_m);
+      dp.push_back(pooled.dp);
+    }
+    if (rms.empty()) continue;
+    out[RateKey(c.o.fixes_per_hour[r])] = {
+        {"rms_m", QuartilesJson(rms)}, {"dp", QuartilesJson(dp)}, {"n_individuals", rms.size()}};
+  }
+  if (!out.empty()) (*summary)["reference_vs_true"] = out;
+}
+
+nlohmann::json FailuresJson(const std::vector<Failure>& failures) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Failure& f : failures) {
+    nlohmann::json e = {{"deployment", f.deployment}, {"stage", f.stage}, {"reason", f.reason}};
+    if (std::isfinite(f.fixes_per_hour)) e["fixes_per_hour"] = f.fixes_per_hour;
+    out.push_back(e);
+  }
+  return out;
+}
+
+}  // namespace reckon::compare_stages

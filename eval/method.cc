@@ -1,0 +1,67 @@
+#include "eval/method.h"
+
+#include <utility>
+
+#include "baselines/dcdr.h"
+#include "baselines/dead_reckoning.h"
+#include "baselines/gps_alone.h"
+
+namespace reckon {
+
+const std::vector<Method>& AllMethods() {
+  static const std::vector<Method> methods = {Method::kGps, Method::kDr, Method::kDcdr, Method::kSmoother};
+  return methods;
+}
+
+std::string ToString(Method method) {
+  switch (method) {
+    case Method::kGps: return "gps";
+    case Method::kDr: return "dr";
+    case Method::kDcdr: return "dcdr";
+    case Method::kSmoother: return "smoother";
+  }
+  return "?";
+}
+
+bool ParseMethod(const std::string& text, Method* method) {
+  for (Method m : AllMethods()) {
+    if (ToString(m) == text) {
+      *method = m;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string ToString(SmootherPriorFit fit) {
+  return fit == SmootherPriorFit::kDisplacement ? "displacement" : "regression";
+}
+
+bool ParseSmootherPriorFit(const std::string& text, SmootherPriorFit* fit) {
+  for (SmootherPriorFit f : {SmootherPriorFit::kDisplacement, SmootherPriorFit::kRegression}) {
+    if (ToString(f) == text) {
+      *fit = f;
+      return true;
+    }
+  }
+  return false;
+}
+
+Track RunMethod(Method method, const PreparedDeployment& p, const std::vector<LocalFix>& fixes,
+                const SpeedModel* model, const SmootherOptions& smoother_options, SmootherResult* smoother_out) {
+  switch (method) {
+    case Method::kGps: return GpsAlone(fixes);
+    case Method::kDr: return DeadReckon(p.epochs, *model, fixes.front());
+    case Method::kDcdr: {
+      DcdrSummary summary;
+      return Dcdr(p.epochs, *model, fixes, &summary, p.id);
+    }
+    case Method::kSmoother: break;
+  }
+  SmootherResult r = Smooth(p.epochs, fixes, smoother_options, model);
+  Track t = r.track;
+  if (smoother_out) *smoother_out = std::move(r);
+  return t;
+}
+
+}  // namespace reckon
