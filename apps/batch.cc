@@ -9,7 +9,6 @@
 #include <iostream>
 #include <map>
 #include <sstream>
-#include <thread>
 
 #include <toml++/toml.h>
 
@@ -310,7 +309,7 @@ std::vector<BatchRow> RunBatch(const std::string& study_path, const std::string&
     given.push_back(ChooseGivenModel(run));
   }
   fs::create_directories(out_dir);
-  const unsigned threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+  const unsigned threads = WorkerThreads(o.threads);
   std::cout << "batch: " << plan.selected.size() << " of " << plan.study.entries.size() << " deployment(s)";
   if (o.shard_count > 1) std::cout << " (shard " << o.shard_index << "/" << o.shard_count << ")";
   std::cout << " x " << o.methods.size() << " method(s) on " << threads << " thread(s) into " << out_dir << "\n";

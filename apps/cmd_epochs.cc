@@ -66,7 +66,7 @@ void RunEpochs(const EpochsArgs& args) {
                     {"max_h_acc_m", prepared.settings.max_h_acc_m},
                     {"stationary_vedba_g", prepared.settings.stationary_vedba_g},
                     {"gap_s", prepared.settings.gap_s},
-                    {"mag_calibration", prepared.summary.magcal_source},
+                    {"mag_calibration", ToString(prepared.summary.magcal_source)},
                     {"format", args.format}};
   // Every file of the deployment's folder (the description and the recordings it names).
   namespace fs = std::filesystem;

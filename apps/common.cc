@@ -53,7 +53,7 @@ void PrintPrepareSummary(std::ostream& out, const PreparedDeployment& p) {
   } else {
     out << "  ground truth       " << s.truth_seconds << " fixes as they are (not faster than 1 Hz)\n";
   }
-  out << "  mag calibration    from " << s.magcal_source << ": " << s.magcal_method << ", residual RMS "
+  out << "  mag calibration    from " << ToString(s.magcal_source) << ": " << s.magcal_method << ", residual RMS "
       << Num(s.magcal_residual * 100.0, 2) << " % of field\n";
   out << "  epochs             " << s.epochs.epochs << " of " << Num(p.settings.epoch_s, 1) << " s ("
       << s.epochs.windows_skipped << " window(s) skipped for gaps, " << s.stationary_epochs << " stationary, "

@@ -64,8 +64,12 @@ void AddReadOverrideOptions(CLI::App* command, ReadOverrides* o) {
   command->add_option("--mag-axes", o->mag_axes, "collar x,y,z = these magnetometer axes (default: as --accel-axes)");
   command->add_option("--accel-units", o->accel_units, "accelerometer units: g or m/s2")
       ->check(CLI::IsMember({"g", "m/s2"}));
-  command->add_option("--mag-calibration", o->mag_calibration,
-                      "where the magnetometer calibration comes from: recording, deployment or none")
+  // Parsed here, once: the check has already refused any other name.
+  command
+      ->add_option_function<std::string>(
+          "--mag-calibration",
+          [o](const std::string& text) { o->mag_calibration = ParseMagCalibrationSource(text, "--mag-calibration"); },
+          "where the magnetometer calibration comes from: recording, deployment or none")
       ->check(CLI::IsMember({"recording", "deployment", "none"}));
   AddNumberOption(command, "--epoch-s", &o->epoch_s, kEpochRange_s, "s", "epoch length, seconds (default 2)");
   AddNumberOption(command, "--max-h-acc-m", &o->max_h_acc_m, kMaxHorizontalAccuracyRange_m, "m",

@@ -65,7 +65,7 @@ nlohmann::json RunOptions::ToJson(const std::string& deployment) const {
           {"cross_validate", cross_validate},
           {"format", format},
           {"overrides",
-           {{"accel_axes", o.accel_axes}, {"mag_axes", o.mag_axes}, {"mag_calibration", o.mag_calibration},
+           {{"accel_axes", o.accel_axes}, {"mag_axes", o.mag_axes}, {"mag_calibration", o.mag_calibration ? ToString(*o.mag_calibration) : ""},
             {"accel_units", o.accel_units}, {"epoch_s", number(o.epoch_s)}, {"max_h_acc_m", number(o.max_h_acc_m)},
             {"gap_s", number(o.gap_s)}, {"stationary_vedba_g", number(o.stationary_vedba_g)}}}};
 }

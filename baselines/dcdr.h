@@ -1,5 +1,5 @@
 // DCDR: dead reckoning with the linear drift correction of the paper's Appendix (after Symington and Trigoni
-// 2012), kept exactly as published apart from the misprinted correction vector (DESIGN.md, "The two methods").
+// 2012), kept exactly as published apart from the misprinted correction vector (docs/evaluation.md, "The baselines").
 #pragma once
 
 #include <cstddef>
@@ -33,7 +33,7 @@ struct DcdrSummary {
 /// the first fix. For each segment between fixes at t_i and t_{i+1} with positions X(t_i), X(t_{i+1}):
 ///   shift      v = X(t_i) − P̃(t_i),
 ///   correction c = X(t_{i+1}) − (P̃(t_{i+1}) + v)   (the Appendix prints X(t_{i+1}) + v − P̃(t_{i+1}), which
-///                                                    misses the second fix unless v = 0; DESIGN.md),
+///                                                    misses the second fix unless v = 0; docs/evaluation.md),
 ///   P(t) = P̃(t) + v + (t − t_i)/(t_{i+1} − t_i)·c  for t_i ≤ t ≤ t_{i+1},
 /// so the corrected path passes through every fix. The track "dcdr" has a point at every DR epoch boundary and
 /// exactly at every fix time (boundaries within 1e-9 s of a fix are merged into it).

@@ -9,9 +9,9 @@
 #include <iostream>
 #include <sstream>
 #include <string>
-#include <thread>
 
 #include "eval/compare.h"
+#include "core/parallel.h"
 #include "core/time.h"
 #include "sim/simulate.h"
 
@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   std::printf("simulated default study (seed %llu): %zu deployments in %.2f s\n",
               static_cast<unsigned long long>(seed), s.deployments.size(), simulate_s);
 
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned cores = reckon::WorkerThreads(0);
   for (unsigned threads : {1u, cores}) {
     reckon::CompareOptions o;
     o.threads = threads;

@@ -79,22 +79,32 @@ double At(const nlohmann::json& summary, const char* table, const char* method, 
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+// What the command line chose: the seeds, the panel's name and the smoother options changed (FIELD=VALUE).
+struct Panel {
   std::vector<std::uint64_t> seeds = kReportingSeeds;
-  std::string panel = "reporting";
-  reckon::CompareOptions o;
-  o.make_figures = false;
-  o.tracks = reckon::TrackSelection::kNone;
-  std::map<std::string, double*> fields = SettableFields(&o.smoother_options);
+  std::string name = "reporting";
   std::vector<std::string> changed;
+};
+
+// The per-seed figures, by rate: ratio[reference][rate], and the smoother's D_p and 95 % coverage vs the truth.
+struct PanelFigures {
+  std::map<std::string, std::map<std::string, std::vector<double>>> ratio;
+  std::map<std::string, std::vector<double>> dp_true, coverage;
+};
+
+// Parses the arguments into *panel and *o; false (with the reason on standard error) for a bad one.
+bool ParseArguments(int argc, char** argv, Panel* panel, reckon::CompareOptions* o) {
+  std::map<std::string, double*> fields = SettableFields(&o->smoother_options);
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--tuning") {
-      seeds = kTuningSeeds;
-      panel = "tuning";
+      panel->seeds = kTuningSeeds;
+      panel->name = "tuning";
     } else if (arg == "--seeds" && i + 1 < argc) {
-      seeds = ParseSeeds(argv[++i]);
-      panel = "chosen";
+      panel->seeds = ParseSeeds(argv[++i]);
+      panel->name = "chosen";
     } else if (arg == "--set" && i + 1 < argc) {
       const std::string kv = argv[++i];
       const std::size_t eq = kv.find('=');
@@ -102,36 +112,26 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "--set %s: expected FIELD=VALUE with FIELD one of:", kv.c_str());
         for (const auto& [name, ptr] : fields) std::fprintf(stderr, " %s", name.c_str());
         std::fprintf(stderr, "\n");
-        return 2;
+        return false;
       }
       *fields[kv.substr(0, eq)] = std::stod(kv.substr(eq + 1));
-      changed.push_back(kv);
+      panel->changed.push_back(kv);
     } else {
       std::fprintf(stderr, "usage: bench_seed_panel [--tuning | --seeds S1,S2,...] [--set FIELD=VALUE ...]\n");
-      return 2;
+      return false;
     }
   }
-  std::string why;
-  if (!o.IsValid(&why)) {
-    std::fprintf(stderr, "invalid options: %s\n", why.c_str());
-    return 2;
-  }
-  // One folder per process: two panels may run side by side.
-  const fs::path dir = fs::temp_directory_path() / ("reckon-bench-seed-panel-" + std::to_string(getpid()));
-  std::printf("panel: %s seeds", panel.c_str());
-  for (std::uint64_t s : seeds) std::printf(" %llu", static_cast<unsigned long long>(s));
-  std::printf("; smoother options changed: %s\n", changed.empty() ? "none (the defaults)" : "");
-  for (const std::string& c : changed) std::printf("  %s\n", c.c_str());
+  return true;
+}
 
-  std::vector<std::string> rates;
-  for (double r : o.fixes_per_hour) rates.push_back(reckon::RateKey(r));
-  // ratio[reference][rate] over seeds; dp and coverage at every rate over seeds.
-  std::map<std::string, std::map<std::string, std::vector<double>>> ratio;
-  std::map<std::string, std::vector<double>> dp_true, coverage;
-  std::printf("\nper seed: smoother / DCDR median 2D-RMS vs the true path (vs the 1 Hz GPS)\n%-6s", "seed");
-  for (const std::string& r : rates) std::printf(" %13s", (r + "/h").c_str());
-  std::printf("  failures  time\n");
-  for (std::uint64_t seed : seeds) {
+// Simulates and compares the study of every seed in `dir`, printing a row per seed; returns the figures.
+PanelFigures RunPanel(const Panel& panel, const reckon::CompareOptions& o, const std::vector<std::string>& rates,
+                      const fs::path& dir) {
+  PanelFigures figures;
+  auto& ratio = figures.ratio;
+  auto& dp_true = figures.dp_true;
+  auto& coverage = figures.coverage;
+  for (std::uint64_t seed : panel.seeds) {
     const auto t0 = std::chrono::steady_clock::now();
     fs::remove_all(dir);
     reckon::sim::SimulationOptions sim;
@@ -166,8 +166,14 @@ int main(int argc, char** argv) {
     }
     std::printf("  %8zu  %4.0f s\n", failures, Seconds(t0));
   }
-  fs::remove_all(dir);
+  return figures;
+}
 
+// The panel's median [min, max] per rate, and the targets of docs/protocol.md.
+void PrintPanel(const PanelFigures& figures, const std::vector<std::string>& rates) {
+  auto ratio = figures.ratio;
+  auto dp_true = figures.dp_true;
+  const auto& coverage = figures.coverage;
   std::printf("\nover the panel: median [min, max]\n%-22s", "");
   for (const std::string& r : rates) std::printf(" %17s", (r + "/h").c_str());
   auto row = [&](const char* name, const std::map<std::string, std::vector<double>>& by_rate, const char* fmt) {
@@ -199,5 +205,35 @@ int main(int argc, char** argv) {
   const double dp12 = MedianOf(dp_true["12"]);
   std::printf("  median D_p vs true at 12/h in [0.97, 1.03]: %.3f (%s)\n", dp12,
               dp12 >= 0.97 && dp12 <= 1.03 ? "yes" : "NO");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Panel panel;
+  reckon::CompareOptions o;
+  o.make_figures = false;
+  o.tracks = reckon::TrackSelection::kNone;
+  if (!ParseArguments(argc, argv, &panel, &o)) return 2;
+  std::string why;
+  if (!o.IsValid(&why)) {
+    std::fprintf(stderr, "invalid options: %s\n", why.c_str());
+    return 2;
+  }
+  // One folder per process: two panels may run side by side.
+  const fs::path dir = fs::temp_directory_path() / ("reckon-bench-seed-panel-" + std::to_string(getpid()));
+  std::printf("panel: %s seeds", panel.name.c_str());
+  for (std::uint64_t s : panel.seeds) std::printf(" %llu", static_cast<unsigned long long>(s));
+  std::printf("; smoother options changed: %s\n", panel.changed.empty() ? "none (the defaults)" : "");
+  for (const std::string& c : panel.changed) std::printf("  %s\n", c.c_str());
+
+  std::vector<std::string> rates;
+  for (double r : o.fixes_per_hour) rates.push_back(reckon::RateKey(r));
+  std::printf("\nper seed: smoother / DCDR median 2D-RMS vs the true path (vs the 1 Hz GPS)\n%-6s", "seed");
+  for (const std::string& r : rates) std::printf(" %13s", (r + "/h").c_str());
+  std::printf("  failures  time\n");
+  const PanelFigures figures = RunPanel(panel, o, rates, dir);
+  fs::remove_all(dir);
+  PrintPanel(figures, rates);
   return 0;
 }

@@ -14,6 +14,11 @@
 
 namespace reckon {
 
+/// The worker threads a `--threads N` option asks for: N, or every core when N is 0 (at least one).
+inline unsigned WorkerThreads(unsigned requested) {
+  return requested > 0 ? requested : std::max(1u, std::thread::hardware_concurrency());
+}
+
 /// Runs fn(i) for i in [0, n) on `threads` workers (the calling thread among them; 0 is taken as 1), advancing
 /// `progress` (may be null) after each index that returns. The first exception is rethrown after all stop.
 template <typename Fn>

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <filesystem>
 #include <set>
-#include <thread>
 #include <utility>
 
+#include "core/choice.h"
 #include "core/error.h"
 #include "core/io/output.h"
 #include "core/io/ranges.h"
@@ -30,13 +30,7 @@ std::string ToString(TrackSelection tracks) {
 }
 
 bool ParseTrackSelection(const std::string& text, TrackSelection* tracks) {
-  for (TrackSelection t : {TrackSelection::kNone, TrackSelection::kTable, TrackSelection::kAll}) {
-    if (ToString(t) == text) {
-      *tracks = t;
-      return true;
-    }
-  }
-  return false;
+  return ParseChoice(text, {TrackSelection::kNone, TrackSelection::kTable, TrackSelection::kAll}, tracks);
 }
 
 bool CompareOptions::IsValid(std::string* error) const {
@@ -153,7 +147,7 @@ CompareResult CompareStudy(const std::string& study_path, const CompareOptions& 
   std::string why;
   if (!o.IsValid(&why)) throw InputError("reckon compare: " + why);
   CompareResult r(o);
-  r.threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+  r.threads = WorkerThreads(o.threads);
   const Study study = LoadStudy(study_path);
   r.study_name = study.name;
   Comparison& c = r.c;

@@ -1,5 +1,5 @@
 // The common evaluator: every method's track is scored here against the same ground truth, the way the paper
-// scored its Table 1 and Figures 3–4 (DESIGN.md, "Evaluation protocol"), plus cross-validation and the helpers that
+// scored its Table 1 and Figures 3–4 (docs/evaluation.md), plus cross-validation and the helpers that
 // make a study reproducible (training-trial choice, outlier injection), all deterministic for a given seed.
 #pragma once
 
@@ -56,7 +56,7 @@ struct Quartiles {
 };
 Quartiles ComputeQuartiles(const std::vector<double>& values);
 
-/// Scores at held-out fixes (DESIGN.md: deployments without dense ground truth).
+/// Scores at held-out fixes (docs/evaluation.md: deployments without dense ground truth).
 struct CrossValidationScore {
   std::size_t k = 0;                 ///< Every k-th fix was held out.
   std::size_t n_kept = 0;            ///< Fixes handed to the correction.

@@ -5,6 +5,7 @@
 #include "baselines/dcdr.h"
 #include "baselines/dead_reckoning.h"
 #include "baselines/gps_alone.h"
+#include "core/choice.h"
 
 namespace reckon {
 
@@ -24,13 +25,7 @@ std::string ToString(Method method) {
 }
 
 bool ParseMethod(const std::string& text, Method* method) {
-  for (Method m : AllMethods()) {
-    if (ToString(m) == text) {
-      *method = m;
-      return true;
-    }
-  }
-  return false;
+  return ParseChoice(text, {Method::kGps, Method::kDr, Method::kDcdr, Method::kSmoother}, method);
 }
 
 std::string ToString(SmootherPriorFit fit) {
@@ -38,13 +33,7 @@ std::string ToString(SmootherPriorFit fit) {
 }
 
 bool ParseSmootherPriorFit(const std::string& text, SmootherPriorFit* fit) {
-  for (SmootherPriorFit f : {SmootherPriorFit::kDisplacement, SmootherPriorFit::kRegression}) {
-    if (ToString(f) == text) {
-      *fit = f;
-      return true;
-    }
-  }
-  return false;
+  return ParseChoice(text, {SmootherPriorFit::kDisplacement, SmootherPriorFit::kRegression}, fit);
 }
 
 Track RunMethod(Method method, const PreparedDeployment& p, const std::vector<LocalFix>& fixes,

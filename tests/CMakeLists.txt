@@ -38,3 +38,8 @@ foreach(script ${cli_tests})
                    -P ${script})
   set_tests_properties(cli.${name} PROPERTIES LABELS cli)
 endforeach()
+
+# The size limits of docs/architecture.md (files, functions, parameters), checked on the source tree itself.
+find_program(RECKON_PYTHON3 python3 REQUIRED)
+add_test(NAME check_sizes COMMAND ${RECKON_PYTHON3} ${RECKON_SOURCE_DIR}/scripts/check_sizes.py ${RECKON_SOURCE_DIR})
+set_tests_properties(check_sizes PROPERTIES LABELS style)

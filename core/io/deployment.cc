@@ -12,6 +12,7 @@
 
 
 #include "core/io/axes.h"
+#include "core/choice.h"
 #include "core/error.h"
 #include "core/io/netcdf_io.h"
 #include "core/io/ranges.h"
@@ -104,9 +105,7 @@ Deployment ReadPhyphoxDirect(const std::string& folder, const ReadOverrides& ove
   if (!overrides.accel_units.empty() && overrides.accel_units != "m/s2") {
     throw InputError(folder + ": phyphox writes acceleration in m/s²; drop --accel-units " + overrides.accel_units);
   }
-  d.settings.mag_calibration = overrides.mag_calibration.empty()
-                                   ? MagCalibrationSource::kDeployment
-                                   : ParseMagCalibrationSource(overrides.mag_calibration, "--mag-calibration");
+  d.settings.mag_calibration = overrides.mag_calibration.value_or(MagCalibrationSource::kDeployment);
   if (d.settings.mag_calibration == MagCalibrationSource::kSeparateRecording) {
     throw InputError(folder + ": --mag-calibration recording needs a calibration file, which a phyphox folder "
                               "does not name; write a TOML description with files.mag_calibration");
@@ -154,9 +153,12 @@ bool IsValidSettings(const DeploymentSettings& s, std::string* error) {
 }
 
 MagCalibrationSource ParseMagCalibrationSource(const std::string& text, const std::string& where) {
-  if (text == "recording") return MagCalibrationSource::kSeparateRecording;
-  if (text == "deployment") return MagCalibrationSource::kDeployment;
-  if (text == "none") return MagCalibrationSource::kNone;
+  MagCalibrationSource source = MagCalibrationSource::kSeparateRecording;
+  if (ParseChoice(text, {MagCalibrationSource::kSeparateRecording, MagCalibrationSource::kDeployment,
+                         MagCalibrationSource::kNone},
+                  &source)) {
+    return source;
+  }
   throw InputError(where + ": magnetometer calibration '" + text +
                    "' is not one of \"recording\", \"deployment\", \"none\"");
 }
@@ -179,6 +181,197 @@ void CheckDeploymentId(const std::string& id, const std::string& path, std::size
   }
 }
 
+namespace {
+
+// A deployment description being read: its file, its folder, its format and its sections.
+struct Description {
+  const std::string& path;
+  fs::path base;
+  std::string format;
+  TomlSection files, accel, mag, gps;
+};
+
+// The top-level keys: id, individual, trial, the format (returned) and the settings, with the overrides applied.
+std::string ReadTopKeys(const TomlSection& top, const std::string& path, const ReadOverrides& overrides,
+                        Deployment* d) {
+  top.CheckKeys(kTopKeys, "");
+  d->source = path;
+  const std::optional<std::string> id = top.String("id");
+  if (!id || id->empty()) {
+    throw InputError(At(path, 0, "missing key 'id': every deployment needs a unique name, e.g. id = \"dog3-t2\""));
+  }
+  CheckDeploymentId(*id, path, top.Line("id"));
+  d->id = *id;
+  d->individual = top.String("individual").value_or(d->id);
+  d->trial = top.String("trial").value_or("");
+  const std::string format = top.String("format").value_or("reckon");
+  if (format != "reckon" && format != "columns" && format != "phyphox") {
+    throw InputError(At(path, top.Line("format"),
+                        "format '" + format + "' is not one of \"reckon\", \"columns\", \"phyphox\""));
+  }
+  DeploymentSettings& settings = d->settings;
+  settings.epoch_s = top.Number("epoch_s", kEpochRange_s, "s").value_or(settings.epoch_s);
+  settings.max_h_acc_m = top.Number("max_h_acc_m", kMaxHorizontalAccuracyRange_m, "m").value_or(settings.max_h_acc_m);
+  settings.stationary_vedba_g =
+      top.Number("stationary_vedba_g", kStationaryVedbaRange_g, "g").value_or(settings.stationary_vedba_g);
+  settings.gap_s = top.Number("gap_s", kGapRange_s, "s").value_or(settings.gap_s);
+  ApplySettingsOverrides(overrides, &settings);
+  CheckSettings(settings, path);
+  return format;
+}
+
+// Each section holds only the keys its format reads.
+void CheckSectionKeys(const Description& desc) {
+  const std::string for_format = " (format = \"" + desc.format + "\")";
+  if (desc.format == "phyphox") {
+    desc.files.CheckKeys({"folder", "mag_calibration", "truth"}, for_format);
+    desc.accel.CheckKeys({"axes"}, for_format);
+    desc.mag.CheckKeys({"axes", "calibration"}, for_format);
+    desc.gps.CheckKeys({}, for_format);
+    return;
+  }
+  desc.files.CheckKeys({"gps", "accel", "mag", "epochs", "mag_calibration", "truth"}, for_format);
+  std::vector<std::string> accel_keys = {"file", "units", "axes", "rate_hz", "skip_lines"};
+  std::vector<std::string> mag_keys = {"file", "axes", "rate_hz", "calibration", "skip_lines"};
+  std::vector<std::string> gps_keys = {"file", "skip_lines"};
+  if (desc.format == "columns") {
+    for (const char* k : {"time_columns", "time_format", "columns"}) {
+      accel_keys.push_back(k);
+      mag_keys.push_back(k);
+    }
+    for (const char* k : {"time_columns", "time_format", "lat_column", "lon_column", "h_acc_column",
+                          "speed_column", "speed_acc_column", "course_column", "course_acc_column"}) {
+      gps_keys.push_back(k);
+    }
+  }
+  desc.accel.CheckKeys(accel_keys, for_format);
+  desc.mag.CheckKeys(mag_keys, for_format);
+  desc.gps.CheckKeys(gps_keys, for_format);
+}
+
+// A stream's file: [stream] file, else [files] stream.
+std::optional<std::string> StreamFile(const Description& desc, const TomlSection& section, const char* key) {
+  std::optional<std::string> own = section.String("file");
+  std::optional<std::string> listed = desc.files.String(key);
+  if (own && listed) {
+    throw InputError(At(desc.path, section.Line("file"), section.Key("file") + " and [files] " + key +
+                                                             " both name a file; keep one"));
+  }
+  if (own) return Resolve(desc.base, *own);
+  if (listed) return Resolve(desc.base, *listed);
+  return std::nullopt;
+}
+
+// How the accelerometer or magnetometer CSV is read, from its section.
+Vec3ReadOptions Vec3Options(const Description& desc, const TomlSection& section, const char* stream, double gap_s) {
+  Vec3ReadOptions o;
+  o.stream = stream;
+  o.gap_s = gap_s;
+  o.rate_hz = section.Number("rate_hz").value_or(0.0);
+  o.skip_lines = section.Lines("skip_lines");
+  if (desc.format == "columns") {
+    o.time_columns = section.StringList("time_columns").value_or(std::vector<std::string>{"time"});
+    o.time_format = section.String("time_format").value_or("");
+    const std::optional<std::vector<std::string>> names = section.StringList("columns");
+    if (!names || names->size() != 3) {
+      throw InputError(At(desc.path, section.Line("columns"),
+                          section.Key("columns") + ": format = \"columns\" needs the three value columns, "
+                                                   "e.g. columns = [\"AccX\", \"AccY\", \"AccZ\"]"));
+    }
+    o.value_columns = {(*names)[0], (*names)[1], (*names)[2]};
+  }
+  std::string error;
+  if (!o.IsValid(&error)) throw InputError(At(desc.path, section.Line("rate_hz"), error));
+  return o;
+}
+
+// How the GPS CSV is read, from [gps].
+GpsReadOptions GpsOptions(const Description& desc) {
+  const TomlSection& gps = desc.gps;
+  GpsReadOptions o;
+  o.skip_lines = gps.Lines("skip_lines");
+  if (desc.format == "columns") {
+    o.time_columns = gps.StringList("time_columns").value_or(std::vector<std::string>{"time"});
+    o.time_format = gps.String("time_format").value_or("");
+    o.lat_column = gps.String("lat_column").value_or(o.lat_column);
+    o.lon_column = gps.String("lon_column").value_or(o.lon_column);
+    // Declared layouts name what they have: an optional column is absent unless declared, and a declared
+    // one must exist.
+    o.h_acc_column = gps.String("h_acc_column").value_or("");
+    o.speed_column = gps.String("speed_column").value_or("");
+    o.speed_acc_column = gps.String("speed_acc_column").value_or("");
+    o.course_column = gps.String("course_column").value_or("");
+    o.course_acc_column = gps.String("course_acc_column").value_or("");
+    o.require_named_columns = true;
+  }
+  return o;
+}
+
+// The streams of a "reckon" or "columns" description: accelerometer, magnetometer, GPS and on-collar epochs.
+void ReadCsvStreams(const Description& desc, const ReadOverrides& overrides, Deployment* d) {
+  const std::string& path = desc.path;
+  if (const std::optional<std::string> f = StreamFile(desc, desc.accel, "accel")) {
+    Vec3ReadOptions o = Vec3Options(desc, desc.accel, "accel", d->settings.gap_s);
+    o.units = !overrides.accel_units.empty() ? overrides.accel_units : desc.accel.String("units").value_or("g");
+    o.units_key = !overrides.accel_units.empty() ? "--accel-units" : "[accel] units in " + path;
+    if (o.units != "g" && o.units != "m/s2") {
+      throw InputError(At(path, desc.accel.Line("units"), "[accel] units '" + o.units + "' is not \"g\" or \"m/s2\""));
+    }
+    d->accel_g = ReadVec3Csv(*f, o, &d->report);
+  }
+  if (const std::optional<std::string> f = StreamFile(desc, desc.mag, "mag")) {
+    d->mag = ReadVec3Csv(*f, Vec3Options(desc, desc.mag, "mag", d->settings.gap_s), &d->report);
+  }
+  if (const std::optional<std::string> f = StreamFile(desc, desc.gps, "gps")) {
+    d->gps = ReadGpsCsv(*f, GpsOptions(desc), &d->report);
+  }
+  if (const std::optional<std::string> f = desc.files.String("epochs")) {
+    const std::string epochs = Resolve(desc.base, *f);
+    d->collar_epochs = IsNetcdfPath(epochs) ? ReadCollarEpochsNetcdf(epochs, &d->report, d->settings.gap_s)
+                                            : ReadCollarEpochsCsv(epochs, &d->report, d->settings.gap_s);
+  }
+}
+
+// The streams of a "phyphox" description: the export folder it names.
+void ReadPhyphoxStreams(const Description& desc, const ReadOverrides& overrides, Deployment* d) {
+  if (!overrides.accel_units.empty() && overrides.accel_units != "m/s2") {
+    throw InputError(desc.path + ": phyphox writes acceleration in m/s²; drop --accel-units " + overrides.accel_units);
+  }
+  const std::string folder = Resolve(desc.base, desc.files.String("folder").value_or("."));
+  PhyphoxRecording rec = ReadPhyphoxFolder(folder, d->settings.gap_s, &d->report);
+  d->gps = std::move(rec.gps);
+  d->accel_g = std::move(rec.accel_g);
+  d->mag = std::move(rec.mag);
+}
+
+// The magnetometer calibration source (the command line wins), and the truth file if one is named. Returns the
+// calibration recording's file, if any.
+std::optional<std::string> ReadCalibrationAndTruth(const Description& desc, const ReadOverrides& overrides,
+                                                   Deployment* d) {
+  const std::string& path = desc.path;
+  const std::optional<std::string> calibration_file = desc.files.String("mag_calibration");
+  d->settings.mag_calibration =
+      overrides.mag_calibration
+          ? *overrides.mag_calibration
+          : ChooseCalibration(desc.mag.String("calibration"),
+                              At(path, desc.mag.Line("calibration"), "[mag] calibration"),
+                              calibration_file.has_value());
+  if (d->settings.mag_calibration == MagCalibrationSource::kSeparateRecording && !calibration_file) {
+    throw InputError(At(path, desc.mag.Line("calibration"),
+                        "[mag] calibration = \"recording\" but [files] has no mag_calibration; add the calibration "
+                        "recording's file or set calibration = \"deployment\""));
+  }
+  if (const std::optional<std::string> truth = desc.files.String("truth")) {
+    d->truth_file = Resolve(desc.base, *truth);
+    if (!fs::exists(d->truth_file)) {
+      throw InputError(At(path, desc.files.Line("truth"), "[files] truth: no file " + d->truth_file));
+    }
+  }
+  return calibration_file;
+}
+
+}  // namespace
+
 Deployment ReadDeployment(const std::string& path, const ReadOverrides& overrides) {
   if (fs::is_directory(path)) return ReadPhyphoxDirect(path, overrides);
   if (!fs::exists(path)) {
@@ -187,181 +380,36 @@ Deployment ReadDeployment(const std::string& path, const ReadOverrides& override
   }
   const toml::table root = ParseTomlFile(path, "a deployment description");
   const std::string file = path;
-  const fs::path base = fs::path(path).parent_path();
   TomlSection top(&root, "", &file);
-  top.CheckKeys(kTopKeys, "");
-
   Deployment d;
-  d.source = path;
-  const std::optional<std::string> id = top.String("id");
-  if (!id || id->empty()) {
-    throw InputError(At(path, 0, "missing key 'id': every deployment needs a unique name, e.g. id = \"dog3-t2\""));
-  }
-  CheckDeploymentId(*id, path, top.Line("id"));
-  d.id = *id;
-  d.individual = top.String("individual").value_or(d.id);
-  d.trial = top.String("trial").value_or("");
-  const std::string format = top.String("format").value_or("reckon");
-  if (format != "reckon" && format != "columns" && format != "phyphox") {
-    throw InputError(At(path, top.Line("format"),
-                        "format '" + format + "' is not one of \"reckon\", \"columns\", \"phyphox\""));
-  }
-  d.settings.epoch_s = top.Number("epoch_s", kEpochRange_s, "s").value_or(d.settings.epoch_s);
-  d.settings.max_h_acc_m = top.Number("max_h_acc_m", kMaxHorizontalAccuracyRange_m, "m").value_or(d.settings.max_h_acc_m);
-  d.settings.stationary_vedba_g =
-      top.Number("stationary_vedba_g", kStationaryVedbaRange_g, "g").value_or(d.settings.stationary_vedba_g);
-  d.settings.gap_s = top.Number("gap_s", kGapRange_s, "s").value_or(d.settings.gap_s);
-  ApplySettingsOverrides(overrides, &d.settings);
-  CheckSettings(d.settings, path);
-
-  const TomlSection files = TomlSubSection(root, "files", &file);
-  const TomlSection accel = TomlSubSection(root, "accel", &file);
-  const TomlSection mag = TomlSubSection(root, "mag", &file);
-  const TomlSection gps = TomlSubSection(root, "gps", &file);
-  const std::string for_format = " (format = \"" + format + "\")";
-  if (format == "phyphox") {
-    files.CheckKeys({"folder", "mag_calibration", "truth"}, for_format);
-    accel.CheckKeys({"axes"}, for_format);
-    mag.CheckKeys({"axes", "calibration"}, for_format);
-    gps.CheckKeys({}, for_format);
-  } else {
-    files.CheckKeys({"gps", "accel", "mag", "epochs", "mag_calibration", "truth"}, for_format);
-    const bool columns = format == "columns";
-    std::vector<std::string> accel_keys = {"file", "units", "axes", "rate_hz", "skip_lines"};
-    std::vector<std::string> mag_keys = {"file", "axes", "rate_hz", "calibration", "skip_lines"};
-    std::vector<std::string> gps_keys = {"file", "skip_lines"};
-    if (columns) {
-      for (const char* k : {"time_columns", "time_format", "columns"}) {
-        accel_keys.push_back(k);
-        mag_keys.push_back(k);
-      }
-      for (const char* k : {"time_columns", "time_format", "lat_column", "lon_column", "h_acc_column",
-                            "speed_column", "speed_acc_column", "course_column", "course_acc_column"}) {
-        gps_keys.push_back(k);
-      }
-    }
-    accel.CheckKeys(accel_keys, for_format);
-    mag.CheckKeys(mag_keys, for_format);
-    gps.CheckKeys(gps_keys, for_format);
-  }
+  const std::string format = ReadTopKeys(top, path, overrides, &d);
+  const Description desc{path, fs::path(path).parent_path(), format, TomlSubSection(root, "files", &file),
+                         TomlSubSection(root, "accel", &file), TomlSubSection(root, "mag", &file),
+                         TomlSubSection(root, "gps", &file)};
+  CheckSectionKeys(desc);
 
   // Axes: the command line wins; the magnetometer follows the accelerometer unless its own axes are given.
   const std::optional<std::string> accel_spec =
-      !overrides.accel_axes.empty() ? std::optional<std::string>(overrides.accel_axes) : accel.Axes("axes");
+      !overrides.accel_axes.empty() ? std::optional<std::string>(overrides.accel_axes) : desc.accel.Axes("axes");
   const std::optional<std::string> mag_spec =
-      !overrides.mag_axes.empty() ? std::optional<std::string>(overrides.mag_axes) : mag.Axes("axes");
+      !overrides.mag_axes.empty() ? std::optional<std::string>(overrides.mag_axes) : desc.mag.Axes("axes");
   const std::string accel_where =
-      !overrides.accel_axes.empty() ? "--accel-axes" : At(path, accel.Line("axes"), "[accel] axes");
-  const std::string mag_where = !overrides.mag_axes.empty() ? "--mag-axes" : At(path, mag.Line("axes"), "[mag] axes");
+      !overrides.accel_axes.empty() ? "--accel-axes" : At(path, desc.accel.Line("axes"), "[accel] axes");
+  const std::string mag_where =
+      !overrides.mag_axes.empty() ? "--mag-axes" : At(path, desc.mag.Line("axes"), "[mag] axes");
   const AxisMapping accel_axes = accel_spec ? ParseAxisMapping(*accel_spec, accel_where) : AxisMapping{};
   const AxisMapping mag_axes = mag_spec ? ParseAxisMapping(*mag_spec, mag_where) : accel_axes;
 
-  const std::optional<std::string> calibration_declared =
-      !overrides.mag_calibration.empty() ? std::optional<std::string>(overrides.mag_calibration)
-                                         : mag.String("calibration");
-  const std::string calibration_where =
-      !overrides.mag_calibration.empty() ? "--mag-calibration" : At(path, mag.Line("calibration"), "[mag] calibration");
-  const std::optional<std::string> calibration_file = files.String("mag_calibration");
-  d.settings.mag_calibration =
-      ChooseCalibration(calibration_declared, calibration_where, calibration_file.has_value());
-  if (d.settings.mag_calibration == MagCalibrationSource::kSeparateRecording && !calibration_file) {
-    throw InputError(At(path, mag.Line("calibration"),
-                        "[mag] calibration = \"recording\" but [files] has no mag_calibration; add the calibration "
-                        "recording's file or set calibration = \"deployment\""));
-  }
-  if (const std::optional<std::string> truth = files.String("truth")) {
-    d.truth_file = Resolve(base, *truth);
-    if (!fs::exists(d.truth_file)) {
-      throw InputError(At(path, files.Line("truth"), "[files] truth: no file " + d.truth_file));
-    }
-  }
-
+  const std::optional<std::string> calibration_file = ReadCalibrationAndTruth(desc, overrides, &d);
   if (format == "phyphox") {
-    if (!overrides.accel_units.empty() && overrides.accel_units != "m/s2") {
-      throw InputError(path + ": phyphox writes acceleration in m/s²; drop --accel-units " + overrides.accel_units);
-    }
-    const std::string folder = Resolve(base, files.String("folder").value_or("."));
-    PhyphoxRecording rec = ReadPhyphoxFolder(folder, d.settings.gap_s, &d.report);
-    d.gps = std::move(rec.gps);
-    d.accel_g = std::move(rec.accel_g);
-    d.mag = std::move(rec.mag);
+    ReadPhyphoxStreams(desc, overrides, &d);
   } else {
-    const bool columns = format == "columns";
-    // A stream's file: [stream] file, else [files] stream.
-    auto stream_file = [&](const TomlSection& section, const char* key) -> std::optional<std::string> {
-      std::optional<std::string> own = section.String("file");
-      std::optional<std::string> listed = files.String(key);
-      if (own && listed) {
-        throw InputError(At(path, section.Line("file"), section.Key("file") + " and [files] " + key +
-                                                            " both name a file; keep one"));
-      }
-      if (own) return Resolve(base, *own);
-      if (listed) return Resolve(base, *listed);
-      return std::nullopt;
-    };
-    auto vec3_options = [&](const TomlSection& section, const char* stream) {
-      Vec3ReadOptions o;
-      o.stream = stream;
-      o.gap_s = d.settings.gap_s;
-      o.rate_hz = section.Number("rate_hz").value_or(0.0);
-      o.skip_lines = section.Lines("skip_lines");
-      if (columns) {
-        o.time_columns = section.StringList("time_columns").value_or(std::vector<std::string>{"time"});
-        o.time_format = section.String("time_format").value_or("");
-        const std::optional<std::vector<std::string>> names = section.StringList("columns");
-        if (!names || names->size() != 3) {
-          throw InputError(At(path, section.Line("columns"),
-                              section.Key("columns") + ": format = \"columns\" needs the three value columns, "
-                                                       "e.g. columns = [\"AccX\", \"AccY\", \"AccZ\"]"));
-        }
-        o.value_columns = {(*names)[0], (*names)[1], (*names)[2]};
-      }
-      std::string error;
-      if (!o.IsValid(&error)) throw InputError(At(path, section.Line("rate_hz"), error));
-      return o;
-    };
-
-    if (const std::optional<std::string> f = stream_file(accel, "accel")) {
-      Vec3ReadOptions o = vec3_options(accel, "accel");
-      o.units = !overrides.accel_units.empty() ? overrides.accel_units : accel.String("units").value_or("g");
-      o.units_key = !overrides.accel_units.empty() ? "--accel-units" : "[accel] units in " + path;
-      if (o.units != "g" && o.units != "m/s2") {
-        throw InputError(At(path, accel.Line("units"), "[accel] units '" + o.units + "' is not \"g\" or \"m/s2\""));
-      }
-      d.accel_g = ReadVec3Csv(*f, o, &d.report);
-    }
-    if (const std::optional<std::string> f = stream_file(mag, "mag")) {
-      d.mag = ReadVec3Csv(*f, vec3_options(mag, "mag"), &d.report);
-    }
-    if (const std::optional<std::string> f = stream_file(gps, "gps")) {
-      GpsReadOptions o;
-      o.skip_lines = gps.Lines("skip_lines");
-      if (columns) {
-        o.time_columns = gps.StringList("time_columns").value_or(std::vector<std::string>{"time"});
-        o.time_format = gps.String("time_format").value_or("");
-        o.lat_column = gps.String("lat_column").value_or(o.lat_column);
-        o.lon_column = gps.String("lon_column").value_or(o.lon_column);
-        // Declared layouts name what they have: an optional column is absent unless declared, and a declared
-        // one must exist.
-        o.h_acc_column = gps.String("h_acc_column").value_or("");
-        o.speed_column = gps.String("speed_column").value_or("");
-        o.speed_acc_column = gps.String("speed_acc_column").value_or("");
-        o.course_column = gps.String("course_column").value_or("");
-        o.course_acc_column = gps.String("course_acc_column").value_or("");
-        o.require_named_columns = true;
-      }
-      d.gps = ReadGpsCsv(*f, o, &d.report);
-    }
-    if (const std::optional<std::string> f = files.String("epochs")) {
-      const std::string epochs = Resolve(base, *f);
-      d.collar_epochs = IsNetcdfPath(epochs) ? ReadCollarEpochsNetcdf(epochs, &d.report, d.settings.gap_s)
-                                             : ReadCollarEpochsCsv(epochs, &d.report, d.settings.gap_s);
-    }
+    ReadCsvStreams(desc, overrides, &d);
   }
   ApplyAxisMapping(accel_axes, &d.accel_g);
   ApplyAxisMapping(mag_axes, &d.mag);
   if (calibration_file) {
-    d.mag_calibration = ReadCalibrationRecording(Resolve(base, *calibration_file), mag_axes, d.settings.gap_s,
+    d.mag_calibration = ReadCalibrationRecording(Resolve(desc.base, *calibration_file), mag_axes, d.settings.gap_s,
                                                  &d.report);
   }
   if (!d.accel_g.empty()) NoteAxes("accel", accel_axes, &d);

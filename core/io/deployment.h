@@ -2,17 +2,18 @@
 // every stream in the collar frame and acceleration in g; the front door of every reckon command.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "core/types.h"
 
 namespace reckon {
 
-/// Values given on the command line; they win over the description. Empty string / NaN = not given.
+/// Values given on the command line; they win over the description. Empty string / NaN / unset = not given.
 struct ReadOverrides {
   std::string accel_axes;       ///< "+y,+x,-z" (axes.h); replaces [accel] axes.
   std::string mag_axes;         ///< Replaces [mag] axes; when neither gives mag axes, the accel axes are used.
-  std::string mag_calibration;  ///< "recording", "deployment" or "none"; replaces [mag] calibration.
+  std::optional<MagCalibrationSource> mag_calibration;  ///< Replaces [mag] calibration; unset = not given.
   std::string accel_units;      ///< "g" or "m/s2"; replaces [accel] units.
   double epoch_s = kNaN;             ///< Replaces epoch_s, seconds.
   double max_h_acc_m = kNaN;         ///< Replaces max_h_acc_m, metres.

@@ -63,12 +63,69 @@ std::string Fmt(const char* format, double v) {
   return buffer;
 }
 
-Table ReadTable(const std::string& path, const std::vector<std::string>& time_columns,
-                const std::string& time_format, const std::vector<ColumnSpec>& columns, const RowRules& rules,
-                ReadReport* report) {
-  CsvReader csv(path);
-  std::vector<std::size_t> time_index;
-  for (const std::string& c : time_columns) time_index.push_back(csv.RequireColumn(c));
+// Whole-second stamps (rate_hz): the rows of one second are spread over it at 1/rate steps, and a run's partial
+// first second is aligned to end where the next second begins.
+class SecondSpreader {
+ public:
+  explicit SecondSpreader(int rate) : rate_(rate) {}
+  bool on() const { return rate_ > 0; }
+  std::size_t shifted_seconds() const { return shifted_seconds_; }
+
+  // The spread time of a row stamped t, the next to be appended to *t_s.
+  double Place(double t, const CsvReader& csv, std::vector<double>* t_s) {
+    if (t != std::floor(t)) {
+      throw InputError(csv.Where("time " + Fmt("%.6f", t) + " has a fraction of a second, but rate_hz = " +
+                                 std::to_string(rate_) +
+                                 " says the stamps are whole seconds; remove rate_hz for this stream"));
+    }
+    if (!(t == group_stamp_)) {
+      if (!std::isnan(group_stamp_)) Close(t_s);
+      group_starts_run_ = std::isnan(group_stamp_) || t != group_stamp_ + 1.0;
+      group_stamp_ = t;
+      group_begin_ = t_s->size();
+      group_count_ = 0;
+    }
+    if (group_count_ == rate_) {
+      throw InputError(csv.Where("more than " + std::to_string(rate_) + " rows share the time stamp " +
+                                 FormatIso8601(t) + ", but rate_hz = " + std::to_string(rate_) +
+                                 " allows at most that many per second; check rate_hz"));
+    }
+    t += static_cast<double>(group_count_) / rate_;
+    ++group_count_;
+    return t;
+  }
+
+  // Closes the last second after the final row.
+  void Finish(std::vector<double>* t_s) {
+    if (on() && !std::isnan(group_stamp_)) Close(t_s);
+  }
+
+ private:
+  void Close(std::vector<double>* t_s) {
+    if (group_starts_run_ && group_count_ < rate_) {
+      const double shift = static_cast<double>(rate_ - group_count_) / rate_;
+      for (std::size_t i = group_begin_; i < t_s->size(); ++i) (*t_s)[i] += shift;
+      ++shifted_seconds_;
+    }
+  }
+
+  int rate_;
+  double group_stamp_ = kNaN;
+  std::size_t group_begin_ = 0;
+  int group_count_ = 0;
+  bool group_starts_run_ = false;
+  std::size_t shifted_seconds_ = 0;
+};
+
+// What the reading and compaction of a table counted, for the read report.
+struct TableCounts {
+  std::size_t rows = 0, skipped = 0, missing_time = 0, negatives = 0, shifted_seconds = 0;
+  std::size_t kept = 0, missing_value = 0, duplicates = 0, gaps = 0;
+  double longest_gap_s = 0.0;
+};
+
+// The column of each spec in the header (-1: not named, or optional and absent).
+std::vector<int> ColumnIndices(CsvReader& csv, const std::vector<ColumnSpec>& columns, const RowRules& rules) {
   std::vector<int> index;
   for (const ColumnSpec& c : columns) {
     if (c.name.empty()) {
@@ -79,64 +136,63 @@ Table ReadTable(const std::string& path, const std::vector<std::string>& time_co
       index.push_back(csv.FindColumn(c.name));
     }
   }
+  return index;
+}
 
+// The time of the current row from its time column(s), joined by spaces when there are several.
+double RowTime(const CsvReader& csv, const std::vector<std::size_t>& time_index, TimeColumnParser& parser,
+               const std::string& path, std::string* joined) {
+  if (time_index.size() == 1) return parser.Parse(csv.Field(time_index[0]), path, csv.line());
+  joined->clear();
+  for (std::size_t k = 0; k < time_index.size(); ++k) {
+    if (k > 0) joined->push_back(' ');
+    joined->append(csv.Field(time_index[k]));
+  }
+  return parser.Parse(*joined, path, csv.line());
+}
+
+// Every row of `csv` with a time into *table (times in file order, spread when rules.rate_hz is set), the rows of
+// rules.skip_lines left out; returns what it counted. Throws InputError for time that goes back, for bad
+// whole-second stamps, for a value out of range, and for a file without data rows.
+TableCounts ReadRows(CsvReader& csv, const std::vector<std::string>& time_columns, const std::string& time_format,
+                     const std::vector<ColumnSpec>& columns, const RowRules& rules, Table* table) {
+  TableCounts counts;
+  TableCounts* n = &counts;
+  const std::string& path = csv.path();
+  std::vector<std::size_t> time_index;
+  for (const std::string& c : time_columns) time_index.push_back(csv.RequireColumn(c));
+  const std::vector<int> index = ColumnIndices(csv, columns, rules);
   TimeColumnParser time_parser(time_format, path + ": ");
   std::vector<std::size_t> skip = rules.skip_lines;
   std::sort(skip.begin(), skip.end());
-  std::size_t next_skip = 0, skipped = 0;
+  std::size_t next_skip = 0;
 
-  Table table;
-  table.values.resize(columns.size());
+  table->values.resize(columns.size());
   // A rough row count from the file size keeps the vectors from regrowing on a long file.
   const std::size_t guess = csv.bytes() / 32 + 16;
-  table.t_s.reserve(guess);
-  AdviseHugePages(table.t_s.data(), guess * sizeof(double));
-  for (auto& v : table.values) {
+  table->t_s.reserve(guess);
+  AdviseHugePages(table->t_s.data(), guess * sizeof(double));
+  for (auto& v : table->values) {
     v.reserve(guess);
     AdviseHugePages(v.data(), guess * sizeof(double));
   }
 
-  std::size_t rows = 0, missing_time = 0, negatives = 0;
   double previous_raw_t = -INFINITY;
   std::size_t previous_line = 0;
-  // Whole-second spreading state.
-  const int rate = static_cast<int>(std::lround(rules.rate_hz));
-  double group_stamp = kNaN;
-  std::size_t group_begin = 0;
-  int group_count = 0;
-  bool group_starts_run = false;
-  std::size_t shifted_seconds = 0;
-  auto close_group = [&] {
-    if (group_starts_run && group_count < rate) {
-      const double shift = static_cast<double>(rate - group_count) / rate;
-      for (std::size_t i = group_begin; i < table.t_s.size(); ++i) table.t_s[i] += shift;
-      ++shifted_seconds;
-    }
-  };
-
+  SecondSpreader spreader(static_cast<int>(std::lround(rules.rate_hz)));
   std::string joined;
   while (csv.NextRow()) {
     if (next_skip < skip.size()) {
       while (next_skip < skip.size() && skip[next_skip] < csv.line()) ++next_skip;
       if (next_skip < skip.size() && skip[next_skip] == csv.line()) {
-        ++skipped;
+        ++n->skipped;
         continue;
       }
     }
-    ++rows;
-    double t;
-    if (time_index.size() == 1) {
-      t = time_parser.Parse(csv.Field(time_index[0]), path, csv.line());
-    } else {
-      joined.clear();
-      for (std::size_t k = 0; k < time_index.size(); ++k) {
-        if (k > 0) joined.push_back(' ');
-        joined.append(csv.Field(time_index[k]));
-      }
-      t = time_parser.Parse(joined, path, csv.line());
-    }
+    ++n->rows;
+    double t = RowTime(csv, time_index, time_parser, path, &joined);
     if (std::isnan(t)) {
-      ++missing_time;
+      ++n->missing_time;
       continue;
     }
     if (t < previous_raw_t) {
@@ -148,101 +204,99 @@ Table ReadTable(const std::string& path, const std::vector<std::string>& time_co
     }
     previous_raw_t = t;
     previous_line = csv.line();
-    if (rate > 0) {
-      if (t != std::floor(t)) {
-        throw InputError(csv.Where("time " + Fmt("%.6f", t) + " has a fraction of a second, but rate_hz = " +
-                                   std::to_string(rate) +
-                                   " says the stamps are whole seconds; remove rate_hz for this stream"));
-      }
-      if (!(t == group_stamp)) {
-        if (!std::isnan(group_stamp)) close_group();
-        group_starts_run = std::isnan(group_stamp) || t != group_stamp + 1.0;
-        group_stamp = t;
-        group_begin = table.t_s.size();
-        group_count = 0;
-      }
-      if (group_count == rate) {
-        throw InputError(csv.Where("more than " + std::to_string(rate) + " rows share the time stamp " +
-                                   FormatIso8601(t) + ", but rate_hz = " + std::to_string(rate) +
-                                   " allows at most that many per second; check rate_hz"));
-      }
-      t += static_cast<double>(group_count) / rate;
-      ++group_count;
-    }
-    table.t_s.push_back(t);
+    if (spreader.on()) t = spreader.Place(t, csv, &table->t_s);
+    table->t_s.push_back(t);
     for (std::size_t c = 0; c < columns.size(); ++c) {
-      table.values[c].push_back(ReadValue(csv, index[c], columns[c], &negatives));
+      table->values[c].push_back(ReadValue(csv, index[c], columns[c], &n->negatives));
     }
   }
-  if (rate > 0 && !std::isnan(group_stamp)) close_group();
-  if (rows == 0) {
+  spreader.Finish(&table->t_s);
+  n->shifted_seconds = spreader.shifted_seconds();
+  if (n->rows == 0) {
     throw InputError(At(path, 0, "the file has a header but no data rows; add rows or remove the file from the "
                                  "description"));
   }
+  return counts;
+}
 
-  // Compaction: drop rows missing a required value and exact duplicates; count gaps.
-  std::size_t kept = 0, missing_value = 0, duplicates = 0, gaps = 0;
-  double longest_gap = 0.0;
-  for (std::size_t i = 0; i < table.t_s.size(); ++i) {
+// Compaction: drops rows missing a required value and exact duplicates; counts gaps.
+void Compact(const std::vector<ColumnSpec>& columns, const RowRules& rules, Table* table, TableCounts* n) {
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < table->t_s.size(); ++i) {
     bool complete = true;
     for (std::size_t c = 0; c < columns.size(); ++c) {
-      if (columns[c].required && std::isnan(table.values[c][i])) complete = false;
+      if (columns[c].required && std::isnan(table->values[c][i])) complete = false;
     }
     if (!complete) {
-      ++missing_value;
+      ++n->missing_value;
       continue;
     }
     if (kept > 0) {
-      const double step = table.t_s[i] - table.t_s[kept - 1];
+      const double step = table->t_s[i] - table->t_s[kept - 1];
       if (step == 0.0) {
-        ++duplicates;
+        ++n->duplicates;
         continue;
       }
       if (rules.gap_s > 0.0 && step > rules.gap_s) {
-        ++gaps;
-        longest_gap = std::max(longest_gap, step);
+        ++n->gaps;
+        n->longest_gap_s = std::max(n->longest_gap_s, step);
       }
     }
-    table.t_s[kept] = table.t_s[i];
-    for (auto& v : table.values) v[kept] = v[i];
+    table->t_s[kept] = table->t_s[i];
+    for (auto& v : table->values) v[kept] = v[i];
     ++kept;
   }
-  table.t_s.resize(kept);
-  for (auto& v : table.values) v.resize(kept);
+  table->t_s.resize(kept);
+  for (auto& v : table->values) v.resize(kept);
+  n->kept = kept;
+}
 
-  report->rows_read += rows;
-  const std::size_t dropped_nan = missing_time + missing_value;
+// Adds what was counted to the read report, with a note for each kind of row dropped or changed.
+void ReportCounts(const std::string& path, const RowRules& rules, const TableCounts& n, ReadReport* report) {
+  report->rows_read += n.rows;
+  const std::size_t dropped_nan = n.missing_time + n.missing_value;
   report->nan_rows_dropped += dropped_nan;
-  report->duplicate_rows_dropped += duplicates;
-  report->gaps += gaps;
-  report->longest_gap_s = std::max(report->longest_gap_s, longest_gap);
+  report->duplicate_rows_dropped += n.duplicates;
+  report->gaps += n.gaps;
+  report->longest_gap_s = std::max(report->longest_gap_s, n.longest_gap_s);
   const std::string name = path + " (" + rules.stream + ")";
-  if (skipped > 0) {
-    report->notes.push_back(name + ": skipped " + std::to_string(skipped) + " line(s) listed in skip_lines");
+  if (n.skipped > 0) {
+    report->notes.push_back(name + ": skipped " + std::to_string(n.skipped) + " line(s) listed in skip_lines");
   }
   if (dropped_nan > 0) {
     report->notes.push_back(name + ": dropped " + std::to_string(dropped_nan) +
                             " row(s) with a missing time or required value");
   }
-  if (duplicates > 0) {
-    report->notes.push_back(name + ": dropped " + std::to_string(duplicates) +
+  if (n.duplicates > 0) {
+    report->notes.push_back(name + ": dropped " + std::to_string(n.duplicates) +
                             " row(s) repeating the previous row's time");
   }
-  if (gaps > 0) {
-    report->notes.push_back(name + ": " + std::to_string(gaps) + " gap(s) longer than " + Fmt("%g", rules.gap_s) +
-                            " s (longest " + Fmt("%.1f", longest_gap) + " s); data kept, no epoch spans a gap");
+  if (n.gaps > 0) {
+    report->notes.push_back(name + ": " + std::to_string(n.gaps) + " gap(s) longer than " + Fmt("%g", rules.gap_s) +
+                            " s (longest " + Fmt("%.1f", n.longest_gap_s) + " s); data kept, no epoch spans a gap");
   }
-  if (negatives > 0) {
-    report->notes.push_back(name + ": " + std::to_string(negatives) +
+  if (n.negatives > 0) {
+    report->notes.push_back(name + ": " + std::to_string(n.negatives) +
                             " negative speed/course/accuracy value(s) read as missing (this format writes -1)");
   }
+  const int rate = static_cast<int>(std::lround(rules.rate_hz));
   if (rate > 0) {
     report->notes.push_back(name + ": whole-second stamps spread at " + std::to_string(rate) + " Hz" +
-                            (shifted_seconds > 0 ? "; " + std::to_string(shifted_seconds) +
-                                                       " partial first second(s) of a run aligned to end"
-                                                 : ""));
+                            (n.shifted_seconds > 0 ? "; " + std::to_string(n.shifted_seconds) +
+                                                         " partial first second(s) of a run aligned to end"
+                                                   : ""));
   }
-  if (kept == 0) {
+}
+
+Table ReadTable(const std::string& path, const std::vector<std::string>& time_columns,
+                const std::string& time_format, const std::vector<ColumnSpec>& columns, const RowRules& rules,
+                ReadReport* report) {
+  CsvReader csv(path);
+  Table table;
+  TableCounts counts = ReadRows(csv, time_columns, time_format, columns, rules, &table);
+  Compact(columns, rules, &table, &counts);
+  ReportCounts(path, rules, counts, report);
+  if (counts.kept == 0) {
     throw InputError(At(path, 0, "no usable rows: every row lacks a time or a required value"));
   }
   return table;

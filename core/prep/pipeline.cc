@@ -10,18 +10,6 @@
 namespace reckon {
 namespace {
 
-const char* SourceName(MagCalibrationSource source) {
-  switch (source) {
-    case MagCalibrationSource::kSeparateRecording:
-      return "recording";
-    case MagCalibrationSource::kDeployment:
-      return "deployment";
-    case MagCalibrationSource::kNone:
-      return "none";
-  }
-  return "?";
-}
-
 // The magnetometer data the calibration is fitted on: the paper's separate recording, or the deployment's own
 // stream (its epoch means when only summaries exist).
 MagCalibration Calibrate(const Deployment& d) {
@@ -98,7 +86,7 @@ PreparedDeployment Prepare(const Deployment& d) {
                      "[files] accel and mag, or [files] epochs");
   }
   p.magcal = Calibrate(d);
-  s.magcal_source = SourceName(d.settings.mag_calibration);
+  s.magcal_source = d.settings.mag_calibration;
   s.magcal_method = p.magcal.method;
   s.magcal_residual = p.magcal.residual_rms;
 

@@ -1,5 +1,5 @@
 // The shared front half of every method: a read Deployment becomes local fixes, 1 Hz ground truth and calibrated
-// 2 s epochs (DESIGN.md "Data flow"). Every method and the evaluator start from a PreparedDeployment.
+// 2 s epochs (docs/architecture.md, "Data flow"). Every method and the evaluator start from a PreparedDeployment.
 #pragma once
 
 #include <optional>
@@ -27,7 +27,7 @@ struct PrepareSummary {
   EpochSummary epochs;           ///< Epochs made and windows skipped.
   std::size_t stationary_epochs = 0;
   std::size_t epochs_with_gps_speed = 0;
-  std::string magcal_source;     ///< "recording", "deployment" or "none".
+  MagCalibrationSource magcal_source = MagCalibrationSource::kSeparateRecording;  ///< Where it came from.
   std::string magcal_method;     ///< What the fit did (MagCalibration::method).
   double magcal_residual = kNaN; ///< RMS of |H_cal| − 1 over the calibration data.
   std::size_t true_path_seconds = 0;  ///< Samples of the simulated true path, 0 if none.

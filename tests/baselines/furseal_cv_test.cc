@@ -1,7 +1,7 @@
 // Cross-validation on a real recording without dense ground truth: the northern fur seal of the R package
 // TrackReconstruction (data/fixtures/furseal-trackreconstruction, GPL ≥ 2). Six Fastloc fixes fall inside the
 // 2.3 h of accelerometer and magnetometer data; every second one of the interior fixes is held out, GPS alone and
-// DCDR are corrected with the rest and scored at the held-out fixes (DESIGN.md, "Evaluation protocol").
+// DCDR are corrected with the rest and scored at the held-out fixes (docs/evaluation.md, "Without dense ground truth").
 #include <gtest/gtest.h>
 
 #include <cmath>

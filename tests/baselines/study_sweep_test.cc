@@ -80,19 +80,10 @@ std::vector<LocalFix> DownSample(const std::vector<TrackPoint>& gps1hz, double f
   return fixes;
 }
 
-TEST(StudySweep, ReproducesThePapersFindingsAndWritesTheReport) {
-  const std::vector<double> rates = {720, 360, 240, 120, 60, 12, 6, 4, 2};
-  const std::vector<Walker> walkers = {{300, 0.0021, 60, 0.013, 12, 0.09, 0.3},
-                                       {250, 0.0017, 80, 0.011, 15, 0.07, 1.1},
-                                       {350, 0.0025, 50, 0.017, 10, 0.11, 2.0},
-                                       {280, 0.0019, 70, 0.015, 14, 0.08, 0.7}};
-  SpeedModel model;
-  model.m_mps_per_g = 1.0;
+// GPS alone, DR and DCDR on every trial at every rate, scored against the 1 Hz GPS and the true path.
+std::vector<MethodRateResult> ScoreSweep(const std::vector<Trial>& trials, const SpeedModel& model,
+                                         const std::vector<double>& rates) {
   std::vector<MethodRateResult> results;
-  std::vector<Trial> trials;
-  for (std::size_t i = 0; i < walkers.size(); ++i) {
-    trials.push_back(MakeTrial(walkers[i], 1.0 + 0.04 * i, 0.05 + 0.03 * i, 100 + i));
-  }
   for (double rate : rates) {
     MethodRateResult gps{"gps", rate, {}}, dr{"dr", rate, {}}, dcdr{"dcdr", rate, {}};
     for (std::size_t i = 0; i < trials.size(); ++i) {
@@ -117,6 +108,22 @@ TEST(StudySweep, ReproducesThePapersFindingsAndWritesTheReport) {
     results.push_back(dr);
     results.push_back(dcdr);
   }
+  return results;
+}
+
+TEST(StudySweep, ReproducesThePapersFindingsAndWritesTheReport) {
+  const std::vector<double> rates = {720, 360, 240, 120, 60, 12, 6, 4, 2};
+  const std::vector<Walker> walkers = {{300, 0.0021, 60, 0.013, 12, 0.09, 0.3},
+                                       {250, 0.0017, 80, 0.011, 15, 0.07, 1.1},
+                                       {350, 0.0025, 50, 0.017, 10, 0.11, 2.0},
+                                       {280, 0.0019, 70, 0.015, 14, 0.08, 0.7}};
+  SpeedModel model;
+  model.m_mps_per_g = 1.0;
+  std::vector<Trial> trials;
+  for (std::size_t i = 0; i < walkers.size(); ++i) {
+    trials.push_back(MakeTrial(walkers[i], 1.0 + 0.04 * i, 0.05 + 0.03 * i, 100 + i));
+  }
+  const std::vector<MethodRateResult> results = ScoreSweep(trials, model, rates);
 
   auto median = [&](const std::string& method, double rate, bool dp, bool vs_true = false) {
     for (const MethodRateResult& r : results) {

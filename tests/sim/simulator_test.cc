@@ -62,7 +62,7 @@ const Pool& StudyPool() {
   return *pool;
 }
 
-// 2 s windows: VeDBA (DESIGN.md definition) and the mean GPS speed over the window.
+// 2 s windows: VeDBA (docs/conventions.md) and the mean GPS speed over the window.
 void VedbaAndSpeed(const SimulatedTrial& t, std::vector<double>* vedba, std::vector<double>* speed) {
   const std::size_t w = 100;
   const std::size_t nw = t.accel_g.size() / w;

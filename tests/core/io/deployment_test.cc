@@ -184,7 +184,7 @@ TEST(DeploymentTest, OverridesWinOverTheDescription) {
   ReadOverrides o;
   o.epoch_s = 1.0;
   o.max_h_acc_m = 20.0;
-  o.mag_calibration = "none";
+  o.mag_calibration = MagCalibrationSource::kNone;
   o.mag_axes = "+x,+y,+z";
   const Deployment d = ReadDeployment(path, o);
   EXPECT_EQ(d.settings.epoch_s, 1.0);

@@ -44,7 +44,7 @@ TEST(PipelineTest, FurSealEpochsCoverTheRecordingAndTheFrameStartsAtTheFirstFix)
     ASSERT_GE(e.heading_rad, 0.0);
     ASSERT_LT(e.heading_rad, 2.0 * kPi);
   }
-  EXPECT_EQ(p.summary.magcal_source, "deployment");
+  EXPECT_EQ(p.summary.magcal_source, MagCalibrationSource::kDeployment);
   EXPECT_TRUE(p.true_path.empty());
 }
 
