@@ -15,11 +15,11 @@
 #include "apps/common.h"
 #include "core/error.h"
 #include "core/io/output.h"
-#include "core/parallel.h"
-#include "core/progress.h"
 #include "core/io/run_record.h"
 #include "core/io/study.h"
 #include "core/io/toml_file.h"
+#include "core/parallel.h"
+#include "core/progress.h"
 
 namespace reckon::app {
 namespace fs = std::filesystem;

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "apps/run_method.h"
+#include "apps/run_options.h"
 #include "core/types.h"
 
 namespace reckon::app {

@@ -6,8 +6,8 @@
 #include <ostream>
 
 #include "apps/batch.h"
-#include "core/io/csv.h"
 #include "core/error.h"
+#include "core/io/csv.h"
 #include "core/io/output.h"
 
 namespace reckon::app {

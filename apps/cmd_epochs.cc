@@ -8,17 +8,17 @@
 #include "apps/commands.h"
 #include "apps/common.h"
 #include "apps/options.h"
-#include "core/io/deployment.h"
 #include "core/error.h"
+#include "core/io/deployment.h"
 #include "core/io/netcdf_io.h"
 #include "core/io/netcdf_tables.h"
 #include "core/io/output.h"
 #include "core/io/output_folder.h"
 #include "core/io/output_tables.h"
-#include "core/prep/pipeline.h"
 #include "core/io/run_record.h"
-#include "core/prep/speed_model.h"
 #include "core/io/time_parse.h"
+#include "core/prep/pipeline.h"
+#include "core/prep/speed_model.h"
 
 namespace reckon::app {
 namespace {

@@ -1,7 +1,7 @@
 // reckon run: one method on one deployment, with the deployment's own fixes (or a regular schedule drawn from
 // dense GPS), writing the track and, for the smoother, its per-fix residuals and heading bias. --cross-validate K
 // scores the method at held-out fixes where there is no dense ground truth. The work itself is RunPrepared
-// (apps/run_method.h), which `batch` shares.
+// (eval/run.h), which `batch` shares.
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -10,7 +10,7 @@
 #include "apps/commands.h"
 #include "apps/common.h"
 #include "apps/options.h"
-#include "apps/run_method.h"
+#include "apps/run_options.h"
 #include "core/error.h"
 #include "core/io/output_folder.h"
 #include "core/io/run_record.h"

@@ -10,8 +10,8 @@
 #include "apps/options.h"
 #include "core/error.h"
 #include "core/io/output_folder.h"
-#include "core/progress.h"
 #include "core/io/run_record.h"
+#include "core/progress.h"
 #include "sim/simulate.h"
 
 namespace reckon::app {

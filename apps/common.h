@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "core/io/deployment.h"
-#include "core/prep/pipeline.h"
 #include "core/io/run_record.h"
+#include "core/prep/pipeline.h"
 #include "eval/report.h"
 
 namespace reckon::app {

@@ -10,9 +10,9 @@
 #include <sstream>
 #include <string>
 
-#include "eval/compare.h"
 #include "core/parallel.h"
 #include "core/time.h"
+#include "eval/compare.h"
 #include "sim/simulate.h"
 
 

@@ -24,10 +24,10 @@
 #include <nlohmann/json.hpp>
 
 #include "core/time.h"
+#include "core/time.h"
 #include "eval/compare.h"
 #include "eval/evaluator.h"
 #include "eval/report.h"
-#include "core/time.h"
 #include "sim/simulate.h"
 
 namespace {

@@ -12,8 +12,8 @@
 #include "core/io/run_record.h"
 #include "core/io/study.h"
 #include "core/parallel.h"
-#include "core/progress.h"
 #include "core/prep/speed_model.h"
+#include "core/progress.h"
 #include "eval/battery.h"
 #include "eval/compare_stages.h"
 

@@ -4,8 +4,8 @@
 
 #include "core/error.h"
 #include "core/parallel.h"
-#include "core/progress.h"
 #include "core/prep/gps_prep.h"
+#include "core/progress.h"
 #include "core/splitmix.h"
 #include "core/track.h"
 #include "eval/compare_stages.h"

@@ -5,8 +5,8 @@
 #include "core/io/output.h"
 #include "core/io/run_record.h"
 #include "core/parallel.h"
-#include "core/progress.h"
 #include "core/prep/speed_model.h"
+#include "core/progress.h"
 #include "eval/compare_stages.h"
 #include "eval/report.h"
 

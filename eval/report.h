@@ -9,10 +9,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/types.h"
 #include "eval/battery.h"
 #include "eval/evaluator.h"
 #include "graph/noise_calibration.h"
-#include "core/types.h"
 
 namespace reckon {
 

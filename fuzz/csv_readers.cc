@@ -7,10 +7,10 @@
 #include <string_view>
 
 #include "core/error.h"
-#include "core/local_frame.h"
 #include "core/io/ranges.h"
 #include "core/io/readers.h"
 #include "core/io/truth.h"
+#include "core/local_frame.h"
 #include "fuzz/fuzz_support.h"
 
 namespace {

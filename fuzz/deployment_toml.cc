@@ -6,8 +6,8 @@
 #include <string>
 #include <string_view>
 
-#include "core/io/deployment.h"
 #include "core/error.h"
+#include "core/io/deployment.h"
 #include "fuzz/fuzz_support.h"
 
 namespace {

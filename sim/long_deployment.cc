@@ -5,8 +5,8 @@
 #include <memory>
 #include <sstream>
 
-#include "core/local_frame.h"
 #include "core/io/output.h"
+#include "core/local_frame.h"
 #include "sim/collar.h"
 #include "sim/files.h"
 #include "sim/gps_model.h"

@@ -10,13 +10,13 @@
 #include <Eigen/Geometry>
 
 #include "core/error.h"
-#include "core/local_frame.h"
 #include "core/io/output.h"
+#include "core/local_frame.h"
 #include "sim/collar.h"
+#include "sim/files.h"
 #include "sim/gps_model.h"
 #include "sim/motion.h"
 #include "sim/random.h"
-#include "sim/files.h"
 #include "sim/simulate.h"
 
 namespace reckon::sim {

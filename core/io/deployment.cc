@@ -11,9 +11,9 @@
 #include <vector>
 
 
-#include "core/io/axes.h"
 #include "core/choice.h"
 #include "core/error.h"
+#include "core/io/axes.h"
 #include "core/io/netcdf_io.h"
 #include "core/io/ranges.h"
 #include "core/io/readers.h"

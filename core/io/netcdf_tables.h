@@ -1,12 +1,12 @@
 // What reckon's epochs and tracks look like in netCDF: the variables, their units and CF attributes
-// (docs/formats.md, "netCDF"). The CSV layouts are in apps/cmd_epochs.cc and apps/run_method.cc.
+// (docs/formats.md, "netCDF"). The CSV layouts are in apps/cmd_epochs.cc and eval/run.cc.
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "core/local_frame.h"
 #include "core/io/netcdf_io.h"
+#include "core/local_frame.h"
 #include "core/types.h"
 
 namespace reckon {

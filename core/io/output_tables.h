@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "core/local_frame.h"
 #include "core/io/output.h"
+#include "core/local_frame.h"
 #include "core/types.h"
 
 namespace reckon {

@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <utility>
 
-#include "core/io/csv.h"
 #include "core/error.h"
+#include "core/io/csv.h"
 #include "core/io/ranges.h"
 #include "core/io/readers.h"
 

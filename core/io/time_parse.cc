@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <cstring>
 
-#include "core/io/csv.h"
 #include "core/error.h"
+#include "core/io/csv.h"
 #include "core/io/ranges.h"
 #include "core/types.h"
 

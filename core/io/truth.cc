@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "core/io/csv.h"
 #include "core/error.h"
+#include "core/io/csv.h"
 #include "core/io/ranges.h"
 #include "core/io/time_parse.h"
 

@@ -4,8 +4,8 @@
 #include <cstdio>
 
 #include "core/error.h"
-#include "core/prep/gps_prep.h"
 #include "core/io/truth.h"
+#include "core/prep/gps_prep.h"
 
 namespace reckon {
 namespace {

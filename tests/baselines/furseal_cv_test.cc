@@ -10,8 +10,8 @@
 #include "baselines/dcdr.h"
 #include "baselines/gps_alone.h"
 #include "core/io/deployment.h"
-#include "eval/evaluator.h"
 #include "core/prep/pipeline.h"
+#include "eval/evaluator.h"
 
 namespace reckon {
 namespace {

@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "baselines/gps_alone.h"
-#include "eval/evaluator.h"
 #include "core/prep/geodesy.h"
 #include "core/prep/gps_prep.h"
 #include "core/prep/pipeline.h"
+#include "eval/evaluator.h"
 #include "sim/simulate.h"
 
 namespace reckon::sim {

@@ -11,13 +11,13 @@
 #include <string>
 #include <vector>
 
-#include "core/io/deployment.h"
 #include "core/error.h"
+#include "core/io/deployment.h"
+#include "core/io/study.h"
 #include "core/prep/geodesy.h"
 #include "core/prep/heading.h"
 #include "core/prep/magcal.h"
 #include "core/prep/pipeline.h"
-#include "core/io/study.h"
 #include "sim/collar.h"
 #include "sim/simulate.h"
 

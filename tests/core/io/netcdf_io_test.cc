@@ -10,8 +10,8 @@
 #include <string>
 
 #include "core/error.h"
-#include "core/local_frame.h"
 #include "core/io/netcdf_tables.h"
+#include "core/local_frame.h"
 
 namespace reckon {
 namespace {

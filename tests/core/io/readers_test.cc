@@ -10,10 +10,10 @@
 #include <fstream>
 #include <string>
 
-#include "core/io/axes.h"
 #include "core/error.h"
-#include "tests/test_support.h"
+#include "core/io/axes.h"
 #include "core/io/time_parse.h"
+#include "tests/test_support.h"
 
 namespace reckon {
 namespace {

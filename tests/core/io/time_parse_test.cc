@@ -11,8 +11,8 @@
 #include <string>
 
 #include "core/error.h"
-#include "tests/test_support.h"
 #include "core/types.h"
+#include "tests/test_support.h"
 
 namespace reckon {
 namespace {

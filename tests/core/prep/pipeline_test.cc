@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "core/io/deployment.h"
 #include "core/error.h"
+#include "core/io/deployment.h"
 #include "tests/test_support.h"
 
 namespace reckon {

@@ -1,5 +1,5 @@
-// The method dispatch and output writing of `reckon run`, used by `run` on one deployment and by `batch` on many.
-#include "apps/run_method.h"
+// The method run and output writing of `reckon run`, used by `run` on one deployment and by `batch` on many.
+#include "eval/run.h"
 
 #include <algorithm>
 #include <chrono>
@@ -9,35 +9,29 @@
 #include <filesystem>
 #include <sstream>
 
-#include "apps/common.h"
-#include "apps/options.h"
+#include "core/choice.h"
 #include "core/error.h"
-#include "eval/evaluator.h"
-#include "core/prep/gps_prep.h"
 #include "core/io/netcdf_io.h"
 #include "core/io/netcdf_tables.h"
 #include "core/io/output.h"
 #include "core/io/output_tables.h"
+#include "core/io/run_record.h"
+#include "core/io/time_parse.h"
+#include "core/prep/gps_prep.h"
+#include "core/prep/speed_model.h"
 #include "core/progress.h"
 #include "core/time.h"
-#include "core/io/run_record.h"
-#include "core/prep/speed_model.h"
-#include "core/io/time_parse.h"
+#include "eval/evaluator.h"
+#include "eval/report.h"
 #include "graph/smoother.h"
 
-namespace reckon::app {
+namespace reckon {
 namespace fs = std::filesystem;
 
-Method ParseMethodOption(const std::string& text) {
-  Method method = Method::kSmoother;
-  if (!ParseMethod(text, &method)) throw InputError("--method '" + text + "': choose gps, dr, dcdr or smoother");
-  return method;
-}
+std::string ToString(TrackFormat format) { return format == TrackFormat::kNetcdf ? "netcdf" : "csv"; }
 
-void ParseRunChoices(const RunChoiceText& text, RunOptions* options) {
-  if (!ParseSmootherPriorFit(text.smoother_prior, &options->smoother_prior)) {
-    throw InputError("--smoother-prior '" + text.smoother_prior + "': choose displacement or regression");
-  }
+bool ParseTrackFormat(const std::string& text, TrackFormat* format) {
+  return ParseChoice(text, {TrackFormat::kCsv, TrackFormat::kNetcdf}, format);
 }
 
 bool RunOptions::IsValid(std::string* error) const {
@@ -45,7 +39,6 @@ bool RunOptions::IsValid(std::string* error) const {
     if (error) *error = why;
     return false;
   };
-  if (format != "csv" && format != "netcdf") return fail("--format '" + format + "': choose csv or netcdf");
   if (!(fixes_per_hour >= 0.0) || fixes_per_hour > 3600.0) {
     return fail("--fixes-per-hour must be in (0, 3600] per hour (or not given: every kept fix)");
   }
@@ -63,50 +56,11 @@ nlohmann::json RunOptions::ToJson(const std::string& deployment) const {
           {"train_on", train_on},
           {"smoother_prior", ToString(smoother_prior)},
           {"cross_validate", cross_validate},
-          {"format", format},
+          {"format", ToString(format)},
           {"overrides",
            {{"accel_axes", o.accel_axes}, {"mag_axes", o.mag_axes}, {"mag_calibration", o.mag_calibration ? ToString(*o.mag_calibration) : ""},
             {"accel_units", o.accel_units}, {"epoch_s", number(o.epoch_s)}, {"max_h_acc_m", number(o.max_h_acc_m)},
             {"gap_s", number(o.gap_s)}, {"stationary_vedba_g", number(o.stationary_vedba_g)}}}};
-}
-
-void AddRunOptions(CLI::App* cmd, RunOptions* o, RunChoiceText* text) {
-  cmd->add_option("--speed-model", o->speed_model, "speed model v = M*VeDBA + C: M,C");
-  cmd->add_option("--train-on", o->train_on, "fit the speed model on this deployment's GPS");
-  cmd->add_option("--smoother-prior", text->smoother_prior,
-                  "with --train-on, how the smoother's prior on m, c is fitted: displacement (the smoother on the "
-                  "training deployment's 1 Hz GPS) or regression (the paper's fit, as DR and DCDR)")
-      ->capture_default_str();
-  AddNumberOption(cmd, "--fixes-per-hour", &o->fixes_per_hour, kFixRateRange_per_h, "fixes/h",
-                  "correct with a regular schedule drawn from dense GPS at this rate (default: every kept fix)");
-  AddCountOption(cmd, "--cross-validate", &o->cross_validate, 2, 1000000,
-                 "hold out every K-th fix, correct with the rest and score at the held-out fixes (default: off)");
-  cmd->add_option("--format", o->format, "the track's format: csv (track.csv) or netcdf (track.nc)")
-      ->capture_default_str();
-  AddReadOverrideOptions(cmd, &o->overrides);
-}
-
-GivenModel ChooseGivenModel(const RunOptions& a) {
-  GivenModel given;
-  if (!a.speed_model.empty()) {
-    given.model = ParseSpeedModelOption(a.speed_model);
-    given.set = true;
-    given.source = "--speed-model";
-  } else if (!a.train_on.empty() && a.method != Method::kGps) {
-    const PreparedDeployment other = Prepare(ReadDeployment(a.train_on, a.overrides));
-    if (a.method == Method::kSmoother && a.smoother_prior == SmootherPriorFit::kDisplacement) {
-      // The smoother's prior is fitted as the smoother uses it, to displacement (graph/smoother.h), and the DR noise
-      // level and the speed model's spread are measured on the same 1 Hz GPS.
-      given.training = TrainSmoother(other.epochs, other.truth_1hz, SmootherOptions{}, other.id + " (--train-on)");
-      given.model = given.training.speed_model;
-      given.source = "trained on " + a.train_on + " by the smoother on its 1 Hz GPS";
-    } else {
-      given.model = FitSpeedModel(other.epochs, other.id + " (--train-on)");
-      given.source = "trained on " + a.train_on;
-    }
-    given.set = true;
-  }
-  return given;
 }
 
 namespace {
@@ -148,7 +102,7 @@ void WriteSmootherCsvs(const std::string& out_dir, const SmootherResult& smoothe
 std::vector<std::string> WriteOutputs(const RunOptions& a, const PreparedDeployment& p, const Track& track,
                                       const SmootherResult& smoothed, const std::string& out_dir) {
   std::vector<std::string> outputs;
-  if (a.format == "netcdf") {
+  if (a.format == TrackFormat::kNetcdf) {
     WriteNetcdf((fs::path(out_dir) / "track.nc").string(), TrackTable(track, *p.frame, p.id));
     outputs.push_back("track.nc");
   } else {
@@ -296,4 +250,4 @@ std::vector<std::string> RunInputs(const RunOptions& a, const std::string& deplo
   return inputs;
 }
 
-}  // namespace reckon::app
+}  // namespace reckon

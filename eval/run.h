@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "core/io/deployment.h"
@@ -16,7 +15,12 @@
 #include "eval/method.h"
 #include "graph/smoother.h"
 
-namespace reckon::app {
+namespace reckon {
+
+/// The format of run's track.
+enum class TrackFormat { kCsv, kNetcdf };
+std::string ToString(TrackFormat format);  // "csv", "netcdf"
+bool ParseTrackFormat(const std::string& text, TrackFormat* format);
 
 /// What `run` does to a deployment. Defaults are run's.
 struct RunOptions {
@@ -31,9 +35,9 @@ struct RunOptions {
   double fixes_per_hour = 0.0;
   /// Hold out every K-th fix and score there; 0 = no cross-validation.
   std::size_t cross_validate = 0;
-  /// The track's format: "csv" (track.csv) or "netcdf" (track.nc, core/io/netcdf_tables.h). The smoother's small
-  /// per-fix files stay CSV.
-  std::string format = "csv";
+  /// The track's format (track.csv or track.nc, core/io/netcdf_tables.h). The smoother's small per-fix files stay
+  /// CSV.
+  TrackFormat format = TrackFormat::kCsv;
   ReadOverrides overrides;
 
   /// True when every choice is one of the known ones; otherwise *error says which option is wrong.
@@ -41,21 +45,6 @@ struct RunOptions {
   /// The options as the run record stores them (with `deployment`), so that a rerun can compare them.
   nlohmann::json ToJson(const std::string& deployment) const;
 };
-
-/// The choices of run's options as the command line gives them, parsed once into RunOptions by ParseRunChoices.
-struct RunChoiceText {
-  std::string smoother_prior = "displacement";
-};
-
-/// Adds run's options other than --method and --out (--speed-model, --train-on, --smoother-prior,
-/// --fixes-per-hour, --cross-validate, --format and the read overrides) to `command`, filling `options` and, for
-/// the choices, `text`.
-void AddRunOptions(CLI::App* command, RunOptions* options, RunChoiceText* text);
-
-/// Parses --method's name; throws InputError naming the option and the choices otherwise.
-Method ParseMethodOption(const std::string& text);
-/// Parses the choices in `text` into `options`; throws InputError naming the option otherwise.
-void ParseRunChoices(const RunChoiceText& text, RunOptions* options);
 
 /// A speed model set from outside the deployment being run (--speed-model, or trained by --train-on).
 struct GivenModel {
@@ -66,11 +55,6 @@ struct GivenModel {
   /// against span and the split-half spread of the speed model; graph/smoother.h TrainSmoother). Empty otherwise.
   SmootherTraining training;
 };
-
-/// The speed model options.speed_model or options.train_on give (reading the training deployment); unset when
-/// neither is given. It does not depend on the deployment run, so `batch` finds it once for all of them.
-/// Throws InputError for a malformed --speed-model or an unreadable training deployment.
-GivenModel ChooseGivenModel(const RunOptions& options);
 
 /// What RunPrepared produced.
 struct RunOutcome {
@@ -90,4 +74,4 @@ RunOutcome RunPrepared(const RunOptions& options, const GivenModel& given, const
 /// The input files of a run, to be checksummed: every file in the folder of `deployment` and of options.train_on.
 std::vector<std::string> RunInputs(const RunOptions& options, const std::string& deployment);
 
-}  // namespace reckon::app
+}  // namespace reckon

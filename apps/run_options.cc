@@ -1,0 +1,64 @@
+// run's and batch's options on the command line, and the speed model they give.
+#include "apps/run_options.h"
+
+#include "apps/options.h"
+#include "core/error.h"
+#include "core/prep/speed_model.h"
+
+namespace reckon::app {
+
+Method ParseMethodOption(const std::string& text) {
+  Method method = Method::kSmoother;
+  if (!ParseMethod(text, &method)) throw InputError("--method '" + text + "': choose gps, dr, dcdr or smoother");
+  return method;
+}
+
+void ParseRunChoices(const RunChoiceText& text, RunOptions* options) {
+  if (!ParseSmootherPriorFit(text.smoother_prior, &options->smoother_prior)) {
+    throw InputError("--smoother-prior '" + text.smoother_prior + "': choose displacement or regression");
+  }
+  if (!ParseTrackFormat(text.format, &options->format)) {
+    throw InputError("--format '" + text.format + "': choose csv or netcdf");
+  }
+}
+
+void AddRunOptions(CLI::App* cmd, RunOptions* o, RunChoiceText* text) {
+  cmd->add_option("--speed-model", o->speed_model, "speed model v = M*VeDBA + C: M,C");
+  cmd->add_option("--train-on", o->train_on, "fit the speed model on this deployment's GPS");
+  cmd->add_option("--smoother-prior", text->smoother_prior,
+                  "with --train-on, how the smoother's prior on m, c is fitted: displacement (the smoother on the "
+                  "training deployment's 1 Hz GPS) or regression (the paper's fit, as DR and DCDR)")
+      ->capture_default_str();
+  AddNumberOption(cmd, "--fixes-per-hour", &o->fixes_per_hour, kFixRateRange_per_h, "fixes/h",
+                  "correct with a regular schedule drawn from dense GPS at this rate (default: every kept fix)");
+  AddCountOption(cmd, "--cross-validate", &o->cross_validate, 2, 1000000,
+                 "hold out every K-th fix, correct with the rest and score at the held-out fixes (default: off)");
+  cmd->add_option("--format", text->format, "the track's format: csv (track.csv) or netcdf (track.nc)")
+      ->capture_default_str();
+  AddReadOverrideOptions(cmd, &o->overrides);
+}
+
+GivenModel ChooseGivenModel(const RunOptions& a) {
+  GivenModel given;
+  if (!a.speed_model.empty()) {
+    given.model = ParseSpeedModelOption(a.speed_model);
+    given.set = true;
+    given.source = "--speed-model";
+  } else if (!a.train_on.empty() && a.method != Method::kGps) {
+    const PreparedDeployment other = Prepare(ReadDeployment(a.train_on, a.overrides));
+    if (a.method == Method::kSmoother && a.smoother_prior == SmootherPriorFit::kDisplacement) {
+      // The smoother's prior is fitted as the smoother uses it, to displacement (graph/smoother.h), and the DR noise
+      // level and the speed model's spread are measured on the same 1 Hz GPS.
+      given.training = TrainSmoother(other.epochs, other.truth_1hz, SmootherOptions{}, other.id + " (--train-on)");
+      given.model = given.training.speed_model;
+      given.source = "trained on " + a.train_on + " by the smoother on its 1 Hz GPS";
+    } else {
+      given.model = FitSpeedModel(other.epochs, other.id + " (--train-on)");
+      given.source = "trained on " + a.train_on;
+    }
+    given.set = true;
+  }
+  return given;
+}
+
+}  // namespace reckon::app
