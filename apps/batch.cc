@@ -20,6 +20,7 @@
 #include "core/io/toml_file.h"
 #include "core/parallel.h"
 #include "core/progress.h"
+#include "core/time.h"
 
 namespace reckon::app {
 namespace fs = std::filesystem;
@@ -280,7 +281,7 @@ std::vector<BatchRow> RunDeployment(const Plan& plan, std::size_t i, const Batch
     } catch (const std::exception& e) {
       rows[k].reason = OneLine(e.what());
     }
-    rows[k].wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - record.start).count();
+    rows[k].wall_s = Seconds(record.start);
   }
   return rows;
 }

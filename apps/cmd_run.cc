@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/io/output_folder.h"
 #include "core/io/run_record.h"
+#include "core/time.h"
 
 namespace reckon::app {
 namespace {
@@ -37,7 +38,7 @@ void RunOne(RunArgs& a) {
   const fs::path dir(out.path());  // Written here, put in place of --out by Commit().
   RunRecord record = StartRunRecord("run");
   const PreparedDeployment p = ReadAndPrepare(a.deployment, a.options.overrides);
-  const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - record.start).count();
+  const double read_s = Seconds(record.start);
   PrintPrepareSummary(std::cout, p);
   const GivenModel given = ChooseGivenModel(a.options);
   const RunOutcome outcome = RunPrepared(a.options, given, p, dir.string(), std::cout, /*progress=*/true);

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "core/time.h"
+
 namespace reckon::bench {
 
 struct Measured {
@@ -37,7 +39,7 @@ inline Measured RunChild(const std::string& binary, const std::vector<std::strin
   struct rusage usage {};
   int status = 0;
   wait4(pid, &status, 0, &usage);
-  m.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  m.wall_s = reckon::Seconds(t0);
   m.peak_mb = usage.ru_maxrss / 1024.0;  // Linux reports kilobytes.
   m.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return m;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "baselines/dcdr.h"
+#include "core/time.h"
 #include "sim/synthetic.h"
 
 namespace {
@@ -29,7 +30,7 @@ double MedianSeconds(int repeats, F&& f) {
   for (int i = 0; i < repeats; ++i) {
     const auto start = std::chrono::steady_clock::now();
     f();
-    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    t.push_back(reckon::Seconds(start));
   }
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];

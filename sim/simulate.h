@@ -1,6 +1,8 @@
 // The simulator's entry points: one trial in memory (for tests and benchmarks), written in reckon's CSV layout with
 // its deployment.toml; a long deployment of on-collar epoch summaries plus a fix schedule; a whole study with its
-// manifest. docs/simulator.md describes the model; docs/formats.md the files.
+// manifest. docs/simulator.md describes the model; docs/formats.md the files. One face, its parts one file each (so
+// there is no simulate.cc): sim/trial.cc (SimulateTrial, WriteTrial, the sensor mappings), sim/long_deployment.cc
+// (SimulateLongDeployment) and sim/study.cc (SimulateOne, SimulateStudy).
 #pragma once
 
 #include <cstddef>

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/io/output.h"
+#include "core/time.h"
 #include "sim/random.h"
 #include "sim/simulate.h"
 
@@ -77,7 +78,7 @@ Summary SimulateOne(const SimulationOptions& options, const std::string& out_dir
     const SimulatedTrial trial = SimulateTrial(options, ind, "t1", options.start_unix_s, len);
     summary.deployments.push_back(WriteTrial(trial, out_dir));
   }
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary.seconds = Seconds(t0);
   return summary;
 }
 
@@ -134,7 +135,7 @@ Summary SimulateStudy(const SimulationOptions& options, const std::string& out_d
   }
   summary.manifest_path = out_dir + "/study.toml";
   WriteFileAtomically(summary.manifest_path, manifest.str());
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary.seconds = Seconds(t0);
   return summary;
 }
 

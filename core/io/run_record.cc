@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "core/io/output.h"
+#include "core/time.h"
 #include "core/version.h"
 
 namespace reckon {
@@ -79,7 +80,7 @@ std::string RunRecordText(const RunRecord& record) {
   std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
   j["finished_utc"] = stamp;
   j["wall_time_s"] =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - record.start).count();
+      Seconds(record.start);
   nlohmann::json inputs = nlohmann::json::array();
   for (const std::string& input : record.inputs) {
     inputs.push_back({{"path", input}, {"sha256", Sha256OfFile(input)}});

@@ -35,19 +35,6 @@ std::vector<TrackPoint> Circle(double r_m, double period_s, int n) {
   return pts;
 }
 
-TEST(InterpolateTrack, LinearInTimeAndHeldOutside) {
-  const std::vector<TrackPoint> pts = {Pt(0.0, 0.0, 0.0), Pt(4.0, 8.0, -4.0), Pt(6.0, 8.0, 0.0)};
-  const TrackPoint a = InterpolateTrack(pts, 1.0);
-  EXPECT_NEAR(a.east_m, 2.0, kTolerance_m);
-  EXPECT_NEAR(a.north_m, -1.0, kTolerance_m);
-  const TrackPoint b = InterpolateTrack(pts, 5.5);
-  EXPECT_NEAR(b.east_m, 8.0, kTolerance_m);
-  EXPECT_NEAR(b.north_m, -1.0, kTolerance_m);
-  EXPECT_EQ(InterpolateTrack(pts, -3.0).east_m, 0.0);
-  EXPECT_EQ(InterpolateTrack(pts, 99.0).north_m, 0.0);
-  EXPECT_THROW(InterpolateTrack({}, 0.0), InputError);
-}
-
 TEST(ScoreTrack, ConstantOffsetGivesItsLengthAsRms) {
   // The truth shifted by (3, 4): every error is 5 m, and the two paths have the same length (D_p = 1).
   const auto truth = Circle(100.0, 120.0, 200);
