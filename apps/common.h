@@ -13,7 +13,6 @@
 #include "core/io/deployment.h"
 #include "core/io/run_record.h"
 #include "core/prep/pipeline.h"
-#include "eval/report.h"
 
 namespace reckon::app {
 
