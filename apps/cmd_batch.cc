@@ -1,9 +1,11 @@
-// reckon batch: `run` on every deployment of a study (apps/batch.h), and --merge to join a job array's shards.
+// reckon batch: `run` on every deployment of a study (eval/batch.h), and --merge to join a job array's shards.
 #include <iostream>
 #include <memory>
 
-#include "apps/batch.h"
 #include "apps/commands.h"
+#include "apps/common.h"
+#include "apps/run_options.h"
+#include "eval/batch.h"
 #include "core/error.h"
 
 namespace reckon::app {
@@ -25,7 +27,7 @@ void RunBatchCommand(BatchArgs& a) {
   std::vector<BatchRow> rows;
   if (!a.merge.empty()) {
     if (!a.study.empty()) throw InputError("batch --merge takes shard folders, not a study ('" + a.study + "')");
-    rows = MergeBatches(a.merge, a.out);
+    rows = MergeBatches(a.merge, a.out, CommandLine(), std::cout);
   } else {
     if (a.study.empty()) throw InputError("batch needs a study (manifest, folder or deployment) or --merge DIR...");
     if (!a.shard.empty()) ParseShard(a.shard, &a.options);
@@ -33,7 +35,8 @@ void RunBatchCommand(BatchArgs& a) {
     a.options.methods.clear();
     for (const std::string& m : a.methods) a.options.methods.push_back(ParseMethodOption(m));
     ParseRunChoices(a.choices, &a.options.run);
-    rows = RunBatch(a.study, a.out, a.options);
+    a.options.argv = CommandLine();
+    rows = RunBatch(a.study, a.out, a.options, std::cout);
   }
   // The batch ran but some deployment failed: exit status 3 (core/error.h PartialFailure; 2 is bad input before any
   // work, 1 an internal error).

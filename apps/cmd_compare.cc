@@ -33,7 +33,9 @@ void RunCompareCommand(CompareArgs& args) {
   }
   o.smoother = !args.no_smoother;
   o.make_figures = !args.no_figures;
-  if (!ParseTrackSelection(args.tracks, &o.tracks)) throw InputError("reckon compare: --tracks must be none, table or all");
+  if (!ParseTrackSelection(args.tracks, &o.tracks)) {
+    throw InputError("reckon compare: --tracks must be none, table or all");
+  }
   if (!ParseSmootherPriorFit(args.smoother_prior, &o.smoother_prior)) {
     throw InputError("reckon compare: --smoother-prior must be displacement or regression");
   }

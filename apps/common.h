@@ -13,11 +13,9 @@
 #include "core/io/deployment.h"
 #include "core/io/run_record.h"
 #include "core/prep/pipeline.h"
+#include "eval/run.h"
 
 namespace reckon::app {
-
-/// Prints what Prepare() found: duration, rates, fixes kept and dropped, calibration, epochs, read handling.
-void PrintPrepareSummary(std::ostream& out, const PreparedDeployment& p);
 
 /// The argv of this process, for run records.
 std::vector<std::string>& CommandLine();

@@ -8,23 +8,6 @@
 namespace reckon::app {
 namespace {
 
-// "" if `text` is a finite decimal inside `range` (then in *value), else what is wrong (CLI11 prefixes the option's
-// name).
-std::string CheckNumber(const std::string& text, const ValueRange& range, const std::string& unit,
-                        double* value = nullptr) {
-  const char* first = text.data();
-  const char* last = text.data() + text.size();
-  if (first != last && *first == '+') ++first;
-  double v = 0.0;
-  const auto [ptr, ec] = std::from_chars(first, last, v);
-  if (ec != std::errc() || ptr != last || first == last || !std::isfinite(v)) {
-    return "'" + ShownText(text) + "' is not a finite decimal number";
-  }
-  if (!range.Contains(v)) return OutOfRangeText(v, range, unit);
-  if (value != nullptr) *value = v;
-  return "";
-}
-
 CLI::Validator NumberValidator(const ValueRange& range, const std::string& unit) {
   return CLI::Validator([range, unit](std::string& text) { return CheckNumber(text, range, unit); },
                         "NUMBER in " + range.Text(), "");
@@ -78,21 +61,6 @@ void AddReadOverrideOptions(CLI::App* command, ReadOverrides* o) {
                   "a sensor gap longer than this is counted and no epoch spans it (default 5)");
   AddNumberOption(command, "--stationary-vedba-g", &o->stationary_vedba_g, kStationaryVedbaRange_g, "g",
                   "epochs with VeDBA below this are flagged stationary, g (default 0.02)");
-}
-
-SpeedModel ParseSpeedModelOption(const std::string& text) {
-  const std::size_t comma = text.find(',');
-  const std::string m = text.substr(0, comma);
-  const std::string c = comma == std::string::npos ? "" : text.substr(comma + 1);
-  SpeedModel model;
-  std::string why =
-      comma == std::string::npos ? "expected M,C" : CheckNumber(m, kSpeedSlopeRange_mps_per_g, "(m/s)/g", &model.m_mps_per_g);
-  if (why.empty()) why = CheckNumber(c, kSpeedInterceptRange_mps, "m/s", &model.c_mps);
-  if (!why.empty()) {
-    throw InputError("--speed-model '" + ShownText(text) + "': " + why +
-                     "; give M,C (e.g. 6.2,0.3): M > 0 in (m/s)/g, C in m/s");
-  }
-  return model;
 }
 
 }  // namespace reckon::app

@@ -47,8 +47,4 @@ CLI::Option* AddCountOption(CLI::App* command, const std::string& name, Int* val
 /// file (they override a TOML's values too), each checked as its key is.
 void AddReadOverrideOptions(CLI::App* command, ReadOverrides* overrides);
 
-/// Parses --speed-model "M,C" (v = M·VeDBA + C): M in kSpeedSlopeRange_mps_per_g, C in kSpeedInterceptRange_mps.
-/// Throws InputError naming the option otherwise.
-SpeedModel ParseSpeedModelOption(const std::string& text);
-
 }  // namespace reckon::app

@@ -38,27 +38,4 @@ void AddRunOptions(CLI::App* cmd, RunOptions* o, RunChoiceText* text) {
   AddReadOverrideOptions(cmd, &o->overrides);
 }
 
-GivenModel ChooseGivenModel(const RunOptions& a) {
-  GivenModel given;
-  if (!a.speed_model.empty()) {
-    given.model = ParseSpeedModelOption(a.speed_model);
-    given.set = true;
-    given.source = "--speed-model";
-  } else if (!a.train_on.empty() && a.method != Method::kGps) {
-    const PreparedDeployment other = Prepare(ReadDeployment(a.train_on, a.overrides));
-    if (a.method == Method::kSmoother && a.smoother_prior == SmootherPriorFit::kDisplacement) {
-      // The smoother's prior is fitted as the smoother uses it, to displacement (graph/smoother.h), and the DR noise
-      // level and the speed model's spread are measured on the same 1 Hz GPS.
-      given.training = TrainSmoother(other.epochs, other.truth_1hz, SmootherOptions{}, other.id + " (--train-on)");
-      given.model = given.training.speed_model;
-      given.source = "trained on " + a.train_on + " by the smoother on its 1 Hz GPS";
-    } else {
-      given.model = FitSpeedModel(other.epochs, other.id + " (--train-on)");
-      given.source = "trained on " + a.train_on;
-    }
-    given.set = true;
-  }
-  return given;
-}
-
 }  // namespace reckon::app

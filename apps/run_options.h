@@ -1,5 +1,5 @@
 // The command-line side of `reckon run` and `reckon batch`: their options, parsed once into RunOptions
-// (eval/run.h), and the speed model those options give.
+// (eval/run.h).
 #pragma once
 
 #include <string>
@@ -26,9 +26,5 @@ Method ParseMethodOption(const std::string& text);
 /// Parses the choices in `text` into `options`; throws InputError naming the option otherwise.
 void ParseRunChoices(const RunChoiceText& text, RunOptions* options);
 
-/// The speed model options.speed_model or options.train_on give (reading the training deployment); unset when
-/// neither is given. It does not depend on the deployment run, so `batch` finds it once for all of them.
-/// Throws InputError for a malformed --speed-model or an unreadable training deployment.
-GivenModel ChooseGivenModel(const RunOptions& options);
 
 }  // namespace reckon::app

@@ -15,6 +15,7 @@
 #include "core/io/netcdf_tables.h"
 #include "core/io/output.h"
 #include "core/io/output_tables.h"
+#include "core/io/ranges.h"
 #include "core/io/run_record.h"
 #include "core/io/time_parse.h"
 #include "core/prep/gps_prep.h"
@@ -58,9 +59,49 @@ nlohmann::json RunOptions::ToJson(const std::string& deployment) const {
           {"cross_validate", cross_validate},
           {"format", ToString(format)},
           {"overrides",
-           {{"accel_axes", o.accel_axes}, {"mag_axes", o.mag_axes}, {"mag_calibration", o.mag_calibration ? ToString(*o.mag_calibration) : ""},
+           {{"accel_axes", o.accel_axes},
+            {"mag_axes", o.mag_axes},
+            {"mag_calibration", o.mag_calibration ? ToString(*o.mag_calibration) : ""},
             {"accel_units", o.accel_units}, {"epoch_s", number(o.epoch_s)}, {"max_h_acc_m", number(o.max_h_acc_m)},
             {"gap_s", number(o.gap_s)}, {"stationary_vedba_g", number(o.stationary_vedba_g)}}}};
+}
+
+SpeedModel ParseSpeedModelOption(const std::string& text) {
+  const std::size_t comma = text.find(',');
+  const std::string m = text.substr(0, comma);
+  const std::string c = comma == std::string::npos ? "" : text.substr(comma + 1);
+  SpeedModel model;
+  std::string why =
+      comma == std::string::npos ? "expected M,C" : CheckNumber(m, kSpeedSlopeRange_mps_per_g, "(m/s)/g", &model.m_mps_per_g);
+  if (why.empty()) why = CheckNumber(c, kSpeedInterceptRange_mps, "m/s", &model.c_mps);
+  if (!why.empty()) {
+    throw InputError("--speed-model '" + ShownText(text) + "': " + why +
+                     "; give M,C (e.g. 6.2,0.3): M > 0 in (m/s)/g, C in m/s");
+  }
+  return model;
+}
+
+GivenModel ChooseGivenModel(const RunOptions& a) {
+  GivenModel given;
+  if (!a.speed_model.empty()) {
+    given.model = ParseSpeedModelOption(a.speed_model);
+    given.set = true;
+    given.source = "--speed-model";
+  } else if (!a.train_on.empty() && a.method != Method::kGps) {
+    const PreparedDeployment other = Prepare(ReadDeployment(a.train_on, a.overrides));
+    if (a.method == Method::kSmoother && a.smoother_prior == SmootherPriorFit::kDisplacement) {
+      // The smoother's prior is fitted as the smoother uses it, to displacement (graph/smoother.h), and the DR noise
+      // level and the speed model's spread are measured on the same 1 Hz GPS.
+      given.training = TrainSmoother(other.epochs, other.truth_1hz, SmootherOptions{}, other.id + " (--train-on)");
+      given.model = given.training.speed_model;
+      given.source = "trained on " + a.train_on + " by the smoother on its 1 Hz GPS";
+    } else {
+      given.model = FitSpeedModel(other.epochs, other.id + " (--train-on)");
+      given.source = "trained on " + a.train_on;
+    }
+    given.set = true;
+  }
+  return given;
 }
 
 namespace {
@@ -248,6 +289,48 @@ std::vector<std::string> RunInputs(const RunOptions& a, const std::string& deplo
     }
   }
   return inputs;
+}
+
+namespace {
+std::string Num(double v, int decimals) {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+}  // namespace
+
+void PrintPrepareSummary(std::ostream& out, const PreparedDeployment& p) {
+  const PrepareSummary& s = p.summary;
+  out << "deployment " << p.id << " (individual " << p.individual << ", trial " << p.trial << ") from " << p.source
+      << "\n";
+  out << "  duration           " << Num(s.duration_s / 60.0, 1) << " min\n";
+  out << "  rates              accel " << Num(s.accel_rate_hz, 1) << " Hz, mag " << Num(s.mag_rate_hz, 1) << " Hz, GPS ";
+  if (s.gps_rate_hz >= 0.5) {
+    out << Num(s.gps_rate_hz, 2) << " Hz\n";
+  } else {
+    out << Num(s.gps_rate_hz * 3600.0, 1) << " fixes/h (median interval)\n";
+  }
+  out << "  GPS fixes          kept " << s.gps_filter.kept << ", dropped " << s.gps_filter.dropped_accuracy
+      << " (accuracy > " << Num(p.settings.max_h_acc_m, 1) << " m)";
+  if (s.gps_filter.missing_accuracy > 0) out << ", " << s.gps_filter.missing_accuracy << " without accuracy (kept)";
+  out << "\n";
+  if (s.gps_rate_hz > 1.5) {
+    out << "  ground truth       " << s.truth_seconds << " s at 1 Hz (low-passed at 0.5 Hz and decimated)";
+    if (s.truth_seconds_unfiltered > 0) {
+      out << ", " << s.truth_seconds_unfiltered << " s left out (an isolated fix between gaps cannot be low-passed)";
+    }
+    out << "\n";
+  } else {
+    out << "  ground truth       " << s.truth_seconds << " fixes as they are (not faster than 1 Hz)\n";
+  }
+  out << "  mag calibration    from " << ToString(s.magcal_source) << ": " << s.magcal_method << ", residual RMS "
+      << Num(s.magcal_residual * 100.0, 2) << " % of field\n";
+  out << "  epochs             " << s.epochs.epochs << " of " << Num(p.settings.epoch_s, 1) << " s ("
+      << s.epochs.windows_skipped << " window(s) skipped for gaps, " << s.stationary_epochs << " stationary, "
+      << s.epochs_with_gps_speed << " with GPS speed)\n";
+  if (s.true_path_seconds > 0) out << "  true path          " << s.true_path_seconds << " s (simulated)\n";
+  for (const std::string& note : p.read_report.notes) out << "  note: " << note << "\n";
 }
 
 }  // namespace reckon

@@ -56,6 +56,15 @@ struct GivenModel {
   SmootherTraining training;
 };
 
+/// Parses --speed-model "M,C" (v = M·VeDBA + C): M in kSpeedSlopeRange_mps_per_g, C in kSpeedInterceptRange_mps.
+/// Throws InputError naming the option otherwise.
+SpeedModel ParseSpeedModelOption(const std::string& text);
+
+/// The speed model options.speed_model or options.train_on give (reading the training deployment); unset when
+/// neither is given. It does not depend on the deployment run, so `batch` finds it once for all of them.
+/// Throws InputError for a malformed --speed-model or an unreadable training deployment.
+GivenModel ChooseGivenModel(const RunOptions& options);
+
 /// What RunPrepared produced.
 struct RunOutcome {
   nlohmann::json results;            ///< method, fixes, points, speed_model_given, vs_gps, cross_validation.
@@ -70,6 +79,10 @@ struct RunOutcome {
 /// Throws InputError when no fix lies inside the sensor data or the method cannot run.
 RunOutcome RunPrepared(const RunOptions& options, const GivenModel& given, const PreparedDeployment& p,
                        const std::string& out_dir, std::ostream& log, bool progress);
+
+/// Prints what Prepare() found: duration, rates, fixes kept and dropped, calibration, epochs, read handling (what
+/// `run` shows, and `batch` keeps in each run record).
+void PrintPrepareSummary(std::ostream& out, const PreparedDeployment& p);
 
 /// The input files of a run, to be checksummed: every file in the folder of `deployment` and of options.train_on.
 std::vector<std::string> RunInputs(const RunOptions& options, const std::string& deployment);

@@ -62,4 +62,9 @@ inline constexpr ValueRange kSpeedInterceptRange_mps{-10.0, 10.0};
 inline constexpr ValueRange kFractionRange{0.0, 1.0};
 inline constexpr ValueRange kOutlierDisplacementRange_m{0.0, 1.0e5};  // 100 km: beyond it a "fix" is no outlier.
 
+/// "" if `text` is a finite decimal (an optional leading '+') inside `range`, then in *value (may be null); else
+/// what is wrong, without the option's name (the caller names it).
+std::string CheckNumber(const std::string& text, const ValueRange& range, const std::string& unit,
+                        double* value = nullptr);
+
 }  // namespace reckon

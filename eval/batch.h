@@ -10,10 +10,12 @@
 #include <string>
 #include <vector>
 
-#include "apps/run_options.h"
+#include <ostream>
+
+#include "eval/run.h"
 #include "core/types.h"
 
-namespace reckon::app {
+namespace reckon {
 
 struct BatchOptions {
   /// The methods run on each deployment, in the order given (--method dcdr,smoother). Default: the smoother.
@@ -28,6 +30,8 @@ struct BatchOptions {
   /// Skip a deployment and method whose outputs are complete and whose run record has the same options and input
   /// checksums (false: redo everything, --no-resume).
   bool resume = true;
+  /// The command line that runs the batch, recorded in every run record it writes.
+  std::vector<std::string> argv;
 
   bool IsValid(std::string* error) const;
   /// "summary.csv" alone, "summary.shard-K-of-N.csv" for a shard; likewise for the run record.
@@ -55,17 +59,18 @@ struct BatchRow {
 };
 
 /// Runs the batch on `study_path` (a manifest, a folder of deployments or one deployment, as `compare` takes) into
-/// `out_dir`, prints the summary table and writes the summary and run record. Throws InputError before any work for
+/// `out_dir`, prints what it runs and the summary table to `out`, and writes the summary and run record. Throws InputError before any work for
 /// a bad study or bad options (the output folder is then not created). Returns the rows, in study order.
 std::vector<BatchRow> RunBatch(const std::string& study_path, const std::string& out_dir,
-                               const BatchOptions& options);
+                               const BatchOptions& options, std::ostream& out);
 
 /// Joins the shard summaries found in `shard_dirs` (every summary.shard-K-of-N.csv, K = 0..N-1, each exactly once)
 /// into `out_dir`/summary.csv, copying each shard's deployment folders into `out_dir` when it is elsewhere, and
-/// prints the table. Throws InputError when a shard is missing or repeated or the shards ran different batches.
-std::vector<BatchRow> MergeBatches(const std::vector<std::string>& shard_dirs, const std::string& out_dir);
+/// prints the table to `out`; `argv` is recorded in the merged run record. Throws InputError when a shard is missing or repeated or the shards ran different batches.
+std::vector<BatchRow> MergeBatches(const std::vector<std::string>& shard_dirs, const std::string& out_dir,
+                                   const std::vector<std::string>& argv, std::ostream& out);
 
-// --- The summary file (apps/batch_summary.cc) -------------------------------------------------------------------
+// --- The summary file (eval/batch_summary.cc) -------------------------------------------------------------------
 
 /// Writes the summary atomically: `header_comment` (the batch's description, the same for every shard), then
 /// `extra_comment` if not empty, the column names and the rows.
@@ -77,4 +82,4 @@ std::vector<BatchRow> ReadSummary(const std::string& path, std::string* header_c
 /// Prints the rows as a table (with times and what was skipped) and the failures with their reasons.
 void PrintSummaryTable(std::ostream& out, const std::vector<BatchRow>& rows);
 
-}  // namespace reckon::app
+}  // namespace reckon

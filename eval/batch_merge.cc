@@ -3,15 +3,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
+#include <ostream>
 #include <map>
 
-#include "apps/batch.h"
-#include "apps/common.h"
+#include "eval/batch.h"
 #include "core/error.h"
 #include "core/io/run_record.h"
 
-namespace reckon::app {
+namespace reckon {
 namespace fs = std::filesystem;
 namespace {
 
@@ -88,8 +87,11 @@ double RecordedWallTime(const fs::path& record_path) {
 
 }  // namespace
 
-std::vector<BatchRow> MergeBatches(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
-  RunRecord record = StartRunRecord("batch");
+std::vector<BatchRow> MergeBatches(const std::vector<std::string>& shard_dirs, const std::string& out_dir,
+                                   const std::vector<std::string>& argv, std::ostream& out) {
+  RunRecord record;
+  record.command = "batch";
+  record.argv = argv;
   std::vector<ShardFile> shards = FindShards(shard_dirs);
   CheckShardSet(shards);
   std::string header;
@@ -130,13 +132,13 @@ std::vector<BatchRow> MergeBatches(const std::vector<std::string>& shard_dirs, c
     r.wall_s = RecordedWallTime(to / "run.json");
   }
   WriteSummary((fs::path(out_dir) / "summary.csv").string(), header, "", rows);
-  PrintSummaryTable(std::cout, rows);
+  PrintSummaryTable(out, rows);
   record.options = {{"merge", shard_dirs}, {"out", out_dir}};
   for (const ShardFile& s : shards) record.inputs.push_back(s.path);
   record.results = {{"shards", shards.size()}, {"rows", rows.size()}};
   WriteRunRecord(record, (fs::path(out_dir) / "batch.run.json").string());
-  std::cout << "merged " << shards.size() << " shard(s) into " << out_dir << "/summary.csv\n";
+  out << "merged " << shards.size() << " shard(s) into " << out_dir << "/summary.csv\n";
   return rows;
 }
 
-}  // namespace reckon::app
+}  // namespace reckon

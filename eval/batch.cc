@@ -1,18 +1,17 @@
 // reckon batch: the plan (which deployments, under which names), the resume check against each run record, and
 // each deployment's run, isolated so that one failure is a row of the summary and not the end of the batch.
-#include "apps/batch.h"
+#include "eval/batch.h"
 
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
+#include <ostream>
 #include <map>
 #include <sstream>
 
 #include <toml++/toml.h>
 
-#include "apps/common.h"
 #include "core/error.h"
 #include "core/io/output.h"
 #include "core/io/run_record.h"
@@ -22,9 +21,17 @@
 #include "core/progress.h"
 #include "core/time.h"
 
-namespace reckon::app {
+namespace reckon {
 namespace fs = std::filesystem;
 namespace {
+
+// A run record of the batch, its clock started now.
+RunRecord StartRunRecord(const BatchOptions& o) {
+  RunRecord record;
+  record.command = "batch";
+  record.argv = o.argv;
+  return record;
+}
 
 // As the run records and summary name them.
 std::vector<std::string> MethodNames(const std::vector<Method>& methods) {
@@ -264,7 +271,7 @@ std::vector<BatchRow> RunDeployment(const Plan& plan, std::size_t i, const Batch
   }
   if (todo.empty()) return rows;
   for (std::size_t k : todo) RemoveStale(out_dir / plan.ids[i] / ToString(o.methods[k]));
-  RunRecord first = StartRunRecord("batch");  // The reading counts with the first method that runs.
+  RunRecord first = StartRunRecord(o);  // The reading counts with the first method that runs.
   PreparedDeployment p;
   try {
     p = Prepare(ReadDeployment(entry.path, o.run.overrides));
@@ -273,7 +280,7 @@ std::vector<BatchRow> RunDeployment(const Plan& plan, std::size_t i, const Batch
     return rows;
   }
   for (std::size_t k : todo) {
-    RunRecord record = k == todo.front() ? first : StartRunRecord("batch");
+    RunRecord record = k == todo.front() ? first : StartRunRecord(o);
     try {
       const fs::path dir = out_dir / plan.ids[i] / ToString(o.methods[k]);
       FillFromResults(RunMethodInto(runs[k], given[k], p, entry.path, dir, &record), &rows[k]);
@@ -298,10 +305,11 @@ std::string Describe(const Plan& plan, const std::string& study_path, const Batc
 
 }  // namespace
 
-std::vector<BatchRow> RunBatch(const std::string& study_path, const std::string& out_dir, const BatchOptions& o) {
+std::vector<BatchRow> RunBatch(const std::string& study_path, const std::string& out_dir, const BatchOptions& o,
+                               std::ostream& out) {
   std::string why;
   if (!o.IsValid(&why)) throw InputError(why);
-  RunRecord record = StartRunRecord("batch");
+  RunRecord record = StartRunRecord(o);
   const Plan plan = MakePlan(study_path, o);
   std::vector<GivenModel> given;
   for (Method method : o.methods) {
@@ -311,9 +319,9 @@ std::vector<BatchRow> RunBatch(const std::string& study_path, const std::string&
   }
   fs::create_directories(out_dir);
   const unsigned threads = WorkerThreads(o.threads);
-  std::cout << "batch: " << plan.selected.size() << " of " << plan.study.entries.size() << " deployment(s)";
-  if (o.shard_count > 1) std::cout << " (shard " << o.shard_index << "/" << o.shard_count << ")";
-  std::cout << " x " << o.methods.size() << " method(s) on " << threads << " thread(s) into " << out_dir << "\n";
+  out << "batch: " << plan.selected.size() << " of " << plan.study.entries.size() << " deployment(s)";
+  if (o.shard_count > 1) out << " (shard " << o.shard_index << "/" << o.shard_count << ")";
+  out << " x " << o.methods.size() << " method(s) on " << threads << " thread(s) into " << out_dir << "\n";
 
   std::vector<std::vector<BatchRow>> per_deployment(plan.selected.size());
   {
@@ -329,7 +337,7 @@ std::vector<BatchRow> RunBatch(const std::string& study_path, const std::string&
                                                             std::to_string(o.shard_count)
                                                       : "";
   WriteSummary((fs::path(out_dir) / o.SummaryName()).string(), Describe(plan, study_path, o), shard_comment, rows);
-  PrintSummaryTable(std::cout, rows);
+  PrintSummaryTable(out, rows);
   record.options = {{"study", study_path},     {"methods", MethodNames(o.methods)},         {"run", o.run.ToJson("")},
                     {"threads", threads},      {"shard_index", o.shard_index}, {"shard_count", o.shard_count},
                     {"resume", o.resume}};
@@ -341,8 +349,8 @@ std::vector<BatchRow> RunBatch(const std::string& study_path, const std::string&
   }
   record.results = results;
   WriteRunRecord(record, (fs::path(out_dir) / o.RecordName()).string());
-  std::cout << "wrote " << out_dir << "/{<id>/<method>/...," << o.SummaryName() << "," << o.RecordName() << "}\n";
+  out << "wrote " << out_dir << "/{<id>/<method>/...," << o.SummaryName() << "," << o.RecordName() << "}\n";
   return rows;
 }
 
-}  // namespace reckon::app
+}  // namespace reckon

@@ -5,12 +5,12 @@
 #include <fstream>
 #include <ostream>
 
-#include "apps/batch.h"
+#include "eval/batch.h"
 #include "core/error.h"
 #include "core/io/csv.h"
 #include "core/io/output.h"
 
-namespace reckon::app {
+namespace reckon {
 namespace {
 
 const std::vector<std::string_view> kColumns = {"index", "id",     "method", "status", "epochs",
@@ -124,4 +124,4 @@ void PrintSummaryTable(std::ostream& out, const std::vector<BatchRow>& rows) {
   }
 }
 
-}  // namespace reckon::app
+}  // namespace reckon
