@@ -1,7 +1,7 @@
 // reckon run: one method on one deployment, with the deployment's own fixes (or a regular schedule drawn from
 // dense GPS), writing the track and, for the smoother, its per-fix residuals and heading bias. --cross-validate K
 // scores the method at held-out fixes where there is no dense ground truth. The work itself is RunPrepared
-// (apps/run_method.h), which `batch` shares.
+// (eval/run.h), which `batch` shares.
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -10,10 +10,11 @@
 #include "apps/commands.h"
 #include "apps/common.h"
 #include "apps/options.h"
-#include "apps/run_method.h"
+#include "apps/run_options.h"
 #include "core/error.h"
-#include "core/output_folder.h"
-#include "core/run_record.h"
+#include "core/io/output_folder.h"
+#include "core/io/run_record.h"
+#include "core/time.h"
 
 namespace reckon::app {
 namespace {
@@ -22,10 +23,14 @@ namespace fs = std::filesystem;
 struct RunArgs {
   std::string deployment;
   std::string out = "out/run";
+  std::string method = "smoother";
+  RunChoiceText choices;
   RunOptions options;
 };
 
-void RunOne(const RunArgs& a) {
+void RunOne(RunArgs& a) {
+  a.options.method = ParseMethodOption(a.method);
+  ParseRunChoices(a.choices, &a.options);
   std::string why;
   if (!a.options.IsValid(&why)) throw InputError(why);
   if (!a.options.speed_model.empty()) ParseSpeedModelOption(a.options.speed_model);  // Refused before any work.
@@ -33,7 +38,7 @@ void RunOne(const RunArgs& a) {
   const fs::path dir(out.path());  // Written here, put in place of --out by Commit().
   RunRecord record = StartRunRecord("run");
   const PreparedDeployment p = ReadAndPrepare(a.deployment, a.options.overrides);
-  const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - record.start).count();
+  const double read_s = Seconds(record.start);
   PrintPrepareSummary(std::cout, p);
   const GivenModel given = ChooseGivenModel(a.options);
   const RunOutcome outcome = RunPrepared(a.options, given, p, dir.string(), std::cout, /*progress=*/true);
@@ -59,9 +64,9 @@ void RegisterRun(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("run", "Reconstruct one deployment's path with one method");
   cmd->add_option("deployment", args->deployment, "deployment description (TOML) or a phyphox export folder")
       ->required();
-  cmd->add_option("--method", o.method, "gps, dr, dcdr or smoother")->capture_default_str();
+  cmd->add_option("--method", args->method, "gps, dr, dcdr or smoother")->capture_default_str();
   cmd->add_option("--out", args->out, "output folder")->capture_default_str();
-  AddRunOptions(cmd, &o);
+  AddRunOptions(cmd, &o, &args->choices);
   cmd->callback([args]() { RunOne(*args); });
 }
 

@@ -10,15 +10,12 @@
 #include <string>
 #include <vector>
 
-#include "core/deployment.h"
-#include "core/pipeline.h"
-#include "core/run_record.h"
-#include "graph/noise_calibration.h"
+#include "core/io/deployment.h"
+#include "core/io/run_record.h"
+#include "core/prep/pipeline.h"
+#include "eval/run.h"
 
 namespace reckon::app {
-
-/// Prints what Prepare() found: duration, rates, fixes kept and dropped, calibration, epochs, read handling.
-void PrintPrepareSummary(std::ostream& out, const PreparedDeployment& p);
 
 /// The argv of this process, for run records.
 std::vector<std::string>& CommandLine();
@@ -30,8 +27,5 @@ RunRecord StartRunRecord(const std::string& command, std::uint64_t seed = 0);
 /// deployment of months takes tens of seconds to read and calibrate. The line is cleared before returning, so that
 /// the caller's summary prints on a clean line.
 PreparedDeployment ReadAndPrepare(const std::string& path, const ReadOverrides& overrides);
-
-/// The DR noise level against span as summary.json and run.json record it: [{span_s, factor, windows}, ...].
-nlohmann::json NoiseCurveJson(const NoiseScaleCurve& curve);
 
 }  // namespace reckon::app

@@ -1,7 +1,7 @@
 // The command line's numbers, checked in one place. Every numeric option of every subcommand is added through
 // these helpers, which refuse NaN, infinities, a sign or fraction where a count is meant, and a value outside the
 // option's range, naming the option: a usage error, exit status 2, before any work. The deployment settings'
-// options (--epoch-s, ...) use the ranges of core/ranges.h, the same ones their TOML keys are held to.
+// options (--epoch-s, ...) use the ranges of core/io/ranges.h, the same ones their TOML keys are held to.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -11,18 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "core/deployment.h"
-#include "core/ranges.h"
+#include "core/io/deployment.h"
+#include "core/io/ranges.h"
 #include "core/types.h"
 
 namespace reckon::app {
 
-// Ranges of options that are not deployment settings, shared by `run` and `compare`.
-inline constexpr ValueRange kFixRateRange_per_h{0.0, 3600.0, /*min_open=*/true};  // At most one fix a second.
-inline constexpr ValueRange kSpeedSlopeRange_mps_per_g{0.0, 100.0, /*min_open=*/true};
-inline constexpr ValueRange kSpeedInterceptRange_mps{-10.0, 10.0};
-inline constexpr ValueRange kFractionRange{0.0, 1.0};
-inline constexpr ValueRange kOutlierDisplacementRange_m{0.0, 1.0e5};  // 100 km: beyond it a "fix" is no outlier.
 /// A finite number, bounded only by what the options struct's IsValid() decides (simulate's physical settings).
 inline constexpr ValueRange kAnyFinite{-1.0e300, 1.0e300};
 
@@ -52,9 +46,5 @@ CLI::Option* AddCountOption(CLI::App* command, const std::string& name, Int* val
 /// --stationary-vedba-g: the description keys as options, used when a phyphox folder is given in place of a TOML
 /// file (they override a TOML's values too), each checked as its key is.
 void AddReadOverrideOptions(CLI::App* command, ReadOverrides* overrides);
-
-/// Parses --speed-model "M,C" (v = M·VeDBA + C): M in kSpeedSlopeRange_mps_per_g, C in kSpeedInterceptRange_mps.
-/// Throws InputError naming the option otherwise.
-SpeedModel ParseSpeedModelOption(const std::string& text);
 
 }  // namespace reckon::app

@@ -8,7 +8,7 @@ function(reckon_test_folder folder)
   if(NOT srcs)
     return()
   endif()
-  set(target ${folder}_tests)
+  string(REPLACE "/" "_" target ${folder}_tests)
   add_executable(${target} ${srcs})
   target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main)
   target_compile_definitions(${target} PRIVATE
@@ -20,9 +20,12 @@ endfunction()
 
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 reckon_test_folder(core reckon_core)
-reckon_test_folder(sim reckon_sim reckon_baselines)
-reckon_test_folder(baselines reckon_baselines)
-reckon_test_folder(graph reckon_graph reckon_sim)
+reckon_test_folder(core/io reckon_io)
+reckon_test_folder(core/prep reckon_prep)
+reckon_test_folder(eval reckon_eval)
+reckon_test_folder(sim reckon_sim reckon_eval)
+reckon_test_folder(baselines reckon_baselines reckon_eval)
+reckon_test_folder(graph reckon_graph reckon_sim reckon_eval)
 reckon_test_folder(apps reckon_app)
 
 # The command line, tested on the real binary: each tests/apps/*.cmake script is one CTest test.
@@ -35,3 +38,8 @@ foreach(script ${cli_tests})
                    -P ${script})
   set_tests_properties(cli.${name} PROPERTIES LABELS cli)
 endforeach()
+
+# The size limits of docs/architecture.md (files, functions, parameters), checked on the source tree itself.
+find_program(RECKON_PYTHON3 python3 REQUIRED)
+add_test(NAME check_sizes COMMAND ${RECKON_PYTHON3} ${RECKON_SOURCE_DIR}/scripts/check_sizes.py ${RECKON_SOURCE_DIR})
+set_tests_properties(check_sizes PROPERTIES LABELS style)

@@ -11,13 +11,13 @@
 #include <string>
 #include <vector>
 
-#include "core/deployment.h"
 #include "core/error.h"
-#include "core/geodesy.h"
-#include "core/heading.h"
-#include "core/magcal.h"
-#include "core/pipeline.h"
-#include "core/study.h"
+#include "core/io/deployment.h"
+#include "core/io/study.h"
+#include "core/prep/geodesy.h"
+#include "core/prep/heading.h"
+#include "core/prep/magcal.h"
+#include "core/prep/pipeline.h"
 #include "sim/collar.h"
 #include "sim/simulate.h"
 
@@ -62,7 +62,7 @@ const Pool& StudyPool() {
   return *pool;
 }
 
-// 2 s windows: VeDBA (DESIGN.md definition) and the mean GPS speed over the window.
+// 2 s windows: VeDBA (docs/conventions.md) and the mean GPS speed over the window.
 void VedbaAndSpeed(const SimulatedTrial& t, std::vector<double>* vedba, std::vector<double>* speed) {
   const std::size_t w = 100;
   const std::size_t nw = t.accel_g.size() / w;

@@ -1,0 +1,336 @@
+// The method run and output writing of `reckon run`, used by `run` on one deployment and by `batch` on many.
+#include "eval/run.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "core/choice.h"
+#include "core/error.h"
+#include "core/io/netcdf_io.h"
+#include "core/io/netcdf_tables.h"
+#include "core/io/output.h"
+#include "core/io/output_tables.h"
+#include "core/io/ranges.h"
+#include "core/io/run_record.h"
+#include "core/io/time_parse.h"
+#include "core/prep/gps_prep.h"
+#include "core/prep/speed_model.h"
+#include "core/progress.h"
+#include "core/time.h"
+#include "eval/evaluator.h"
+#include "eval/report.h"
+#include "graph/smoother.h"
+
+namespace reckon {
+namespace fs = std::filesystem;
+
+std::string ToString(TrackFormat format) { return format == TrackFormat::kNetcdf ? "netcdf" : "csv"; }
+
+bool ParseTrackFormat(const std::string& text, TrackFormat* format) {
+  return ParseChoice(text, {TrackFormat::kCsv, TrackFormat::kNetcdf}, format);
+}
+
+bool RunOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (!(fixes_per_hour >= 0.0) || fixes_per_hour > 3600.0) {
+    return fail("--fixes-per-hour must be in (0, 3600] per hour (or not given: every kept fix)");
+  }
+  return true;
+}
+
+nlohmann::json RunOptions::ToJson(const std::string& deployment) const {
+  const ReadOverrides& o = overrides;
+  // NaN (not given) is stored as null: JSON has no NaN.
+  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  return {{"deployment", deployment},
+          {"method", ToString(method)},
+          {"fixes_per_hour", fixes_per_hour},
+          {"speed_model", speed_model},
+          {"train_on", train_on},
+          {"smoother_prior", ToString(smoother_prior)},
+          {"cross_validate", cross_validate},
+          {"format", ToString(format)},
+          {"overrides",
+           {{"accel_axes", o.accel_axes},
+            {"mag_axes", o.mag_axes},
+            {"mag_calibration", o.mag_calibration ? ToString(*o.mag_calibration) : ""},
+            {"accel_units", o.accel_units}, {"epoch_s", number(o.epoch_s)}, {"max_h_acc_m", number(o.max_h_acc_m)},
+            {"gap_s", number(o.gap_s)}, {"stationary_vedba_g", number(o.stationary_vedba_g)}}}};
+}
+
+SpeedModel ParseSpeedModelOption(const std::string& text) {
+  const std::size_t comma = text.find(',');
+  const std::string m = text.substr(0, comma);
+  const std::string c = comma == std::string::npos ? "" : text.substr(comma + 1);
+  SpeedModel model;
+  std::string why =
+      comma == std::string::npos ? "expected M,C" : CheckNumber(m, kSpeedSlopeRange_mps_per_g, "(m/s)/g", &model.m_mps_per_g);
+  if (why.empty()) why = CheckNumber(c, kSpeedInterceptRange_mps, "m/s", &model.c_mps);
+  if (!why.empty()) {
+    throw InputError("--speed-model '" + ShownText(text) + "': " + why +
+                     "; give M,C (e.g. 6.2,0.3): M > 0 in (m/s)/g, C in m/s");
+  }
+  return model;
+}
+
+GivenModel ChooseGivenModel(const RunOptions& a) {
+  GivenModel given;
+  if (!a.speed_model.empty()) {
+    given.model = ParseSpeedModelOption(a.speed_model);
+    given.set = true;
+    given.source = "--speed-model";
+  } else if (!a.train_on.empty() && a.method != Method::kGps) {
+    const PreparedDeployment other = Prepare(ReadDeployment(a.train_on, a.overrides));
+    if (a.method == Method::kSmoother && a.smoother_prior == SmootherPriorFit::kDisplacement) {
+      // The smoother's prior is fitted as the smoother uses it, to displacement (graph/smoother.h), and the DR noise
+      // level and the speed model's spread are measured on the same 1 Hz GPS.
+      given.training = TrainSmoother(other.epochs, other.truth_1hz, SmootherOptions{}, other.id + " (--train-on)");
+      given.model = given.training.speed_model;
+      given.source = "trained on " + a.train_on + " by the smoother on its 1 Hz GPS";
+    } else {
+      given.model = FitSpeedModel(other.epochs, other.id + " (--train-on)");
+      given.source = "trained on " + a.train_on;
+    }
+    given.set = true;
+  }
+  return given;
+}
+
+namespace {
+
+std::string Printf(const char* format, ...) __attribute__((format(printf, 1, 2)));
+std::string Printf(const char* format, ...) {
+  char buf[512];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(buf, sizeof buf, format, args);
+  va_end(args);
+  return buf;
+}
+
+// The smoother's per-fix residuals (fixes.csv) and heading bias (bias.csv).
+void WriteSmootherCsvs(const std::string& out_dir, const SmootherResult& smoothed) {
+  AtomicFile file((fs::path(out_dir) / "fixes.csv").string());
+  CsvWriter csv(&file);
+  csv.Header({"t_s", "residual_east_m", "residual_north_m", "sigma_m", "normalized", "weight", "outlier", "used"});
+  for (const FixResidual& f : smoothed.fixes) {
+    csv.Fixed(f.t_s, 3).Fixed(f.east_m, 3).Fixed(f.north_m, 3).Fixed(f.sigma_m, 3).Fixed(f.normalized, 3);
+    csv.Fixed(f.weight, 4).Int(f.outlier ? 1 : 0).Int(f.used ? 1 : 0);
+    csv.EndRow();
+  }
+  csv.Flush();
+  file.Commit();
+  AtomicFile bias_file((fs::path(out_dir) / "bias.csv").string());
+  CsvWriter bias(&bias_file);
+  bias.Header({"t_s", "bias_deg", "sigma_deg"});
+  for (const BiasSample& b : smoothed.bias) {
+    bias.Fixed(b.t_s, 3).Fixed(b.bias_rad * 180.0 / kPi, 3).Fixed(b.sigma_rad * 180.0 / kPi, 3);
+    bias.EndRow();
+  }
+  bias.Flush();
+  bias_file.Commit();
+}
+
+// Writes the track (in options.format) and the smoother's per-fix files; returns the file names.
+std::vector<std::string> WriteOutputs(const RunOptions& a, const PreparedDeployment& p, const Track& track,
+                                      const SmootherResult& smoothed, const std::string& out_dir) {
+  std::vector<std::string> outputs;
+  if (a.format == TrackFormat::kNetcdf) {
+    WriteNetcdf((fs::path(out_dir) / "track.nc").string(), TrackTable(track, *p.frame, p.id));
+    outputs.push_back("track.nc");
+  } else {
+    WriteTrackCsv((fs::path(out_dir) / "track.csv").string(), track, *p.frame);
+    outputs.push_back("track.csv");
+  }
+  if (a.method == Method::kSmoother) {
+    WriteSmootherCsvs(out_dir, smoothed);
+    outputs.insert(outputs.end(), {"fixes.csv", "bias.csv"});
+  }
+  return outputs;
+}
+
+// The fixes the method corrects with: the kept fixes or a regular schedule, those inside the sensor data.
+std::vector<LocalFix> ChooseFixes(const RunOptions& a, const PreparedDeployment& p, std::ostream& log) {
+  const std::vector<LocalFix> all =
+      a.fixes_per_hour > 0.0 ? RegularFixSchedule(p.truth_1hz, a.fixes_per_hour) : p.fixes;
+  std::vector<LocalFix> fixes = FixesInsideEpochs(all, p.epochs);
+  if (fixes.size() < all.size()) {
+    log << "  fixes in window    " << fixes.size() << " of " << all.size()
+        << " (the others lie outside the sensor data and are not used)\n";
+  }
+  if (fixes.empty()) {
+    throw InputError("deployment " + p.id + ": no GPS fix lies inside the sensor data's time span; check that the GPS "
+                     "and sensor files belong together (and their time zones)");
+  }
+  return fixes;
+}
+
+// The median interval between fixes, seconds; NaN with fewer than two.
+double MedianSpacing(const std::vector<LocalFix>& fixes) {
+  if (fixes.size() < 2) return kNaN;
+  std::vector<double> gaps;
+  for (std::size_t i = 1; i < fixes.size(); ++i) gaps.push_back(fixes[i].t_s - fixes[i - 1].t_s);
+  std::nth_element(gaps.begin(), gaps.begin() + static_cast<long>(gaps.size() / 2), gaps.end());
+  return gaps[gaps.size() / 2];
+}
+
+// What the smoother was given and found of the DR noise and its priors, for run.json.
+nlohmann::json SmootherNoiseJson(const SmootherTraining& training, const SmootherOptions& o,
+                                 const SmootherResult& smoothed, double median_spacing_s) {
+  return {{"dr_noise",
+           {{"variance_factor", smoothed.summary.noise_scale},
+            {"fallback_variance_factor", o.fallback_noise_scale},
+            {"median_fix_spacing_s", std::isfinite(median_spacing_s) ? nlohmann::json(median_spacing_s) : nullptr},
+            {"training_trial_by_span", NoiseCurveJson(training.noise)}}},
+          {"prior_widths",
+           {{"m_sigma_log", o.m_prior_sigma_log},
+            {"c_sigma_mps", o.c_prior_sigma_mps},
+            {"source", std::isfinite(training.m_sigma_log) ? "training trial's split-half spread"
+                                                           : "defaults (graph/smoother_options.h)"}}}};
+}
+
+}  // namespace
+
+RunOutcome RunPrepared(const RunOptions& a, const GivenModel& given, const PreparedDeployment& p,
+                       const std::string& out_dir, std::ostream& log, bool progress) {
+  const std::vector<LocalFix> fixes = ChooseFixes(a, p, log);
+  RunOutcome outcome;
+  SpeedModel own;
+  const SpeedModel* model = nullptr;
+  if (a.method == Method::kGps) {
+  } else if (given.set) {
+    model = &given.model;
+    outcome.model_source = given.source;
+  } else if (a.method == Method::kSmoother) {
+    outcome.model_source = "self-calibrated by the smoother";
+  } else {
+    own = FitSpeedModel(p.epochs, p.id + " (its own GPS; give --speed-model M,C or --train-on for sparse GPS)");
+    model = &own;
+    outcome.model_source = "fitted on the deployment's own GPS speed";
+  }
+
+  // With a training deployment, its DR noise level at this deployment's fix spacing and its prior widths.
+  const double median_spacing_s = MedianSpacing(fixes);
+  SmootherOptions smoother_options;
+  ApplyTraining(given.training, median_spacing_s, &smoother_options);
+  SmootherResult smoothed;
+  Track track;
+  const auto start = std::chrono::steady_clock::now();
+  {
+    Progress line("running " + ToString(a.method), progress ? 1 : 0);
+    track = RunMethod(a.method, p, fixes, model, smoother_options, &smoothed);
+  }
+  track.method = ToString(a.method);
+  log << "  method             " << track.method << " with " << fixes.size() << " fixes";
+  if (!outcome.model_source.empty()) log << "; speed model " << outcome.model_source;
+  log << "\n";
+  if (a.method == Method::kSmoother) {
+    log << Printf("  estimated          m = %.4f +- %.4f (m/s)/g, c = %.4f +- %.4f m/s, %zu fixes flagged as outliers\n",
+                  smoothed.speed_model.m_mps_per_g, smoothed.m_sigma_mps_per_g, smoothed.speed_model.c_mps,
+                  smoothed.c_sigma_mps, smoothed.summary.outliers);
+    log << "  solver             " << smoothed.summary.BriefReport() << "\n";
+    const NoiseScaleCurve& noise = given.training.noise;
+    log << Printf("  DR noise level     variance factor %.3f (%s)\n", smoothed.summary.noise_scale,
+                  noise.empty() ? "from the deployment's own fixes, 1 where they are too few"
+                                : "from its own fixes, or where too few the training trial's level at the median fix "
+                                  "spacing");
+    for (std::size_t i = 0; i < noise.span_s.size(); ++i) {
+      log << Printf("    training trial   factor %.3f over %.0f s spans (%zu windows)\n", noise.factor[i],
+                    noise.span_s[i], noise.windows[i]);
+    }
+  }
+
+  const auto written = std::chrono::steady_clock::now();
+  // Made only now, so that a run that fails (no fix in the window, a speed model that cannot be fitted) leaves no
+  // folder behind.
+  fs::create_directories(out_dir);
+  outcome.outputs = WriteOutputs(a, p, track, smoothed, out_dir);
+  const auto done = std::chrono::steady_clock::now();
+  outcome.stage_s = {{"method", Seconds(start, written)}, {"write", Seconds(written, done)}};
+
+  nlohmann::json& results = outcome.results;
+  results = {{"method", track.method}, {"fixes", fixes.size()}, {"points", track.points.size()},
+             {"epochs", p.epochs.size()}};
+  // The speed model the method was given (the smoother's prior; DR's and DCDR's model), so that a rerun can check it.
+  if (model) results["speed_model_given"] = {{"m_mps_per_g", model->m_mps_per_g}, {"c_mps", model->c_mps}};
+  if (a.method == Method::kSmoother) results.update(SmootherNoiseJson(given.training, smoother_options, smoothed, median_spacing_s));
+  if (!p.truth_1hz.empty() && fixes.size() >= 2 && a.fixes_per_hour > 0.0) {
+    const TrackScore s = ScoreTrack(track, AsTrackPoints(p.truth_1hz), fixes.front().t_s, fixes.back().t_s);
+    log << Printf("  vs 1 Hz GPS        2D-RMS %.2f m, d_a %.3f km, d_t %.3f km, D_p %.3f\n", s.rms_m, s.d_a_m / 1000,
+                  s.d_t_m / 1000, s.dp);
+    results["vs_gps"] = {{"rms_m", s.rms_m}, {"dp", s.dp}};
+  }
+  if (a.cross_validate > 0) {
+    const CrossValidationScore cv = CrossValidate(fixes, a.cross_validate, [&](const std::vector<LocalFix>& kept) {
+      return RunMethod(a.method, p, kept, model, smoother_options, nullptr);
+    });
+    log << Printf("  cross-validation   every %zu-th fix held out: %zu scored, RMS %.1f m, median %.1f m, max %.1f m\n",
+                  cv.k, cv.n_held_out, cv.rms_m, cv.median_m, cv.max_m);
+    results["cross_validation"] = {{"k", cv.k},           {"held_out", cv.n_held_out}, {"rms_m", cv.rms_m},
+                                   {"median_m", cv.median_m}, {"max_m", cv.max_m}};
+  }
+  return outcome;
+}
+
+std::vector<std::string> RunInputs(const RunOptions& a, const std::string& deployment) {
+  std::vector<std::string> inputs;
+  for (const std::string& used : {deployment, a.train_on}) {
+    if (used.empty()) continue;
+    for (const std::string& f : FilesUnder(fs::is_directory(used) ? used : fs::path(used).parent_path().string())) {
+      inputs.push_back(f);
+    }
+  }
+  return inputs;
+}
+
+namespace {
+std::string Num(double v, int decimals) {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+}  // namespace
+
+void PrintPrepareSummary(std::ostream& out, const PreparedDeployment& p) {
+  const PrepareSummary& s = p.summary;
+  out << "deployment " << p.id << " (individual " << p.individual << ", trial " << p.trial << ") from " << p.source
+      << "\n";
+  out << "  duration           " << Num(s.duration_s / 60.0, 1) << " min\n";
+  out << "  rates              accel " << Num(s.accel_rate_hz, 1) << " Hz, mag " << Num(s.mag_rate_hz, 1) << " Hz, GPS ";
+  if (s.gps_rate_hz >= 0.5) {
+    out << Num(s.gps_rate_hz, 2) << " Hz\n";
+  } else {
+    out << Num(s.gps_rate_hz * 3600.0, 1) << " fixes/h (median interval)\n";
+  }
+  out << "  GPS fixes          kept " << s.gps_filter.kept << ", dropped " << s.gps_filter.dropped_accuracy
+      << " (accuracy > " << Num(p.settings.max_h_acc_m, 1) << " m)";
+  if (s.gps_filter.missing_accuracy > 0) out << ", " << s.gps_filter.missing_accuracy << " without accuracy (kept)";
+  out << "\n";
+  if (s.gps_rate_hz > 1.5) {
+    out << "  ground truth       " << s.truth_seconds << " s at 1 Hz (low-passed at 0.5 Hz and decimated)";
+    if (s.truth_seconds_unfiltered > 0) {
+      out << ", " << s.truth_seconds_unfiltered << " s left out (an isolated fix between gaps cannot be low-passed)";
+    }
+    out << "\n";
+  } else {
+    out << "  ground truth       " << s.truth_seconds << " fixes as they are (not faster than 1 Hz)\n";
+  }
+  out << "  mag calibration    from " << ToString(s.magcal_source) << ": " << s.magcal_method << ", residual RMS "
+      << Num(s.magcal_residual * 100.0, 2) << " % of field\n";
+  out << "  epochs             " << s.epochs.epochs << " of " << Num(p.settings.epoch_s, 1) << " s ("
+      << s.epochs.windows_skipped << " window(s) skipped for gaps, " << s.stationary_epochs << " stationary, "
+      << s.epochs_with_gps_speed << " with GPS speed)\n";
+  if (s.true_path_seconds > 0) out << "  true path          " << s.true_path_seconds << " s (simulated)\n";
+  for (const std::string& note : p.read_report.notes) out << "  note: " << note << "\n";
+}
+
+}  // namespace reckon
