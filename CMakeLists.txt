@@ -88,6 +88,10 @@ reckon_library(reckon_prep core/prep reckon_io reckon_core Eigen3::Eigen)
 reckon_library(reckon_sim sim reckon_io reckon_core Eigen3::Eigen)
 reckon_library(reckon_baselines baselines reckon_core)
 reckon_library(reckon_graph graph reckon_core Eigen3::Eigen Ceres::ceres)
+# graph/ is one library with a face (graph/*.h: Smooth, its options and result, the noise calibration) and its
+# stages behind it in graph/internal/ (namespace reckon::graph_internal), compiled into the same library.
+file(GLOB reckon_graph_internal_srcs CONFIGURE_DEPENDS graph/internal/*.cc)
+target_sources(reckon_graph PRIVATE ${reckon_graph_internal_srcs})
 # The study evaluation above the methods: scoring, the method dispatch, the comparison, reports.
 reckon_library(reckon_eval eval reckon_graph reckon_baselines reckon_prep reckon_io reckon_core)
 

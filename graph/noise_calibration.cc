@@ -7,10 +7,18 @@
 #include <Eigen/Dense>
 
 #include "core/error.h"
-#include "graph/odometry.h"
-#include "graph/smoother_stages.h"
+#include "graph/internal/odometry.h"
+#include "graph/internal/smoother_stages.h"
 
 namespace reckon {
+
+using graph_internal::FixSigma;
+using graph_internal::OdometrySums;
+using graph_internal::PieceWalker;
+using graph_internal::Rotation;
+using graph_internal::SpanEnd;
+using graph_internal::SpanStart;
+using graph_internal::WeightingModel;
 
 double NoiseScaleCurve::At(double span) const {
   if (span_s.empty()) return 1.0;

@@ -7,11 +7,34 @@
 #include <iterator>
 
 #include "core/error.h"
-#include "graph/chain_marginals.h"
-#include "graph/smoother_problem.h"
-#include "graph/smoother_stages.h"
+#include "graph/internal/chain_marginals.h"
+#include "graph/internal/smoother_problem.h"
+#include "graph/internal/smoother_stages.h"
 
 namespace reckon {
+
+using graph_internal::AddObservations;
+using graph_internal::ChainMarginals;
+using graph_internal::CollapseSegments;
+using graph_internal::ComputeChainMarginals;
+using graph_internal::EpochBoundaryTimes;
+using graph_internal::FillSolution;
+using graph_internal::FixBlockWeights;
+using graph_internal::FixInnovations;
+using graph_internal::FixNodeView;
+using graph_internal::InformationMatrix;
+using graph_internal::OdometrySums;
+using graph_internal::Preparation;
+using graph_internal::PrepareNextPass;
+using graph_internal::ProblemSpec;
+using graph_internal::ProblemState;
+using graph_internal::RecordSolverPass;
+using graph_internal::RecoverPositions;
+using graph_internal::Rotation;
+using graph_internal::SolveProblem;
+using graph_internal::SummarizePreparation;
+using graph_internal::WeightingModel;
+using graph_internal::WhiteningOf;
 
 namespace {
 
@@ -48,7 +71,7 @@ SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<Lo
   SmootherSummary& sum = result.summary;
   sum.formulation = "collapsed";
 
-  const Preparation prep = Prepare(epochs, fixes, options, prior, options.num_threads);
+  const Preparation prep = graph_internal::Prepare(epochs, fixes, options, prior, options.num_threads);
   const std::size_t k = prep.used.size();
   SummarizePreparation(prep, epochs.size(), &sum);
 

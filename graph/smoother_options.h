@@ -54,7 +54,7 @@ struct SmootherOptions {
   /// fixes that share a fix's error predict it, so both would understate DR's error and trust DR too much.
   double fix_error_correlation_s = 120.0;
   /// Model that shared error: consecutive fixes Δt apart have errors correlated ρ = exp(−Δt/fix_error_correlation_s)
-  /// per axis (a first-order Gauss–Markov error, whitened pairwise: graph/residuals.h CorrelatedFixResidual). Dense
+  /// per axis (a first-order Gauss–Markov error, whitened pairwise: graph/internal/residuals.h CorrelatedFixResidual). Dense
   /// fixes then no longer average their common error away, so the 1-σ stays honest at 1 fix per 5 s; sparse fixes
   /// (12 per hour: ρ = 0.08) are hardly affected. false = independent fixes.
   bool correlate_fix_errors = true;

@@ -8,13 +8,15 @@
 #include <cmath>
 #include <vector>
 
-#include "graph/chain_marginals.h"
-#include "graph/smoother_problem.h"
-#include "graph/smoother_stages.h"
+#include "graph/internal/chain_marginals.h"
+#include "graph/internal/smoother_problem.h"
+#include "graph/internal/smoother_stages.h"
 #include "sim/synthetic.h"
 
 namespace reckon {
 namespace {
+
+using namespace graph_internal;  // The stages behind the face, tested one by one.
 
 // Both solvers converge to machine-level gradients; states agree far below these.
 constexpr double kStateTolerance = 1e-6;
@@ -32,7 +34,7 @@ Eigen::VectorXd Pack(const ProblemState& s) {
   return x;
 }
 
-// The residual vector written from the spec's definition (docs/smoother.md), independently of graph/residuals.h.
+// The residual vector written from the spec's definition (docs/smoother.md), independently of graph/internal/residuals.h.
 Eigen::VectorXd Residuals(const ProblemSpec& spec, const Eigen::VectorXd& x) {
   const std::size_t nb = 2 * spec.num_nodes;
   const double log_m = x(nb + spec.num_biases), c = x(nb + spec.num_biases + 1);
@@ -48,7 +50,7 @@ Eigen::VectorXd Residuals(const ProblemSpec& spec, const Eigen::VectorXd& x) {
   }
   // Fixes: each run of correlated fixes (rho > 0 links a fix to the one before) has per-axis error covariance
   // Σ_jk = σ_j·σ_k·Π rho over the links between them (a first-order Gauss–Markov error), built here from that
-  // definition and whitened with Σ's Cholesky factor rather than by the pairwise formula of graph/residuals.h.
+  // definition and whitened with Σ's Cholesky factor rather than by the pairwise formula of graph/internal/residuals.h.
   for (std::size_t start = 0; start < spec.fixes.size();) {
     std::size_t end = start + 1;
     while (end < spec.fixes.size() && spec.fixes[end].rho > 0.0) ++end;

@@ -1,5 +1,5 @@
 // Every smoother residual: zero at the true state, and its automatic Jacobian against central differences.
-#include "graph/residuals.h"
+#include "graph/internal/residuals.h"
 
 #include <gtest/gtest.h>
 
@@ -8,12 +8,14 @@
 #include <memory>
 #include <vector>
 
-#include "graph/odometry.h"
-#include "graph/smoother_problem.h"
+#include "graph/internal/odometry.h"
+#include "graph/internal/smoother_problem.h"
 #include "sim/synthetic.h"
 
 namespace reckon {
 namespace {
+
+using namespace graph_internal;  // The stages behind the face, tested one by one.
 
 // Residuals at the true state are exact up to rounding of O(1) quantities.
 constexpr double kZeroTolerance = 1e-12;

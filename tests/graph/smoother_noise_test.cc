@@ -13,14 +13,16 @@
 #include "baselines/dcdr.h"
 #include "core/error.h"
 #include "core/prep/speed_model.h"
-#include "graph/odometry.h"
-#include "graph/per_epoch_smoother.h"
+#include "graph/internal/odometry.h"
+#include "graph/internal/per_epoch_smoother.h"
 #include "sim/synthetic.h"
 #include "tests/graph/smoother_test_support.h"
 #include "tests/test_support.h"
 
 namespace reckon {
 namespace {
+
+using namespace graph_internal;  // The stages behind the face, tested one by one.
 
 using namespace smoother_test;
 
@@ -285,6 +287,8 @@ TEST(SmootherOptions, DefaultsAreValidAndEachRangeIsChecked) {
 namespace reckon {
 namespace {
 
+using namespace graph_internal;  // The stages behind the face, tested one by one.
+
 // A 9-minute walk east then north with 5 fixes 2 minutes apart (30 per hour), its magnetometer disturbed by 0.8 rad
 // for the 2 minutes before the corner, so that DR cuts the corner by over 100 m: as the real phone walk where a
 // genuine fix at the corner was rejected and the track passed 50 m from it. The fixes are exact (h_acc 2 m).
@@ -347,6 +351,8 @@ TEST(Smoother, AnIsolatedOutlierAmongNeighboursThatAgreeIsStillRejected) {
 
 namespace reckon {
 namespace {
+
+using namespace graph_internal;  // The stages behind the face, tested one by one.
 
 TEST(Smoother, TrainingMeasuresTheSpeedModelsSpreadAndTheNoiseLevel) {
   // One speed model throughout (v = 6·VeDBA + 0.3): each half of the trial must find it again, so the split-half

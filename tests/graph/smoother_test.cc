@@ -14,14 +14,16 @@
 #include "baselines/dcdr.h"
 #include "core/error.h"
 #include "core/prep/speed_model.h"
-#include "graph/odometry.h"
-#include "graph/per_epoch_smoother.h"
+#include "graph/internal/odometry.h"
+#include "graph/internal/per_epoch_smoother.h"
 #include "sim/synthetic.h"
 #include "tests/graph/smoother_test_support.h"
 #include "tests/test_support.h"
 
 namespace reckon {
 namespace {
+
+using namespace graph_internal;  // The stages behind the face, tested one by one.
 
 using namespace smoother_test;
 

@@ -16,7 +16,7 @@
 #include "core/types.h"
 #include "graph/smoother_options.h"
 
-namespace reckon {
+namespace reckon::graph_internal {
 
 /// R(b): turns a heading clockwise by b radians, R(b)·u(φ) = u(φ + b) with u(φ) = (sin φ, cos φ) (east, north).
 /// The one definition every stage of the smoother uses.
@@ -123,4 +123,4 @@ std::vector<OdometrySums> CollapseSegments(const std::vector<Epoch>& epochs, con
 /// its own indices).
 void ParallelChunks(std::size_t n, int num_threads, const std::function<void(std::size_t, std::size_t)>& f);
 
-}  // namespace reckon
+}  // namespace reckon::graph_internal

@@ -1,5 +1,5 @@
-// The per-epoch smoother, the oracle for the collapsed one (graph/per_epoch_smoother.h).
-#include "graph/per_epoch_smoother.h"
+// The per-epoch smoother, the oracle for the collapsed one (graph/internal/per_epoch_smoother.h).
+#include "graph/internal/per_epoch_smoother.h"
 
 #include <ceres/covariance.h>
 
@@ -8,10 +8,10 @@
 #include <cmath>
 #include <utility>
 
-#include "graph/smoother_problem.h"
-#include "graph/smoother_stages.h"
+#include "graph/internal/smoother_problem.h"
+#include "graph/internal/smoother_stages.h"
 
-namespace reckon {
+namespace reckon::graph_internal {
 
 namespace {
 
@@ -189,4 +189,4 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
   return result;
 }
 
-}  // namespace reckon
+}  // namespace reckon::graph_internal

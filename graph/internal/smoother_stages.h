@@ -1,6 +1,6 @@
 // The stages both smoother formulations share: input checks, choosing the fixes, the initial guess, the priors and
 // fix observations, the per-epoch recovery and the result. graph/smoother.cc (collapsed) and
-// graph/per_epoch_smoother.cc (the oracle) differ only in how they lay out the nodes and links.
+// graph/internal/per_epoch_smoother.cc (the oracle) differ only in how they lay out the nodes and links.
 #pragma once
 
 #include <cstddef>
@@ -8,14 +8,14 @@
 #include <vector>
 
 #include "core/types.h"
-#include "graph/chain_marginals.h"
-#include "graph/initialiser.h"
-#include "graph/odometry.h"
+#include "graph/internal/chain_marginals.h"
+#include "graph/internal/initialiser.h"
+#include "graph/internal/odometry.h"
 #include "graph/smoother_options.h"
-#include "graph/smoother_problem.h"
+#include "graph/internal/smoother_problem.h"
 #include "graph/smoother_result.h"
 
-namespace reckon {
+namespace reckon::graph_internal {
 
 /// Throws InputError (naming the epoch or fix, what is wrong and what to do) for unusable input or options.
 void CheckSmootherInput(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
@@ -164,4 +164,4 @@ void FillSolution(const Preparation& prep, const std::vector<LocalFix>& fixes, c
 /// iterations, termination, and Ceres' names for its linear solver and sparse library.
 void RecordSolverPass(const ceres::Solver::Summary& s, int pass, SmootherSummary* out);
 
-}  // namespace reckon
+}  // namespace reckon::graph_internal

@@ -8,7 +8,7 @@
 #include <Eigen/SparseCore>
 #include <vector>
 
-namespace reckon {
+namespace reckon::graph_internal {
 
 struct ChainMarginals {
   std::vector<Eigen::Matrix3d> node;                      ///< Cov of (east_k, north_k, bias_k).
@@ -23,4 +23,4 @@ struct ChainMarginals {
 /// pattern or a pivot is not positive definite.
 bool ComputeChainMarginals(const Eigen::SparseMatrix<double>& h, std::size_t num_nodes, ChainMarginals* out);
 
-}  // namespace reckon
+}  // namespace reckon::graph_internal

@@ -11,7 +11,7 @@
 
 #include "core/types.h"
 
-namespace reckon {
+namespace reckon::graph_internal {
 
 namespace residual_internal {
 inline double Value(double x) { return x; }
@@ -182,4 +182,4 @@ struct FixCourseResidual {
   double h_, course_, s_;
 };
 
-}  // namespace reckon
+}  // namespace reckon::graph_internal

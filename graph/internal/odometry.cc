@@ -1,10 +1,10 @@
-// Pieces of epochs between node times and their collapsed sums (graph/odometry.h).
-#include "graph/odometry.h"
+// Pieces of epochs between node times and their collapsed sums (graph/internal/odometry.h).
+#include "graph/internal/odometry.h"
 
 #include <cmath>
 #include <thread>
 
-namespace reckon {
+namespace reckon::graph_internal {
 
 OdometrySums PieceSums(const Piece& piece, const std::vector<Epoch>& epochs, const WeightingModel& weighting,
                        const SmootherOptions& options) {
@@ -93,4 +93,4 @@ std::vector<OdometrySums> CollapseSegments(const std::vector<Epoch>& epochs, con
   return out;
 }
 
-}  // namespace reckon
+}  // namespace reckon::graph_internal

@@ -9,7 +9,7 @@
 #include "graph/smoother_options.h"
 #include "graph/smoother_result.h"
 
-namespace reckon {
+namespace reckon::graph_internal {
 
 /// Same inputs, initialisation, noise model and outputs as Smooth(); only the layout of the problem differs.
 /// Marginalising the interior positions of this problem gives Smooth()'s segment residuals exactly, so both reach the
@@ -17,4 +17,4 @@ namespace reckon {
 SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
                               const SmootherOptions& options, const SpeedModel* prior);
 
-}  // namespace reckon
+}  // namespace reckon::graph_internal

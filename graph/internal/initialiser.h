@@ -1,6 +1,6 @@
 // A start for the smoother from the data alone, in closed form, that cannot be the mirror solution.
 //
-// Between fixes k and k+1 the displacement is D_k ≈ R(b)·(m·A_k + c·B_k) (graph/odometry.h). With α = m·cos b,
+// Between fixes k and k+1 the displacement is D_k ≈ R(b)·(m·A_k + c·B_k) (graph/internal/odometry.h). With α = m·cos b,
 // β = m·sin b, γ = c·cos b, δ = c·sin b this is LINEAR in (α, β, γ, δ): one weighted least-squares solve gives scale
 // and rotation together (a Procrustes fit with the scale free). Then b = atan2(β, α) and m = hypot(α, β) > 0 by
 // construction: the mirror (m < 0, b + π) is the same (α, β), so it is never produced. c and m are then refitted
@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "core/types.h"
-#include "graph/odometry.h"
+#include "graph/internal/odometry.h"
 
-namespace reckon {
+namespace reckon::graph_internal {
 
 struct InitialGuess {
   double m_mps_per_g = 0.0;
@@ -37,4 +37,4 @@ InitialGuess InitialiseFromSegments(const std::vector<OdometrySums>& segments,
                                     const std::vector<double>& sigma2_m2, const SpeedModel& fallback_model,
                                     double typical_vedba_g);
 
-}  // namespace reckon
+}  // namespace reckon::graph_internal

@@ -11,12 +11,12 @@
 #include <cstddef>
 #include <vector>
 
-#include "graph/odometry.h"
+#include "graph/internal/odometry.h"
 #include "graph/smoother_options.h"
 
-namespace reckon {
+namespace reckon::graph_internal {
 
-/// Odometry between two position nodes, rotated by one bias block (graph/residuals.h OdometryResidual).
+/// Odometry between two position nodes, rotated by one bias block (graph/internal/residuals.h OdometryResidual).
 struct OdometryLink {
   std::size_t from = 0, to = 0, bias = 0;
   OdometrySums sums;          ///< a, b in the magnetic frame; q gives the whitening.
@@ -92,4 +92,4 @@ double RobustWeight(RobustLoss loss, double scale, double squared_norm);
 /// north, node 1, ..., then the biases, then log m, c.
 Eigen::SparseMatrix<double> InformationMatrix(const ProblemSpec& spec, const ProblemState& state);
 
-}  // namespace reckon
+}  // namespace reckon::graph_internal

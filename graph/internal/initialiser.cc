@@ -1,12 +1,12 @@
-// Closed-form start for the smoother (graph/initialiser.h).
-#include "graph/initialiser.h"
+// Closed-form start for the smoother (graph/internal/initialiser.h).
+#include "graph/internal/initialiser.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
-namespace reckon {
+namespace reckon::graph_internal {
 
 namespace {
 
@@ -126,4 +126,4 @@ InitialGuess InitialiseFromSegments(const std::vector<OdometrySums>& segments,
   return g;
 }
 
-}  // namespace reckon
+}  // namespace reckon::graph_internal

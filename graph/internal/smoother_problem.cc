@@ -1,13 +1,13 @@
-// Building and solving the smoother's Ceres problem from a ProblemSpec (graph/smoother_problem.h).
-#include "graph/smoother_problem.h"
+// Building and solving the smoother's Ceres problem from a ProblemSpec (graph/internal/smoother_problem.h).
+#include "graph/internal/smoother_problem.h"
 
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <memory>
 
-#include "graph/residuals.h"
+#include "graph/internal/residuals.h"
 
-namespace reckon {
+namespace reckon::graph_internal {
 
 double ProblemState::m() const { return std::exp(log_m); }
 
@@ -135,4 +135,4 @@ Eigen::SparseMatrix<double> InformationMatrix(const ProblemSpec& spec, const Pro
   return h;
 }
 
-}  // namespace reckon
+}  // namespace reckon::graph_internal

@@ -1,5 +1,5 @@
-// Stages shared by both smoother formulations (graph/smoother_stages.h).
-#include "graph/smoother_stages.h"
+// Stages shared by both smoother formulations (graph/internal/smoother_stages.h).
+#include "graph/internal/smoother_stages.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -11,7 +11,7 @@
 #include "core/error.h"
 #include "graph/noise_calibration.h"
 
-namespace reckon {
+namespace reckon::graph_internal {
 
 namespace {
 
@@ -405,7 +405,7 @@ struct FixFactor {
   double weight = 1.0;
 };
 
-// Fix k's whitened block as BuildCeresProblem adds it (graph/residuals.h): plain (p − f)/σ, or paired with fix k_prev
+// Fix k's whitened block as BuildCeresProblem adds it (graph/internal/residuals.h): plain (p − f)/σ, or paired with fix k_prev
 // at correlation rho. Built from the spec's observations (fix k must be in the problem, and k_prev too if rho > 0).
 FixFactor FixBlock(const ProblemSpec& spec, const std::vector<FixLinks>& links, std::size_t k_prev, std::size_t k,
                    double rho) {
@@ -772,4 +772,4 @@ void SummarizePreparation(const Preparation& prep, std::size_t epochs, SmootherS
   summary->init_bias_rad = prep.init.bias_rad;
 }
 
-}  // namespace reckon
+}  // namespace reckon::graph_internal

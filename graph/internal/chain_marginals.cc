@@ -1,10 +1,10 @@
-// Selected inversion of a block-tridiagonal matrix with a dense border (graph/chain_marginals.h).
-#include "graph/chain_marginals.h"
+// Selected inversion of a block-tridiagonal matrix with a dense border (graph/internal/chain_marginals.h).
+#include "graph/internal/chain_marginals.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
-namespace reckon {
+namespace reckon::graph_internal {
 
 bool ComputeChainMarginals(const Eigen::SparseMatrix<double>& h, std::size_t num_nodes, ChainMarginals* out) {
   const std::size_t n = num_nodes;
@@ -98,4 +98,4 @@ bool ComputeChainMarginals(const Eigen::SparseMatrix<double>& h, std::size_t num
   return true;
 }
 
-}  // namespace reckon
+}  // namespace reckon::graph_internal
