@@ -7,12 +7,14 @@
 #include <Eigen/Dense>
 
 #include "core/error.h"
+#include "graph/internal/noise_scale.h"
 #include "graph/internal/odometry.h"
-#include "graph/internal/smoother_stages.h"
+#include "graph/internal/preparation.h"
 
 namespace reckon {
 
 using graph_internal::FixSigma;
+using graph_internal::MedianChiSquareScale;
 using graph_internal::OdometrySums;
 using graph_internal::PieceWalker;
 using graph_internal::Rotation;
@@ -28,31 +30,6 @@ double NoiseScaleCurve::At(double span) const {
   while (span_s[i] < span) ++i;
   const double w = std::log(span / span_s[i - 1]) / std::log(span_s[i] / span_s[i - 1]);
   return std::exp((1.0 - w) * std::log(factor[i - 1]) + w * std::log(factor[i]));
-}
-
-double MedianChiSquareScale(const std::vector<Eigen::Vector2d>& e, const std::vector<Eigen::Matrix2d>& q,
-                            const std::vector<double>& r2, const SmootherOptions& options) {
-  const std::size_t n = e.size();
-  if (n == 0) return 1.0;  // Nothing measured: the noise model as configured.
-  const double target = 2.0 * std::log(2.0);
-  std::vector<double> z(n);
-  const auto median_at = [&](double f) {
-    for (std::size_t k = 0; k < n; ++k) {
-      const Eigen::Matrix2d s = f * q[k] + r2[k] * Eigen::Matrix2d::Identity();
-      z[k] = e[k].dot(s.ldlt().solve(e[k]));
-    }
-    std::nth_element(z.begin(), z.begin() + static_cast<long>(n / 2), z.end());
-    return z[n / 2];
-  };
-  // The median falls as f grows: bisect on log f.
-  double lo = std::log(options.noise_scale_min), hi = std::log(options.noise_scale_max);
-  if (median_at(std::exp(lo)) <= target) return options.noise_scale_min;
-  if (median_at(std::exp(hi)) >= target) return options.noise_scale_max;
-  for (int it = 0; it < 60; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (median_at(std::exp(mid)) > target ? lo : hi) = mid;
-  }
-  return std::exp(0.5 * (lo + hi));
 }
 
 namespace {

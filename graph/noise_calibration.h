@@ -31,15 +31,6 @@ inline const std::vector<double> kNoiseCalibrationSpans_s = {60, 120, 300, 600, 
 /// Fewest closures a span's factor is estimated from (a span the trial holds fewer times is not measured).
 inline constexpr std::size_t kMinCalibrationWindows = 3;
 
-/// The variance factor f that makes the median of eᵀ·(f·Q + R·I)⁻¹·e over the closures equal 2·ln 2 (the median of a
-/// χ² with 2 degrees of freedom), clamped to [options.noise_scale_min, options.noise_scale_max]. closures e (metres,
-/// magnetic frame), q their odometry covariances at scale 1 (m²), r2 the summed per-axis fix variances at the two
-/// ends (m²). Robust: a few closures spoilt by a gross fix error move the median little. The shared estimator of
-/// the smoother's own closures (EstimateNoiseScale) and of a training trial's (MeasureNoiseScale). 1 without
-/// closures.
-double MedianChiSquareScale(const std::vector<Eigen::Vector2d>& e, const std::vector<Eigen::Matrix2d>& q,
-                            const std::vector<double>& r2, const SmootherOptions& options);
-
 /// Measures the curve on a deployment with dense GPS: for every span of `spans_s`, windows of that length every half
 /// span along the 1 Hz GPS (`dense`, increasing), each window's closure being the GPS displacement rotated into the
 /// magnetic frame by the heading bias at its start (`bias`, the smoother's estimate on the same data) minus the DR

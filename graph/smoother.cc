@@ -5,36 +5,33 @@
 #include <chrono>
 #include <cmath>
 #include <iterator>
+#include <utility>
 
 #include "core/error.h"
+#include "core/time.h"
 #include "graph/internal/chain_marginals.h"
+#include "graph/internal/context.h"
+#include "graph/internal/odometry.h"
+#include "graph/internal/passes.h"
+#include "graph/internal/preparation.h"
+#include "graph/internal/recovery.h"
 #include "graph/internal/smoother_problem.h"
-#include "graph/internal/smoother_stages.h"
+#include "graph/internal/solution.h"
 
 namespace reckon {
 
-using graph_internal::AddObservations;
 using graph_internal::ChainMarginals;
+using graph_internal::CollapsedSolution;
 using graph_internal::CollapseSegments;
-using graph_internal::ComputeChainMarginals;
-using graph_internal::EpochBoundaryTimes;
-using graph_internal::FillSolution;
-using graph_internal::FixBlockWeights;
-using graph_internal::FixInnovations;
 using graph_internal::FixNodeView;
-using graph_internal::InformationMatrix;
+using graph_internal::Formulation;
 using graph_internal::OdometrySums;
+using graph_internal::PassState;
 using graph_internal::Preparation;
-using graph_internal::PrepareNextPass;
 using graph_internal::ProblemSpec;
 using graph_internal::ProblemState;
-using graph_internal::RecordSolverPass;
-using graph_internal::RecoverPositions;
-using graph_internal::Rotation;
-using graph_internal::SolveProblem;
-using graph_internal::SummarizePreparation;
+using graph_internal::SmootherContext;
 using graph_internal::WeightingModel;
-using graph_internal::WhiteningOf;
 
 namespace {
 
@@ -44,50 +41,79 @@ constexpr int kTrainingMaxIterations = 1000;
 // A fix whose segments on both sides the initialiser weights below this starts on the DR path, not on itself.
 constexpr double kInitOutlierWeight = 0.1;
 
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
-
-}  // namespace
-
-SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<LocalFix>& fixes,
-                      const SmootherOptions& options, const SpeedModel* prior) {
-  const auto t_start = std::chrono::steady_clock::now();
-  // An epoch whose VeDBA or heading is undefined (the collar's x axis vertical, a sensor fault) carries no odometry:
-  // it becomes a gap, as dead reckoning holds over it, rather than stopping the whole deployment.
+// The epochs that carry odometry. An epoch whose VeDBA or heading is undefined (the collar's x axis vertical, a
+// sensor fault) carries none: it becomes a gap, as dead reckoning holds over it, rather than stopping the whole
+// deployment. Returns all_epochs itself when every epoch has both, else *kept filled with the others.
+const std::vector<Epoch>& EpochsWithOdometry(const std::vector<Epoch>& all_epochs, std::vector<Epoch>* kept) {
   const auto no_odometry = [](const Epoch& e) {
     return std::isfinite(e.t_s) && (!std::isfinite(e.vedba_g) || !std::isfinite(e.heading_rad));
   };
-  std::vector<Epoch> kept;
-  const bool drop = std::any_of(all_epochs.begin(), all_epochs.end(), no_odometry);
-  if (drop) {
-    std::copy_if(all_epochs.begin(), all_epochs.end(), std::back_inserter(kept),
-                 [&](const Epoch& e) { return !no_odometry(e); });
+  if (!std::any_of(all_epochs.begin(), all_epochs.end(), no_odometry)) return all_epochs;
+  std::copy_if(all_epochs.begin(), all_epochs.end(), std::back_inserter(*kept),
+               [&](const Epoch& e) { return !no_odometry(e); });
+  return *kept;
+}
+
+// The collapsed layout: node k and bias k belong to used fix k, link s is the odometry of segment s (fix s to
+// s + 1), and the fix nodes' covariances come from the selected inversion of the chain (ChainMarginals).
+class Collapsed : public Formulation {
+ public:
+  // segments: at the initial guess's noise model; pass 0 uses them as they are.
+  Collapsed(const SmootherContext& ctx, std::vector<OdometrySums> segments, SmootherSummary* summary)
+      : ctx_(ctx), segments_(std::move(segments)), summary_(summary) {}
+
+  void AddLinks(const WeightingModel& weighting, int pass, ProblemSpec* spec) override {
+    if (pass > 0) {
+      segments_ = CollapseSegments(ctx_.epochs, ctx_.prep.fix_times_s, weighting, ctx_.options, ctx_.num_threads);
+    }
+    const std::size_t k = ctx_.prep.used.size();
+    spec->num_nodes = k;
+    for (std::size_t s = 0; s + 1 < k; ++s) {
+      spec->links.push_back({s, s + 1, s, segments_[s], graph_internal::WhiteningOf(segments_[s].q)});
+    }
   }
-  const std::vector<Epoch>& epochs = drop ? kept : all_epochs;
-  SmootherResult result;
-  result.summary.epochs_without_odometry = all_epochs.size() - epochs.size();
-  result.track.method = "smoother";
-  SmootherSummary& sum = result.summary;
-  sum.formulation = "collapsed";
 
-  const Preparation prep = graph_internal::Prepare(epochs, fixes, options, prior, options.num_threads);
+  bool FixCovariances(const ProblemSpec& spec, const ProblemState& state, FixNodeView* view) override {
+    const std::size_t k = ctx_.prep.used.size();
+    const auto t_unc = std::chrono::steady_clock::now();
+    have_marginals_ =
+        graph_internal::ComputeChainMarginals(graph_internal::InformationMatrix(spec, state), k, &marginals_);
+    summary_->time_uncertainty_s += Seconds(t_unc);
+    if (!have_marginals_) return false;
+    for (std::size_t i = 0; i < k; ++i) {
+      view->covariance.push_back(marginals_.node[i].block<2, 2>(0, 0));
+      if (i + 1 < k) view->cross_next.push_back(marginals_.next[i].block<2, 2>(0, 0));
+      if (i + 2 < k) view->cross_next2.push_back(marginals_.next2[i].block<2, 2>(0, 0));
+    }
+    return true;
+  }
+
+  const std::vector<OdometrySums>& segments() const { return segments_; }
+  /// The last pass's marginals; nullptr when they could not be computed.
+  const ChainMarginals* marginals() const { return have_marginals_ ? &marginals_ : nullptr; }
+
+ private:
+  const SmootherContext& ctx_;
+  std::vector<OdometrySums> segments_;
+  SmootherSummary* summary_;
+  ChainMarginals marginals_;
+  bool have_marginals_ = false;
+};
+
+// The initial state: each node on its fix (or, for a fix the initialiser found suspicious on both sides, on the DR
+// path from the previous node), the initial guess's bias everywhere and its speed model. Node k is fix k.
+void InitialState(const SmootherContext& ctx, const std::vector<OdometrySums>& segments, PassState* pass) {
+  const Preparation& prep = ctx.prep;
   const std::size_t k = prep.used.size();
-  SummarizePreparation(prep, epochs.size(), &sum);
-
-  ProblemState state;
+  ProblemState& state = pass->state;
   state.positions.resize(2 * k);
   state.bias.assign(k, prep.init.bias_rad);
   state.log_m = std::log(prep.init.m_mps_per_g);
   state.c_mps = prep.init.c_mps;
-  std::vector<std::size_t> fix_nodes(k);
-  double noise_scale = prep.noise_scale;
-  WeightingModel weighting{prep.init.m_mps_per_g, prep.init.c_mps, noise_scale};
-  std::vector<OdometrySums> segments =
-      CollapseSegments(epochs, prep.fix_times_s, weighting, options, options.num_threads);
+  pass->fix_nodes.resize(k);
   for (std::size_t i = 0; i < k; ++i) {
-    fix_nodes[i] = i;
-    const LocalFix& f = fixes[prep.used[i]];
+    pass->fix_nodes[i] = i;
+    const LocalFix& f = ctx.fixes[prep.used[i]];
     state.positions[2 * i] = f.east_m;
     state.positions[2 * i + 1] = f.north_m;
     const auto& w = prep.init.segment_weight;
@@ -95,67 +121,60 @@ SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<Lo
         i > 0 && i - 1 < w.size() && w[i - 1] < kInitOutlierWeight && (i >= w.size() || w[i] < kInitOutlierWeight);
     if (suspicious) {
       const Eigen::Vector2d p = Eigen::Vector2d(state.positions[2 * i - 2], state.positions[2 * i - 1]) +
-                                Rotation(prep.init.bias_rad) * segments[i - 1].Mean(state.m(), state.c_mps);
+                                graph_internal::Rotation(prep.init.bias_rad) *
+                                    segments[i - 1].Mean(state.m(), state.c_mps);
       state.positions[2 * i] = p.x();
       state.positions[2 * i + 1] = p.y();
     }
   }
+}
+
+// The track, the verdicts on the fixes and the speed model from the last pass.
+void Finish(const SmootherContext& ctx, const PassState& pass, const Collapsed& collapsed, SmootherResult* result) {
+  const ChainMarginals* marginals = collapsed.marginals();
+  const CollapsedSolution solution{pass.state, collapsed.segments(), pass.weighting,
+                                   ctx.options.compute_uncertainty ? marginals : nullptr};
+  graph_internal::RecoverPositions(ctx, solution, graph_internal::EpochBoundaryTimes(ctx.epochs),
+                                   &result->track.points);
+  graph_internal::Uncertainty uncertainty;
+  if (marginals) {
+    for (const auto& n : marginals->node) uncertainty.bias_sigma_rad.push_back(std::sqrt(std::max(0.0, n(2, 2))));
+    uncertainty.speed_model = &marginals->speed_model;
+  }
+  graph_internal::FillSolution(ctx, pass, uncertainty, result);
+  result->speed_model.n = ctx.epochs.size();
+}
+
+}  // namespace
+
+SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<LocalFix>& fixes,
+                      const SmootherOptions& options, const SpeedModel* prior) {
+  const auto t_start = std::chrono::steady_clock::now();
+  std::vector<Epoch> kept;
+  const std::vector<Epoch>& epochs = EpochsWithOdometry(all_epochs, &kept);
+  SmootherResult result;
+  result.summary.epochs_without_odometry = all_epochs.size() - epochs.size();
+  result.track.method = "smoother";
+  SmootherSummary& sum = result.summary;
+  sum.formulation = "collapsed";
+
+  const Preparation prep = graph_internal::PrepareProblem(epochs, fixes, options, prior, options.num_threads);
+  graph_internal::SummarizePreparation(prep, epochs.size(), &sum);
+  const SmootherContext ctx{epochs, fixes, options, prep, options.num_threads};
+  PassState pass = graph_internal::StartPasses(prep);
+  Collapsed collapsed(ctx, CollapseSegments(epochs, prep.fix_times_s, pass.weighting, options, options.num_threads),
+                      &sum);
+  InitialState(ctx, collapsed.segments(), &pass);
   sum.time_prepare_s = Seconds(t_start);
 
   const auto t_solve = std::chrono::steady_clock::now();
-  ProblemSpec spec;
-  std::vector<bool> rejected(k, false);
-  std::vector<double> innovations(k, 0.0), weights(k, 0.0);
-  ChainMarginals marginals;
-  bool have_marginals = false;
-  for (int pass = 0; pass < options.weight_passes; ++pass) {
-    // The noise model at the latest speed model, with the variance factor found at the start.
-    weighting = WeightingModel{state.m(), state.c_mps, noise_scale};
-    if (pass > 0) segments = CollapseSegments(epochs, prep.fix_times_s, weighting, options, options.num_threads);
-    spec = ProblemSpec{};
-    spec.num_nodes = k;
-    for (std::size_t s = 0; s + 1 < k; ++s) {
-      spec.links.push_back({s, s + 1, s, segments[s], WhiteningOf(segments[s].q)});
-    }
-    AddObservations(prep, epochs, fixes, options, fix_nodes, rejected, &spec);
-    const ceres::Solver::Summary cs = SolveProblem(spec, &state, options);
-    sum.noise_scale = noise_scale;
-    RecordSolverPass(cs, pass, &sum);
-
-    const auto t_unc = std::chrono::steady_clock::now();
-    have_marginals = ComputeChainMarginals(InformationMatrix(spec, state), k, &marginals);
-    sum.time_uncertainty_s += Seconds(t_unc);
-    FixNodeView view;
-    for (std::size_t i = 0; i < k; ++i) view.position.emplace_back(state.positions[2 * i], state.positions[2 * i + 1]);
-    weights = FixBlockWeights(prep, spec, view.position);
-    if (have_marginals) {
-      for (std::size_t i = 0; i < k; ++i) {
-        view.covariance.push_back(marginals.node[i].block<2, 2>(0, 0));
-        if (i + 1 < k) view.cross_next.push_back(marginals.next[i].block<2, 2>(0, 0));
-        if (i + 2 < k) view.cross_next2.push_back(marginals.next2[i].block<2, 2>(0, 0));
-      }
-      innovations = FixInnovations(prep, fixes, options, spec, view, weights);
-    }
-    if (pass + 1 < options.weight_passes && have_marginals) {
-      PrepareNextPass(prep, epochs, fixes, options, state, view, weights, innovations, &rejected, &noise_scale);
-    }
-  }
-  sum.speed_residuals = spec.speeds.size();
-  sum.course_residuals = spec.courses.size();
+  graph_internal::RunPasses(ctx, &collapsed, &pass, &sum);
+  sum.speed_residuals = pass.spec.speeds.size();
+  sum.course_residuals = pass.spec.courses.size();
   sum.time_solve_s = Seconds(t_solve) - sum.time_uncertainty_s;
 
   const auto t_rec = std::chrono::steady_clock::now();
-  const std::vector<double> times = EpochBoundaryTimes(epochs);
-  RecoverPositions(epochs, prep.fix_times_s, state, segments, weighting, options,
-                   have_marginals && options.compute_uncertainty ? &marginals : nullptr, times, options.num_threads,
-                   &result.track.points);
-  std::vector<double> bias_sigma;
-  if (have_marginals) {
-    for (const auto& n : marginals.node) bias_sigma.push_back(std::sqrt(std::max(0.0, n(2, 2))));
-  }
-  FillSolution(prep, fixes, options, fix_nodes, state, innovations, weights, rejected, bias_sigma,
-               have_marginals ? &marginals.speed_model : nullptr, &result);
-  result.speed_model.n = epochs.size();
+  Finish(ctx, pass, collapsed, &result);
   sum.time_recover_s = Seconds(t_rec);
   sum.time_total_s = Seconds(t_start);
   return result;

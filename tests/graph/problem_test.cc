@@ -9,8 +9,11 @@
 #include <vector>
 
 #include "graph/internal/chain_marginals.h"
+#include "graph/internal/context.h"
+#include "graph/internal/fix_blocks.h"
+#include "graph/internal/outlier_tests.h"
+#include "graph/internal/preparation.h"
 #include "graph/internal/smoother_problem.h"
-#include "graph/internal/smoother_stages.h"
 #include "sim/synthetic.h"
 
 namespace reckon {
@@ -114,7 +117,7 @@ TinyProblem MakeTiny() {
   TinyProblem t;
   t.trial = sim::MakeTrial(so);
   t.options.robust_loss = RobustLoss::kNone;
-  t.prep = Prepare(t.trial.epochs, t.trial.fixes, t.options, nullptr, 1);
+  t.prep = PrepareProblem(t.trial.epochs, t.trial.fixes, t.options, nullptr, 1);
   const sim::SyntheticTrial& trial = t.trial;
   const SmootherOptions& options = t.options;
   const Preparation& prep = t.prep;
@@ -125,7 +128,8 @@ TinyProblem MakeTiny() {
   for (std::size_t s = 0; s + 1 < k; ++s) t.spec.links.push_back({s, s + 1, s, segs[s], WhiteningOf(segs[s].q)});
   std::vector<std::size_t> nodes(k);
   for (std::size_t i = 0; i < k; ++i) nodes[i] = i;
-  AddObservations(prep, trial.epochs, trial.fixes, options, nodes, std::vector<bool>(k, false), &t.spec);
+  AddObservations(SmootherContext{trial.epochs, trial.fixes, options, prep}, nodes, std::vector<bool>(k, false),
+                  &t.spec);
   for (std::size_t i = 0; i < k; ++i) {
     t.state.positions.push_back(trial.fixes[prep.used[i]].east_m);
     t.state.positions.push_back(trial.fixes[prep.used[i]].north_m);
@@ -167,7 +171,7 @@ TEST(Problem, FixErrorCorrelationFollowsTheGapAndARejectedFixEndsTheRun) {
   so.fix_interval_s = 50.0;
   const sim::SyntheticTrial trial = sim::MakeTrial(so);
   SmootherOptions options;
-  const Preparation prep = Prepare(trial.epochs, trial.fixes, options, nullptr, 1);
+  const Preparation prep = PrepareProblem(trial.epochs, trial.fixes, options, nullptr, 1);
   const std::size_t k = prep.used.size();
   ASSERT_GE(k, 5u);
   std::vector<std::size_t> nodes(k);
@@ -175,7 +179,7 @@ TEST(Problem, FixErrorCorrelationFollowsTheGapAndARejectedFixEndsTheRun) {
   std::vector<bool> rejected(k, false);
   rejected[2] = true;
   ProblemSpec spec;
-  AddObservations(prep, trial.epochs, trial.fixes, options, nodes, rejected, &spec);
+  AddObservations(SmootherContext{trial.epochs, trial.fixes, options, prep}, nodes, rejected, &spec);
   ASSERT_EQ(spec.fixes.size(), k - 1);
   const double rho = std::exp(-50.0 / options.fix_error_correlation_s);
   EXPECT_EQ(spec.fixes[0].rho, 0.0);      // The first fix starts a run.
@@ -185,7 +189,7 @@ TEST(Problem, FixErrorCorrelationFollowsTheGapAndARejectedFixEndsTheRun) {
   EXPECT_NEAR(spec.fixes[3].rho, rho, 1e-12);
   options.correlate_fix_errors = false;
   ProblemSpec independent;
-  AddObservations(prep, trial.epochs, trial.fixes, options, nodes, rejected, &independent);
+  AddObservations(SmootherContext{trial.epochs, trial.fixes, options, prep}, nodes, rejected, &independent);
   for (const FixObservation& f : independent.fixes) EXPECT_EQ(f.rho, 0.0);
 }
 
@@ -343,9 +347,10 @@ TEST(Problem, LeaveOneOutInnovationsMatchSolvingWithoutTheFix) {
   const SmootherOptions& plain = t.options;  // No robust loss.
   const Preparation& prep = t.prep;
   ASSERT_EQ(prep.used.size(), n);
+  const SmootherContext ctx{trial.epochs, trial.fixes, plain, prep};
   const std::vector<double> weights = FixBlockWeights(prep, spec, view.position);
   for (double w : weights) EXPECT_EQ(w, 1.0);  // No robust loss.
-  const std::vector<double> z = FixInnovations(prep, trial.fixes, plain, spec, view, weights);
+  const std::vector<double> z = FixInnovations(ctx, spec, view, weights);
 
   for (std::size_t k = 0; k < n; ++k) {
     SCOPED_TRACE(k);
@@ -371,13 +376,13 @@ TEST(Problem, LeaveOneOutInnovationsMatchSolvingWithoutTheFix) {
   ProblemSpec rspec;
   rspec.num_nodes = n;
   rspec.links = spec.links;
-  AddObservations(prep, trial.epochs, trial.fixes, plain, nodes, rejected, &rspec);
+  AddObservations(ctx, nodes, rejected, &rspec);
   const Eigen::VectorXd yr = DenseSolve(rspec, x);
   const Eigen::MatrixXd cr = DenseCovariance(rspec, yr);
   const FixNodeView rview = DenseView(yr, cr, n);
   const std::vector<double> rw = FixBlockWeights(prep, rspec, rview.position);
   EXPECT_EQ(rw[r], 0.0);
-  const std::vector<double> zr = FixInnovations(prep, trial.fixes, plain, rspec, rview, rw);
+  const std::vector<double> zr = FixInnovations(ctx, rspec, rview, rw);
   const auto obs = [&](std::size_t fix) {
     const LocalFix& f = trial.fixes[prep.used[fix]];
     return ObsAt{fix, f.east_m, f.north_m, FixSigma(f, plain)};

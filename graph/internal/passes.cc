@@ -1,0 +1,60 @@
+// The weighting passes (graph/internal/passes.h).
+#include "graph/internal/passes.h"
+
+#include "graph/internal/fix_blocks.h"
+#include "graph/internal/noise_scale.h"
+#include "graph/internal/outlier_tests.h"
+#include "graph/internal/solution.h"
+
+namespace reckon::graph_internal {
+
+PassState StartPasses(const Preparation& prep) {
+  const std::size_t k = prep.used.size();
+  PassState pass;
+  pass.rejected.assign(k, false);
+  pass.innovations.assign(k, 0.0);
+  pass.weights.assign(k, 0.0);
+  pass.noise_scale = prep.noise_scale;
+  pass.weighting = WeightingModel{prep.init.m_mps_per_g, prep.init.c_mps, pass.noise_scale};
+  return pass;
+}
+
+void PrepareNextPass(const SmootherContext& ctx, const FixNodeView& view, PassState* pass) {
+  const SmootherOptions& options = ctx.options;
+  if (options.reject_outliers) {
+    const std::vector<bool> flags = OutlierFlags(ctx.prep, pass->innovations, pass->rejected, options);
+    const std::vector<double> own = OwnBlockInnovations(ctx, view, pass->weights);
+    const std::vector<double> bridge = BridgeClosures(ctx, pass->state, pass->noise_scale, pass->rejected, flags);
+    pass->rejected = RejectOutliers(flags, own, bridge, options);
+  }
+  pass->noise_scale =
+      UpdateNoiseScale(pass->noise_scale, pass->innovations, pass->rejected, ctx.prep.fix_times_s, options);
+}
+
+void RunPasses(const SmootherContext& ctx, Formulation* formulation, PassState* pass, SmootherSummary* summary) {
+  const SmootherOptions& options = ctx.options;
+  const std::size_t k = ctx.prep.used.size();
+  for (int p = 0; p < options.weight_passes; ++p) {
+    // The noise model at the latest speed model, with the variance factor found at the start or refined since.
+    pass->weighting = WeightingModel{pass->state.m(), pass->state.c_mps, pass->noise_scale};
+    pass->spec = ProblemSpec{};
+    formulation->AddLinks(pass->weighting, p, &pass->spec);
+    AddObservations(ctx, pass->fix_nodes, pass->rejected, &pass->spec);
+    const ceres::Solver::Summary cs = SolveProblem(pass->spec, &pass->state, options);
+    summary->noise_scale = pass->noise_scale;
+    RecordSolverPass(cs, p, summary);
+
+    FixNodeView view;
+    for (std::size_t i = 0; i < k; ++i) {
+      const double* node = &pass->state.positions[2 * pass->fix_nodes[i]];
+      view.position.emplace_back(node[0], node[1]);
+    }
+    const bool have_covariances = formulation->FixCovariances(pass->spec, pass->state, &view);
+    pass->weights = FixBlockWeights(ctx.prep, pass->spec, view.position);
+    if (!have_covariances) continue;
+    pass->innovations = FixInnovations(ctx, pass->spec, view, pass->weights);
+    if (p + 1 < options.weight_passes) PrepareNextPass(ctx, view, pass);
+  }
+}
+
+}  // namespace reckon::graph_internal
