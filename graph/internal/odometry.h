@@ -14,17 +14,10 @@
 #include <vector>
 
 #include "core/types.h"
+#include "graph/internal/rotation.h"
 #include "graph/smoother_options.h"
 
 namespace reckon::graph_internal {
-
-/// R(b): turns a heading clockwise by b radians, R(b)·u(φ) = u(φ + b) with u(φ) = (sin φ, cos φ) (east, north).
-/// The one definition every stage of the smoother uses.
-inline Eigen::Matrix2d Rotation(double b) {
-  Eigen::Matrix2d r;
-  r << std::cos(b), std::sin(b), -std::sin(b), std::cos(b);
-  return r;
-}
 
 /// Collapsed odometry of an interval: its displacement is R(b)·(m·a + c·b) with covariance R(b)·q·R(b)ᵀ.
 struct OdometrySums {

@@ -4,6 +4,7 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "graph/internal/residuals.h"
 
@@ -56,16 +57,18 @@ void BuildCeresProblem(const ProblemSpec& spec, ProblemState* state, ceres::Prob
   problem->AddParameterBlock(&state->c_mps, 1);
 
   for (const OdometryLink& l : spec.links) {
-    problem->AddResidualBlock(OdometryResidual::Create(l.sums.a, l.sums.b, l.whitening), nullptr, pos + 2 * l.from,
-                              pos + 2 * l.to, bias + l.bias, &state->log_m, &state->c_mps);
+    // Five parameter blocks: Ceres' list form (its variadic form builds the same list).
+    const std::vector<double*> blocks = {pos + 2 * l.from, pos + 2 * l.to, bias + l.bias, &state->log_m,
+                                         &state->c_mps};
+    problem->AddResidualBlock(OdometryResidual::Create(l.sums.a, l.sums.b, l.whitening), nullptr, blocks);
   }
   for (std::size_t i = 0; i < spec.fixes.size(); ++i) {
     const FixObservation& f = spec.fixes[i];
     if (f.rho > 0.0 && i > 0) {
       const FixObservation& g = spec.fixes[i - 1];
-      problem->AddResidualBlock(
-          CorrelatedFixResidual::Create(g.east_m, g.north_m, g.sigma_m, f.east_m, f.north_m, f.sigma_m, f.rho),
-          MakeLoss(spec.loss, spec.loss_scale), pos + 2 * g.node, pos + 2 * f.node);
+      const FixPoint previous{g.east_m, g.north_m, g.sigma_m}, fix{f.east_m, f.north_m, f.sigma_m};
+      problem->AddResidualBlock(CorrelatedFixResidual::Create(previous, fix, f.rho), MakeLoss(spec.loss, spec.loss_scale),
+                                pos + 2 * g.node, pos + 2 * f.node);
     } else {
       problem->AddResidualBlock(FixPositionResidual::Create(f.east_m, f.north_m, f.sigma_m),
                                 MakeLoss(spec.loss, spec.loss_scale), pos + 2 * f.node);

@@ -114,14 +114,15 @@ TEST(CorrelatedFixResidual, ZeroAtTrueStateJacobianAndWhitening) {
   double p0[2] = {10.0, 20.0}, p[2] = {30.0, -5.0};
   const double e0[2] = {2.0, -1.0}, e[2] = {rho * s / s0 * 2.0, rho * s / s0 * -1.0};
   const auto make = [&](double r) {
-    return CorrelatedFixResidual::Create(p0[0] + e0[0], p0[1] + e0[1], s0, p[0] + e[0], p[1] + e[1], s, r);
+    return CorrelatedFixResidual::Create(FixPoint{p0[0] + e0[0], p0[1] + e0[1], s0},
+                                         FixPoint{p[0] + e[0], p[1] + e[1], s}, r);
   };
   EXPECT_LT(ResidualNorm(make(rho), {p0, p}), kZeroTolerance);
   double q0[2] = {11.0, 18.5}, q[2] = {33.0, -2.0};
   ExpectJacobiansAgree(make(rho),
                        new ceres::NumericDiffCostFunction<CorrelatedFixResidual, ceres::CENTRAL, 2, 2, 2>(
-                           new CorrelatedFixResidual(p0[0] + e0[0], p0[1] + e0[1], s0, p[0] + e[0], p[1] + e[1], s,
-                                                     rho)),
+                           new CorrelatedFixResidual(FixPoint{p0[0] + e0[0], p0[1] + e0[1], s0},
+                                                     FixPoint{p[0] + e[0], p[1] + e[1], s}, rho)),
                        {q0, q});
   // With ρ = 0 it is the plain fix residual of this fix.
   const double plain = ResidualNorm(FixPositionResidual::Create(p[0] + e[0], p[1] + e[1], s), {q});
