@@ -12,7 +12,8 @@
 
 namespace reckon {
 
-/// Smooths one deployment with the collapsed formulation (one parameter block per fix; DESIGN.md, Scale).
+/// Smooths one deployment with the collapsed formulation (one parameter block per fix; docs/smoother.md,
+/// "Collapsing the epochs").
 ///
 /// epochs: 2 s epochs sorted by time, non-overlapping (gaps allowed); heading_rad magnetic, clockwise from north.
 /// An epoch with a NaN VeDBA or heading is treated as a gap (counted in summary.epochs_without_odometry).

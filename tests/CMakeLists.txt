@@ -26,6 +26,8 @@ reckon_test_folder(eval reckon_eval)
 reckon_test_folder(sim reckon_sim reckon_eval)
 reckon_test_folder(baselines reckon_baselines reckon_eval)
 reckon_test_folder(graph reckon_graph reckon_sim reckon_eval)
+# The per-epoch smoother, the oracle the collapsed one is tested against, is built into the graph tests only.
+target_sources(graph_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/graph/per_epoch_smoother.cc)
 reckon_test_folder(apps reckon_app)
 
 # The command line, tested on the real binary: each tests/apps/*.cmake script is one CTest test.

@@ -3,7 +3,8 @@
 //
 // A moving piece of duration τ with heading φ moves y = v·τ·u(φ), u(φ) = (sin φ, cos φ) (east, north), v = m·VeDBA + c
 // (paper, Methods). Summed: y = m·A + c·B, A = Σ VeDBA·τ·u(φ), B = Σ τ·u(φ). A heading bias b rotates every piece
-// alike, u(φ + b) = R(b)·u(φ), so the true displacement of a whole segment is R(b)·(m·A + c·B) (DESIGN.md, Scale).
+// alike, u(φ + b) = R(b)·u(φ), so the true displacement of a whole segment is R(b)·(m·A + c·B) (docs/smoother.md,
+// "Collapsing the epochs").
 #pragma once
 
 #include <Eigen/Core>

@@ -15,8 +15,8 @@
 #include "core/error.h"
 #include "core/prep/speed_model.h"
 #include "graph/internal/odometry.h"
-#include "graph/internal/per_epoch_smoother.h"
 #include "sim/synthetic.h"
+#include "tests/graph/per_epoch_smoother.h"
 #include "tests/graph/smoother_test_support.h"
 #include "tests/test_support.h"
 

@@ -1,5 +1,6 @@
-// The per-epoch smoother, the oracle for the collapsed one (graph/internal/per_epoch_smoother.h).
-#include "graph/internal/per_epoch_smoother.h"
+// The per-epoch smoother, the oracle for the collapsed one (tests/graph/per_epoch_smoother.h). Built into the
+// graph tests only: it shares every stage with Smooth() (graph/internal/), and differs in the layout alone.
+#include "tests/graph/per_epoch_smoother.h"
 
 #include <ceres/covariance.h>
 
@@ -16,7 +17,9 @@
 #include "graph/internal/smoother_problem.h"
 #include "graph/internal/solution.h"
 
-namespace reckon::graph_internal {
+namespace reckon::smoother_test {
+
+using namespace graph_internal;  // The oracle is built from the smoother's own stages.
 
 namespace {
 
@@ -219,4 +222,4 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
   return result;
 }
 
-}  // namespace reckon::graph_internal
+}  // namespace reckon::smoother_test
