@@ -43,9 +43,11 @@ double BiasAt(const std::vector<double>& t_s, const std::vector<double>& bias_ra
 }  // namespace
 
 NoiseScaleCurve MeasureNoiseScale(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& dense,
-                                  const SpeedModel& model, const std::vector<double>& bias_t_s,
-                                  const std::vector<double>& bias_rad, const SmootherOptions& options,
+                                  const DenseFit& fit, const SmootherOptions& options,
                                   const std::vector<double>& spans_s, const std::string& context) {
+  const SpeedModel& model = fit.model;
+  const std::vector<double>& bias_t_s = fit.bias_t_s;
+  const std::vector<double>& bias_rad = fit.bias_rad;
   NoiseScaleCurve curve;
   if (epochs.empty() || dense.size() < 2 || bias_t_s.empty() || bias_t_s.size() != bias_rad.size()) {
     throw InputError(context + ": cannot measure the dead-reckoning noise level: it needs epochs, dense GPS and "

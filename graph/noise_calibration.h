@@ -31,15 +31,22 @@ inline const std::vector<double> kNoiseCalibrationSpans_s = {60, 120, 300, 600, 
 /// Fewest closures a span's factor is estimated from (a span the trial holds fewer times is not measured).
 inline constexpr std::size_t kMinCalibrationWindows = 3;
 
+/// What the smoother found on a deployment with dense GPS, that its closures are measured against: the speed model,
+/// and the heading bias series (bias_rad[i] in force from bias_t_s[i], increasing, to the next).
+struct DenseFit {
+  SpeedModel model;
+  std::vector<double> bias_t_s;
+  std::vector<double> bias_rad;
+};
+
 /// Measures the curve on a deployment with dense GPS: for every span of `spans_s`, windows of that length every half
 /// span along the 1 Hz GPS (`dense`, increasing), each window's closure being the GPS displacement rotated into the
-/// magnetic frame by the heading bias at its start (`bias`, the smoother's estimate on the same data) minus the DR
-/// displacement m·A + c·B (`model`). Spans held fewer than kMinCalibrationWindows times are left out, so a trial
+/// magnetic frame by the heading bias at its start (fit.bias_rad, the smoother's estimate on the same data) minus the
+/// DR displacement m·A + c·B (fit.model). Spans held fewer than kMinCalibrationWindows times are left out, so a trial
 /// shorter than two minutes gives an empty curve (the factor stays 1). Throws InputError (with `context`) when the
 /// epochs, the fixes or the bias are missing.
 NoiseScaleCurve MeasureNoiseScale(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& dense,
-                                  const SpeedModel& model, const std::vector<double>& bias_t_s,
-                                  const std::vector<double>& bias_rad, const SmootherOptions& options,
+                                  const DenseFit& fit, const SmootherOptions& options,
                                   const std::vector<double>& spans_s, const std::string& context);
 
 }  // namespace reckon

@@ -234,13 +234,13 @@ SmootherTraining TrainSmoother(const std::vector<Epoch>& epochs, const std::vect
   const SmootherResult r = SolveOnDenseFixes(epochs, fixes, options, context);
   SmootherTraining training;
   training.speed_model = SpeedModelOf(r);
-  std::vector<double> bias_t, bias;
+  DenseFit fit;
+  fit.model = training.speed_model;
   for (const BiasSample& b : r.bias) {
-    bias_t.push_back(b.t_s);
-    bias.push_back(b.bias_rad);
+    fit.bias_t_s.push_back(b.t_s);
+    fit.bias_rad.push_back(b.bias_rad);
   }
-  training.noise = MeasureNoiseScale(epochs, fixes, training.speed_model, bias_t, bias, options,
-                                     kNoiseCalibrationSpans_s, context);
+  training.noise = MeasureNoiseScale(epochs, fixes, fit, options, kNoiseCalibrationSpans_s, context);
   // The speed model's own variability: the same fit on each half of the trial.
   const std::size_t half = fixes.size() / 2;
   if (half >= kMinFixesPerHalf) {

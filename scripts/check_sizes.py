@@ -5,8 +5,8 @@ declaration with more than 6 parameters (group them in an options struct instead
   scripts/check_sizes.py [--all] [ROOT]
 
 Prints every excess as `path:line: what`, then one summary line, and exits 1 if any excess is not listed in
-scripts/check_sizes_allow.txt (known exceptions, graph/ only, until graph/ is split by stage; a call to a function
-whose declaration is listed there is allowed too). With --all it also prints the allowed ones. Standard library only (Debian's python3). The C++ is read with a small scanner, not a
+scripts/check_sizes_allow.txt (known exceptions, none since graph/ was split by stage; a call to a function whose
+declaration is listed there is allowed too). With --all it also prints the allowed ones. Standard library only (Debian's python3). The C++ is read with a small scanner, not a
 parser: comments, strings and character literals are blanked, then braces are matched. A function is a brace block
 whose head has a parameter list and that does not sit inside another function; lambdas count towards the function
 they are written in. printf-style calls (a format string and its values) are not held to the parameter limit.
@@ -249,7 +249,7 @@ def main(argv):
                     findings.append((f"{rel} {what} {name}",
                                      f"{rel}:{line}: {what} {name} with {count} parameters (limit {MAX_PARAMETERS})"))
     # A call follows its declaration: calling a function whose declaration is an allowed exception is allowed too
-    # (the tests of graph/ call graph/'s long signatures until graph/ is split).
+    # (a test may call the long signature it tests).
     declared = {k.split(" declares ", 1)[1] for k in allowed if " declares " in k}
     findings = [(k, msg) for k, msg in findings]
     follow = {k for k, _ in findings if " calls " in k and k.split(" calls ", 1)[1] in declared}

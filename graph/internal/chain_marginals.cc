@@ -6,14 +6,24 @@
 
 namespace reckon::graph_internal {
 
-bool ComputeChainMarginals(const Eigen::SparseMatrix<double>& h, std::size_t num_nodes, ChainMarginals* out) {
-  const std::size_t n = num_nodes;
-  if (n == 0) return false;
-  using Mat3 = Eigen::Matrix3d;
-  using Mat32 = Eigen::Matrix<double, 3, 2>;
-  std::vector<Mat3> diag(n, Mat3::Zero()), upper(n > 1 ? n - 1 : 0, Mat3::Zero());
-  std::vector<Mat32> border(n, Mat32::Zero());
+namespace {
+
+using Mat3 = Eigen::Matrix3d;
+using Mat32 = Eigen::Matrix<double, 3, 2>;
+
+// h cut into the chain's blocks: T (diag, upper: T_kk and T_k,k+1), the border B (block k against (log m, c)) and
+// the corner D ((log m, c) against itself).
+struct ChainBlocks {
+  std::vector<Mat3> diag, upper;
+  std::vector<Mat32> border;
   Eigen::Matrix2d corner = Eigen::Matrix2d::Zero();
+};
+
+// False when h has an entry outside the chain + arrow pattern.
+bool ReadBlocks(const Eigen::SparseMatrix<double>& h, std::size_t n, ChainBlocks* b) {
+  b->diag.assign(n, Mat3::Zero());
+  b->upper.assign(n > 1 ? n - 1 : 0, Mat3::Zero());
+  b->border.assign(n, Mat32::Zero());
   // Column index -> (block, slot): positions 2k, 2k+1 -> (k, 0/1); bias 2n + k -> (k, 2); globals 3n + g.
   const auto locate = [n](long col, long* block, int* slot) {
     const long nn = static_cast<long>(n);
@@ -35,15 +45,15 @@ bool ComputeChainMarginals(const Eigen::SparseMatrix<double>& h, std::size_t num
       locate(col, &bc, &sc);
       locate(it.row(), &br, &sr);
       if (bc < 0 && br < 0) {
-        corner(sr, sc) = it.value();
+        b->corner(sr, sc) = it.value();
       } else if (bc < 0) {
-        border[br](sr, sc) = it.value();
+        b->border[br](sr, sc) = it.value();
       } else if (br < 0) {
         // Transpose of the border; read from the other triangle.
       } else if (br == bc) {
-        diag[br](sr, sc) = it.value();
+        b->diag[br](sr, sc) = it.value();
       } else if (bc == br + 1) {
-        upper[br](sr, sc) = it.value();
+        b->upper[br](sr, sc) = it.value();
       } else if (br == bc + 1) {
         // Lower triangle: the transpose of upper[bc].
       } else if (it.value() != 0.0) {
@@ -51,12 +61,24 @@ bool ComputeChainMarginals(const Eigen::SparseMatrix<double>& h, std::size_t num
       }
     }
   }
-  // Forward elimination: s_k = T_kk − U_{k−1}ᵀ s_{k−1}⁻¹ U_{k−1}; y = the border carried along (solves T·X = border).
+  return true;
+}
+
+// The selected blocks of T⁻¹ (diagonal, first and second off-diagonal) and X = T⁻¹·B.
+struct ChainInverse {
+  std::vector<Mat32> x;
+  std::vector<Mat3> t_inv, t_inv_next, t_inv_next2;
+};
+
+// Forward elimination: s_k = T_kk − U_{k−1}ᵀ s_{k−1}⁻¹ U_{k−1}; y = the border carried along (solves T·X = border).
+// Backward: X = T⁻¹·border, and the selected blocks of T⁻¹. False when a pivot is not positive definite.
+bool InvertChain(const ChainBlocks& b, std::size_t n, ChainInverse* out) {
+  const std::vector<Mat3>& upper = b.upper;
   std::vector<Mat3> s_inv(n);
   std::vector<Mat32> y(n);
   for (std::size_t k = 0; k < n; ++k) {
-    Mat3 s = diag[k];
-    Mat32 yk = border[k];
+    Mat3 s = b.diag[k];
+    Mat32 yk = b.border[k];
     if (k > 0) {
       const Mat3 gain = upper[k - 1].transpose() * s_inv[k - 1];
       s -= gain * upper[k - 1];
@@ -67,9 +89,14 @@ bool ComputeChainMarginals(const Eigen::SparseMatrix<double>& h, std::size_t num
     s_inv[k] = llt.solve(Mat3::Identity());
     y[k] = yk;
   }
-  // Backward: X = T⁻¹·border, and the selected blocks of T⁻¹.
-  std::vector<Mat32> x(n);
-  std::vector<Mat3> t_inv(n), t_inv_next(n > 1 ? n - 1 : 0), t_inv_next2(n > 2 ? n - 2 : 0);
+  std::vector<Mat32>& x = out->x;
+  std::vector<Mat3>& t_inv = out->t_inv;
+  std::vector<Mat3>& t_inv_next = out->t_inv_next;
+  std::vector<Mat3>& t_inv_next2 = out->t_inv_next2;
+  x.resize(n);
+  t_inv.resize(n);
+  t_inv_next.resize(n > 1 ? n - 1 : 0);
+  t_inv_next2.resize(n > 2 ? n - 2 : 0);
   x[n - 1] = s_inv[n - 1] * y[n - 1];
   t_inv[n - 1] = s_inv[n - 1];
   for (std::size_t k = n - 1; k-- > 0;) {
@@ -79,9 +106,22 @@ bool ComputeChainMarginals(const Eigen::SparseMatrix<double>& h, std::size_t num
     if (k + 2 < n) t_inv_next2[k] = -s_inv[k] * upper[k] * t_inv_next[k + 1];
     t_inv[k] = s_inv[k] - t_inv_next[k] * upper[k].transpose() * s_inv[k];
   }
+  return true;
+}
+
+}  // namespace
+
+bool ComputeChainMarginals(const Eigen::SparseMatrix<double>& h, std::size_t num_nodes, ChainMarginals* out) {
+  const std::size_t n = num_nodes;
+  if (n == 0) return false;
+  ChainBlocks b;
+  if (!ReadBlocks(h, n, &b)) return false;
+  ChainInverse inv;
+  if (!InvertChain(b, n, &inv)) return false;
+  const std::vector<Mat32>& x = inv.x;
   // Woodbury for the border: Σ_GG = (D − Bᵀ·X)⁻¹, Σ_TG = −X·Σ_GG, Σ_TT = T⁻¹ + X·Σ_GG·Xᵀ.
-  Eigen::Matrix2d schur = corner;
-  for (std::size_t k = 0; k < n; ++k) schur -= border[k].transpose() * x[k];
+  Eigen::Matrix2d schur = b.corner;
+  for (std::size_t k = 0; k < n; ++k) schur -= b.border[k].transpose() * x[k];
   Eigen::LLT<Eigen::Matrix2d> llt(schur);
   if (llt.info() != Eigen::Success) return false;
   out->speed_model = llt.solve(Eigen::Matrix2d::Identity());
@@ -91,9 +131,9 @@ bool ComputeChainMarginals(const Eigen::SparseMatrix<double>& h, std::size_t num
   out->global.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     out->global[k] = -x[k] * out->speed_model;
-    out->node[k] = t_inv[k] + x[k] * out->speed_model * x[k].transpose();
-    if (k + 1 < n) out->next[k] = t_inv_next[k] + x[k] * out->speed_model * x[k + 1].transpose();
-    if (k + 2 < n) out->next2[k] = t_inv_next2[k] + x[k] * out->speed_model * x[k + 2].transpose();
+    out->node[k] = inv.t_inv[k] + x[k] * out->speed_model * x[k].transpose();
+    if (k + 1 < n) out->next[k] = inv.t_inv_next[k] + x[k] * out->speed_model * x[k + 1].transpose();
+    if (k + 2 < n) out->next2[k] = inv.t_inv_next2[k] + x[k] * out->speed_model * x[k + 2].transpose();
   }
   return true;
 }

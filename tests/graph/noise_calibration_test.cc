@@ -43,8 +43,8 @@ NoiseScaleCurve MeasureOn(double sigma_scale, std::uint64_t seed) {
   SpeedModel model;
   model.m_mps_per_g = so.m_mps_per_g;
   model.c_mps = so.c_mps;
-  return MeasureNoiseScale(trial.epochs, trial.fixes, model, {trial.fixes.front().t_s}, {so.bias_rad}, White(),
-                           {120, 600, 1800}, "synthetic");
+  return MeasureNoiseScale(trial.epochs, trial.fixes, DenseFit{model, {trial.fixes.front().t_s}, {so.bias_rad}},
+                           White(), {120, 600, 1800}, "synthetic");
 }
 
 TEST(NoiseCalibration, FindsTheScaleOfTheDeadReckoningNoise) {
@@ -70,8 +70,8 @@ TEST(NoiseCalibration, ATrialTooShortForASpanLeavesItOut) {
   SpeedModel model;
   model.m_mps_per_g = so.m_mps_per_g;
   model.c_mps = so.c_mps;
-  const NoiseScaleCurve curve = MeasureNoiseScale(trial.epochs, trial.fixes, model, {trial.fixes.front().t_s},
-                                                  {so.bias_rad}, White(), {120, 600}, "short");
+  const NoiseScaleCurve curve = MeasureNoiseScale(
+      trial.epochs, trial.fixes, DenseFit{model, {trial.fixes.front().t_s}, {so.bias_rad}}, White(), {120, 600}, "short");
   ASSERT_EQ(curve.span_s.size(), 1u);
   EXPECT_EQ(curve.span_s[0], 120.0);
 }
