@@ -7,10 +7,20 @@
 #include <Eigen/Dense>
 
 #include "core/error.h"
-#include "graph/odometry.h"
-#include "graph/smoother_stages.h"
+#include "graph/internal/noise_scale.h"
+#include "graph/internal/odometry.h"
+#include "graph/internal/preparation.h"
 
 namespace reckon {
+
+using graph_internal::FixSigma;
+using graph_internal::MedianChiSquareScale;
+using graph_internal::OdometrySums;
+using graph_internal::PieceWalker;
+using graph_internal::Rotation;
+using graph_internal::SpanEnd;
+using graph_internal::SpanStart;
+using graph_internal::WeightingModel;
 
 double NoiseScaleCurve::At(double span) const {
   if (span_s.empty()) return 1.0;
@@ -20,31 +30,6 @@ double NoiseScaleCurve::At(double span) const {
   while (span_s[i] < span) ++i;
   const double w = std::log(span / span_s[i - 1]) / std::log(span_s[i] / span_s[i - 1]);
   return std::exp((1.0 - w) * std::log(factor[i - 1]) + w * std::log(factor[i]));
-}
-
-double MedianChiSquareScale(const std::vector<Eigen::Vector2d>& e, const std::vector<Eigen::Matrix2d>& q,
-                            const std::vector<double>& r2, const SmootherOptions& options) {
-  const std::size_t n = e.size();
-  if (n == 0) return 1.0;  // Nothing measured: the noise model as configured.
-  const double target = 2.0 * std::log(2.0);
-  std::vector<double> z(n);
-  const auto median_at = [&](double f) {
-    for (std::size_t k = 0; k < n; ++k) {
-      const Eigen::Matrix2d s = f * q[k] + r2[k] * Eigen::Matrix2d::Identity();
-      z[k] = e[k].dot(s.ldlt().solve(e[k]));
-    }
-    std::nth_element(z.begin(), z.begin() + static_cast<long>(n / 2), z.end());
-    return z[n / 2];
-  };
-  // The median falls as f grows: bisect on log f.
-  double lo = std::log(options.noise_scale_min), hi = std::log(options.noise_scale_max);
-  if (median_at(std::exp(lo)) <= target) return options.noise_scale_min;
-  if (median_at(std::exp(hi)) >= target) return options.noise_scale_max;
-  for (int it = 0; it < 60; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (median_at(std::exp(mid)) > target ? lo : hi) = mid;
-  }
-  return std::exp(0.5 * (lo + hi));
 }
 
 namespace {
@@ -58,9 +43,11 @@ double BiasAt(const std::vector<double>& t_s, const std::vector<double>& bias_ra
 }  // namespace
 
 NoiseScaleCurve MeasureNoiseScale(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& dense,
-                                  const SpeedModel& model, const std::vector<double>& bias_t_s,
-                                  const std::vector<double>& bias_rad, const SmootherOptions& options,
+                                  const DenseFit& fit, const SmootherOptions& options,
                                   const std::vector<double>& spans_s, const std::string& context) {
+  const SpeedModel& model = fit.model;
+  const std::vector<double>& bias_t_s = fit.bias_t_s;
+  const std::vector<double>& bias_rad = fit.bias_rad;
   NoiseScaleCurve curve;
   if (epochs.empty() || dense.size() < 2 || bias_t_s.empty() || bias_t_s.size() != bias_rad.size()) {
     throw InputError(context + ": cannot measure the dead-reckoning noise level: it needs epochs, dense GPS and "

@@ -3,7 +3,8 @@
 //
 // A moving piece of duration τ with heading φ moves y = v·τ·u(φ), u(φ) = (sin φ, cos φ) (east, north), v = m·VeDBA + c
 // (paper, Methods). Summed: y = m·A + c·B, A = Σ VeDBA·τ·u(φ), B = Σ τ·u(φ). A heading bias b rotates every piece
-// alike, u(φ + b) = R(b)·u(φ), so the true displacement of a whole segment is R(b)·(m·A + c·B) (DESIGN.md, Scale).
+// alike, u(φ + b) = R(b)·u(φ), so the true displacement of a whole segment is R(b)·(m·A + c·B) (docs/smoother.md,
+// "Collapsing the epochs").
 #pragma once
 
 #include <Eigen/Core>
@@ -14,17 +15,10 @@
 #include <vector>
 
 #include "core/types.h"
+#include "graph/internal/rotation.h"
 #include "graph/smoother_options.h"
 
-namespace reckon {
-
-/// R(b): turns a heading clockwise by b radians, R(b)·u(φ) = u(φ + b) with u(φ) = (sin φ, cos φ) (east, north).
-/// The one definition every stage of the smoother uses.
-inline Eigen::Matrix2d Rotation(double b) {
-  Eigen::Matrix2d r;
-  r << std::cos(b), std::sin(b), -std::sin(b), std::cos(b);
-  return r;
-}
+namespace reckon::graph_internal {
 
 /// Collapsed odometry of an interval: its displacement is R(b)·(m·a + c·b) with covariance R(b)·q·R(b)ᵀ.
 struct OdometrySums {
@@ -123,4 +117,4 @@ std::vector<OdometrySums> CollapseSegments(const std::vector<Epoch>& epochs, con
 /// its own indices).
 void ParallelChunks(std::size_t n, int num_threads, const std::function<void(std::size_t, std::size_t)>& f);
 
-}  // namespace reckon
+}  // namespace reckon::graph_internal
