@@ -19,7 +19,7 @@ namespace {
 
 constexpr std::initializer_list<TrackFormat> kAllFormats = {TrackFormat::kCsv, TrackFormat::kNetcdf,
                                                             TrackFormat::kGeoJson, TrackFormat::kGpx,
-                                                            TrackFormat::kKml};
+                                                            TrackFormat::kKml, TrackFormat::kMovebank};
 
 // Text into an AtomicFile through a buffer of about a megabyte: a year's track is millions of points, and one string
 // of it all would double the memory the track itself takes.
@@ -162,6 +162,34 @@ void WriteKml(BufferedText& out, const std::vector<GeoPoint>& points, const Trac
   out << "</Folder>\n</Document>\n</kml>\n";
 }
 
+// Movebank's timestamp: "2023-11-16 09:00:00.000" (UTC, a space between date and time, milliseconds).
+std::string MovebankTime(double t_s) {
+  std::string iso = FormatIso8601(t_s);  // 2023-11-16T09:00:00.000Z
+  if (iso.size() > 11 && iso[10] == 'T') iso[10] = ' ';
+  if (!iso.empty() && iso.back() == 'Z') iso.pop_back();
+  return iso;
+}
+
+// A CSV field: quoted (with doubled quotes) where it holds a comma, a quote or a line break.
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+void WriteMovebank(BufferedText& out, const std::vector<GeoPoint>& points, const TrackLabel& label) {
+  out << "timestamp,location-long,location-lat,individual-local-identifier,location-error-numerical,"
+         "reckon:method,reckon:deployment\n";
+  const std::string tail =
+      "," + CsvField(label.method) + "," + CsvField(label.deployment) + "\n";
+  const std::string who = CsvField(label.individual);
+  for (const GeoPoint& p : points) {
+    out << MovebankTime(p.t_s) << "," << Degrees(p.lon_deg) << "," << Degrees(p.lat_deg) << "," << who << ","
+        << (std::isfinite(p.sigma_m) ? Metres(p.sigma_m) : "") << tail;
+  }
+}
+
 }  // namespace
 
 std::string_view ToString(TrackFormat format) {
@@ -171,6 +199,7 @@ std::string_view ToString(TrackFormat format) {
     case TrackFormat::kGeoJson: return "geojson";
     case TrackFormat::kGpx: return "gpx";
     case TrackFormat::kKml: return "kml";
+    case TrackFormat::kMovebank: return "movebank";
   }
   return "?";
 }
@@ -179,7 +208,7 @@ TrackFormat ParseTrackFormat(std::string_view word, const std::string& context) 
   TrackFormat f = TrackFormat::kCsv;
   if (!ParseChoice(std::string(word), kAllFormats, &f)) {
     throw InputError(context + ": unknown track format '" + std::string(word) +
-                     "': use csv, netcdf, geojson, gpx or kml (several separated by commas)");
+                     "': use csv, netcdf, geojson, gpx, kml or movebank (several separated by commas)");
   }
   return f;
 }
@@ -209,6 +238,7 @@ std::string TrackFileName(TrackFormat format) {
     case TrackFormat::kGeoJson: return "track.geojson";
     case TrackFormat::kGpx: return "track.gpx";
     case TrackFormat::kKml: return "track.kml";
+    case TrackFormat::kMovebank: return "track_movebank.csv";
   }
   return "track";
 }
@@ -225,6 +255,7 @@ void WriteTrackExport(const std::string& path, TrackFormat format, const Track& 
   if (format == TrackFormat::kGeoJson) WriteGeoJson(out, points, label, fixes);
   if (format == TrackFormat::kGpx) WriteGpx(out, points, label, fixes);
   if (format == TrackFormat::kKml) WriteKml(out, points, label, fixes);
+  if (format == TrackFormat::kMovebank) WriteMovebank(out, points, label);
   out.Flush();
   file.Commit();
 }

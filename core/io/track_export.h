@@ -1,5 +1,5 @@
 // Tracks in the formats the rest of the toolchain opens: GeoJSON (RFC 7946) for R (sf, move2), Python and QGIS,
-// GPX 1.1 for GPS software and Google Earth, KML 2.2 for Google Earth. Each names its animal, deployment and method,
+// GPX 1.1 for GPS software and Google Earth, KML 2.2 for Google Earth, a Movebank CSV for Movebank and move2. Each names its animal, deployment and method,
 // and is in WGS 84 longitude/latitude (EPSG:4326), the only coordinate system all three formats define. The CSV and
 // netCDF layouts are in output_tables.h and netcdf_tables.h; docs/formats.md describes every one.
 #pragma once
@@ -20,9 +20,10 @@ enum class TrackFormat {
   kGeoJson,  ///< track.geojson
   kGpx,      ///< track.gpx
   kKml,      ///< track.kml
+  kMovebank, ///< track_movebank.csv: Movebank's attribute names, for Movebank import and move2::mt_read
 };
 
-/// "csv", "netcdf", "geojson", "gpx", "kml".
+/// "csv", "netcdf", "geojson", "gpx", "kml", "movebank".
 std::string_view ToString(TrackFormat format);
 /// The inverse of ToString; throws InputError naming `context` and the accepted words otherwise.
 TrackFormat ParseTrackFormat(std::string_view word, const std::string& context);
@@ -54,7 +55,9 @@ struct ExportFix {
 /// not a place); times are ISO 8601 UTC. GeoJSON: a FeatureCollection of one LineString feature whose properties
 /// hold the label, the times and each point's 1-σ (sigma_m, null where unknown), then one Point feature per fix.
 /// GPX: the fixes as waypoints, then one track of one segment. KML: a LineString placemark and a folder of fix
-/// placemarks. Throws InputError for kCsv or kNetcdf (written by their own writers) and on any write failure.
+/// placemarks. Movebank: a CSV with Movebank's attribute names, one row per point: `timestamp` (yyyy-MM-dd
+/// HH:mm:ss.SSS, UTC), `location-long`, `location-lat`, `individual-local-identifier`, `location-error-numerical`
+/// (the point's 1-σ in metres, empty where unknown), `reckon:method` and `reckon:deployment`. Throws InputError for kCsv or kNetcdf (written by their own writers) and on any write failure.
 void WriteTrackExport(const std::string& path, TrackFormat format, const Track& track, const LocalFrame& frame,
                       const TrackLabel& label, const std::vector<ExportFix>& fixes);
 

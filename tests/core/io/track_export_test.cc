@@ -48,7 +48,7 @@ TEST(TrackFormat, ParsesListsAndNamesWhatIsWrong) {
   EXPECT_EQ(f[1], TrackFormat::kGeoJson);
   EXPECT_EQ(f[2], TrackFormat::kKml);
   for (TrackFormat each : {TrackFormat::kCsv, TrackFormat::kNetcdf, TrackFormat::kGeoJson, TrackFormat::kGpx,
-                           TrackFormat::kKml}) {
+                           TrackFormat::kKml, TrackFormat::kMovebank}) {
     EXPECT_EQ(ParseTrackFormat(ToString(each), "x"), each);
   }
   try {
@@ -127,6 +127,28 @@ TEST(TrackExport, GpxAndKmlEscapeTheLabelAndListEveryPoint) {
     }
     EXPECT_NE(text.find(last), std::string::npos) << ToString(format) << ": " << last;
   }
+}
+
+TEST(TrackExport, MovebankCsvHasMovebanksNamesAndTime) {
+  const LocalFrame frame(51.76, -0.24);
+  const std::string path = TempPath("m.csv");
+  WriteTrackExport(path, TrackFormat::kMovebank, ThreePoints(), frame, {"Rex, the dog", "d1-t1", "smoother"}, {});
+  std::ifstream in(path);
+  std::string header, first, second;
+  std::getline(in, header);
+  std::getline(in, first);
+  std::getline(in, second);
+  std::remove(path.c_str());
+  EXPECT_EQ(header,
+            "timestamp,location-long,location-lat,individual-local-identifier,location-error-numerical,"
+            "reckon:method,reckon:deployment");
+  double lat = 0, lon = 0;
+  frame.Reverse(0.0, 0.0, &lat, &lon);
+  char expect[160];
+  std::snprintf(expect, sizeof expect, "2023-11-14 22:13:20.000,%.8f,%.8f,\"Rex, the dog\",2.500,smoother,d1-t1", lon,
+                lat);
+  EXPECT_EQ(first, expect);
+  EXPECT_NE(second.find(",\"Rex, the dog\",,smoother"), std::string::npos) << second;  // No σ: an empty field.
 }
 
 TEST(TrackExport, CsvAndNetcdfAreNotItsToWrite) {
