@@ -189,6 +189,7 @@ struct Description {
   fs::path base;
   std::string format;
   TomlSection files, accel, mag, gps;
+  std::string individual;  // As the description names it ("" where it does not: the id stands in).
 };
 
 // The top-level keys: id, individual, trial, the format (returned) and the settings, with the overrides applied.
@@ -233,7 +234,7 @@ void CheckSectionKeys(const Description& desc) {
   desc.files.CheckKeys({"gps", "accel", "mag", "epochs", "mag_calibration", "truth"}, for_format);
   std::vector<std::string> accel_keys = {"file", "units", "axes", "rate_hz", "skip_lines"};
   std::vector<std::string> mag_keys = {"file", "axes", "rate_hz", "calibration", "skip_lines"};
-  std::vector<std::string> gps_keys = {"file", "skip_lines"};
+  std::vector<std::string> gps_keys = {"file", "skip_lines", "layout"};
   if (desc.format == "columns") {
     for (const char* k : {"time_columns", "time_format", "columns"}) {
       accel_keys.push_back(k);
@@ -289,6 +290,18 @@ Vec3ReadOptions Vec3Options(const Description& desc, const TomlSection& section,
 GpsReadOptions GpsOptions(const Description& desc) {
   const TomlSection& gps = desc.gps;
   GpsReadOptions o;
+  const std::string layout = gps.String("layout").value_or("");
+  if (layout == "movebank") {
+    // A Movebank export: its attribute names, its gps rows, and the animal this description is about.
+    o = MovebankGpsLayout(desc.individual);
+    o.skip_lines = gps.Lines("skip_lines");
+    return o;
+  }
+  if (!layout.empty()) {
+    throw InputError(At(desc.path, gps.Line("layout"),
+                        gps.Key("layout") + " '" + ShownText(layout) + "' is not \"movebank\" (the only preset layout); "
+                        "leave it out for reckon's gps.csv, or declare the columns with format = \"columns\""));
+  }
   o.skip_lines = gps.Lines("skip_lines");
   if (desc.format == "columns") {
     o.time_columns = gps.StringList("time_columns").value_or(std::vector<std::string>{"time"});
@@ -385,7 +398,7 @@ Deployment ReadDeployment(const std::string& path, const ReadOverrides& override
   const std::string format = ReadTopKeys(top, path, overrides, &d);
   const Description desc{path, fs::path(path).parent_path(), format, TomlSubSection(root, "files", &file),
                          TomlSubSection(root, "accel", &file), TomlSubSection(root, "mag", &file),
-                         TomlSubSection(root, "gps", &file)};
+                         TomlSubSection(root, "gps", &file), top.String("individual").value_or("")};
   CheckSectionKeys(desc);
 
   // Axes: the command line wins; the magnetometer follows the accelerometer unless its own axes are given.

@@ -42,6 +42,16 @@ double ReadValue(const CsvReader& csv, int index, const ColumnSpec& spec, std::s
   return v;
 }
 
+// Rows of one animal or one sensor in a file that holds several (Movebank): a row whose field in `column` is not
+// `value` is left out and counted. With `value` empty every row is kept, but the file must hold one value there:
+// a second one is an InputError naming both and the key that chooses (one track never mixes two animals).
+struct RowFilter {
+  std::string column;
+  std::string value;
+  std::string what;        // "animal", "sensor" (for messages)
+  std::string choose_key;  // How the user chooses, e.g. "individual = \"...\" in the description".
+};
+
 // How ReadTable treats rows.
 struct RowRules {
   std::string stream;                  // For notes.
@@ -49,6 +59,7 @@ struct RowRules {
   double gap_s = 0.0;                  // <= 0: gaps are not counted.
   bool require_named_columns = true;   // Optional columns that are named must exist.
   std::vector<std::size_t> skip_lines; // Any order.
+  std::vector<RowFilter> filters;      // A filter whose column the file lacks keeps every row.
 };
 
 // Columns of numbers with their times, after the row rules.
@@ -119,7 +130,7 @@ class SecondSpreader {
 
 // What the reading and compaction of a table counted, for the read report.
 struct TableCounts {
-  std::size_t rows = 0, skipped = 0, missing_time = 0, negatives = 0, shifted_seconds = 0;
+  std::size_t rows = 0, skipped = 0, missing_time = 0, negatives = 0, shifted_seconds = 0, filtered = 0;
   std::size_t kept = 0, missing_value = 0, duplicates = 0, gaps = 0;
   double longest_gap_s = 0.0;
 };
@@ -177,6 +188,28 @@ TableCounts ReadRows(CsvReader& csv, const std::vector<std::string>& time_column
     AdviseHugePages(v.data(), guess * sizeof(double));
   }
 
+  std::vector<int> filter_index;
+  std::vector<std::string> seen_value(rules.filters.size());
+  for (const RowFilter& f : rules.filters) filter_index.push_back(csv.FindColumn(f.column));
+  const auto keep_row = [&]() {
+    for (std::size_t k = 0; k < rules.filters.size(); ++k) {
+      if (filter_index[k] < 0) continue;
+      const RowFilter& f = rules.filters[k];
+      const std::string_view field = csv.Field(static_cast<std::size_t>(filter_index[k]));
+      if (!f.value.empty()) {
+        if (field != f.value) return false;
+        continue;
+      }
+      if (seen_value[k].empty()) {
+        seen_value[k] = std::string(field);
+      } else if (field != seen_value[k]) {
+        throw InputError(csv.Where("column '" + f.column + "' names a second " + f.what + ", '" +
+                                   ShownText(std::string(field)) + "', after '" + ShownText(seen_value[k]) +
+                                   "': one deployment is one " + f.what + "; choose it with " + f.choose_key));
+      }
+    }
+    return true;
+  };
   double previous_raw_t = -INFINITY;
   std::size_t previous_line = 0;
   SecondSpreader spreader(static_cast<int>(std::lround(rules.rate_hz)));
@@ -188,6 +221,10 @@ TableCounts ReadRows(CsvReader& csv, const std::vector<std::string>& time_column
         ++n->skipped;
         continue;
       }
+    }
+    if (!filter_index.empty() && !keep_row()) {
+      ++n->filtered;
+      continue;
     }
     ++n->rows;
     double t = RowTime(csv, time_index, time_parser, path, &joined);
@@ -260,6 +297,10 @@ void ReportCounts(const std::string& path, const RowRules& rules, const TableCou
   report->gaps += n.gaps;
   report->longest_gap_s = std::max(report->longest_gap_s, n.longest_gap_s);
   const std::string name = path + " (" + rules.stream + ")";
+  if (n.filtered > 0) {
+    report->notes.push_back(path + ": left out " + std::to_string(n.filtered) + " row(s) of other " +
+                            (rules.filters.size() == 1 ? rules.filters[0].what + "s" : std::string("animals or sensors")));
+  }
   if (n.skipped > 0) {
     report->notes.push_back(name + ": skipped " + std::to_string(n.skipped) + " line(s) listed in skip_lines");
   }
@@ -357,6 +398,25 @@ bool GpsReadOptions::IsValid(std::string* error) const {
   return true;
 }
 
+GpsReadOptions MovebankGpsLayout(const std::string& individual) {
+  GpsReadOptions o;
+  o.time_columns = {"timestamp"};
+  o.time_format = "%Y-%m-%d %H:%M:%S";
+  o.lat_column = "location-lat";
+  o.lon_column = "location-long";
+  o.h_acc_column = "eobs:horizontal-accuracy-estimate";
+  o.speed_column = "ground-speed";
+  o.speed_acc_column = "";
+  o.course_column = "heading";
+  o.course_acc_column = "";
+  o.require_named_columns = false;  // A Movebank export holds the attributes its study recorded.
+  o.individual_column = "individual-local-identifier";
+  o.individual = individual;
+  o.sensor_type_column = "sensor-type";
+  o.sensor_type = "gps";
+  return o;
+}
+
 std::vector<GpsFix> ReadGpsCsv(const std::string& path, ReadReport* report) {
   return ReadGpsCsv(path, GpsReadOptions{}, report);
 }
@@ -379,6 +439,13 @@ std::vector<GpsFix> ReadGpsCsv(const std::string& path, const GpsReadOptions& op
   rules.gap_s = 0.0;
   rules.require_named_columns = options.require_named_columns;
   rules.skip_lines = options.skip_lines;
+  if (!options.sensor_type_column.empty()) {
+    rules.filters.push_back({options.sensor_type_column, options.sensor_type, "sensor", "[gps] sensor_type"});
+  }
+  if (!options.individual_column.empty()) {
+    rules.filters.push_back({options.individual_column, options.individual, "animal",
+                             "individual = \"...\" in the description (one description per animal)"});
+  }
   Table table = ReadTable(path, options.time_columns, options.time_format, columns, rules, report);
 
   constexpr double kDegToRad = kPi / 180.0;

@@ -65,9 +65,24 @@ struct GpsReadOptions {
   /// true: negative speed, course, or accuracy values mean "missing" (phyphox writes −1).
   bool negative_means_missing = false;
   std::vector<std::size_t> skip_lines;  ///< As Vec3ReadOptions::skip_lines.
+  /// Files holding several animals (Movebank): only rows whose `individual_column` field is `individual` are read,
+  /// the others counted in a note. With `individual` empty every row is read, and a second animal in that column
+  /// is an InputError naming both (never one track of two animals). "" = no such column; a named column the file
+  /// lacks keeps every row.
+  std::string individual_column;
+  std::string individual;
+  /// The same for the sensor of each row (Movebank's `sensor-type`: "gps" rows among accelerometer rows).
+  std::string sensor_type_column;
+  std::string sensor_type;
 
   bool IsValid(std::string* error) const;
 };
+
+/// The GPS layout of a Movebank CSV (Movebank Attribute Dictionary, docs/formats.md): `timestamp` (yyyy-MM-dd
+/// HH:mm:ss.SSS, UTC), `location-lat`, `location-long`, and where present `eobs:horizontal-accuracy-estimate`
+/// (metres), `ground-speed` (m/s) and `heading` (degrees); rows of `sensor-type` "gps" only, one animal by
+/// `individual-local-identifier` (`individual`, the deployment's individual when the description names one).
+GpsReadOptions MovebankGpsLayout(const std::string& individual);
 
 /// Reads reckon's gps.csv (time, lat_deg, lon_deg; optional h_acc_m, speed_mps, speed_acc_mps, course_deg,
 /// course_acc_deg). Course and its accuracy are returned in radians, course wrapped to [0, 2π). Latitude outside

@@ -440,3 +440,57 @@ TEST(ReadersTest, APhyphoxStartPlusExperimentTimeOutOfRangeIsRefused) {
 
 }  // namespace
 }  // namespace reckon
+
+namespace reckon {
+namespace {
+
+// A Movebank export as Movebank writes one: sorted by animal, then time; accelerometer rows among the GPS rows.
+constexpr const char* kTwoAnimals =
+    "event-id,timestamp,location-long,location-lat,sensor-type,individual-local-identifier,ground-speed,heading,"
+    "eobs:horizontal-accuracy-estimate\n"
+    "1,2021-05-01 10:00:00.000,8.10,47.70,gps,Anna,1.2,90,4.5\n"
+    "2,2021-05-01 10:00:30.000,,,acceleration,Anna,,,\n"
+    "3,2021-05-01 10:05:00.000,8.11,47.71,gps,Anna,1.0,80,5.0\n"
+    "4,2021-05-01 09:58:00.000,8.20,47.80,gps,\"Bert, the second\",0.5,10,3.1\n"
+    "5,2021-05-01 10:03:00.000,8.21,47.81,gps,\"Bert, the second\",0.6,20,3.2\n";
+
+TEST(ReadersTest, MovebankGpsReadsOneAnimalAndLeavesOutTheOtherRows) {
+  const std::string path = WriteFile("movebank_two.csv", kTwoAnimals);
+  ReadReport report;
+  const std::vector<GpsFix> fixes = ReadGpsCsv(path, MovebankGpsLayout("Bert, the second"), &report);
+  ASSERT_EQ(fixes.size(), 2u);
+  EXPECT_DOUBLE_EQ(fixes[0].lat_deg, 47.80);
+  EXPECT_DOUBLE_EQ(fixes[0].lon_deg, 8.20);
+  EXPECT_DOUBLE_EQ(fixes[0].t_s, 1619863080.0);  // 2021-05-01 09:58:00 UTC
+  EXPECT_DOUBLE_EQ(fixes[1].h_acc_m, 3.2);
+  EXPECT_DOUBLE_EQ(fixes[1].speed_mps, 0.6);
+  EXPECT_NEAR(fixes[1].course_rad, 20.0 * kPi / 180.0, 1e-12);
+  bool noted = false;
+  for (const std::string& n : report.notes) noted = noted || Contains(n, "left out 3 row(s)");
+  EXPECT_TRUE(noted);
+  const std::vector<GpsFix> anna = ReadGpsCsv(path, MovebankGpsLayout("Anna"), &report);
+  ASSERT_EQ(anna.size(), 2u);  // Its accelerometer row is not a fix.
+  EXPECT_DOUBLE_EQ(anna[1].lat_deg, 47.71);
+}
+
+TEST(ReadersTest, MovebankGpsWithTwoAnimalsAndNoChoiceIsAnErrorNamingBoth) {
+  const std::string path = WriteFile("movebank_two_unchosen.csv", kTwoAnimals);
+  ReadReport report;
+  const std::string e = ErrorOf([&] { ReadGpsCsv(path, MovebankGpsLayout(""), &report); });
+  EXPECT_TRUE(Contains(e, "movebank_two_unchosen.csv:5")) << e;  // The first row of the second animal.
+  EXPECT_TRUE(Contains(e, "Anna")) << e;
+  EXPECT_TRUE(Contains(e, "Bert, the second")) << e;
+  EXPECT_TRUE(Contains(e, "individual = ")) << e;
+  // One animal in the file: no choice is needed.
+  const std::string one = WriteFile("movebank_one.csv",
+                                    "timestamp,location-long,location-lat,sensor-type,individual-local-identifier\n"
+                                    "2021-05-01 10:00:00.000,8.10,47.70,gps,Anna\n"
+                                    "2021-05-01 10:05:00.500,8.11,47.71,gps,Anna\n");
+  const std::vector<GpsFix> fixes = ReadGpsCsv(one, MovebankGpsLayout(""), &report);
+  ASSERT_EQ(fixes.size(), 2u);
+  EXPECT_DOUBLE_EQ(fixes[1].t_s - fixes[0].t_s, 300.5);
+  EXPECT_TRUE(std::isnan(fixes[0].h_acc_m));  // Columns the export lacks are missing, not an error.
+}
+
+}  // namespace
+}  // namespace reckon
