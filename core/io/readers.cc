@@ -189,7 +189,7 @@ TableCounts ReadRows(CsvReader& csv, const std::vector<std::string>& time_column
   }
 
   std::vector<int> filter_index;
-  std::vector<std::string> seen_value(rules.filters.size());
+  std::vector<std::string> seen_value(rules.filters.size());  // Per filter: the kept value, or the first other.
   for (const RowFilter& f : rules.filters) filter_index.push_back(csv.FindColumn(f.column));
   const auto keep_row = [&]() {
     for (std::size_t k = 0; k < rules.filters.size(); ++k) {
@@ -197,7 +197,10 @@ TableCounts ReadRows(CsvReader& csv, const std::vector<std::string>& time_column
       const RowFilter& f = rules.filters[k];
       const std::string_view field = csv.Field(static_cast<std::size_t>(filter_index[k]));
       if (!f.value.empty()) {
-        if (field != f.value) return false;
+        if (field != f.value) {
+          if (seen_value[k].empty()) seen_value[k] = std::string(field);
+          return false;
+        }
         continue;
       }
       if (seen_value[k].empty()) {
@@ -249,6 +252,14 @@ TableCounts ReadRows(CsvReader& csv, const std::vector<std::string>& time_column
   }
   spreader.Finish(&table->t_s);
   n->shifted_seconds = spreader.shifted_seconds();
+  // Nothing left: say which choice left it empty (the last filter first: the animal, then the sensor).
+  for (std::size_t k = rules.filters.size(); k-- > 0 && n->rows == 0 && n->filtered > 0;) {
+    const RowFilter& f = rules.filters[k];
+    if (f.value.empty() || filter_index[k] < 0 || seen_value[k].empty()) continue;
+    throw InputError(At(path, 0, "no row of " + f.what + " '" + ShownText(f.value) + "' in column '" + f.column +
+                                     "' (" + std::to_string(n->filtered) + " rows of others, the first '" +
+                                     ShownText(seen_value[k]) + "'); check " + f.choose_key));
+  }
   if (n->rows == 0) {
     throw InputError(At(path, 0, "the file has a header but no data rows; add rows or remove the file from the "
                                  "description"));
@@ -440,7 +451,8 @@ std::vector<GpsFix> ReadGpsCsv(const std::string& path, const GpsReadOptions& op
   rules.require_named_columns = options.require_named_columns;
   rules.skip_lines = options.skip_lines;
   if (!options.sensor_type_column.empty()) {
-    rules.filters.push_back({options.sensor_type_column, options.sensor_type, "sensor", "[gps] sensor_type"});
+    rules.filters.push_back({options.sensor_type_column, options.sensor_type, "sensor",
+                             "the file's sensor-type column (Movebank writes gps for a fix)"});
   }
   if (!options.individual_column.empty()) {
     rules.filters.push_back({options.individual_column, options.individual, "animal",

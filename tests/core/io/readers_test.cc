@@ -481,6 +481,10 @@ TEST(ReadersTest, MovebankGpsWithTwoAnimalsAndNoChoiceIsAnErrorNamingBoth) {
   EXPECT_TRUE(Contains(e, "Anna")) << e;
   EXPECT_TRUE(Contains(e, "Bert, the second")) << e;
   EXPECT_TRUE(Contains(e, "individual = ")) << e;
+  // An animal the file does not hold: said so, with the first one it does.
+  const std::string absent = ErrorOf([&] { ReadGpsCsv(path, MovebankGpsLayout("Carl"), &report); });
+  EXPECT_TRUE(Contains(absent, "no row of animal 'Carl'")) << absent;
+  EXPECT_TRUE(Contains(absent, "'Anna'")) << absent;
   // One animal in the file: no choice is needed.
   const std::string one = WriteFile("movebank_one.csv",
                                     "timestamp,location-long,location-lat,sensor-type,individual-local-identifier\n"

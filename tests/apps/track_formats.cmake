@@ -1,0 +1,50 @@
+# `run --format` writes the track in every exchange format; each is read by a reader that is not reckon's (Python's
+# json, xml.etree and csv in lib/check_track_formats.py; GDAL's ogrinfo) and must hold track.csv's vertices to
+# 1e-7 degrees with its animal, deployment and method. The Movebank CSV then goes back through reckon's own reader
+# ([gps] layout = "movebank") as the GPS of a deployment.
+include(${CMAKE_CURRENT_LIST_DIR}/lib/cli.cmake)
+reckon_copy_trial(${TMP}/t1)
+set(out ${TMP}/out)
+file(REMOVE_RECURSE ${out})
+reckon_run(EXPECT_RC 0 ARGS run ${TMP}/t1/deployment.toml --method dcdr --speed-model 4,0.1 --fixes-per-hour 12
+           --format csv,geojson,gpx,kml,movebank --out ${out} OUT_VAR log)
+foreach(f track.csv track.geojson track.gpx track.kml track_movebank.csv)
+  reckon_expect_file(${out}/${f})
+endforeach()
+find_program(PYTHON3 python3 REQUIRED)
+execute_process(COMMAND ${PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/lib/check_track_formats.py ${out} d01 d01-t1 dcdr
+                RESULT_VARIABLE rc OUTPUT_VARIABLE check)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the exchange formats disagree with track.csv:\n${check}")
+endif()
+
+# GDAL (gdal-bin) opens each: the GeoJSON's line and fixes, the GPX's track and waypoints, the KML's placemarks.
+find_program(OGRINFO ogrinfo REQUIRED)
+foreach(f track.geojson track.gpx track.kml)
+  execute_process(COMMAND ${OGRINFO} -ro -al -so ${out}/${f} RESULT_VARIABLE rc OUTPUT_VARIABLE info
+                  ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "ogrinfo cannot read ${f}:\n${info}${err}")
+  endif()
+  reckon_expect_contains("${info}" "Feature Count:" "ogrinfo reads features from ${f}")
+endforeach()
+execute_process(COMMAND ${OGRINFO} -ro -al -so ${out}/track.gpx tracks OUTPUT_VARIABLE info)
+reckon_expect_contains("${info}" "Feature Count: 1" "the GPX holds one track")
+reckon_expect_contains("${info}" "LineString" "the GPX track is a line")
+
+# Back in: the Movebank CSV as a deployment's GPS, one animal chosen by its individual.
+file(WRITE ${TMP}/t1/movebank.toml "id = \"d01-t1-mb\"\nindividual = \"d01\"\n[files]\naccel = \"accel.csv\"\n"
+     "mag = \"mag.csv\"\nmag_calibration = \"mag_cal.csv\"\n[accel]\nunits = \"g\"\naxes = [\"+y\", \"-x\", \"+z\"]\n"
+     "[mag]\naxes = [\"-x\", \"-y\", \"+z\"]\ncalibration = \"recording\"\n[gps]\nfile = \"../out/track_movebank.csv\"\n"
+     "layout = \"movebank\"\n")
+reckon_run(EXPECT_RC 0 ARGS epochs ${TMP}/t1/movebank.toml --out ${TMP}/mb_epochs.csv OUT_VAR back)
+reckon_count_lines(${out}/track.csv n)
+math(EXPR points "${n} - 1")
+reckon_expect_contains("${back}" "kept ${points}" "every vertex of the Movebank CSV is read back as a fix")
+# Another animal than the file's is no fix at all, said so.
+file(READ ${TMP}/t1/movebank.toml text)
+string(REPLACE "individual = \"d01\"" "individual = \"d02\"" text "${text}")
+file(WRITE ${TMP}/t1/other.toml "${text}")
+reckon_run(EXPECT_RC 2 ARGS epochs ${TMP}/t1/other.toml --out ${TMP}/other.csv OUT_VAR none)
+reckon_expect_contains("${none}" "no row of animal 'd02'" "a deployment of an animal the file lacks says so")
+reckon_expect_contains("${none}" "'d01'" "and names the animal the file holds")
