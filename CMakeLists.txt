@@ -48,6 +48,8 @@ reckon_require_package(GTest libgtest-dev "")
 reckon_require_package(benchmark libbenchmark-dev "")
 reckon_require_package(OpenSSL libssl-dev "")  # SHA-256 of inputs in run records (checkable with sha256sum)
 reckon_require_package(netCDF libnetcdf-dev 4.7)  # epochs and tracks in netCDF-4 beside CSV (docs/formats.md)
+# Collar clocks in local time: IANA zones from the system tz database (tzdata), with their DST rules.
+reckon_require_package(date libhowardhinnant-date-dev "" CONFIG)
 find_package(Threads REQUIRED)
 
 # Ceres must have SuiteSparse: the smoother's SPARSE_NORMAL_CHOLESKY runs on CHOLMOD.
@@ -81,7 +83,7 @@ endfunction()
 # The ground: types, errors, the local frame, track interpolation, progress and the thread pool.
 reckon_library(reckon_core core GeographicLib::GeographicLib Threads::Threads)
 # Readers, writers, deployment and study descriptions, run records.
-reckon_library(reckon_io core/io reckon_core tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+reckon_library(reckon_io core/io reckon_core date::date-tz tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
                OpenSSL::Crypto netCDF::netcdf)
 # Sensor preparation: GPS filter and ground truth, magnetometer calibration, heading, epochs, speed model.
 reckon_library(reckon_prep core/prep reckon_io reckon_core Eigen3::Eigen)

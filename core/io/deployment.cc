@@ -17,6 +17,7 @@
 #include "core/io/netcdf_io.h"
 #include "core/io/ranges.h"
 #include "core/io/readers.h"
+#include "core/io/time_parse.h"
 #include "core/io/toml_file.h"
 
 namespace reckon {
@@ -127,7 +128,7 @@ Deployment ReadPhyphoxDirect(const std::string& folder, const ReadOverrides& ove
   return d;
 }
 
-const std::vector<std::string> kTopKeys = {"id",     "individual", "trial", "format", "epoch_s", "max_h_acc_m",
+const std::vector<std::string> kTopKeys = {"id", "individual", "trial", "format", "time_zone", "epoch_s", "max_h_acc_m",
                                            "stationary_vedba_g", "gap_s", "files", "accel", "mag", "gps"};
 
 }  // namespace
@@ -190,6 +191,7 @@ struct Description {
   std::string format;
   TomlSection files, accel, mag, gps;
   std::string individual;  // As the description names it ("" where it does not: the id stands in).
+  std::string time_zone;   // The collar clock's zone for calendar stamps ("" = UTC; time_parse.h ClockZone).
 };
 
 // The top-level keys: id, individual, trial, the format (returned) and the settings, with the overrides applied.
@@ -270,6 +272,7 @@ Vec3ReadOptions Vec3Options(const Description& desc, const TomlSection& section,
   o.gap_s = gap_s;
   o.rate_hz = section.Number("rate_hz").value_or(0.0);
   o.skip_lines = section.Lines("skip_lines");
+  o.time_zone = desc.time_zone;
   if (desc.format == "columns") {
     o.time_columns = section.StringList("time_columns").value_or(std::vector<std::string>{"time"});
     o.time_format = section.String("time_format").value_or("");
@@ -295,7 +298,7 @@ GpsReadOptions GpsOptions(const Description& desc) {
     // A Movebank export: its attribute names, its gps rows, and the animal this description is about.
     o = MovebankGpsLayout(desc.individual);
     o.skip_lines = gps.Lines("skip_lines");
-    return o;
+    return o;  // Movebank's timestamps are UTC by definition: time_zone does not apply.
   }
   if (!layout.empty()) {
     throw InputError(At(desc.path, gps.Line("layout"),
@@ -303,6 +306,7 @@ GpsReadOptions GpsOptions(const Description& desc) {
                         "leave it out for reckon's gps.csv, or declare the columns with format = \"columns\""));
   }
   o.skip_lines = gps.Lines("skip_lines");
+  o.time_zone = desc.time_zone;
   if (desc.format == "columns") {
     o.time_columns = gps.StringList("time_columns").value_or(std::vector<std::string>{"time"});
     o.time_format = gps.String("time_format").value_or("");
@@ -398,7 +402,14 @@ Deployment ReadDeployment(const std::string& path, const ReadOverrides& override
   const std::string format = ReadTopKeys(top, path, overrides, &d);
   const Description desc{path, fs::path(path).parent_path(), format, TomlSubSection(root, "files", &file),
                          TomlSubSection(root, "accel", &file), TomlSubSection(root, "mag", &file),
-                         TomlSubSection(root, "gps", &file), top.String("individual").value_or("")};
+                         TomlSubSection(root, "gps", &file), top.String("individual").value_or(""),
+                         top.String("time_zone").value_or("")};
+  if (!desc.time_zone.empty()) {
+    const ClockZone zone(desc.time_zone, At(path, top.Line("time_zone"), "time_zone: "));  // Unknown: stops here.
+    (void)zone;
+    d.report.notes.push_back(path + ": calendar times without a zone of their own are in " + desc.time_zone +
+                             " and converted to UTC");
+  }
   CheckSectionKeys(desc);
 
   // Axes: the command line wins; the magnetometer follows the accelerometer unless its own axes are given.

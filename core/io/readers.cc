@@ -60,6 +60,7 @@ struct RowRules {
   bool require_named_columns = true;   // Optional columns that are named must exist.
   std::vector<std::size_t> skip_lines; // Any order.
   std::vector<RowFilter> filters;      // A filter whose column the file lacks keeps every row.
+  std::string time_zone;               // The clock's zone for calendar stamps (ClockZone); "" = UTC.
 };
 
 // Columns of numbers with their times, after the row rules.
@@ -173,7 +174,7 @@ TableCounts ReadRows(CsvReader& csv, const std::vector<std::string>& time_column
   std::vector<std::size_t> time_index;
   for (const std::string& c : time_columns) time_index.push_back(csv.RequireColumn(c));
   const std::vector<int> index = ColumnIndices(csv, columns, rules);
-  TimeColumnParser time_parser(time_format, path + ": ");
+  TimeColumnParser time_parser(time_format, path + ": ", ClockZone(rules.time_zone, path + ": "));
   std::vector<std::size_t> skip = rules.skip_lines;
   std::sort(skip.begin(), skip.end());
   std::size_t next_skip = 0;
@@ -447,6 +448,7 @@ std::vector<GpsFix> ReadGpsCsv(const std::string& path, const GpsReadOptions& op
   for (std::size_t k = 2; k < columns.size(); ++k) columns[k].negative_means_missing = options.negative_means_missing;
   RowRules rules;
   rules.stream = "gps";
+  rules.time_zone = options.time_zone;
   rules.gap_s = 0.0;
   rules.require_named_columns = options.require_named_columns;
   rules.skip_lines = options.skip_lines;
@@ -490,6 +492,7 @@ Vec3Series ReadVec3Csv(const std::string& path, const Vec3ReadOptions& options, 
   }
   RowRules rules;
   rules.stream = options.stream;
+  rules.time_zone = options.time_zone;
   rules.rate_hz = options.rate_hz;
   rules.gap_s = options.gap_s;
   rules.skip_lines = options.skip_lines;

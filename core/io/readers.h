@@ -30,6 +30,8 @@ struct Vec3ReadOptions {
   std::vector<std::string> time_columns = {"time"};
   /// Declared strptime-like format (time_parse.h TimeFormat); empty = ISO 8601 or Unix seconds, detected.
   std::string time_format;
+  /// The zone of the logger's clock for calendar stamps without their own (time_parse.h ClockZone): "" = UTC.
+  std::string time_zone;
   /// The sensor x, y, z value columns.
   std::array<std::string, 3> value_columns = {"x", "y", "z"};
   /// Units of the values: "" = kept as read (magnetometer: any consistent unit); "g" or "m/s2" = an
@@ -52,6 +54,7 @@ struct Vec3ReadOptions {
 struct GpsReadOptions {
   std::vector<std::string> time_columns = {"time"};  ///< As Vec3ReadOptions::time_columns.
   std::string time_format;                           ///< As Vec3ReadOptions::time_format.
+  std::string time_zone;                             ///< As Vec3ReadOptions::time_zone.
   std::string lat_column = "lat_deg";                ///< Required: WGS84 latitude, degrees.
   std::string lon_column = "lon_deg";                ///< Required: WGS84 longitude, degrees.
   std::string h_acc_column = "h_acc_m";              ///< Optional: horizontal accuracy (1-σ), m; "" = none.

@@ -6,6 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <utility>
+
+#include <date/tz.h>
 
 #include "core/error.h"
 #include "core/io/csv.h"
@@ -84,6 +87,36 @@ bool ParseMonthAbbreviation(std::string_view text, std::size_t* pos, int* month)
   return false;
 }
 
+// A zone at text[*pos]: "Z", or "+hh:mm", "+hhmm", "+hh" (or "-"), at most 18 hours. Sets the offset east of
+// UTC, seconds.
+bool ReadZone(std::string_view text, std::size_t* pos, double* offset_s) {
+  if (*pos < text.size() && text[*pos] == 'Z') {
+    ++*pos;
+    *offset_s = 0.0;
+    return true;
+  }
+  if (*pos >= text.size() || (text[*pos] != '+' && text[*pos] != '-')) return false;
+  const double sign = text[*pos] == '-' ? -1.0 : 1.0;
+  ++*pos;
+  int hours = 0, minutes = 0;
+  if (!ReadInt(text, pos, 2, 2, &hours)) return false;
+  if (*pos < text.size() && text[*pos] == ':') ++*pos;
+  if (*pos < text.size() && IsDigit(text[*pos]) && !ReadInt(text, pos, 2, 2, &minutes)) return false;
+  if (hours > 18 || minutes > 59 || hours * 60 + minutes > 18 * 60) return false;
+  *offset_s = sign * (hours * 3600.0 + minutes * 60.0);
+  return true;
+}
+
+// AM or PM, any case, at text[*pos]: true with *pm set.
+bool ReadMeridiem(std::string_view text, std::size_t* pos, bool* pm) {
+  if (*pos + 2 > text.size()) return false;
+  const char a = static_cast<char>(text[*pos] | 0x20), m = static_cast<char>(text[*pos + 1] | 0x20);
+  if ((a != 'a' && a != 'p') || m != 'm') return false;
+  *pm = a == 'p';
+  *pos += 2;
+  return true;
+}
+
 }  // namespace
 
 std::int64_t DaysFromCivil(std::int64_t year, int month, int day) {
@@ -127,7 +160,7 @@ bool LooksLikeIso8601(std::string_view text) {
          IsDigit(text[9]);
 }
 
-bool ParseIso8601(std::string_view text, double* t_s) {
+bool ParseIso8601(std::string_view text, double* t_s, bool* has_zone) {
   while (!text.empty() && text.front() == ' ') text.remove_prefix(1);
   while (!text.empty() && text.back() == ' ') text.remove_suffix(1);
   if (!LooksLikeIso8601(text)) return false;
@@ -146,11 +179,54 @@ bool ParseIso8601(std::string_view text, double* t_s) {
   ++pos;
   double seconds = 0.0;
   if (!ReadSeconds(text, &pos, /*exactly_two=*/true, &seconds)) return false;
-  const std::string_view zone = text.substr(pos);
-  if (!(zone.empty() || zone == "Z" || zone == "+00:00" || zone == "+0000" || zone == "+00")) return false;
+  double offset_s = 0.0;
+  const bool zoned = pos < text.size();
+  if (zoned && (!ReadZone(text, &pos, &offset_s) || pos != text.size())) return false;
   if (!ValidDateTime(year, month, day, hour, minute)) return false;
-  *t_s = ToUnix(year, month, day, hour, minute, seconds);
+  *t_s = ToUnix(year, month, day, hour, minute, seconds) - offset_s;
+  if (has_zone) *has_zone = zoned;
   return true;
+}
+
+ClockZone::ClockZone(const std::string& spec, const std::string& where) : spec_(spec.empty() ? "UTC" : spec) {
+  if (spec_ == "UTC" || spec_ == "Z") return;
+  if (spec_[0] == '+' || spec_[0] == '-') {
+    std::size_t pos = 0;
+    if (!ReadZone(spec_, &pos, &offset_s_) || pos != spec_.size()) {
+      throw InputError(where + "time zone '" + ShownText(spec_) + "' is not an offset like +01:00, -0530 or +05 "
+                       "(at most 18 hours), nor an IANA name like Europe/Berlin");
+    }
+    return;
+  }
+  try {
+    zone_ = date::locate_zone(spec_);
+  } catch (const std::exception&) {
+    throw InputError(where + "time zone '" + ShownText(spec_) + "' is not in the system's time-zone database: give "
+                     "an IANA name such as Europe/Berlin or America/Anchorage (Debian: package tzdata), or a fixed "
+                     "offset such as +01:00");
+  }
+}
+
+ClockZone::Mapping ClockZone::ToUtc(double local_s, double not_before_s, double* utc_s) const {
+  if (zone_ == nullptr) {
+    *utc_s = local_s - offset_s_;
+    return Mapping::kUnique;
+  }
+  const auto* zone = static_cast<const date::time_zone*>(zone_);
+  const double whole = std::floor(local_s);
+  const date::local_seconds local{std::chrono::seconds(static_cast<std::int64_t>(whole))};
+  const date::local_info info = zone->get_info(local);
+  const double fraction = local_s - whole;
+  if (info.result == date::local_info::nonexistent) return Mapping::kNonexistent;
+  const double first = whole - static_cast<double>(info.first.offset.count()) + fraction;
+  if (info.result == date::local_info::unique) {
+    *utc_s = first;
+    return Mapping::kUnique;
+  }
+  // Ambiguous: the first mapping is the earlier instant (still on daylight time), the second the later.
+  const double second = whole - static_cast<double>(info.second.offset.count()) + fraction;
+  *utc_s = first >= not_before_s ? first : second;
+  return Mapping::kAmbiguous;
 }
 
 std::size_t FormatIso8601(double t_s, char* out) {
@@ -200,7 +276,7 @@ std::string FormatIso8601(double t_s) {
 }
 
 TimeFormat::TimeFormat(const std::string& format, const std::string& where) : format_(format) {
-  bool has_year = false, has_month = false, has_day = false;
+  bool has_year = false, has_month = false, has_day = false, has_12_hour = false, has_meridiem = false;
   for (std::size_t i = 0; i < format.size(); ++i) {
     if (format[i] != '%') {
       pieces_.push_back({0, format[i]});
@@ -214,25 +290,32 @@ TimeFormat::TimeFormat(const std::string& format, const std::string& where) : fo
       case 'Y': has_year = true; break;
       case 'm': case 'b': has_month = true; break;
       case 'd': has_day = true; break;
-      case 'H': case 'M': case 'S': break;
+      case 'H': case 'M': case 'S': case 'z': break;
+      case 'I': has_12_hour = true; break;
+      case 'p': has_meridiem = true; break;
       case '%': pieces_.push_back({0, '%'}); continue;
       default:
         throw InputError(where + "time format '" + format + "': unknown conversion %" + std::string(1, c) +
-                         "; supported: %Y %m %d %b %H %M %S %%");
+                         "; supported: %Y %m %d %b %H %I %p %M %S %z %%");
     }
     pieces_.push_back({c, 0});
   }
   if (!has_year || !has_month || !has_day) {
     throw InputError(where + "time format '" + format + "' must give the date: %Y, %m or %b, and %d");
   }
+  if (has_12_hour != has_meridiem) {
+    throw InputError(where + "time format '" + format + "': %I (a 12-hour clock) and %p (AM/PM) go together; use "
+                     "%H for a 24-hour clock");
+  }
 }
 
-bool TimeFormat::Parse(std::string_view text, double* t_s) const {
+bool TimeFormat::Parse(std::string_view text, double* t_s, bool* has_zone) const {
   while (!text.empty() && text.front() == ' ') text.remove_prefix(1);
   while (!text.empty() && text.back() == ' ') text.remove_suffix(1);
   std::size_t pos = 0;
   int year = 0, month = 0, day = 0, hour = 0, minute = 0;
-  double seconds = 0.0;
+  double seconds = 0.0, offset_s = 0.0;
+  bool zoned = false, twelve_hour = false, pm = false;
   for (const Piece& p : pieces_) {
     bool ok = true;
     switch (p.conversion) {
@@ -242,18 +325,24 @@ bool TimeFormat::Parse(std::string_view text, double* t_s) const {
       case 'b': ok = ParseMonthAbbreviation(text, &pos, &month); break;
       case 'd': ok = ReadInt(text, &pos, 1, 2, &day); break;
       case 'H': ok = ReadInt(text, &pos, 1, 2, &hour); break;
+      case 'I': ok = ReadInt(text, &pos, 1, 2, &hour) && hour >= 1 && hour <= 12; twelve_hour = true; break;
+      case 'p': ok = ReadMeridiem(text, &pos, &pm); break;
+      case 'z': ok = ReadZone(text, &pos, &offset_s); zoned = true; break;
       case 'M': ok = ReadInt(text, &pos, 1, 2, &minute); break;
       case 'S': ok = ReadSeconds(text, &pos, /*exactly_two=*/false, &seconds); break;
       default: ok = false;
     }
     if (!ok) return false;
   }
+  if (twelve_hour) hour = hour % 12 + (pm ? 12 : 0);  // 12 AM is midnight, 12 PM noon.
   if (pos != text.size() || !ValidDateTime(year, month, day, hour, minute)) return false;
-  *t_s = ToUnix(year, month, day, hour, minute, seconds);
+  *t_s = ToUnix(year, month, day, hour, minute, seconds) - offset_s;
+  if (has_zone) *has_zone = zoned;
   return true;
 }
 
-TimeColumnParser::TimeColumnParser(const std::string& format, const std::string& where) {
+TimeColumnParser::TimeColumnParser(const std::string& format, const std::string& where, ClockZone zone)
+    : zone_(std::move(zone)) {
   if (!format.empty()) {
     format_.emplace(format, where);
     kind_ = Kind::kDeclared;
@@ -275,12 +364,13 @@ double TimeColumnParser::ParseStamp(std::string_view text, const std::string& fi
   // Fast path for the common case, a file of Unix seconds: one from_chars and done.
   if (kind_ == Kind::kUnixSeconds && ParseCsvNumber(text, &t)) return t;
   if (IsMissingField(text)) return kNaN;
+  bool has_zone = false;
   if (format_) {
-    if (!format_->Parse(text, &t)) {
+    if (!format_->Parse(text, &t, &has_zone)) {
       throw InputError(At(file, line, "cannot read time '" + ShownText(text) + "' with the declared format '" +
                                           format_->format() + "'; check time_format"));
     }
-    return t;
+    return has_zone ? t : FromClock(t, text, file, line);
   }
   const bool iso = LooksLikeIso8601(text);
   if (kind_ == Kind::kUnknown) {
@@ -295,13 +385,32 @@ double TimeColumnParser::ParseStamp(std::string_view text, const std::string& fi
                                         (iso ? "Unix seconds" : "ISO 8601") +
                                         "; a file may not mix the two, write every time the same way"));
   }
-  const bool ok = iso ? ParseIso8601(text, &t) : (ParseCsvNumber(text, &t) && std::isfinite(t));
+  const bool ok = iso ? ParseIso8601(text, &t, &has_zone) : (ParseCsvNumber(text, &t) && std::isfinite(t));
   if (!ok) {
     throw InputError(At(file, line, "cannot read time '" + ShownText(text) +
-                                        "'; expected Unix seconds (1700000000.02) or ISO 8601 UTC "
-                                        "(2023-11-14T22:13:20.02Z)"));
+                                        "'; expected Unix seconds (1700000000.02) or ISO 8601 "
+                                        "(2023-11-14T22:13:20.02Z, or with an offset such as +01:00)"));
   }
-  return t;
+  if (!iso && !zone_.is_utc()) {
+    throw InputError(At(file, line, "time '" + ShownText(text) + "' is Unix seconds, which are UTC whatever the "
+                                        "clock's zone, but time_zone = \"" + zone_.spec() +
+                                        "\" is set; remove time_zone, or write calendar stamps"));
+  }
+  return iso && !has_zone ? FromClock(t, text, file, line) : t;
+}
+
+double TimeColumnParser::FromClock(double local_s, std::string_view text, const std::string& file,
+                                   std::size_t line) {
+  if (zone_.is_utc()) return local_s;
+  double utc = kNaN;
+  if (zone_.ToUtc(local_s, previous_utc_s_, &utc) == ClockZone::Mapping::kNonexistent) {
+    throw InputError(At(file, line, "time '" + ShownText(text) + "' does not exist in " + zone_.spec() +
+                                        " (the clocks skip that hour when daylight saving starts); is time_zone "
+                                        "right, or did the collar log in standard time all year (give the fixed "
+                                        "offset, e.g. +01:00)?"));
+  }
+  previous_utc_s_ = utc;
+  return utc;
 }
 
 }  // namespace reckon

@@ -294,3 +294,38 @@ TEST(DeploymentTest, AStreamFileGivenTwiceIsAnError) {
 
 }  // namespace
 }  // namespace reckon
+
+namespace reckon {
+namespace {
+
+TEST(DeploymentTest, ALocalClockIsConvertedToUtc) {
+  // The same instants as WriteReckonDeployment's GPS (1700000000 = 2023-11-14T22:13:20Z), logged by a clock in
+  // Berlin (CET, UTC+1 in November) as calendar stamps without a zone.
+  const std::string dir = "berlin";
+  WriteReckonDeployment(dir, "");
+  WriteFile(dir + "/gps.csv",
+            "time,lat_deg,lon_deg,h_acc_m\n2023-11-14 23:13:20,43.5,1.39,3\n2023-11-14 23:13:30,43.5001,1.39,4\n");
+  WriteFile(dir + "/accel.csv", "time,x,y,z\n2023-11-14T23:13:20.00,0.1,0.2,1.0\n2023-11-14T22:13:20.02Z,0.1,0.2,1.0\n");
+  const std::string path = WriteFile(dir + "/deployment.toml",
+                                     "id = \"b\"\ntime_zone = \"Europe/Berlin\"\n[files]\ngps = \"gps.csv\"\n"
+                                     "accel = \"accel.csv\"\nmag = \"mag.csv\"\n[accel]\nunits = \"g\"\n"
+                                     "[mag]\ncalibration = \"none\"\n");
+  WriteFile(dir + "/mag.csv", "time,x,y,z\n2023-11-14 23:13:20.00,20,5,-40\n2023-11-14 23:13:20.02,20,5,-40\n");
+  const Deployment d = ReadDeployment(path);
+  ASSERT_EQ(d.gps.size(), 2u);
+  EXPECT_DOUBLE_EQ(d.gps[0].t_s, 1700000000.0);
+  EXPECT_DOUBLE_EQ(d.gps[1].t_s, 1700000010.0);
+  ASSERT_EQ(d.accel_g.size(), 2u);
+  EXPECT_NEAR(d.accel_g.t_s[1] - d.accel_g.t_s[0], 0.02, 1e-6);  // A stamp with its own zone (Z) is kept as it is.
+  bool noted = false;
+  for (const std::string& n : d.report.notes) noted = noted || Contains(n, "in Europe/Berlin and converted to UTC");
+  EXPECT_TRUE(noted);
+  const std::string bad = WriteFile(dir + "/bad.toml", "id = \"b\"\ntime_zone = \"Europe/Atlantis\"\n[files]\n"
+                                                       "gps = \"gps.csv\"\n");
+  const std::string message = ErrorOf([&] { ReadDeployment(bad); });
+  EXPECT_TRUE(Contains(message, "bad.toml:2")) << message;
+  EXPECT_TRUE(Contains(message, "Europe/Atlantis")) << message;
+}
+
+}  // namespace
+}  // namespace reckon

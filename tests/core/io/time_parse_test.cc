@@ -46,7 +46,9 @@ TEST(TimeParseTest, Iso8601Variants) {
   EXPECT_NEAR(Iso("2023-11-14T22:13:20.123456789+00:00"), base + 0.123456789, kToleranceTime_s);
   EXPECT_NEAR(Iso("2023-11-14T22:13:20.5+0000"), base + 0.5, kToleranceTime_s);
   double t;
-  EXPECT_FALSE(ParseIso8601("2023-11-14T22:13:20+02:00", &t));  // Not UTC.
+  EXPECT_FALSE(ParseIso8601("2023-11-14T22:13:20+25:00", &t));  // No zone is 25 hours from UTC.
+  EXPECT_FALSE(ParseIso8601("2023-11-14T22:13:20+2", &t));
+  EXPECT_FALSE(ParseIso8601("2023-11-14T22:13:20 Z", &t));
   EXPECT_FALSE(ParseIso8601("2023-13-14T22:13:20Z", &t));
   EXPECT_FALSE(ParseIso8601("2023-11-14T24:00:00Z", &t));
   EXPECT_FALSE(ParseIso8601("2023-11-14T22:13:20.Z", &t));
@@ -171,6 +173,85 @@ TEST(TimeParseTest, StampsOutsideTheValidRangeNameTheLine) {
   TimeColumnParser garbage;
   const std::string huge = ErrorOf([&] { garbage.Parse(std::string(100000, '7') + "x", "h.csv", 2); });
   EXPECT_LT(huge.size(), 400u);
+}
+
+}  // namespace
+}  // namespace reckon
+
+namespace reckon {
+namespace {
+
+// 1700000000 is 2023-11-14T22:13:20Z; 2021-07-01T10:00:00Z is 18809 days (2021-01-01 is day 18628, plus the 181
+// days of January to June) and 10 hours: 1625133600.
+constexpr double kReference_s = 1700000000.0;
+constexpr double kSummer_s = 1625133600.0;
+
+TEST(TimeZones, Iso8601OffsetsAreSubtracted) {
+  double t = 0;
+  bool zoned = false;
+  ASSERT_TRUE(ParseIso8601("2023-11-15T00:13:20+02:00", &t, &zoned));
+  EXPECT_DOUBLE_EQ(t, kReference_s);
+  EXPECT_TRUE(zoned);
+  ASSERT_TRUE(ParseIso8601("2023-11-14T16:43:20.5-0530", &t));
+  EXPECT_DOUBLE_EQ(t, kReference_s + 0.5);
+  ASSERT_TRUE(ParseIso8601("2023-11-15T03:13:20+05", &t));
+  EXPECT_DOUBLE_EQ(t, kReference_s);
+  ASSERT_TRUE(ParseIso8601("2023-11-14T22:13:20", &t, &zoned));
+  EXPECT_FALSE(zoned);
+}
+
+TEST(TimeZones, DeclaredFormatsTakeTwelveHourClocksAndZones) {
+  double t = 0;
+  const TimeFormat us("%m/%d/%Y %I:%M:%S %p", "");
+  ASSERT_TRUE(us.Parse("11/14/2023 10:13:20 PM", &t));
+  EXPECT_DOUBLE_EQ(t, kReference_s);
+  ASSERT_TRUE(us.Parse("11/15/2023 12:13:20 am", &t));  // 12 AM: just after midnight.
+  EXPECT_DOUBLE_EQ(t, kReference_s + 2 * 3600);
+  ASSERT_TRUE(us.Parse("11/14/2023 12:13:20 PM", &t));  // 12 PM: noon.
+  EXPECT_DOUBLE_EQ(t, kReference_s - 10 * 3600);
+  EXPECT_FALSE(us.Parse("11/14/2023 13:13:20 PM", &t));
+  EXPECT_FALSE(us.Parse("11/14/2023 10:13:20", &t));
+  EXPECT_THROW(TimeFormat("%Y-%m-%d %I:%M", ""), InputError);  // %I without %p.
+  bool zoned = false;
+  const TimeFormat z("%Y-%m-%d %H:%M:%S %z", "");
+  ASSERT_TRUE(z.Parse("2023-11-14 23:13:20 +01:00", &t, &zoned));
+  EXPECT_DOUBLE_EQ(t, kReference_s);
+  EXPECT_TRUE(zoned);
+}
+
+TEST(TimeZones, AClockInAnIanaZoneFollowsItsDaylightSaving) {
+  TimeColumnParser berlin("", "", ClockZone("Europe/Berlin", ""));
+  EXPECT_DOUBLE_EQ(berlin.Parse("2021-07-01 12:00:00", "f.csv", 2), kSummer_s);          // CEST, UTC+2.
+  EXPECT_DOUBLE_EQ(berlin.Parse("2021-07-01T11:00:00+01:00", "f.csv", 3), kSummer_s);   // Its own offset wins.
+  TimeColumnParser winter("", "", ClockZone("Europe/Berlin", ""));
+  EXPECT_DOUBLE_EQ(winter.Parse("2023-11-14 23:13:20", "f.csv", 2), kReference_s);      // CET, UTC+1.
+  // 2021-03-28: 02:00 becomes 03:00; 02:30 never happens.
+  TimeColumnParser spring("", "", ClockZone("Europe/Berlin", ""));
+  try {
+    spring.Parse("2021-03-28 02:30:00", "f.csv", 7);
+    FAIL() << "a local time that does not exist was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("f.csv:7"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("does not exist in Europe/Berlin"), std::string::npos) << e.what();
+  }
+  // 2021-10-31: 03:00 CEST becomes 02:00 CET; the clock runs on through the repeated hour.
+  TimeColumnParser autumn("", "", ClockZone("Europe/Berlin", ""));
+  const double first = autumn.Parse("2021-10-31 02:59:59", "f.csv", 2);   // Still CEST: 00:59:59 UTC.
+  const double second = autumn.Parse("2021-10-31 02:00:00", "f.csv", 3);  // Now CET: 01:00:00 UTC.
+  EXPECT_DOUBLE_EQ(second - first, 1.0);
+}
+
+TEST(TimeZones, FixedOffsetsUnknownZonesAndUnixSeconds) {
+  TimeColumnParser plus_one("", "", ClockZone("+01:00", ""));
+  EXPECT_DOUBLE_EQ(plus_one.Parse("2023-11-14 23:13:20", "f.csv", 2), kReference_s);
+  TimeColumnParser declared("%d.%m.%Y %H:%M:%S", "", ClockZone("-0530", ""));
+  EXPECT_DOUBLE_EQ(declared.Parse("14.11.2023 16:43:20", "f.csv", 2), kReference_s);
+  EXPECT_THROW(ClockZone("Mars/Olympus_Mons", "d.toml: "), InputError);
+  EXPECT_THROW(ClockZone("+19:00", "d.toml: "), InputError);
+  TimeColumnParser unix_zoned("", "", ClockZone("Europe/Berlin", ""));
+  EXPECT_THROW(unix_zoned.Parse("1700000000", "f.csv", 2), InputError);
+  TimeColumnParser unix_utc("", "", ClockZone("UTC", ""));
+  EXPECT_DOUBLE_EQ(unix_utc.Parse("1700000000", "f.csv", 2), kReference_s);
 }
 
 }  // namespace
