@@ -3,7 +3,8 @@
 set -euo pipefail
 pkgs=(build-essential cmake libceres-dev libeigen3-dev libgeographiclib-dev libsuitesparse-dev libgtest-dev
       libbenchmark-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libssl-dev gnuplot-nox
-      libnetcdf-dev netcdf-bin python3 libhowardhinnant-date-dev tzdata gdal-bin)
+      libnetcdf-dev netcdf-bin python3 libhowardhinnant-date-dev tzdata gdal-bin
+      clang-14 libclang-rt-14-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
