@@ -17,9 +17,7 @@ void ParseRunChoices(const RunChoiceText& text, RunOptions* options) {
   if (!ParseSmootherPriorFit(text.smoother_prior, &options->smoother_prior)) {
     throw InputError("--smoother-prior '" + text.smoother_prior + "': choose displacement or regression");
   }
-  if (!ParseTrackFormat(text.format, &options->format)) {
-    throw InputError("--format '" + text.format + "': choose csv or netcdf");
-  }
+  options->formats = ParseTrackFormats(text.format, "--format");
 }
 
 void AddRunOptions(CLI::App* cmd, RunOptions* o, RunChoiceText* text) {
@@ -33,7 +31,9 @@ void AddRunOptions(CLI::App* cmd, RunOptions* o, RunChoiceText* text) {
                   "correct with a regular schedule drawn from dense GPS at this rate (default: every kept fix)");
   AddCountOption(cmd, "--cross-validate", &o->cross_validate, 2, 1000000,
                  "hold out every K-th fix, correct with the rest and score at the held-out fixes (default: off)");
-  cmd->add_option("--format", text->format, "the track's format: csv (track.csv) or netcdf (track.nc)")
+  cmd->add_option("--format", text->format,
+                  "the track's formats, comma-separated: csv (track.csv), netcdf (track.nc), geojson, gpx, kml, "
+                  "movebank (track_movebank.csv)")
       ->capture_default_str();
   AddReadOverrideOptions(cmd, &o->overrides);
 }

@@ -28,11 +28,16 @@
 namespace reckon {
 namespace fs = std::filesystem;
 
-std::string ToString(TrackFormat format) { return format == TrackFormat::kNetcdf ? "netcdf" : "csv"; }
+namespace {
 
-bool ParseTrackFormat(const std::string& text, TrackFormat* format) {
-  return ParseChoice(text, {TrackFormat::kCsv, TrackFormat::kNetcdf}, format);
+// "csv,geojson": the formats as --format takes them.
+std::string FormatList(const std::vector<TrackFormat>& formats) {
+  std::string out;
+  for (TrackFormat f : formats) out += (out.empty() ? "" : ",") + std::string(ToString(f));
+  return out;
 }
+
+}  // namespace
 
 bool RunOptions::IsValid(std::string* error) const {
   auto fail = [error](const std::string& why) {
@@ -42,6 +47,7 @@ bool RunOptions::IsValid(std::string* error) const {
   if (!(fixes_per_hour >= 0.0) || fixes_per_hour > 3600.0) {
     return fail("--fixes-per-hour must be in (0, 3600] per hour (or not given: every kept fix)");
   }
+  if (formats.empty()) return fail("--format names no format: give csv, netcdf, geojson, gpx, kml or movebank");
   return true;
 }
 
@@ -56,7 +62,7 @@ nlohmann::json RunOptions::ToJson(const std::string& deployment) const {
           {"train_on", train_on},
           {"smoother_prior", ToString(smoother_prior)},
           {"cross_validate", cross_validate},
-          {"format", ToString(format)},
+          {"format", FormatList(formats)},
           {"overrides",
            {{"accel_axes", o.accel_axes}, {"mag_axes", o.mag_axes}, {"mag_calibration", o.mag_calibration ? ToString(*o.mag_calibration) : ""},
             {"accel_units", o.accel_units}, {"epoch_s", number(o.epoch_s)}, {"max_h_acc_m", number(o.max_h_acc_m)},
@@ -98,16 +104,43 @@ void WriteSmootherCsvs(const std::string& out_dir, const SmootherResult& smoothe
   bias_file.Commit();
 }
 
-// Writes the track (in options.format) and the smoother's per-fix files; returns the file names.
+// The fixes the method corrected with, in WGS 84, with what it made of each (the smoother's outlier test; every
+// fix is "used" by the other methods).
+std::vector<ExportFix> ExportFixes(const std::vector<LocalFix>& fixes, const PreparedDeployment& p, Method method,
+                                   const SmootherResult& smoothed) {
+  std::vector<ExportFix> out;
+  for (std::size_t i = 0; i < fixes.size(); ++i) {
+    ExportFix f;
+    f.t_s = fixes[i].t_s;
+    p.frame->Reverse(fixes[i].east_m, fixes[i].north_m, &f.lat_deg, &f.lon_deg);
+    f.h_acc_m = fixes[i].h_acc_m;
+    f.status = "used";
+    if (method == Method::kSmoother && i < smoothed.fixes.size()) {
+      if (smoothed.fixes[i].outlier) f.status = "outlier";
+      if (smoothed.fixes[i].rejected) f.status = "rejected";
+    }
+    out.push_back(f);
+  }
+  return out;
+}
+
+// Writes the track (in every one of options.formats) and the smoother's per-fix files; returns the file names.
 std::vector<std::string> WriteOutputs(const RunOptions& a, const PreparedDeployment& p, const Track& track,
-                                      const SmootherResult& smoothed, const std::string& out_dir) {
+                                      const std::vector<LocalFix>& fixes, const SmootherResult& smoothed,
+                                      const std::string& out_dir) {
   std::vector<std::string> outputs;
-  if (a.format == TrackFormat::kNetcdf) {
-    WriteNetcdf((fs::path(out_dir) / "track.nc").string(), TrackTable(track, *p.frame, p.id));
-    outputs.push_back("track.nc");
-  } else {
-    WriteTrackCsv((fs::path(out_dir) / "track.csv").string(), track, *p.frame);
-    outputs.push_back("track.csv");
+  const TrackLabel label{p.individual.empty() ? p.id : p.individual, p.id, track.method};
+  for (TrackFormat format : a.formats) {
+    const std::string name = TrackFileName(format);
+    const std::string path = (fs::path(out_dir) / name).string();
+    if (format == TrackFormat::kNetcdf) {
+      WriteNetcdf(path, TrackTable(track, *p.frame, p.id));
+    } else if (format == TrackFormat::kCsv) {
+      WriteTrackCsv(path, track, *p.frame);
+    } else {
+      WriteTrackExport(path, format, track, *p.frame, label, ExportFixes(fixes, p, a.method, smoothed));
+    }
+    outputs.push_back(name);
   }
   if (a.method == Method::kSmoother) {
     WriteSmootherCsvs(out_dir, smoothed);
@@ -211,7 +244,7 @@ RunOutcome RunPrepared(const RunOptions& a, const GivenModel& given, const Prepa
   // Made only now, so that a run that fails (no fix in the window, a speed model that cannot be fitted) leaves no
   // folder behind.
   fs::create_directories(out_dir);
-  outcome.outputs = WriteOutputs(a, p, track, smoothed, out_dir);
+  outcome.outputs = WriteOutputs(a, p, track, fixes, smoothed, out_dir);
   const auto done = std::chrono::steady_clock::now();
   outcome.stage_s = {{"method", Seconds(start, written)}, {"write", Seconds(written, done)}};
 

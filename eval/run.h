@@ -10,17 +10,13 @@
 #include <nlohmann/json.hpp>
 
 #include "core/io/deployment.h"
+#include "core/io/track_export.h"
 #include "core/prep/pipeline.h"
 #include "core/types.h"
 #include "eval/method.h"
 #include "graph/smoother.h"
 
 namespace reckon {
-
-/// The format of run's track.
-enum class TrackFormat { kCsv, kNetcdf };
-std::string ToString(TrackFormat format);  // "csv", "netcdf"
-bool ParseTrackFormat(const std::string& text, TrackFormat* format);
 
 /// What `run` does to a deployment. Defaults are run's.
 struct RunOptions {
@@ -35,9 +31,9 @@ struct RunOptions {
   double fixes_per_hour = 0.0;
   /// Hold out every K-th fix and score there; 0 = no cross-validation.
   std::size_t cross_validate = 0;
-  /// The track's format (track.csv or track.nc, core/io/netcdf_tables.h). The smoother's small per-fix files stay
-  /// CSV.
-  TrackFormat format = TrackFormat::kCsv;
+  /// The track's formats, each its own file (core/io/track_export.h TrackFileName: track.csv, track.nc,
+  /// track.geojson, track.gpx, track.kml, track_movebank.csv). The smoother's small per-fix files stay CSV.
+  std::vector<TrackFormat> formats = {TrackFormat::kCsv};
   ReadOverrides overrides;
 
   /// True when every choice is one of the known ones; otherwise *error says which option is wrong.
@@ -65,7 +61,7 @@ struct RunOutcome {
 };
 
 /// Runs options.method on `p` with the model `given` (or the deployment's own fit, or the smoother's
-/// self-calibration when unset) and writes track.csv or track.nc (and for the smoother fixes.csv and bias.csv) into `out_dir`,
+/// self-calibration when unset) and writes the track in options.formats (and for the smoother fixes.csv and bias.csv) into `out_dir`,
 /// created if missing. Prints what it did to `log`; shows a progress line while the method runs if `progress`.
 /// Throws InputError when no fix lies inside the sensor data or the method cannot run.
 RunOutcome RunPrepared(const RunOptions& options, const GivenModel& given, const PreparedDeployment& p,

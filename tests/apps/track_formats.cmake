@@ -27,10 +27,11 @@ foreach(f track.geojson track.gpx track.kml)
     message(FATAL_ERROR "ogrinfo cannot read ${f}:\n${info}${err}")
   endif()
   reckon_expect_contains("${info}" "Feature Count:" "ogrinfo reads features from ${f}")
+  reckon_expect_contains("${info}" "ID[\"EPSG\",4326]" "GDAL takes ${f} as WGS 84 longitude/latitude")
 endforeach()
 execute_process(COMMAND ${OGRINFO} -ro -al -so ${out}/track.gpx tracks OUTPUT_VARIABLE info)
 reckon_expect_contains("${info}" "Feature Count: 1" "the GPX holds one track")
-reckon_expect_contains("${info}" "LineString" "the GPX track is a line")
+reckon_expect_contains("${info}" "Line String" "the GPX track is a line (GDAL: a multi-line of one segment)")
 
 # Back in: the Movebank CSV as a deployment's GPS, one animal chosen by its individual.
 file(WRITE ${TMP}/t1/movebank.toml "id = \"d01-t1-mb\"\nindividual = \"d01\"\n[files]\naccel = \"accel.csv\"\n"

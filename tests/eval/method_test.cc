@@ -37,11 +37,7 @@ TEST(Method, TheOtherChoicesParseBack) {
     ASSERT_TRUE(ParseTrackSelection(ToString(t), &parsed));
     EXPECT_EQ(parsed, t);
   }
-  for (TrackFormat f : {TrackFormat::kCsv, TrackFormat::kNetcdf}) {
-    TrackFormat parsed = TrackFormat::kCsv;
-    ASSERT_TRUE(ParseTrackFormat(ToString(f), &parsed));
-    EXPECT_EQ(parsed, f);
-  }
+  // The track formats: tests/core/io/track_export_test.cc.
   TrackSelection tracks = TrackSelection::kAll;
   EXPECT_FALSE(ParseTrackSelection("some", &tracks));
   EXPECT_EQ(tracks, TrackSelection::kAll);
