@@ -68,10 +68,8 @@ void RunEpochs(const EpochsArgs& args) {
                     {"gap_s", prepared.settings.gap_s},
                     {"mag_calibration", ToString(prepared.summary.magcal_source)},
                     {"format", args.format}};
-  // Every file of the deployment's folder (the description and the recordings it names).
-  namespace fs = std::filesystem;
-  record.inputs = FilesUnder(fs::is_directory(args.deployment) ? args.deployment
-                                                                : fs::path(args.deployment).parent_path().string());
+  // The description and the recordings it names, from whatever folder the command was started.
+  record.inputs = DeploymentFiles(args.deployment);
   record.results = results;
   // Both files are written in full before either is renamed into place, so that a failure (a full disk) leaves
   // the previous pair, not a new table beside an old record.

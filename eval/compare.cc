@@ -7,6 +7,7 @@
 
 #include "core/choice.h"
 #include "core/error.h"
+#include "core/io/deployment.h"
 #include "core/io/output.h"
 #include "core/io/ranges.h"
 #include "core/io/run_record.h"
@@ -110,8 +111,7 @@ void ReadTrials(const Study& study, unsigned threads, Comparison* c) {
     }
   });
   for (const StudyEntry& e : study.entries) {
-    const std::string folder = fs::is_directory(e.path) ? e.path : fs::path(e.path).parent_path().string();
-    for (const std::string& f : FilesUnder(folder)) c->inputs.push_back(f);
+    for (const std::string& f : DeploymentFiles(e.path)) c->inputs.push_back(f);
   }
   std::set<std::pair<std::string, std::string>> seen;
   std::set<std::string> ids;

@@ -2,6 +2,7 @@
 #include <filesystem>
 #include <utility>
 
+#include "core/io/deployment.h"
 #include "core/io/output.h"
 #include "core/io/run_record.h"
 #include "core/parallel.h"
@@ -76,8 +77,7 @@ void AssignSpeedModels(unsigned threads, Comparison* c) {
       t.training = training;
     }
     c->model_source = "trained on " + o.train_on;
-    const std::string folder = fs::is_directory(o.train_on) ? o.train_on : fs::path(o.train_on).parent_path().string();
-    for (const std::string& f : FilesUnder(folder)) c->inputs.push_back(f);
+    for (const std::string& f : DeploymentFiles(o.train_on)) c->inputs.push_back(f);
     return;
   }
   c->training = ChooseTrainingTrials(c->by_individual, o.seed);

@@ -276,8 +276,8 @@ std::vector<std::string> RunInputs(const RunOptions& a, const std::string& deplo
   std::vector<std::string> inputs;
   for (const std::string& used : {deployment, a.train_on}) {
     if (used.empty()) continue;
-    for (const std::string& f : FilesUnder(fs::is_directory(used) ? used : fs::path(used).parent_path().string())) {
-      inputs.push_back(f);
+    for (const std::string& f : DeploymentFiles(used)) {
+      if (std::find(inputs.begin(), inputs.end(), f) == inputs.end()) inputs.push_back(f);
     }
   }
   return inputs;

@@ -67,7 +67,8 @@ struct RunOutcome {
 RunOutcome RunPrepared(const RunOptions& options, const GivenModel& given, const PreparedDeployment& p,
                        const std::string& out_dir, std::ostream& log, bool progress);
 
-/// The input files of a run, to be checksummed: every file in the folder of `deployment` and of options.train_on.
+/// The input files of a run, to be checksummed: the files `deployment` and options.train_on are read from
+/// (core/io/deployment.h DeploymentFiles), each once, from whatever folder the run is started.
 std::vector<std::string> RunInputs(const RunOptions& options, const std::string& deployment);
 
 }  // namespace reckon

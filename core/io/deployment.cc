@@ -389,6 +389,44 @@ std::optional<std::string> ReadCalibrationAndTruth(const Description& desc, cons
 
 }  // namespace
 
+std::vector<std::string> DeploymentFiles(const std::string& path) {
+  std::vector<std::string> files;
+  const auto add = [&files](const fs::path& f) {
+    const std::string name = f.lexically_normal().string();
+    std::error_code ec;
+    if (fs::is_regular_file(name, ec) && std::find(files.begin(), files.end(), name) == files.end()) {
+      files.push_back(name);
+    }
+  };
+  const auto add_phyphox = [&add](const fs::path& folder) {
+    for (const char* f : {"Accelerometer.csv", "Magnetometer.csv", "Location.csv", "meta/time.csv"}) add(folder / f);
+  };
+  if (fs::is_directory(path)) {
+    add_phyphox(path);
+    return files;
+  }
+  add(path);
+  if (!fs::exists(path)) return files;
+  const toml::table root = ParseTomlFile(path, "a deployment description");
+  const fs::path base = fs::path(path).parent_path();
+  const auto named = [&root](const char* section, const char* key) -> std::optional<std::string> {
+    const toml::table* t = root[section].as_table();
+    if (t == nullptr) return std::nullopt;
+    return (*t)[key].value<std::string>();
+  };
+  if (root["format"].value_or(std::string("reckon")) == "phyphox") {
+    add_phyphox(Resolve(base, named("files", "folder").value_or(".")));
+  }
+  for (const char* stream : {"accel", "mag", "gps"}) {
+    if (const auto f = named(stream, "file")) add(Resolve(base, *f));
+    if (const auto f = named("files", stream)) add(Resolve(base, *f));
+  }
+  for (const char* key : {"epochs", "mag_calibration", "truth"}) {
+    if (const auto f = named("files", key)) add(Resolve(base, *f));
+  }
+  return files;
+}
+
 Deployment ReadDeployment(const std::string& path, const ReadOverrides& overrides) {
   if (fs::is_directory(path)) return ReadPhyphoxDirect(path, overrides);
   if (!fs::exists(path)) {

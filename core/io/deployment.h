@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/types.h"
 
@@ -41,6 +42,13 @@ std::string ToString(MagCalibrationSource source);
 /// magnetometer or the reverse; a deployment with neither accelerometer+magnetometer nor on-collar epochs.
 /// A deployment without GPS is accepted (noted in report): the pipeline decides whether it can run without fixes.
 Deployment ReadDeployment(const std::string& path, const ReadOverrides& overrides = {});
+
+/// The files a deployment is read from, without reading them: the description itself and every file it names
+/// (the streams, on-collar epochs, the calibration recording, the truth), or a phyphox folder's recordings, as
+/// normalised paths, each once, only those that exist (a missing one is ReadDeployment's error to report). What a
+/// run record checksums, from whatever folder the run was started. Throws InputError for a description that cannot
+/// be parsed.
+std::vector<std::string> DeploymentFiles(const std::string& path);
 
 /// A deployment's id names its output folders (`batch`: OUT/ID/METHOD, `compare`: tracks/ID), so it must be one
 /// plain name: not empty, not "." or "..", without '/', '\\' or control characters. Throws InputError naming

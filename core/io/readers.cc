@@ -11,6 +11,8 @@
 #include "core/error.h"
 #include "core/io/csv.h"
 #include "core/io/ranges.h"
+#include "core/io/row_filters.h"
+#include "core/io/second_spreader.h"
 #include "core/io/time_parse.h"
 
 namespace reckon {
@@ -42,16 +44,6 @@ double ReadValue(const CsvReader& csv, int index, const ColumnSpec& spec, std::s
   return v;
 }
 
-// Rows of one animal or one sensor in a file that holds several (Movebank): a row whose field in `column` is not
-// `value` is left out and counted. With `value` empty every row is kept, but the file must hold one value there:
-// a second one is an InputError naming both and the key that chooses (one track never mixes two animals).
-struct RowFilter {
-  std::string column;
-  std::string value;
-  std::string what;        // "animal", "sensor" (for messages)
-  std::string choose_key;  // How the user chooses, e.g. "individual = \"...\" in the description".
-};
-
 // How ReadTable treats rows.
 struct RowRules {
   std::string stream;                  // For notes.
@@ -74,60 +66,6 @@ std::string Fmt(const char* format, double v) {
   std::snprintf(buffer, sizeof buffer, format, v);
   return buffer;
 }
-
-// Whole-second stamps (rate_hz): the rows of one second are spread over it at 1/rate steps, and a run's partial
-// first second is aligned to end where the next second begins.
-class SecondSpreader {
- public:
-  explicit SecondSpreader(int rate) : rate_(rate) {}
-  bool on() const { return rate_ > 0; }
-  std::size_t shifted_seconds() const { return shifted_seconds_; }
-
-  // The spread time of a row stamped t, the next to be appended to *t_s.
-  double Place(double t, const CsvReader& csv, std::vector<double>* t_s) {
-    if (t != std::floor(t)) {
-      throw InputError(csv.Where("time " + Fmt("%.6f", t) + " has a fraction of a second, but rate_hz = " +
-                                 std::to_string(rate_) +
-                                 " says the stamps are whole seconds; remove rate_hz for this stream"));
-    }
-    if (!(t == group_stamp_)) {
-      if (!std::isnan(group_stamp_)) Close(t_s);
-      group_starts_run_ = std::isnan(group_stamp_) || t != group_stamp_ + 1.0;
-      group_stamp_ = t;
-      group_begin_ = t_s->size();
-      group_count_ = 0;
-    }
-    if (group_count_ == rate_) {
-      throw InputError(csv.Where("more than " + std::to_string(rate_) + " rows share the time stamp " +
-                                 FormatIso8601(t) + ", but rate_hz = " + std::to_string(rate_) +
-                                 " allows at most that many per second; check rate_hz"));
-    }
-    t += static_cast<double>(group_count_) / rate_;
-    ++group_count_;
-    return t;
-  }
-
-  // Closes the last second after the final row.
-  void Finish(std::vector<double>* t_s) {
-    if (on() && !std::isnan(group_stamp_)) Close(t_s);
-  }
-
- private:
-  void Close(std::vector<double>* t_s) {
-    if (group_starts_run_ && group_count_ < rate_) {
-      const double shift = static_cast<double>(rate_ - group_count_) / rate_;
-      for (std::size_t i = group_begin_; i < t_s->size(); ++i) (*t_s)[i] += shift;
-      ++shifted_seconds_;
-    }
-  }
-
-  int rate_;
-  double group_stamp_ = kNaN;
-  std::size_t group_begin_ = 0;
-  int group_count_ = 0;
-  bool group_starts_run_ = false;
-  std::size_t shifted_seconds_ = 0;
-};
 
 // What the reading and compaction of a table counted, for the read report.
 struct TableCounts {
@@ -189,31 +127,7 @@ TableCounts ReadRows(CsvReader& csv, const std::vector<std::string>& time_column
     AdviseHugePages(v.data(), guess * sizeof(double));
   }
 
-  std::vector<int> filter_index;
-  std::vector<std::string> seen_value(rules.filters.size());  // Per filter: the kept value, or the first other.
-  for (const RowFilter& f : rules.filters) filter_index.push_back(csv.FindColumn(f.column));
-  const auto keep_row = [&]() {
-    for (std::size_t k = 0; k < rules.filters.size(); ++k) {
-      if (filter_index[k] < 0) continue;
-      const RowFilter& f = rules.filters[k];
-      const std::string_view field = csv.Field(static_cast<std::size_t>(filter_index[k]));
-      if (!f.value.empty()) {
-        if (field != f.value) {
-          if (seen_value[k].empty()) seen_value[k] = std::string(field);
-          return false;
-        }
-        continue;
-      }
-      if (seen_value[k].empty()) {
-        seen_value[k] = std::string(field);
-      } else if (field != seen_value[k]) {
-        throw InputError(csv.Where("column '" + f.column + "' names a second " + f.what + ", '" +
-                                   ShownText(std::string(field)) + "', after '" + ShownText(seen_value[k]) +
-                                   "': one deployment is one " + f.what + "; choose it with " + f.choose_key));
-      }
-    }
-    return true;
-  };
+  RowFilters filters(csv, rules.filters);
   double previous_raw_t = -INFINITY;
   std::size_t previous_line = 0;
   SecondSpreader spreader(static_cast<int>(std::lround(rules.rate_hz)));
@@ -226,7 +140,7 @@ TableCounts ReadRows(CsvReader& csv, const std::vector<std::string>& time_column
         continue;
       }
     }
-    if (!filter_index.empty() && !keep_row()) {
+    if (!filters.Keep(csv)) {
       ++n->filtered;
       continue;
     }
@@ -253,14 +167,7 @@ TableCounts ReadRows(CsvReader& csv, const std::vector<std::string>& time_column
   }
   spreader.Finish(&table->t_s);
   n->shifted_seconds = spreader.shifted_seconds();
-  // Nothing left: say which choice left it empty (the last filter first: the animal, then the sensor).
-  for (std::size_t k = rules.filters.size(); k-- > 0 && n->rows == 0 && n->filtered > 0;) {
-    const RowFilter& f = rules.filters[k];
-    if (f.value.empty() || filter_index[k] < 0 || seen_value[k].empty()) continue;
-    throw InputError(At(path, 0, "no row of " + f.what + " '" + ShownText(f.value) + "' in column '" + f.column +
-                                     "' (" + std::to_string(n->filtered) + " rows of others, the first '" +
-                                     ShownText(seen_value[k]) + "'); check " + f.choose_key));
-  }
+  if (n->rows == 0 && n->filtered > 0) filters.ThrowNothingKept(path, n->filtered);
   if (n->rows == 0) {
     throw InputError(At(path, 0, "the file has a header but no data rows; add rows or remove the file from the "
                                  "description"));

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -325,6 +326,29 @@ TEST(DeploymentTest, ALocalClockIsConvertedToUtc) {
   const std::string message = ErrorOf([&] { ReadDeployment(bad); });
   EXPECT_TRUE(Contains(message, "bad.toml:2")) << message;
   EXPECT_TRUE(Contains(message, "Europe/Atlantis")) << message;
+}
+
+}  // namespace
+}  // namespace reckon
+
+namespace reckon {
+namespace {
+
+TEST(DeploymentTest, ItsFilesAreTheDescriptionAndWhatItNames) {
+  const std::string path = WriteReckonDeployment("files", kFullToml);
+  WriteFile("files/README.md", "not an input\n");
+  const std::vector<std::string> files = DeploymentFiles(path);
+  std::vector<std::string> names;
+  for (const std::string& f : files) names.push_back(std::filesystem::path(f).filename().string());
+  std::sort(names.begin(), names.end());
+  const std::vector<std::string> expected = {"accel.csv",   "deployment.toml", "epochs.csv", "gps.csv",
+                                             "mag.csv",     "mag_cal.csv",     "truth.csv"};
+  EXPECT_EQ(names, expected);
+  // One file for two streams is listed once; a named file that does not exist is ReadDeployment's to report.
+  const std::string shared = WriteFile("files/shared.toml", "id = \"s\"\nformat = \"columns\"\n[accel]\n"
+                                                            "file = \"accel.csv\"\n[mag]\nfile = \"accel.csv\"\n"
+                                                            "[gps]\nfile = \"missing.csv\"\n");
+  EXPECT_EQ(DeploymentFiles(shared).size(), 2u);
 }
 
 }  // namespace

@@ -1,0 +1,40 @@
+# run.json lists exactly the files a run read, from whatever folder it was started: the description and the files
+# it names, never an unused file beside them (issue 11: from the deployment's own folder it listed nothing, from
+# elsewhere every file of the folder).
+include(${CMAKE_CURRENT_LIST_DIR}/lib/cli.cmake)
+reckon_copy_trial(${TMP}/t1)
+file(WRITE ${TMP}/t1/README.md "notes that no run reads\n")
+file(REMOVE ${TMP}/t1/truth.csv)  # Not named below: a description without truth reads no truth.
+file(READ ${TMP}/t1/deployment.toml toml)
+string(REPLACE "truth = \"truth.csv\"\n" "" toml "${toml}")
+file(WRITE ${TMP}/t1/deployment.toml "${toml}")
+foreach(where inside outside)
+  if(where STREQUAL inside)
+    set(cwd ${TMP}/t1)
+    set(desc deployment.toml)
+  else()
+    set(cwd ${TMP})
+    set(desc t1/deployment.toml)
+  endif()
+  file(REMOVE_RECURSE ${TMP}/out_${where})
+  execute_process(COMMAND ${RECKON} run ${desc} --method dcdr --speed-model 4,0.1 --fixes-per-hour 12
+                          --out ${TMP}/out_${where}
+                  WORKING_DIRECTORY ${cwd} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 120)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "run from ${where} the deployment's folder: exit ${rc}\n${out}${err}")
+  endif()
+  file(READ ${TMP}/out_${where}/run.json record)
+  string(JSON n LENGTH "${record}" inputs)
+  set(names "")
+  math(EXPR last "${n} - 1")
+  foreach(i RANGE ${last})
+    string(JSON f GET "${record}" inputs ${i} path)
+    get_filename_component(name "${f}" NAME)
+    list(APPEND names ${name})
+  endforeach()
+  list(SORT names)
+  if(NOT "${names}" STREQUAL "accel.csv;deployment.toml;gps.csv;mag.csv;mag_cal.csv")
+    message(FATAL_ERROR "run from ${where} the deployment's folder lists the inputs '${names}', expected the "
+                        "description, accel.csv, gps.csv, mag.csv and mag_cal.csv (and not README.md)")
+  endif()
+endforeach()
