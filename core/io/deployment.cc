@@ -17,6 +17,7 @@
 #include "core/io/netcdf_io.h"
 #include "core/io/ranges.h"
 #include "core/io/readers.h"
+#include "core/io/time_parse.h"
 #include "core/io/toml_file.h"
 
 namespace reckon {
@@ -127,7 +128,7 @@ Deployment ReadPhyphoxDirect(const std::string& folder, const ReadOverrides& ove
   return d;
 }
 
-const std::vector<std::string> kTopKeys = {"id",     "individual", "trial", "format", "epoch_s", "max_h_acc_m",
+const std::vector<std::string> kTopKeys = {"id", "individual", "trial", "format", "time_zone", "epoch_s", "max_h_acc_m",
                                            "stationary_vedba_g", "gap_s", "files", "accel", "mag", "gps"};
 
 }  // namespace
@@ -189,6 +190,8 @@ struct Description {
   fs::path base;
   std::string format;
   TomlSection files, accel, mag, gps;
+  std::string individual;  // As the description names it ("" where it does not: the id stands in).
+  std::string time_zone;   // The collar clock's zone for calendar stamps ("" = UTC; time_parse.h ClockZone).
 };
 
 // The top-level keys: id, individual, trial, the format (returned) and the settings, with the overrides applied.
@@ -233,7 +236,7 @@ void CheckSectionKeys(const Description& desc) {
   desc.files.CheckKeys({"gps", "accel", "mag", "epochs", "mag_calibration", "truth"}, for_format);
   std::vector<std::string> accel_keys = {"file", "units", "axes", "rate_hz", "skip_lines"};
   std::vector<std::string> mag_keys = {"file", "axes", "rate_hz", "calibration", "skip_lines"};
-  std::vector<std::string> gps_keys = {"file", "skip_lines"};
+  std::vector<std::string> gps_keys = {"file", "skip_lines", "layout"};
   if (desc.format == "columns") {
     for (const char* k : {"time_columns", "time_format", "columns"}) {
       accel_keys.push_back(k);
@@ -269,6 +272,7 @@ Vec3ReadOptions Vec3Options(const Description& desc, const TomlSection& section,
   o.gap_s = gap_s;
   o.rate_hz = section.Number("rate_hz").value_or(0.0);
   o.skip_lines = section.Lines("skip_lines");
+  o.time_zone = desc.time_zone;
   if (desc.format == "columns") {
     o.time_columns = section.StringList("time_columns").value_or(std::vector<std::string>{"time"});
     o.time_format = section.String("time_format").value_or("");
@@ -289,7 +293,20 @@ Vec3ReadOptions Vec3Options(const Description& desc, const TomlSection& section,
 GpsReadOptions GpsOptions(const Description& desc) {
   const TomlSection& gps = desc.gps;
   GpsReadOptions o;
+  const std::string layout = gps.String("layout").value_or("");
+  if (layout == "movebank") {
+    // A Movebank export: its attribute names, its gps rows, and the animal this description is about.
+    o = MovebankGpsLayout(desc.individual);
+    o.skip_lines = gps.Lines("skip_lines");
+    return o;  // Movebank's timestamps are UTC by definition: time_zone does not apply.
+  }
+  if (!layout.empty()) {
+    throw InputError(At(desc.path, gps.Line("layout"),
+                        gps.Key("layout") + " '" + ShownText(layout) + "' is not \"movebank\" (the only preset layout); "
+                        "leave it out for reckon's gps.csv, or declare the columns with format = \"columns\""));
+  }
   o.skip_lines = gps.Lines("skip_lines");
+  o.time_zone = desc.time_zone;
   if (desc.format == "columns") {
     o.time_columns = gps.StringList("time_columns").value_or(std::vector<std::string>{"time"});
     o.time_format = gps.String("time_format").value_or("");
@@ -372,6 +389,44 @@ std::optional<std::string> ReadCalibrationAndTruth(const Description& desc, cons
 
 }  // namespace
 
+std::vector<std::string> DeploymentFiles(const std::string& path) {
+  std::vector<std::string> files;
+  const auto add = [&files](const fs::path& f) {
+    const std::string name = f.lexically_normal().string();
+    std::error_code ec;
+    if (fs::is_regular_file(name, ec) && std::find(files.begin(), files.end(), name) == files.end()) {
+      files.push_back(name);
+    }
+  };
+  const auto add_phyphox = [&add](const fs::path& folder) {
+    for (const char* f : {"Accelerometer.csv", "Magnetometer.csv", "Location.csv", "meta/time.csv"}) add(folder / f);
+  };
+  if (fs::is_directory(path)) {
+    add_phyphox(path);
+    return files;
+  }
+  add(path);
+  if (!fs::exists(path)) return files;
+  const toml::table root = ParseTomlFile(path, "a deployment description");
+  const fs::path base = fs::path(path).parent_path();
+  const auto named = [&root](const char* section, const char* key) -> std::optional<std::string> {
+    const toml::table* t = root[section].as_table();
+    if (t == nullptr) return std::nullopt;
+    return (*t)[key].value<std::string>();
+  };
+  if (root["format"].value_or(std::string("reckon")) == "phyphox") {
+    add_phyphox(Resolve(base, named("files", "folder").value_or(".")));
+  }
+  for (const char* stream : {"accel", "mag", "gps"}) {
+    if (const auto f = named(stream, "file")) add(Resolve(base, *f));
+    if (const auto f = named("files", stream)) add(Resolve(base, *f));
+  }
+  for (const char* key : {"epochs", "mag_calibration", "truth"}) {
+    if (const auto f = named("files", key)) add(Resolve(base, *f));
+  }
+  return files;
+}
+
 Deployment ReadDeployment(const std::string& path, const ReadOverrides& overrides) {
   if (fs::is_directory(path)) return ReadPhyphoxDirect(path, overrides);
   if (!fs::exists(path)) {
@@ -385,7 +440,14 @@ Deployment ReadDeployment(const std::string& path, const ReadOverrides& override
   const std::string format = ReadTopKeys(top, path, overrides, &d);
   const Description desc{path, fs::path(path).parent_path(), format, TomlSubSection(root, "files", &file),
                          TomlSubSection(root, "accel", &file), TomlSubSection(root, "mag", &file),
-                         TomlSubSection(root, "gps", &file)};
+                         TomlSubSection(root, "gps", &file), top.String("individual").value_or(""),
+                         top.String("time_zone").value_or("")};
+  if (!desc.time_zone.empty()) {
+    const ClockZone zone(desc.time_zone, At(path, top.Line("time_zone"), "time_zone: "));  // Unknown: stops here.
+    (void)zone;
+    d.report.notes.push_back(path + ": calendar times without a zone of their own are in " + desc.time_zone +
+                             " and converted to UTC");
+  }
   CheckSectionKeys(desc);
 
   // Axes: the command line wins; the magnetometer follows the accelerometer unless its own axes are given.

@@ -11,6 +11,8 @@
 #include "core/error.h"
 #include "core/io/csv.h"
 #include "core/io/ranges.h"
+#include "core/io/row_filters.h"
+#include "core/io/second_spreader.h"
 #include "core/io/time_parse.h"
 
 namespace reckon {
@@ -49,6 +51,8 @@ struct RowRules {
   double gap_s = 0.0;                  // <= 0: gaps are not counted.
   bool require_named_columns = true;   // Optional columns that are named must exist.
   std::vector<std::size_t> skip_lines; // Any order.
+  std::vector<RowFilter> filters;      // A filter whose column the file lacks keeps every row.
+  std::string time_zone;               // The clock's zone for calendar stamps (ClockZone); "" = UTC.
 };
 
 // Columns of numbers with their times, after the row rules.
@@ -63,63 +67,9 @@ std::string Fmt(const char* format, double v) {
   return buffer;
 }
 
-// Whole-second stamps (rate_hz): the rows of one second are spread over it at 1/rate steps, and a run's partial
-// first second is aligned to end where the next second begins.
-class SecondSpreader {
- public:
-  explicit SecondSpreader(int rate) : rate_(rate) {}
-  bool on() const { return rate_ > 0; }
-  std::size_t shifted_seconds() const { return shifted_seconds_; }
-
-  // The spread time of a row stamped t, the next to be appended to *t_s.
-  double Place(double t, const CsvReader& csv, std::vector<double>* t_s) {
-    if (t != std::floor(t)) {
-      throw InputError(csv.Where("time " + Fmt("%.6f", t) + " has a fraction of a second, but rate_hz = " +
-                                 std::to_string(rate_) +
-                                 " says the stamps are whole seconds; remove rate_hz for this stream"));
-    }
-    if (!(t == group_stamp_)) {
-      if (!std::isnan(group_stamp_)) Close(t_s);
-      group_starts_run_ = std::isnan(group_stamp_) || t != group_stamp_ + 1.0;
-      group_stamp_ = t;
-      group_begin_ = t_s->size();
-      group_count_ = 0;
-    }
-    if (group_count_ == rate_) {
-      throw InputError(csv.Where("more than " + std::to_string(rate_) + " rows share the time stamp " +
-                                 FormatIso8601(t) + ", but rate_hz = " + std::to_string(rate_) +
-                                 " allows at most that many per second; check rate_hz"));
-    }
-    t += static_cast<double>(group_count_) / rate_;
-    ++group_count_;
-    return t;
-  }
-
-  // Closes the last second after the final row.
-  void Finish(std::vector<double>* t_s) {
-    if (on() && !std::isnan(group_stamp_)) Close(t_s);
-  }
-
- private:
-  void Close(std::vector<double>* t_s) {
-    if (group_starts_run_ && group_count_ < rate_) {
-      const double shift = static_cast<double>(rate_ - group_count_) / rate_;
-      for (std::size_t i = group_begin_; i < t_s->size(); ++i) (*t_s)[i] += shift;
-      ++shifted_seconds_;
-    }
-  }
-
-  int rate_;
-  double group_stamp_ = kNaN;
-  std::size_t group_begin_ = 0;
-  int group_count_ = 0;
-  bool group_starts_run_ = false;
-  std::size_t shifted_seconds_ = 0;
-};
-
 // What the reading and compaction of a table counted, for the read report.
 struct TableCounts {
-  std::size_t rows = 0, skipped = 0, missing_time = 0, negatives = 0, shifted_seconds = 0;
+  std::size_t rows = 0, skipped = 0, missing_time = 0, negatives = 0, shifted_seconds = 0, filtered = 0;
   std::size_t kept = 0, missing_value = 0, duplicates = 0, gaps = 0;
   double longest_gap_s = 0.0;
 };
@@ -162,7 +112,7 @@ TableCounts ReadRows(CsvReader& csv, const std::vector<std::string>& time_column
   std::vector<std::size_t> time_index;
   for (const std::string& c : time_columns) time_index.push_back(csv.RequireColumn(c));
   const std::vector<int> index = ColumnIndices(csv, columns, rules);
-  TimeColumnParser time_parser(time_format, path + ": ");
+  TimeColumnParser time_parser(time_format, path + ": ", ClockZone(rules.time_zone, path + ": "));
   std::vector<std::size_t> skip = rules.skip_lines;
   std::sort(skip.begin(), skip.end());
   std::size_t next_skip = 0;
@@ -177,6 +127,7 @@ TableCounts ReadRows(CsvReader& csv, const std::vector<std::string>& time_column
     AdviseHugePages(v.data(), guess * sizeof(double));
   }
 
+  RowFilters filters(csv, rules.filters);
   double previous_raw_t = -INFINITY;
   std::size_t previous_line = 0;
   SecondSpreader spreader(static_cast<int>(std::lround(rules.rate_hz)));
@@ -188,6 +139,10 @@ TableCounts ReadRows(CsvReader& csv, const std::vector<std::string>& time_column
         ++n->skipped;
         continue;
       }
+    }
+    if (!filters.Keep(csv)) {
+      ++n->filtered;
+      continue;
     }
     ++n->rows;
     double t = RowTime(csv, time_index, time_parser, path, &joined);
@@ -212,6 +167,7 @@ TableCounts ReadRows(CsvReader& csv, const std::vector<std::string>& time_column
   }
   spreader.Finish(&table->t_s);
   n->shifted_seconds = spreader.shifted_seconds();
+  if (n->rows == 0 && n->filtered > 0) filters.ThrowNothingKept(path, n->filtered);
   if (n->rows == 0) {
     throw InputError(At(path, 0, "the file has a header but no data rows; add rows or remove the file from the "
                                  "description"));
@@ -260,6 +216,10 @@ void ReportCounts(const std::string& path, const RowRules& rules, const TableCou
   report->gaps += n.gaps;
   report->longest_gap_s = std::max(report->longest_gap_s, n.longest_gap_s);
   const std::string name = path + " (" + rules.stream + ")";
+  if (n.filtered > 0) {
+    report->notes.push_back(path + ": left out " + std::to_string(n.filtered) + " row(s) of other " +
+                            (rules.filters.size() == 1 ? rules.filters[0].what + "s" : std::string("animals or sensors")));
+  }
   if (n.skipped > 0) {
     report->notes.push_back(name + ": skipped " + std::to_string(n.skipped) + " line(s) listed in skip_lines");
   }
@@ -357,6 +317,25 @@ bool GpsReadOptions::IsValid(std::string* error) const {
   return true;
 }
 
+GpsReadOptions MovebankGpsLayout(const std::string& individual) {
+  GpsReadOptions o;
+  o.time_columns = {"timestamp"};
+  o.time_format = "%Y-%m-%d %H:%M:%S";
+  o.lat_column = "location-lat";
+  o.lon_column = "location-long";
+  o.h_acc_column = "eobs:horizontal-accuracy-estimate";
+  o.speed_column = "ground-speed";
+  o.speed_acc_column = "";
+  o.course_column = "heading";
+  o.course_acc_column = "";
+  o.require_named_columns = false;  // A Movebank export holds the attributes its study recorded.
+  o.individual_column = "individual-local-identifier";
+  o.individual = individual;
+  o.sensor_type_column = "sensor-type";
+  o.sensor_type = "gps";
+  return o;
+}
+
 std::vector<GpsFix> ReadGpsCsv(const std::string& path, ReadReport* report) {
   return ReadGpsCsv(path, GpsReadOptions{}, report);
 }
@@ -376,9 +355,18 @@ std::vector<GpsFix> ReadGpsCsv(const std::string& path, const GpsReadOptions& op
   for (std::size_t k = 2; k < columns.size(); ++k) columns[k].negative_means_missing = options.negative_means_missing;
   RowRules rules;
   rules.stream = "gps";
+  rules.time_zone = options.time_zone;
   rules.gap_s = 0.0;
   rules.require_named_columns = options.require_named_columns;
   rules.skip_lines = options.skip_lines;
+  if (!options.sensor_type_column.empty()) {
+    rules.filters.push_back({options.sensor_type_column, options.sensor_type, "sensor",
+                             "the file's sensor-type column (Movebank writes gps for a fix)"});
+  }
+  if (!options.individual_column.empty()) {
+    rules.filters.push_back({options.individual_column, options.individual, "animal",
+                             "individual = \"...\" in the description (one description per animal)"});
+  }
   Table table = ReadTable(path, options.time_columns, options.time_format, columns, rules, report);
 
   constexpr double kDegToRad = kPi / 180.0;
@@ -411,6 +399,7 @@ Vec3Series ReadVec3Csv(const std::string& path, const Vec3ReadOptions& options, 
   }
   RowRules rules;
   rules.stream = options.stream;
+  rules.time_zone = options.time_zone;
   rules.rate_hz = options.rate_hz;
   rules.gap_s = options.gap_s;
   rules.skip_lines = options.skip_lines;

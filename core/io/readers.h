@@ -30,6 +30,8 @@ struct Vec3ReadOptions {
   std::vector<std::string> time_columns = {"time"};
   /// Declared strptime-like format (time_parse.h TimeFormat); empty = ISO 8601 or Unix seconds, detected.
   std::string time_format;
+  /// The zone of the logger's clock for calendar stamps without their own (time_parse.h ClockZone): "" = UTC.
+  std::string time_zone;
   /// The sensor x, y, z value columns.
   std::array<std::string, 3> value_columns = {"x", "y", "z"};
   /// Units of the values: "" = kept as read (magnetometer: any consistent unit); "g" or "m/s2" = an
@@ -52,6 +54,7 @@ struct Vec3ReadOptions {
 struct GpsReadOptions {
   std::vector<std::string> time_columns = {"time"};  ///< As Vec3ReadOptions::time_columns.
   std::string time_format;                           ///< As Vec3ReadOptions::time_format.
+  std::string time_zone;                             ///< As Vec3ReadOptions::time_zone.
   std::string lat_column = "lat_deg";                ///< Required: WGS84 latitude, degrees.
   std::string lon_column = "lon_deg";                ///< Required: WGS84 longitude, degrees.
   std::string h_acc_column = "h_acc_m";              ///< Optional: horizontal accuracy (1-σ), m; "" = none.
@@ -65,9 +68,24 @@ struct GpsReadOptions {
   /// true: negative speed, course, or accuracy values mean "missing" (phyphox writes −1).
   bool negative_means_missing = false;
   std::vector<std::size_t> skip_lines;  ///< As Vec3ReadOptions::skip_lines.
+  /// Files holding several animals (Movebank): only rows whose `individual_column` field is `individual` are read,
+  /// the others counted in a note. With `individual` empty every row is read, and a second animal in that column
+  /// is an InputError naming both (never one track of two animals). "" = no such column; a named column the file
+  /// lacks keeps every row.
+  std::string individual_column;
+  std::string individual;
+  /// The same for the sensor of each row (Movebank's `sensor-type`: "gps" rows among accelerometer rows).
+  std::string sensor_type_column;
+  std::string sensor_type;
 
   bool IsValid(std::string* error) const;
 };
+
+/// The GPS layout of a Movebank CSV (Movebank Attribute Dictionary, docs/formats.md): `timestamp` (yyyy-MM-dd
+/// HH:mm:ss.SSS, UTC), `location-lat`, `location-long`, and where present `eobs:horizontal-accuracy-estimate`
+/// (metres), `ground-speed` (m/s) and `heading` (degrees); rows of `sensor-type` "gps" only, one animal by
+/// `individual-local-identifier` (`individual`, the deployment's individual when the description names one).
+GpsReadOptions MovebankGpsLayout(const std::string& individual);
 
 /// Reads reckon's gps.csv (time, lat_deg, lon_deg; optional h_acc_m, speed_mps, speed_acc_mps, course_deg,
 /// course_acc_deg). Course and its accuracy are returned in radians, course wrapped to [0, 2π). Latitude outside
