@@ -20,9 +20,6 @@ struct DeadReckonSummary {
   double distance_m = 0.0;            ///< Path length integrated, metres (Σ |v|·Δt).
 };
 
-/// Epoch windows may touch or leave gaps; they may overlap the previous window by at most this (clock round-off).
-inline constexpr double kEpochOverlapTolerance_s = 1e-6;
-
 /// The paper's DR (Methods): x_{k+1} = x_k + v·sin φ·Δt, y_{k+1} = y_k + v·cos φ·Δt with v = m·VeDBA + c taken as
 /// it is (no clamping: a negative modelled speed walks backwards, exactly as the published method would; the speed
 /// model's fit decides) and φ the epoch's heading. Epoch k covers [t_k, t_k + dt_k); velocity is constant over it.

@@ -122,6 +122,10 @@ struct LocalFix {
   double course_acc_rad = kNaN;
 };
 
+/// Consecutive epoch windows may touch or leave gaps, and may overlap the previous window by at most this, seconds
+/// (clock round-off). The one tolerance of DR (baselines/) and the smoother (graph/) alike.
+inline constexpr double kEpochOverlapTolerance_s = 1e-6;
+
 /// One 2 s epoch, the unit every method reads. An epoch covers [t_s, t_s + dt_s).
 struct Epoch {
   double t_s = kNaN;              ///< Window start, Unix seconds.

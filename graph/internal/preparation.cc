@@ -15,8 +15,6 @@ namespace reckon::graph_internal {
 
 namespace {
 
-// Epochs may touch with rounding: a start this much before the previous end still counts as "after" it, seconds.
-constexpr double kEpochOverlapTolerance_s = 1e-6;
 
 std::string Num(double v) {
   std::ostringstream s;
