@@ -443,6 +443,11 @@ Deployment ReadDeployment(const std::string& path, const ReadOverrides& override
                          TomlSubSection(root, "gps", &file), top.String("individual").value_or(""),
                          top.String("time_zone").value_or("")};
   if (!desc.time_zone.empty()) {
+    if (format == "phyphox") {
+      throw InputError(At(path, top.Line("time_zone"), "time_zone: a phyphox export is timed by the phone's system "
+                                                       "clock in Unix seconds (meta/time.csv), which are UTC; "
+                                                       "remove time_zone"));
+    }
     const ClockZone zone(desc.time_zone, At(path, top.Line("time_zone"), "time_zone: "));  // Unknown: stops here.
     (void)zone;
     d.report.notes.push_back(path + ": calendar times without a zone of their own are in " + desc.time_zone +

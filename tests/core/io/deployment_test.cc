@@ -326,6 +326,12 @@ TEST(DeploymentTest, ALocalClockIsConvertedToUtc) {
   const std::string message = ErrorOf([&] { ReadDeployment(bad); });
   EXPECT_TRUE(Contains(message, "bad.toml:2")) << message;
   EXPECT_TRUE(Contains(message, "Europe/Atlantis")) << message;
+  // A phyphox export is in Unix seconds: a zone would change nothing, and saying so beats ignoring it.
+  const std::string phone = WriteFile(dir + "/phone.toml", "id = \"p\"\nformat = \"phyphox\"\n"
+                                                           "time_zone = \"Europe/Paris\"\n");
+  const std::string refused = ErrorOf([&] { ReadDeployment(phone); });
+  EXPECT_TRUE(Contains(refused, "phone.toml:3")) << refused;
+  EXPECT_TRUE(Contains(refused, "remove time_zone")) << refused;
 }
 
 }  // namespace
