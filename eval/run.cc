@@ -171,6 +171,7 @@ std::vector<std::string> WriteOutputs(const RunOptions& a, const PreparedDeploym
                                       const std::string& out_dir) {
   std::vector<std::string> outputs;
   const TrackLabel label{p.individual.empty() ? p.id : p.individual, p.id, track.method};
+  const std::vector<ExportFix> shown = ExportFixes(fixes, p, a.method, smoothed);  // Once for every format.
   for (TrackFormat format : a.formats) {
     const std::string name = TrackFileName(format);
     const std::string path = (fs::path(out_dir) / name).string();
@@ -179,7 +180,7 @@ std::vector<std::string> WriteOutputs(const RunOptions& a, const PreparedDeploym
     } else if (format == TrackFormat::kCsv) {
       WriteTrackCsv(path, track, *p.frame);
     } else {
-      WriteTrackExport(path, format, track, *p.frame, label, ExportFixes(fixes, p, a.method, smoothed));
+      WriteTrackExport(path, format, track, *p.frame, label, shown);
     }
     outputs.push_back(name);
   }

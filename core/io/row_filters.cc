@@ -10,7 +10,7 @@ RowFilters::RowFilters(const CsvReader& csv, const std::vector<RowFilter>& filte
   for (const RowFilter& f : filters_) index_.push_back(csv.FindColumn(f.column));
 }
 
-bool RowFilters::Keep(const CsvReader& csv) {
+bool RowFilters::KeepFiltered(const CsvReader& csv) {
   for (std::size_t k = 0; k < filters_.size(); ++k) {
     if (index_[k] < 0) continue;
     const RowFilter& f = filters_[k];

@@ -26,13 +26,15 @@ class RowFilters {
 
   /// Whether the current row of `csv` is kept. Throws InputError (file:line) at a second value in a column whose
   /// filter chooses none.
-  bool Keep(const CsvReader& csv);
+  bool Keep(const CsvReader& csv) { return filters_.empty() || KeepFiltered(csv); }
 
   /// After a read that kept no row but left `left_out` out: throws InputError naming the choice that emptied it
   /// (the last filter first: the animal, then the sensor) and the first value the file held instead.
   void ThrowNothingKept(const std::string& path, std::size_t left_out) const;
 
  private:
+  bool KeepFiltered(const CsvReader& csv);  // Every row of every stream passes here: the empty case stays inline.
+
   std::vector<RowFilter> filters_;
   std::vector<int> index_;               // The column of each filter; -1 where the file lacks it.
   std::vector<std::string> seen_value_;  // Per filter: the value kept (no choice), or the first other value.
