@@ -49,3 +49,11 @@ file(WRITE ${TMP}/t1/other.toml "${text}")
 reckon_run(EXPECT_RC 2 ARGS epochs ${TMP}/t1/other.toml --out ${TMP}/other.csv OUT_VAR none)
 reckon_expect_contains("${none}" "no row of animal 'd02'" "a deployment of an animal the file lacks says so")
 reckon_expect_contains("${none}" "'d01'" "and names the animal the file holds")
+
+# A format reckon does not write is a usage error naming it, and no output folder is made.
+reckon_run(EXPECT_RC 2 ARGS run ${TMP}/t1/deployment.toml --method dcdr --speed-model 4,0.1 --format csv,shp
+           --out ${TMP}/shp OUT_VAR shp)
+reckon_expect_contains("${shp}" "unknown track format 'shp'" "an unknown --format is named")
+if(EXISTS ${TMP}/shp)
+  message(FATAL_ERROR "a refused --format must not leave an output folder")
+endif()

@@ -357,5 +357,16 @@ TEST(DeploymentTest, ItsFilesAreTheDescriptionAndWhatItNames) {
   EXPECT_EQ(DeploymentFiles(shared).size(), 2u);
 }
 
+TEST(DeploymentTest, AnUnknownGpsLayoutIsRefusedWithItsLine) {
+  WriteReckonDeployment("layout", "");
+  const std::string path = WriteFile("layout/deployment.toml", "id = \"l\"\n[files]\naccel = \"accel.csv\"\n"
+                                                               "mag = \"mag.csv\"\n[mag]\ncalibration = \"none\"\n"
+                                                               "[gps]\nfile = \"gps.csv\"\nlayout = \"vectronic\"\n");
+  const std::string message = ErrorOf([&] { ReadDeployment(path); });
+  EXPECT_TRUE(Contains(message, "deployment.toml:9")) << message;  // The layout line.
+  EXPECT_TRUE(Contains(message, "'vectronic'")) << message;
+  EXPECT_TRUE(Contains(message, "movebank")) << message;
+}
+
 }  // namespace
 }  // namespace reckon
