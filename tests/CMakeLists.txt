@@ -41,6 +41,13 @@ foreach(script ${cli_tests})
   set_tests_properties(cli.${name} PROPERTIES LABELS cli)
 endforeach()
 
+# The sample study as a job array on a real single-node Slurm that the script starts and stops (munged, slurmctld,
+# slurmd from Debian's slurm-wlm and munge); reported as skipped, naming the package, where they are not installed.
+add_test(NAME cli.slurm_array
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/lib/slurm_array.sh $<TARGET_FILE:reckon> ${RECKON_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/tmp/cli.slurm_array ${CMAKE_COMMAND})
+set_tests_properties(cli.slurm_array PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # The size limits of docs/architecture.md (files, functions, parameters), checked on the source tree itself.
 find_program(RECKON_PYTHON3 python3 REQUIRED)
 add_test(NAME check_sizes COMMAND ${RECKON_PYTHON3} ${RECKON_SOURCE_DIR}/scripts/check_sizes.py ${RECKON_SOURCE_DIR})
