@@ -9,8 +9,8 @@
 #   slurm_array.sh RECKON SOURCE_DIR TMP CMAKE
 #
 # Exit status 77 (the test's SKIP_RETURN_CODE) with the missing package named where Slurm or MUNGE is not
-# installed, or where it runs as a user other than root (slurmd must be root to start jobs); 1 on any failure,
-# with the daemons' logs.
+# installed; 1 on any failure, with the daemons' logs. It needs no root: the daemons run as the user who runs it
+# (SlurmUser, SlurmdUser), who is then the only one whose jobs they can start.
 set -euo pipefail
 # Absolute paths: the jobs run in another folder (--chdir).
 reckon=$(realpath "$1") src=$(realpath "$2") tmp=$(realpath -m "$3") cmake=$4
@@ -27,7 +27,7 @@ for pair in munged:munge mungekey:munge slurmctld:slurmctld slurmd:slurmd sbatch
   command -v "${pair%%:*}" > /dev/null ||
     skip "${pair%%:*} not found: install Debian's ${pair#*:} (scripts/install-deps.sh installs slurm-wlm and munge)"
 done
-[ "$(id -u)" -eq 0 ] || skip "slurmd must run as root to start jobs; run this test as root (CI does)"
+user=$(id -un)
 
 rm -rf "$tmp"
 mkdir -p "$tmp/logs" "$tmp/state" "$tmp/spool"
@@ -40,7 +40,7 @@ pids=()
 stop_all() {
   local rc=$?
   if [ -f "$tmp/slurm.conf" ] && [ ${#pids[@]} -ge 2 ]; then
-    scancel --quiet --full --user=root 2> /dev/null || true
+    scancel --quiet --full --user="$user" 2> /dev/null || true
     for _ in $(seq 20); do  # Jobs are ended by slurmd, so it must outlive them.
       [ -z "$(squeue -h -o %i 2> /dev/null)" ] && break
       sleep 0.5
@@ -112,8 +112,8 @@ ClusterName=reckon-test
 SlurmctldHost=$node(127.0.0.1)
 SlurmctldPort=$ctld_port
 SlurmdPort=$slurmd_port
-SlurmUser=root
-SlurmdUser=root
+SlurmUser=$user
+SlurmdUser=$user
 AuthType=auth/munge
 CredType=cred/munge
 AuthInfo=socket=$munge_dir/munge.sock
