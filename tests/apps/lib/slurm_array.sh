@@ -30,11 +30,13 @@ done
 user=$(id -un)
 
 rm -rf "$tmp"
-mkdir -p "$tmp/logs" "$tmp/state" "$tmp/spool"
-# A Unix socket path may not exceed 107 bytes: MUNGE's lives in a short folder of its own.
-# munged wants its socket's folder open to all (0755): clients of every user must reach it.
-munge_dir=$(mktemp -d "${TMPDIR:-/tmp}/reckon-munge.XXXXXX")
-chmod 755 "$munge_dir"
+mkdir -p "$tmp/logs" "$tmp/state"
+# A Unix socket path may not exceed 107 bytes, and the build folder can be deep: MUNGE's socket and slurmd's spool
+# (where each job step has one) live in a short folder of their own. munged wants its socket's folder open to all
+# (0755): clients of every user must reach it.
+run_dir=$(mktemp -d "${TMPDIR:-/tmp}/reckon-slurm.XXXXXX")
+chmod 755 "$run_dir"
+mkdir "$run_dir/spool"
 pids=()
 
 stop_all() {
@@ -56,7 +58,7 @@ stop_all() {
       [ -f "$log" ] && { echo "==== $log"; tail -n "$([[ $log == *.out ]] && echo 5 || echo 40)" "$log"; }
     done
   fi
-  rm -rf "$munge_dir"
+  rm -rf "$run_dir"
   exit "$rc"
 }
 trap stop_all EXIT
@@ -73,8 +75,11 @@ fail() {
   exit 1
 }
 # finished <job>: the job has ended, one way or another (it is still listed: MinJobAge keeps it for 300 s).
+# Not a pipe into `grep -q`: under pipefail, scontrol killed by SIGPIPE would fail the pipe and end the wait early.
 finished() {
-  ! scontrol -o show job "$1" | grep -qE "JobState=(PENDING|CONFIGURING|RUNNING|COMPLETING|SUSPENDED)"
+  local state
+  state=$(scontrol -o show job "$1") || return 1
+  [[ ! "$state" =~ JobState=(PENDING|CONFIGURING|RUNNING|COMPLETING|SUSPENDED) ]]
 }
 # wait_for <seconds> <what> <command...>: polls the command every 0.2 s until it succeeds, or fails naming <what>
 # when the time is up or as soon as a daemon started here has died.
@@ -92,12 +97,12 @@ wait_for() {
 }
 
 # MUNGE, which authenticates every Slurm message: a fresh key, a private socket.
-mungekey --create --keyfile="$munge_dir/munge.key"
-daemon munged --foreground --socket="$munge_dir/munge.sock" --key-file="$munge_dir/munge.key" \
-  --pid-file="$munge_dir/munged.pid" --log-file="$tmp/logs/munged.log" --seed-file="$munge_dir/munged.seed" \
+mungekey --create --keyfile="$run_dir/munge.key"
+daemon munged --foreground --socket="$run_dir/munge.sock" --key-file="$run_dir/munge.key" \
+  --pid-file="$run_dir/munged.pid" --log-file="$tmp/logs/munged.log" --seed-file="$run_dir/munged.seed" \
   > "$tmp/logs/munged.out" 2>&1
-wait_for "$start_s" "munged did not answer on $munge_dir/munge.sock" \
-  bash -c "munge -n -S '$munge_dir/munge.sock' | unmunge -S '$munge_dir/munge.sock'"
+wait_for "$start_s" "munged did not answer on $run_dir/munge.sock" \
+  bash -c "munge -n -S '$run_dir/munge.sock' | unmunge -S '$run_dir/munge.sock'"
 
 # Two free TCP ports, so that nothing else on the machine (another Slurm, another run of this test) is in the way.
 read -r ctld_port slurmd_port < <(python3 -c '
@@ -107,7 +112,7 @@ for s in socks: s.bind(("", 0))
 print(*[s.getsockname()[1] for s in socks])')
 node=$(hostname -s)
 cat > "$tmp/slurm.conf" << EOF
-# One node on localhost for tests/apps/lib/slurm_array.sh: no cgroups, no accounting, nothing outside $tmp.
+# One node on localhost for tests/apps/lib/slurm_array.sh: no cgroups, no accounting, no file outside its folders.
 ClusterName=reckon-test
 SlurmctldHost=$node(127.0.0.1)
 SlurmctldPort=$ctld_port
@@ -116,9 +121,9 @@ SlurmUser=$user
 SlurmdUser=$user
 AuthType=auth/munge
 CredType=cred/munge
-AuthInfo=socket=$munge_dir/munge.sock
+AuthInfo=socket=$run_dir/munge.sock
 StateSaveLocation=$tmp/state
-SlurmdSpoolDir=$tmp/spool
+SlurmdSpoolDir=$run_dir/spool
 SlurmctldPidFile=$tmp/slurmctld.pid
 SlurmdPidFile=$tmp/slurmd.pid
 SlurmctldLogFile=$tmp/logs/slurmctld.log
