@@ -10,7 +10,7 @@
 #
 # Exit status 77 (the test's SKIP_RETURN_CODE) with the missing package named where Slurm or MUNGE is not
 # installed; 1 on any failure, with the daemons' logs. It needs no root: the daemons run as the user who runs it
-# (SlurmUser, SlurmdUser), who is then the only one whose jobs they can start.
+# (SlurmUser, SlurmdUser), who is then the only one whose jobs they can start (unless that user is root).
 set -euo pipefail
 # Absolute paths: the jobs run in another folder (--chdir).
 reckon=$(realpath "$1") src=$(realpath "$2") tmp=$(realpath -m "$3") cmake=$4
