@@ -114,6 +114,8 @@ struct MethodOutcome {
   Track track;  // Kept only when it will be written or drawn.
   double m = kNaN, c = kNaN;  // The smoother's estimate.
   std::size_t outliers_flagged = 0, outliers_injected = 0, outliers_caught = 0;
+  double noise_scale = kNaN;               // The smoother's DR variance factor (SmootherSummary::noise_scale).
+  bool noise_from_short_closures = false;  // Set from fewer than 5 closures of 120 s (docs/smoother.md).
   Coverage coverage_gps, coverage_true;  // Against the 1 Hz GPS and against the true path.
 };
 

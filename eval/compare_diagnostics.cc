@@ -12,8 +12,11 @@ void AddSmootherDiagnostics(const Comparison& c, nlohmann::json* summary) {
   const std::size_t k_trained = c.MethodIndex("smoother"), k_self = c.MethodIndex("smoother_selfcal");
   const std::size_t k_outliers = c.MethodIndex("smoother_outliers");
   if (k_trained == c.methods.size()) return;
-  nlohmann::json selfcal, coverage;
+  nlohmann::json selfcal, coverage, noise = nlohmann::json::object();
   for (std::size_t r = 0; r < o.fixes_per_hour.size(); ++r) {
+    // The DR noise level each smoother found, and in how many trials it came from the few short closures.
+    std::vector<double> f_trained, f_self;
+    std::size_t short_trained = 0, short_self = 0;
     // Self-calibration: how far the smoother's own m, c land from a fit on the trial's 1 Hz GPS.
     std::vector<double> dm, dc;
     // Calibration of the 1-σ: the share of reference seconds inside the 95 % circle (95 % if it is right) and inside
@@ -28,6 +31,14 @@ void AddSmootherDiagnostics(const Comparison& c, nlohmann::json* summary) {
         dc.push_back(self.c - t.own_fit.c_mps);
       }
       const MethodOutcome& trained = it.methods[k_trained];
+      if (trained.scored && std::isfinite(trained.noise_scale)) {
+        f_trained.push_back(trained.noise_scale);
+        short_trained += trained.noise_from_short_closures;
+      }
+      if (self.scored && std::isfinite(self.noise_scale)) {
+        f_self.push_back(self.noise_scale);
+        short_self += self.noise_from_short_closures;
+      }
       n_gps += trained.coverage_gps.seconds;
       n_true += trained.coverage_true.seconds;
       in2_gps += trained.coverage_gps.in_2drms;
@@ -36,6 +47,14 @@ void AddSmootherDiagnostics(const Comparison& c, nlohmann::json* summary) {
       in95_true += trained.coverage_true.in_95;
     }
     const std::string key = RateKey(o.fixes_per_hour[r]);
+    if (!f_trained.empty()) {
+      noise[key]["smoother"] = {{"variance_factor", QuartilesJson(f_trained)}, {"trials", f_trained.size()},
+                                {"from_short_closures", short_trained}};
+    }
+    if (!f_self.empty()) {
+      noise[key]["smoother_selfcal"] = {{"variance_factor", QuartilesJson(f_self)}, {"trials", f_self.size()},
+                                        {"from_short_closures", short_self}};
+    }
     if (!dm.empty()) {
       selfcal[key] = {{"m_minus_fit", QuartilesJson(dm)}, {"c_minus_fit", QuartilesJson(dc)}, {"trials", dm.size()}};
     }
@@ -52,6 +71,7 @@ void AddSmootherDiagnostics(const Comparison& c, nlohmann::json* summary) {
   }
   (*summary)["smoother_selfcal_vs_1hz_fit"] = selfcal;
   (*summary)["smoother_coverage"] = coverage;
+  (*summary)["smoother_dr_noise"] = noise;
   if (k_outliers < c.methods.size()) {
     std::size_t injected = 0, caught = 0, flagged = 0;
     for (const Item& it : c.items) {

@@ -67,6 +67,8 @@ void RunItem(const std::vector<Trial>& trials, const CompareOptions& o, const st
         out.m = r.speed_model.m_mps_per_g;
         out.c = r.speed_model.c_mps;
         out.outliers_flagged = r.summary.outliers;
+        out.noise_scale = r.summary.noise_scale;
+        out.noise_from_short_closures = r.summary.noise_from_short_closures;
         if (spec.outliers) {
           for (std::size_t i = 0; i < r.fixes.size() && i < injected.size(); ++i) {
             out.outliers_caught += (injected[i] && r.fixes[i].outlier) ? 1 : 0;

@@ -222,6 +222,7 @@ nlohmann::json SmootherNoiseJson(const SmootherTraining& training, const Smoothe
   return {{"dr_noise",
            {{"variance_factor", smoothed.summary.noise_scale},
             {"fallback_variance_factor", o.fallback_noise_scale},
+            {"source", smoothed.summary.noise_source},
             {"median_fix_spacing_s", std::isfinite(median_spacing_s) ? nlohmann::json(median_spacing_s) : nullptr},
             {"training_trial_by_span", NoiseCurveJson(training.noise)}}},
           {"prior_widths",
@@ -272,10 +273,8 @@ RunOutcome RunPrepared(const RunOptions& a, const GivenModel& given, const Prepa
                   smoothed.c_sigma_mps, smoothed.summary.outliers);
     log << "  solver             " << smoothed.summary.BriefReport() << "\n";
     const NoiseScaleCurve& noise = given.training.noise;
-    log << Printf("  DR noise level     variance factor %.3f (%s)\n", smoothed.summary.noise_scale,
-                  noise.empty() ? "from the deployment's own fixes, 1 where they are too few"
-                                : "from its own fixes, or where too few the training trial's level at the median fix "
-                                  "spacing");
+    log << Printf("  DR noise level     variance factor %.3f (first estimate from %s)\n", smoothed.summary.noise_scale,
+                  smoothed.summary.noise_source.c_str());
     for (std::size_t i = 0; i < noise.span_s.size(); ++i) {
       log << Printf("    training trial   factor %.3f over %.0f s spans (%zu windows)\n", noise.factor[i],
                     noise.span_s[i], noise.windows[i]);

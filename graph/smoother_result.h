@@ -61,6 +61,10 @@ struct SmootherSummary {
   double init_c_mps = 0.0;
   double init_bias_rad = 0.0;
   double noise_scale = 1.0;  ///< The odometry's estimated variance factor (last pass).
+  /// Where the variance factor's first estimate came from, e.g. "7 closures of 120 s or more", "19 closures
+  /// between consecutive fixes, pooled with the fallback level 1" (docs/smoother.md, "Noise levels from the data").
+  std::string noise_source;
+  bool noise_from_short_closures = false;  ///< Fewer than 5 closures of 120 s: the short ones set it, pooled.
   // Wall-clock seconds per stage.
   double time_prepare_s = 0.0;      ///< Input checks, collapsing the segments, initialisation.
   double time_solve_s = 0.0;        ///< Ceres, all passes.

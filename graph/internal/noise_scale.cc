@@ -4,7 +4,10 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
+#include "graph/internal/fix_blocks.h"
+#include "graph/internal/rotation.h"
 
 namespace reckon::graph_internal {
 
@@ -12,6 +15,57 @@ namespace {
 
 // Fewer segments than this give too noisy a median for a variance factor: the configured model is kept.
 constexpr std::size_t kMinSegmentsForNoiseScale = 5;
+
+// The median-χ² factor of n closures corrected for the 4 parameters fitted to their 2·n coordinates (one constant
+// bias, m, c: docs/smoother.md, "Noise model and defaults"); f itself when too few closures to correct.
+double DegreesOfFreedomCorrected(double f, std::size_t n) {
+  const double dof = 2.0 * static_cast<double>(n);
+  return dof > 4.0 ? f * dof / (dof - 4.0) : f;
+}
+
+// A deployment with fewer than kMinSegmentsForNoiseScale closures of at least fix_error_correlation_s but at least
+// as many between consecutive fixes: those closures, whatever their span, with the fixes' shared error taken out of each closure's fix
+// variance (per axis σa² + σb² − 2ρ·σa·σb, ρ the correlation the problem gives the pair), so that short closures do
+// not understate DR's error. Their factor and the level measured elsewhere (the training trial's curve at this
+// spacing, or 1: options.fallback_noise_scale) are combined in log, the latter counting as kMinSegmentsForNoiseScale
+// closures: a handful of the deployment's own closures moves the level, a single odd one cannot set it.
+double FewClosuresNoiseScale(const SmootherContext& ctx, const std::vector<OdometrySums>& segments_unscaled,
+                             const std::vector<double>& bias_rad, double m, double c) {
+  const Preparation& prep = ctx.prep;
+  const SmootherOptions& options = ctx.options;
+  std::vector<Eigen::Vector2d> e;
+  std::vector<double> r2;
+  std::vector<Eigen::Matrix2d> q;
+  for (std::size_t k = 0; k < segments_unscaled.size(); ++k) {
+    const LocalFix& a = ctx.fixes[prep.used[k]];
+    const LocalFix& b = ctx.fixes[prep.used[k + 1]];
+    const Eigen::Vector2d d(b.east_m - a.east_m, b.north_m - a.north_m);
+    e.push_back(Rotation(bias_rad[k]).transpose() * d - segments_unscaled[k].Mean(m, c));
+    const double sa = FixSigma(a, options), sb = FixSigma(b, options);
+    const double rho = FixErrorCorrelation(prep, k + 1, options);
+    r2.push_back(sa * sa + sb * sb - 2.0 * rho * sa * sb);
+    q.push_back(segments_unscaled[k].q);
+  }
+  const double fallback = options.fallback_noise_scale;
+  if (e.empty()) return fallback;
+  const double own = DegreesOfFreedomCorrected(MedianChiSquareScale(e, q, r2, options), e.size());
+  const double n_own = static_cast<double>(e.size());
+  const double n_fallback = static_cast<double>(kMinSegmentsForNoiseScale);
+  const double log_f = (n_own * std::log(own) + n_fallback * std::log(fallback)) / (n_own + n_fallback);
+  return std::clamp(std::exp(log_f), options.noise_scale_min, options.noise_scale_max);
+}
+
+std::string FormatSeconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.0f s", s);
+  return buf;
+}
+
+std::string FormatFactor(double f) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", f);
+  return buf;
+}
 
 }  // namespace
 
@@ -40,11 +94,13 @@ double MedianChiSquareScale(const std::vector<Eigen::Vector2d>& e, const std::ve
   return std::exp(0.5 * (lo + hi));
 }
 
-double EstimateNoiseScale(const SmootherContext& ctx, const std::vector<OdometrySums>& segments_unscaled,
-                          const std::vector<double>& bias_rad, double m, double c) {
+NoiseScales EstimateNoiseScale(const SmootherContext& ctx, const std::vector<OdometrySums>& segments_unscaled,
+                               const std::vector<double>& bias_rad, double m, double c) {
   const Preparation& prep = ctx.prep;
   const SmootherOptions& options = ctx.options;
-  if (!options.estimate_noise_scale) return 1.0;
+  if (!options.estimate_noise_scale) {
+    return NoiseScales{1.0, std::numeric_limits<double>::infinity(), "configured (not estimated)"};
+  }
   // Closures over spans at least fix_error_correlation_s long, so that the fixes at the two ends err independently
   // (consecutive dense fixes share their error, and their closures would understate DR's). Segments add up exactly.
   std::vector<Eigen::Vector2d> e;
@@ -70,11 +126,29 @@ double EstimateNoiseScale(const SmootherContext& ctx, const std::vector<Odometry
     span = OdometrySums{};
   }
   const std::size_t n = e.size();
-  // Too few closures to say: the level measured elsewhere for this individual (a training trial), or 1.
-  if (n < kMinSegmentsForNoiseScale) return options.fallback_noise_scale;
-  const double f = MedianChiSquareScale(e, q, r2, options);
-  const double dof = 2.0 * static_cast<double>(n);
-  return std::clamp(f * dof / (dof - 4.0), options.noise_scale_min, options.noise_scale_max);
+  if (n >= kMinSegmentsForNoiseScale) {
+    const double f = MedianChiSquareScale(e, q, r2, options);
+    return NoiseScales{std::clamp(DegreesOfFreedomCorrected(f, n), options.noise_scale_min, options.noise_scale_max),
+                       std::numeric_limits<double>::infinity(),
+                       std::to_string(n) + " closures of " + FormatSeconds(options.fix_error_correlation_s) + " or more"};
+  }
+  const double fallback = options.fallback_noise_scale;
+  const std::string elsewhere =
+      "the level " + FormatFactor(fallback) + " measured elsewhere (the training trial, or 1 without one)";
+  if (segments_unscaled.size() < kMinSegmentsForNoiseScale) {
+    // Fewer than 5 closures of any span: too few for a median, and a level set from them would also scale the
+    // redundancy test that judges them (docs/smoother.md, "Noise levels from the data").
+    return NoiseScales{fallback, std::numeric_limits<double>::infinity(),
+                       "fewer than 5 closures: " + elsewhere};
+  }
+  // Too few long closures, but enough short ones: those, with the level measured elsewhere for this individual.
+  NoiseScales out;
+  out.odometry = FewClosuresNoiseScale(ctx, segments_unscaled, bias_rad, m, c);
+  out.redundancy_cap = fallback;
+  out.from_short_closures = true;
+  out.source =
+      std::to_string(segments_unscaled.size()) + " closures between consecutive fixes, pooled with " + elsewhere;
+  return out;
 }
 
 double UpdateNoiseScale(double f, const std::vector<double>& innovations, const std::vector<bool>& rejected,

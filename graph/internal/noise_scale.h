@@ -4,6 +4,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
+#include <string>
 #include <vector>
 
 #include "graph/internal/context.h"
@@ -21,14 +23,28 @@ namespace reckon::graph_internal {
 double MedianChiSquareScale(const std::vector<Eigen::Vector2d>& e, const std::vector<Eigen::Matrix2d>& q,
                             const std::vector<double>& r2, const SmootherOptions& options);
 
+/// The odometry's variance factor and the cap on the one the redundancy test (BridgeClosures) is scaled by.
+struct NoiseScales {
+  double odometry = 1.0;  ///< Multiplies every segment's odometry covariance in the first pass.
+  /// The bridge test's factor is at most this: a level estimated from the few closures that test judges would let
+  /// DR's own disagreement with a fix make the fix's neighbours "agree" (docs/smoother.md, "Noise levels from the
+  /// data"). Infinite (no cap) where the level comes from enough closures of 120 s or more.
+  double redundancy_cap = std::numeric_limits<double>::infinity();
+  std::string source;  ///< What set it, for the run's summary (SmootherSummary::noise_source).
+  bool from_short_closures = false;  ///< Fewer than 5 long closures: the short ones, pooled with the fallback.
+};
+
 /// The odometry's variance factor f: the median over segments of eᵀ·(f·Q + R)⁻¹·e equals 2·ln 2 (the median of χ²
-/// with 2 degrees of freedom), e = R(−b)·(F_{k+1} − F_k) − (m·A + c·B) the segment's closure against its fixes, Q its
-/// odometry covariance at scale 1 (segments_unscaled), R the two fixes' variances. Evaluated at the initial guess
-/// (one constant bias, 4 parameters fitted to the 2·n closure coordinates, hence a factor 2n/(2n − 4)): the per-fix
-/// biases of a solution would absorb part of each closure and bias f low. Clamped to the options' bounds; 1 when
-/// estimate_noise_scale is off or there are fewer than 5 segments. Reads ctx.prep's fixes used and their times only.
-double EstimateNoiseScale(const SmootherContext& ctx, const std::vector<OdometrySums>& segments_unscaled,
-                          const std::vector<double>& bias_rad, double m, double c);
+/// with 2 degrees of freedom), e = R(−b)·(F_{k+1} − F_k) − (m·A + c·B) the closure against the fixes over spans of at
+/// least fix_error_correlation_s, Q its odometry covariance at scale 1 (segments_unscaled), R the two fixes'
+/// variances. Evaluated at the initial guess (one constant bias, 4 parameters fitted to the 2·n closure coordinates,
+/// hence a factor 2n/(2n − 4)): the per-fix biases of a solution would absorb part of each closure and bias f low.
+/// With fewer than 5 such closures but at least 5 between consecutive fixes, those (their shared error taken out of
+/// R) pooled in log with options.fallback_noise_scale counted as 5 closures, and the redundancy test capped at the
+/// fallback; with fewer than 5 closures of any span, the fallback. Clamped to the options' bounds; 1 (no cap) when estimate_noise_scale is off. Reads ctx.prep's fixes
+/// used and their times only.
+NoiseScales EstimateNoiseScale(const SmootherContext& ctx, const std::vector<OdometrySums>& segments_unscaled,
+                               const std::vector<double>& bias_rad, double m, double c);
 
 /// The variance factor refined from a solution: f·median(z²)/(2·ln 2) over the fixes not rejected, z their
 /// leave-one-out innovations (which, unlike raw closures, account for the bias walk and every parameter's

@@ -1,6 +1,8 @@
 // The weighting passes (graph/internal/passes.h).
 #include "graph/internal/passes.h"
 
+#include <algorithm>
+
 #include "graph/internal/fix_blocks.h"
 #include "graph/internal/noise_scale.h"
 #include "graph/internal/outlier_tests.h"
@@ -24,7 +26,8 @@ void PrepareNextPass(const SmootherContext& ctx, const FixNodeView& view, PassSt
   if (options.reject_outliers) {
     const std::vector<bool> flags = OutlierFlags(ctx.prep, pass->innovations, pass->rejected, options);
     const std::vector<double> own = OwnBlockInnovations(ctx, view, pass->weights);
-    const std::vector<double> bridge = BridgeClosures(ctx, pass->state, pass->noise_scale, pass->rejected, flags);
+    const double bridge_scale = std::min(pass->noise_scale, ctx.prep.redundancy_noise_scale_cap);
+    const std::vector<double> bridge = BridgeClosures(ctx, pass->state, bridge_scale, pass->rejected, flags);
     pass->rejected = RejectOutliers(flags, own, bridge, options);
   }
   pass->noise_scale =

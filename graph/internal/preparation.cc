@@ -81,9 +81,13 @@ void InitialGuessAndNoiseScale(const SmootherContext& ctx, Preparation* prep) {
   }
   prep->init = InitialiseFromSegments(segs, disp, var, prep->reference, prep->typical_vedba_g);
   const WeightingModel at_init{prep->init.m_mps_per_g, prep->init.c_mps, 1.0};
-  prep->noise_scale =
+  const NoiseScales scales =
       EstimateNoiseScale(ctx, CollapseSegments(ctx.epochs, prep->fix_times_s, at_init, options, ctx.num_threads),
                          std::vector<double>(k, prep->init.bias_rad), prep->init.m_mps_per_g, prep->init.c_mps);
+  prep->noise_scale = scales.odometry;
+  prep->redundancy_noise_scale_cap = scales.redundancy_cap;
+  prep->noise_source = scales.source;
+  prep->noise_from_short_closures = scales.from_short_closures;
 }
 
 // The priors on log m and c: weak and centred on the data's own closed-form fit when self-calibrating, else the
@@ -192,6 +196,8 @@ void SummarizePreparation(const Preparation& prep, std::size_t epochs, SmootherS
   summary->init_m_mps_per_g = prep.init.m_mps_per_g;
   summary->init_c_mps = prep.init.c_mps;
   summary->init_bias_rad = prep.init.bias_rad;
+  summary->noise_source = prep.noise_source;
+  summary->noise_from_short_closures = prep.noise_from_short_closures;
 }
 
 }  // namespace reckon::graph_internal

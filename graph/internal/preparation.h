@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
+#include <string>
 #include <vector>
 
 #include "core/types.h"
@@ -31,6 +33,10 @@ struct Preparation {
   bool self_calibrated = false;
   double log_m_mean = 0.0, log_m_sigma = 1.0, c_mean = 0.0, c_sigma = 1.0;
   double noise_scale = 1.0;      ///< The odometry's variance factor, from the closures at the initial guess.
+  /// The redundancy test's variance factor is at most this (NoiseScales::redundancy_cap); infinite: no cap.
+  double redundancy_noise_scale_cap = std::numeric_limits<double>::infinity();
+  std::string noise_source = "no closure: the fallback level";  ///< NoiseScales::source.
+  bool noise_from_short_closures = false;                         ///< NoiseScales::from_short_closures.
   double typical_vedba_g = 0.0;  ///< Median VeDBA of the moving epochs (a one-sided prior keeps its speed >= 0).
 };
 

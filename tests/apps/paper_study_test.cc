@@ -104,6 +104,17 @@ void SmootherBesideDcdr(const PaperStudy& study) {
     EXPECT_GT(c["circle95_vs_true"].get<double>(), 0.85);
     EXPECT_LT(c["circle95_vs_true"].get<double>(), 0.99);
   }
+  // The DR noise level, per rate (docs/smoother.md, "Noise levels from the data"): every trial of this study (20-60
+  // min) either holds 5 closures of 120 s (a fix every 2 min or more often) or has fewer than 5 closures of any span,
+  // so the short closures never set it here; the factor is within its bounds in every trial.
+  const nlohmann::json& noise = study.summary()["smoother_dr_noise"];
+  ASSERT_EQ(noise.size(), 9u) << noise.dump();
+  for (const auto& [rate, n] : noise.items()) {
+    SCOPED_TRACE(rate);
+    EXPECT_GT(n["smoother"]["trials"].get<int>(), 0);
+    EXPECT_EQ(n["smoother"]["from_short_closures"].get<int>(), 0);
+    EXPECT_GE(n["smoother"]["variance_factor"]["p25"].get<double>(), 0.25);  // SmootherOptions::noise_scale_min
+  }
   // Why D_p cannot be within [0.98, 1.02] against both references (docs/results.md): the 1 Hz GPS reference is
   // itself more than 4 % longer than the true path (1.02 / 0.98 = 1.041), so no track is within 2 % of both. If
   // this stops holding, the simulator has changed and the D_p target against the true path must be looked at again.

@@ -68,6 +68,32 @@ TEST(Smoother, LearnsTheOdometryNoiseLevel) {
               static_cast<double>(inside_fixed) / static_cast<double>(total_fixed));
 }
 
+TEST(Smoother, AShortWalkSetsItsOwnNoiseLevelFromItsFewClosures) {
+  // A 10-minute walk with a fix every 30 s (the real hand-held walks at 120 per hour): 19 closures, fewer than 5 of
+  // them as long as fix_error_correlation_s (120 s). Its DR noise is twice the configured σ (4× the variance). The
+  // level must come from its own closures, pooled with the level measured elsewhere (fallback_noise_scale) counting
+  // as 5 closures: from a fallback of 1 the factor rises towards 4, from 16 it falls towards 4. Tolerance: a median
+  // of 19 closures is good to about ×/÷2, so the pooled factor is at least 4^(19/24)/2 ≈ 1.5 from 1, and at most
+  // 4^(19/24)·16^(5/24)·2 ≈ 11 from 16; each stays on its own side of the middle of the two fallbacks' pull.
+  for (std::uint64_t seed = 61; seed < 64; ++seed) {
+    SyntheticOptions so = NoisierThanConfigured(300, seed);
+    so.fix_interval_s = 30.0;
+    so.h_acc_m = 1.0;
+    const SyntheticTrial trial = MakeTrial(so);
+    SmootherOptions from_one = White();
+    from_one.fallback_noise_scale = 1.0;
+    SmootherOptions from_sixteen = White();
+    from_sixteen.fallback_noise_scale = 16.0;
+    const double low = Smooth(trial.epochs, trial.fixes, from_one, nullptr).summary.noise_scale;
+    const double high = Smooth(trial.epochs, trial.fixes, from_sixteen, nullptr).summary.noise_scale;
+    std::printf("seed %d: factor %.2f from a fallback of 1, %.2f from 16\n", static_cast<int>(seed), low, high);
+    EXPECT_GT(low, 1.5) << seed;
+    EXPECT_LT(low, 8.0) << seed;
+    EXPECT_GT(high, 2.0) << seed;
+    EXPECT_LT(high, 11.0) << seed;
+  }
+}
+
 TEST(Smoother, DenseFixesWithSharedErrorsDoNotTalkTheNoiseLevelDown) {
   // Fixes every 10 s whose errors are correlated over 60 s (as GNSS errors are), and DR noise twice the configured
   // σ. Neighbouring fixes share their error, so closures between them and leave-one-out innovations understate DR's
@@ -296,8 +322,8 @@ struct CornerWalk {
   std::vector<Epoch> epochs;
   std::vector<LocalFix> fixes;
 };
-CornerWalk MakeCornerWalk() {
-  constexpr double kT0 = 1.7e9, kSpeed = 1.4, kCorner_s = 270.0, kDisturbance_rad = 0.8;
+CornerWalk MakeCornerWalk(double disturbance_rad = 0.8, double fix_interval_s = 120.0) {
+  constexpr double kT0 = 1.7e9, kSpeed = 1.4, kCorner_s = 270.0;
   CornerWalk w;
   for (int i = 0; i < 270; ++i) {
     Epoch e;
@@ -305,10 +331,10 @@ CornerWalk MakeCornerWalk() {
     e.vedba_g = (kSpeed - 0.2) / 5.0;  // v = 5·VeDBA + 0.2
     const double t = 2.0 * i;
     e.heading_rad = t < kCorner_s ? kPi / 2 : 0.0;
-    if (t >= kCorner_s - 120.0 && t < kCorner_s) e.heading_rad += kDisturbance_rad;
+    if (t >= kCorner_s - 120.0 && t < kCorner_s) e.heading_rad += disturbance_rad;
     w.epochs.push_back(e);
   }
-  for (double t : {1.0, 121.0, 241.0, 361.0, 481.0}) {
+  for (double t = 1.0; t <= 481.0; t += fix_interval_s) {
     LocalFix f;
     f.t_s = kT0 + t;
     f.east_m = kSpeed * std::min(t, kCorner_s);
@@ -322,15 +348,61 @@ CornerWalk MakeCornerWalk() {
 TEST(Smoother, AFixThatDisagreesWithDeadReckoningAtACornerIsKept) {
   const CornerWalk w = MakeCornerWalk();
   const SpeedModel prior{5.0, 0.2, kNaN, 0};
+  constexpr double kThroughTheFix_m = 5.0;
+  // As configured (four closures: too few to set the DR noise level, which stays at the level measured elsewhere,
+  // 1 here), the fix is kept, and the track goes through the corner's fix instead of cutting the corner (the real
+  // walk: 50 m off). When these four closures set the level, two of them carrying the disturbance lifted it, the
+  // neighbours' bridge scaled by it "agreed", and the fix was rejected, 89 m off.
   const SmootherResult r = Smooth(w.epochs, w.fixes, SmootherOptions{}, &prior);
   ASSERT_EQ(r.fixes.size(), 5u);
-  // The fix before the corner disagrees with DR far beyond the threshold (the leave-one-out test alone would reject
-  // it), but its neighbours disagree with each other through DR just as much: DR is at fault, and the fix stays.
-  EXPECT_GT(r.fixes[2].innovation, SmootherOptions{}.outlier_threshold_sigma);
   for (const FixResidual& f : r.fixes) EXPECT_FALSE(f.rejected) << "fix at " << f.t_s;
-  // So the track goes through the corner's fix instead of cutting the corner (the real walk: 50 m off).
-  constexpr double kThroughTheFix_m = 5.0;
   EXPECT_LT(std::hypot(r.fixes[2].east_m, r.fixes[2].north_m), kThroughTheFix_m);
+  // At the configured level (no estimate) the fix before the corner disagrees with DR far beyond the threshold (the
+  // leave-one-out test alone would reject it), but its neighbours disagree with each other through DR just as much:
+  // DR is at fault, the redundancy rule keeps the fix, and the track still goes through it.
+  SmootherOptions configured_level;
+  configured_level.estimate_noise_scale = false;
+  const SmootherResult at_one = Smooth(w.epochs, w.fixes, configured_level, &prior);
+  ASSERT_EQ(at_one.fixes.size(), 5u);
+  EXPECT_GT(at_one.fixes[2].innovation, configured_level.outlier_threshold_sigma);
+  for (const FixResidual& f : at_one.fixes) EXPECT_FALSE(f.rejected) << "fix at " << f.t_s;
+  EXPECT_LT(std::hypot(at_one.fixes[2].east_m, at_one.fixes[2].north_m), kThroughTheFix_m);
+}
+
+// The largest distance, metres, between the track and a fix at the fix's time.
+double FarthestFixOffset_m(const SmootherResult& r) {
+  double out = 0.0;
+  for (const FixResidual& f : r.fixes) out = std::max(out, std::hypot(f.east_m, f.north_m));
+  return out;
+}
+
+TEST(Smoother, ADenseWalkWithAMagneticDisturbanceStaysOnItsFixes) {
+  // The corner walk with a fix every 60 s or 40 s (60 and 90 per hour, the rates of the real walks) and disturbances
+  // of 0.6-1.2 rad: 8 or 12 closures, fewer than 5 of them as long as 120 s, so the walk's own short closures set the
+  // DR noise level (2-5 here). No genuine fix may be rejected, and the track must pass within 2 m of each (the fixes
+  // are exact, h_acc 2 m: 1.4 m per axis; measured at most 0.8 m). Two things are needed for it, and each is
+  // checked to matter: at the configured level (1, the simulator's) DR is trusted too much and the robust loss lets
+  // the track pass more than 20 m from a genuine fix in 7 of these 8 walks (up to 140 m); and with the redundancy
+  // test scaled by the raised level instead of at most the level measured elsewhere, the disturbed neighbours'
+  // bridge "agrees" at 1.0 rad and more, and a genuine fix is rejected (the track 40-63 m from it).
+  constexpr double kOnTheFix_m = 2.0, kFarFromTheFix_m = 20.0;
+  const SpeedModel prior{5.0, 0.2, kNaN, 0};
+  int far_at_configured_level = 0;
+  for (double interval_s : {60.0, 40.0}) {
+    for (double disturbance_rad : {0.6, 0.8, 1.0, 1.2}) {
+      SCOPED_TRACE(testing::Message() << "fix every " << interval_s << " s, " << disturbance_rad << " rad");
+      const CornerWalk w = MakeCornerWalk(disturbance_rad, interval_s);
+      const SmootherResult r = Smooth(w.epochs, w.fixes, SmootherOptions{}, &prior);
+      EXPECT_TRUE(r.summary.noise_from_short_closures) << r.summary.noise_source;
+      for (const FixResidual& f : r.fixes) EXPECT_FALSE(f.rejected) << "fix at " << f.t_s;
+      EXPECT_LT(FarthestFixOffset_m(r), kOnTheFix_m);
+      SmootherOptions configured_level;
+      configured_level.estimate_noise_scale = false;
+      far_at_configured_level += FarthestFixOffset_m(Smooth(w.epochs, w.fixes, configured_level, &prior)) >
+                                 kFarFromTheFix_m;
+    }
+  }
+  EXPECT_GE(far_at_configured_level, 5);
 }
 
 TEST(Smoother, AnIsolatedOutlierAmongNeighboursThatAgreeIsStillRejected) {

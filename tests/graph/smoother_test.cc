@@ -35,7 +35,12 @@ TEST(Smoother, CollapsedAgreesWithPerEpochOracle) {
   constexpr double kSigmaAgreement_m = 1e-3;
   constexpr double kParameterAgreement = 1e-5;
   const SyntheticTrial trial = RichSmallTrial();
-  const SmootherOptions options = White();
+  // The DR noise level held at the configured model's: at the level this trial's few closures give (2.8), the
+  // Cauchy loss on its 180 m outlier leaves more than one local optimum, and the two layouts, started alike, can
+  // end in different ones (final costs 55.1 and 53.3 without rejection). Both share the level's estimate
+  // (PrepareProblem); what is compared here is the layout.
+  SmootherOptions options = White();
+  options.estimate_noise_scale = false;
   const SmootherResult a = Smooth(trial.epochs, trial.fixes, options, nullptr);
   const SmootherResult b = SmoothPerEpoch(trial.epochs, trial.fixes, options, nullptr);
   EXPECT_EQ(a.summary.formulation, "collapsed");
