@@ -24,9 +24,9 @@ double DegreesOfFreedomCorrected(double f, std::size_t n) {
 }
 
 // A deployment with fewer than kMinSegmentsForNoiseScale closures of at least fix_error_correlation_s but at least
-// as many between consecutive fixes: those closures, whatever their span, with the fixes' shared error taken out of each closure's fix
-// variance (per axis σa² + σb² − 2ρ·σa·σb, ρ the correlation the problem gives the pair), so that short closures do
-// not understate DR's error. Their factor and the level measured elsewhere (the training trial's curve at this
+// as many between consecutive fixes: those closures, whatever their span, with the fixes' shared error taken out of
+// each closure's fix variance (per axis σa² + σb² − 2ρ·σa·σb, ρ the correlation the problem gives the pair), so
+// that short closures do not understate DR's error. Their factor and the level measured elsewhere (the training trial's curve at this
 // spacing, or 1: options.fallback_noise_scale) are combined in log, the latter counting as kMinSegmentsForNoiseScale
 // closures: a handful of the deployment's own closures moves the level, a single odd one cannot set it.
 double FewClosuresNoiseScale(const SmootherContext& ctx, const std::vector<OdometrySums>& segments_unscaled,
@@ -55,15 +55,10 @@ double FewClosuresNoiseScale(const SmootherContext& ctx, const std::vector<Odome
   return std::clamp(std::exp(log_f), options.noise_scale_min, options.noise_scale_max);
 }
 
-std::string FormatSeconds(double s) {
+// One number for the summary's noise_source, with a printf format.
+std::string Formatted(const char* format, double value) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.0f s", s);
-  return buf;
-}
-
-std::string FormatFactor(double f) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", f);
+  std::snprintf(buf, sizeof buf, format, value);
   return buf;
 }
 
@@ -128,13 +123,13 @@ NoiseScales EstimateNoiseScale(const SmootherContext& ctx, const std::vector<Odo
   const std::size_t n = e.size();
   if (n >= kMinSegmentsForNoiseScale) {
     const double f = MedianChiSquareScale(e, q, r2, options);
+    const std::string least = Formatted("%.0f s", options.fix_error_correlation_s);
     return NoiseScales{std::clamp(DegreesOfFreedomCorrected(f, n), options.noise_scale_min, options.noise_scale_max),
-                       std::numeric_limits<double>::infinity(),
-                       std::to_string(n) + " closures of " + FormatSeconds(options.fix_error_correlation_s) + " or more"};
+                       std::numeric_limits<double>::infinity(), std::to_string(n) + " closures of " + least + " or more"};
   }
   const double fallback = options.fallback_noise_scale;
   const std::string elsewhere =
-      "the level " + FormatFactor(fallback) + " measured elsewhere (the training trial, or 1 without one)";
+      "the level " + Formatted("%.3g", fallback) + " measured elsewhere (the training trial, or 1 without one)";
   if (segments_unscaled.size() < kMinSegmentsForNoiseScale) {
     // Fewer than 5 closures of any span: too few for a median, and a level set from them would also scale the
     // redundancy test that judges them (docs/smoother.md, "Noise levels from the data").

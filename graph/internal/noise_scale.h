@@ -41,8 +41,8 @@ struct NoiseScales {
 /// hence a factor 2n/(2n − 4)): the per-fix biases of a solution would absorb part of each closure and bias f low.
 /// With fewer than 5 such closures but at least 5 between consecutive fixes, those (their shared error taken out of
 /// R) pooled in log with options.fallback_noise_scale counted as 5 closures, and the redundancy test capped at the
-/// fallback; with fewer than 5 closures of any span, the fallback. Clamped to the options' bounds; 1 (no cap) when estimate_noise_scale is off. Reads ctx.prep's fixes
-/// used and their times only.
+/// fallback; with fewer than 5 closures of any span, the fallback. Clamped to the options' bounds; 1 (no cap) when
+/// estimate_noise_scale is off. Reads ctx.prep's fixes used and their times only.
 NoiseScales EstimateNoiseScale(const SmootherContext& ctx, const std::vector<OdometrySums>& segments_unscaled,
                                const std::vector<double>& bias_rad, double m, double c);
 
