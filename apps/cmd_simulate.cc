@@ -54,6 +54,26 @@ nlohmann::json OptionsJson(const sim::SimulationOptions& o, bool study) {
           {"walks_per_day", o.walks_per_day}};
 }
 
+// The command that shows what the tool is for. A simulated collar logs GPS at 5 Hz: a plain `run` corrects with
+// every fix, so each method reproduces the GPS. A collar that must last months gets a fix every few minutes, and
+// --fixes-per-hour draws such a schedule from the 5 Hz GPS and scores the track against all of it.
+std::string NextStep(const SimulateArgs& args, const sim::Summary& summary) {
+  if (!summary.manifest_path.empty()) {
+    return "next: reckon compare " + summary.manifest_path + " --out " + args.out +
+           "-compare   (every method at every fix rate, Table 1 and the sweep)\n";
+  }
+  if (summary.deployments.empty()) return "";
+  const std::string& toml = summary.deployments.front().toml_path;
+  if (args.options.long_days > 0.0) {
+    return "next: reckon run " + toml + " --method smoother --out " + args.out + "-run\n";
+  }
+  return "next: reckon run " + toml + " --method dcdr --fixes-per-hour 12 --out " + args.out +
+         "-run\n"
+         "  (the simulated GPS logs 5 Hz: without --fixes-per-hour every fix corrects the path and every method\n"
+         "  reproduces the GPS; with 12 fixes per hour, a fix every 5 minutes as on a collar that must last months,\n"
+         "  DR fills the 5 minutes between fixes and the track is scored against the whole GPS at 1 Hz)\n";
+}
+
 void RunSimulate(SimulateArgs args) {
   sim::SimulationOptions& o = args.options;
   if (!std::isnan(args.minutes)) o.min_trial_min = o.max_trial_min = args.minutes;
@@ -96,7 +116,7 @@ void RunSimulate(SimulateArgs args) {
   record.results = {{"deployments", deployments}, {"manifest", summary.manifest_path}};
   WriteRunRecord(record, out.path() + "/run.json");
   out.Commit();
-  std::cout << "wrote " << args.out << "/run.json\n";
+  std::cout << "wrote " << args.out << "/run.json\n" << NextStep(args, summary);
 }
 
 }  // namespace
