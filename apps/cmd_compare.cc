@@ -46,6 +46,10 @@ void RunCompareCommand(CompareArgs& args) {
   out.Commit();
   std::cout << "moved the outputs into " << args.out << " (replacing the previous run's as a whole)\n";
   // The outputs of the rest are in place; the exit status still says that something was left out.
+  if (outcome.nothing_scored) {
+    throw PartialFailure("compare: nothing was scored (why is said above, and in summary.json \"nothing_scored\"); "
+                         "the tables are empty");
+  }
   if (outcome.failures > 0) {
     throw PartialFailure("compare: " + std::to_string(outcome.failures) +
                          " deployment(s) or rates left out (listed above and in summary.json \"failures\"); the "

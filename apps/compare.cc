@@ -41,7 +41,7 @@ void PrintFailures(const std::vector<Failure>& failures) {
 }
 
 void PrintCoverage(const Comparison& c, const nlohmann::json& summary) {
-  if (!summary.contains("smoother_coverage")) return;
+  if (!summary.contains("smoother_coverage") || !summary["smoother_coverage"].is_object()) return;
   const nlohmann::json& all = summary["smoother_coverage"];
   const std::string suffix = c.has_truth ? "_vs_true" : "_vs_gps";
   std::cout << "smoother uncertainty, share of " << (c.has_truth ? "true-path" : "1 Hz GPS")
@@ -58,9 +58,8 @@ void PrintCoverage(const Comparison& c, const nlohmann::json& summary) {
 }
 
 // What the comparison found, on standard output (and its failures on standard error).
-void PrintComparison(const CompareResult& r, const std::vector<std::string>& figure_notes) {
+void PrintComparison(const CompareResult& r, const ComparisonFiles& files) {
   const Comparison& c = r.c;
-  const CompareOptions& o = c.o;
   std::cout << "study " << r.study_name << ": " << c.trials.size() << " deployments, " << c.by_individual.size()
             << " individuals, " << r.scored << " trials scored; speed model " << c.model_source << "\n\n";
   std::cout << r.table_md << "\n";
@@ -68,7 +67,8 @@ void PrintComparison(const CompareResult& r, const std::vector<std::string>& fig
   std::cout << SweepText(r.results, BatteryModel()) << "\n";
   PrintCoverage(c, r.summary);
   PrintReference(c, r.summary);
-  if (c.prior_spread.is_object() && c.prior_spread["m_sigma_log"].is_number()) {
+  if (c.prior_spread.is_object() && c.prior_spread["m_sigma_log"].is_number() &&
+      c.prior_spread["individuals"].get<std::size_t>() > 0) {
     char buf[240];
     std::snprintf(buf, sizeof buf,
                   "trained smoother: prior widths from %zu training trials' split-half spread: %.3f in log m, "
@@ -77,16 +77,19 @@ void PrintComparison(const CompareResult& r, const std::vector<std::string>& fig
                   c.prior_spread["c_sigma_mps"].get<double>());
     std::cout << buf << "\n";
   }
-  for (const std::string& n : figure_notes) std::cout << "figures: " << n << "\n";
-  if (r.unscorable > 0) {
+  for (const std::string& n : files.figure_notes) std::cout << "figures: " << n << "\n";
+  if (!r.nothing_scored.empty()) {
+    std::cout << r.nothing_scored << "\n";
+  } else if (r.unscorable > 0) {
     std::cout << "note: " << r.unscorable
-              << " (trial, rate) pairs had fewer than two fixes (trial shorter than the fix interval) and were not "
-                 "scored\n";
+              << " (trial, rate) pairs had fewer than two fixes inside the sensor data (a trial shorter than the fix "
+                 "interval) and were not scored\n";
   }
   PrintFailures(c.failures);
   // out_dir may be the command line's staging folder (core/io/output_folder.h); the command says where it lands.
-  std::cout << "wrote {table1.md,table1.csv,summary.json,sweep.csv,run.json"
-            << (o.make_figures ? ",figures/" : "") << (o.tracks != TrackSelection::kNone ? ",tracks/" : "") << "}\n";
+  std::cout << "wrote {";
+  for (const std::string& f : files.written) std::cout << f << ",";
+  std::cout << "run.json}\n";
 }
 
 }  // namespace
@@ -119,6 +122,7 @@ CompareOutcome RunCompare(const std::string& study_path, const std::string& out_
   CompareOutcome outcome;
   outcome.trials_scored = r.scored;
   outcome.failures = c.failures.size();
+  outcome.nothing_scored = !r.nothing_scored.empty();
   return outcome;
 }
 

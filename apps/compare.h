@@ -15,6 +15,8 @@ struct CompareOutcome {
   /// Deployments (or deployment-rate pairs) left out with their reason (summary.json "failures"): one that cannot be
   /// read, trained on or scored never stops the study.
   std::size_t failures = 0;
+  /// No (trial, rate) pair was scored (CompareResult::nothing_scored says why): the tables are empty.
+  bool nothing_scored = false;
 };
 
 /// Runs the comparison on `study_path` and writes every output into `out_dir` (created if missing). Prints Table 1,

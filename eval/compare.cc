@@ -173,10 +173,12 @@ CompareResult CompareStudy(const std::string& study_path, const CompareOptions& 
   summary["smoother_prior_spread"] = c.prior_spread;
   for (const Item& it : c.items) r.unscorable += it.methods.empty() || !it.methods[0].scored ? 1 : 0;
   summary["trial_rates_unscorable"] = r.unscorable;
+  r.nothing_scored = NothingScoredReason(c);
+  summary["nothing_scored"] = r.nothing_scored.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.nothing_scored);
   AddSmootherDiagnostics(c, &summary);
   AddReferenceDiagnostics(c, &summary);
   summary["failures"] = FailuresJson(c.failures);
-  for (const Trial& t : c.trials) r.scored += t.scored ? 1 : 0;
+  for (const Trial& t : c.trials) r.scored += t.scored && r.nothing_scored.empty() ? 1 : 0;
   std::sort(c.inputs.begin(), c.inputs.end());
   c.inputs.erase(std::unique(c.inputs.begin(), c.inputs.end()), c.inputs.end());
   return r;

@@ -161,6 +161,9 @@ struct CompareResult {
   unsigned threads = 1;  ///< Worker threads used.
   std::size_t scored = 0;  ///< Trials scored.
   std::size_t unscorable = 0;  ///< (trial, rate) pairs with fewer than two fixes.
+  /// Why no (trial, rate) pair at all was scored, naming the real cause (no deployment with dense GPS to score
+  /// against, with each one's fixes); empty when something was scored. summary.json "nothing_scored".
+  std::string nothing_scored;
   std::vector<MethodRateResult> results;  ///< Pooled per individual, one per method and rate.
   std::string table_md, table_true_md;  ///< Table 1 against the 1 Hz GPS and (simulated studies) the true path.
   nlohmann::json summary;  ///< summary.json.
@@ -173,8 +176,15 @@ struct CompareResult {
 /// trained on or scored is left out and listed in the result's failures.
 CompareResult CompareStudy(const std::string& study_path, const CompareOptions& options);
 
+/// What WriteComparison put into the output folder.
+struct ComparisonFiles {
+  std::vector<std::string> written;       ///< Names in writing order; a folder ends in '/' ("figures/", "tracks/").
+  std::vector<std::string> figure_notes;  ///< Figures not drawn, and why.
+};
+
 /// Writes table1.{md,csv} (and table1_vs_true.* with a true path), summary.json, sweep.csv, the figures and the
-/// tracks into `out_dir`, which must exist. Returns what went wrong with the figures, if anything.
-std::vector<std::string> WriteComparison(const CompareResult& result, const std::string& out_dir);
+/// tracks into `out_dir`, which must exist. Figures and tracks need scores: with none, they are left out and said so
+/// in figure_notes (never an error after the tables are written).
+ComparisonFiles WriteComparison(const CompareResult& result, const std::string& out_dir);
 
 }  // namespace reckon

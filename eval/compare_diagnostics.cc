@@ -1,5 +1,7 @@
 #include <cmath>
+#include <cstdio>
 
+#include "core/prep/gps_prep.h"
 #include "eval/compare_stages.h"
 #include "eval/report.h"
 
@@ -100,6 +102,52 @@ nlohmann::json FailuresJson(const std::vector<Failure>& failures) {
     out.push_back(e);
   }
   return out;
+}
+
+namespace {
+
+// GPS at least this fast can be the paper's 1 Hz reference (a fix every 2 s or less), Hz.
+constexpr double kDenseGpsRate_hz = 0.5;
+
+// One deployment's GPS as a reader would check it: kept fixes, their median interval, and those inside the sensor
+// data (the only ones a rate's schedule can be drawn from).
+std::string GpsLine(const Trial& t) {
+  const double rate_hz = t.data.summary.gps_rate_hz;
+  char interval[64] = "fewer than two fixes";
+  if (std::isfinite(rate_hz) && rate_hz > 0.0) {
+    const double s = 1.0 / rate_hz;
+    std::snprintf(interval, sizeof interval, s < 120.0 ? "median interval %.3g s" : "median interval %.3g min",
+                  s < 120.0 ? s : s / 60.0);
+  }
+  char line[320];
+  std::snprintf(line, sizeof line, "\n  %s: %zu fixes, %s, %zu inside its sensor data", t.data.id.c_str(),
+                t.data.fixes.size(), interval, FixesInsideEpochs(t.data.fixes, t.data.epochs).size());
+  return line;
+}
+
+}  // namespace
+
+std::string NothingScoredReason(const Comparison& c) {
+  for (const Item& it : c.items) {
+    if (!it.methods.empty() && it.methods.front().scored) return "";
+  }
+  std::string lines;
+  bool any_dense = false;
+  for (const Trial& t : c.trials) {
+    if (!t.data.epochs.empty() || !t.data.fixes.empty()) {  // Read; a reading failure is listed with its reason.
+      lines += GpsLine(t);
+      any_dense = any_dense || t.data.summary.gps_rate_hz >= kDenseGpsRate_hz;
+    }
+  }
+  if (!any_dense) {
+    return "nothing was scored: compare scores every method against a deployment's dense GPS (at 1 Hz, the "
+           "paper's protocol, docs/evaluation.md) and draws each rate's fixes from it, and no deployment of this "
+           "study has dense GPS:" + lines +
+           "\nWith sparse GPS, score a method at held-out fixes instead: reckon run DEPLOYMENT --method dcdr "
+           "--speed-model M,C --cross-validate 2 --out DIR";
+  }
+  return "nothing was scored: every trial had fewer than two fixes inside its sensor data at every rate (a trial "
+         "shorter than the fix interval), or could not be trained on or scored (listed with the failures):" + lines;
 }
 
 }  // namespace reckon::compare_stages

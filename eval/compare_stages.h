@@ -28,5 +28,7 @@ std::vector<MethodRateResult> PoolResults(const Comparison& c);
 void AddSmootherDiagnostics(const Comparison& c, nlohmann::json* summary);
 void AddReferenceDiagnostics(const Comparison& c, nlohmann::json* summary);
 nlohmann::json FailuresJson(const std::vector<Failure>& failures);
+/// Why nothing was scored ("" when something was): CompareResult::nothing_scored (eval/compare_diagnostics.cc).
+std::string NothingScoredReason(const Comparison& c);
 
 }  // namespace reckon::compare_stages

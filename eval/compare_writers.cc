@@ -10,11 +10,23 @@ namespace reckon {
 namespace fs = std::filesystem;
 namespace {
 
+// Whether some individual has a pooled score at some rate: the sweep figures need one.
+bool AnyScores(const std::vector<MethodRateResult>& results) {
+  for (const MethodRateResult& r : results) {
+    if (!r.individuals.empty()) return true;
+  }
+  return false;
+}
+
 // Figures 3A/B and 4A/B (sweeps) and a Figure-5-style path plot; returns what went wrong, if anything.
 std::vector<std::string> WriteFigures(const Comparison& c, const std::vector<MethodRateResult>& results,
                                       const std::string& out_dir) {
   std::vector<std::string> notes;
-  if (!c.o.make_figures || c.items.empty()) return notes;
+  if (!c.o.make_figures) return notes;
+  if (c.items.empty() || !AnyScores(results)) {
+    notes.push_back("none drawn: nothing was scored, so there is no sweep and no scored track to draw");
+    return notes;
+  }
   const fs::path fig_dir = fs::path(out_dir) / "figures";
   fs::create_directories(fig_dir);
   FigureOptions fo = c.o.figures;
@@ -58,8 +70,9 @@ std::vector<std::string> WriteFigures(const Comparison& c, const std::vector<Met
   return notes;
 }
 
-// Each reconstructed track as CSV: tracks/<deployment>/<method>_<rate>.csv.
-void WriteTracks(const Comparison& c, const std::string& out_dir) {
+// Each reconstructed track as CSV: tracks/<deployment>/<method>_<rate>.csv. Returns whether it wrote any.
+bool WriteTracks(const Comparison& c, const std::string& out_dir) {
+  bool any = false;
   for (const Item& it : c.items) {
     const double rate = c.o.fixes_per_hour[it.rate];
     if (c.o.tracks == TrackSelection::kNone ||
@@ -73,13 +86,17 @@ void WriteTracks(const Comparison& c, const std::string& out_dir) {
     for (const MethodOutcome& m : it.methods) {
       WriteTrackCsv((dir / (m.track.method + "_" + RateKey(rate) + ".csv")).string(), m.track, *t.data.frame);
     }
+    any = true;
   }
+  return any;
 }
 
 }  // namespace
 
-std::vector<std::string> WriteComparison(const CompareResult& r, const std::string& out_dir) {
+ComparisonFiles WriteComparison(const CompareResult& r, const std::string& out_dir) {
   const Comparison& c = r.c;
+  ComparisonFiles files;
+  files.written = {"table1.md", "table1.csv"};
   const BatteryModel battery;
   Table1Options table;
   table.fixes_per_hour = c.o.table_fixes_per_hour;
@@ -90,12 +107,15 @@ std::vector<std::string> WriteComparison(const CompareResult& r, const std::stri
     table.reference = Reference::kTruePath;
     WriteFileAtomically((fs::path(out_dir) / "table1_vs_true.md").string(), r.table_true_md);
     WriteFileAtomically((fs::path(out_dir) / "table1_vs_true.csv").string(), Table1Csv(r.results, table));
+    files.written.insert(files.written.end(), {"table1_vs_true.md", "table1_vs_true.csv"});
   }
   WriteFileAtomically((fs::path(out_dir) / "summary.json").string(), r.summary.dump(2) + "\n");
   WriteFileAtomically((fs::path(out_dir) / "sweep.csv").string(), SweepCsv(r.results, battery));
-  const std::vector<std::string> figure_notes = WriteFigures(c, r.results, out_dir);
-  WriteTracks(c, out_dir);
-  return figure_notes;
+  files.written.insert(files.written.end(), {"summary.json", "sweep.csv"});
+  files.figure_notes = WriteFigures(c, r.results, out_dir);
+  if (fs::is_directory(fs::path(out_dir) / "figures")) files.written.push_back("figures/");
+  if (WriteTracks(c, out_dir)) files.written.push_back("tracks/");
+  return files;
 }
 
 }  // namespace reckon
