@@ -46,7 +46,8 @@ void RunEpochs(const EpochsArgs& args) {
 
   nlohmann::json results = {{"epochs", prepared.epochs.size()},
                             {"fixes_kept", prepared.summary.gps_filter.kept},
-                            {"fixes_dropped", prepared.summary.gps_filter.dropped_accuracy}};
+                            {"fixes_dropped", prepared.summary.gps_filter.dropped_accuracy},
+                            {"prepare", PrepareSummaryJson(prepared)}};
   if (prepared.summary.epochs_with_gps_speed >= 3) {
     try {
       const SpeedModel model = FitSpeedModel(prepared.epochs, prepared.id);

@@ -89,6 +89,10 @@ struct DeploymentSettings {
   double max_h_acc_m = 10.0;            ///< Fixes with a larger horizontal accuracy estimate are dropped (paper: 10 m).
   double stationary_vedba_g = 0.02;     ///< Epochs with VeDBA below this are flagged stationary, g.
   double gap_s = 5.0;                   ///< A sensor gap longer than this splits epochs, seconds.
+  /// Magnetic declination at the site, degrees east of true north (east positive, as the NOAA/BGS calculators
+  /// give it): added to every magnetic heading, so that headings and tracks are in true north. 0 = headings stay
+  /// magnetic.
+  double declination_deg = 0.0;
   MagCalibrationSource mag_calibration = MagCalibrationSource::kSeparateRecording;
 };
 

@@ -191,6 +191,24 @@ std::vector<std::string> WriteOutputs(const RunOptions& a, const PreparedDeploym
   return outputs;
 }
 
+// Why no fix lies inside the epochs, with the two time spans. When most of the sensor span gave no epoch, that is the
+// cause (the epochs line of the summary says why windows were skipped), not the clocks.
+std::string NoFixInsideMessage(const PreparedDeployment& p, const std::vector<LocalFix>& all) {
+  std::string m = "deployment " + p.id + ": no GPS fix lies inside the sensor data's epochs";
+  if (!p.epochs.empty() && !all.empty()) {
+    const double covered_s = static_cast<double>(p.epochs.size()) * p.settings.epoch_s;
+    m += " (" + std::to_string(p.epochs.size()) + " epochs from " + FormatIso8601(p.epochs.front().t_s) + " to " +
+         FormatIso8601(p.epochs.back().t_s + p.epochs.back().dt_s) + "; fixes from " + FormatIso8601(all.front().t_s) +
+         " to " + FormatIso8601(all.back().t_s) + ")";
+    if (covered_s < 0.5 * p.summary.duration_s) {
+      return m + ": the epochs cover only " + Printf("%.1f", 100.0 * covered_s / p.summary.duration_s) +
+             " % of the sensor data's span, so most windows were skipped (the summary's epochs line and notes say "
+             "why: a stream's irregular stamps, bursts or gaps), and no fix falls in the rest";
+    }
+  }
+  return m + "; check that the GPS and sensor files belong together (and the clocks' time zones)";
+}
+
 // The fixes the method corrects with: the kept fixes or a regular schedule, those inside the sensor data.
 std::vector<LocalFix> ChooseFixes(const RunOptions& a, const PreparedDeployment& p, std::ostream& log) {
   const std::vector<LocalFix> all =
@@ -200,10 +218,7 @@ std::vector<LocalFix> ChooseFixes(const RunOptions& a, const PreparedDeployment&
     log << "  fixes in window    " << fixes.size() << " of " << all.size()
         << " (the others lie outside the sensor data and are not used)\n";
   }
-  if (fixes.empty()) {
-    throw InputError("deployment " + p.id + ": no GPS fix lies inside the sensor data's time span; check that the GPS "
-                     "and sensor files belong together (and their time zones)");
-  }
+  if (fixes.empty()) throw InputError(NoFixInsideMessage(p, all));
   return fixes;
 }
 
@@ -292,7 +307,7 @@ RunOutcome RunPrepared(const RunOptions& a, const GivenModel& given, const Prepa
 
   nlohmann::json& results = outcome.results;
   results = {{"method", track.method}, {"fixes", fixes.size()}, {"points", track.points.size()},
-             {"epochs", p.epochs.size()}};
+             {"epochs", p.epochs.size()}, {"prepare", PrepareSummaryJson(p)}};
   // The speed model the method was given (the smoother's prior; DR's and DCDR's model), so that a rerun can check it.
   if (model) results["speed_model_given"] = {{"m_mps_per_g", model->m_mps_per_g}, {"c_mps", model->c_mps}};
   if (a.method == Method::kSmoother) results.update(SmootherNoiseJson(given.training, smoother_options, smoothed, median_spacing_s));
@@ -332,6 +347,17 @@ std::string Num(double v, int decimals) {
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
   return buf;
 }
+
+// A stream's share of its span with data, and its bursts when it has gaps: "6.7 % of the time (28 bursts, median
+// 4.0 s every 60.0 s)".
+std::string Coverage(const StreamCoverage& c) {
+  std::string text = Num(100.0 * c.duty_cycle, 1) + " % of the time";
+  if (c.bursts > 1) {
+    text += " (" + std::to_string(c.bursts) + " bursts, median " + Num(c.median_burst_s, 1) + " s every " +
+            Num(c.median_period_s, 1) + " s)";
+  }
+  return text;
+}
 }  // namespace
 
 void PrintPrepareSummary(std::ostream& out, const PreparedDeployment& p) {
@@ -363,8 +389,39 @@ void PrintPrepareSummary(std::ostream& out, const PreparedDeployment& p) {
   out << "  epochs             " << s.epochs.epochs << " of " << Num(p.settings.epoch_s, 1) << " s ("
       << s.epochs.windows_skipped << " window(s) skipped for gaps, " << s.stationary_epochs << " stationary, "
       << s.epochs_with_gps_speed << " with GPS speed)\n";
+  if (s.epochs.accel_coverage.rows > 0) {
+    out << "  recording          accel " << Coverage(s.epochs.accel_coverage);
+    if (s.epochs.mag_coverage.rows > 0) out << ", mag " << Coverage(s.epochs.mag_coverage);
+    out << "\n";
+  }
+  if (p.settings.declination_deg != 0.0) {
+    out << "  heading            true north: declination " << Printf("%+.2f", p.settings.declination_deg)
+        << " deg (east positive) added to the magnetic heading\n";
+  } else {
+    out << "  heading            magnetic north (no declination_deg given)\n";
+  }
   if (s.true_path_seconds > 0) out << "  true path          " << s.true_path_seconds << " s (simulated)\n";
   for (const std::string& note : p.read_report.notes) out << "  note: " << note << "\n";
+  for (const std::string& warning : s.warnings) out << "  warning: " << warning << "\n";
+}
+
+nlohmann::json PrepareSummaryJson(const PreparedDeployment& p) {
+  const PrepareSummary& s = p.summary;
+  const auto coverage = [](const StreamCoverage& c) {
+    return nlohmann::json{{"duty_cycle", std::isfinite(c.duty_cycle) ? nlohmann::json(c.duty_cycle) : nullptr},
+                          {"bursts", c.bursts},
+                          {"median_burst_s", std::isfinite(c.median_burst_s) ? nlohmann::json(c.median_burst_s) : nullptr},
+                          {"median_period_s",
+                           std::isfinite(c.median_period_s) ? nlohmann::json(c.median_period_s) : nullptr}};
+  };
+  nlohmann::json out = {{"declination_deg", p.settings.declination_deg},
+                        {"heading_reference", p.settings.declination_deg != 0.0 ? "true north" : "magnetic north"},
+                        {"epochs", s.epochs.epochs},
+                        {"windows_skipped", s.epochs.windows_skipped},
+                        {"warnings", s.warnings}};
+  if (s.epochs.accel_coverage.rows > 0) out["accel_recording"] = coverage(s.epochs.accel_coverage);
+  if (s.epochs.mag_coverage.rows > 0) out["mag_recording"] = coverage(s.epochs.mag_coverage);
+  return out;
 }
 
 }  // namespace reckon

@@ -80,6 +80,10 @@ RunOutcome RunPrepared(const RunOptions& options, const GivenModel& given, const
 /// `run` shows, and `batch` keeps in each run record).
 void PrintPrepareSummary(std::ostream& out, const PreparedDeployment& p);
 
+/// What Prepare() found that a run record keeps: the declination applied (and so whether headings are magnetic or
+/// true), each raw stream's duty cycle and bursts (core/prep/duty_cycle.h), the epochs and the warnings.
+nlohmann::json PrepareSummaryJson(const PreparedDeployment& p);
+
 /// The input files of a run, to be checksummed: the files `deployment` and options.train_on are read from
 /// (core/io/deployment.h DeploymentFiles), each once, from whatever folder the run is started.
 std::vector<std::string> RunInputs(const RunOptions& options, const std::string& deployment);

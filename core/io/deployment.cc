@@ -129,7 +129,8 @@ Deployment ReadPhyphoxDirect(const std::string& folder, const ReadOverrides& ove
 }
 
 const std::vector<std::string> kTopKeys = {"id", "individual", "trial", "format", "time_zone", "epoch_s", "max_h_acc_m",
-                                           "stationary_vedba_g", "gap_s", "files", "accel", "mag", "gps"};
+                                           "stationary_vedba_g", "gap_s", "declination_deg", "files", "accel", "mag",
+                                           "gps"};
 
 }  // namespace
 
@@ -142,7 +143,8 @@ bool IsValidSettings(const DeploymentSettings& s, std::string* error) {
   if (!check("epoch_s", s.epoch_s, kEpochRange_s, "s") ||
       !check("max_h_acc_m", s.max_h_acc_m, kMaxHorizontalAccuracyRange_m, "m") ||
       !check("stationary_vedba_g", s.stationary_vedba_g, kStationaryVedbaRange_g, "g") ||
-      !check("gap_s", s.gap_s, kGapRange_s, "s")) {
+      !check("gap_s", s.gap_s, kGapRange_s, "s") ||
+      !check("declination_deg", s.declination_deg, kDeclinationRange_deg, "degrees")) {
     return false;
   }
   if (s.gap_s < s.epoch_s) {
@@ -218,6 +220,8 @@ std::string ReadTopKeys(const TomlSection& top, const std::string& path, const R
   settings.stationary_vedba_g =
       top.Number("stationary_vedba_g", kStationaryVedbaRange_g, "g").value_or(settings.stationary_vedba_g);
   settings.gap_s = top.Number("gap_s", kGapRange_s, "s").value_or(settings.gap_s);
+  settings.declination_deg =
+      top.Number("declination_deg", kDeclinationRange_deg, "degrees").value_or(settings.declination_deg);
   ApplySettingsOverrides(overrides, &settings);
   CheckSettings(settings, path);
   return format;

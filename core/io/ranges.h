@@ -53,6 +53,8 @@ inline constexpr ValueRange kEpochRange_s{0.01, 3600.0};
 inline constexpr ValueRange kMaxHorizontalAccuracyRange_m{0.0, 1.0e4, /*min_open=*/true};
 inline constexpr ValueRange kStationaryVedbaRange_g{0.0, 500.0};
 inline constexpr ValueRange kGapRange_s{0.01, 1.0e7};
+// Magnetic declination, degrees east of true north: the Earth's reaches about ±180° only beside the magnetic poles.
+inline constexpr ValueRange kDeclinationRange_deg{-180.0, 180.0};
 
 // Ranges of run and study options that are not deployment settings, shared by `run`, `batch` and `compare`
 // (eval/compare.h checks its options against them too).

@@ -88,8 +88,12 @@ std::vector<Epoch> ComputeEpochs(const Vec3Series& accel_g, const Vec3Series& ma
     return epochs;
   }
   local.accel_rate_hz = DetectRateHz(accel_g.t_s);
+  local.accel_coverage = MeasureCoverage(accel_g.t_s, options.gap_s);
   const bool have_mag = !mag_raw.empty();
-  if (have_mag) local.mag_rate_hz = DetectRateHz(mag_raw.t_s);
+  if (have_mag) {
+    local.mag_rate_hz = DetectRateHz(mag_raw.t_s);
+    local.mag_coverage = MeasureCoverage(mag_raw.t_s, options.gap_s);
+  }
   // A single sample has no rate: it then needs only itself to cover its window.
   const double accel_expected = std::isfinite(local.accel_rate_hz) ? options.epoch_s * local.accel_rate_hz : 1.0;
   const double mag_expected = std::isfinite(local.mag_rate_hz) ? options.epoch_s * local.mag_rate_hz : 1.0;
@@ -120,8 +124,9 @@ std::vector<Epoch> ComputeEpochs(const Vec3Series& accel_g, const Vec3Series& ma
       continue;
     }
     if (have_mag) cm.Advance(mag_raw.t_s, start, end);
-    if (!Covered(ta, ca, start, end, accel_expected, options) ||
-        (have_mag && !Covered(mag_raw.t_s, cm, start, end, mag_expected, options))) {
+    const bool accel_covered = Covered(ta, ca, start, end, accel_expected, options);
+    if (!accel_covered || (have_mag && !Covered(mag_raw.t_s, cm, start, end, mag_expected, options))) {
+      ++(accel_covered ? local.windows_short_mag : local.windows_short_accel);
       ++local.windows_skipped;
       ++k;
       continue;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/prep/duty_cycle.h"
 #include "core/prep/magcal.h"
 #include "core/types.h"
 
@@ -30,6 +31,12 @@ struct EpochSummary {
   std::size_t heading_undefined = 0;  ///< Epochs returned with a NaN heading (collar x vertical, or no magnetometer).
   double accel_rate_hz = kNaN;        ///< Detected accelerometer rate (median interval), Hz.
   double mag_rate_hz = kNaN;          ///< Detected magnetometer rate, Hz; NaN without a magnetometer stream.
+  /// Of windows_skipped: those holding accelerometer samples too few or with a gap (the rest of the skipped windows
+  /// hold none), and those whose accelerometer was covered but whose magnetometer was not.
+  std::size_t windows_short_accel = 0;
+  std::size_t windows_short_mag = 0;
+  StreamCoverage accel_coverage;      ///< Bursts and duty cycle of the accelerometer against gap_s.
+  StreamCoverage mag_coverage;        ///< The same for the magnetometer (rows = 0 without one).
 };
 
 /// Epochs over windows [t0 + k·epoch_s, t0 + (k+1)·epoch_s), t0 = the first accelerometer time floored to a whole

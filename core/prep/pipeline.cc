@@ -1,6 +1,7 @@
 #include "core/prep/pipeline.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "core/error.h"
@@ -35,16 +36,77 @@ MagCalibration Calibrate(const Deployment& d) {
   return MagCalibration{};
 }
 
-// Why a deployment gave no epoch at all, with what to check: the rates detected and the settings a window needs.
+// Why one stream left windows short, from its coverage: clumped or jittery stamps (its median step promises a rate
+// it does not keep), bursts shorter than an epoch, or plain gaps. "" when it left none short.
+std::string StreamCause(const char* stream, double median_rate_hz, const StreamCoverage& c, std::size_t short_windows,
+                        std::size_t windows_skipped, const DeploymentSettings& settings) {
+  if (short_windows == 0) return "";
+  char buffer[700];
+  if (c.mean_rate_hz < 0.5 * median_rate_hz) {
+    std::snprintf(buffer, sizeof buffer,
+                  " The %s's time stamps are irregular: its median step gives %.4g Hz, but where it records it "
+                  "averages %.3g Hz (%zu rows in %.3g min), so a %g s window expects about %.0f samples and holds "
+                  "about %.0f (%zu windows short). Its stamps come in clumps or jitter (a clock logged in batches, "
+                  "or rounded): check its time column; for rows sharing whole-second stamps give its rate_hz.",
+                  stream, median_rate_hz, c.mean_rate_hz, c.rows, c.span_s / 60.0, settings.epoch_s,
+                  settings.epoch_s * median_rate_hz, settings.epoch_s * c.mean_rate_hz, short_windows);
+  } else if (c.duty_cycle < kMostlyGapsDutyCycle && c.median_burst_s < settings.epoch_s) {
+    std::snprintf(buffer, sizeof buffer,
+                  " The %s records in bursts of %.3g s every %.3g s (%.1f %% of the time), shorter than one %g s "
+                  "epoch: set epoch_s to at most the burst length.",
+                  stream, c.median_burst_s, c.median_period_s, 100.0 * c.duty_cycle, settings.epoch_s);
+  } else if (10 * short_windows < windows_skipped) {
+    return "";  // A window or two at the ends: not the cause.
+  } else {
+    std::snprintf(buffer, sizeof buffer,
+                  " %zu window(s) held too few %s samples (below 80 %% of %g s at %.4g Hz) or a step longer than "
+                  "gap_s (%g s).",
+                  short_windows, stream, settings.epoch_s, median_rate_hz, settings.gap_s);
+  }
+  return buffer;
+}
+
+// Why a deployment gave no epoch at all: each stream's cause where one is found, else the rates detected and the
+// settings a window needs.
 std::string NoEpochsMessage(const Deployment& d, const EpochSummary& e) {
+  std::string causes = StreamCause("accelerometer", e.accel_rate_hz, e.accel_coverage, e.windows_short_accel,
+                                   e.windows_skipped, d.settings) +
+                       StreamCause("magnetometer", e.mag_rate_hz, e.mag_coverage, e.windows_short_mag,
+                                   e.windows_skipped, d.settings);
   char buffer[400];
   std::snprintf(buffer, sizeof buffer,
                 "no complete epoch of %g s: %zu window(s) skipped (detected rates: accelerometer %.3g Hz, "
-                "magnetometer %.3g Hz). A window needs both streams to cover it without a step longer than gap_s "
-                "(%g s); check gap_s, epoch_s and the streams' rate_hz, and that the magnetometer's stamps are "
-                "regular",
-                d.settings.epoch_s, e.windows_skipped, e.accel_rate_hz, e.mag_rate_hz, d.settings.gap_s);
-  return "deployment " + d.id + " (" + d.source + "): " + buffer;
+                "magnetometer %.3g Hz).",
+                d.settings.epoch_s, e.windows_skipped, e.accel_rate_hz, e.mag_rate_hz);
+  if (causes.empty()) {
+    causes = " A window needs both streams to cover it without a step longer than gap_s (" +
+             std::to_string(d.settings.gap_s) + " s); check gap_s, epoch_s and the streams' rate_hz";
+  }
+  return "deployment " + d.id + " (" + d.source + "): " + buffer + causes;
+}
+
+// A stream recording less than kMostlyGapsDutyCycle of its span: the warning with its figure. Between its bursts no
+// epoch exists, so DR holds the position there (baselines/dead_reckoning.h) and the fixes take up the displacement.
+void WarnIfMostlyGaps(const char* stream, const StreamCoverage& c, const EpochSummary& e,
+                      std::vector<std::string>* warnings) {
+  if (!(c.duty_cycle < kMostlyGapsDutyCycle)) return;
+  char buffer[480];
+  std::snprintf(buffer, sizeof buffer,
+                "the %s records only %.1f %% of the time (%zu bursts, median %.3g s every %.3g s): %zu of %zu "
+                "windows skipped; epochs exist only inside its bursts, the speed model is fitted on those, and DR "
+                "holds the position between them (the fixes take up the displacement)",
+                stream, 100.0 * c.duty_cycle, c.bursts, c.median_burst_s, c.median_period_s, e.windows_skipped,
+                e.windows_skipped + e.epochs);
+  warnings->push_back(buffer);
+}
+
+// Magnetic headings turned to true north: heading + declination (east positive), wrapped to [0, 2π).
+void ApplyDeclination(double declination_deg, std::vector<Epoch>* epochs) {
+  if (declination_deg == 0.0) return;
+  const double declination_rad = declination_deg * kPi / 180.0;
+  for (Epoch& e : *epochs) {
+    if (std::isfinite(e.heading_rad)) e.heading_rad = WrapTwoPi(e.heading_rad + declination_rad);
+  }
 }
 
 }  // namespace
@@ -114,6 +176,9 @@ PreparedDeployment Prepare(const Deployment& d) {
   s.accel_rate_hz = s.epochs.accel_rate_hz;
   s.mag_rate_hz = s.epochs.mag_rate_hz;
   if (p.epochs.empty()) throw InputError(NoEpochsMessage(d, s.epochs));
+  WarnIfMostlyGaps("accelerometer", s.epochs.accel_coverage, s.epochs, &s.warnings);
+  WarnIfMostlyGaps("magnetometer", s.epochs.mag_coverage, s.epochs, &s.warnings);
+  ApplyDeclination(d.settings.declination_deg, &p.epochs);
   AttachGpsMeanSpeed(p.fixes, &p.epochs);
   for (const Epoch& e : p.epochs) {
     s.stationary_epochs += e.stationary ? 1 : 0;

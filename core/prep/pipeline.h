@@ -31,6 +31,9 @@ struct PrepareSummary {
   std::string magcal_method;     ///< What the fit did (MagCalibration::method).
   double magcal_residual = kNaN; ///< RMS of |H_cal| − 1 over the calibration data.
   std::size_t true_path_seconds = 0;  ///< Samples of the simulated true path, 0 if none.
+  /// What the reader of the summary must not miss, one line each: a sensor stream that is mostly gaps (duty-cycled
+  /// bursts), with its figure. Printed as "warning:" lines and kept in the run record.
+  std::vector<std::string> warnings;
 };
 
 /// A deployment ready for the methods: local fixes, ground truth, epochs. Positions are in the frame whose origin is
@@ -48,7 +51,8 @@ struct PreparedDeployment {
   ReadReport read_report;               ///< What the readers did (carried over from the Deployment).
 };
 
-/// Runs geodesy, the GPS quality filter, the 1 Hz ground truth, the magnetometer calibration and the epochs.
+/// Runs geodesy, the GPS quality filter, the 1 Hz ground truth, the magnetometer calibration and the epochs; adds
+/// settings.declination_deg to every epoch's heading (magnetic → true north).
 /// Throws InputError (naming the deployment) when positions are unobservable (no good fix) or when there is neither
 /// raw accelerometer+magnetometer nor on-collar epochs.
 PreparedDeployment Prepare(const Deployment& deployment);

@@ -368,5 +368,17 @@ TEST(DeploymentTest, AnUnknownGpsLayoutIsRefusedWithItsLine) {
   EXPECT_TRUE(Contains(message, "movebank")) << message;
 }
 
+TEST(DeploymentTest, DeclinationIsReadAndHeldToItsRange) {
+  const std::string files = "[files]\naccel = \"accel.csv\"\nmag = \"mag.csv\"\n";
+  const std::string dec = WriteReckonDeployment("declination", "id = \"x\"\ndeclination_deg = -12.5\n" + files);
+  EXPECT_EQ(ReadDeployment(dec).settings.declination_deg, -12.5);
+  const std::string none = WriteReckonDeployment("no_declination", "id = \"x\"\n" + files);
+  EXPECT_EQ(ReadDeployment(none).settings.declination_deg, 0.0);
+  const std::string bad = WriteReckonDeployment("bad_declination", "id = \"x\"\ndeclination_deg = 190\n");
+  const std::string m = ErrorOf([&] { ReadDeployment(bad); });
+  EXPECT_TRUE(Contains(m, bad + ":2: declination_deg")) << m;
+  EXPECT_TRUE(Contains(m, "[-180, 180]")) << m;
+}
+
 }  // namespace
 }  // namespace reckon
