@@ -330,6 +330,7 @@ GpsReadOptions MovebankGpsLayout(const std::string& individual) {
   o.course_acc_column = "";
   o.require_named_columns = false;  // A Movebank export holds the attributes its study recorded.
   o.individual_column = "individual-local-identifier";
+  o.individual_fallback_column = "tag-local-identifier";
   o.individual = individual;
   o.sensor_type_column = "sensor-type";
   o.sensor_type = "gps";
@@ -361,11 +362,12 @@ std::vector<GpsFix> ReadGpsCsv(const std::string& path, const GpsReadOptions& op
   rules.skip_lines = options.skip_lines;
   if (!options.sensor_type_column.empty()) {
     rules.filters.push_back({options.sensor_type_column, options.sensor_type, "sensor",
-                             "the file's sensor-type column (Movebank writes gps for a fix)"});
+                             "the file's sensor-type column (Movebank writes gps for a fix)", ""});
   }
   if (!options.individual_column.empty()) {
     rules.filters.push_back({options.individual_column, options.individual, "animal",
-                             "individual = \"...\" in the description (one description per animal)"});
+                             "individual = \"...\" in the description (one description per animal)",
+                             options.individual_fallback_column});
   }
   Table table = ReadTable(path, options.time_columns, options.time_format, columns, rules, report);
 

@@ -73,6 +73,9 @@ struct GpsReadOptions {
   /// is an InputError naming both (never one track of two animals). "" = no such column; a named column the file
   /// lacks keeps every row.
   std::string individual_column;
+  /// Read in place of individual_column when the file lacks it ("" = none): Movebank's tag-local-identifier, the
+  /// key of an export whose animals were never named, one tag per animal.
+  std::string individual_fallback_column;
   std::string individual;
   /// The same for the sensor of each row (Movebank's `sensor-type`: "gps" rows among accelerometer rows).
   std::string sensor_type_column;

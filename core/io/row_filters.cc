@@ -7,7 +7,13 @@ namespace reckon {
 
 RowFilters::RowFilters(const CsvReader& csv, const std::vector<RowFilter>& filters)
     : filters_(filters), seen_value_(filters.size()) {
-  for (const RowFilter& f : filters_) index_.push_back(csv.FindColumn(f.column));
+  for (RowFilter& f : filters_) {
+    index_.push_back(csv.FindColumn(f.column));
+    if (index_.back() < 0 && !f.fallback_column.empty()) {
+      index_.back() = csv.FindColumn(f.fallback_column);
+      if (index_.back() >= 0) f.column = f.fallback_column;  // What the messages then name.
+    }
+  }
 }
 
 bool RowFilters::KeepFiltered(const CsvReader& csv) {

@@ -17,6 +17,7 @@ struct RowFilter {
   std::string value;
   std::string what;        ///< "animal", "sensor" (for messages)
   std::string choose_key;  ///< How the user chooses, e.g. "individual = \"...\" in the description".
+  std::string fallback_column;  ///< Filtered on instead when the file lacks `column` ("" = none); messages name it.
 };
 
 /// The filters of one read, bound to a file's header (a filter whose column the file lacks keeps every row).

@@ -496,5 +496,28 @@ TEST(ReadersTest, MovebankGpsWithTwoAnimalsAndNoChoiceIsAnErrorNamingBoth) {
   EXPECT_TRUE(std::isnan(fixes[0].h_acc_m));  // Columns the export lacks are missing, not an error.
 }
 
+TEST(ReadersTest, MovebankTagIdentifiesTheAnimalWhenNoIndividualIsNamed) {
+  // An export of tags whose animals were never named: tag-local-identifier is the key, with the same rules.
+  const std::string path = WriteFile("movebank_tags.csv",
+                                     "timestamp,location-long,location-lat,sensor-type,tag-local-identifier\n"
+                                     "2021-05-01 10:00:00.000,8.10,47.70,gps,4711\n"
+                                     "2021-05-01 10:05:00.000,8.11,47.71,gps,4711\n"
+                                     "2021-05-01 09:00:00.000,8.20,47.80,gps,4712\n");
+  ReadReport report;
+  const std::vector<GpsFix> fixes = ReadGpsCsv(path, MovebankGpsLayout("4711"), &report);
+  ASSERT_EQ(fixes.size(), 2u);
+  EXPECT_DOUBLE_EQ(fixes[1].lat_deg, 47.71);
+  ASSERT_EQ(ReadGpsCsv(path, MovebankGpsLayout("4712"), &report).size(), 1u);
+  const std::string e = ErrorOf([&] { ReadGpsCsv(path, MovebankGpsLayout(""), &report); });
+  EXPECT_TRUE(Contains(e, "movebank_tags.csv:4")) << e;
+  EXPECT_TRUE(Contains(e, "column 'tag-local-identifier' names a second animal, '4712'")) << e;
+  // With both columns the individual wins: two tags on one animal (a collar replaced) are one animal.
+  const std::string both = WriteFile("movebank_both.csv",
+                                     "timestamp,location-long,location-lat,tag-local-identifier,individual-local-identifier\n"
+                                     "2021-05-01 10:00:00.000,8.10,47.70,4711,Anna\n"
+                                     "2021-05-01 10:05:00.000,8.11,47.71,4712,Anna\n");
+  EXPECT_EQ(ReadGpsCsv(both, MovebankGpsLayout("Anna"), &report).size(), 2u);
+}
+
 }  // namespace
 }  // namespace reckon
