@@ -1,6 +1,7 @@
 // The CSV reader: one read into memory, then a scan of each line with memchr-speed splitting.
 #include "core/io/csv.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cerrno>
 #include <cmath>
@@ -88,7 +89,39 @@ void AdviseHugePages(const void* p, std::size_t bytes) {
 #endif
 }
 
-CsvReader::CsvReader(std::string path) : path_(std::move(path)) {
+bool CsvDialect::IsValid(std::string* error) const {
+  if (delimiter != ',' && delimiter != ';' && delimiter != '\t') {
+    *error = "delimiter must be \",\", \";\" or \"\\t\" (tab)";
+    return false;
+  }
+  if (decimal_comma && delimiter == ',') {
+    *error = "decimal = \",\" needs a delimiter other than \",\" (a comma cannot separate both fields and decimals)";
+    return false;
+  }
+  return true;
+}
+
+bool ParseCsvDialect(const std::string& delimiter, const std::string& decimal, CsvDialect* dialect,
+                     std::string* error) {
+  CsvDialect d;
+  if (delimiter == "tab" || delimiter == "\t") {
+    d.delimiter = '\t';
+  } else if (delimiter.size() == 1) {
+    d.delimiter = delimiter[0];
+  } else {
+    d.delimiter = '?';  // Refused below.
+  }
+  if (decimal != "." && decimal != ",") {
+    *error = "decimal must be \".\" or \",\"";
+    return false;
+  }
+  d.decimal_comma = decimal == ",";
+  if (!d.IsValid(error)) return false;
+  *dialect = d;
+  return true;
+}
+
+CsvReader::CsvReader(std::string path, CsvDialect dialect) : path_(std::move(path)), dialect_(dialect) {
   const int fd = OpenInputFile(path_);  // Refuses a FIFO or device before a read could block.
   struct stat info;
   if (::fstat(fd, &info) != 0) {
@@ -132,11 +165,14 @@ bool CsvReader::SplitLine(std::size_t begin, std::size_t end) {
   if (first == end || data_[first] == '#') return false;
 
   const char* base = data_.data();
+  const char delimiter = dialect_.delimiter;
+  // Blanks around a quoted field are skipped; a tab is no blank where it separates fields.
+  const auto blank = [delimiter](char c) { return c == ' ' || (c == '\t' && delimiter != '\t'); };
   std::size_t i = begin;
   while (true) {
     // Skip blanks before a possible opening quote.
     std::size_t j = i;
-    while (j < end && (base[j] == ' ' || base[j] == '\t')) ++j;
+    while (j < end && blank(base[j])) ++j;
     if (j < end && base[j] == '"') {
       // Quoted field: up to the closing quote; "" is an escaped quote.
       std::size_t k = j + 1;
@@ -167,12 +203,12 @@ bool CsvReader::SplitLine(std::size_t begin, std::size_t end) {
       fields_.push_back(inside);
       // After the closing quote only blanks may come before the separator.
       std::size_t m = k + 1;
-      while (m < end && (base[m] == ' ' || base[m] == '\t')) ++m;
+      while (m < end && blank(base[m])) ++m;
       if (m == end) break;
-      if (base[m] != ',') throw InputError(Where("unexpected text after a closing quote"));
+      if (base[m] != delimiter) throw InputError(Where("unexpected text after a closing quote"));
       i = m + 1;
     } else {
-      const void* c = std::memchr(base + i, ',', end - i);
+      const void* c = std::memchr(base + i, delimiter, end - i);
       const std::size_t stop = c == nullptr ? end : static_cast<std::size_t>(static_cast<const char*>(c) - base);
       fields_.emplace_back(base + i, stop - i);
       if (c == nullptr) break;
@@ -205,7 +241,13 @@ std::string_view CsvReader::Field(std::size_t column) const {
 }
 
 double CsvReader::Number(std::size_t column) const {
-  const std::string_view f = Field(column);
+  std::string_view f = Field(column);
+  std::string dotted;  // Only a decimal-comma file pays for the copy.
+  if (dialect_.decimal_comma && f.find(',') != std::string_view::npos) {
+    dotted.assign(f);
+    std::replace(dotted.begin(), dotted.end(), ',', '.');
+    f = dotted;
+  }
   double v;
   if (ParseCsvNumber(f, &v)) return v;
   const std::string name = column < header_.size() ? header_[column] : std::to_string(column + 1);
@@ -234,7 +276,19 @@ std::string CsvReader::ColumnList() const {
   constexpr std::size_t kMaxColumnsShown = 12;
   // A first line without a comma is no CSV header (a system file, another program's format): quoting it would
   // only print someone else's data.
-  if (header_.size() < 2) return "none: the first line has no comma, so this is not a CSV file; is it the right file?";
+  if (header_.size() < 2) {
+    // A vendor's file in another dialect: say which key reads it (format = "columns" declares it per stream).
+    const std::string& first = header_.empty() ? std::string() : header_.front();
+    for (const auto& [c, word] : {std::pair<char, const char*>{';', ";"}, {'\t', "\\t"}, {',', ","}}) {
+      if (c != dialect_.delimiter && first.find(c) != std::string::npos) {
+        return std::string("one: the header is separated by '") + word + "', not '" +
+               (dialect_.delimiter == '\t' ? "\\t" : std::string(1, dialect_.delimiter)) +
+               "'; declare delimiter = \"" + word + "\" in the stream's section (format = \"columns\")";
+      }
+    }
+    return "none: the first line has no " + std::string(dialect_.delimiter == ',' ? "comma" : "delimiter") +
+           ", so this is not a CSV file; is it the right file?";
+  }
   std::size_t shown = 0;
   std::string s;
   for (const std::string& h : header_) {

@@ -24,9 +24,24 @@ bool IsMissingField(std::string_view field);
 /// virtual machine take longer than parsing the data.
 void AdviseHugePages(const void* p, std::size_t bytes);
 
+/// How a vendor's CSV separates fields and writes decimals (docs/formats.md, "format = \"columns\""): Excel in a
+/// German or French locale writes `;` between fields and `1,5` for one and a half; some loggers write tabs.
+struct CsvDialect {
+  char delimiter = ',';        ///< ',', ';' or '\t'.
+  bool decimal_comma = false;  ///< Numbers are written 1,5 (only with a ';' or tab delimiter).
+
+  /// True for one of the combinations above; otherwise *error says what is allowed.
+  bool IsValid(std::string* error) const;
+};
+
+/// The dialect a description's words give: delimiter "," ";" "\t" or "tab", decimal "." or ",". Returns false with
+/// *error naming what is allowed for anything else.
+bool ParseCsvDialect(const std::string& delimiter, const std::string& decimal, CsvDialect* dialect,
+                     std::string* error);
+
 /// A CSV file in memory, read row by row.
 ///
-/// Rules (docs/formats.md): comma separated; the first non-comment, non-blank line is the header; lines starting
+/// Rules (docs/formats.md): comma separated (or the dialect's delimiter); the first non-comment, non-blank line is the header; lines starting
 /// with `#` and blank lines are skipped everywhere; a field may be double-quoted (a doubled `""` inside is one
 /// quote, a comma inside is data); a quoted field does not span lines; `\r\n` line ends are accepted.
 /// Columns are looked up by their exact (case-sensitive) header name.
@@ -34,7 +49,7 @@ class CsvReader {
  public:
   /// Reads the file in one read. Throws InputError naming the path if it cannot be opened, is empty, or has no
   /// header line.
-  explicit CsvReader(std::string path);
+  explicit CsvReader(std::string path, CsvDialect dialect = {});
 
   const std::string& path() const { return path_; }
   const std::vector<std::string>& header() const { return header_; }
@@ -74,6 +89,7 @@ class CsvReader {
   bool SplitLine(std::size_t begin, std::size_t end);
 
   std::string path_;
+  CsvDialect dialect_;
   std::unique_ptr<char[]> buffer_;  // The file's bytes (not zero-filled first: a day of data is ~160 MB).
   std::string_view data_;           // View of buffer_.
   std::size_t pos_ = 0;   // Offset of the next unread line.

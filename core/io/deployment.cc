@@ -17,6 +17,7 @@
 #include "core/io/netcdf_io.h"
 #include "core/io/ranges.h"
 #include "core/io/readers.h"
+#include "core/io/stream_dialect.h"
 #include "core/io/time_parse.h"
 #include "core/io/toml_file.h"
 
@@ -242,11 +243,11 @@ void CheckSectionKeys(const Description& desc) {
   std::vector<std::string> mag_keys = {"file", "axes", "rate_hz", "calibration", "skip_lines"};
   std::vector<std::string> gps_keys = {"file", "skip_lines", "layout"};
   if (desc.format == "columns") {
-    for (const char* k : {"time_columns", "time_format", "columns"}) {
+    for (const char* k : {"time_columns", "time_format", "columns", "delimiter", "decimal"}) {
       accel_keys.push_back(k);
       mag_keys.push_back(k);
     }
-    for (const char* k : {"time_columns", "time_format", "lat_column", "lon_column", "h_acc_column",
+    for (const char* k : {"time_columns", "time_format", "delimiter", "decimal", "lat_column", "lon_column", "h_acc_column",
                           "speed_column", "speed_acc_column", "course_column", "course_acc_column"}) {
       gps_keys.push_back(k);
     }
@@ -280,6 +281,7 @@ Vec3ReadOptions Vec3Options(const Description& desc, const TomlSection& section,
   if (desc.format == "columns") {
     o.time_columns = section.StringList("time_columns").value_or(std::vector<std::string>{"time"});
     o.time_format = section.String("time_format").value_or("");
+    o.dialect = StreamDialect(section, desc.path);
     const std::optional<std::vector<std::string>> names = section.StringList("columns");
     if (!names || names->size() != 3) {
       throw InputError(At(desc.path, section.Line("columns"),
@@ -314,6 +316,7 @@ GpsReadOptions GpsOptions(const Description& desc) {
   if (desc.format == "columns") {
     o.time_columns = gps.StringList("time_columns").value_or(std::vector<std::string>{"time"});
     o.time_format = gps.String("time_format").value_or("");
+    o.dialect = StreamDialect(gps, desc.path);
     o.lat_column = gps.String("lat_column").value_or(o.lat_column);
     o.lon_column = gps.String("lon_column").value_or(o.lon_column);
     // Declared layouts name what they have: an optional column is absent unless declared, and a declared

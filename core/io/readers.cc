@@ -53,6 +53,7 @@ struct RowRules {
   std::vector<std::size_t> skip_lines; // Any order.
   std::vector<RowFilter> filters;      // A filter whose column the file lacks keeps every row.
   std::string time_zone;               // The clock's zone for calendar stamps (ClockZone); "" = UTC.
+  CsvDialect dialect;                  // Delimiter and decimal mark.
 };
 
 // Columns of numbers with their times, after the row rules.
@@ -251,7 +252,7 @@ void ReportCounts(const std::string& path, const RowRules& rules, const TableCou
 Table ReadTable(const std::string& path, const std::vector<std::string>& time_columns,
                 const std::string& time_format, const std::vector<ColumnSpec>& columns, const RowRules& rules,
                 ReadReport* report) {
-  CsvReader csv(path);
+  CsvReader csv(path, rules.dialect);
   Table table;
   TableCounts counts = ReadRows(csv, time_columns, time_format, columns, rules, &table);
   Compact(columns, rules, &table, &counts);
@@ -356,6 +357,7 @@ std::vector<GpsFix> ReadGpsCsv(const std::string& path, const GpsReadOptions& op
   for (std::size_t k = 2; k < columns.size(); ++k) columns[k].negative_means_missing = options.negative_means_missing;
   RowRules rules;
   rules.stream = "gps";
+  rules.dialect = options.dialect;
   rules.time_zone = options.time_zone;
   rules.gap_s = 0.0;
   rules.require_named_columns = options.require_named_columns;
@@ -401,6 +403,7 @@ Vec3Series ReadVec3Csv(const std::string& path, const Vec3ReadOptions& options, 
   }
   RowRules rules;
   rules.stream = options.stream;
+  rules.dialect = options.dialect;
   rules.time_zone = options.time_zone;
   rules.rate_hz = options.rate_hz;
   rules.gap_s = options.gap_s;

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "core/io/csv.h"
 #include "core/types.h"
 
 namespace reckon {
@@ -26,6 +27,8 @@ namespace reckon {
 struct Vec3ReadOptions {
   /// Stream name for messages and notes ("accel", "mag", "mag_calibration").
   std::string stream = "accel";
+  /// Field delimiter and decimal mark of the file (a vendor's CSV: `;` and `1,5`).
+  CsvDialect dialect;
   /// Columns that together hold the time, joined with one space before parsing (e.g. {"Date", "Time"}).
   std::vector<std::string> time_columns = {"time"};
   /// Declared strptime-like format (time_parse.h TimeFormat); empty = ISO 8601 or Unix seconds, detected.
@@ -68,6 +71,7 @@ struct GpsReadOptions {
   /// true: negative speed, course, or accuracy values mean "missing" (phyphox writes −1).
   bool negative_means_missing = false;
   std::vector<std::size_t> skip_lines;  ///< As Vec3ReadOptions::skip_lines.
+  CsvDialect dialect;                   ///< As Vec3ReadOptions::dialect.
   /// Files holding several animals (Movebank): only rows whose `individual_column` field is `individual` are read,
   /// the others counted in a note. With `individual` empty every row is read, and a second animal in that column
   /// is an InputError naming both (never one track of two animals). "" = no such column; a named column the file

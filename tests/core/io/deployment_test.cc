@@ -380,5 +380,56 @@ TEST(DeploymentTest, DeclinationIsReadAndHeldToItsRange) {
   EXPECT_TRUE(Contains(m, "[-180, 180]")) << m;
 }
 
+TEST(DeploymentTest, AVendorCsvWithSemicolonsDecimalCommasAndTabsIsRead) {
+  // Excel in a German locale: ';' between fields, '1,5' for one and a half, date and time in their own columns;
+  // the GPS from a logger that writes tabs.
+  WriteFile("vendor/sensors.csv",
+            "Datum;Zeit;AccX;AccY;AccZ;MagX;MagY;MagZ\n"
+            "22.07.2009;01:18:55;0,125;-0,25;-1,0;20,5;5;-40\n"
+            "22.07.2009;01:18:55;0,5;-0,25;-1,0;21,5;5;-40\n"
+            "22.07.2009;01:18:56;0,125;0,25;-1,0;22;5,5;-40,25\n");
+  WriteFile("vendor/gps.txt", "Date\tTime\tLat\tLon\n22.07.2009\t01:18:55\t53.93\t-168.03\n");
+  const std::string stream = "time_columns = [\"Datum\", \"Zeit\"]\ntime_format = \"%d.%m.%Y %H:%M:%S\"\n"
+                             "file = \"sensors.csv\"\ndelimiter = \";\"\ndecimal = \",\"\nrate_hz = 2\n";
+  const std::string toml = WriteFile(
+      "vendor/deployment.toml",
+      "id = \"vendor\"\nformat = \"columns\"\n[accel]\ncolumns = [\"AccX\", \"AccY\", \"AccZ\"]\n" + stream +
+          "[mag]\ncolumns = [\"MagX\", \"MagY\", \"MagZ\"]\ncalibration = \"none\"\n" + stream +
+          "[gps]\nfile = \"gps.txt\"\ndelimiter = \"tab\"\ntime_columns = [\"Date\", \"Time\"]\n"
+          "time_format = \"%d.%m.%Y %H:%M:%S\"\nlat_column = \"Lat\"\nlon_column = \"Lon\"\n");
+  const Deployment d = ReadDeployment(toml);
+  ASSERT_EQ(d.accel_g.size(), 3u);
+  EXPECT_DOUBLE_EQ(d.accel_g.x[1], 0.5);
+  EXPECT_DOUBLE_EQ(d.accel_g.y[0], -0.25);
+  EXPECT_DOUBLE_EQ(d.accel_g.t_s[1] - d.accel_g.t_s[0], 0.5);  // Two rows share 01:18:55 at 2 Hz.
+  EXPECT_DOUBLE_EQ(d.accel_g.t_s[2], 1248225536.0);            // 2009-07-22 01:18:56 UTC
+  ASSERT_EQ(d.mag.size(), 3u);
+  EXPECT_DOUBLE_EQ(d.mag.x[1], 21.5);
+  EXPECT_DOUBLE_EQ(d.mag.z[2], -40.25);
+  ASSERT_EQ(d.gps.size(), 1u);
+  EXPECT_DOUBLE_EQ(d.gps[0].lat_deg, 53.93);
+  EXPECT_DOUBLE_EQ(d.gps[0].lon_deg, -168.03);
+  EXPECT_DOUBLE_EQ(d.gps[0].t_s, 1248225535.0);
+
+  // The same file without its delimiter: the message says which one it is and which key to set.
+  const std::string undeclared = WriteFile(
+      "vendor/undeclared.toml",
+      "id = \"vendor\"\nformat = \"columns\"\n[accel]\nfile = \"sensors.csv\"\ncolumns = [\"AccX\", \"AccY\", "
+      "\"AccZ\"]\n[mag]\nfile = \"sensors.csv\"\ncolumns = [\"MagX\", \"MagY\", \"MagZ\"]\n");
+  const std::string m = ErrorOf([&] { ReadDeployment(undeclared); });
+  EXPECT_TRUE(Contains(m, "separated by ';'")) << m;
+  EXPECT_TRUE(Contains(m, "delimiter = \";\"")) << m;
+  // A decimal comma with comma-separated fields cannot be read: refused at its line.
+  const std::string clash = WriteFile("vendor/clash.toml",
+                                      "id = \"vendor\"\nformat = \"columns\"\n[accel]\nfile = \"sensors.csv\"\n"
+                                      "columns = [\"AccX\", \"AccY\", \"AccZ\"]\ndecimal = \",\"\n");
+  const std::string c = ErrorOf([&] { ReadDeployment(clash); });
+  EXPECT_TRUE(Contains(c, clash + ":6: [accel] decimal")) << c;
+  const std::string pipe = WriteFile("vendor/pipe.toml",
+                                     "id = \"vendor\"\nformat = \"columns\"\n[accel]\nfile = \"sensors.csv\"\n"
+                                     "columns = [\"AccX\", \"AccY\", \"AccZ\"]\ndelimiter = \"|\"\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(pipe); }), pipe + ":6: [accel] delimiter"));
+}
+
 }  // namespace
 }  // namespace reckon
