@@ -17,7 +17,7 @@
 #include "core/io/netcdf_io.h"
 #include "core/io/ranges.h"
 #include "core/io/readers.h"
-#include "core/io/stream_dialect.h"
+#include "core/io/section_keys.h"
 #include "core/io/time_parse.h"
 #include "core/io/toml_file.h"
 
@@ -247,7 +247,7 @@ void CheckSectionKeys(const Description& desc) {
       accel_keys.push_back(k);
       mag_keys.push_back(k);
     }
-    for (const char* k : {"time_columns", "time_format", "delimiter", "decimal", "lat_column", "lon_column", "h_acc_column",
+    for (const char* k : {"time_columns", "time_format", "delimiter", "decimal", "lat_column", "lon_column", "h_acc_column", "hdop_column", "uere_m",
                           "speed_column", "speed_acc_column", "course_column", "course_acc_column"}) {
       gps_keys.push_back(k);
     }
@@ -317,6 +317,7 @@ GpsReadOptions GpsOptions(const Description& desc) {
     o.time_columns = gps.StringList("time_columns").value_or(std::vector<std::string>{"time"});
     o.time_format = gps.String("time_format").value_or("");
     o.dialect = StreamDialect(gps, desc.path);
+    ReadHdopKeys(gps, desc.path, &o);
     o.lat_column = gps.String("lat_column").value_or(o.lat_column);
     o.lon_column = gps.String("lon_column").value_or(o.lon_column);
     // Declared layouts name what they have: an optional column is absent unless declared, and a declared

@@ -53,6 +53,10 @@ inline constexpr ValueRange kEpochRange_s{0.01, 3600.0};
 inline constexpr ValueRange kMaxHorizontalAccuracyRange_m{0.0, 1.0e4, /*min_open=*/true};
 inline constexpr ValueRange kStationaryVedbaRange_g{0.0, 500.0};
 inline constexpr ValueRange kGapRange_s{0.01, 1.0e7};
+// A receiver's user equivalent range error (1-σ), metres: a few metres for today's receivers; 100 m is a broken one.
+inline constexpr ValueRange kUereRange_m{0.0, 100.0, true};
+// HDOP as receivers write it (NMEA's field holds 0.5-99.9); a number without dimension.
+inline constexpr ValueRange kHdopRange{0.0, 100.0};
 // Magnetic declination, degrees east of true north: the Earth's reaches about ±180° only beside the magnetic poles.
 inline constexpr ValueRange kDeclinationRange_deg{-180.0, 180.0};
 

@@ -315,6 +315,10 @@ bool GpsReadOptions::IsValid(std::string* error) const {
     *error = "gps: the latitude and longitude columns must be named";
     return false;
   }
+  if (!hdop_column.empty() && !kUereRange_m.Contains(uere_m)) {
+    *error = "gps: hdop_column needs uere_m in " + kUereRange_m.Text() + " m";
+    return false;
+  }
   return true;
 }
 
@@ -353,7 +357,8 @@ std::vector<GpsFix> ReadGpsCsv(const std::string& path, const GpsReadOptions& op
       {options.speed_column, false, kGroundSpeedRange, "m/s"},
       {options.speed_acc_column, false, kSpeedAccuracyRange, "m/s"},
       {options.course_column, false, kCourseRange, "degrees"},
-      {options.course_acc_column, false, kCourseAccuracyRange, "degrees"}};
+      {options.course_acc_column, false, kCourseAccuracyRange, "degrees"},
+      {options.hdop_column, false, kHdopRange, ""}};
   for (std::size_t k = 2; k < columns.size(); ++k) columns[k].negative_means_missing = options.negative_means_missing;
   RowRules rules;
   rules.stream = "gps";
@@ -380,7 +385,7 @@ std::vector<GpsFix> ReadGpsCsv(const std::string& path, const GpsReadOptions& op
     f.t_s = table.t_s[i];
     f.lat_deg = table.values[0][i];
     f.lon_deg = table.values[1][i];
-    f.h_acc_m = table.values[2][i];
+    f.h_acc_m = std::isnan(table.values[2][i]) ? table.values[7][i] * options.uere_m : table.values[2][i];
     f.speed_mps = table.values[3][i];
     f.speed_acc_mps = table.values[4][i];
     if (!std::isnan(table.values[5][i])) f.course_rad = WrapTwoPi(table.values[5][i] * kDegToRad);

@@ -61,6 +61,10 @@ struct GpsReadOptions {
   std::string lat_column = "lat_deg";                ///< Required: WGS84 latitude, degrees.
   std::string lon_column = "lon_deg";                ///< Required: WGS84 longitude, degrees.
   std::string h_acc_column = "h_acc_m";              ///< Optional: horizontal accuracy (1-σ), m; "" = none.
+  /// Optional HDOP column ("" = none): where a fix has no h_acc, h_acc_m = HDOP · uere_m (the 1-σ horizontal error
+  /// of a receiver with range error uere_m; docs/formats.md, "HDOP").
+  std::string hdop_column;
+  double uere_m = kNaN;  ///< The receiver's user equivalent range error (1-σ), m; required with hdop_column.
   std::string speed_column = "speed_mps";            ///< Optional: ground speed, m/s; "" = none.
   std::string speed_acc_column = "speed_acc_mps";    ///< Optional: speed accuracy (1-σ), m/s; "" = none.
   std::string course_column = "course_deg";          ///< Optional: course, degrees clockwise from north; "" = none.

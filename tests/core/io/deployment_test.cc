@@ -431,5 +431,30 @@ TEST(DeploymentTest, AVendorCsvWithSemicolonsDecimalCommasAndTabsIsRead) {
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(pipe); }), pipe + ":6: [accel] delimiter"));
 }
 
+TEST(DeploymentTest, AnHdopColumnBecomesMetresWithTheStatedRangeError) {
+  WriteFile("hdop/accel.csv", "time,x,y,z\n1700000000.00,0.1,0.2,1.0\n1700000000.02,0.1,0.2,1.0\n");
+  WriteFile("hdop/gps.csv", "time,lat,lon,hdop,acc\n1700000000,43.5,1.39,0.9,\n1700000010,43.5001,1.39,2.5,\n"
+                            "1700000020,43.5002,1.39,1.2,7.5\n");
+  const std::string stream = "[accel]\nfile = \"accel.csv\"\ncolumns = [\"x\", \"y\", \"z\"]\n"
+                             "[mag]\nfile = \"accel.csv\"\ncolumns = [\"x\", \"y\", \"z\"]\n"
+                             "[gps]\nfile = \"gps.csv\"\nlat_column = \"lat\"\nlon_column = \"lon\"\n"
+                             "h_acc_column = \"acc\"\nhdop_column = \"hdop\"\n";
+  const std::string toml =
+      WriteFile("hdop/deployment.toml", "id = \"h\"\nformat = \"columns\"\n" + stream + "uere_m = 4.0\n");
+  const Deployment d = ReadDeployment(toml);
+  ASSERT_EQ(d.gps.size(), 3u);
+  EXPECT_DOUBLE_EQ(d.gps[0].h_acc_m, 0.9 * 4.0);  // HDOP x UERE where the fix has no accuracy of its own
+  EXPECT_DOUBLE_EQ(d.gps[1].h_acc_m, 2.5 * 4.0);
+  EXPECT_DOUBLE_EQ(d.gps[2].h_acc_m, 7.5);        // the receiver's own estimate wins
+  // HDOP without the range error that makes it metres is refused at its line, and so is an impossible UERE.
+  const std::string alone = WriteFile("hdop/alone.toml", "id = \"h\"\nformat = \"columns\"\n" + stream);
+  const std::string m = ErrorOf([&] { ReadDeployment(alone); });
+  EXPECT_TRUE(Contains(m, alone + ":14: [gps] hdop_column")) << m;
+  EXPECT_TRUE(Contains(m, "uere_m")) << m;
+  const std::string zero =
+      WriteFile("hdop/zero.toml", "id = \"h\"\nformat = \"columns\"\n" + stream + "uere_m = 0\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(zero); }), zero + ":15: [gps] uere_m"));
+}
+
 }  // namespace
 }  // namespace reckon
