@@ -17,6 +17,7 @@
 #include "core/io/netcdf_io.h"
 #include "core/io/ranges.h"
 #include "core/io/readers.h"
+#include "core/io/section_keys.h"
 #include "core/io/time_parse.h"
 #include "core/io/toml_file.h"
 
@@ -129,7 +130,8 @@ Deployment ReadPhyphoxDirect(const std::string& folder, const ReadOverrides& ove
 }
 
 const std::vector<std::string> kTopKeys = {"id", "individual", "trial", "format", "time_zone", "epoch_s", "max_h_acc_m",
-                                           "stationary_vedba_g", "gap_s", "files", "accel", "mag", "gps"};
+                                           "stationary_vedba_g", "gap_s", "declination_deg", "files", "accel", "mag",
+                                           "gps"};
 
 }  // namespace
 
@@ -142,7 +144,8 @@ bool IsValidSettings(const DeploymentSettings& s, std::string* error) {
   if (!check("epoch_s", s.epoch_s, kEpochRange_s, "s") ||
       !check("max_h_acc_m", s.max_h_acc_m, kMaxHorizontalAccuracyRange_m, "m") ||
       !check("stationary_vedba_g", s.stationary_vedba_g, kStationaryVedbaRange_g, "g") ||
-      !check("gap_s", s.gap_s, kGapRange_s, "s")) {
+      !check("gap_s", s.gap_s, kGapRange_s, "s") ||
+      !check("declination_deg", s.declination_deg, kDeclinationRange_deg, "degrees")) {
     return false;
   }
   if (s.gap_s < s.epoch_s) {
@@ -218,6 +221,8 @@ std::string ReadTopKeys(const TomlSection& top, const std::string& path, const R
   settings.stationary_vedba_g =
       top.Number("stationary_vedba_g", kStationaryVedbaRange_g, "g").value_or(settings.stationary_vedba_g);
   settings.gap_s = top.Number("gap_s", kGapRange_s, "s").value_or(settings.gap_s);
+  settings.declination_deg =
+      top.Number("declination_deg", kDeclinationRange_deg, "degrees").value_or(settings.declination_deg);
   ApplySettingsOverrides(overrides, &settings);
   CheckSettings(settings, path);
   return format;
@@ -238,11 +243,11 @@ void CheckSectionKeys(const Description& desc) {
   std::vector<std::string> mag_keys = {"file", "axes", "rate_hz", "calibration", "skip_lines"};
   std::vector<std::string> gps_keys = {"file", "skip_lines", "layout"};
   if (desc.format == "columns") {
-    for (const char* k : {"time_columns", "time_format", "columns"}) {
+    for (const char* k : {"time_columns", "time_format", "columns", "delimiter", "decimal"}) {
       accel_keys.push_back(k);
       mag_keys.push_back(k);
     }
-    for (const char* k : {"time_columns", "time_format", "lat_column", "lon_column", "h_acc_column",
+    for (const char* k : {"time_columns", "time_format", "delimiter", "decimal", "lat_column", "lon_column", "h_acc_column", "hdop_column", "uere_m",
                           "speed_column", "speed_acc_column", "course_column", "course_acc_column"}) {
       gps_keys.push_back(k);
     }
@@ -276,6 +281,7 @@ Vec3ReadOptions Vec3Options(const Description& desc, const TomlSection& section,
   if (desc.format == "columns") {
     o.time_columns = section.StringList("time_columns").value_or(std::vector<std::string>{"time"});
     o.time_format = section.String("time_format").value_or("");
+    o.dialect = StreamDialect(section, desc.path);
     const std::optional<std::vector<std::string>> names = section.StringList("columns");
     if (!names || names->size() != 3) {
       throw InputError(At(desc.path, section.Line("columns"),
@@ -310,6 +316,8 @@ GpsReadOptions GpsOptions(const Description& desc) {
   if (desc.format == "columns") {
     o.time_columns = gps.StringList("time_columns").value_or(std::vector<std::string>{"time"});
     o.time_format = gps.String("time_format").value_or("");
+    o.dialect = StreamDialect(gps, desc.path);
+    ReadHdopKeys(gps, desc.path, &o);
     o.lat_column = gps.String("lat_column").value_or(o.lat_column);
     o.lon_column = gps.String("lon_column").value_or(o.lon_column);
     // Declared layouts name what they have: an optional column is absent unless declared, and a declared

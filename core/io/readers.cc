@@ -53,6 +53,7 @@ struct RowRules {
   std::vector<std::size_t> skip_lines; // Any order.
   std::vector<RowFilter> filters;      // A filter whose column the file lacks keeps every row.
   std::string time_zone;               // The clock's zone for calendar stamps (ClockZone); "" = UTC.
+  CsvDialect dialect;                  // Delimiter and decimal mark.
 };
 
 // Columns of numbers with their times, after the row rules.
@@ -251,7 +252,7 @@ void ReportCounts(const std::string& path, const RowRules& rules, const TableCou
 Table ReadTable(const std::string& path, const std::vector<std::string>& time_columns,
                 const std::string& time_format, const std::vector<ColumnSpec>& columns, const RowRules& rules,
                 ReadReport* report) {
-  CsvReader csv(path);
+  CsvReader csv(path, rules.dialect);
   Table table;
   TableCounts counts = ReadRows(csv, time_columns, time_format, columns, rules, &table);
   Compact(columns, rules, &table, &counts);
@@ -314,6 +315,10 @@ bool GpsReadOptions::IsValid(std::string* error) const {
     *error = "gps: the latitude and longitude columns must be named";
     return false;
   }
+  if (!hdop_column.empty() && !kUereRange_m.Contains(uere_m)) {
+    *error = "gps: hdop_column needs uere_m in " + kUereRange_m.Text() + " m";
+    return false;
+  }
   return true;
 }
 
@@ -330,6 +335,7 @@ GpsReadOptions MovebankGpsLayout(const std::string& individual) {
   o.course_acc_column = "";
   o.require_named_columns = false;  // A Movebank export holds the attributes its study recorded.
   o.individual_column = "individual-local-identifier";
+  o.individual_fallback_column = "tag-local-identifier";
   o.individual = individual;
   o.sensor_type_column = "sensor-type";
   o.sensor_type = "gps";
@@ -351,21 +357,24 @@ std::vector<GpsFix> ReadGpsCsv(const std::string& path, const GpsReadOptions& op
       {options.speed_column, false, kGroundSpeedRange, "m/s"},
       {options.speed_acc_column, false, kSpeedAccuracyRange, "m/s"},
       {options.course_column, false, kCourseRange, "degrees"},
-      {options.course_acc_column, false, kCourseAccuracyRange, "degrees"}};
+      {options.course_acc_column, false, kCourseAccuracyRange, "degrees"},
+      {options.hdop_column, false, kHdopRange, ""}};
   for (std::size_t k = 2; k < columns.size(); ++k) columns[k].negative_means_missing = options.negative_means_missing;
   RowRules rules;
   rules.stream = "gps";
+  rules.dialect = options.dialect;
   rules.time_zone = options.time_zone;
   rules.gap_s = 0.0;
   rules.require_named_columns = options.require_named_columns;
   rules.skip_lines = options.skip_lines;
   if (!options.sensor_type_column.empty()) {
     rules.filters.push_back({options.sensor_type_column, options.sensor_type, "sensor",
-                             "the file's sensor-type column (Movebank writes gps for a fix)"});
+                             "the file's sensor-type column (Movebank writes gps for a fix)", ""});
   }
   if (!options.individual_column.empty()) {
     rules.filters.push_back({options.individual_column, options.individual, "animal",
-                             "individual = \"...\" in the description (one description per animal)"});
+                             "individual = \"...\" in the description (one description per animal)",
+                             options.individual_fallback_column});
   }
   Table table = ReadTable(path, options.time_columns, options.time_format, columns, rules, report);
 
@@ -376,7 +385,7 @@ std::vector<GpsFix> ReadGpsCsv(const std::string& path, const GpsReadOptions& op
     f.t_s = table.t_s[i];
     f.lat_deg = table.values[0][i];
     f.lon_deg = table.values[1][i];
-    f.h_acc_m = table.values[2][i];
+    f.h_acc_m = std::isnan(table.values[2][i]) ? table.values[7][i] * options.uere_m : table.values[2][i];
     f.speed_mps = table.values[3][i];
     f.speed_acc_mps = table.values[4][i];
     if (!std::isnan(table.values[5][i])) f.course_rad = WrapTwoPi(table.values[5][i] * kDegToRad);
@@ -399,6 +408,7 @@ Vec3Series ReadVec3Csv(const std::string& path, const Vec3ReadOptions& options, 
   }
   RowRules rules;
   rules.stream = options.stream;
+  rules.dialect = options.dialect;
   rules.time_zone = options.time_zone;
   rules.rate_hz = options.rate_hz;
   rules.gap_s = options.gap_s;

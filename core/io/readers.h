@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "core/io/csv.h"
 #include "core/types.h"
 
 namespace reckon {
@@ -26,6 +27,8 @@ namespace reckon {
 struct Vec3ReadOptions {
   /// Stream name for messages and notes ("accel", "mag", "mag_calibration").
   std::string stream = "accel";
+  /// Field delimiter and decimal mark of the file (a vendor's CSV: `;` and `1,5`).
+  CsvDialect dialect;
   /// Columns that together hold the time, joined with one space before parsing (e.g. {"Date", "Time"}).
   std::vector<std::string> time_columns = {"time"};
   /// Declared strptime-like format (time_parse.h TimeFormat); empty = ISO 8601 or Unix seconds, detected.
@@ -58,6 +61,10 @@ struct GpsReadOptions {
   std::string lat_column = "lat_deg";                ///< Required: WGS84 latitude, degrees.
   std::string lon_column = "lon_deg";                ///< Required: WGS84 longitude, degrees.
   std::string h_acc_column = "h_acc_m";              ///< Optional: horizontal accuracy (1-σ), m; "" = none.
+  /// Optional HDOP column ("" = none): where a fix has no h_acc, h_acc_m = HDOP · uere_m (the 1-σ horizontal error
+  /// of a receiver with range error uere_m; docs/formats.md, "HDOP").
+  std::string hdop_column;
+  double uere_m = kNaN;  ///< The receiver's user equivalent range error (1-σ), m; required with hdop_column.
   std::string speed_column = "speed_mps";            ///< Optional: ground speed, m/s; "" = none.
   std::string speed_acc_column = "speed_acc_mps";    ///< Optional: speed accuracy (1-σ), m/s; "" = none.
   std::string course_column = "course_deg";          ///< Optional: course, degrees clockwise from north; "" = none.
@@ -68,11 +75,15 @@ struct GpsReadOptions {
   /// true: negative speed, course, or accuracy values mean "missing" (phyphox writes −1).
   bool negative_means_missing = false;
   std::vector<std::size_t> skip_lines;  ///< As Vec3ReadOptions::skip_lines.
+  CsvDialect dialect;                   ///< As Vec3ReadOptions::dialect.
   /// Files holding several animals (Movebank): only rows whose `individual_column` field is `individual` are read,
   /// the others counted in a note. With `individual` empty every row is read, and a second animal in that column
   /// is an InputError naming both (never one track of two animals). "" = no such column; a named column the file
   /// lacks keeps every row.
   std::string individual_column;
+  /// Read in place of individual_column when the file lacks it ("" = none): Movebank's tag-local-identifier, the
+  /// key of an export whose animals were never named, one tag per animal.
+  std::string individual_fallback_column;
   std::string individual;
   /// The same for the sensor of each row (Movebank's `sensor-type`: "gps" rows among accelerometer rows).
   std::string sensor_type_column;

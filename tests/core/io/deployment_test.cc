@@ -368,5 +368,93 @@ TEST(DeploymentTest, AnUnknownGpsLayoutIsRefusedWithItsLine) {
   EXPECT_TRUE(Contains(message, "movebank")) << message;
 }
 
+TEST(DeploymentTest, DeclinationIsReadAndHeldToItsRange) {
+  const std::string files = "[files]\naccel = \"accel.csv\"\nmag = \"mag.csv\"\n";
+  const std::string dec = WriteReckonDeployment("declination", "id = \"x\"\ndeclination_deg = -12.5\n" + files);
+  EXPECT_EQ(ReadDeployment(dec).settings.declination_deg, -12.5);
+  const std::string none = WriteReckonDeployment("no_declination", "id = \"x\"\n" + files);
+  EXPECT_EQ(ReadDeployment(none).settings.declination_deg, 0.0);
+  const std::string bad = WriteReckonDeployment("bad_declination", "id = \"x\"\ndeclination_deg = 190\n");
+  const std::string m = ErrorOf([&] { ReadDeployment(bad); });
+  EXPECT_TRUE(Contains(m, bad + ":2: declination_deg")) << m;
+  EXPECT_TRUE(Contains(m, "[-180, 180]")) << m;
+}
+
+TEST(DeploymentTest, AVendorCsvWithSemicolonsDecimalCommasAndTabsIsRead) {
+  // Excel in a German locale: ';' between fields, '1,5' for one and a half, date and time in their own columns;
+  // the GPS from a logger that writes tabs.
+  WriteFile("vendor/sensors.csv",
+            "Datum;Zeit;AccX;AccY;AccZ;MagX;MagY;MagZ\n"
+            "22.07.2009;01:18:55;0,125;-0,25;-1,0;20,5;5;-40\n"
+            "22.07.2009;01:18:55;0,5;-0,25;-1,0;21,5;5;-40\n"
+            "22.07.2009;01:18:56;0,125;0,25;-1,0;22;5,5;-40,25\n");
+  WriteFile("vendor/gps.txt", "Date\tTime\tLat\tLon\n22.07.2009\t01:18:55\t53.93\t-168.03\n");
+  const std::string stream = "time_columns = [\"Datum\", \"Zeit\"]\ntime_format = \"%d.%m.%Y %H:%M:%S\"\n"
+                             "file = \"sensors.csv\"\ndelimiter = \";\"\ndecimal = \",\"\nrate_hz = 2\n";
+  const std::string toml = WriteFile(
+      "vendor/deployment.toml",
+      "id = \"vendor\"\nformat = \"columns\"\n[accel]\ncolumns = [\"AccX\", \"AccY\", \"AccZ\"]\n" + stream +
+          "[mag]\ncolumns = [\"MagX\", \"MagY\", \"MagZ\"]\ncalibration = \"none\"\n" + stream +
+          "[gps]\nfile = \"gps.txt\"\ndelimiter = \"tab\"\ntime_columns = [\"Date\", \"Time\"]\n"
+          "time_format = \"%d.%m.%Y %H:%M:%S\"\nlat_column = \"Lat\"\nlon_column = \"Lon\"\n");
+  const Deployment d = ReadDeployment(toml);
+  ASSERT_EQ(d.accel_g.size(), 3u);
+  EXPECT_DOUBLE_EQ(d.accel_g.x[1], 0.5);
+  EXPECT_DOUBLE_EQ(d.accel_g.y[0], -0.25);
+  EXPECT_DOUBLE_EQ(d.accel_g.t_s[1] - d.accel_g.t_s[0], 0.5);  // Two rows share 01:18:55 at 2 Hz.
+  EXPECT_DOUBLE_EQ(d.accel_g.t_s[2], 1248225536.0);            // 2009-07-22 01:18:56 UTC
+  ASSERT_EQ(d.mag.size(), 3u);
+  EXPECT_DOUBLE_EQ(d.mag.x[1], 21.5);
+  EXPECT_DOUBLE_EQ(d.mag.z[2], -40.25);
+  ASSERT_EQ(d.gps.size(), 1u);
+  EXPECT_DOUBLE_EQ(d.gps[0].lat_deg, 53.93);
+  EXPECT_DOUBLE_EQ(d.gps[0].lon_deg, -168.03);
+  EXPECT_DOUBLE_EQ(d.gps[0].t_s, 1248225535.0);
+
+  // The same file without its delimiter: the message says which one it is and which key to set.
+  const std::string undeclared = WriteFile(
+      "vendor/undeclared.toml",
+      "id = \"vendor\"\nformat = \"columns\"\n[accel]\nfile = \"sensors.csv\"\ncolumns = [\"AccX\", \"AccY\", "
+      "\"AccZ\"]\n[mag]\nfile = \"sensors.csv\"\ncolumns = [\"MagX\", \"MagY\", \"MagZ\"]\n");
+  const std::string m = ErrorOf([&] { ReadDeployment(undeclared); });
+  EXPECT_TRUE(Contains(m, "separated by ';'")) << m;
+  EXPECT_TRUE(Contains(m, "delimiter = \";\"")) << m;
+  // A decimal comma with comma-separated fields cannot be read: refused at its line.
+  const std::string clash = WriteFile("vendor/clash.toml",
+                                      "id = \"vendor\"\nformat = \"columns\"\n[accel]\nfile = \"sensors.csv\"\n"
+                                      "columns = [\"AccX\", \"AccY\", \"AccZ\"]\ndecimal = \",\"\n");
+  const std::string c = ErrorOf([&] { ReadDeployment(clash); });
+  EXPECT_TRUE(Contains(c, clash + ":6: [accel] decimal")) << c;
+  const std::string pipe = WriteFile("vendor/pipe.toml",
+                                     "id = \"vendor\"\nformat = \"columns\"\n[accel]\nfile = \"sensors.csv\"\n"
+                                     "columns = [\"AccX\", \"AccY\", \"AccZ\"]\ndelimiter = \"|\"\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(pipe); }), pipe + ":6: [accel] delimiter"));
+}
+
+TEST(DeploymentTest, AnHdopColumnBecomesMetresWithTheStatedRangeError) {
+  WriteFile("hdop/accel.csv", "time,x,y,z\n1700000000.00,0.1,0.2,1.0\n1700000000.02,0.1,0.2,1.0\n");
+  WriteFile("hdop/gps.csv", "time,lat,lon,hdop,acc\n1700000000,43.5,1.39,0.9,\n1700000010,43.5001,1.39,2.5,\n"
+                            "1700000020,43.5002,1.39,1.2,7.5\n");
+  const std::string stream = "[accel]\nfile = \"accel.csv\"\ncolumns = [\"x\", \"y\", \"z\"]\n"
+                             "[mag]\nfile = \"accel.csv\"\ncolumns = [\"x\", \"y\", \"z\"]\n"
+                             "[gps]\nfile = \"gps.csv\"\nlat_column = \"lat\"\nlon_column = \"lon\"\n"
+                             "h_acc_column = \"acc\"\nhdop_column = \"hdop\"\n";
+  const std::string toml =
+      WriteFile("hdop/deployment.toml", "id = \"h\"\nformat = \"columns\"\n" + stream + "uere_m = 4.0\n");
+  const Deployment d = ReadDeployment(toml);
+  ASSERT_EQ(d.gps.size(), 3u);
+  EXPECT_DOUBLE_EQ(d.gps[0].h_acc_m, 0.9 * 4.0);  // HDOP x UERE where the fix has no accuracy of its own
+  EXPECT_DOUBLE_EQ(d.gps[1].h_acc_m, 2.5 * 4.0);
+  EXPECT_DOUBLE_EQ(d.gps[2].h_acc_m, 7.5);        // the receiver's own estimate wins
+  // HDOP without the range error that makes it metres is refused at its line, and so is an impossible UERE.
+  const std::string alone = WriteFile("hdop/alone.toml", "id = \"h\"\nformat = \"columns\"\n" + stream);
+  const std::string m = ErrorOf([&] { ReadDeployment(alone); });
+  EXPECT_TRUE(Contains(m, alone + ":14: [gps] hdop_column")) << m;
+  EXPECT_TRUE(Contains(m, "uere_m")) << m;
+  const std::string zero =
+      WriteFile("hdop/zero.toml", "id = \"h\"\nformat = \"columns\"\n" + stream + "uere_m = 0\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(zero); }), zero + ":15: [gps] uere_m"));
+}
+
 }  // namespace
 }  // namespace reckon
