@@ -94,14 +94,14 @@ void CheckOutputFilePath(const std::string& path) {
   }
 }
 
-OutputLock::OutputLock(const std::string& path) {
+OutputLock::OutputLock(const std::string& path, Mode mode) {
   const std::string lock = LockPath(path).string();
   fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (fd_ < 0) {
     throw InputError(At(path, 0, "cannot create the lock file " + lock + " (" + ErrnoText() +
                                      "); check that the folder exists and is writable"));
   }
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+  if (::flock(fd_, (mode == Mode::kShared ? LOCK_SH : LOCK_EX) | LOCK_NB) != 0) {
     char owner[32] = {0};
     const ssize_t n = ::pread(fd_, owner, sizeof owner - 1, 0);
     ::close(fd_);
@@ -185,29 +185,31 @@ OutputFolder::~OutputFolder() {
   fs::remove_all(staging_, ec);
 }
 
-void OutputFolder::Commit() {
-  RefuseInputsInside(final_, InputsRead());
+void ReplaceFolder(const std::string& staging, const std::string& final_path) {
   std::error_code ec;
-  if (!fs::exists(fs::symlink_status(final_, ec))) {
-    fs::rename(staging_, final_);
-    committed_ = true;
+  if (!fs::exists(fs::symlink_status(final_path, ec))) {
+    fs::rename(staging, final_path);
     return;
   }
   // One step: the staging folder becomes FINAL and the previous outputs take the staging name, then go.
-  if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, final_.c_str(), RENAME_EXCHANGE) == 0) {
-    committed_ = true;
-    fs::remove_all(staging_, ec);
+  if (::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, final_path.c_str(), RENAME_EXCHANGE) == 0) {
+    fs::remove_all(staging, ec);
     return;
   }
   if (errno != EINVAL && errno != ENOSYS) {
-    throw InputError(At(final_, 0, "cannot put the new outputs in place (" + ErrnoText() +
-                                       "); the previous outputs are kept"));
+    throw InputError(At(final_path, 0, "cannot put the new outputs in place (" + ErrnoText() +
+                                           "); the previous outputs are kept"));
   }
-  const std::string old = final_ + ".old." + std::to_string(static_cast<long>(::getpid()));
-  fs::rename(final_, old);
-  fs::rename(staging_, final_);
-  committed_ = true;
+  const std::string old = final_path + ".old." + std::to_string(static_cast<long>(::getpid()));
+  fs::rename(final_path, old);
+  fs::rename(staging, final_path);
   fs::remove_all(old, ec);
+}
+
+void OutputFolder::Commit() {
+  RefuseInputsInside(final_, InputsRead());
+  ReplaceFolder(staging_, final_);
+  committed_ = true;
 }
 
 }  // namespace reckon

@@ -20,8 +20,13 @@ void CheckOutputFilePath(const std::string& path);
 /// however it dies.
 class OutputLock {
  public:
-  /// Throws InputError if another run holds the lock (naming its process id) or the lock cannot be created.
-  explicit OutputLock(const std::string& path);
+  /// kExclusive: this run alone writes the output. kShared: several runs that write disjoint parts of one folder
+  /// (the shards of one batch) hold it together, while an exclusive holder (a run, compare or unsharded batch into
+  /// the same --out) excludes them all.
+  enum class Mode { kExclusive, kShared };
+  /// Throws InputError if another run holds the lock in a conflicting mode (naming its process id) or the lock
+  /// cannot be created.
+  explicit OutputLock(const std::string& path, Mode mode = Mode::kExclusive);
   ~OutputLock();
   OutputLock(const OutputLock&) = delete;
   OutputLock& operator=(const OutputLock&) = delete;
@@ -34,6 +39,11 @@ class OutputLock {
 /// files or folders, and restores `NAME.old.PID` when a run died between moving the old outputs aside and putting
 /// the new ones in place (only where the rename-exchange is not available). Returns one line per action.
 std::vector<std::string> CleanUpKilledRuns(const std::string& path);
+
+/// Puts the complete folder `staging` in place of `final_path` in one step (renameat2 RENAME_EXCHANGE, or two
+/// renames through FINAL.old.PID where the file system has no exchange) and removes the previous outputs. The
+/// caller holds FINAL's lock. Throws InputError if the exchange fails; FINAL then keeps the previous outputs.
+void ReplaceFolder(const std::string& staging, const std::string& final_path);
 
 /// A run's output folder. Construction locks FINAL, cleans up after killed runs (listing what it removed on `log`),
 /// and creates the staging folder `FINAL.tmp.PID` that every output is written into (path()). Commit() puts it in
