@@ -115,6 +115,12 @@ CompareOutcome RunCompare(const std::string& study_path, const std::string& out_
   record.results = {{"trials_scored", r.scored}, {"deployments", c.trials.size()}, {"failures", c.failures.size()},
                     // What the training trials taught the trained smoother (per individual in summary.json).
                     {"smoother_prior_spread", c.prior_spread}};
+  // Every output with its checksum, so that a reader (or a test) can tell a complete set from a mixed one.
+  nlohmann::json outputs = nlohmann::json::array();
+  for (const std::string& f : FilesUnder(out_dir)) {
+    outputs.push_back({{"file", fs::relative(f, out_dir).generic_string()}, {"sha256", Sha256OfFile(f)}});
+  }
+  record.results["outputs"] = outputs;
   WriteRunRecord(record, (fs::path(out_dir) / "run.json").string());
   CompareOutcome outcome;
   outcome.trials_scored = r.scored;
