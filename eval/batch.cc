@@ -10,16 +10,20 @@
 #include <map>
 #include <sstream>
 
+#include <unistd.h>
+
 #include <toml++/toml.h>
 
 #include "core/error.h"
 #include "core/io/output.h"
+#include "core/io/output_folder.h"
 #include "core/io/run_record.h"
 #include "core/io/study.h"
 #include "core/io/toml_file.h"
 #include "core/parallel.h"
 #include "core/progress.h"
 #include "core/time.h"
+#include "core/version.h"
 
 namespace reckon {
 namespace fs = std::filesystem;
@@ -59,6 +63,25 @@ bool BatchOptions::IsValid(std::string* error) const {
   if (shard_count == 0 || shard_index >= shard_count) return fail("--shard K/N needs 0 <= K < N");
   return true;
 }
+
+BatchOutputLock::BatchOutputLock(const std::string& out_dir, std::size_t shard_index, std::size_t shard_count) {
+  fs::path folder = fs::path(out_dir).lexically_normal();
+  if (!folder.has_filename()) folder = folder.parent_path();  // "out/" is "out".
+  if (folder.filename().empty() || folder.filename() == "." || folder.filename() == "..") {
+    throw InputError(At(out_dir, 0, "a batch's output folder needs a name of its own (not . or ..); give e.g. "
+                                    "--out out/batch"));
+  }
+  if (folder.has_parent_path()) fs::create_directories(folder.parent_path());  // Where the lock files go.
+  if (shard_count <= 1) {
+    folder_ = std::make_unique<OutputLock>(folder.string());
+    return;
+  }
+  folder_ = std::make_unique<OutputLock>(folder.string(), OutputLock::Mode::kShared);
+  shard_ = std::make_unique<OutputLock>(folder.string() + ".shard-" + std::to_string(shard_index) + "-of-" +
+                                        std::to_string(shard_count));
+}
+
+BatchOutputLock::~BatchOutputLock() = default;
 
 std::string BatchOptions::SummaryName() const {
   if (shard_count == 1) return "summary.csv";
@@ -145,20 +168,34 @@ Plan MakePlan(const std::string& study_path, const BatchOptions& o) {
   return plan;
 }
 
-// The inputs with their checksums, as the run record stores them.
-nlohmann::json Checksums(const std::vector<std::string>& files) {
-  nlohmann::json list = nlohmann::json::array();
-  for (const std::string& f : files) list.push_back({{"path", f}, {"sha256", Sha256OfFile(f)}});
-  return list;
+// A deployment's input files with their SHA-256, computed once for all its methods: the resume check compares
+// them with each record, and each new record stores them (a year of epochs is a gigabyte to hash).
+struct HashedInputs {
+  std::vector<std::string> files;
+  std::vector<std::string> sha256;
+
+  // As the run record stores them.
+  nlohmann::json ToJson() const {
+    nlohmann::json list = nlohmann::json::array();
+    for (std::size_t i = 0; i < files.size(); ++i) list.push_back({{"path", files[i]}, {"sha256", sha256[i]}});
+    return list;
+  }
+};
+
+HashedInputs HashInputs(const std::vector<std::string>& files) {
+  HashedInputs h{files, {}};
+  for (const std::string& f : files) h.sha256.push_back(Sha256OfFile(f));
+  return h;
 }
 
-// The results of an earlier run of the same work in `dir`, or null when it must be redone: no record, other
-// options or inputs, or an output missing or changed since.
+// The results of an earlier run of the same work in `dir`, or null when it must be redone: no record, another
+// reckon version (an upgrade may change any output), other options or inputs, or an output missing or changed since.
 nlohmann::json UpToDate(const fs::path& dir, const nlohmann::json& options, const nlohmann::json& inputs) {
   std::ifstream in(dir / "run.json");
   if (!in) return nullptr;
   const nlohmann::json record = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
   if (record.is_discarded() || !record.contains("options") || !record.contains("results")) return nullptr;
+  if (!record.contains("reckon_version") || record["reckon_version"] != kVersion) return nullptr;
   nlohmann::json recorded_options = record["options"];
   recorded_options.erase("speed_model_source");
   if (recorded_options != options || record.value("inputs", nlohmann::json()) != inputs) return nullptr;
@@ -188,39 +225,46 @@ void FillFromResults(const nlohmann::json& results, BatchRow* row) {
   row->cv_rms_m = number(results.value("cross_validation", none), "rms_m");
 }
 
-// Files a run of one method may leave in its folder; removed before it is redone so that nothing stale remains.
-const char* const kRunFiles[] = {"run.json", "track.csv", "track.nc", "fixes.csv", "bias.csv"};
-
-// Clears a folder before its run is redone: the files a run writes, and the temporary files of a run that was
-// killed (AtomicFile's NAME.tmp.PID, which only a clean exit removes).
-void RemoveStale(const fs::path& dir) {
-  for (const char* f : kRunFiles) fs::remove(dir / f);
-  if (!fs::is_directory(dir)) return;
+// Clears what killed batches left in a method's folder and beside it, before its run is redone (the batch holds
+// the folder's lock): the staging folder METHOD.tmp.PID (or METHOD.old.PID, restored), and the per-file
+// temporaries (NAME.tmp.PID) that batches before the staging folder wrote inside it.
+void RemoveKilledRuns(const fs::path& dir) {
+  CleanUpKilledRuns(dir.string());
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
   std::vector<fs::path> temporary;
-  for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    for (const char* f : kRunFiles) {
-      if (name.rfind(std::string(f) + ".tmp.", 0) == 0) temporary.push_back(e.path());
-    }
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) temporary.push_back(e.path());
   }
-  for (const fs::path& t : temporary) fs::remove(t);
+  for (const fs::path& t : temporary) fs::remove_all(t, ec);
 }
 
-// Runs one method on a prepared deployment into `dir` and writes its run record, with the log in it; returns the
-// run's results (RunOutcome::results).
+// Runs one method on a prepared deployment and writes its run record, with the log in it, into the staging folder
+// DIR.tmp.PID, which then replaces `dir` as a whole (ReplaceFolder): a run killed or failed at any moment leaves
+// the previous complete outputs, a rerun none of the previous run's files. Returns the run's results.
 nlohmann::json RunMethodInto(const RunOptions& run, const GivenModel& given, const PreparedDeployment& p,
                              const std::string& deployment, const fs::path& dir, RunRecord* record) {
+  const fs::path staging = dir.string() + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+  std::error_code ec;
+  fs::remove_all(staging, ec);
+  fs::create_directories(staging);
+  struct Discard {  // The staging folder goes unless it was put in place.
+    const fs::path& path;
+    ~Discard() {
+      std::error_code e;
+      fs::remove_all(path, e);
+    }
+  } discard{staging};
   std::ostringstream log;
   PrintPrepareSummary(log, p);
-  const RunOutcome outcome = RunPrepared(run, given, p, dir.string(), log, /*progress=*/false);
+  const RunOutcome outcome = RunPrepared(run, given, p, staging.string(), log, /*progress=*/false);
   record->options = run.ToJson(deployment);
   record->options["speed_model_source"] = outcome.model_source;
-  record->inputs = RunInputs(run, deployment);
   record->results = outcome.results;
   record->results["stage_s"] = outcome.stage_s;
   nlohmann::json outputs = nlohmann::json::array();
   for (const std::string& f : outcome.outputs) {
-    outputs.push_back({{"file", f}, {"sha256", Sha256OfFile((dir / f).string())}});
+    outputs.push_back({{"file", f}, {"sha256", Sha256OfFile((staging / f).string())}});
   }
   record->results["outputs"] = outputs;
   // What `run` would have printed. In the record, not a file of its own: it holds the solver's times.
@@ -228,8 +272,8 @@ nlohmann::json RunMethodInto(const RunOptions& run, const GivenModel& given, con
   std::istringstream text(log.str());
   for (std::string line; std::getline(text, line);) lines.push_back(line);
   record->results["log"] = lines;
-  // Written last: a run killed before this point has no record and is redone.
-  WriteRunRecord(*record, (dir / "run.json").string());
+  WriteRunRecord(*record, (staging / "run.json").string());
+  ReplaceFolder(staging.string(), dir.string());
   return outcome.results;
 }
 
@@ -250,10 +294,13 @@ std::vector<BatchRow> RunDeployment(const Plan& plan, std::size_t i, const Batch
   }
   std::vector<RunOptions> runs(rows.size(), o.run);
   std::vector<std::size_t> todo;
+  HashedInputs hashed;
   try {
-    const nlohmann::json inputs = Checksums(RunInputs(o.run, entry.path));
+    hashed = HashInputs(RunInputs(o.run, entry.path));
+    const nlohmann::json inputs = hashed.ToJson();
     for (std::size_t k = 0; k < rows.size(); ++k) {
       runs[k].method = o.methods[k];
+      RemoveKilledRuns(out_dir / plan.ids[i] / ToString(o.methods[k]));
       const nlohmann::json results =
           o.resume ? UpToDate(out_dir / plan.ids[i] / ToString(o.methods[k]), runs[k].ToJson(entry.path), inputs) : nullptr;
       if (results.is_null()) {
@@ -270,8 +317,9 @@ std::vector<BatchRow> RunDeployment(const Plan& plan, std::size_t i, const Batch
     return rows;
   }
   if (todo.empty()) return rows;
-  for (std::size_t k : todo) RemoveStale(out_dir / plan.ids[i] / ToString(o.methods[k]));
   RunRecord first = StartRunRecord(o);  // The reading counts with the first method that runs.
+  first.inputs = hashed.files;
+  first.input_sha256 = hashed.sha256;
   PreparedDeployment p;
   try {
     p = Prepare(ReadDeployment(entry.path, o.run.overrides));
@@ -280,7 +328,8 @@ std::vector<BatchRow> RunDeployment(const Plan& plan, std::size_t i, const Batch
     return rows;
   }
   for (std::size_t k : todo) {
-    RunRecord record = k == todo.front() ? first : StartRunRecord(o);
+    RunRecord record = first;
+    if (k != todo.front()) record.start = std::chrono::steady_clock::now();
     try {
       const fs::path dir = out_dir / plan.ids[i] / ToString(o.methods[k]);
       FillFromResults(RunMethodInto(runs[k], given[k], p, entry.path, dir, &record), &rows[k]);
@@ -317,7 +366,11 @@ std::vector<BatchRow> RunBatch(const std::string& study_path, const std::string&
     run.method = method;
     given.push_back(ChooseGivenModel(run));
   }
+  // From here until the summary is written the batch owns its --out: the cleanup of killed runs' files and every
+  // write happen under the lock.
+  const BatchOutputLock lock(out_dir, o.shard_index, o.shard_count);
   fs::create_directories(out_dir);
+  for (const std::string& name : {o.SummaryName(), o.RecordName()}) CleanUpKilledRuns((fs::path(out_dir) / name).string());
   const unsigned threads = WorkerThreads(o.threads);
   out << "batch: " << plan.selected.size() << " of " << plan.study.entries.size() << " deployment(s)";
   if (o.shard_count > 1) out << " (shard " << o.shard_index << "/" << o.shard_count << ")";

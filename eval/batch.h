@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,25 @@
 #include "core/types.h"
 
 namespace reckon {
+
+class OutputLock;
+
+/// A batch's hold on its --out, for as long as it writes there (core/io/output_folder.h OutputLock, whose lock files
+/// lie beside the folder): an unsharded batch, or a merge, holds the folder's lock alone, as `run` and `compare` do;
+/// the shards of a job array share it (they write disjoint deployments into one folder) and each holds its own
+/// shard's lock (`.DIR.shard-K-of-N.lock`) alone. A second batch into the same --out, or a second copy of a shard,
+/// stops with InputError naming the first's process.
+class BatchOutputLock {
+ public:
+  BatchOutputLock(const std::string& out_dir, std::size_t shard_index, std::size_t shard_count);
+  ~BatchOutputLock();
+  BatchOutputLock(const BatchOutputLock&) = delete;
+  BatchOutputLock& operator=(const BatchOutputLock&) = delete;
+
+ private:
+  std::unique_ptr<OutputLock> folder_;
+  std::unique_ptr<OutputLock> shard_;
+};
 
 struct BatchOptions {
   /// The methods run on each deployment, in the order given (--method dcdr,smoother). Default: the smoother.

@@ -114,6 +114,7 @@ std::vector<BatchRow> MergeBatches(const std::vector<std::string>& shard_dirs, c
     }
   }
   std::stable_sort(rows.begin(), rows.end(), [](const BatchRow& a, const BatchRow& b) { return a.index < b.index; });
+  const BatchOutputLock lock(out_dir, 0, 1);  // No shard may still be writing into out_dir.
   fs::create_directories(out_dir);
   for (BatchRow& r : rows) {
     const fs::path from = fs::path(shard_of_index[r.index]->dir) / r.id / r.method;

@@ -82,8 +82,10 @@ std::string RunRecordText(const RunRecord& record) {
   j["wall_time_s"] =
       Seconds(record.start);
   nlohmann::json inputs = nlohmann::json::array();
-  for (const std::string& input : record.inputs) {
-    inputs.push_back({{"path", input}, {"sha256", Sha256OfFile(input)}});
+  const bool hashed = record.input_sha256.size() == record.inputs.size();
+  for (std::size_t i = 0; i < record.inputs.size(); ++i) {
+    const std::string& input = record.inputs[i];
+    inputs.push_back({{"path", input}, {"sha256", hashed ? record.input_sha256[i] : Sha256OfFile(input)}});
   }
   j["inputs"] = inputs;
   j["results"] = record.results;

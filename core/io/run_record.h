@@ -23,7 +23,9 @@ struct RunRecord {
   std::vector<std::string> argv;       ///< The whole command line as given.
   nlohmann::json options;              ///< The effective options, defaults included.
   std::uint64_t seed = 0;              ///< The seed of every random choice in the run (0 if none was made).
-  std::vector<std::string> inputs;     ///< Input files; their checksums are computed when the record is written.
+  std::vector<std::string> inputs;     ///< Input files; their checksums are computed when the record is written,
+  std::vector<std::string> input_sha256;  ///< unless given here, one per input in order (a batch hashes each
+                                          ///< deployment's inputs once for all its methods).
   nlohmann::json results;              ///< Headline results or counts, free form.
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
 };

@@ -51,3 +51,18 @@ reckon_expect_contains("${fifth}" "3 ok (0 up to date" "other options redo every
 reckon_run(EXPECT_RC 0 ARGS batch ${TMP}/study.toml --method dcdr --fixes-per-hour 6 --out ${TMP}/out
            --no-resume OUT_VAR sixth)
 reckon_expect_contains("${sixth}" "3 ok (0 up to date" "--no-resume redoes everything")
+
+# A record written by another reckon version (an upgrade may change any output): that run is redone, the others
+# skipped.
+set(six ${TMP}/study.toml --method dcdr --fixes-per-hour 6 --out ${TMP}/out)
+file(READ ${TMP}/out/d02-t1/dcdr/run.json record)
+string(JSON version GET "${record}" reckon_version)
+string(JSON record SET "${record}" reckon_version "\"0.0.0-older\"")
+file(WRITE ${TMP}/out/d02-t1/dcdr/run.json "${record}")
+reckon_run(EXPECT_RC 0 ARGS batch ${six} OUT_VAR seventh)
+reckon_expect_contains("${seventh}" "3 ok (2 up to date" "a record of another reckon version is redone")
+file(READ ${TMP}/out/d02-t1/dcdr/run.json record)
+string(JSON redone GET "${record}" reckon_version)
+if(NOT redone STREQUAL version)
+  message(FATAL_ERROR "the redone run records version ${redone}, expected ${version}")
+endif()
