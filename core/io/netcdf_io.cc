@@ -9,11 +9,13 @@
 #include <cstdio>
 #include <iterator>
 #include <limits>
+#include <utility>
 #include <mutex>
 
 #include "core/error.h"
 #include "core/io/input_file.h"
 #include "core/io/output_folder.h"
+#include "core/io/ranges.h"
 
 namespace reckon {
 namespace {
@@ -278,6 +280,11 @@ std::vector<CollarEpoch> ReadCollarEpochsNetcdf(const std::string& path, ReadRep
   }
   const std::size_t n = nc.Length("time");
   const char* const names[] = {"time", "vedba_g", "acc_x_g", "acc_y_g", "acc_z_g", "mag_x", "mag_y", "mag_z"};
+  // Each variable's valid range, as epochs.csv's columns (docs/formats.md "Valid ranges").
+  const std::pair<ValueRange, const char*> ranges[] = {
+      {kTimeRange, "s (Unix time: 1970-01-01 to 2099-12-31 UTC)"}, {kVedbaRange_g, "g"},
+      {kAccelerationRange_g, "g"}, {kAccelerationRange_g, "g"}, {kAccelerationRange_g, "g"},
+      {kMagneticRange, "(any unit)"}, {kMagneticRange, "(any unit)"}, {kMagneticRange, "(any unit)"}};
   for (const char* name : names) {
     if (nc.Length(name) != n) {
       throw InputError(At(path, 0, std::string("variable '") + name + "' is not along the same dimension as 'time'"));
@@ -295,9 +302,17 @@ std::vector<CollarEpoch> ReadCollarEpochsNetcdf(const std::string& path, ReadRep
     const std::size_t count = std::min(kBlock, n - begin);
     for (std::size_t c = 0; c < v.size(); ++c) nc.Doubles(names[c], begin, count, &v[c]);
     for (std::size_t i = 0; i < count; ++i) {
-      if (!std::all_of(v.begin(), v.end(), [i](const std::vector<double>& c) { return std::isfinite(c[i]); })) {
-        ++dropped;
+      if (std::any_of(v.begin(), v.end(), [i](const std::vector<double>& c) { return std::isnan(c[i]); })) {
+        ++dropped;  // Missing (NaN or _FillValue): the row rules drop the epoch, as in CSV.
         continue;
+      }
+      for (std::size_t c = 0; c < v.size(); ++c) {
+        if (!ranges[c].first.Contains(v[c][i])) {
+          throw InputError(At(path, 0, "epoch " + std::to_string(begin + i) + " (index along 'time'): variable '" +
+                                           names[c] + "': " + OutOfRangeText(v[c][i], ranges[c].first,
+                                                                               ranges[c].second) +
+                                           "; correct the value, or write it as missing (NaN) to drop the epoch"));
+        }
       }
       const double t = v[0][i];
       if (!epochs.empty()) {

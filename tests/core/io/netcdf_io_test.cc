@@ -7,7 +7,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "core/io/netcdf_tables.h"
@@ -154,6 +156,56 @@ TEST(NetcdfIoTest, CollarEpochsOutOfOrderOrInOtherUnitsAreRefused) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("days since"), std::string::npos) << e.what();
   }
+}
+
+// The ranges of docs/formats.md "Valid ranges", as epochs.csv's columns: one value outside them stops the read
+// naming the file, the epoch's index and the variable; a value on a bound is read; NaN is missing (dropped).
+TEST(NetcdfIoTest, CollarEpochsOutsideTheValidRangesAreRefused) {
+  const std::vector<CollarEpoch> good = {{1.7e9, 0.1, {0.0, 0.0, -1.0}, {30.0, 0.0, 40.0}},
+                                         {1.7e9 + 2, 0.2, {0.0, 0.1, -1.0}, {30.0, 1.0, 40.0}},
+                                         {1.7e9 + 4, 0.3, {0.1, 0.0, -1.0}, {31.0, 0.0, 40.0}}};
+  struct Case {
+    const char* variable;
+    void (*spoil)(CollarEpoch*);
+  };
+  const Case cases[] = {
+      {"vedba_g", [](CollarEpoch* e) { e->vedba_g = 1.2e29; }},
+      {"vedba_g", [](CollarEpoch* e) { e->vedba_g = -0.01; }},
+      {"vedba_g", [](CollarEpoch* e) { e->vedba_g = std::numeric_limits<double>::infinity(); }},
+      {"acc_y_g", [](CollarEpoch* e) { e->mean_acc_g.y = 501.0; }},
+      {"mag_z", [](CollarEpoch* e) { e->mean_mag.z = -1e8; }},
+      {"time", [](CollarEpoch* e) { e->t_s = 4102444800.0; }},  // 2100-01-01: after the last valid stamp.
+  };
+  for (const Case& c : cases) {
+    std::vector<CollarEpoch> epochs = good;
+    c.spoil(&epochs.back());
+    // One file per case: a file once read is an input of this process, which no writer may overwrite.
+    const std::string path = TmpPath("range_" + std::to_string(&c - cases) + ".nc");
+    WriteNetcdf(path, CollarEpochsTable(epochs, "dog-3"));
+    ReadReport report;
+    try {
+      ReadCollarEpochsNetcdf(path, &report);
+      ADD_FAILURE() << c.variable << ": read";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(path), std::string::npos) << what;
+      EXPECT_NE(what.find("epoch 2 "), std::string::npos) << what;
+      EXPECT_NE(what.find(std::string("variable '") + c.variable + "'"), std::string::npos) << what;
+      EXPECT_NE(what.find("outside the valid range"), std::string::npos) << what;
+    }
+  }
+  std::vector<CollarEpoch> edges = good;
+  edges[0].vedba_g = 500.0;           // The bounds themselves are valid.
+  edges[1].mean_acc_g.x = -500.0;
+  edges[2].vedba_g = std::nan("");   // Missing: dropped and counted, not refused.
+  const std::string path = TmpPath("range_edges.nc");
+  WriteNetcdf(path, CollarEpochsTable(edges, "dog-3"));
+  ReadReport report;
+  const std::vector<CollarEpoch> back = ReadCollarEpochsNetcdf(path, &report);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].vedba_g, 500.0);
+  EXPECT_EQ(back[1].mean_acc_g.x, -500.0);
+  EXPECT_EQ(report.nan_rows_dropped, 1u);
 }
 
 TEST(NetcdfTablesTest, CollarEpochsTableIsWhatTheReaderReads) {
