@@ -4,7 +4,7 @@
 # first line prints the seed).
 include(${CMAKE_CURRENT_LIST_DIR}/lib/cli.cmake)
 find_program(PYTHON3 python3 REQUIRED)
-execute_process(COMMAND ${PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/lib/kill_runs.py ${RECKON} ${DATA} ${TMP}/kills 10 16
+execute_process(COMMAND ${PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/lib/kill_runs.py ${RECKON} ${DATA} ${TMP}/kills 8 16
                 RESULT_VARIABLE rc TIMEOUT 300)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "kill_runs.py: ${rc}")

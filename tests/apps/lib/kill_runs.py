@@ -222,8 +222,10 @@ def main():
                        ["compare", study] + fast + ["--seed", "2"], "--out")
     batch = Scenario("batch", reckon, tmp, ["batch", study, "--method", "dcdr,smoother", "--fixes-per-hour", "12"],
                      ["batch", study, "--method", "dcdr,smoother", "--fixes-per-hour", "6"], "--out")
+    start = time.monotonic()
     for scenario, k in ((compare, kills[0]), (batch, kills[1])):
         exercise(scenario, k, rng)
+    print(f"done in {time.monotonic() - start:.0f} s", flush=True)
 
 
 if __name__ == "__main__":
