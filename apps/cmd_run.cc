@@ -26,10 +26,12 @@ struct RunArgs {
   std::string method = "smoother";
   RunChoiceText choices;
   RunOptions options;
+  bool no_figure = false;
 };
 
 void RunOne(RunArgs& a) {
   a.options.method = ParseMethodOption(a.method);
+  a.options.figure = !a.no_figure;
   ParseRunChoices(a.choices, &a.options);
   std::string why;
   if (!a.options.IsValid(&why)) throw InputError(why);
@@ -67,6 +69,9 @@ void RegisterRun(CLI::App& app) {
   cmd->add_option("--method", args->method, "gps, dr, dcdr or smoother")->capture_default_str();
   cmd->add_option("--out", args->out, "output folder")->capture_default_str();
   AddRunOptions(cmd, &o, &args->choices);
+  cmd->add_flag("--no-figure", args->no_figure,
+                "skip the map (figure/track.png: the 1 Hz GPS where there is one, DR, the track with its 2-sigma band, "
+                "the fixes)");
   cmd->callback([args]() { RunOne(*args); });
 }
 

@@ -187,15 +187,19 @@ FigureSummary WritePathFigure(const std::string& title, const std::vector<PathSe
     const PathSeries& s = series[i];
     if (s.points.empty()) continue;
     std::ostringstream data;
-    data << "# " << s.label << ": east_m north_m\n";
+    const bool band = s.style == PathStyle::kSigmaBand;
+    data << "# " << s.label << (band ? ": east_m north_m radius_m (2 sigma)\n" : ": east_m north_m\n");
     for (const TrackPoint& p : s.points) {
       if (!std::isfinite(p.east_m) || !std::isfinite(p.north_m)) continue;
-      data << Fixed(p.east_m, 3) << " " << Fixed(p.north_m, 3) << "\n";
+      if (band && !std::isfinite(p.sigma_m)) continue;
+      data << Fixed(p.east_m, 3) << " " << Fixed(p.north_m, 3);
+      if (band) data << " " << Fixed(2.0 * p.sigma_m, 3);
+      data << "\n";
     }
     const std::string file = stem + "_" + std::to_string(i) + ".dat";
     WriteFileAtomically((dir / file).string(), data.str());
     summary.files.push_back((dir / file).string());
-    gp << (first ? "" : ", \\\n     ") << GpQuote(file) << " using 1:2 ";
+    gp << (first ? "" : ", \\\n     ") << GpQuote(file) << (band ? " using 1:2:3 " : " using 1:2 ");
     switch (s.style) {
       case PathStyle::kLine:
         gp << "with lines lw " << (colour == 0 ? 2.5 : 1.6) << " lc rgb '" << kPalette[colour % 7] << "'";
@@ -206,6 +210,9 @@ FigureSummary WritePathFigure(const std::string& title, const std::vector<PathSe
         break;
       case PathStyle::kMarkers:
         gp << "with points pt 6 ps 1.8 lw 2 lc rgb '#e000e0'";
+        break;
+      case PathStyle::kSigmaBand:
+        gp << "with circles fs solid 1.0 noborder lc rgb '#fdd9b5'";
         break;
     }
     gp << " title " << GpQuote(s.label);

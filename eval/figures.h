@@ -39,6 +39,9 @@ enum class PathStyle {
   kLine,        ///< A line (paths).
   kLinePoints,  ///< A line with a small mark at every point (down-sampled GPS).
   kMarkers,     ///< Open magenta circles only (the drift-correction fixes, as the paper's Figure 5).
+  /// A filled disc of radius 2·sigma_m at every point with a finite sigma_m, in one light colour: their union is the
+  /// region within 2 σ of a track. Opaque (transparent discs would add up where they overlap), so it goes first.
+  kSigmaBand,
 };
 
 /// One curve of a path figure.

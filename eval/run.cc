@@ -24,6 +24,7 @@
 #include "core/time.h"
 #include "eval/evaluator.h"
 #include "eval/report.h"
+#include "eval/run_figure.h"
 #include "graph/smoother.h"
 
 namespace reckon {
@@ -64,6 +65,7 @@ nlohmann::json RunOptions::ToJson(const std::string& deployment) const {
           {"smoother_prior", ToString(smoother_prior)},
           {"cross_validate", cross_validate},
           {"format", FormatList(formats)},
+          {"figure", figure},
           {"overrides",
            {{"accel_axes", o.accel_axes},
             {"mag_axes", o.mag_axes},
@@ -247,6 +249,20 @@ nlohmann::json SmootherNoiseJson(const SmootherTraining& training, const Smoothe
                                                            : "defaults (graph/smoother_options.h)"}}}};
 }
 
+// What the smoother estimated, how its solve went and where its DR noise level came from, for the printed summary.
+void LogSmootherRun(const SmootherResult& smoothed, const NoiseScaleCurve& noise, std::ostream& log) {
+  log << Printf("  estimated          m = %.4f +- %.4f (m/s)/g, c = %.4f +- %.4f m/s, %zu fixes flagged as outliers\n",
+                smoothed.speed_model.m_mps_per_g, smoothed.m_sigma_mps_per_g, smoothed.speed_model.c_mps,
+                smoothed.c_sigma_mps, smoothed.summary.outliers);
+  log << "  solver             " << smoothed.summary.BriefReport() << "\n";
+  log << Printf("  DR noise level     variance factor %.3f (first estimate from %s)\n", smoothed.summary.noise_scale,
+                smoothed.summary.noise_source.c_str());
+  for (std::size_t i = 0; i < noise.span_s.size(); ++i) {
+    log << Printf("    training trial   factor %.3f over %.0f s spans (%zu windows)\n", noise.factor[i],
+                  noise.span_s[i], noise.windows[i]);
+  }
+}
+
 }  // namespace
 
 RunOutcome RunPrepared(const RunOptions& a, const GivenModel& given, const PreparedDeployment& p,
@@ -282,25 +298,20 @@ RunOutcome RunPrepared(const RunOptions& a, const GivenModel& given, const Prepa
   log << "  method             " << track.method << " with " << fixes.size() << " fixes";
   if (!outcome.model_source.empty()) log << "; speed model " << outcome.model_source;
   log << "\n";
-  if (a.method == Method::kSmoother) {
-    log << Printf("  estimated          m = %.4f +- %.4f (m/s)/g, c = %.4f +- %.4f m/s, %zu fixes flagged as outliers\n",
-                  smoothed.speed_model.m_mps_per_g, smoothed.m_sigma_mps_per_g, smoothed.speed_model.c_mps,
-                  smoothed.c_sigma_mps, smoothed.summary.outliers);
-    log << "  solver             " << smoothed.summary.BriefReport() << "\n";
-    const NoiseScaleCurve& noise = given.training.noise;
-    log << Printf("  DR noise level     variance factor %.3f (first estimate from %s)\n", smoothed.summary.noise_scale,
-                  smoothed.summary.noise_source.c_str());
-    for (std::size_t i = 0; i < noise.span_s.size(); ++i) {
-      log << Printf("    training trial   factor %.3f over %.0f s spans (%zu windows)\n", noise.factor[i],
-                    noise.span_s[i], noise.windows[i]);
-    }
-  }
+  if (a.method == Method::kSmoother) LogSmootherRun(smoothed, given.training.noise, log);
 
   const auto written = std::chrono::steady_clock::now();
   // Made only now, so that a run that fails (no fix in the window, a speed model that cannot be fitted) leaves no
   // folder behind.
   fs::create_directories(out_dir);
   outcome.outputs = WriteOutputs(a, p, track, fixes, smoothed, out_dir);
+  if (a.figure) {
+    // DR beside the method at the speed model the method used (the smoother's own where it calibrated itself).
+    const SpeedModel* dr_model = a.method == Method::kSmoother && !model ? &smoothed.speed_model : model;
+    const RunFigureInput figure{&p, &track, &fixes, a.method, dr_model};
+    const std::vector<std::string> drawn = WriteRunFigure(figure, out_dir, log);
+    outcome.outputs.insert(outcome.outputs.end(), drawn.begin(), drawn.end());
+  }
   const auto done = std::chrono::steady_clock::now();
   outcome.stage_s = {{"method", Seconds(start, written)}, {"write", Seconds(written, done)}};
 

@@ -34,6 +34,8 @@ struct RunOptions {
   /// The track's formats, each its own file (core/io/track_export.h TrackFileName: track.csv, track.nc,
   /// track.geojson, track.gpx, track.kml, track_movebank.csv). The smoother's small per-fix files stay CSV.
   std::vector<TrackFormat> formats = {TrackFormat::kCsv};
+  /// Also draw figure/track.png (eval/run_figure.h): `run` does unless --no-figure; `batch` does not.
+  bool figure = false;
   ReadOverrides overrides;
 
   /// True when every choice is one of the known ones; otherwise *error says which option is wrong.

@@ -78,10 +78,11 @@ endif()
 reckon_run(EXPECT_RC 0 ARGS compare ${study} --out ${TMP}/figures ${fast} --seed 1)
 expect_complete(${TMP}/figures "a --no-figures rerun over a run with figures")
 reckon_run(EXPECT_RC 0 ARGS run ${trial} --method smoother --out ${TMP}/run-rerun)
-reckon_run(EXPECT_RC 0 ARGS run ${trial} --method gps --out ${TMP}/run-rerun)
+# Without its figure, so that the smoother run's figure/ must not survive either.
+reckon_run(EXPECT_RC 0 ARGS run ${trial} --method gps --no-figure --out ${TMP}/run-rerun)
 listing(${TMP}/run-rerun files)
 if(NOT files STREQUAL "run.json;track.csv")
-  message(FATAL_ERROR "a gps rerun over a smoother run left: ${files}")
+  message(FATAL_ERROR "a gps rerun (no figure) over a smoother run left: ${files}")
 endif()
 
 # Killed at a spread of moments (the same each time: a fixed seed), compare leaves the previous complete set or a
