@@ -26,9 +26,10 @@ double DegreesOfFreedomCorrected(double f, std::size_t n) {
 // A deployment with fewer than kMinSegmentsForNoiseScale closures of at least fix_error_correlation_s but at least
 // as many between consecutive fixes: those closures, whatever their span, with the fixes' shared error taken out of
 // each closure's fix variance (per axis σa² + σb² − 2ρ·σa·σb, ρ the correlation the problem gives the pair), so
-// that short closures do not understate DR's error. Their factor and the level measured elsewhere (the training trial's curve at this
-// spacing, or 1: options.fallback_noise_scale) are combined in log, the latter counting as kMinSegmentsForNoiseScale
-// closures: a handful of the deployment's own closures moves the level, a single odd one cannot set it.
+// that short closures do not understate DR's error. Their factor and the level measured elsewhere (the training
+// trial's curve at this spacing, or 1: options.fallback_noise_scale) are combined in log, the latter counting as
+// kMinSegmentsForNoiseScale closures: a handful of the deployment's own closures moves the level, a single odd one
+// cannot set it.
 double FewClosuresNoiseScale(const SmootherContext& ctx, const std::vector<OdometrySums>& segments_unscaled,
                              const std::vector<double>& bias_rad, double m, double c) {
   const Preparation& prep = ctx.prep;
