@@ -124,9 +124,10 @@ NoiseScales EstimateNoiseScale(const SmootherContext& ctx, const std::vector<Odo
   const std::size_t n = e.size();
   if (n >= kMinSegmentsForNoiseScale) {
     const double f = MedianChiSquareScale(e, q, r2, options);
-    const std::string least = Formatted("%.0f s", options.fix_error_correlation_s);
+    const std::string source =
+        std::to_string(n) + " closures of " + Formatted("%.0f s", options.fix_error_correlation_s) + " or more";
     return NoiseScales{std::clamp(DegreesOfFreedomCorrected(f, n), options.noise_scale_min, options.noise_scale_max),
-                       std::numeric_limits<double>::infinity(), std::to_string(n) + " closures of " + least + " or more"};
+                       std::numeric_limits<double>::infinity(), source};
   }
   const double fallback = options.fallback_noise_scale;
   const std::string elsewhere =

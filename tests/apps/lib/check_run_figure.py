@@ -4,8 +4,8 @@
 Usage: check_run_figure.py OUT_DIR EXPECT_DR (1 or 0)
 
 - figure/track.png is a PNG and figure/track.gp draws it;
-- the 2-sigma series (absent for a method without one) holds every track point with a finite sigma, at its position and with radius 2 sigma (track.csv
-  rounds to the millimetre, so to 2 mm);
+- the 2-sigma series (absent for a method without one) holds every track point with a finite sigma, at its
+  position and with radius 2 sigma (track.csv rounds to the millimetre, so to 2 mm);
 - the line of the track holds every track point, the fixes' series is there, and a DR series is there exactly when
   expected.
 """
