@@ -79,8 +79,12 @@ std::string NoEpochsMessage(const Deployment& d, const EpochSummary& e) {
                 "magnetometer %.3g Hz).",
                 d.settings.epoch_s, e.windows_skipped, e.accel_rate_hz, e.mag_rate_hz);
   if (causes.empty()) {
-    causes = " A window needs both streams to cover it without a step longer than gap_s (" +
-             std::to_string(d.settings.gap_s) + " s); check gap_s, epoch_s and the streams' rate_hz";
+    char need[200];
+    std::snprintf(need, sizeof need,
+                  " A window needs both streams to cover it without a step longer than gap_s (%g s); check gap_s, "
+                  "epoch_s and the streams' rate_hz",
+                  d.settings.gap_s);
+    causes = need;
   }
   return "deployment " + d.id + " (" + d.source + "): " + buffer + causes;
 }
