@@ -370,7 +370,9 @@ std::vector<BatchRow> RunBatch(const std::string& study_path, const std::string&
   // write happen under the lock.
   const BatchOutputLock lock(out_dir, o.shard_index, o.shard_count);
   fs::create_directories(out_dir);
-  for (const std::string& name : {o.SummaryName(), o.RecordName()}) CleanUpKilledRuns((fs::path(out_dir) / name).string());
+  for (const std::string& name : {o.SummaryName(), o.RecordName()}) {
+    CleanUpKilledRuns((fs::path(out_dir) / name).string());
+  }
   const unsigned threads = WorkerThreads(o.threads);
   out << "batch: " << plan.selected.size() << " of " << plan.study.entries.size() << " deployment(s)";
   if (o.shard_count > 1) out << " (shard " << o.shard_index << "/" << o.shard_count << ")";

@@ -41,10 +41,10 @@ bool ParseCsvDialect(const std::string& delimiter, const std::string& decimal, C
 
 /// A CSV file in memory, read row by row.
 ///
-/// Rules (docs/formats.md): comma separated (or the dialect's delimiter); the first non-comment, non-blank line is the header; lines starting
-/// with `#` and blank lines are skipped everywhere; a field may be double-quoted (a doubled `""` inside is one
-/// quote, a comma inside is data); a quoted field does not span lines; `\r\n` line ends are accepted.
-/// Columns are looked up by their exact (case-sensitive) header name.
+/// Rules (docs/formats.md): comma separated (or the dialect's delimiter); the first non-comment, non-blank line is
+/// the header; lines starting with `#` and blank lines are skipped everywhere; a field may be double-quoted (a
+/// doubled `""` inside is one quote, a comma inside is data); a quoted field does not span lines; `\r\n` line ends
+/// are accepted. Columns are looked up by their exact (case-sensitive) header name.
 class CsvReader {
  public:
   /// Reads the file in one read. Throws InputError naming the path if it cannot be opened, is empty, or has no
