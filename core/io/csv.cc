@@ -1,4 +1,4 @@
-// The CSV reader: one read into memory, then a scan of each line with memchr-speed splitting.
+// The CSV reader: blocks read into one buffer, then a scan of each line with memchr-speed splitting.
 #include "core/io/csv.h"
 
 #include <algorithm>
@@ -121,31 +121,29 @@ bool ParseCsvDialect(const std::string& delimiter, const std::string& decimal, C
   return true;
 }
 
-CsvReader::CsvReader(std::string path, CsvDialect dialect) : path_(std::move(path)), dialect_(dialect) {
-  const int fd = OpenInputFile(path_);  // Refuses a FIFO or device before a read could block.
+void CsvReader::File::Close() {
+  if (fd >= 0) ::close(fd);
+  fd = -1;
+}
+
+CsvReader::CsvReader(std::string path, CsvDialect dialect, std::size_t block_bytes)
+    : path_(std::move(path)), dialect_(dialect) {
+  file_.fd = OpenInputFile(path_);  // Refuses a FIFO or device before a read could block.
   struct stat info;
-  if (::fstat(fd, &info) != 0) {
-    ::close(fd);
+  if (::fstat(file_.fd, &info) != 0) {
     throw InputError(At(path_, 0, "cannot read the file's size: " + std::string(std::strerror(errno))));
   }
-  const std::size_t size = static_cast<std::size_t>(info.st_size);
-  buffer_.reset(new char[size + 1]);
-  AdviseHugePages(buffer_.get(), size);
-  std::size_t done = 0;
-  while (done < size) {  // One read() unless the kernel returns the file in pieces.
-    const ssize_t n = ::read(fd, buffer_.get() + done, size - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      ::close(fd);
-      throw InputError(At(path_, 0, "read error: " + std::string(n < 0 ? std::strerror(errno) : "file shrank")));
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  ::close(fd);
-  data_ = std::string_view(buffer_.get(), size);
+  file_bytes_ = static_cast<std::size_t>(info.st_size);
+  capacity_ = std::max<std::size_t>(block_bytes, 1);
+  buffer_.reset(new char[capacity_]);
   // Excel's "CSV UTF-8" starts with a byte order mark, which would otherwise become part of the first column name.
-  if (data_.substr(0, 3) == "\xEF\xBB\xBF") pos_ = 3;
-  if (data_.size() == pos_) throw InputError(At(path_, 0, "the file is empty; expected a header line and data rows"));
+  constexpr std::string_view kByteOrderMark = "\xEF\xBB\xBF";
+  while (end_ < kByteOrderMark.size() && Refill()) {
+  }
+  if (std::string_view(buffer_.get(), end_).substr(0, 3) == kByteOrderMark) pos_ = kByteOrderMark.size();
+  if (pos_ == end_ && !Refill()) {
+    throw InputError(At(path_, 0, "the file is empty; expected a header line and data rows"));
+  }
 
   // The header is the first line that is not blank or a comment.
   if (!NextRow()) {
@@ -155,16 +153,44 @@ CsvReader::CsvReader(std::string path, CsvDialect dialect) : path_(std::move(pat
   for (std::string_view f : fields_) header_.emplace_back(Trim(f));
 }
 
+bool CsvReader::Refill() {
+  if (at_end_) return false;
+  const std::size_t unread = end_ - pos_;
+  if (pos_ > 0) {
+    std::memmove(buffer_.get(), buffer_.get() + pos_, unread);
+    pos_ = 0;
+    end_ = unread;
+  }
+  if (end_ == capacity_) {  // One line longer than the buffer: make room for the rest of it.
+    std::unique_ptr<char[]> bigger(new char[2 * capacity_]);
+    std::memcpy(bigger.get(), buffer_.get(), end_);
+    buffer_ = std::move(bigger);
+    capacity_ *= 2;
+  }
+  while (true) {
+    const ssize_t n = ::read(file_.fd, buffer_.get() + end_, capacity_ - end_);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw InputError(At(path_, 0, "read error: " + std::string(std::strerror(errno))));
+    if (n == 0) {
+      at_end_ = true;
+      file_.Close();
+      return false;
+    }
+    end_ += static_cast<std::size_t>(n);
+    return true;
+  }
+}
+
 bool CsvReader::SplitLine(std::size_t begin, std::size_t end) {
   fields_.clear();
   unescaped_.clear();
-  if (end > begin && data_[end - 1] == '\r') --end;
+  const char* base = buffer_.get();
+  if (end > begin && base[end - 1] == '\r') --end;
   // Blank or comment line?
   std::size_t first = begin;
-  while (first < end && (data_[first] == ' ' || data_[first] == '\t')) ++first;
-  if (first == end || data_[first] == '#') return false;
+  while (first < end && (base[first] == ' ' || base[first] == '\t')) ++first;
+  if (first == end || base[first] == '#') return false;
 
-  const char* base = data_.data();
   const char delimiter = dialect_.delimiter;
   // Blanks around a quoted field are skipped; a tab is no blank where it separates fields.
   const auto blank = [delimiter](char c) { return c == ' ' || (c == '\t' && delimiter != '\t'); };
@@ -219,11 +245,15 @@ bool CsvReader::SplitLine(std::size_t begin, std::size_t end) {
 }
 
 bool CsvReader::NextRow() {
-  while (pos_ < data_.size()) {
+  while (true) {
+    const char* base = buffer_.get();
+    const void* nl = std::memchr(base + pos_, '\n', end_ - pos_);
+    // A line is split only when it is whole: its newline is in the buffer, or the file ends without one.
+    if (nl == nullptr && Refill()) continue;
+    if (nl == nullptr && pos_ == end_) break;
     const std::size_t begin = pos_;
-    const void* nl = std::memchr(data_.data() + begin, '\n', data_.size() - begin);
-    const std::size_t end = nl == nullptr ? data_.size() : static_cast<const char*>(nl) - data_.data();
-    pos_ = nl == nullptr ? data_.size() : end + 1;
+    const std::size_t end = nl == nullptr ? end_ : static_cast<std::size_t>(static_cast<const char*>(nl) - base);
+    pos_ = nl == nullptr ? end_ : end + 1;
     ++line_;
     if (SplitLine(begin, end)) return true;
   }

@@ -1,5 +1,6 @@
-// A fast CSV reader for the collar files: the whole file is read at once and rows are handed out as string_views
-// into that buffer, so that a day of 50 Hz data parses without a copy or an iostream per field.
+// A fast CSV reader for the collar files: the file is read in blocks into one bounded buffer and rows are handed
+// out as string_views into it, so that a day of 50 Hz data parses without a copy or an iostream per field, and a
+// year of epochs (1 GB of text) never has its whole text in memory.
 #pragma once
 
 #include <cstddef>
@@ -39,17 +40,27 @@ struct CsvDialect {
 bool ParseCsvDialect(const std::string& delimiter, const std::string& decimal, CsvDialect* dialect,
                      std::string* error);
 
-/// A CSV file in memory, read row by row.
+/// A CSV file read row by row, a block at a time.
 ///
 /// Rules (docs/formats.md): comma separated (or the dialect's delimiter); the first non-comment, non-blank line is
 /// the header; lines starting with `#` and blank lines are skipped everywhere; a field may be double-quoted (a
 /// doubled `""` inside is one quote, a comma inside is data); a quoted field does not span lines; `\r\n` line ends
 /// are accepted. Columns are looked up by their exact (case-sensitive) header name.
+///
+/// The buffer holds `block_bytes` (more only while one line is longer than that): a row is always whole in it,
+/// because the unread tail of a block moves to the front before the next block is read after it. The views that
+/// Field() returns are valid until the next NextRow().
 class CsvReader {
  public:
-  /// Reads the file in one read. Throws InputError naming the path if it cannot be opened, is empty, or has no
-  /// header line.
-  explicit CsvReader(std::string path, CsvDialect dialect = {});
+  /// 1 MiB: read() calls are then too few to matter (a thousand per GB), and the buffer stays in the caches.
+  static constexpr std::size_t kDefaultBlockBytes = std::size_t{1} << 20;
+
+  /// Opens the file and reads up to its header. Throws InputError naming the path if it cannot be opened, is
+  /// empty, or has no header line. `block_bytes` is the read size (tests use a few bytes to put every boundary
+  /// inside a row).
+  explicit CsvReader(std::string path, CsvDialect dialect = {}, std::size_t block_bytes = kDefaultBlockBytes);
+  CsvReader(const CsvReader&) = delete;
+  CsvReader& operator=(const CsvReader&) = delete;
 
   const std::string& path() const { return path_; }
   const std::vector<std::string>& header() const { return header_; }
@@ -81,18 +92,35 @@ class CsvReader {
   /// "FILE:LINE: what" for the current row.
   std::string Where(const std::string& what) const;
 
-  /// Size of the file in bytes.
-  std::size_t bytes() const { return data_.size(); }
+  /// Size of the file in bytes when it was opened (what a reader sizes its columns from).
+  std::size_t bytes() const { return file_bytes_; }
 
  private:
-  // Splits the line [begin, end) into fields_; returns false for a comment or blank line.
+  // The open file, closed at its end or when the reader goes (also when the constructor throws).
+  struct File {
+    int fd = -1;
+    File() = default;
+    File(const File&) = delete;
+    File& operator=(const File&) = delete;
+    ~File() { Close(); }
+    void Close();
+  };
+
+  // Splits the line [begin, end) of the buffer into fields_; returns false for a comment or blank line.
   bool SplitLine(std::size_t begin, std::size_t end);
+  // Moves the unread bytes to the front of the buffer (doubling it when they fill it) and reads after them.
+  // Returns false at the end of the file, when nothing more was read.
+  bool Refill();
 
   std::string path_;
   CsvDialect dialect_;
-  std::unique_ptr<char[]> buffer_;  // The file's bytes (not zero-filled first: a day of data is ~160 MB).
-  std::string_view data_;           // View of buffer_.
-  std::size_t pos_ = 0;   // Offset of the next unread line.
+  File file_;
+  std::size_t file_bytes_ = 0;
+  std::unique_ptr<char[]> buffer_;  // Not zero-filled: read() fills what is used.
+  std::size_t capacity_ = 0;        // Bytes of buffer_.
+  std::size_t end_ = 0;             // Bytes of buffer_ holding data; [pos_, end_) is unread.
+  bool at_end_ = false;             // read() returned 0: end_ is the end of the file.
+  std::size_t pos_ = 0;   // Offset of the next unread line in buffer_.
   std::size_t line_ = 0;  // 1-based number of the current line.
   std::vector<std::string> header_;
   std::vector<std::string_view> fields_;

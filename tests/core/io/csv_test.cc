@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "tests/test_support.h"
@@ -124,6 +125,73 @@ TEST(CsvTest, ShortRowAndUnclosedQuoteAreErrorsWithTheLine) {
   const std::string unclosed = ErrorOf([&] { csv.NextRow(); });
   EXPECT_NE(unclosed.find(path + ":3:"), std::string::npos) << unclosed;
   EXPECT_NE(unclosed.find("closing quote"), std::string::npos) << unclosed;
+}
+
+// Every row's line and fields, joined for comparison: "4:a|b|c".
+std::vector<std::string> AllRows(const std::string& path, std::size_t block_bytes) {
+  CsvReader csv(path, CsvDialect{}, block_bytes);
+  std::vector<std::string> rows = {"header:" + csv.ColumnList()};
+  while (csv.NextRow()) {
+    std::string row = std::to_string(csv.line()) + ":";
+    for (std::size_t i = 0; i < csv.size(); ++i) row += (i > 0 ? "|" : "") + std::string(csv.Field(i));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// A file with a byte order mark, CRLF and LF line ends, comments, blank lines, quoted fields and no final newline.
+const char kMixedText[] =
+    "\xEF\xBB\xBF# comment\r\n"
+    "time,name,value\r\n"
+    "1.5,\"a, b\",-2e3\r\n"
+    "\r\n"
+    "2.5,\"say \"\"hi\"\"\",+7\n"
+    "# between\n"
+    "3.5,,NaN";
+
+TEST(CsvTest, EveryBlockSizeGivesTheSameRowsAndLines) {
+  const std::string path = WriteFile("blocks.csv", kMixedText);
+  const std::vector<std::string> whole = AllRows(path, CsvReader::kDefaultBlockBytes);  // Smaller than a block.
+  ASSERT_EQ(whole.size(), 4u);
+  EXPECT_EQ(whole[0], "header:'time', 'name', 'value'");
+  EXPECT_EQ(whole[1], "3:1.5|a, b|-2e3");
+  EXPECT_EQ(whole[2], "5:2.5|say \"hi\"|+7");
+  EXPECT_EQ(whole[3], "7:3.5||NaN");  // The last line has no newline.
+  // Blocks of 1 to 40 bytes put a boundary in every row, inside the byte order mark, between \r and \n, and
+  // inside quotes; a line longer than the block grows the buffer.
+  for (std::size_t block = 1; block <= 40; ++block) EXPECT_EQ(AllRows(path, block), whole) << "block " << block;
+}
+
+TEST(CsvTest, ARowStraddlingABlockBoundaryIsReadWhole) {
+  // 16-byte blocks: the first ends between the \r and \n of line 2, the second inside "1,22,333" of line 3.
+  const std::string path = WriteFile("straddle.csv", "time,x,y\r\n1,2,3\r\n1,22,333\r\n4,5,6\r\n");
+  CsvReader csv(path, CsvDialect{}, 16);
+  ASSERT_TRUE(csv.NextRow());
+  ASSERT_TRUE(csv.NextRow());
+  EXPECT_EQ(csv.line(), 3u);
+  EXPECT_EQ(csv.Number(1), 22.0);
+  EXPECT_EQ(csv.Number(2), 333.0);  // Without its \r.
+  ASSERT_TRUE(csv.NextRow());
+  EXPECT_EQ(csv.Number(0), 4.0);
+  EXPECT_FALSE(csv.NextRow());
+  EXPECT_EQ(csv.bytes(), 34u);
+}
+
+TEST(CsvTest, ErrorsNameTheSameLineWithTinyBlocks) {
+  const std::string path = WriteFile("tiny_errors.csv", "time,x\n1,2\n# c\n2,abc\n\"3,4\n");
+  for (std::size_t block : {std::size_t{1}, std::size_t{3}, std::size_t{7}, CsvReader::kDefaultBlockBytes}) {
+    CsvReader csv(path, CsvDialect{}, block);
+    ASSERT_TRUE(csv.NextRow());
+    ASSERT_TRUE(csv.NextRow());
+    const std::string message = ErrorOf([&] { csv.Number(1); });
+    EXPECT_NE(message.find(path + ":4: column 'x': cannot read 'abc' as a number"), std::string::npos) << message;
+    const std::string unclosed = ErrorOf([&] { csv.NextRow(); });
+    EXPECT_NE(unclosed.find(path + ":5:"), std::string::npos) << unclosed;
+  }
+  const std::string bom_only = WriteFile("bom_only.csv", "\xEF\xBB\xBF");
+  for (std::size_t block = 1; block <= 4; ++block) {
+    EXPECT_NE(ErrorOf([&] { CsvReader csv(bom_only, CsvDialect{}, block); }).find("empty"), std::string::npos);
+  }
 }
 
 }  // namespace
