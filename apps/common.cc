@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 namespace reckon::app {
 
@@ -22,9 +23,9 @@ RunRecord StartRunRecord(const std::string& command, std::uint64_t seed) {
 
 PreparedDeployment ReadAndPrepare(const std::string& path, const ReadOverrides& overrides) {
   Progress progress("reading " + path, 2);
-  const Deployment deployment = ReadDeployment(path, overrides);
+  Deployment deployment = ReadDeployment(path, overrides);
   progress.Advance("read; calibrating and making epochs");
-  PreparedDeployment prepared = Prepare(deployment);
+  PreparedDeployment prepared = Prepare(std::move(deployment));
   progress.Advance("prepared");
   return prepared;
 }

@@ -48,7 +48,8 @@ Track RunMethod(Method method, const PreparedDeployment& p, const std::vector<Lo
     case Method::kSmoother: break;
   }
   SmootherResult r = Smooth(p.epochs, fixes, smoother_options, model);
-  Track t = r.track;
+  Track t = std::move(r.track);  // Moved, not copied: a year's track is 0.5 GB.
+  r.track.points.clear();
   if (smoother_out) *smoother_out = std::move(r);
   return t;
 }

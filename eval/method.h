@@ -29,8 +29,9 @@ std::string ToString(SmootherPriorFit fit);
 bool ParseSmootherPriorFit(const std::string& text, SmootherPriorFit* fit);
 
 /// Runs `method` on the prepared deployment with `fixes` (time order, at least one). DR and DCDR need `model`;
-/// the smoother takes it as its prior on m, c (nullptr: self-calibrated); GPS alone ignores it. The smoother's full
-/// result goes to *smoother_out when given. The returned track's `method` is left to the caller.
+/// the smoother takes it as its prior on m, c (nullptr: self-calibrated); GPS alone ignores it. The smoother's
+/// result goes to *smoother_out when given, but for its track, which is the one returned (moved there, so that a
+/// year's track is never held twice). The returned track's `method` is left to the caller.
 Track RunMethod(Method method, const PreparedDeployment& p, const std::vector<LocalFix>& fixes,
                 const SpeedModel* model, const SmootherOptions& smoother_options, SmootherResult* smoother_out);
 

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/pages.h"
 #include "core/io/csv.h"
 #include "core/io/ranges.h"
 #include "core/io/row_filters.h"
@@ -467,13 +468,23 @@ std::vector<CollarEpoch> ReadCollarEpochsCsv(const std::string& path, ReadReport
   rules.stream = "epochs";
   rules.gap_s = gap_s;
   Table table = ReadTable(path, {"time"}, "", columns, rules, report);
-  std::vector<CollarEpoch> epochs(table.t_s.size());
-  for (std::size_t i = 0; i < epochs.size(); ++i) {
-    CollarEpoch& e = epochs[i];
-    e.t_s = table.t_s[i];
-    e.vedba_g = table.values[0][i];
-    e.mean_acc_g = {table.values[1][i], table.values[2][i], table.values[3][i]};
-    e.mean_mag = {table.values[4][i], table.values[5][i], table.values[6][i]};
+  // The columns are given back a slab at a time as the epochs fill (reserved, so touched only as they fill): a
+  // year's 64 bytes per epoch are then resident once, not twice.
+  constexpr std::size_t kSlabRows = std::size_t{1} << 16;
+  const std::size_t n = table.t_s.size();
+  std::vector<CollarEpoch> epochs;
+  epochs.reserve(n);
+  for (std::size_t lo = 0; lo < n; lo += kSlabRows) {
+    const std::size_t hi = std::min(n, lo + kSlabRows);
+    for (std::size_t i = lo; i < hi; ++i) {
+      CollarEpoch& e = epochs.emplace_back();
+      e.t_s = table.t_s[i];
+      e.vedba_g = table.values[0][i];
+      e.mean_acc_g = {table.values[1][i], table.values[2][i], table.values[3][i]};
+      e.mean_mag = {table.values[4][i], table.values[5][i], table.values[6][i]};
+    }
+    ReleasePages(table.t_s.data() + lo, (hi - lo) * sizeof(double));
+    for (const std::vector<double>& v : table.values) ReleasePages(v.data() + lo, (hi - lo) * sizeof(double));
   }
   return epochs;
 }

@@ -5,10 +5,12 @@
 #include <cassert>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include <Eigen/Core>
 
 #include "core/error.h"
+#include "core/pages.h"
 #include "core/prep/gps_prep.h"
 #include "core/prep/heading.h"
 
@@ -147,25 +149,39 @@ std::vector<Epoch> ComputeEpochs(const Vec3Series& accel_g, const Vec3Series& ma
   return epochs;
 }
 
-std::vector<Epoch> EpochsFromCollar(const std::vector<CollarEpoch>& collar, const MagCalibration& cal,
-                                    const EpochOptions& options, EpochSummary* summary) {
-  CheckOptions(options);
-  if (collar.size() >= 2) {
-    std::vector<double> t;
-    t.reserve(collar.size());
-    for (const CollarEpoch& c : collar) t.push_back(c.t_s);
-    const double spacing_s = 1.0 / DetectRateHz(t);
-    if (!(std::fabs(spacing_s - options.epoch_s) <= kCollarSpacingRelTolerance * options.epoch_s)) {
-      std::ostringstream message;
-      message << "on-collar epochs are " << spacing_s << " s apart (median) but epoch_s is " << options.epoch_s
-              << " s: set epoch_s = " << spacing_s << " in the deployment description";
-      throw InputError(message.str());
-    }
+namespace {
+
+// The median spacing of on-collar epochs must be the description's epoch_s. The intervals are taken from the
+// epochs themselves: a copy of their times would be another 8 bytes per epoch at the read's peak.
+void CheckCollarSpacing(const std::vector<CollarEpoch>& collar, const EpochOptions& options) {
+  if (collar.size() < 2) return;
+  std::vector<double> intervals_s(collar.size() - 1);
+  for (std::size_t i = 1; i < collar.size(); ++i) intervals_s[i - 1] = collar[i].t_s - collar[i - 1].t_s;
+  const double spacing_s = 1.0 / RateOfIntervalsHz(std::move(intervals_s));
+  if (!(std::fabs(spacing_s - options.epoch_s) <= kCollarSpacingRelTolerance * options.epoch_s)) {
+    std::ostringstream message;
+    message << "on-collar epochs are " << spacing_s << " s apart (median) but epoch_s is " << options.epoch_s
+            << " s: set epoch_s = " << spacing_s << " in the deployment description";
+    throw InputError(message.str());
   }
+}
+
+// Calibrates every epoch of `collar`; with `release` (the caller owns `collar` and frees it next) the pages of the
+// epochs done are given back a slab at a time, so that the on-collar and the calibrated epochs (64 + 48 bytes per
+// epoch) are not both resident whole.
+std::vector<Epoch> CalibrateCollar(const std::vector<CollarEpoch>& collar, const MagCalibration& cal,
+                                   const EpochOptions& options, EpochSummary* summary, bool release) {
+  CheckOptions(options);
+  CheckCollarSpacing(collar, options);
+  constexpr std::size_t kSlabEpochs = std::size_t{1} << 16;
   EpochSummary local;
   std::vector<Epoch> epochs;
   epochs.reserve(collar.size());
-  for (const CollarEpoch& c : collar) {
+  for (std::size_t i = 0; i < collar.size(); ++i) {
+    if (release && i % kSlabEpochs == 0 && i > 0) {
+      ReleasePages(&collar[i - kSlabEpochs], kSlabEpochs * sizeof(CollarEpoch));
+    }
+    const CollarEpoch& c = collar[i];
     if (!std::isfinite(c.vedba_g) || !std::isfinite(c.t_s)) {
       ++local.windows_skipped;
       continue;
@@ -184,6 +200,19 @@ std::vector<Epoch> EpochsFromCollar(const std::vector<CollarEpoch>& collar, cons
   local.epochs = epochs.size();
   if (summary != nullptr) *summary = local;
   return epochs;
+}
+
+}  // namespace
+
+std::vector<Epoch> EpochsFromCollar(const std::vector<CollarEpoch>& collar, const MagCalibration& cal,
+                                    const EpochOptions& options, EpochSummary* summary) {
+  return CalibrateCollar(collar, cal, options, summary, false);
+}
+
+std::vector<Epoch> EpochsFromCollar(std::vector<CollarEpoch>&& collar, const MagCalibration& cal,
+                                    const EpochOptions& options, EpochSummary* summary) {
+  std::vector<CollarEpoch> owned = std::move(collar);  // Freed on return, also when a check throws.
+  return CalibrateCollar(owned, cal, options, summary, true);
 }
 
 Vec3Series CollarEpochMeansAsSeries(const std::vector<CollarEpoch>& collar) {

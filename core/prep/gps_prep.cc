@@ -62,12 +62,16 @@ double Median(std::vector<double> v) {
 
 }  // namespace
 
+double RateOfIntervalsHz(std::vector<double> intervals_s) {
+  const double median = Median(std::move(intervals_s));
+  return median > 0.0 ? 1.0 / median : kNaN;
+}
+
 double DetectRateHz(const std::vector<double>& t_s) {
   if (t_s.size() < 2) return kNaN;
   std::vector<double> intervals(t_s.size() - 1);
   for (std::size_t i = 1; i < t_s.size(); ++i) intervals[i - 1] = t_s[i] - t_s[i - 1];
-  const double median = Median(std::move(intervals));
-  return median > 0.0 ? 1.0 / median : kNaN;
+  return RateOfIntervalsHz(std::move(intervals));
 }
 
 std::vector<LocalFix> GroundTruth1Hz(const std::vector<LocalFix>& fixes, std::size_t* unfiltered_seconds) {

@@ -11,6 +11,9 @@ namespace reckon {
 /// Sampling rate of a time series from its median interval, Hz (robust to gaps and the odd duplicate). NaN for
 /// fewer than two samples or a zero median interval. t_s in seconds, increasing.
 double DetectRateHz(const std::vector<double>& t_s);
+/// The same rate from the intervals themselves, seconds (where the times are not a vector of their own). NaN when
+/// empty or for a zero median.
+double RateOfIntervalsHz(std::vector<double> intervals_s);
 
 /// Ground truth at 1 Hz (paper, Methods "Ground truth position data": 5 Hz -> 1 Hz with a 0.5 Hz anti-aliasing
 /// filter). Fixes faster than kGroundTruthFilterAboveHz are split into runs at gaps > kGroundTruthMaxGap_s; in each

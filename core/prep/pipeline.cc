@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "core/error.h"
 #include "core/io/truth.h"
@@ -122,7 +123,11 @@ std::vector<TrackPoint> AsTrackPoints(const std::vector<LocalFix>& fixes) {
   return points;
 }
 
-PreparedDeployment Prepare(const Deployment& d) {
+namespace {
+
+// Prepare, with `consumed` (the deployment's own collar_epochs, when the caller gives the deployment up) calibrated
+// in place of a copy: their memory goes back as the calibrated epochs fill.
+PreparedDeployment PrepareDeployment(const Deployment& d, std::vector<CollarEpoch>* consumed) {
   PreparedDeployment p;
   p.id = d.id;
   p.individual = d.individual;
@@ -170,12 +175,13 @@ PreparedDeployment Prepare(const Deployment& d) {
     p.epochs = ComputeEpochs(d.accel_g, d.mag, p.magcal, eo, &s.epochs);
     s.duration_s = d.accel_g.t_s.back() - d.accel_g.t_s.front();
   } else {
+    s.duration_s = d.collar_epochs.back().t_s + d.settings.epoch_s - d.collar_epochs.front().t_s;
     try {
-      p.epochs = EpochsFromCollar(d.collar_epochs, p.magcal, eo, &s.epochs);
+      p.epochs = consumed != nullptr ? EpochsFromCollar(std::move(*consumed), p.magcal, eo, &s.epochs)
+                                     : EpochsFromCollar(d.collar_epochs, p.magcal, eo, &s.epochs);
     } catch (const InputError& e) {
       throw InputError("deployment " + d.id + " (" + d.source + "): " + e.what());  // It does not know the file.
     }
-    s.duration_s = d.collar_epochs.back().t_s + d.settings.epoch_s - d.collar_epochs.front().t_s;
   }
   s.accel_rate_hz = s.epochs.accel_rate_hz;
   s.mag_rate_hz = s.epochs.mag_rate_hz;
@@ -194,6 +200,14 @@ PreparedDeployment Prepare(const Deployment& d) {
     s.true_path_seconds = p.true_path.size();
   }
   return p;
+}
+
+}  // namespace
+
+PreparedDeployment Prepare(const Deployment& deployment) { return PrepareDeployment(deployment, nullptr); }
+
+PreparedDeployment Prepare(Deployment&& deployment) {
+  return PrepareDeployment(deployment, &deployment.collar_epochs);
 }
 
 }  // namespace reckon

@@ -56,6 +56,9 @@ struct PreparedDeployment {
 /// Throws InputError (naming the deployment) when positions are unobservable (no good fix) or when there is neither
 /// raw accelerometer+magnetometer nor on-collar epochs.
 PreparedDeployment Prepare(const Deployment& deployment);
+/// As above, giving the deployment up: its on-collar epochs are calibrated in place of a copy and left empty, so
+/// that a year's 1 GB of them is not resident beside the calibrated epochs (`reckon run`, `batch`, `compare`).
+PreparedDeployment Prepare(Deployment&& deployment);
 
 /// The 1 Hz ground truth as track points (the evaluator's reference in the paper's protocol).
 std::vector<TrackPoint> AsTrackPoints(const std::vector<LocalFix>& fixes);

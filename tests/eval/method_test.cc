@@ -93,7 +93,9 @@ TEST(Method, RunMethodRunsTheMethodItNames) {
                   Dcdr(p.epochs, model, fixes, nullptr, p.id));
   SmootherResult smoothed;
   const Track track = RunMethod(Method::kSmoother, p, fixes, &model, options, &smoothed);
-  ExpectSameTrack(track, smoothed.track);
+  ExpectSameTrack(track, Smooth(p.epochs, fixes, options, &model).track);
+  EXPECT_TRUE(smoothed.track.points.empty());  // Moved into the returned track, not copied.
+  EXPECT_FALSE(smoothed.fixes.empty());
   EXPECT_FALSE(track.points.empty());
 }
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -225,6 +226,31 @@ TEST(EpochsTest, EpochsFromCollarSummaries) {
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("set epoch_s = 4"), std::string::npos) << e.what();
+  }
+}
+
+TEST(EpochsTest, ConsumingCollarEpochsGivesTheSameEpochsAndEmptiesThem) {
+  // More than one slab of released pages (65,536 epochs), with a skipped epoch on each side of a slab's end.
+  std::vector<CollarEpoch> collar(200000);
+  for (std::size_t k = 0; k < collar.size(); ++k) {
+    collar[k].t_s = 2000.0 + 2.0 * static_cast<double>(k);
+    collar[k].vedba_g = 0.001 * static_cast<double>(k % 50);
+    collar[k].mean_acc_g = {0.1, 0.0, -1.0};
+    collar[k].mean_mag = {20.0 * std::cos(0.001 * k), -20.0 * std::sin(0.001 * k), 40.0};
+  }
+  collar[65535].vedba_g = kNaN;
+  collar[65536].vedba_g = kNaN;
+  const MagCalibration cal;
+  EpochSummary copied_summary, consumed_summary;
+  const std::vector<Epoch> copied = EpochsFromCollar(collar, cal, EpochOptions(), &copied_summary);
+  const std::vector<Epoch> consumed = EpochsFromCollar(std::move(collar), cal, EpochOptions(), &consumed_summary);
+  EXPECT_TRUE(collar.empty());  // NOLINT(bugprone-use-after-move): emptying it is the contract.
+  ASSERT_EQ(consumed.size(), copied.size());
+  EXPECT_EQ(consumed_summary.windows_skipped, 2u);
+  for (std::size_t i = 0; i < copied.size(); ++i) {
+    ASSERT_EQ(consumed[i].t_s, copied[i].t_s) << i;
+    ASSERT_EQ(consumed[i].vedba_g, copied[i].vedba_g) << i;
+    ASSERT_EQ(consumed[i].heading_rad, copied[i].heading_rad) << i;
   }
 }
 

@@ -1,0 +1,26 @@
+// ReleasePages (core/pages.h): madvise(MADV_DONTNEED) on the pages wholly inside the range.
+#include "core/pages.h"
+
+#include <cstdint>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
+
+namespace reckon {
+
+void ReleasePages(const void* p, std::size_t bytes) {
+#if defined(__linux__) && defined(MADV_DONTNEED)
+  static const std::uintptr_t page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+  // Inward to whole pages: a page shared with a neighbouring allocation (or malloc's own bookkeeping) is kept.
+  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(p) + page - 1) & ~(page - 1);
+  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(page - 1);
+  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_DONTNEED);  // Advice: errors harmless.
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
+}  // namespace reckon

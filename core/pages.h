@@ -1,0 +1,15 @@
+// Giving memory back to the system before its vector goes: a year of epochs is copied from one layout into another
+// (the reader's columns into epochs, on-collar epochs into calibrated ones), and without this both copies, each
+// about 1 GB, would be resident together until the copy ends.
+#pragma once
+
+#include <cstddef>
+
+namespace reckon {
+
+/// Tells the kernel that the whole memory pages inside [p, p + bytes) will not be read again: they stop counting
+/// in the resident set at once, and read back as zeros if touched. Only for memory whose values are consumed (the
+/// vector is freed or overwritten afterwards). A no-op where the system has no such advice.
+void ReleasePages(const void* p, std::size_t bytes);
+
+}  // namespace reckon
