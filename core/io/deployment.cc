@@ -14,6 +14,7 @@
 #include "core/choice.h"
 #include "core/error.h"
 #include "core/io/axes.h"
+#include "core/io/movebank.h"
 #include "core/io/netcdf_io.h"
 #include "core/io/ranges.h"
 #include "core/io/readers.h"
@@ -242,6 +243,7 @@ void CheckSectionKeys(const Description& desc) {
   std::vector<std::string> accel_keys = {"file", "units", "axes", "rate_hz", "skip_lines"};
   std::vector<std::string> mag_keys = {"file", "axes", "rate_hz", "calibration", "skip_lines"};
   std::vector<std::string> gps_keys = {"file", "skip_lines", "layout"};
+  const bool movebank_gps = StreamLayout(desc.gps, desc.path, "gps.csv") == "movebank";
   if (desc.format == "columns") {
     for (const char* k : {"time_columns", "time_format", "columns", "delimiter", "decimal"}) {
       accel_keys.push_back(k);
@@ -252,9 +254,10 @@ void CheckSectionKeys(const Description& desc) {
       gps_keys.push_back(k);
     }
   }
+  const std::string for_movebank = " (layout = \"movebank\")";
   desc.accel.CheckKeys(accel_keys, for_format);
   desc.mag.CheckKeys(mag_keys, for_format);
-  desc.gps.CheckKeys(gps_keys, for_format);
+  desc.gps.CheckKeys(movebank_gps ? MovebankGpsKeys() : gps_keys, movebank_gps ? for_movebank : for_format);
 }
 
 // A stream's file: [stream] file, else [files] stream.
@@ -298,19 +301,9 @@ Vec3ReadOptions Vec3Options(const Description& desc, const TomlSection& section,
 // How the GPS CSV is read, from [gps].
 GpsReadOptions GpsOptions(const Description& desc) {
   const TomlSection& gps = desc.gps;
+  // A Movebank export: its attribute names, its gps rows, and the animal this description is about.
+  if (StreamLayout(gps, desc.path, "gps.csv") == "movebank") return MovebankGpsOptions(gps, desc.individual);
   GpsReadOptions o;
-  const std::string layout = gps.String("layout").value_or("");
-  if (layout == "movebank") {
-    // A Movebank export: its attribute names, its gps rows, and the animal this description is about.
-    o = MovebankGpsLayout(desc.individual);
-    o.skip_lines = gps.Lines("skip_lines");
-    return o;  // Movebank's timestamps are UTC by definition: time_zone does not apply.
-  }
-  if (!layout.empty()) {
-    throw InputError(At(desc.path, gps.Line("layout"),
-                        gps.Key("layout") + " '" + ShownText(layout) + "' is not \"movebank\" (the only preset layout); "
-                        "leave it out for reckon's gps.csv, or declare the columns with format = \"columns\""));
-  }
   o.skip_lines = gps.Lines("skip_lines");
   o.time_zone = desc.time_zone;
   if (desc.format == "columns") {

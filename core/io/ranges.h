@@ -57,6 +57,9 @@ inline constexpr ValueRange kGapRange_s{0.01, 1.0e7};
 inline constexpr ValueRange kUereRange_m{0.0, 100.0, true};
 // HDOP as receivers write it (NMEA's field holds 0.5-99.9); a number without dimension.
 inline constexpr ValueRange kHdopRange{0.0, 100.0};
+// Satellites in a fix (Movebank's gps:satellite-count; also [gps] min_satellites): a receiver tracking GPS, GLONASS,
+// Galileo and BeiDou together sees a few dozen; a byte's worth is a generous bound.
+inline constexpr ValueRange kSatelliteCountRange{0.0, 255.0};
 // Magnetic declination, degrees east of true north: the Earth's reaches about ±180° only beside the magnetic poles.
 inline constexpr ValueRange kDeclinationRange_deg{-180.0, 180.0};
 

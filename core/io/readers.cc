@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/io/csv.h"
+#include "core/io/gps_quality.h"
 #include "core/io/ranges.h"
 #include "core/io/row_filters.h"
 #include "core/io/second_spreader.h"
@@ -54,12 +55,14 @@ struct RowRules {
   std::vector<RowFilter> filters;      // A filter whose column the file lacks keeps every row.
   std::string time_zone;               // The clock's zone for calendar stamps (ClockZone); "" = UTC.
   CsvDialect dialect;                  // Delimiter and decimal mark.
+  bool keep_lines = false;             // Table::line is filled, so that a later check can name a row's line.
 };
 
 // Columns of numbers with their times, after the row rules.
 struct Table {
   std::vector<double> t_s;
   std::vector<std::vector<double>> values;  // One vector per ColumnSpec, NaN where an optional value is missing.
+  std::vector<std::size_t> line;            // Each row's file line, when RowRules::keep_lines (GPS: few rows).
 };
 
 std::string Fmt(const char* format, double v) {
@@ -162,6 +165,7 @@ TableCounts ReadRows(CsvReader& csv, const std::vector<std::string>& time_column
     previous_line = csv.line();
     if (spreader.on()) t = spreader.Place(t, csv, &table->t_s);
     table->t_s.push_back(t);
+    if (rules.keep_lines) table->line.push_back(csv.line());
     for (std::size_t c = 0; c < columns.size(); ++c) {
       table->values[c].push_back(ReadValue(csv, index[c], columns[c], &n->negatives));
     }
@@ -201,9 +205,11 @@ void Compact(const std::vector<ColumnSpec>& columns, const RowRules& rules, Tabl
     }
     table->t_s[kept] = table->t_s[i];
     for (auto& v : table->values) v[kept] = v[i];
+    if (!table->line.empty()) table->line[kept] = table->line[i];
     ++kept;
   }
   table->t_s.resize(kept);
+  if (!table->line.empty()) table->line.resize(kept);
   for (auto& v : table->values) v.resize(kept);
   n->kept = kept;
 }
@@ -274,6 +280,43 @@ double MedianNorm(const std::vector<double>& x, const std::vector<double>& y, co
   return norms[norms.size() / 2];
 }
 
+// The fixes of a GPS table (columns in ReadGpsCsv's order), each with its accuracy by the precedence of
+// core/io/gps_quality.h; fixes from too few satellites are left out. Course and its accuracy become radians.
+std::vector<GpsFix> FixesFromTable(const std::string& path, const GpsReadOptions& options, const Table& table,
+                                   ReadReport* report) {
+  FixQualityRules quality;
+  quality.path = path;
+  quality.h_acc_column = options.h_acc_column;
+  quality.hdop_column = options.hdop_column;
+  quality.satellite_column = options.satellite_count_column;
+  quality.uere_m = options.uere_m;
+  quality.min_satellites = options.min_satellites;
+  FixQualityJudge judge(quality);
+  constexpr double kDegToRad = kPi / 180.0;
+  std::vector<GpsFix> fixes;
+  fixes.reserve(table.t_s.size());
+  for (std::size_t i = 0; i < table.t_s.size(); ++i) {
+    const FixQuality q{table.values[2][i], table.values[7][i], table.values[8][i]};
+    if (!judge.Keep(q, table.line[i])) continue;
+    GpsFix f;
+    f.h_acc_m = judge.Accuracy_m(q, table.line[i]);
+    f.t_s = table.t_s[i];
+    f.lat_deg = table.values[0][i];
+    f.lon_deg = table.values[1][i];
+    f.speed_mps = table.values[3][i];
+    f.speed_acc_mps = table.values[4][i];
+    if (!std::isnan(table.values[5][i])) f.course_rad = WrapTwoPi(table.values[5][i] * kDegToRad);
+    f.course_acc_rad = table.values[6][i] * kDegToRad;
+    fixes.push_back(f);
+  }
+  judge.Report(report);
+  if (fixes.empty()) {
+    throw InputError(At(path, 0, "no fix has at least " + std::to_string(options.min_satellites) +
+                                     " satellites; lower [gps] min_satellites"));
+  }
+  return fixes;
+}
+
 // Below this median |a| a stream holds no gravity: all zeros, or linear acceleration with gravity removed.
 constexpr double kMinGravity_g = 0.1;
 
@@ -315,31 +358,16 @@ bool GpsReadOptions::IsValid(std::string* error) const {
     *error = "gps: the latitude and longitude columns must be named";
     return false;
   }
-  if (!hdop_column.empty() && !kUereRange_m.Contains(uere_m)) {
+  const bool uere_needed = require_named_columns && !hdop_column.empty();
+  if ((uere_needed || !std::isnan(uere_m)) && !kUereRange_m.Contains(uere_m)) {
     *error = "gps: hdop_column needs uere_m in " + kUereRange_m.Text() + " m";
     return false;
   }
+  if (!kSatelliteCountRange.Contains(min_satellites)) {
+    *error = "gps: min_satellites must be in " + kSatelliteCountRange.Text();
+    return false;
+  }
   return true;
-}
-
-GpsReadOptions MovebankGpsLayout(const std::string& individual) {
-  GpsReadOptions o;
-  o.time_columns = {"timestamp"};
-  o.time_format = "%Y-%m-%d %H:%M:%S";
-  o.lat_column = "location-lat";
-  o.lon_column = "location-long";
-  o.h_acc_column = "eobs:horizontal-accuracy-estimate";
-  o.speed_column = "ground-speed";
-  o.speed_acc_column = "";
-  o.course_column = "heading";
-  o.course_acc_column = "";
-  o.require_named_columns = false;  // A Movebank export holds the attributes its study recorded.
-  o.individual_column = "individual-local-identifier";
-  o.individual_fallback_column = "tag-local-identifier";
-  o.individual = individual;
-  o.sensor_type_column = "sensor-type";
-  o.sensor_type = "gps";
-  return o;
 }
 
 std::vector<GpsFix> ReadGpsCsv(const std::string& path, ReadReport* report) {
@@ -358,7 +386,8 @@ std::vector<GpsFix> ReadGpsCsv(const std::string& path, const GpsReadOptions& op
       {options.speed_acc_column, false, kSpeedAccuracyRange, "m/s"},
       {options.course_column, false, kCourseRange, "degrees"},
       {options.course_acc_column, false, kCourseAccuracyRange, "degrees"},
-      {options.hdop_column, false, kHdopRange, ""}};
+      {options.hdop_column, false, kHdopRange, ""},
+      {options.satellite_count_column, false, kSatelliteCountRange, "satellites"}};
   for (std::size_t k = 2; k < columns.size(); ++k) columns[k].negative_means_missing = options.negative_means_missing;
   RowRules rules;
   rules.stream = "gps";
@@ -367,6 +396,7 @@ std::vector<GpsFix> ReadGpsCsv(const std::string& path, const GpsReadOptions& op
   rules.gap_s = 0.0;
   rules.require_named_columns = options.require_named_columns;
   rules.skip_lines = options.skip_lines;
+  rules.keep_lines = true;
   if (!options.sensor_type_column.empty()) {
     rules.filters.push_back({options.sensor_type_column, options.sensor_type, "sensor",
                              "the file's sensor-type column (Movebank writes gps for a fix)", ""});
@@ -378,20 +408,7 @@ std::vector<GpsFix> ReadGpsCsv(const std::string& path, const GpsReadOptions& op
   }
   Table table = ReadTable(path, options.time_columns, options.time_format, columns, rules, report);
 
-  constexpr double kDegToRad = kPi / 180.0;
-  std::vector<GpsFix> fixes(table.t_s.size());
-  for (std::size_t i = 0; i < fixes.size(); ++i) {
-    GpsFix& f = fixes[i];
-    f.t_s = table.t_s[i];
-    f.lat_deg = table.values[0][i];
-    f.lon_deg = table.values[1][i];
-    f.h_acc_m = std::isnan(table.values[2][i]) ? table.values[7][i] * options.uere_m : table.values[2][i];
-    f.speed_mps = table.values[3][i];
-    f.speed_acc_mps = table.values[4][i];
-    if (!std::isnan(table.values[5][i])) f.course_rad = WrapTwoPi(table.values[5][i] * kDegToRad);
-    f.course_acc_rad = table.values[6][i] * kDegToRad;
-  }
-  return fixes;
+  return FixesFromTable(path, options, table, report);
 }
 
 Vec3Series ReadVec3Csv(const std::string& path, const Vec3ReadOptions& options, ReadReport* report) {

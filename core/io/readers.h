@@ -62,9 +62,15 @@ struct GpsReadOptions {
   std::string lon_column = "lon_deg";                ///< Required: WGS84 longitude, degrees.
   std::string h_acc_column = "h_acc_m";              ///< Optional: horizontal accuracy (1-σ), m; "" = none.
   /// Optional HDOP column ("" = none): where a fix has no h_acc, h_acc_m = HDOP · uere_m (the 1-σ horizontal error
-  /// of a receiver with range error uere_m; docs/formats.md, "HDOP").
+  /// of a receiver with range error uere_m; core/io/gps_quality.h, docs/formats.md "HDOP").
   std::string hdop_column;
-  double uere_m = kNaN;  ///< The receiver's user equivalent range error (1-σ), m; required with hdop_column.
+  /// The receiver's user equivalent range error (1-σ), m. With require_named_columns (the HDOP column is declared,
+  /// so it is there) it is required with hdop_column; otherwise only a fix that needs it stops the read, at its line.
+  double uere_m = kNaN;
+  /// Optional satellite count column ("" = none): counted in the report (fewer than 4 is a 2-D fix), and fixes from
+  /// fewer than min_satellites are dropped and counted (0 = none dropped).
+  std::string satellite_count_column;
+  int min_satellites = 0;
   std::string speed_column = "speed_mps";            ///< Optional: ground speed, m/s; "" = none.
   std::string speed_acc_column = "speed_acc_mps";    ///< Optional: speed accuracy (1-σ), m/s; "" = none.
   std::string course_column = "course_deg";          ///< Optional: course, degrees clockwise from north; "" = none.
@@ -91,12 +97,6 @@ struct GpsReadOptions {
 
   bool IsValid(std::string* error) const;
 };
-
-/// The GPS layout of a Movebank CSV (Movebank Attribute Dictionary, docs/formats.md): `timestamp` (yyyy-MM-dd
-/// HH:mm:ss.SSS, UTC), `location-lat`, `location-long`, and where present `eobs:horizontal-accuracy-estimate`
-/// (metres), `ground-speed` (m/s) and `heading` (degrees); rows of `sensor-type` "gps" only, one animal by
-/// `individual-local-identifier` (`individual`, the deployment's individual when the description names one).
-GpsReadOptions MovebankGpsLayout(const std::string& individual);
 
 /// Reads reckon's gps.csv (time, lat_deg, lon_deg; optional h_acc_m, speed_mps, speed_acc_mps, course_deg,
 /// course_acc_deg). Course and its accuracy are returned in radians, course wrapped to [0, 2π). Latitude outside

@@ -1,4 +1,4 @@
-// Tests of the Movebank GPS layout (readers.h MovebankGpsLayout): one animal of an export with several, the rows of
+// Tests of the Movebank GPS layout (movebank.h MovebankGpsLayout): one animal of an export with several, the rows of
 // other sensors left out, two animals without a choice refused, and tag-local-identifier as the key.
 #include "core/io/readers.h"
 
@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/io/movebank.h"
 #include "tests/test_support.h"
 
 namespace reckon {
@@ -93,6 +94,48 @@ TEST(ReadersTest, MovebankTagIdentifiesTheAnimalWhenNoIndividualIsNamed) {
                                      "2021-05-01 10:00:00.000,8.10,47.70,4711,Anna\n"
                                      "2021-05-01 10:05:00.000,8.11,47.71,4712,Anna\n");
   EXPECT_EQ(ReadGpsCsv(both, MovebankGpsLayout("Anna"), &report).size(), 2u);
+}
+
+// An e-obs export's accuracy attributes. Row by row: the receiver's estimate and an HDOP (the estimate wins), an
+// HDOP alone (HDOP x uere_m), nothing (no accuracy: kept as such), a 3-satellite fix (counted, kept by default).
+constexpr const char* kAccuracies =
+    "timestamp,location-long,location-lat,sensor-type,individual-local-identifier,eobs:horizontal-accuracy-estimate,"
+    "gps:hdop,gps:satellite-count\n"
+    "2021-05-01 10:00:00.000,8.10,47.70,gps,Anna,3.5,9.0,8\n"
+    "2021-05-01 10:05:00.000,8.11,47.71,gps,Anna,,1.5,7\n"
+    "2021-05-01 10:10:00.000,8.12,47.72,gps,Anna,,,\n"
+    "2021-05-01 10:15:00.000,8.13,47.73,gps,Anna,12.0,,3\n";
+
+TEST(ReadersTest, MovebankAccuracyIsTheEstimateThenHdopTimesUere) {
+  const std::string path = WriteFile("movebank_accuracy.csv", kAccuracies);
+  GpsReadOptions o = MovebankGpsLayout("Anna");
+  o.uere_m = 4.0;
+  ReadReport report;
+  const std::vector<GpsFix> fixes = ReadGpsCsv(path, o, &report);
+  ASSERT_EQ(fixes.size(), 4u);
+  EXPECT_DOUBLE_EQ(fixes[0].h_acc_m, 3.5);  // eobs:horizontal-accuracy-estimate wins over 9.0 x 4 m
+  EXPECT_DOUBLE_EQ(fixes[1].h_acc_m, 6.0);  // gps:hdop 1.5 x uere_m 4 m
+  EXPECT_TRUE(std::isnan(fixes[2].h_acc_m));
+  EXPECT_DOUBLE_EQ(fixes[3].h_acc_m, 12.0);
+  std::string notes;
+  for (const std::string& n : report.notes) notes += n + "\n";
+  EXPECT_TRUE(Contains(notes, "1 fix(es) without eobs:horizontal-accuracy-estimate took h_acc = gps:hdop x 4 m"))
+      << notes;
+  EXPECT_TRUE(Contains(notes, "1 fix(es) from fewer than 4 satellites")) << notes;
+  o.min_satellites = 4;
+  EXPECT_EQ(ReadGpsCsv(path, o, &report).size(), 3u);
+}
+
+TEST(ReadersTest, MovebankHdopWithoutARangeErrorIsRefusedAtTheFixThatNeedsIt) {
+  const std::string path = WriteFile("movebank_hdop_alone.csv", kAccuracies);
+  ReadReport report;
+  const std::string e = ErrorOf([&] { ReadGpsCsv(path, MovebankGpsLayout("Anna"), &report); });
+  EXPECT_TRUE(Contains(e, "movebank_hdop_alone.csv:3: the fix has gps:hdop 1.5")) << e;
+  EXPECT_TRUE(Contains(e, "uere_m")) << e;
+  // A range error out of its range is refused before the file is read.
+  GpsReadOptions o = MovebankGpsLayout("Anna");
+  o.uere_m = 0.0;
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadGpsCsv(path, o, &report); }), "uere_m in (0, 100] m"));
 }
 
 }  // namespace

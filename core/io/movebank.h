@@ -1,0 +1,31 @@
+// Movebank exports (docs/formats.md, "Movebank"): the attribute names of the Movebank Attribute Dictionary
+// (http://vocab.nerc.ac.uk/collection/MVB/current/) as reckon reads them, and the description keys of a stream
+// read with `layout = "movebank"`. Kept out of deployment.cc so that the description's reader stays small.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/io/readers.h"
+#include "core/io/toml_file.h"
+
+namespace reckon {
+
+/// The GPS layout of a Movebank CSV: `timestamp` (yyyy-MM-dd HH:mm:ss.SSS, UTC), `location-lat`, `location-long`,
+/// and where present `eobs:horizontal-accuracy-estimate` (metres), `gps:hdop` (converted with a stated UERE,
+/// core/io/gps_quality.h), `gps:satellite-count`, `ground-speed` (m/s) and `heading` (degrees); rows of
+/// `sensor-type` "gps" only, one animal by `individual-local-identifier` (or `tag-local-identifier`).
+GpsReadOptions MovebankGpsLayout(const std::string& individual);
+
+/// A stream section's `layout`: "" (none) or "movebank". Throws InputError at the key's line for another word;
+/// `usual_file` names the stream's file in reckon's layout for the message ("gps.csv").
+std::string StreamLayout(const TomlSection& section, const std::string& path, const std::string& usual_file);
+
+/// The keys a `layout = "movebank"` section may hold, whatever the description's format.
+std::vector<std::string> MovebankGpsKeys();
+
+/// [gps] of a Movebank layout: MovebankGpsLayout for `individual` with the section's skip_lines, uere_m (for
+/// gps:hdop) and min_satellites, each checked at its line.
+GpsReadOptions MovebankGpsOptions(const TomlSection& gps, const std::string& individual);
+
+}  // namespace reckon
