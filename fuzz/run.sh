@@ -1,14 +1,14 @@
 #!/bin/sh
 # Builds the fuzz targets (clang, ASan + UBSan + float-cast-overflow), seeds each corpus from data/, and runs every
 # target for a bounded time. Usage: fuzz/run.sh [SECONDS_PER_TARGET (default 60)] [BUILD_DIR (default build-fuzz)]
-# [TARGET...] (default: all of csv_readers time_parse deployment_toml study_toml phyphox_folder). The corpus each
+# [TARGET...] (default: all of csv_readers time_parse deployment_toml study_toml phyphox_folder eobs_bursts). The corpus each
 # run grows is kept in BUILD_DIR/corpus, so a second run continues where the first stopped.
 # Prints executions per target; exits non-zero if any target found a crash (its input is kept in BUILD_DIR/crashes).
 set -eu
 seconds=${1:-60}
 build=${2:-build-fuzz}
 shift $(( $# < 2 ? $# : 2 ))
-targets=${*:-csv_readers time_parse deployment_toml study_toml phyphox_folder}
+targets=${*:-csv_readers time_parse deployment_toml study_toml phyphox_folder eobs_bursts}
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 if [ ! -f "$build/CMakeCache.txt" ]; then
@@ -19,7 +19,8 @@ cmake --build "$build" -j2 --target fuzzers > /dev/null
 # Seeds: the heads of the real files in data/ (enough rows for every row rule), and descriptions beside them.
 seeds="$build/seeds"
 rm -rf "$seeds"
-mkdir -p "$seeds/csv_readers" "$seeds/time_parse" "$seeds/deployment_toml" "$seeds/study_toml" "$seeds/phyphox_folder"
+mkdir -p "$seeds/csv_readers" "$seeds/time_parse" "$seeds/deployment_toml" "$seeds/study_toml" "$seeds/phyphox_folder" \
+  "$seeds/eobs_bursts"
 t1=data/sample/d01/t1
 phone=data/fixtures/phyphox-walk-toulouse
 seal=data/fixtures/furseal-trackreconstruction
@@ -49,6 +50,8 @@ printf 'id = "r"\n[files]\ngps = "gps.csv"\naccel = "accel.csv"\nmag = "mag.csv"
 printf 'id = "e"\nepoch_s = 2\n[files]\ngps = "gps.csv"\nepochs = "epochs.csv"\n[mag]\ncalibration = "none"\n' > "$seeds/deployment_toml/epochs.toml"
 printf 'id = "c"\nformat = "columns"\n[accel]\nfile = "raw.csv"\ntime_columns = ["Date", "Time"]\ntime_format = "%%d-%%b-%%Y %%H:%%M:%%S"\ncolumns = ["A", "B", "C"]\nunits = "m/s2"\nrate_hz = 2\n[mag]\nfile = "raw.csv"\ntime_columns = ["Date", "Time"]\ntime_format = "%%d-%%b-%%Y %%H:%%M:%%S"\ncolumns = ["A", "B", "C"]\nrate_hz = 2\ncalibration = "deployment"\n[gps]\nfile = "gps.csv"\n' > "$seeds/deployment_toml/columns.toml"
 printf 'id = "p"\nformat = "phyphox"\n[files]\nfolder = "phone"\n[accel]\naxes = "+y,+x,-z"\n' > "$seeds/deployment_toml/phyphox.toml"
+# An e-obs export of two bursts and a fix (the selector byte first: 1 chooses the animal "Anna").
+printf '\001timestamp,location-long,location-lat,sensor-type,individual-local-identifier,eobs:acceleration-axes,eobs:acceleration-sampling-frequency-per-axis,eobs:accelerations-raw\n2021-05-01 10:00:00.000,,,acceleration,Anna,XYZ,10,2148 2098 1048 1948 2098 1048\n2021-05-01 10:00:30.000,8.1,47.7,gps,Anna,,,\n2021-05-01 10:01:00.000,,,acceleration,Anna,XYZ,10,2148 1998 1048 1948 1998 1048\n' > "$seeds/eobs_bursts/bursts"
 printf 'name = "s"\n[[deployment]]\npath = "d1/deployment.toml"\nindividual = "a"\ntrial = "t1"\n' > "$seeds/study_toml/manifest.toml"
 {
   head -30 $phone/Accelerometer.csv; printf '\n===\n'; head -10 $phone/Location.csv; printf '\n===\n'

@@ -244,6 +244,7 @@ void CheckSectionKeys(const Description& desc) {
   std::vector<std::string> mag_keys = {"file", "axes", "rate_hz", "calibration", "skip_lines"};
   std::vector<std::string> gps_keys = {"file", "skip_lines", "layout"};
   const bool movebank_gps = StreamLayout(desc.gps, desc.path, "gps.csv") == "movebank";
+  const bool movebank_accel = StreamLayout(desc.accel, desc.path, "accel.csv") == "movebank";
   if (desc.format == "columns") {
     for (const char* k : {"time_columns", "time_format", "columns", "delimiter", "decimal"}) {
       accel_keys.push_back(k);
@@ -255,7 +256,7 @@ void CheckSectionKeys(const Description& desc) {
     }
   }
   const std::string for_movebank = " (layout = \"movebank\")";
-  desc.accel.CheckKeys(accel_keys, for_format);
+  desc.accel.CheckKeys(movebank_accel ? MovebankAccelKeys() : accel_keys, movebank_accel ? for_movebank : for_format);
   desc.mag.CheckKeys(mag_keys, for_format);
   desc.gps.CheckKeys(movebank_gps ? MovebankGpsKeys() : gps_keys, movebank_gps ? for_movebank : for_format);
 }
@@ -328,7 +329,12 @@ GpsReadOptions GpsOptions(const Description& desc) {
 // The streams of a "reckon" or "columns" description: accelerometer, magnetometer, GPS and on-collar epochs.
 void ReadCsvStreams(const Description& desc, const ReadOverrides& overrides, Deployment* d) {
   const std::string& path = desc.path;
-  if (const std::optional<std::string> f = StreamFile(desc, desc.accel, "accel")) {
+  const std::optional<std::string> accel_file = StreamFile(desc, desc.accel, "accel");
+  if (accel_file && StreamLayout(desc.accel, path, "accel.csv") == "movebank") {
+    const EobsReadOptions o =
+        MovebankAccelOptions(desc.accel, desc.individual, d->settings.gap_s, overrides.accel_units);
+    d->accel_g = ReadEobsAccelerations(*accel_file, o, &d->report);
+  } else if (const std::optional<std::string>& f = accel_file) {
     Vec3ReadOptions o = Vec3Options(desc, desc.accel, "accel", d->settings.gap_s);
     o.units = !overrides.accel_units.empty() ? overrides.accel_units : desc.accel.String("units").value_or("g");
     o.units_key = !overrides.accel_units.empty() ? "--accel-units" : "[accel] units in " + path;

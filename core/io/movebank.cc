@@ -1,12 +1,35 @@
 // Movebank layouts and their description keys (core/io/movebank.h).
 #include "core/io/movebank.h"
 
+#include <array>
 #include <cmath>
 
 #include "core/error.h"
 #include "core/io/ranges.h"
 
 namespace reckon {
+namespace {
+
+// One number for every axis, or one per sensor axis X, Y, Z; NaN where the key is absent.
+std::array<double, 3> PerAxis(const TomlSection& section, const char* key) {
+  const toml::node* node = section.Get(key);
+  if (node == nullptr) return {kNaN, kNaN, kNaN};
+  if (node->is_number()) {
+    const double v = *node->value<double>();
+    return {v, v, v};
+  }
+  const toml::array* list = node->as_array();
+  if (list == nullptr || list->size() != 3) section.TypeError(*node, key, "a number or an array of three numbers");
+  std::array<double, 3> out{};
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (!(*list)[k].is_number()) section.TypeError((*list)[k], key, "a number or an array of three numbers");
+    out[k] = *(*list)[k].value<double>();
+  }
+  return out;
+}
+
+}  // namespace
+
 GpsReadOptions MovebankGpsLayout(const std::string& individual) {
   GpsReadOptions o;
   o.time_columns = {"timestamp"};
@@ -52,6 +75,41 @@ GpsReadOptions MovebankGpsOptions(const TomlSection& gps, const std::string& ind
   }
   o.min_satellites = static_cast<int>(min_satellites);
   return o;  // Movebank's timestamps are UTC by definition: time_zone does not apply.
+}
+
+std::vector<std::string> MovebankAccelKeys() {
+  return {"file", "layout", "axes", "skip_lines", "zero_count", "slope_g_per_count"};
+}
+
+EobsReadOptions MovebankAccelOptions(const TomlSection& accel, const std::string& individual, double gap_s,
+                                     const std::string& accel_units) {
+  const std::string& path = accel.file();
+  if (!accel_units.empty()) {
+    throw InputError("--accel-units " + accel_units + ": " + path + " reads e-obs bursts ([accel] layout = "
+                     "\"movebank\"), whose raw counts become g through slope_g_per_count; drop the option");
+  }
+  EobsReadOptions o;
+  o.individual = individual;
+  o.gap_s = gap_s;
+  o.skip_lines = accel.Lines("skip_lines");
+  o.zero_count = PerAxis(accel, "zero_count");
+  o.slope_g_per_count = PerAxis(accel, "slope_g_per_count");
+  for (const char* key : {"zero_count", "slope_g_per_count"}) {
+    if (accel.Get(key) == nullptr) {
+      // No universal constant: each e-obs tag's converter has its own zero point and slope.
+      throw InputError(At(path, accel.Line("layout"),
+                          "[accel] layout = \"movebank\" reads e-obs raw counts, which become g as (raw - "
+                          "zero_count) x slope_g_per_count with the tag's own calibration: add [accel] " +
+                              std::string(key) + " = ... (one number, or [X, Y, Z]) from e-obs's documentation "
+                              "of the tag (docs/formats.md, \"e-obs bursts\")"));
+    }
+  }
+  std::string error;
+  if (!o.IsValid(&error)) {
+    const char* key = error.rfind("zero_count", 0) == 0 ? "zero_count" : "slope_g_per_count";
+    throw InputError(At(path, accel.Line(key), "[accel] " + error));
+  }
+  return o;
 }
 
 }  // namespace reckon

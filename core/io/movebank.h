@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/io/eobs_reader.h"
 #include "core/io/readers.h"
 #include "core/io/toml_file.h"
 
@@ -27,5 +28,15 @@ std::vector<std::string> MovebankGpsKeys();
 /// [gps] of a Movebank layout: MovebankGpsLayout for `individual` with the section's skip_lines, uere_m (for
 /// gps:hdop) and min_satellites, each checked at its line.
 GpsReadOptions MovebankGpsOptions(const TomlSection& gps, const std::string& individual);
+
+/// The keys of an `[accel]` with `layout = "movebank"`: e-obs bursts (core/io/eobs_reader.h).
+std::vector<std::string> MovebankAccelKeys();
+
+/// [accel] of a Movebank layout: the bursts of `individual`, converted with the section's zero_count and
+/// slope_g_per_count (each one number for every axis, or an array of three for the tag's X, Y, Z), both required
+/// (an InputError at the section saying where a user finds them); `accel_units` (the --accel-units option) must be
+/// empty, since the tag's counts are turned into g by the slope.
+EobsReadOptions MovebankAccelOptions(const TomlSection& accel, const std::string& individual, double gap_s,
+                                     const std::string& accel_units);
 
 }  // namespace reckon

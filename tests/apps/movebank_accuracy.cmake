@@ -23,7 +23,8 @@ reckon_run(EXPECT_RC 0 ARGS epochs ${TMP}/t1/movebank.toml --out ${TMP}/epochs.c
 reckon_expect_contains("${out}" "GPS fixes          ${fixes_line}" "the precedence decides which fixes pass")
 reckon_expect_contains("${out}" "without eobs:horizontal-accuracy-estimate took h_acc = gps:hdop x 4 m (uere_m)"
                        "the HDOP conversion is noted")
-reckon_expect_contains("${out}" "${few} fix(es) from fewer than 4 satellites (gps:satellite-count; 2-D fixes, poorer), ${few} kept"
+reckon_expect_contains("${out}"
+                       "${few} fix(es) from fewer than 4 satellites (gps:satellite-count; 2-D fixes, poorer), ${few} kept"
                        "3-satellite fixes are counted and kept")
 
 # min_satellites = 4 drops them, counted.
@@ -33,7 +34,8 @@ reckon_expect_contains("${strict}" "dropped ${few} fix(es) from fewer than 4 sat
                        "min_satellites drops the 2-D fixes")
 string(FIND "${strict}" "without accuracy (kept)" pos)
 if(NOT pos EQUAL -1)
-  message(FATAL_ERROR "min_satellites = 4 should have dropped every fix without an accuracy (the 3-satellite ones):\n${strict}")
+  message(FATAL_ERROR "min_satellites = 4 should have dropped every fix without an accuracy (the 3-satellite "
+                      "ones):\n${strict}")
 endif()
 
 # An HDOP that must become metres, without the receiver's range error: exit 2 at the first such fix (line 3, the

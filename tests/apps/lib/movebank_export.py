@@ -7,9 +7,16 @@ need arithmetic CMake does not have. Standard library only.
       receiver's estimate (from h_acc_m) with an HDOP of 9, an HDOP of 1.5 alone, an HDOP of 5 alone, nothing with 3
       satellites. Prints what reckon must find with uere_m = 4 and max_h_acc_m = 10, computed here:
       "kept K, dropped D (accuracy > 10.0 m), M without accuracy (kept)" and the 3-satellite count.
+  movebank_export.py eobs OUT_DIR
+      a synthetic e-obs export (export.csv: bursts and GPS rows of Anna, a burst of Bert) and a magnetometer file
+      (mag.csv) around it; prints the VeDBA every complete 2 s window must have, the epoch count and the duty cycle.
+  movebank_export.py check-vedba EPOCHS_CSV VEDBA_G COUNT
+      every epoch's vedba_g equals VEDBA_G as written (5 decimals: within 5e-6 g), and there are COUNT epochs.
 """
 import csv
 import datetime
+import math
+import os
 import sys
 
 UERE_M = 4.0
@@ -55,5 +62,64 @@ def accuracy(gps_csv, out_csv):
           (kept, dropped, MAX_H_ACC_M, missing, few), end="")
 
 
+# The synthetic e-obs tag: zero_count 2048, 0.001 g per count. Per burst of 8 s at 10 Hz from a whole second: X
+# alternates +-100 counts (+-0.1 g), Y runs +50, +50, -50, -50 counts (+-0.05 g), Z is -1000 counts (-1 g, level).
+T0_S = 1700038800.0
+BURSTS, PERIOD_S, SAMPLES, RATE_HZ = 30, 60.0, 80, 10.0
+
+
+def burst_cell():
+    counts = []
+    for i in range(SAMPLES):
+        x = 2048 + (100 if i % 2 == 0 else -100)
+        y = 2048 + (50 if i % 4 < 2 else -50)
+        counts += [x, y, 1048]
+    return " ".join(str(c) for c in counts)
+
+
+def eobs(out_dir):
+    os.makedirs(out_dir, exist_ok=True)
+    cell = burst_cell()
+    with open(out_dir + "/export.csv", "w") as out:
+        out.write("event-id,timestamp,location-long,location-lat,sensor-type,individual-local-identifier,"
+                  "eobs:horizontal-accuracy-estimate,eobs:acceleration-axes,"
+                  "eobs:acceleration-sampling-frequency-per-axis,eobs:accelerations-raw\n")
+        event = 1
+        for k in range(BURSTS):
+            t = T0_S + k * PERIOD_S
+            out.write("%d,%s,,,acceleration,Anna,,XYZ,%g,%s\n" % (event, stamp(t), RATE_HZ, cell))
+            # A fix inside the burst, walking north about 1 m/s.
+            out.write("%d,%s,-0.24,%.7f,gps,Anna,3.0,,,\n" % (event + 1, stamp(t + 1.0), 51.76 + k * 60.0 / 111320.0))
+            event += 2
+        out.write("%d,%s,,,acceleration,Bert,,XYZ,10,2048 2048 1048\n" % (event, stamp(T0_S)))
+    with open(out_dir + "/mag.csv", "w") as out:
+        out.write("time,x,y,z\n")
+        for i in range(int((BURSTS * PERIOD_S) * RATE_HZ)):
+            out.write("%.1f,30.0,5.0,40.0\n" % (T0_S + i / RATE_HZ))
+    vedba_g = math.sqrt(0.1 ** 2 + 0.05 ** 2)  # Per axis the window's variance: 0.1², 0.05², 0.
+    epochs = BURSTS * int(SAMPLES / RATE_HZ // 2)
+    burst_s = (SAMPLES - 1) / RATE_HZ
+    span_s = (BURSTS - 1) * PERIOD_S + burst_s
+    duty = 100.0 * BURSTS * burst_s / span_s
+    print("%.12f;%d;accel %.1f %% of the time (%d bursts, median %.1f s every %.1f s)" %
+          (vedba_g, epochs, duty, BURSTS, burst_s, PERIOD_S), end="")
+
+
+def check_vedba(epochs_csv, vedba_g, count):
+    with open(epochs_csv) as f:
+        rows = list(csv.DictReader(f))
+    bad = [r for r in rows if abs(float(r["vedba_g"]) - float(vedba_g)) > 5.0000001e-6]
+    if len(rows) != int(count) or bad:
+        print("%d epochs (expected %s); %d with a VeDBA other than %s, the first: %s" %
+              (len(rows), count, len(bad), vedba_g, bad[0] if bad else "-"))
+        return 1
+    return 0
+
+
 if __name__ == "__main__":
-    accuracy(sys.argv[2], sys.argv[3])
+    if sys.argv[1] == "accuracy":
+        accuracy(sys.argv[2], sys.argv[3])
+    elif sys.argv[1] == "eobs":
+        eobs(sys.argv[2])
+    else:
+        sys.exit(check_vedba(sys.argv[2], sys.argv[3], sys.argv[4]))

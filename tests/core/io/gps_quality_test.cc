@@ -40,7 +40,8 @@ TEST(GpsQualityTest, TheReceiversOwnEstimateWinsThenHdopThenNothing) {
   ReadReport report;
   judge.Report(&report);
   ASSERT_EQ(report.notes.size(), 1u);
-  EXPECT_TRUE(Contains(report.notes[0], "1 fix(es) without eobs:horizontal-accuracy-estimate took h_acc = gps:hdop x 4 m"))
+  EXPECT_TRUE(Contains(report.notes[0],
+                       "1 fix(es) without eobs:horizontal-accuracy-estimate took h_acc = gps:hdop x 4 m"))
       << report.notes[0];
 }
 
@@ -74,7 +75,8 @@ TEST(GpsQualityTest, FixesFromFewSatellitesAreCountedAndKeptUnlessAMinimumIsSet)
   ASSERT_EQ(strict_report.notes.size(), 2u);
   EXPECT_TRUE(Contains(strict_report.notes[0], "1 fix(es) from fewer than 4 satellites")) << strict_report.notes[0];
   EXPECT_TRUE(Contains(strict_report.notes[0], "0 kept")) << strict_report.notes[0];
-  EXPECT_TRUE(Contains(strict_report.notes[1], "dropped 2 fix(es) from fewer than 5 satellites")) << strict_report.notes[1];
+  EXPECT_TRUE(Contains(strict_report.notes[1], "dropped 2 fix(es) from fewer than 5 satellites"))
+      << strict_report.notes[1];
 
   const std::string e = ErrorOf([&] { strict.Keep({kNaN, kNaN, 4.5}, 9); });
   EXPECT_TRUE(Contains(e, "export.csv:9: column 'gps:satellite-count': 4.5 is not a whole number")) << e;

@@ -1,5 +1,6 @@
 // Tests of a description's `layout = "movebank"` streams (core/io/movebank.h) through ReadDeployment: the GPS keys
-// (uere_m for gps:hdop, min_satellites) and the keys a preset layout refuses.
+// (uere_m for gps:hdop, min_satellites), the e-obs accelerometer's calibration keys, and the keys a preset layout
+// refuses.
 #include "core/io/movebank.h"
 
 #include <gtest/gtest.h>
@@ -62,12 +63,60 @@ TEST(MovebankTest, GpsKeysAreCheckedAtTheirLines) {
   const std::string zero = Description("bad", "uere_m = 0\n");
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(zero); }), "deployment.toml:11: [gps] uere_m"));
   const std::string half = Description("bad", "uere_m = 5\nmin_satellites = 4.5\n");
-  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(half); }), "deployment.toml:12: [gps] min_satellites must be a whole"));
+  EXPECT_TRUE(
+      Contains(ErrorOf([&] { ReadDeployment(half); }), "deployment.toml:12: [gps] min_satellites must be a whole"));
   // A preset layout names its own columns: a declared column is a key it refuses, naming the valid ones.
   const std::string declared = Description("bad", "lat_column = \"lat\"\n");
   const std::string m = ErrorOf([&] { ReadDeployment(declared); });
   EXPECT_TRUE(Contains(m, "deployment.toml:11: unknown key 'lat_column' in [gps] (layout = \"movebank\")")) << m;
   EXPECT_TRUE(Contains(m, "uere_m, min_satellites")) << m;
+}
+
+// One e-obs burst of Anna (3 samples at 10 Hz, axes ZYX) in an export that also holds her fixes.
+std::string AccelDescription(const std::string& folder, const std::string& accel_keys) {
+  WriteStreams(folder);
+  WriteFile(folder + "/bursts.csv",
+            "timestamp,sensor-type,individual-local-identifier,eobs:acceleration-axes,"
+            "eobs:acceleration-sampling-frequency-per-axis,eobs:accelerations-raw\n"
+            "2021-05-01 10:00:00.000,acceleration,Anna,ZYX,10,1048 2048 2148 1048 2048 1948 1048 2048 2148\n");
+  return WriteFile(folder + "/deployment.toml",
+                   "id = \"anna\"\nindividual = \"Anna\"\n[files]\nmag = \"mag.csv\"\n[accel]\nfile = \"bursts.csv\"\n"
+                   "layout = \"movebank\"\naxes = [\"+y\", \"+x\", \"-z\"]\n" + accel_keys +
+                       "[mag]\ncalibration = \"none\"\n[gps]\nfile = \"export.csv\"\nlayout = \"movebank\"\n"
+                       "uere_m = 5\n");
+}
+
+TEST(MovebankTest, EobsBurstsAreConvertedWithTheTagsCalibrationAndMappedToTheCollar) {
+  const Deployment d =
+      ReadDeployment(AccelDescription("accel", "zero_count = [2048, 2048, 2048]\nslope_g_per_count = 0.001\n"));
+  ASSERT_EQ(d.accel_g.size(), 3u);
+  EXPECT_NEAR(d.accel_g.t_s[2] - d.accel_g.t_s[0], 0.2, 1e-6);  // Unix seconds near 1.6e9 resolve 2.4e-7 s.
+  // Sensor (X, Y, Z) = (+0.1, 0, -1) g; collar (x, y, z) = (+Y, +X, -Z) = (0, +0.1, +1).
+  EXPECT_NEAR(d.accel_g.x[0], 0.0, 1e-12);
+  EXPECT_NEAR(d.accel_g.y[0], 0.1, 1e-12);
+  EXPECT_NEAR(d.accel_g.z[0], 1.0, 1e-12);
+  EXPECT_NEAR(d.accel_g.y[1], -0.1, 1e-12);
+  EXPECT_EQ(d.gps.size(), 3u);  // The fixes come from the other export, as before.
+}
+
+TEST(MovebankTest, EobsCalibrationKeysAreRequiredAndChecked) {
+  const std::string none = AccelDescription("uncalibrated", "slope_g_per_count = 0.001\n");
+  const std::string e = ErrorOf([&] { ReadDeployment(none); });
+  EXPECT_TRUE(Contains(e, "deployment.toml:7: [accel] layout = \"movebank\" reads e-obs raw counts")) << e;
+  EXPECT_TRUE(Contains(e, "add [accel] zero_count = ... (one number, or [X, Y, Z]) from e-obs's documentation")) << e;
+  const std::string pair = AccelDescription("pair", "zero_count = [2048, 2048]\nslope_g_per_count = 0.001\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(pair); }),
+                       "deployment.toml:9: [accel] zero_count must be a number or an array of three numbers"));
+  const std::string range = AccelDescription("range", "zero_count = 2048\nslope_g_per_count = [0.001, 0.5, 0.001]\n");
+  const std::string r = ErrorOf([&] { ReadDeployment(range); });
+  EXPECT_TRUE(Contains(r, "deployment.toml:10: [accel] slope_g_per_count (Y): value 0.5 is outside")) << r;
+  const std::string units = AccelDescription("units", "zero_count = 2048\nslope_g_per_count = 0.001\nunits = \"g\"\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(units); }),
+                       "deployment.toml:11: unknown key 'units' in [accel] (layout = \"movebank\")"));
+  ReadOverrides o;
+  o.accel_units = "m/s2";
+  const std::string ok = AccelDescription("override", "zero_count = 2048\nslope_g_per_count = 0.001\n");
+  EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(ok, o); }), "--accel-units m/s2: "));
 }
 
 }  // namespace
