@@ -35,6 +35,12 @@ if(NOT bursts EQUAL 30)
   message(FATAL_ERROR "run record: ${bursts} accelerometer bursts, expected 30")
 endif()
 
+# A method runs on the bursts as on any duty-cycled accelerometer: DCDR with a given speed model, one fix a minute.
+reckon_run(EXPECT_RC 0 ARGS run ${TMP}/anna.toml --method dcdr --speed-model 1.5,0.5 --no-figure --out ${TMP}/run
+           OUT_VAR ran)
+reckon_expect_contains("${ran}" "method             dcdr with 30 fixes" "DCDR corrects with the export's fixes")
+reckon_expect_file(${TMP}/run/track.csv)
+
 # The tag's calibration has no default: without it, exit 2 saying where a user finds it.
 file(WRITE ${TMP}/uncalibrated.toml "id = \"anna\"\nindividual = \"Anna\"\n${accel}slope_g_per_count = 0.001\n${rest}")
 reckon_run(EXPECT_RC 2 ARGS epochs ${TMP}/uncalibrated.toml --out ${TMP}/u.csv OUT_VAR refused)
