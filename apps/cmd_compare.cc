@@ -78,6 +78,9 @@ void RegisterCompare(CLI::App& app) {
   cmd->add_option("--speed-model", args->speed_model, "set the speed model v = M*VeDBA + C for every trial: M,C");
   cmd->add_option("--train-on", o.train_on, "train the speed model on this deployment's 1 Hz GPS for every trial");
   cmd->add_flag("--no-smoother", args->no_smoother, "run only the baselines (GPS alone, DR, DCDR)");
+  cmd->add_flag("--smoother-speed-curve", o.smoother_options.fit_vedba_curve,
+                "bend the trained smoother's speed line to each individual's gaits, fitted on its training trial "
+                "(docs/smoother.md, \"The speed curve\"; not yet a default)");
   cmd->add_option("--smoother-prior", args->smoother_prior,
                   "how the trained smoother's prior on m, c is fitted on the training trial: displacement (the "
                   "smoother on its 1 Hz GPS) or regression (the paper's fit, as DR and DCDR)")

@@ -108,6 +108,8 @@ CompareOutcome RunCompare(const std::string& study_path, const std::string& out_
                          {"seed", o.seed},
                          {"speed_model_source", c.model_source},
                          {"smoother", o.smoother},
+                         {"smoother_prior", ToString(o.smoother_prior)},
+                         {"smoother_speed_curve", o.smoother_options.fit_vedba_curve},
                          {"outlier_fraction", o.outlier_fraction},
                          {"outlier_min_m", o.outlier_min_m},
                          {"outlier_max_m", o.outlier_max_m},

@@ -7,6 +7,7 @@
 //   build/bench/bench_seed_panel --tuning        the tuning seeds 1-3
 //   build/bench/bench_seed_panel --seeds 5,7     any seeds
 //   ... [--set FIELD=VALUE ...]                  a smoother option changed (a tuning experiment; see --help)
+//   ... [--set fit_vedba_curve=1]                the speed curve on (docs/smoother.md, "The speed curve")
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -105,6 +106,9 @@ bool ParseArguments(int argc, char** argv, Panel* panel, reckon::CompareOptions*
     } else if (arg == "--seeds" && i + 1 < argc) {
       panel->seeds = ParseSeeds(argv[++i]);
       panel->name = "chosen";
+    } else if (arg == "--set" && i + 1 < argc && std::strcmp(argv[i + 1], "fit_vedba_curve=1") == 0) {
+      o->smoother_options.fit_vedba_curve = true;  // The one switch that is not a number.
+      panel->changed.push_back(argv[++i]);
     } else if (arg == "--set" && i + 1 < argc) {
       const std::string kv = argv[++i];
       const std::size_t eq = kv.find('=');

@@ -50,6 +50,7 @@ SpeedModel SmootherPrior(const CompareOptions& o, const PreparedDeployment& trai
                                          {"c_mps", prior.c_mps},
                                          {"method", by_displacement ? "displacement" : "regression"}}},
                      {"noise_scale_by_span", NoiseCurveJson(training->noise)},
+                     {"speed_curve", VedbaCurveJson(training->curve)},
                      {"split_half_spread", {{"m_sigma_log", training->m_sigma_log},
                                             {"c_sigma_mps", training->c_sigma_mps}}}};
   return prior;

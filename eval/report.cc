@@ -205,6 +205,19 @@ nlohmann::json NoiseCurveJson(const NoiseScaleCurve& curve) {
   return out;
 }
 
+nlohmann::json VedbaCurveJson(const VedbaCurveFit& fit) {
+  nlohmann::json candidates = nlohmann::json::array();
+  for (const VedbaCurveCandidate& c : fit.candidates) {
+    candidates.push_back({{"bins", c.bins}, {"cv_rms_m", c.cv_rms_m}});
+  }
+  return {{"bins", fit.bins},
+          {"windows", fit.windows},
+          {"knots_g", fit.curve.knots_g},
+          {"values_g", fit.curve.values_g},
+          {"line", {{"m_mps_per_g", fit.line.m_mps_per_g}, {"c_mps", fit.line.c_mps}}},
+          {"candidates", candidates}};
+}
+
 std::string RateKey(double fixes_per_hour) {
   if (std::isfinite(fixes_per_hour) && fixes_per_hour == std::floor(fixes_per_hour) &&
       std::fabs(fixes_per_hour) < 1e15) {

@@ -13,6 +13,7 @@
 #include "eval/battery.h"
 #include "eval/evaluator.h"
 #include "graph/noise_calibration.h"
+#include "graph/vedba_curve.h"
 
 namespace reckon {
 
@@ -87,6 +88,10 @@ nlohmann::json QuartilesJson(const std::vector<double>& values);
 
 /// The DR noise level against span as summary.json and run.json record it: [{span_s, factor, windows}, ...].
 nlohmann::json NoiseCurveJson(const NoiseScaleCurve& curve);
+
+/// The speed curve of a training trial as summary.json and run.json record it: {bins, windows, knots_g, values_g,
+/// line: {m_mps_per_g, c_mps}, candidates: [{bins, cv_rms_m}, ...]} (graph/vedba_curve.h).
+nlohmann::json VedbaCurveJson(const VedbaCurveFit& fit);
 
 /// The sweep as CSV, one row per (reference, method, rate) in the results' order: reference ("gps_1hz" or
 /// "true_path"), method, fixes_per_hour, n_individuals, rms_p25_m, rms_median_m, rms_p75_m, dp_p25, dp_median,

@@ -63,6 +63,7 @@ nlohmann::json RunOptions::ToJson(const std::string& deployment) const {
           {"speed_model", speed_model},
           {"train_on", train_on},
           {"smoother_prior", ToString(smoother_prior)},
+          {"speed_curve", speed_curve},
           {"cross_validate", cross_validate},
           {"format", FormatList(formats)},
           {"figure", figure},
@@ -100,7 +101,9 @@ GivenModel ChooseGivenModel(const RunOptions& a) {
     if (a.method == Method::kSmoother && a.smoother_prior == SmootherPriorFit::kDisplacement) {
       // The smoother's prior is fitted as the smoother uses it, to displacement (graph/smoother.h), and the DR noise
       // level and the speed model's spread are measured on the same 1 Hz GPS.
-      given.training = TrainSmoother(other.epochs, other.truth_1hz, SmootherOptions{}, other.id + " (--train-on)");
+      SmootherOptions train;
+      train.fit_vedba_curve = a.speed_curve;
+      given.training = TrainSmoother(other.epochs, other.truth_1hz, train, other.id + " (--train-on)");
       given.model = given.training.speed_model;
       given.source = "trained on " + a.train_on + " by the smoother on its 1 Hz GPS";
     } else {
@@ -242,6 +245,7 @@ nlohmann::json SmootherNoiseJson(const SmootherTraining& training, const Smoothe
             {"source", smoothed.summary.noise_source},
             {"median_fix_spacing_s", std::isfinite(median_spacing_s) ? nlohmann::json(median_spacing_s) : nullptr},
             {"training_trial_by_span", NoiseCurveJson(training.noise)}}},
+          {"speed_curve", VedbaCurveJson(training.curve)},
           {"prior_widths",
            {{"m_sigma_log", o.m_prior_sigma_log},
             {"c_sigma_mps", o.c_prior_sigma_mps},
@@ -250,7 +254,8 @@ nlohmann::json SmootherNoiseJson(const SmootherTraining& training, const Smoothe
 }
 
 // What the smoother estimated, how its solve went and where its DR noise level came from, for the printed summary.
-void LogSmootherRun(const SmootherResult& smoothed, const NoiseScaleCurve& noise, std::ostream& log) {
+void LogSmootherRun(const SmootherResult& smoothed, const SmootherTraining& training, std::ostream& log) {
+  const NoiseScaleCurve& noise = training.noise;
   log << Printf("  estimated          m = %.4f +- %.4f (m/s)/g, c = %.4f +- %.4f m/s, %zu fixes flagged as outliers\n",
                 smoothed.speed_model.m_mps_per_g, smoothed.m_sigma_mps_per_g, smoothed.speed_model.c_mps,
                 smoothed.c_sigma_mps, smoothed.summary.outliers);
@@ -260,6 +265,13 @@ void LogSmootherRun(const SmootherResult& smoothed, const NoiseScaleCurve& noise
   for (std::size_t i = 0; i < noise.span_s.size(); ++i) {
     log << Printf("    training trial   factor %.3f over %.0f s spans (%zu windows)\n", noise.factor[i],
                   noise.span_s[i], noise.windows[i]);
+  }
+  const VedbaCurveFit& curve = training.curve;
+  if (!curve.candidates.empty()) {
+    log << Printf("  speed curve        %s (split-half cross-validation on %zu windows of the training trial)\n",
+                  curve.curve.IsIdentity() ? "the line"
+                                           : Printf("%d bins of gait level", curve.bins).c_str(),
+                  curve.windows);
   }
 }
 
@@ -298,7 +310,7 @@ RunOutcome RunPrepared(const RunOptions& a, const GivenModel& given, const Prepa
   log << "  method             " << track.method << " with " << fixes.size() << " fixes";
   if (!outcome.model_source.empty()) log << "; speed model " << outcome.model_source;
   log << "\n";
-  if (a.method == Method::kSmoother) LogSmootherRun(smoothed, given.training.noise, log);
+  if (a.method == Method::kSmoother) LogSmootherRun(smoothed, given.training, log);
 
   const auto written = std::chrono::steady_clock::now();
   // Made only now, so that a run that fails (no fix in the window, a speed model that cannot be fitted) leaves no

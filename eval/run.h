@@ -27,6 +27,8 @@ struct RunOptions {
   std::string train_on;
   /// With train_on, how the smoother's prior on m, c is fitted (CompareOptions::smoother_prior).
   SmootherPriorFit smoother_prior = SmootherPriorFit::kDisplacement;
+  /// With train_on and the displacement prior, fit the speed curve too (SmootherOptions::fit_vedba_curve).
+  bool speed_curve = false;
   /// Correct with a regular schedule drawn from dense GPS at this rate, fixes per hour; 0 = every kept fix.
   double fixes_per_hour = 0.0;
   /// Hold out every K-th fix and score there; 0 = no cross-validation.

@@ -150,8 +150,11 @@ void Finish(const SmootherContext& ctx, const PassState& pass, const Collapsed& 
 SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<LocalFix>& fixes,
                       const SmootherOptions& options, const SpeedModel* prior) {
   const auto t_start = std::chrono::steady_clock::now();
-  std::vector<Epoch> kept;
-  const std::vector<Epoch>& epochs = EpochsWithOdometry(all_epochs, &kept);
+  std::vector<Epoch> kept, on_scale;
+  // A trained speed curve bends the VeDBA before anything reads it (graph/vedba_curve.h).
+  const std::vector<Epoch>& epochs = EpochsWithOdometry(
+      options.vedba_curve.IsIdentity() ? all_epochs : (on_scale = OnCurveScale(all_epochs, options.vedba_curve)),
+      &kept);
   SmootherResult result;
   result.summary.epochs_without_odometry = all_epochs.size() - epochs.size();
   result.track.method = "smoother";
@@ -222,6 +225,7 @@ SpeedModel TrainSpeedModelByDisplacement(const std::vector<Epoch>& epochs, const
 }
 
 void ApplyTraining(const SmootherTraining& training, double fix_spacing_s, SmootherOptions* options) {
+  options->vedba_curve = training.curve.curve;
   if (std::isfinite(fix_spacing_s)) options->fallback_noise_scale = training.noise.At(fix_spacing_s);
   if (std::isfinite(training.m_sigma_log) && std::isfinite(training.c_sigma_mps)) {
     options->m_prior_sigma_log = std::max(kMinSpeedModelSpread, training.m_sigma_log);
@@ -230,9 +234,16 @@ void ApplyTraining(const SmootherTraining& training, double fix_spacing_s, Smoot
 }
 
 SmootherTraining TrainSmoother(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
-                               const SmootherOptions& options, const std::string& context) {
-  const SmootherResult r = SolveOnDenseFixes(epochs, fixes, options, context);
+                               const SmootherOptions& given, const std::string& context) {
   SmootherTraining training;
+  SmootherOptions options = given;
+  options.vedba_curve = VedbaCurve{};
+  SmootherResult r = SolveOnDenseFixes(epochs, fixes, options, context);
+  // The curve needs the heading bias, which the first solve (on the plain line) gives; everything after is
+  // measured on the curve's scale, where the trained smoother will use it.
+  if (given.fit_vedba_curve) training.curve = FitVedbaCurve(epochs, fixes, r.bias);
+  options.vedba_curve = training.curve.curve;
+  if (!options.vedba_curve.IsIdentity()) r = SolveOnDenseFixes(epochs, fixes, options, context);
   training.speed_model = SpeedModelOf(r);
   DenseFit fit;
   fit.model = training.speed_model;
@@ -240,7 +251,13 @@ SmootherTraining TrainSmoother(const std::vector<Epoch>& epochs, const std::vect
     fit.bias_t_s.push_back(b.t_s);
     fit.bias_rad.push_back(b.bias_rad);
   }
-  training.noise = MeasureNoiseScale(epochs, fixes, fit, options, kNoiseCalibrationSpans_s, context);
+  // The noise level on the curve's scale, where the smoother will run (Smooth bends the epochs itself).
+  SmootherOptions unbent = options;
+  unbent.vedba_curve = VedbaCurve{};
+  const std::vector<Epoch> bent = options.vedba_curve.IsIdentity() ? std::vector<Epoch>{}
+                                                                  : OnCurveScale(epochs, options.vedba_curve);
+  training.noise = MeasureNoiseScale(bent.empty() ? epochs : bent, fixes, fit, unbent, kNoiseCalibrationSpans_s,
+                                     context);
   // The speed model's own variability: the same fit on each half of the trial.
   const std::size_t half = fixes.size() / 2;
   if (half >= kMinFixesPerHalf) {

@@ -9,6 +9,7 @@
 #include "graph/noise_calibration.h"
 #include "graph/smoother_options.h"
 #include "graph/smoother_result.h"
+#include "graph/vedba_curve.h"
 
 namespace reckon {
 
@@ -43,6 +44,9 @@ SpeedModel TrainSpeedModelByDisplacement(const std::vector<Epoch>& epochs, const
 struct SmootherTraining {
   SpeedModel speed_model;   ///< TrainSpeedModelByDisplacement's fit.
   NoiseScaleCurve noise;    ///< The DR noise level against span on the same data (MeasureNoiseScale).
+  /// The speed model's VeDBA scale bent to this individual's gaits (FitVedbaCurve), identity where the line
+  /// predicts as well. speed_model, noise and the spreads are all measured on that scale.
+  VedbaCurveFit curve;
   /// How much the speed model itself varies within the individual: the same fit on each half of the trial,
   /// |log m₁ − log m₂|/√2 and |c₁ − c₂|/√2 (the 1-σ of one half's fit about their mean, one degree of freedom).
   /// NaN where a half is too short to fit (fewer than kMinFixesPerHalf fixes) or does not converge.
@@ -58,12 +62,13 @@ inline constexpr double kMinSpeedModelSpread = 0.01;
 inline constexpr std::size_t kMinFixesPerHalf = 300;
 
 /// What a training deployment gives a trained smoother's options, for a deployment with fixes about
-/// `fix_spacing_s` apart: the DR noise level measured at that span where the deployment's own closures are too few
-/// (`fallback_noise_scale`), and the prior widths on log m and c from the split-half spread, floored at
+/// `fix_spacing_s` apart: the speed curve, the DR noise level measured at that span where the deployment's own
+/// closures are too few (`fallback_noise_scale`), and the prior widths on log m and c from the split-half spread, floored at
 /// kMinSpeedModelSpread (left as they are where the spread is NaN). The one place both `run --train-on` and
 /// `compare` turn a training into options.
 void ApplyTraining(const SmootherTraining& training, double fix_spacing_s, SmootherOptions* options);
 
+/// The speed curve (FitVedbaCurve, on the heading bias of a first solve with the plain line), then on its scale
 /// TrainSpeedModelByDisplacement, the DR noise level measured on the same dense fixes with that speed model and the
 /// heading bias the same solve found (graph/noise_calibration.h), and the split-half spread of the speed model.
 /// Throws InputError as the former.

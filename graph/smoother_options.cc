@@ -22,6 +22,7 @@ bool NonNegative(double v, const char* name, std::string* error) {
 }  // namespace
 
 bool SmootherOptions::IsValid(std::string* error) const {
+  if (!vedba_curve.IsValid(error)) return false;
   if (!Positive(speed_sigma_mps, "speed_sigma_mps", error)) return false;
   if (!NonNegative(speed_sigma_fraction, "speed_sigma_fraction", error)) return false;
   if (!NonNegative(heading_sigma_rad, "heading_sigma_rad", error)) return false;

@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "graph/vedba_curve.h"
+
 namespace reckon {
 
 /// Robust loss applied to the whitened fix residuals.
@@ -111,6 +113,14 @@ struct SmootherOptions {
   /// Used when neither a prior nor the data give a usable speed model (initialiser fallback), (m/s)/g and m/s.
   double default_m_mps_per_g = 5.0;
   double default_c_mps = 0.2;
+  /// The speed model's VeDBA scale, bent to an individual's gaits (graph/vedba_curve.h): Smooth bends the epochs'
+  /// VeDBA with it before anything reads them, so the speed is m·w + c. Set from a training trial (ApplyTraining);
+  /// empty = the plain line (the default, and always without a training trial).
+  VedbaCurve vedba_curve;
+  /// Whether a training trial fits that curve (TrainSmoother; `--smoother-speed-curve`). Off by default: on the
+  /// tuning seeds it gained 5–12 % at 12 fixes/h and sparser but lost 1–4 % at 240–720/h, where one seed went
+  /// from 0.99 to 1.02 × DCDR (docs/smoother.md, "The speed curve"), so it is not yet a default.
+  bool fit_vedba_curve = false;
 
   // --- Solver -------------------------------------------------------------------------------------------------
   /// Ceres trust-region iterations per solve.

@@ -1,0 +1,43 @@
+# `--smoother-speed-curve` (docs/smoother.md, "The speed curve"): off by default; on, the trained smoother's speed
+# line is bent to the training trial's gaits, and what was fitted (the cross-validation's candidates, the knots) is
+# printed by run and recorded in run.json and compare's summary.json.
+include(${CMAKE_CURRENT_LIST_DIR}/lib/cli.cmake)
+set(train ${DATA}/sample/d01/t1/deployment.toml)
+set(target ${DATA}/sample/d01/t2/deployment.toml)
+reckon_run(EXPECT_RC 0 ARGS run ${target} --method smoother --fixes-per-hour 12 --train-on ${train}
+           --out ${TMP}/plain OUT_VAR plain)
+if(plain MATCHES "speed curve")
+  message(FATAL_ERROR "the speed curve is fitted without --smoother-speed-curve:\n${plain}")
+endif()
+reckon_run(EXPECT_RC 0 ARGS run ${target} --method smoother --fixes-per-hour 12 --train-on ${train}
+           --smoother-speed-curve --out ${TMP}/curve OUT_VAR curved)
+reckon_expect_contains("${curved}" "speed curve" "run names the curve it fitted")
+file(READ ${TMP}/curve/run.json record)
+string(JSON given GET "${record}" options speed_curve)
+if(NOT given)
+  message(FATAL_ERROR "run.json does not record --smoother-speed-curve")
+endif()
+string(JSON n_candidates LENGTH "${record}" results speed_curve candidates)
+if(n_candidates LESS 1)
+  message(FATAL_ERROR "run.json records no cross-validation candidates for the speed curve")
+endif()
+string(JSON bins GET "${record}" results speed_curve bins)
+string(JSON n_knots LENGTH "${record}" results speed_curve knots_g)
+math(EXPR expected_knots "${bins} + 1")
+if(bins GREATER 1 AND NOT n_knots EQUAL expected_knots)
+  message(FATAL_ERROR "a curve of ${bins} bins must have ${bins} + 1 knots, run.json has ${n_knots}")
+endif()
+# compare records each individual's curve, and the option, in summary.json and run.json.
+reckon_run(EXPECT_RC 0 ARGS compare ${DATA}/sample --fixes-per-hour 12 --no-figures --smoother-speed-curve
+           --out ${TMP}/compare)
+file(READ ${TMP}/compare/summary.json summary)
+string(JSON first MEMBER "${summary}" speed_models 0)
+string(JSON fitted LENGTH "${summary}" speed_models ${first} speed_curve candidates)
+if(fitted LESS 1)
+  message(FATAL_ERROR "summary.json records no speed curve for individual ${first}")
+endif()
+file(READ ${TMP}/compare/run.json crecord)
+string(JSON on GET "${crecord}" options smoother_speed_curve)
+if(NOT on)
+  message(FATAL_ERROR "compare's run.json does not record --smoother-speed-curve")
+endif()
