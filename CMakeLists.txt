@@ -12,7 +12,9 @@ endif()
 
 option(RECKON_WERROR "Treat warnings as errors" OFF)
 # libFuzzer targets for every reader (fuzz/), with the whole build under ASan and UBSan; needs clang (CXX=clang++-14).
-option(RECKON_FUZZ "Build the fuzz targets in fuzz/ (clang only)" OFF)
+# The tests are built from the same instrumented objects (scripts/test_sanitized.sh runs them); the benchmarks are
+# left out. -O1 and line tables keep the suite fast enough to run and its reports readable.
+option(RECKON_FUZZ "Build the fuzz targets in fuzz/ and the tests under ASan and UBSan (clang only)" OFF)
 if(RECKON_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "RECKON_FUZZ needs clang: configure with CXX=clang++-14 (Debian: clang-14, libclang-rt-14-dev)")
@@ -20,17 +22,21 @@ if(RECKON_FUZZ)
   # float-cast-overflow is not part of -fsanitize=undefined: an out-of-range double->integer cast is exactly the
   # bug a far-off time stamp used to cause.
   set(RECKON_SANITIZE address,undefined,float-cast-overflow)
-  add_compile_options(-fsanitize=${RECKON_SANITIZE},fuzzer-no-link -fno-sanitize-recover=all -g -O1)
+  add_compile_options(-fsanitize=${RECKON_SANITIZE},fuzzer-no-link -fno-sanitize-recover=all -fno-omit-frame-pointer
+                      -gline-tables-only -O1)
   add_link_options(-fsanitize=${RECKON_SANITIZE})
 endif()
-# The test suite under GCC's AddressSanitizer and UndefinedBehaviorSanitizer (scripts/test.sh's sanitizer pass, in
-# build-asan/): -O1 and line tables keep it fast enough to run and its reports readable; the benchmarks are left out.
+# The test suite under GCC's AddressSanitizer and UndefinedBehaviorSanitizer, without the fuzz targets (CI uses the
+# clang tree above instead: docs/fuzzing.md); the benchmarks are left out.
 option(RECKON_ASAN "Build reckon and its tests with -fsanitize=address,undefined (GCC or clang), -O1 -g1" OFF)
 if(RECKON_ASAN)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
-add_compile_options(-Wall -Wextra -Wpedantic -Wshadow=local)
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wshadow=local)  # GCC's; clang has no such option.
+endif()
 if(RECKON_WERROR)
   add_compile_options(-Werror)
 endif()
@@ -108,7 +114,7 @@ add_subdirectory(apps)
 
 enable_testing()
 add_subdirectory(tests)
-if(NOT RECKON_ASAN)
+if(NOT RECKON_ASAN AND NOT RECKON_FUZZ)
   add_subdirectory(bench)
 endif()
 if(RECKON_FUZZ)

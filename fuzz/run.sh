@@ -12,7 +12,7 @@ targets=${*:-csv_readers time_parse deployment_toml study_toml phyphox_folder}
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 if [ ! -f "$build/CMakeCache.txt" ]; then
-  CXX=clang++-14 CC=clang-14 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRECKON_FUZZ=ON > /dev/null
+  CXX=clang++-14 CC=clang-14 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DRECKON_FUZZ=ON > /dev/null
 fi
 cmake --build "$build" -j2 --target fuzzers > /dev/null
 

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# The test suite under clang's AddressSanitizer, UndefinedBehaviorSanitizer and float-cast-overflow (docs/fuzzing.md,
+# "The test suite under sanitizers"), in the tree the fuzz targets are built in: one instrumented build serves both,
+# so fuzz/run.sh on the same folder then only links its targets.
+#
+#   scripts/test_sanitized.sh [BUILD_DIR (default build-fuzz)]
+#
+# Exits non-zero if a test fails or if any sanitizer wrote a report, even one a test did not see: the reports go to
+# BUILD_DIR/sanitizer-reports/ (a test that expects a failing exit status cannot mistake one for its own), and are
+# printed. RECKON_SANITIZE_LONG=1 runs the long tests left out below too.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build-fuzz}
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  CXX=clang++-14 CC=clang-14 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DRECKON_FUZZ=ON > /dev/null
+fi
+cmake --build "$build" -j"$(nproc)"
+reports="$(pwd)/$build/sanitizer-reports"
+rm -rf "$reports"
+mkdir -p "$reports"
+# Left out unless RECKON_SANITIZE_LONG=1 (docs/fuzzing.md has each one's time under the sanitizers): the tests over
+# 10 s in the release build, 5-40 times longer instrumented: the paper's whole study (PaperStudyTest,
+# PaperCredibilityTest), the seed panel and the simulated study (cli.reporting_seeds, cli.compare_simulated), and
+# the kill tests, which rerun `compare` tens of times (cli.faults, cli.kills).
+long_tests='^(PaperStudyTest|PaperCredibilityTest)[.]|^cli[.](faults|kills|reporting_seeds|compare_simulated)$'
+exclude=(-E "$long_tests")
+[[ "${RECKON_SANITIZE_LONG:-0}" == 1 ]] && exclude=()
+status=0
+ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:log_path=$reports/report" \
+UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:log_path=$reports/report" \
+  ctest --test-dir "$build" --output-on-failure -j"$(nproc)" "${exclude[@]}" || status=$?
+if compgen -G "$reports/report*" > /dev/null; then
+  for f in "$reports"/report*; do
+    echo "=== sanitizer report $f"
+    head -n 60 "$f"
+  done
+  echo "sanitizer reports: $(ls "$reports" | wc -l) (in $reports)" >&2
+  status=1
+fi
+exit $status
