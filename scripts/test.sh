@@ -8,7 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 # step NAME COMMAND...: runs it, then prints its wall time and the CPU time of everything it ran.
 step() {
-X
+  local TIMEFORMAT="time: $1: %0R s wall, %0U s user + %0S s sys (load at start $(cut -d' ' -f1 /proc/loadavg))"
   shift
   time "$@"
 }
