@@ -22,8 +22,12 @@ if(RECKON_FUZZ)
   # float-cast-overflow is not part of -fsanitize=undefined: an out-of-range double->integer cast is exactly the
   # bug a far-off time stamp used to cause.
   set(RECKON_SANITIZE address,undefined,float-cast-overflow)
+  # -ffp-contract=off: clang fuses a*b+c by default (at compile time too, where the operands are constants), GCC on
+  # x86-64 without FMA never does; the tests that compare results bit for bit, or to 1e-9 m at arguments of 2e7
+  # rad, need the release build's arithmetic (DeadReckon.ReproducesAPathWhoseEpochsWereMadeFromIt and
+  # cli.sample_regenerates failed without it).
   add_compile_options(-fsanitize=${RECKON_SANITIZE},fuzzer-no-link -fno-sanitize-recover=all -fno-omit-frame-pointer
-                      -gline-tables-only -O1)
+                      -gline-tables-only -O1 -ffp-contract=off)
   add_link_options(-fsanitize=${RECKON_SANITIZE})
 endif()
 # The test suite under GCC's AddressSanitizer and UndefinedBehaviorSanitizer, without the fuzz targets (CI uses the
