@@ -19,7 +19,7 @@ reports="$(pwd)/$build/sanitizer-reports"
 rm -rf "$reports"
 mkdir -p "$reports"
 # Left out unless RECKON_SANITIZE_LONG=1 (docs/fuzzing.md has each one's time under the sanitizers): the tests over
-# 10 s in the release build, 5-40 times longer instrumented: the paper's whole study (PaperStudyTest,
+# 10 s in the release build, 7-19 times longer instrumented: the paper's whole study (PaperStudyTest,
 # PaperCredibilityTest), the seed panel and the simulated study (cli.reporting_seeds, cli.compare_simulated), and
 # the kill tests, which rerun `compare` tens of times (cli.faults, cli.kills).
 long_tests='^(PaperStudyTest|PaperCredibilityTest)[.]|^cli[.](faults|kills|reporting_seeds|compare_simulated)$'
