@@ -53,6 +53,16 @@ Eigen::Matrix3d Rz(double a) {
   return r;
 }
 
+// Three independent N(0, 1) draws as a vector, drawn z, y, x: the order GCC happened to evaluate the constructor's
+// arguments in when data/sample was made (an argument order is unspecified, and clang's differs), now written out so
+// that every compiler gives the same bytes for a seed.
+Eigen::Vector3d NormalVector(Rng* rng) {
+  const double z = rng->Normal();
+  const double y = rng->Normal();
+  const double x = rng->Normal();
+  return Eigen::Vector3d(x, y, z);
+}
+
 }  // namespace
 
 Eigen::Vector3d EarthFieldNed(const SimulationOptions& o) {
@@ -159,9 +169,9 @@ void Collar::Step(const MotionSample& m, Rng* rng) {
     burst_hz_ = rng->Uniform(3.0, 7.0);
     burst_g_ = rng->Uniform(0.1, 0.6);
     burst_t_s_ = 0.0;
-    burst_dir_ = Eigen::Vector3d(rng->Normal(), rng->Normal(), rng->Normal()).normalized();
+    burst_dir_ = NormalVector(rng).normalized();
   }
-  force_g_ += kNoise_g * Eigen::Vector3d(rng->Normal(), rng->Normal(), rng->Normal());
+  force_g_ += kNoise_g * NormalVector(rng);
 }
 
 EpochValues Collar::StepEpoch(const MotionSample& m, Rng* rng) {
@@ -180,7 +190,7 @@ EpochValues Collar::StepEpoch(const MotionSample& m, Rng* rng) {
   const double c = std::cos(m.course_rad), s = std::sin(m.course_rad);
   const Eigen::Vector3d a_ned(a_f * c - a_r * s, a_f * s + a_r * c, 0.0);
   e.mean_acc_g = e.world_from_collar.transpose() * (a_ned - Eigen::Vector3d(0.0, 0.0, kG)) / kG;
-  e.mean_acc_g += (kNoise_g / 10.0) * Eigen::Vector3d(rng->Normal(), rng->Normal(), rng->Normal());
+  e.mean_acc_g += (kNoise_g / 10.0) * NormalVector(rng);
   // VeDBA² = mean square of the dynamic part: each sinusoid contributes amplitude²/2 (the 50 Hz model's terms),
   // the stride's cycle-to-cycle variation E[factor²], slop 3·SD², the gravity wobble g²·θ²/2, noise 3σ².
   const double stride2 = std::exp(2.0 * kStrideSd * kStrideSd);
