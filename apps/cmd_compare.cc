@@ -80,7 +80,7 @@ void RegisterCompare(CLI::App& app) {
   cmd->add_flag("--no-smoother", args->no_smoother, "run only the baselines (GPS alone, DR, DCDR)");
   cmd->add_flag("--smoother-speed-curve", o.smoother_options.fit_vedba_curve,
                 "bend the trained smoother's speed line to each individual's gaits, fitted on its training trial "
-                "(docs/smoother.md, \"The speed curve\"; not yet a default)");
+                "(docs/smoother.md, \"The speed curve\"; an experiment, off by default)");
   cmd->add_option("--smoother-prior", args->smoother_prior,
                   "how the trained smoother's prior on m, c is fitted on the training trial: displacement (the "
                   "smoother on its 1 Hz GPS) or regression (the paper's fit, as DR and DCDR)")

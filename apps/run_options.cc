@@ -29,7 +29,7 @@ void AddRunOptions(CLI::App* cmd, RunOptions* o, RunChoiceText* text) {
       ->capture_default_str();
   cmd->add_flag("--smoother-speed-curve", o->speed_curve,
                 "with --train-on, bend the smoother's speed line to the gaits of the training deployment "
-                "(docs/smoother.md, \"The speed curve\"; not yet a default)");
+                "(docs/smoother.md, \"The speed curve\"; an experiment, off by default)");
   AddNumberOption(cmd, "--fixes-per-hour", &o->fixes_per_hour, kFixRateRange_per_h, "fixes/h",
                   "correct with a regular schedule drawn from dense GPS at this rate (default: every kept fix)");
   AddCountOption(cmd, "--cross-validate", &o->cross_validate, 2, 1000000,

@@ -63,9 +63,9 @@ inline constexpr std::size_t kMinFixesPerHalf = 300;
 
 /// What a training deployment gives a trained smoother's options, for a deployment with fixes about
 /// `fix_spacing_s` apart: the speed curve, the DR noise level measured at that span where the deployment's own
-/// closures are too few (`fallback_noise_scale`), and the prior widths on log m and c from the split-half spread, floored at
-/// kMinSpeedModelSpread (left as they are where the spread is NaN). The one place both `run --train-on` and
-/// `compare` turn a training into options.
+/// closures are too few (`fallback_noise_scale`), and the prior widths on log m and c from the split-half spread,
+/// floored at kMinSpeedModelSpread (left as they are where the spread is NaN). The one place both `run --train-on`
+/// and `compare` turn a training into options.
 void ApplyTraining(const SmootherTraining& training, double fix_spacing_s, SmootherOptions* options);
 
 /// The speed curve (FitVedbaCurve, on the heading bias of a first solve with the plain line), then on its scale

@@ -117,9 +117,9 @@ struct SmootherOptions {
   /// VeDBA with it before anything reads them, so the speed is m·w + c. Set from a training trial (ApplyTraining);
   /// empty = the plain line (the default, and always without a training trial).
   VedbaCurve vedba_curve;
-  /// Whether a training trial fits that curve (TrainSmoother; `--smoother-speed-curve`). Off by default: on the
-  /// tuning seeds it gained 5–12 % at 12 fixes/h and sparser but lost 1–4 % at 240–720/h, where one seed went
-  /// from 0.99 to 1.02 × DCDR (docs/smoother.md, "The speed curve"), so it is not yet a default.
+  /// Whether a training trial fits that curve (TrainSmoother; `--smoother-speed-curve`). Off by default: it gained
+  /// 5–12 % at 12 fixes/h and sparser on the tuning seeds but was worse at 4–360 fixes/h on the reporting seeds
+  /// (docs/smoother.md, "The speed curve").
   bool fit_vedba_curve = false;
 
   // --- Solver -------------------------------------------------------------------------------------------------

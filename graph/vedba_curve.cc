@@ -257,8 +257,8 @@ VedbaCurveFit FitVedbaCurve(const std::vector<Epoch>& epochs, const std::vector<
     if (half < kMinWindowsPerCurveParameter * static_cast<std::size_t>(bins + 1)) break;
     const std::vector<double> knots = bins == 1 ? std::vector<double>{} : Knots(w, bins);
     if (bins > 1 && knots.empty()) continue;
-    const double squares =
-        HeldOutSquares(w, knots, 0, half, half, w.windows.size()) + HeldOutSquares(w, knots, half, w.windows.size(), 0, half);
+    const std::size_t n = w.windows.size();
+    const double squares = HeldOutSquares(w, knots, 0, half, half, n) + HeldOutSquares(w, knots, half, n, 0, half);
     const double rms = std::sqrt(squares / static_cast<double>(w.windows.size()));
     fit.candidates.push_back({bins, rms});
     if (std::isfinite(rms) && !(rms >= best)) {

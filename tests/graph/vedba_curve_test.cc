@@ -120,7 +120,8 @@ TEST(VedbaCurve, RecoversASpeedThatIsNotALineInVedba) {
     ASSERT_GT(fit.bins, 1) << "seed " << seed;
     ASSERT_FALSE(fit.curve.IsIdentity());
     for (double x : kLevels) {
-      EXPECT_NEAR(fit.line.Speed(fit.curve.Apply(x)), TrueSpeed(x, k), kSpeedTolerance_mps) << "seed " << seed << ", " << x;
+      EXPECT_NEAR(fit.line.Speed(fit.curve.Apply(x)), TrueSpeed(x, k), kSpeedTolerance_mps)
+          << "seed " << seed << ", " << x;
     }
     // The chosen candidate scored best on the held-out halves, and better than the line.
     double chosen = kNaN;
@@ -138,7 +139,8 @@ TEST(VedbaCurve, WhatEverItChoosesOnALineIsThatLine) {
     const VedbaCurveFit fit = FitOn(MakeCurvedTrial(0.0, seed));
     if (fit.curve.IsIdentity()) continue;
     for (double x : kLevels) {
-      EXPECT_NEAR(fit.line.Speed(fit.curve.Apply(x)), TrueSpeed(x, 0.0), kSpeedTolerance_mps) << "seed " << seed << ", " << x;
+      EXPECT_NEAR(fit.line.Speed(fit.curve.Apply(x)), TrueSpeed(x, 0.0), kSpeedTolerance_mps)
+          << "seed " << seed << ", " << x;
     }
   }
 }
@@ -166,7 +168,8 @@ TEST(VedbaCurve, TooFewEpochsKeepTheLine) {
   so.epochs = 40;
   so.fix_interval_s = 1.0;
   const SyntheticTrial trial = MakeTrial(so);
-  const VedbaCurveFit fit = FitVedbaCurve(trial.epochs, trial.fixes, {BiasSample{trial.fixes.front().t_s, so.bias_rad, kNaN}});
+  const VedbaCurveFit fit =
+      FitVedbaCurve(trial.epochs, trial.fixes, {BiasSample{trial.fixes.front().t_s, so.bias_rad, kNaN}});
   EXPECT_TRUE(fit.curve.IsIdentity());
   EXPECT_EQ(fit.bins, 1);
 }
