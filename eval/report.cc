@@ -206,6 +206,7 @@ nlohmann::json NoiseCurveJson(const NoiseScaleCurve& curve) {
 }
 
 nlohmann::json VedbaCurveJson(const VedbaCurveFit& fit) {
+  if (fit.candidates.empty()) return nullptr;  // Not fitted (the option off, or too few windows).
   nlohmann::json candidates = nlohmann::json::array();
   for (const VedbaCurveCandidate& c : fit.candidates) {
     candidates.push_back({{"bins", c.bins}, {"cv_rms_m", c.cv_rms_m}});
@@ -214,7 +215,9 @@ nlohmann::json VedbaCurveJson(const VedbaCurveFit& fit) {
           {"windows", fit.windows},
           {"knots_g", fit.curve.knots_g},
           {"values_g", fit.curve.values_g},
-          {"line", {{"m_mps_per_g", fit.line.m_mps_per_g}, {"c_mps", fit.line.c_mps}}},
+          {"line", fit.curve.IsIdentity() ? nlohmann::json(nullptr)
+                                          : nlohmann::json{{"m_mps_per_g", fit.line.m_mps_per_g},
+                                                           {"c_mps", fit.line.c_mps}}},
           {"candidates", candidates}};
 }
 

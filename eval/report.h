@@ -90,7 +90,8 @@ nlohmann::json QuartilesJson(const std::vector<double>& values);
 nlohmann::json NoiseCurveJson(const NoiseScaleCurve& curve);
 
 /// The speed curve of a training trial as summary.json and run.json record it: {bins, windows, knots_g, values_g,
-/// line: {m_mps_per_g, c_mps}, candidates: [{bins, cv_rms_m}, ...]} (graph/vedba_curve.h).
+/// line: {m_mps_per_g, c_mps} (null where the line was kept), candidates: [{bins, cv_rms_m}, ...]}
+/// (graph/vedba_curve.h); null where no curve was fitted.
 nlohmann::json VedbaCurveJson(const VedbaCurveFit& fit);
 
 /// The sweep as CSV, one row per (reference, method, rate) in the results' order: reference ("gps_1hz" or

@@ -9,6 +9,11 @@ reckon_run(EXPECT_RC 0 ARGS run ${target} --method smoother --fixes-per-hour 12 
 if(plain MATCHES "speed curve")
   message(FATAL_ERROR "the speed curve is fitted without --smoother-speed-curve:\n${plain}")
 endif()
+file(READ ${TMP}/plain/run.json plain_record)
+string(JSON plain_curve TYPE "${plain_record}" results speed_curve)
+if(NOT plain_curve STREQUAL "NULL")
+  message(FATAL_ERROR "run.json records a speed curve (${plain_curve}) where none was fitted")
+endif()
 reckon_run(EXPECT_RC 0 ARGS run ${target} --method smoother --fixes-per-hour 12 --train-on ${train}
            --smoother-speed-curve --out ${TMP}/curve OUT_VAR curved)
 reckon_expect_contains("${curved}" "speed curve" "run names the curve it fitted")
