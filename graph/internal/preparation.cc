@@ -121,19 +121,20 @@ void CheckSmootherInput(const std::vector<Epoch>& epochs, const std::vector<Loca
   }
   for (std::size_t i = 0; i < epochs.size(); ++i) {
     const Epoch& e = epochs[i];
-    const std::string at = "smoother: epoch " + std::to_string(i) + " (t = " + Num(e.t_s) + " s)";
+    // Built only when a check fails: formatting it for every epoch cost about 0.7 µs each (a tenth of a month's run).
+    const auto at = [&] { return "smoother: epoch " + std::to_string(i) + " (t = " + Num(e.t_s) + " s)"; };
     if (!std::isfinite(e.t_s) || !(std::isfinite(e.dt_s) && e.dt_s > 0.0)) {
-      throw InputError(at + ": time or length is not finite and positive; rebuild the epochs");
+      throw InputError(at() + ": time or length is not finite and positive; rebuild the epochs");
     }
     if (!std::isfinite(e.vedba_g) || e.vedba_g < 0.0 || !std::isfinite(e.heading_rad)) {
-      throw InputError(at +
+      throw InputError(at() +
                        ": VeDBA or heading is missing (NaN) or VeDBA is negative; drop such epochs (a sensor "
                        "gap) before smoothing");
     }
     if (i > 0) {
       const Epoch& p = epochs[i - 1];
       if (e.t_s < p.t_s + p.dt_s - kEpochOverlapTolerance_s) {
-        throw InputError(at + ": starts before epoch " + std::to_string(i - 1) + " ends (" + Num(p.t_s + p.dt_s) +
+        throw InputError(at() + ": starts before epoch " + std::to_string(i - 1) + " ends (" + Num(p.t_s + p.dt_s) +
                          " s): epochs must be sorted by time and must not overlap; sort them and drop duplicates");
       }
     }
@@ -145,15 +146,15 @@ void CheckSmootherInput(const std::vector<Epoch>& epochs, const std::vector<Loca
   }
   for (std::size_t i = 0; i < fixes.size(); ++i) {
     const LocalFix& f = fixes[i];
-    const std::string at = "smoother: fix " + std::to_string(i) + " (t = " + Num(f.t_s) + " s)";
+    const auto at = [&] { return "smoother: fix " + std::to_string(i) + " (t = " + Num(f.t_s) + " s)"; };
     if (!std::isfinite(f.t_s) || !std::isfinite(f.east_m) || !std::isfinite(f.north_m)) {
-      throw InputError(at + ": time or position is not finite; drop the fix");
+      throw InputError(at() + ": time or position is not finite; drop the fix");
     }
     if (!(std::isnan(f.h_acc_m) || f.h_acc_m > 0.0)) {
-      throw InputError(at + ": h_acc_m must be > 0 or missing (NaN); fix or drop the accuracy column");
+      throw InputError(at() + ": h_acc_m must be > 0 or missing (NaN); fix or drop the accuracy column");
     }
     if (i > 0 && !(f.t_s > fixes[i - 1].t_s)) {
-      throw InputError(at + ": fixes must be strictly increasing in time (fix " + std::to_string(i - 1) + " is at " +
+      throw InputError(at() + ": fixes must be strictly increasing in time (fix " + std::to_string(i - 1) + " is at " +
                        Num(fixes[i - 1].t_s) + " s); sort them and drop duplicates");
     }
   }
