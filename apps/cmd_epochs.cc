@@ -17,6 +17,7 @@
 #include "core/io/output_tables.h"
 #include "core/io/run_record.h"
 #include "core/io/time_parse.h"
+#include "core/parallel.h"
 #include "core/prep/pipeline.h"
 #include "core/prep/speed_model.h"
 
@@ -27,6 +28,7 @@ struct EpochsArgs {
   std::string deployment;
   std::string out;
   std::string format = "csv";  // or "netcdf" (core/io/netcdf_tables.h EpochsTable)
+  unsigned threads = 0;        // For formatting the CSV; 0 = every core. The bytes do not depend on it.
   ReadOverrides overrides;
 };
 
@@ -68,7 +70,8 @@ void RunEpochs(const EpochsArgs& args) {
                     {"stationary_vedba_g", prepared.settings.stationary_vedba_g},
                     {"gap_s", prepared.settings.gap_s},
                     {"mag_calibration", ToString(prepared.summary.magcal_source)},
-                    {"format", args.format}};
+                    {"format", args.format},
+                    {"threads", args.threads}};
   // The description and the recordings it names, from whatever folder the command was started.
   record.inputs = DeploymentFiles(args.deployment);
   record.results = results;
@@ -81,7 +84,7 @@ void RunEpochs(const EpochsArgs& args) {
     WriteFileAtomically(record_path, record_text);
   } else {
     AtomicFile csv_file(args.out);
-    WriteEpochsCsv(prepared.epochs, &csv_file);
+    WriteEpochsCsv(prepared.epochs, &csv_file, WorkerThreads(args.threads));
     AtomicFile record_file(record_path);
     record_file.Write(record_text);
     csv_file.Commit();
@@ -102,6 +105,8 @@ void RegisterEpochs(CLI::App& app) {
       ->required();
   cmd->add_option("--format", args->format, "csv, or netcdf (netCDF-4, compressed, with units; name it .nc)")
       ->capture_default_str();
+  AddCountOption(cmd, "--threads", &args->threads, 0, 1024,
+                 "worker threads for formatting the CSV (0 = all cores; the file does not change)");
   AddReadOverrideOptions(cmd, &args->overrides);
   cmd->callback([args]() { RunEpochs(*args); });
 }

@@ -69,6 +69,10 @@ void RegisterRun(CLI::App& app) {
   cmd->add_option("--method", args->method, "gps, dr, dcdr or smoother")->capture_default_str();
   cmd->add_option("--out", args->out, "output folder")->capture_default_str();
   AddRunOptions(cmd, &o, &args->choices);
+  o.threads = 0;
+  AddCountOption(cmd, "--threads", &o.threads, 0, 1024,
+                 "worker threads for the smoother's passes over the epochs and for formatting track.csv (0 = all "
+                 "cores; outputs do not change)");
   cmd->add_flag("--no-figure", args->no_figure,
                 "skip the map (figure/track.png: the 1 Hz GPS where there is one, DR, the track with its 2-sigma band, "
                 "the fixes)");

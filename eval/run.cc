@@ -18,6 +18,7 @@
 #include "core/io/ranges.h"
 #include "core/io/run_record.h"
 #include "core/io/time_parse.h"
+#include "core/parallel.h"
 #include "core/prep/gps_prep.h"
 #include "core/prep/speed_model.h"
 #include "core/progress.h"
@@ -67,6 +68,7 @@ nlohmann::json RunOptions::ToJson(const std::string& deployment) const {
           {"cross_validate", cross_validate},
           {"format", FormatList(formats)},
           {"figure", figure},
+          {"threads", threads},
           {"overrides",
            {{"accel_axes", o.accel_axes},
             {"mag_axes", o.mag_axes},
@@ -183,7 +185,7 @@ std::vector<std::string> WriteOutputs(const RunOptions& a, const PreparedDeploym
     if (format == TrackFormat::kNetcdf) {
       WriteNetcdf(path, TrackTable(track, *p.frame, p.id));
     } else if (format == TrackFormat::kCsv) {
-      WriteTrackCsv(path, track, *p.frame);
+      WriteTrackCsv(path, track, *p.frame, WorkerThreads(a.threads));
     } else {
       WriteTrackExport(path, format, track, *p.frame, label, shown);
     }
@@ -299,6 +301,7 @@ RunOutcome RunPrepared(const RunOptions& a, const GivenModel& given, const Prepa
   const double median_spacing_s = MedianSpacing(fixes);
   SmootherOptions smoother_options;
   ApplyTraining(given.training, median_spacing_s, &smoother_options);
+  smoother_options.num_threads = static_cast<int>(WorkerThreads(a.threads));
   SmootherResult smoothed;
   Track track;
   const auto start = std::chrono::steady_clock::now();

@@ -38,6 +38,9 @@ struct RunOptions {
   std::vector<TrackFormat> formats = {TrackFormat::kCsv};
   /// Also draw figure/track.png (eval/run_figure.h): `run` does unless --no-figure; `batch` does not.
   bool figure = false;
+  /// Worker threads for the smoother's passes over the epochs and for formatting track.csv; 0 = every core. The
+  /// outputs do not depend on it (docs/smoother.md, "Determinism"). 1 in `batch`, which runs deployments in parallel.
+  unsigned threads = 1;
   ReadOverrides overrides;
 
   /// True when every choice is one of the known ones; otherwise *error says which option is wrong.

@@ -121,6 +121,17 @@ std::size_t FormatFixed(double value, int decimals, char* out) {
 CsvWriter::CsvWriter(AtomicFile* file, std::size_t buffer_bytes)
     : file_(file), buffer_(std::max<std::size_t>(buffer_bytes, 4 * kMaxFixedChars)) {}
 
+CsvWriter::CsvWriter(std::vector<char>* sink, std::size_t buffer_bytes)
+    : sink_(sink), buffer_(std::max<std::size_t>(buffer_bytes, 4 * kMaxFixedChars)) {}
+
+void CsvWriter::Emit(std::string_view bytes) {
+  if (sink_) {
+    sink_->insert(sink_->end(), bytes.begin(), bytes.end());
+  } else {
+    file_->Write(bytes);
+  }
+}
+
 void CsvWriter::Reserve(std::size_t n) {
   if (used_ + n > buffer_.size()) Flush();
 }
@@ -142,9 +153,9 @@ void CsvWriter::Comment(std::string_view text) {
   assert(!row_started_);
   Reserve(text.size() + 3);
   if (text.size() + 3 > buffer_.size()) {
-    file_->Write("# ");
-    file_->Write(text);
-    file_->Write("\n");
+    Emit("# ");
+    Emit(text);
+    Emit("\n");
     return;
   }
   buffer_[used_++] = '#';
@@ -172,9 +183,9 @@ CsvWriter& CsvWriter::Int(std::int64_t value) {
 CsvWriter& CsvWriter::Text(std::string_view text) {
   if (text.size() + 2 > buffer_.size()) {
     Flush();
-    if (row_started_) file_->Write(",");
+    if (row_started_) Emit(",");
     row_started_ = true;
-    file_->Write(text);
+    Emit(text);
     return *this;
   }
   Reserve(text.size() + 1);
@@ -194,7 +205,7 @@ void CsvWriter::EndRow() {
 
 void CsvWriter::Flush() {
   if (used_ == 0) return;
-  file_->Write(std::string_view(buffer_.data(), used_));
+  Emit(std::string_view(buffer_.data(), used_));
   used_ = 0;
 }
 

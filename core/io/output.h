@@ -2,11 +2,14 @@
 // CsvWriter formats numbers with fixed decimals into a large buffer that goes to disk in big chunks.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "core/parallel.h"
 
 namespace reckon {
 
@@ -52,6 +55,9 @@ void WriteFileAtomically(const std::string& path, std::string_view content);
 class CsvWriter {
  public:
   explicit CsvWriter(AtomicFile* file, std::size_t buffer_bytes = std::size_t{1} << 22);
+  /// Into memory: what would go to a file is appended to *sink (a block of rows formatted on a worker thread,
+  /// WriteRowsInParallel).
+  explicit CsvWriter(std::vector<char>* sink, std::size_t buffer_bytes = std::size_t{1} << 16);
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;
 
@@ -77,13 +83,45 @@ class CsvWriter {
  private:
   void Separator();
   void Reserve(std::size_t n);
+  void Emit(std::string_view bytes);
 
-  AtomicFile* file_;
+  AtomicFile* file_ = nullptr;
+  std::vector<char>* sink_ = nullptr;
   std::vector<char> buffer_;
   std::size_t used_ = 0;
   bool row_started_ = false;
   std::uint64_t rows_ = 0;
 };
+
+/// Writes rows [0, n) into *file through row(i, CsvWriter&), formatted a block of rows at a time on `threads`
+/// workers and written in block order: the bytes are those of one loop over the rows, whatever the thread count.
+/// Anything before the rows (the header) goes through `csv`, which is flushed first. A year's track is 15.8 M rows;
+/// formatting them (the local frame's reverse projection, the digits) is most of its writing time and needs no
+/// order, the file does. At most 4 blocks per thread are held in memory at once (about 3 MB each).
+template <typename Row>
+void WriteRowsInParallel(CsvWriter* csv, AtomicFile* file, std::size_t n, unsigned threads, Row row) {
+  constexpr std::size_t kBlockRows = std::size_t{1} << 15;
+  if (threads <= 1 || n < 2 * kBlockRows) {
+    for (std::size_t i = 0; i < n; ++i) row(i, *csv);
+    csv->Flush();
+    return;
+  }
+  csv->Flush();
+  const std::size_t blocks = (n + kBlockRows - 1) / kBlockRows;
+  const std::size_t per_batch = 4 * static_cast<std::size_t>(threads);
+  std::vector<std::vector<char>> text(per_batch);
+  for (std::size_t first = 0; first < blocks; first += per_batch) {
+    const std::size_t count = std::min(per_batch, blocks - first);
+    ParallelFor(count, threads, nullptr, [&](std::size_t k) {
+      text[k].clear();
+      CsvWriter block(&text[k]);
+      const std::size_t lo = (first + k) * kBlockRows, hi = std::min(n, lo + kBlockRows);
+      for (std::size_t i = lo; i < hi; ++i) row(i, block);
+      block.Flush();
+    });
+    for (std::size_t k = 0; k < count; ++k) file->Write(std::string_view(text[k].data(), text[k].size()));
+  }
+}
 
 /// The most characters FormatFixed writes (the largest double printed in full with 9 decimals).
 inline constexpr std::size_t kMaxFixedChars = 352;

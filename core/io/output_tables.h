@@ -11,11 +11,13 @@
 
 namespace reckon {
 
-/// time, t_s, lat_deg, lon_deg, east_m, north_m, sigma_m; written atomically (core/io/output.h).
-void WriteTrackCsv(const std::string& path, const Track& track, const LocalFrame& frame);
+/// time, t_s, lat_deg, lon_deg, east_m, north_m, sigma_m; written atomically (core/io/output.h), formatted on
+/// `threads` workers (the bytes do not depend on it: WriteRowsInParallel).
+void WriteTrackCsv(const std::string& path, const Track& track, const LocalFrame& frame, unsigned threads = 1);
 
 /// time, t_s, dt_s, vedba_g, heading_deg, stationary, gps_speed_mps, into `file` under its temporary name; the
 /// caller commits (so that several files of one run can be written in full before any is renamed into place).
-void WriteEpochsCsv(const std::vector<Epoch>& epochs, AtomicFile* file);
+/// Formatted on `threads` workers, as WriteTrackCsv.
+void WriteEpochsCsv(const std::vector<Epoch>& epochs, AtomicFile* file, unsigned threads = 1);
 
 }  // namespace reckon

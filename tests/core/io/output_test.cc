@@ -145,5 +145,42 @@ TEST(CsvWriterTest, RowsSurviveManyBufferFlushes) {
   EXPECT_EQ(n, kRows);
 }
 
+// The parallel writer's oracle is the plain loop: for row counts below, at and across the block (32,768 rows) and
+// batch (4 blocks per thread) boundaries, 1 to 3 threads must give the loop's bytes, and rows of very different
+// lengths (a long text field now and then, which takes the writer's unbuffered path) must stay in order.
+TEST(CsvWriterTest, RowsFormattedInParallelAreTheBytesOfOneLoop) {
+  auto row = [](std::size_t i, CsvWriter& csv) {
+    csv.Int(static_cast<std::int64_t>(i)).Fixed(std::sin(0.001 * static_cast<double>(i)) * 1e4, 6);
+    if (i % 50000 == 7) csv.Text(std::string(70000, 'x'));  // Longer than a block writer's 64 KiB buffer.
+    csv.EndRow();
+  };
+  for (std::size_t n : {std::size_t{0}, std::size_t{65535}, std::size_t{65536}, std::size_t{4 * 32768 + 1},
+                        std::size_t{8 * 32768 + 5}, std::size_t{12 * 32768 + 17}}) {
+    const std::string loop_path = TmpPath("loop.csv");
+    {
+      AtomicFile file(loop_path);
+      CsvWriter csv(&file);
+      csv.Header({"i", "x"});
+      for (std::size_t i = 0; i < n; ++i) row(i, csv);
+      csv.Flush();
+      file.Commit();
+    }
+    const std::string expected = Slurp(loop_path);
+    for (unsigned threads : {1u, 2u, 3u}) {
+      const std::string path = TmpPath("parallel.csv");
+      {
+        AtomicFile file(path);
+        CsvWriter csv(&file);
+        csv.Header({"i", "x"});
+        WriteRowsInParallel(&csv, &file, n, threads, row);
+        file.Commit();
+      }
+      const std::string got = Slurp(path);
+      ASSERT_EQ(got.size(), expected.size()) << n << " rows, " << threads << " threads";
+      EXPECT_TRUE(got == expected) << n << " rows, " << threads << " threads";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace reckon

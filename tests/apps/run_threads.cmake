@@ -1,0 +1,35 @@
+# --threads through the real binary: run (the smoother's passes over the epochs and track.csv's formatting) and
+# epochs (epochs.csv's formatting) write the same bytes with 1 and 3 threads. Two simulated days give 86,400 epochs,
+# more than two of the parallel writer's 32,768-row blocks, so the threaded path is the one taken; run.json records
+# the thread count it was given.
+include(${CMAKE_CURRENT_LIST_DIR}/lib/cli.cmake)
+function(expect_same_file a b what)
+  file(SHA256 ${a} ha)
+  file(SHA256 ${b} hb)
+  if(NOT ha STREQUAL hb)
+    message(FATAL_ERROR "${what}: ${a} and ${b} differ")
+  endif()
+endfunction()
+reckon_run(EXPECT_RC 0 ARGS simulate --out ${TMP}/two_days --seed 5 --long-days 2 --fixes-per-hour 12)
+foreach(threads 1 3)
+  reckon_run(EXPECT_RC 0 ARGS run ${TMP}/two_days/deployment.toml --method smoother --speed-model 4,0.1 --no-figure
+             --threads ${threads} --out ${TMP}/run_${threads})
+  reckon_run(EXPECT_RC 0 ARGS epochs ${TMP}/two_days/deployment.toml --threads ${threads}
+             --out ${TMP}/epochs_${threads}.csv)
+endforeach()
+file(STRINGS ${TMP}/run_3/track.csv rows)
+list(LENGTH rows n)
+if(n LESS 65537)
+  message(FATAL_ERROR "track.csv has ${n} lines: too few to take the parallel writer's path (65,536 rows)")
+endif()
+foreach(f track.csv fixes.csv bias.csv)
+  expect_same_file(${TMP}/run_1/${f} ${TMP}/run_3/${f} "run ${f} with 1 and 3 threads")
+endforeach()
+expect_same_file(${TMP}/epochs_1.csv ${TMP}/epochs_3.csv "epochs.csv with 1 and 3 threads")
+file(READ ${TMP}/run_3/run.json record)
+string(JSON threads GET "${record}" options threads)
+if(NOT threads EQUAL 3)
+  message(FATAL_ERROR "run.json records options.threads = ${threads}, expected 3")
+endif()
+reckon_run(EXPECT_RC 2 ARGS run ${TMP}/two_days/deployment.toml --threads -1 --out ${TMP}/bad OUT_VAR out)
+reckon_expect_contains("${out}" "--threads" "a negative thread count is refused by name")
