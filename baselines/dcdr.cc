@@ -8,6 +8,7 @@
 
 #include "baselines/gps_alone.h"
 #include "core/error.h"
+#include "core/pages.h"
 #include "core/time.h"
 #include "core/track.h"
 
@@ -16,6 +17,26 @@ namespace {
 
 // DR boundaries this close to a fix time are the fix's own point (avoids near-duplicate times in the track).
 constexpr double kMergeSlack_s = 1e-9;
+
+// The DR points the correction has passed, given back to the system a slab at a time (core/pages.h), so that a
+// year's DR track (32 bytes per epoch, 0.5 GB) is not resident beside the corrected one. Everything after the
+// newest point read stays: the next fix's interpolation starts there (InterpolateTrack with `first`).
+class ConsumedPoints {
+ public:
+  explicit ConsumedPoints(const std::vector<TrackPoint>& points) : points_(points) {}
+  // Points before `index` will not be read again.
+  void Before(std::size_t index) {
+    while (released_ + kSlabPoints <= index) {
+      ReleasePages(points_.data() + released_, kSlabPoints * sizeof(TrackPoint));
+      released_ += kSlabPoints;
+    }
+  }
+
+ private:
+  static constexpr std::size_t kSlabPoints = std::size_t{1} << 16;
+  const std::vector<TrackPoint>& points_;
+  std::size_t released_ = 0;
+};
 
 }  // namespace
 
@@ -37,9 +58,9 @@ std::string DcdrSummary::BriefReport() const {
 namespace {
 
 // The summary's notes on the tail after the last fix, gaps, fixes past the epochs and epochs held over.
-void AddNotes(const std::vector<LocalFix>& fixes, const std::vector<TrackPoint>& pt, DcdrSummary* s) {
-  if (pt.back().t_s > fixes.back().t_s) {
-    s->uncorrected_tail_s = pt.back().t_s - fixes.back().t_s;
+void AddNotes(const std::vector<LocalFix>& fixes, double last_dr_t_s, DcdrSummary* s) {
+  if (last_dr_t_s > fixes.back().t_s) {
+    s->uncorrected_tail_s = last_dr_t_s - fixes.back().t_s;
     std::ostringstream os;
     os << "dead reckoning continues uncorrected for " << s->uncorrected_tail_s << " s after the last fix";
     s->notes.push_back(os.str());
@@ -51,7 +72,7 @@ void AddNotes(const std::vector<LocalFix>& fixes, const std::vector<TrackPoint>&
     s->notes.push_back(os.str());
   }
   const std::size_t fixes_after_epochs = static_cast<std::size_t>(std::count_if(
-      fixes.begin(), fixes.end(), [&](const LocalFix& f) { return f.t_s > pt.back().t_s + kMergeSlack_s; }));
+      fixes.begin(), fixes.end(), [&](const LocalFix& f) { return f.t_s > last_dr_t_s + kMergeSlack_s; }));
   if (fixes_after_epochs > 0) {
     s->notes.push_back(std::to_string(fixes_after_epochs) +
                        " fixes after the last epoch: joined by straight lines there (DR holds position)");
@@ -78,6 +99,8 @@ Track Dcdr(const std::vector<Epoch>& epochs, const SpeedModel& model, const std:
   s.fixes = fixes.size();
   const Track dr = DeadReckon(epochs, model, fixes.front(), &s.dead_reckoning);
   const std::vector<TrackPoint>& pt = dr.points;
+  const double last_dr_t_s = pt.back().t_s;
+  ConsumedPoints consumed(pt);
 
   Track out;
   out.method = "dcdr";
@@ -88,8 +111,11 @@ Track Dcdr(const std::vector<Epoch>& epochs, const SpeedModel& model, const std:
   for (std::size_t i = 0; i + 1 < fixes.size(); ++i) {
     const LocalFix& a = fixes[i];
     const LocalFix& b = fixes[i + 1];
-    const TrackPoint pa = InterpolateTrack(pt, a.t_s);
-    const TrackPoint pb = InterpolateTrack(pt, b.t_s);
+    // pt[j - 1] is before a (the previous segment stopped short of it), so the search from there is the whole one.
+    const std::size_t from = j > 0 ? j - 1 : 0;
+    consumed.Before(from);
+    const TrackPoint pa = InterpolateTrack(pt, a.t_s, from);
+    const TrackPoint pb = InterpolateTrack(pt, b.t_s, from);
     const double vx = a.east_m - pa.east_m;
     const double vy = a.north_m - pa.north_m;
     const double cx = b.east_m - (pb.east_m + vx);
@@ -118,13 +144,17 @@ Track Dcdr(const std::vector<Epoch>& epochs, const SpeedModel& model, const std:
 
   // The last fix, then DR carried on uncorrected from it.
   const LocalFix& last = fixes.back();
-  const TrackPoint pl = InterpolateTrack(pt, last.t_s);
+  const std::size_t from = j > 0 ? j - 1 : 0;
+  const TrackPoint pl = InterpolateTrack(pt, last.t_s, from);
   const double vx = last.east_m - pl.east_m;
   const double vy = last.north_m - pl.north_m;
   out.points.push_back(TrackPoint{last.t_s, pl.east_m + vx, pl.north_m + vy, kNaN});
   while (j < pt.size() && pt[j].t_s <= last.t_s + kMergeSlack_s) ++j;
-  for (; j < pt.size(); ++j) out.points.push_back(TrackPoint{pt[j].t_s, pt[j].east_m + vx, pt[j].north_m + vy, kNaN});
-  AddNotes(fixes, pt, &s);
+  for (; j < pt.size(); ++j) {
+    out.points.push_back(TrackPoint{pt[j].t_s, pt[j].east_m + vx, pt[j].north_m + vy, kNaN});
+    consumed.Before(j);
+  }
+  AddNotes(fixes, last_dr_t_s, &s);
   s.points = out.points.size();
   s.wall_s = Seconds(started);
   if (summary != nullptr) *summary = s;

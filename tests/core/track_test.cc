@@ -27,5 +27,23 @@ TEST(InterpolateTrack, LinearInTimeAndHeldOutside) {
   EXPECT_THROW(InterpolateTrack({}, 0.0), InputError);
 }
 
+// The search from `first` (DCDR's, which gives the points before it back to the system) must be the whole search
+// wherever points[first] is before t: the full-range result is the oracle, at every point's time, between points,
+// on repeated times, and past both ends.
+TEST(InterpolateTrack, FromAPointBeforeTheTimeIsTheWholeSearch) {
+  std::vector<TrackPoint> pts;
+  for (int i = 0; i < 40; ++i) pts.push_back(Pt(2.0 * i - (i % 7 == 3 ? 2.0 : 0.0), 0.3 * i * i, -1.7 * i));
+  for (double t = -3.0; t <= 82.0; t += 0.25) {
+    const TrackPoint whole = InterpolateTrack(pts, t);
+    for (std::size_t first = 0; first < pts.size(); ++first) {
+      if (first > 0 && !(pts[first].t_s < t)) break;
+      const TrackPoint from = InterpolateTrack(pts, t, first);
+      ASSERT_EQ(from.east_m, whole.east_m) << "t " << t << ", first " << first;
+      ASSERT_EQ(from.north_m, whole.north_m) << "t " << t << ", first " << first;
+    }
+  }
+  EXPECT_EQ(InterpolateTrack(pts, 1e9, 99).east_m, pts.back().east_m);  // `first` past the end is held at it.
+}
+
 }  // namespace
 }  // namespace reckon
