@@ -39,6 +39,8 @@ printf '%s\n%s' '' '2023-11-14T22:13:20.02Z' > "$seeds/time_parse/iso"
 printf '%s\n%s' '' '1700000000.02' > "$seeds/time_parse/unix"
 printf '%s\n%s' '%d-%b-%Y %H:%M:%S' '22-Jul-2009 01:18:55' > "$seeds/time_parse/declared"
 printf '%s\n%s' '%Y/%m/%d %H:%M:%S' '2023/11/14 22:13:20.25' > "$seeds/time_parse/slashes"
+printf '%s\n%s' '%d.%m.%Y %H:%M:%S' '22.07.2009 12:30:05,250' > "$seeds/time_parse/decimal_comma"
+printf '%s\n%s' '' '2023-11-14T22:13:20,25Z' > "$seeds/time_parse/iso_comma"
 i=0
 for toml in $(find data -name '*.toml'); do
   i=$((i + 1))

@@ -26,6 +26,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     detected.Parse(format, "f.csv", 3);
   } catch (const InputError&) {
   }
+  // A decimal-comma file's stamps ("12:30:05,250", "1700000000,25"): the same refusals, and a stamp that parses
+  // with a point parses to the same time with a comma.
+  if (ParseIso8601(rest, &t, nullptr, true) && !std::isfinite(t)) std::abort();
+  double dotted = 0.0, commaed = 0.0;
+  if (ParseIso8601(rest, &dotted) && rest.find('.') != std::string_view::npos) {
+    std::string comma(rest);
+    comma[comma.find('.')] = ',';
+    if (ParseIso8601(comma, &commaed, nullptr, true) && commaed != dotted) std::abort();
+  }
+  try {
+    TimeColumnParser comma_file("", "fuzz: ", ClockZone{}, /*decimal_comma=*/true);
+    comma_file.Parse(rest, "c.csv", 2);
+    TimeColumnParser comma_declared{std::string(format), "fuzz: ", ClockZone{}, /*decimal_comma=*/true};
+    comma_declared.Parse(rest, "c.csv", 2);
+  } catch (const InputError&) {
+  }
   try {
     const TimeFormat declared{std::string(format), "fuzz: "};
     if (declared.Parse(rest, &t) && !std::isfinite(t)) std::abort();

@@ -117,7 +117,8 @@ TableCounts ReadRows(CsvReader& csv, const std::vector<std::string>& time_column
   std::vector<std::size_t> time_index;
   for (const std::string& c : time_columns) time_index.push_back(csv.RequireColumn(c));
   const std::vector<int> index = ColumnIndices(csv, columns, rules);
-  TimeColumnParser time_parser(time_format, path + ": ", ClockZone(rules.time_zone, path + ": "));
+  TimeColumnParser time_parser(time_format, path + ": ", ClockZone(rules.time_zone, path + ": "),
+                               rules.dialect.decimal_comma);
   std::vector<std::size_t> skip = rules.skip_lines;
   std::sort(skip.begin(), skip.end());
   std::size_t next_skip = 0;

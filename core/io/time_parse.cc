@@ -35,20 +35,23 @@ bool ReadInt(std::string_view text, std::size_t* pos, int min_digits, int max_di
   return true;
 }
 
-// Reads seconds "ss" or "ss.fff..." (1 or 2 integer digits unless exactly_two) at text[*pos].
-bool ReadSeconds(std::string_view text, std::size_t* pos, bool exactly_two, double* seconds) {
+// Reads seconds "ss" or "ss.fff..." (1 or 2 integer digits unless exactly_two) at text[*pos]; with decimal_comma
+// the fraction may also follow a comma, "ss,fff" (a file whose numbers are written 1,5).
+bool ReadSeconds(std::string_view text, std::size_t* pos, bool exactly_two, double* seconds,
+                 bool decimal_comma = false) {
   int whole = 0;
   if (!ReadInt(text, pos, exactly_two ? 2 : 1, 2, &whole)) return false;
   double fraction = 0.0;
-  if (*pos < text.size() && text[*pos] == '.') {
+  const bool comma = decimal_comma && *pos + 1 < text.size() && text[*pos] == ',' && IsDigit(text[*pos + 1]);
+  if (*pos < text.size() && (text[*pos] == '.' || comma)) {
     const std::size_t begin = *pos;
     ++*pos;
     const std::size_t digits_begin = *pos;
     while (*pos < text.size() && IsDigit(text[*pos])) ++*pos;
     if (*pos == digits_begin) return false;
     // "0.fff" parsed by from_chars: exact rounding of the fraction, no locale.
-    std::string buffer = "0";
-    buffer.append(text.data() + begin, *pos - begin);
+    std::string buffer = "0.";
+    buffer.append(text.data() + begin + 1, *pos - begin - 1);
     auto [ptr, ec] = std::from_chars(buffer.data(), buffer.data() + buffer.size(), fraction);
     if (ec != std::errc() || ptr != buffer.data() + buffer.size()) return false;
   }
@@ -160,7 +163,7 @@ bool LooksLikeIso8601(std::string_view text) {
          IsDigit(text[9]);
 }
 
-bool ParseIso8601(std::string_view text, double* t_s, bool* has_zone) {
+bool ParseIso8601(std::string_view text, double* t_s, bool* has_zone, bool decimal_comma) {
   while (!text.empty() && text.front() == ' ') text.remove_prefix(1);
   while (!text.empty() && text.back() == ' ') text.remove_suffix(1);
   if (!LooksLikeIso8601(text)) return false;
@@ -178,7 +181,7 @@ bool ParseIso8601(std::string_view text, double* t_s, bool* has_zone) {
   if (!ReadInt(text, &pos, 2, 2, &minute) || pos >= text.size() || text[pos] != ':') return false;
   ++pos;
   double seconds = 0.0;
-  if (!ReadSeconds(text, &pos, /*exactly_two=*/true, &seconds)) return false;
+  if (!ReadSeconds(text, &pos, /*exactly_two=*/true, &seconds, decimal_comma)) return false;
   double offset_s = 0.0;
   const bool zoned = pos < text.size();
   if (zoned && (!ReadZone(text, &pos, &offset_s) || pos != text.size())) return false;
@@ -275,7 +278,8 @@ std::string FormatIso8601(double t_s) {
   return std::string(buffer, FormatIso8601(t_s, buffer));
 }
 
-TimeFormat::TimeFormat(const std::string& format, const std::string& where) : format_(format) {
+TimeFormat::TimeFormat(const std::string& format, const std::string& where, bool decimal_comma)
+    : format_(format), decimal_comma_(decimal_comma) {
   bool has_year = false, has_month = false, has_day = false, has_12_hour = false, has_meridiem = false;
   for (std::size_t i = 0; i < format.size(); ++i) {
     if (format[i] != '%') {
@@ -329,7 +333,7 @@ bool TimeFormat::Parse(std::string_view text, double* t_s, bool* has_zone) const
       case 'p': ok = ReadMeridiem(text, &pos, &pm); break;
       case 'z': ok = ReadZone(text, &pos, &offset_s); zoned = true; break;
       case 'M': ok = ReadInt(text, &pos, 1, 2, &minute); break;
-      case 'S': ok = ReadSeconds(text, &pos, /*exactly_two=*/false, &seconds); break;
+      case 'S': ok = ReadSeconds(text, &pos, /*exactly_two=*/false, &seconds, decimal_comma_); break;
       default: ok = false;
     }
     if (!ok) return false;
@@ -341,10 +345,11 @@ bool TimeFormat::Parse(std::string_view text, double* t_s, bool* has_zone) const
   return true;
 }
 
-TimeColumnParser::TimeColumnParser(const std::string& format, const std::string& where, ClockZone zone)
-    : zone_(std::move(zone)) {
+TimeColumnParser::TimeColumnParser(const std::string& format, const std::string& where, ClockZone zone,
+                                   bool decimal_comma)
+    : zone_(std::move(zone)), decimal_comma_(decimal_comma) {
   if (!format.empty()) {
-    format_.emplace(format, where);
+    format_.emplace(format, where, decimal_comma);
     kind_ = Kind::kDeclared;
   }
 }
@@ -385,7 +390,7 @@ double TimeColumnParser::ParseStamp(std::string_view text, const std::string& fi
                                         (iso ? "Unix seconds" : "ISO 8601") +
                                         "; a file may not mix the two, write every time the same way"));
   }
-  const bool ok = iso ? ParseIso8601(text, &t, &has_zone) : (ParseCsvNumber(text, &t) && std::isfinite(t));
+  const bool ok = iso ? ParseIso8601(text, &t, &has_zone, decimal_comma_) : ParseUnixSeconds(text, &t);
   if (!ok) {
     throw InputError(At(file, line, "cannot read time '" + ShownText(text) +
                                         "'; expected Unix seconds (1700000000.02) or ISO 8601 "
@@ -397,6 +402,14 @@ double TimeColumnParser::ParseStamp(std::string_view text, const std::string& fi
                                         "\" is set; remove time_zone, or write calendar stamps"));
   }
   return iso && !has_zone ? FromClock(t, text, file, line) : t;
+}
+
+bool TimeColumnParser::ParseUnixSeconds(std::string_view text, double* t_s) const {
+  const std::size_t comma = decimal_comma_ ? text.find(',') : std::string_view::npos;
+  if (comma == std::string_view::npos) return ParseCsvNumber(text, t_s) && std::isfinite(*t_s);
+  std::string dotted(text);  // "1700000000,25" in a decimal-comma file: its numbers' rule.
+  dotted[comma] = '.';
+  return ParseCsvNumber(dotted, t_s) && std::isfinite(*t_s);
 }
 
 double TimeColumnParser::FromClock(double local_s, std::string_view text, const std::string& file,

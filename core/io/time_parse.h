@@ -26,7 +26,8 @@ int DaysInMonth(std::int64_t year, int month);
 /// then an optional zone: `Z`, or an offset `+hh:mm`, `+hhmm` or `+hh` (or `-`; at most 18 hours) east of UTC,
 /// which is subtracted. Without a zone the stamp is read as UTC and *has_zone (when given) is false. Returns false
 /// if the text is not such a stamp or a field is out of range (month 13, 30 February, 24:00, an offset of 25 h).
-bool ParseIso8601(std::string_view text, double* t_s, bool* has_zone = nullptr);
+/// decimal_comma: the fraction may follow a comma as well as a point ("12:30:05,250"; ISO 8601 allows both).
+bool ParseIso8601(std::string_view text, double* t_s, bool* has_zone = nullptr, bool decimal_comma = false);
 
 /// The clock a collar logged calendar stamps in, when they carry no zone of their own (a `time_zone` key):
 /// UTC, a fixed offset from UTC, or an IANA zone with its daylight-saving rules (the system's tz database, through
@@ -76,8 +77,9 @@ std::size_t FormatIso8601(double t_s, char* out);
 class TimeFormat {
  public:
   /// Compiles the format; throws InputError (prefixed by `where`) for an unknown conversion or a format that does
-  /// not give at least a year, a month and a day.
-  TimeFormat(const std::string& format, const std::string& where);
+  /// not give at least a year, a month and a day. decimal_comma: %S's fraction may follow a comma as well as a
+  /// point ("05,250"), as in a file declared decimal = ",".
+  TimeFormat(const std::string& format, const std::string& where, bool decimal_comma = false);
 
   /// Parses the whole text; false if it does not match or a field is out of range. *has_zone (when given) says
   /// whether the format's %z gave the stamp its own zone.
@@ -91,6 +93,7 @@ class TimeFormat {
     char literal = 0;
   };
   std::string format_;
+  bool decimal_comma_ = false;
   std::vector<Piece> pieces_;
 };
 
@@ -101,7 +104,10 @@ class TimeColumnParser {
   /// `format` empty: ISO 8601 / Unix seconds, detected; otherwise a TimeFormat. `where` prefixes format errors.
   /// Calendar stamps without a zone of their own are in `zone` (Unix seconds are UTC by definition: a file of them
   /// with a zone other than UTC is an InputError, since the zone would change nothing the user expects).
-  explicit TimeColumnParser(const std::string& format = "", const std::string& where = "", ClockZone zone = {});
+  /// decimal_comma (a file declared decimal = ","): a fraction of a second may follow a comma, in calendar stamps
+  /// ("12:30:05,250") and in Unix seconds ("1700000000,25"), as well as a point.
+  explicit TimeColumnParser(const std::string& format = "", const std::string& where = "", ClockZone zone = {},
+                            bool decimal_comma = false);
 
   /// Parses one stamp. Missing text (empty, NaN, NA) gives NaN. Throws InputError "FILE:LINE: ..." when the stamp
   /// cannot be read, is of the other kind than the file's first stamp, or lies outside kTimeRange (core/io/ranges.h).
@@ -112,6 +118,8 @@ class TimeColumnParser {
 
  private:
   double ParseStamp(std::string_view text, const std::string& file, std::size_t line);
+  // Unix seconds, with a decimal comma where the file has one.
+  bool ParseUnixSeconds(std::string_view text, double* t_s) const;
 
   // A calendar stamp without a zone, read as if UTC, into the clock's zone.
   double FromClock(double local_s, std::string_view text, const std::string& file, std::size_t line);
@@ -120,6 +128,7 @@ class TimeColumnParser {
   std::size_t first_line_ = 0;
   std::optional<TimeFormat> format_;
   ClockZone zone_;
+  bool decimal_comma_ = false;
   double previous_utc_s_ = -INFINITY;  // The last stamp put through the zone (a repeated hour runs on from it).
 };
 

@@ -456,5 +456,22 @@ TEST(DeploymentTest, AnHdopColumnBecomesMetresWithTheStatedRangeError) {
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(zero); }), zero + ":15: [gps] uere_m"));
 }
 
+TEST(DeploymentTest, ADecimalCommaFileMayWriteFractionsOfASecondWithAComma) {
+  // A vendor's 50 Hz stream in a German locale: 01:18:55,02 as 1,5.
+  WriteFile("comma_time/sensors.csv", "Datum;Zeit;AccX;AccY;AccZ\n22.07.2009;01:18:55,00;0,125;-0,25;-1,0\n"
+                                      "22.07.2009;01:18:55,02;0,5;-0,25;-1,0\n22.07.2009;01:18:55,04;0,5;0;-1\n");
+  const std::string stream = "file = \"sensors.csv\"\ndelimiter = \";\"\ndecimal = \",\"\n"
+                             "time_columns = [\"Datum\", \"Zeit\"]\ntime_format = \"%d.%m.%Y %H:%M:%S\"\n";
+  const std::string toml = WriteFile(
+      "comma_time/deployment.toml", "id = \"c\"\nformat = \"columns\"\n[accel]\ncolumns = [\"AccX\", \"AccY\", "
+                                    "\"AccZ\"]\n" + stream + "[mag]\ncolumns = [\"AccX\", \"AccY\", \"AccZ\"]\n" +
+                                    stream + "calibration = \"none\"\n");
+  const Deployment d = ReadDeployment(toml);
+  ASSERT_EQ(d.accel_g.size(), 3u);
+  EXPECT_DOUBLE_EQ(d.accel_g.t_s[0], 1248225535.0);  // 2009-07-22 01:18:55 UTC
+  EXPECT_NEAR(d.accel_g.t_s[1] - d.accel_g.t_s[0], 0.02, 1e-6);
+  EXPECT_NEAR(d.accel_g.t_s[2] - d.accel_g.t_s[0], 0.04, 1e-6);
+}
+
 }  // namespace
 }  // namespace reckon
