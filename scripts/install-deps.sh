@@ -3,7 +3,7 @@
 set -euo pipefail
 pkgs=(build-essential cmake libceres-dev libeigen3-dev libgeographiclib-dev libsuitesparse-dev libgtest-dev
       libbenchmark-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libssl-dev gnuplot-nox
-      libnetcdf-dev netcdf-bin python3 libhowardhinnant-date-dev tzdata gdal-bin
+      libnetcdf-dev netcdf-bin python3 libhowardhinnant-date-dev tzdata gdal-bin libxml2-utils python3-jsonschema
       clang-14 libclang-rt-14-dev)
 # For one test only (cli.slurm_array: a single-node Slurm that it starts and stops itself), so a failure to install
 # them is a warning, and that test is then reported as skipped with the package it lacks: 39 packages with their

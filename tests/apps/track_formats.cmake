@@ -57,3 +57,34 @@ reckon_expect_contains("${shp}" "unknown track format 'shp'" "an unknown --forma
 if(EXISTS ${TMP}/shp)
   message(FATAL_ERROR "a refused --format must not leave an output folder")
 endif()
+
+# Schemas (issue 11): the GPX against a subset of GPX 1.1 written from the specification's rules
+# (lib/gpx11_subset.xsd, with xmllint from libxml2-utils), the GeoJSON against a JSON Schema of RFC 7946 and
+# reckon's properties (lib/track_geojson.schema.json, with python3-jsonschema). Each schema must also refuse a
+# spoiled copy, so that one admitting anything fails here.
+find_program(XMLLINT xmllint REQUIRED)
+set(xsd ${CMAKE_CURRENT_LIST_DIR}/lib/gpx11_subset.xsd)
+execute_process(COMMAND ${XMLLINT} --noout --schema ${xsd} ${out}/track.gpx RESULT_VARIABLE rc ERROR_VARIABLE why)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "track.gpx does not validate against the GPX 1.1 subset:\n${why}")
+endif()
+file(READ ${out}/track.gpx gpx)
+foreach(spoil "</trk>;</trk><wpt lat=\"0\" lon=\"0\"/>;a waypoint after the track"
+              "lon=\";lon=\"180.0\" x=\";a longitude of 180 (GPX: lon < 180) and a stray attribute"
+              " version=\"1.1\"; version=\"1.0\";GPX 1.0's version")
+  list(GET spoil 0 from)
+  list(GET spoil 1 to)
+  list(GET spoil 2 what)
+  string(REPLACE "${from}" "${to}" bad "${gpx}")
+  file(WRITE ${TMP}/spoiled.gpx "${bad}")
+  execute_process(COMMAND ${XMLLINT} --noout --schema ${xsd} ${TMP}/spoiled.gpx RESULT_VARIABLE rc ERROR_QUIET)
+  if(rc EQUAL 0)
+    message(FATAL_ERROR "the GPX schema admits ${what}")
+  endif()
+endforeach()
+execute_process(COMMAND ${PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/lib/check_schemas.py
+                        ${CMAKE_CURRENT_LIST_DIR}/lib/track_geojson.schema.json ${out}/track.geojson
+                RESULT_VARIABLE rc OUTPUT_VARIABLE why)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "track.geojson and its JSON Schema: ${why}")
+endif()
