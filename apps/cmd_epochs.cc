@@ -81,7 +81,7 @@ void RunEpochs(const EpochsArgs& args) {
     WriteFileAtomically(record_path, record_text);
   } else {
     AtomicFile csv_file(args.out);
-    WriteEpochsCsv(prepared.epochs, &csv_file);
+    WriteEpochsCsv(prepared.epochs, &csv_file, prepared.summary.depth.declared);
     AtomicFile record_file(record_path);
     record_file.Write(record_text);
     csv_file.Commit();

@@ -66,7 +66,9 @@ Track DeadReckon(const std::vector<Epoch>& epochs, const SpeedModel& model, cons
       track.points.push_back(TrackPoint{begin, x, y, kNaN});
     }
     const double dt = end - begin;
-    const double v = model.Speed(e.vedba_g);
+    // A diving animal's speed through the water, projected on the horizontal (core/types.h HorizontalSpeed);
+    // unchanged where the epoch has no depth rate.
+    const double v = HorizontalSpeed(model.Speed(e.vedba_g), e.depth_rate_mps);
     if (std::isfinite(v) && std::isfinite(e.heading_rad)) {
       x += v * std::sin(e.heading_rad) * dt;
       y += v * std::cos(e.heading_rad) * dt;

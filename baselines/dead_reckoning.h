@@ -17,12 +17,15 @@ struct DeadReckonSummary {
   std::size_t epochs_not_finite = 0;  ///< Epochs with a NaN VeDBA or heading: position held over them.
   std::size_t gaps = 0;               ///< Stretches with no epoch (between epochs, or start to first epoch).
   double gap_s = 0.0;                 ///< Their total length, seconds; the position is held over them.
-  double distance_m = 0.0;            ///< Path length integrated, metres (Σ |v|·Δt).
+  double distance_m = 0.0;            ///< Horizontal path length integrated, metres (Σ |v|·Δt).
 };
 
 /// The paper's DR (Methods): x_{k+1} = x_k + v·sin φ·Δt, y_{k+1} = y_k + v·cos φ·Δt with v = m·VeDBA + c taken as
 /// it is (no clamping: a negative modelled speed walks backwards, exactly as the published method would; the speed
 /// model's fit decides) and φ the epoch's heading. Epoch k covers [t_k, t_k + dt_k); velocity is constant over it.
+/// For a diving animal (an epoch with a finite depth_rate_mps ż) v is the speed through the water along the body
+/// and its horizontal part sign(v)·sqrt(max(0, v² − ż²)) is integrated instead (HorizontalSpeed, core/types.h);
+/// DCDR, built on this, follows.
 ///
 /// The track "dr" starts at `start` (its time and position) and has a point at every epoch boundary after it. A
 /// start inside an epoch integrates only the part of that epoch after the start. Over a gap between epochs (and

@@ -57,6 +57,21 @@ struct Vec3 {
   double x = 0.0, y = 0.0, z = 0.0;
 };
 
+/// The depth of a diving animal as its logger recorded it (docs/formats.md, "Depth of a diving animal"): metres,
+/// positive down, at increasing times. Empty when the description declares no depth column.
+struct DepthSeries {
+  std::vector<double> t_s;      ///< Unix time of each sample, seconds.
+  std::vector<double> depth_m;  ///< Depth below the surface, metres (from pressure where the column is one).
+  std::string column;           ///< The file's column it came from; "" = no depth declared.
+  /// The depth rate of an epoch is the least-squares slope of the samples within this window centred on the epoch
+  /// (never shorter than the epoch), seconds: a depth gauge's steps (0.5 m on the fur seal's logger) would
+  /// otherwise read as spurious rates, and noise in the rate always shortens the projected path.
+  double rate_window_s = 6.0;
+
+  bool declared() const { return !column.empty(); }
+  std::size_t size() const { return t_s.size(); }
+};
+
 /// One on-collar epoch summary: what a long deployment stores instead of the raw 50 Hz / 15 Hz streams.
 struct CollarEpoch {
   double t_s = kNaN;      ///< Start of the epoch window, Unix seconds.
@@ -110,6 +125,7 @@ struct Deployment {
   Vec3Series mag_calibration;    ///< Separate calibration recording, collar frame; may be empty.
   std::vector<CollarEpoch> collar_epochs;  ///< On-collar summaries; used when accel_g is empty.
   std::string truth_file;        ///< Simulated true path (truth.csv), if the deployment has one; else empty.
+  DepthSeries depth;             ///< A diving animal's depth, where the accelerometer's file declares it.
 
   ReadReport report;  ///< What the readers did, all streams together.
 };
@@ -138,6 +154,9 @@ struct Epoch {
   double heading_rad = kNaN;      ///< Tilt-compensated magnetic heading, radians clockwise from north, [0, 2π).
   bool stationary = false;        ///< VeDBA below the stationary threshold.
   double gps_speed_mps = kNaN;    ///< Mean GPS speed over the window where GPS covers it (training target).
+  /// Rate of change of depth over the window, m/s, positive descending (core/prep/depth_rate.h); NaN where no depth
+  /// is declared or none covers the window: the speed is then taken as horizontal.
+  double depth_rate_mps = kNaN;
 };
 
 /// A reconstructed (or true) path: positions at increasing times. sigma_m is the 1-σ horizontal uncertainty where
@@ -162,6 +181,25 @@ struct SpeedModel {
   std::size_t n = 0;         ///< Epochs used in the fit.
   double Speed(double vedba_g) const { return m_mps_per_g * vedba_g + c_mps; }
 };
+
+/// The horizontal part of a speed through the water along the body, for a diving animal whose depth changes at
+/// depth_rate_mps: sign(v)·sqrt(max(0, v² − ż²)) (the along-body speed is the hypotenuse, the depth rate its
+/// vertical side; a depth rate above the speed leaves no horizontal motion). A NaN depth rate (no depth) returns
+/// speed_mps unchanged. The sign is kept so that the paper's DR, which takes a negative modelled speed as it is,
+/// stays the same method.
+inline double HorizontalSpeed(double speed_mps, double depth_rate_mps) {
+  if (std::isnan(depth_rate_mps)) return speed_mps;
+  const double horizontal2 = speed_mps * speed_mps - depth_rate_mps * depth_rate_mps;
+  return std::copysign(horizontal2 > 0.0 ? std::sqrt(horizontal2) : 0.0, speed_mps);
+}
+
+/// HorizontalSpeed(v, ż) / v, the factor in [0, 1] the smoother's collapsed odometry scales an epoch by (graph/
+/// internal/odometry.h). For v ≤ 0 it is 1 without vertical motion and 0 with it; 1 for a NaN depth rate.
+inline double HorizontalFraction(double speed_mps, double depth_rate_mps) {
+  if (std::isnan(depth_rate_mps)) return 1.0;
+  if (!(speed_mps > 0.0)) return depth_rate_mps == 0.0 ? 1.0 : 0.0;
+  return HorizontalSpeed(speed_mps, depth_rate_mps) / speed_mps;
+}
 
 /// Wraps an angle to [0, 2π).
 inline double WrapTwoPi(double a_rad) {

@@ -382,6 +382,24 @@ std::string Coverage(const StreamCoverage& c) {
 }
 }  // namespace
 
+namespace {
+// A diving animal's depth rates in the run record (only where a depth column is declared, so that the records of
+// other deployments stay as they were).
+nlohmann::json DepthJson(const DepthRateSummary& d) {
+  const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  return {{"column", d.column},
+          {"samples", d.samples},
+          {"min_depth_m", number(d.min_depth_m)},
+          {"max_depth_m", number(d.max_depth_m)},
+          {"rate_window_s", d.window_s},
+          {"epochs_with_rate", d.epochs_with_rate},
+          {"epochs_without_rate", d.epochs_without_rate},
+          {"median_abs_rate_mps", number(d.median_abs_rate_mps)},
+          {"max_abs_rate_mps", number(d.max_abs_rate_mps)},
+          {"speed", "horizontal: sign(v) sqrt(max(0, v^2 - depth_rate^2))"}};
+}
+}  // namespace
+
 void PrintPrepareSummary(std::ostream& out, const PreparedDeployment& p) {
   const PrepareSummary& s = p.summary;
   out << "deployment " << p.id << " (individual " << p.individual << ", trial " << p.trial << ") from " << p.source
@@ -422,6 +440,13 @@ void PrintPrepareSummary(std::ostream& out, const PreparedDeployment& p) {
   } else {
     out << "  heading            magnetic north (no declination_deg given)\n";
   }
+  if (s.depth.declared) {
+    out << "  depth              " << s.depth.samples << " samples from column '" << s.depth.column << "' ("
+        << Num(s.depth.min_depth_m, 1) << " to " << Num(s.depth.max_depth_m, 1) << " m); rate over "
+        << Num(s.depth.window_s, 1) << " s in " << s.depth.epochs_with_rate << " epochs (median |rate| "
+        << Num(s.depth.median_abs_rate_mps, 3) << " m/s, max " << Num(s.depth.max_abs_rate_mps, 3) << " m/s), "
+        << s.depth.epochs_without_rate << " without (taken as level); speed projected on the horizontal\n";
+  }
   if (s.true_path_seconds > 0) out << "  true path          " << s.true_path_seconds << " s (simulated)\n";
   for (const std::string& note : p.read_report.notes) out << "  note: " << note << "\n";
   for (const std::string& warning : s.warnings) out << "  warning: " << warning << "\n";
@@ -442,6 +467,7 @@ nlohmann::json PrepareSummaryJson(const PreparedDeployment& p) {
                         {"windows_skipped", s.epochs.windows_skipped},
                         {"warnings", s.warnings}};
   if (s.epochs.accel_coverage.rows > 0) out["accel_recording"] = coverage(s.epochs.accel_coverage);
+  if (s.depth.declared) out["depth"] = DepthJson(s.depth);
   if (s.epochs.mag_coverage.rows > 0) out["mag_recording"] = coverage(s.epochs.mag_coverage);
   return out;
 }

@@ -52,7 +52,17 @@ void ReadOne(std::uint8_t choice, const std::string& path) {
       Vec3ReadOptions o;  // Whole-second stamps spread at 16 Hz, as the fur seal's logger writes them.
       o.stream = "mag";
       o.rate_hz = 16;
-      CheckTimes(ReadVec3Csv(path, o, &report).t_s);
+      DepthSeries depth;
+      if (choice & 8) {  // With its depth column, in metres or as pressure (docs/formats.md, "Depth ...").
+        o.depth_column = "Depth";
+        o.depth_is_pressure = (choice & 16) != 0;
+        o.depth_m_per_unit = o.depth_is_pressure ? kMetresPerDecibar : 1.0;
+      }
+      CheckTimes(ReadVec3Csv(path, o, &report, &depth).t_s);
+      CheckTimes(depth.t_s);
+      for (double z : depth.depth_m) {
+        if (!(z >= kPressureRange_dbar.min && z <= kPressureRange_dbar.max)) std::abort();
+      }
       break;
     }
     case 5: {

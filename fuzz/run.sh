@@ -32,6 +32,7 @@ seed_csv 1 $phone/Location.csv location 's/"Time (s)"/time/;s/"Latitude (°)"/la
 seed_csv 2 $t1/accel.csv accel_g
 seed_csv 3 $phone/Accelerometer.csv accel_mps2 's/"Time (s)"/time/;s/"X (m\/s^2)"/x/;s/"Y (m\/s^2)"/y/;s/"Z (m\/s^2)"/z/'
 seed_csv 4 $seal/rawdata.csv whole_seconds '1s/.*/time,Depth,x,y,z,a,b,c/;s/^"\([^"]*\)","\([^"]*\)"/1248225535/'
+seed_csv 12 $seal/rawdata.csv depth '1s/.*/time,Depth,x,y,z,a,b,c/;s/^"\([^"]*\)","\([^"]*\)"/1248225535/'
 seed_csv 5 $seal/rawdata.csv columns 's/MagSurge/A/;s/MagSway/B/;s/MagHeave/C/'
 printf '\006time,vedba_g,acc_x_g,acc_y_g,acc_z_g,mag_x,mag_y,mag_z\n1700038800.0,0.0487,0.8785,0.0418,-0.4761,-686.32,182.87,-127.05\n1700038802.0,0.1974,0.9646,0.0976,-0.2562,-672.71,248.08,-174.27\n' > "$seeds/csv_readers/epochs"
 seed_csv 7 $t1/truth.csv truth

@@ -10,8 +10,6 @@
 #include <utility>
 #include <vector>
 
-
-#include "core/choice.h"
 #include "core/error.h"
 #include "core/io/axes.h"
 #include "core/io/movebank.h"
@@ -157,35 +155,6 @@ bool IsValidSettings(const DeploymentSettings& s, std::string* error) {
   return true;
 }
 
-MagCalibrationSource ParseMagCalibrationSource(const std::string& text, const std::string& where) {
-  MagCalibrationSource source = MagCalibrationSource::kSeparateRecording;
-  if (ParseChoice(text, {MagCalibrationSource::kSeparateRecording, MagCalibrationSource::kDeployment,
-                         MagCalibrationSource::kNone},
-                  &source)) {
-    return source;
-  }
-  throw InputError(where + ": magnetometer calibration '" + text +
-                   "' is not one of \"recording\", \"deployment\", \"none\"");
-}
-
-std::string ToString(MagCalibrationSource source) {
-  switch (source) {
-    case MagCalibrationSource::kSeparateRecording: return "recording";
-    case MagCalibrationSource::kDeployment: return "deployment";
-    case MagCalibrationSource::kNone: return "none";
-  }
-  return "?";
-}
-
-void CheckDeploymentId(const std::string& id, const std::string& path, std::size_t line) {
-  const bool control = std::any_of(id.begin(), id.end(), [](char ch) { return static_cast<unsigned char>(ch) < 0x20; });
-  if (id.empty() || id == "." || id == ".." || id.find_first_of("/\\") != std::string::npos || control) {
-    throw InputError(At(path, line, "id '" + ShownText(id) + "' is not a plain name: it names the output folders, so "
-                                    "it may not be empty, '.' or '..', or hold '/', '\\' or control characters; "
-                                    "give a name like id = \"dog3-t2\""));
-  }
-}
-
 namespace {
 
 // A deployment description being read: its file, its folder, its format and its sections.
@@ -241,10 +210,12 @@ void CheckSectionKeys(const Description& desc) {
   }
   desc.files.CheckKeys({"gps", "accel", "mag", "epochs", "mag_calibration", "truth"}, for_format);
   std::vector<std::string> accel_keys = {"file", "units", "axes", "rate_hz", "skip_lines"};
+  accel_keys.insert(accel_keys.end(), std::begin(kDepthKeys), std::end(kDepthKeys));
   std::vector<std::string> mag_keys = {"file", "axes", "rate_hz", "calibration", "skip_lines"};
   std::vector<std::string> gps_keys = {"file", "skip_lines", "layout"};
   const bool movebank_gps = StreamLayout(desc.gps, desc.path, "gps.csv") == "movebank";
   const bool movebank_accel = StreamLayout(desc.accel, desc.path, "accel.csv") == "movebank";
+  const bool movebank_mag = StreamLayout(desc.mag, desc.path, "mag.csv") == "movebank";
   if (desc.format == "columns") {
     for (const char* k : {"time_columns", "time_format", "columns", "delimiter", "decimal"}) {
       accel_keys.push_back(k);
@@ -257,7 +228,7 @@ void CheckSectionKeys(const Description& desc) {
   }
   const std::string for_movebank = " (layout = \"movebank\")";
   desc.accel.CheckKeys(movebank_accel ? MovebankAccelKeys() : accel_keys, movebank_accel ? for_movebank : for_format);
-  desc.mag.CheckKeys(mag_keys, for_format);
+  desc.mag.CheckKeys(movebank_mag ? MovebankMagKeys() : mag_keys, movebank_mag ? for_movebank : for_format);
   desc.gps.CheckKeys(movebank_gps ? MovebankGpsKeys() : gps_keys, movebank_gps ? for_movebank : for_format);
 }
 
@@ -341,10 +312,15 @@ void ReadCsvStreams(const Description& desc, const ReadOverrides& overrides, Dep
     if (o.units != "g" && o.units != "m/s2") {
       throw InputError(At(path, desc.accel.Line("units"), "[accel] units '" + o.units + "' is not \"g\" or \"m/s2\""));
     }
-    d->accel_g = ReadVec3Csv(*f, o, &d->report);
+    ReadDepthKeys(desc.accel, path, &o, &d->depth.rate_window_s);
+    d->accel_g = ReadVec3Csv(*f, o, &d->report, &d->depth);
   }
   if (const std::optional<std::string> f = StreamFile(desc, desc.mag, "mag")) {
-    d->mag = ReadVec3Csv(*f, Vec3Options(desc, desc.mag, "mag", d->settings.gap_s), &d->report);
+    const bool movebank = StreamLayout(desc.mag, path, "mag.csv") == "movebank";
+    const Vec3ReadOptions o = movebank ? MovebankMagOptions(desc.mag, desc.individual, d->settings.gap_s)
+                                       : Vec3Options(desc, desc.mag, "mag", d->settings.gap_s);
+    if (movebank) RefuseMagnetometerBursts(*f, o);
+    d->mag = ReadVec3Csv(*f, o, &d->report);
   }
   if (const std::optional<std::string> f = StreamFile(desc, desc.gps, "gps")) {
     d->gps = ReadGpsCsv(*f, GpsOptions(desc), &d->report);

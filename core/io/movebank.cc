@@ -5,10 +5,18 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/io/csv.h"
 #include "core/io/ranges.h"
+#include "core/io/row_filters.h"
 
 namespace reckon {
 namespace {
+
+// The Attribute Dictionary's magnetometer attributes, as an export's header names them.
+constexpr const char* kMagRawX = "mag:magnetic-field-raw-x";
+constexpr const char* kMagRawY = "mag:magnetic-field-raw-y";
+constexpr const char* kMagRawZ = "mag:magnetic-field-raw-z";
+constexpr const char* kMagBursts = "mag:magnetic-fields-raw";
 
 // One number for every axis, or one per sensor axis X, Y, Z; NaN where the key is absent.
 std::array<double, 3> PerAxis(const TomlSection& section, const char* key) {
@@ -110,6 +118,41 @@ EobsReadOptions MovebankAccelOptions(const TomlSection& accel, const std::string
     throw InputError(At(path, accel.Line(key), "[accel] " + error));
   }
   return o;
+}
+
+std::vector<std::string> MovebankMagKeys() { return {"file", "layout", "axes", "calibration", "skip_lines"}; }
+
+Vec3ReadOptions MovebankMagOptions(const TomlSection& mag, const std::string& individual, double gap_s) {
+  Vec3ReadOptions o;
+  o.stream = "mag";
+  o.time_columns = {"timestamp"};
+  o.time_format = "%Y-%m-%d %H:%M:%S";  // Movebank's timestamps are UTC: time_zone does not apply.
+  o.value_columns = {kMagRawX, kMagRawY, kMagRawZ};
+  o.gap_s = gap_s;
+  o.skip_lines = mag.Lines("skip_lines");
+  o.filters = {{"sensor-type", "magnetometer", "sensor", "the file's sensor-type column (Movebank writes "
+                                                          "magnetometer for its rows)", ""},
+               {"individual-local-identifier", individual, "animal",
+                "individual = \"...\" in the description (one description per animal)", "tag-local-identifier"}};
+  return o;
+}
+
+void RefuseMagnetometerBursts(const std::string& path, const Vec3ReadOptions& options) {
+  CsvReader csv(path);
+  const int bursts = csv.FindColumn(kMagBursts);
+  if (bursts < 0) return;
+  const int x = csv.FindColumn(kMagRawX);
+  RowFilters filters(csv, options.filters);
+  const std::string why = std::string(" holds magnetometer bursts (") + kMagBursts +
+                          ", many values in one cell), which reckon does not read: it has no stated layout and "
+                          "unit of such a cell to rely on (docs/formats.md, \"Magnetometer rows\"); export the "
+                          "magnetometer one sample per row (" + kMagRawX + ", -y, -z), or give it in its own file";
+  while (csv.NextRow()) {
+    if (!filters.Keep(csv) || IsMissingField(csv.Field(static_cast<std::size_t>(bursts)))) continue;
+    if (x < 0 || IsMissingField(csv.Field(static_cast<std::size_t>(x)))) {
+      throw InputError(csv.Where(std::string("this magnetometer row") + why));
+    }
+  }
 }
 
 }  // namespace reckon

@@ -39,4 +39,18 @@ std::vector<std::string> MovebankAccelKeys();
 EobsReadOptions MovebankAccelOptions(const TomlSection& accel, const std::string& individual, double gap_s,
                                      const std::string& accel_units);
 
+/// The keys of a `[mag]` with `layout = "movebank"`: the export's magnetometer rows.
+std::vector<std::string> MovebankMagKeys();
+
+/// [mag] of a Movebank layout: rows of `sensor-type` "magnetometer" of `individual` (as the GPS's), one sample
+/// each, `timestamp` and the Attribute Dictionary's `mag:magnetic-field-raw-x`, `-y`, `-z` (the tag's raw values,
+/// in its own units: the calibration scales them away), with the section's skip_lines.
+Vec3ReadOptions MovebankMagOptions(const TomlSection& mag, const std::string& individual, double gap_s);
+
+/// A Movebank export whose magnetometer rows hold bursts (`mag:magnetic-fields-raw`, many values in one cell)
+/// instead of one sample per row: reckon does not read them (docs/formats.md, "Magnetometer rows"), so such a row
+/// stops the read at its line instead of being dropped as a row without values. Looks only where the header has
+/// that column; returns when the file has no burst cell of the animal.
+void RefuseMagnetometerBursts(const std::string& path, const Vec3ReadOptions& options);
+
 }  // namespace reckon

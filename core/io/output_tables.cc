@@ -21,9 +21,12 @@ void WriteTrackCsv(const std::string& path, const Track& track, const LocalFrame
   file.Commit();
 }
 
-void WriteEpochsCsv(const std::vector<Epoch>& epochs, AtomicFile* file) {
+void WriteEpochsCsv(const std::vector<Epoch>& epochs, AtomicFile* file, bool with_depth_rate) {
   CsvWriter csv(file);
-  csv.Header({"time", "t_s", "dt_s", "vedba_g", "heading_deg", "stationary", "gps_speed_mps"});
+  std::vector<std::string_view> columns = {"time", "t_s", "dt_s", "vedba_g", "heading_deg", "stationary",
+                                           "gps_speed_mps"};
+  if (with_depth_rate) columns.push_back("depth_rate_mps");
+  csv.Header(columns);
   char iso[kMaxIso8601Chars];
   for (const Epoch& e : epochs) {
     csv.Text(std::string_view(iso, FormatIso8601(e.t_s, iso)))
@@ -33,6 +36,7 @@ void WriteEpochsCsv(const std::vector<Epoch>& epochs, AtomicFile* file) {
         .Fixed(e.heading_rad * 180.0 / kPi, 3)
         .Int(e.stationary ? 1 : 0)
         .Fixed(e.gps_speed_mps, 4);
+    if (with_depth_rate) csv.Fixed(e.depth_rate_mps, 4);
     csv.EndRow();
   }
   csv.Flush();

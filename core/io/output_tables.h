@@ -16,6 +16,8 @@ void WriteTrackCsv(const std::string& path, const Track& track, const LocalFrame
 
 /// time, t_s, dt_s, vedba_g, heading_deg, stationary, gps_speed_mps, into `file` under its temporary name; the
 /// caller commits (so that several files of one run can be written in full before any is renamed into place).
-void WriteEpochsCsv(const std::vector<Epoch>& epochs, AtomicFile* file);
+/// with_depth_rate (a diving animal's deployment declares a depth column): a last column depth_rate_mps (m/s,
+/// positive descending; empty where an epoch has none). Without it the columns are as they always were.
+void WriteEpochsCsv(const std::vector<Epoch>& epochs, AtomicFile* file, bool with_depth_rate = false);
 
 }  // namespace reckon

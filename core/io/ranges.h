@@ -47,6 +47,13 @@ inline constexpr ValueRange kCourseAccuracyRange{0.0, 360.0};      // degrees, 1
 inline constexpr ValueRange kAccelerationRange_g{-500.0, 500.0};
 inline constexpr ValueRange kVedbaRange_g{0.0, 500.0};
 inline constexpr ValueRange kMagneticRange{-1.0e7, 1.0e7};
+// A diving animal's depth, metres positive down: the deepest ocean is 11 km; a gauge at the surface may read a few
+// metres negative (its zero drifts, or the column is absolute pressure less a guessed atmosphere). Pressure, dbar:
+// 11 km of seawater is about 11,100 dbar, and an absolute gauge reads about 10 dbar at the surface.
+inline constexpr ValueRange kDepthRange_m{-50.0, 11000.0};
+inline constexpr ValueRange kPressureRange_dbar{-50.0, 12000.0};
+// The window of the depth rate's least-squares slope ([accel] depth_rate_window_s), seconds.
+inline constexpr ValueRange kDepthRateWindowRange_s{0.0, 600.0, /*min_open=*/true};
 
 // Deployment settings (TOML keys and the --epoch-s, --max-h-acc-m, --gap-s, --stationary-vedba-g options).
 inline constexpr ValueRange kEpochRange_s{0.01, 3600.0};

@@ -319,6 +319,31 @@ std::vector<GpsFix> FixesFromTable(const std::string& path, const GpsReadOptions
   return fixes;
 }
 
+// The depth column of a stream's table (the fourth) into *depth: the rows that have one, in metres.
+void TakeDepths(const std::string& path, const Vec3ReadOptions& options, const Table& table, DepthSeries* depth,
+                ReadReport* report) {
+  depth->column = options.depth_column;
+  depth->t_s.clear();
+  depth->depth_m.clear();
+  for (std::size_t i = 0; i < table.t_s.size(); ++i) {
+    const double v = table.values[3][i];
+    if (std::isnan(v)) continue;
+    depth->t_s.push_back(table.t_s[i]);
+    depth->depth_m.push_back(v * options.depth_m_per_unit);
+  }
+  if (depth->t_s.size() < 2) {
+    throw InputError(At(path, 0, "column '" + ShownText(options.depth_column) + "' holds " +
+                                     std::to_string(depth->t_s.size()) +
+                                     " value(s); a depth rate needs at least two: check the column, or remove the "
+                                     "depth key from [" + options.stream + "]"));
+  }
+  report->notes.push_back(path + " (" + options.stream + "): " + std::to_string(depth->t_s.size()) +
+                          " depth sample(s) from column '" + options.depth_column + "'" +
+                          (options.depth_is_pressure ? " (pressure, dbar, x " + Fmt("%.5f", options.depth_m_per_unit) +
+                                                           " m/dbar)"
+                                                     : " (m)"));
+}
+
 // Below this median |a| a stream holds no gravity: all zeros, or linear acceleration with gravity removed.
 constexpr double kMinGravity_g = 0.1;
 
@@ -365,7 +390,8 @@ std::vector<GpsFix> ReadGpsCsv(const std::string& path, const GpsReadOptions& op
   return FixesFromTable(path, options, table, report);
 }
 
-Vec3Series ReadVec3Csv(const std::string& path, const Vec3ReadOptions& options, ReadReport* report) {
+Vec3Series ReadVec3Csv(const std::string& path, const Vec3ReadOptions& options, ReadReport* report,
+                       DepthSeries* depth) {
   std::string error;
   if (!options.IsValid(&error)) throw InputError(At(path, 0, error));
   // Values are checked in the file's units: an m/s² stream against the acceleration range times g.
@@ -377,6 +403,10 @@ Vec3Series ReadVec3Csv(const std::string& path, const Vec3ReadOptions& options, 
   for (const std::string& c : options.value_columns) {
     columns.push_back({c, true, range, accelerometer ? options.units : "(any unit)"});
   }
+  if (!options.depth_column.empty()) {
+    columns.push_back({options.depth_column, false, options.depth_is_pressure ? kPressureRange_dbar : kDepthRange_m,
+                       options.depth_is_pressure ? "dbar" : "m"});
+  }
   RowRules rules;
   rules.stream = options.stream;
   rules.dialect = options.dialect;
@@ -384,8 +414,10 @@ Vec3Series ReadVec3Csv(const std::string& path, const Vec3ReadOptions& options, 
   rules.rate_hz = options.rate_hz;
   rules.gap_s = options.gap_s;
   rules.skip_lines = options.skip_lines;
+  rules.filters = options.filters;
   Table table = ReadTable(path, options.time_columns, options.time_format, columns, rules, report);
 
+  if (!options.depth_column.empty() && depth != nullptr) TakeDepths(path, options, table, depth, report);
   Vec3Series series;
   series.t_s = std::move(table.t_s);
   series.x = std::move(table.values[0]);

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/io/csv.h"
+#include "core/io/row_filters.h"
 #include "core/types.h"
 
 namespace reckon {
@@ -49,6 +50,16 @@ struct Vec3ReadOptions {
   std::vector<std::size_t> skip_lines;
   /// How the user sets the units, quoted by the wrong-units message (e.g. "[accel] units in dog.toml").
   std::string units_key = "[accel] units (or --accel-units)";
+  /// A diving animal's depth in the same file ("" = none; docs/formats.md, "Depth of a diving animal"): an
+  /// optional value per row (a logger that writes depth once a second leaves the other rows empty), returned by
+  /// ReadVec3Csv in metres as value × depth_m_per_unit. The column must exist when named.
+  std::string depth_column;
+  /// Metres per unit of depth_column: 1 for depth in metres, kMetresPerDecibar for pressure in dbar.
+  double depth_m_per_unit = 1.0;
+  bool depth_is_pressure = false;  ///< depth_column is pressure, dbar (its valid range and unit in messages).
+  /// Rows of one animal and one sensor in a file that holds several (a Movebank export's magnetometer rows,
+  /// core/io/movebank.h); empty = every row.
+  std::vector<RowFilter> filters;
 
   bool IsValid(std::string* error) const;
 };
@@ -105,8 +116,16 @@ std::vector<GpsFix> ReadGpsCsv(const std::string& path, ReadReport* report);
 /// As above with a declared layout.
 std::vector<GpsFix> ReadGpsCsv(const std::string& path, const GpsReadOptions& options, ReadReport* report);
 
-/// Reads a three-axis stream (accel.csv, mag.csv, mag_cal.csv, or declared columns) in the sensor's axes.
-Vec3Series ReadVec3Csv(const std::string& path, const Vec3ReadOptions& options, ReadReport* report);
+/// Seawater's depth per decibar of pressure, m: 10⁴ Pa / (ρ·g) with ρ = 1025 kg/m³ (seawater near the surface)
+/// and g = 9.80665 m/s². Depth rates need only this scale: a constant offset (atmospheric pressure on an
+/// absolute gauge) drops out of a rate.
+inline constexpr double kMetresPerDecibar = 1.0e4 / (1025.0 * kStandardGravity_mps2);
+
+/// Reads a three-axis stream (accel.csv, mag.csv, mag_cal.csv, or declared columns) in the sensor's axes. With
+/// options.depth_column, the rows' depths (metres, positive down; rows without one left out) go to *depth (whose
+/// column it sets); depth may be null otherwise.
+Vec3Series ReadVec3Csv(const std::string& path, const Vec3ReadOptions& options, ReadReport* report,
+                       DepthSeries* depth = nullptr);
 
 /// Reads reckon's epochs.csv (time = window start, vedba_g, acc_x_g, acc_y_g, acc_z_g, mag_x, mag_y, mag_z; already
 /// in the collar frame). Gaps longer than gap_s between window starts are counted.

@@ -189,6 +189,7 @@ PreparedDeployment PrepareDeployment(const Deployment& d, std::vector<CollarEpoc
   WarnIfMostlyGaps("accelerometer", s.epochs.accel_coverage, s.epochs, &s.warnings);
   WarnIfMostlyGaps("magnetometer", s.epochs.mag_coverage, s.epochs, &s.warnings);
   ApplyDeclination(d.settings.declination_deg, &p.epochs);
+  s.depth = AttachDepthRates(d.depth, &p.epochs);
   AttachGpsMeanSpeed(p.fixes, &p.epochs);
   for (const Epoch& e : p.epochs) {
     s.stationary_epochs += e.stationary ? 1 : 0;

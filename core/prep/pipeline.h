@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/prep/depth_rate.h"
 #include "core/prep/epochs.h"
 #include "core/prep/geodesy.h"
 #include "core/prep/magcal.h"
@@ -31,6 +32,7 @@ struct PrepareSummary {
   std::string magcal_method;     ///< What the fit did (MagCalibration::method).
   double magcal_residual = kNaN; ///< RMS of |H_cal| − 1 over the calibration data.
   std::size_t true_path_seconds = 0;  ///< Samples of the simulated true path, 0 if none.
+  DepthRateSummary depth;        ///< The epochs' depth rates, where a depth column is declared (declared = false).
   /// What the reader of the summary must not miss, one line each: a sensor stream that is mostly gaps (duty-cycled
   /// bursts), with its figure. Printed as "warning:" lines and kept in the run record.
   std::vector<std::string> warnings;
@@ -52,7 +54,8 @@ struct PreparedDeployment {
 };
 
 /// Runs geodesy, the GPS quality filter, the 1 Hz ground truth, the magnetometer calibration and the epochs; adds
-/// settings.declination_deg to every epoch's heading (magnetic → true north).
+/// settings.declination_deg to every epoch's heading (magnetic → true north) and, where the deployment has a depth
+/// series, each epoch's depth rate (core/prep/depth_rate.h).
 /// Throws InputError (naming the deployment) when positions are unobservable (no good fix) or when there is neither
 /// raw accelerometer+magnetometer nor on-collar epochs.
 PreparedDeployment Prepare(const Deployment& deployment);

@@ -36,6 +36,15 @@ OdometrySums UnscaledPieceSums(const Piece& piece, const std::vector<Epoch>& epo
   s.a = e.vedba_g * tau_s * u;
   s.b = tau_s * u;
   const double v = std::max(0.0, weighting.m_mps_per_g * e.vedba_g + weighting.c_mps);
+  if (std::isfinite(e.depth_rate_mps)) {
+    // A diving animal: only the horizontal part of its speed through the water moves it. sqrt(v² − ż²) is not
+    // linear in (m, c), so it enters as the factor h = sqrt(v² − ż²)/v at this pass's speed model, which keeps
+    // the sums linear (and collapsible); the passes move that model to the latest fit (docs/smoother.md,
+    // "Diving animals").
+    const double h = HorizontalFraction(v, e.depth_rate_mps);
+    s.a *= h;
+    s.b *= h;
+  }
   const double along = options.speed_sigma_mps + options.speed_sigma_fraction * v;
   const double across2 =
       options.speed_sigma_mps * options.speed_sigma_mps + v * v * options.heading_sigma_rad * options.heading_sigma_rad;

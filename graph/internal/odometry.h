@@ -4,7 +4,9 @@
 // A moving piece of duration τ with heading φ moves y = v·τ·u(φ), u(φ) = (sin φ, cos φ) (east, north), v = m·VeDBA + c
 // (paper, Methods). Summed: y = m·A + c·B, A = Σ VeDBA·τ·u(φ), B = Σ τ·u(φ). A heading bias b rotates every piece
 // alike, u(φ + b) = R(b)·u(φ), so the true displacement of a whole segment is R(b)·(m·A + c·B) (docs/smoother.md,
-// "Collapsing the epochs").
+// "Collapsing the epochs"). For a diving animal each piece is scaled by its epoch's horizontal fraction
+// h = HorizontalFraction(v, ż) (core/types.h) at the WeightingModel's speed: y = h·v·τ·u(φ) (docs/smoother.md,
+// "Diving animals").
 #pragma once
 
 #include <Eigen/Core>
@@ -45,7 +47,8 @@ struct Piece {
   bool gap = false;
 };
 
-/// The speed model the noise model is evaluated at (the odometry covariance grows with speed).
+/// The speed model the noise model is evaluated at (the odometry covariance grows with speed), and a diving
+/// animal's horizontal fraction of each epoch.
 struct WeightingModel {
   double m_mps_per_g = 0.0;
   double c_mps = 0.0;

@@ -10,6 +10,10 @@ need arithmetic CMake does not have. Standard library only.
   movebank_export.py eobs OUT_DIR
       a synthetic e-obs export (export.csv: bursts and GPS rows of Anna, a burst of Bert) and a magnetometer file
       (mag.csv) around it; prints the VeDBA every complete 2 s window must have, the epoch count and the duty cycle.
+  movebank_export.py eobs-mag OUT_DIR
+      as eobs, and export_mag.csv: the same export with the magnetometer of mag.csv as its magnetometer rows
+      (mag:magnetic-field-raw-x, -y, -z, one sample per row), Anna's rows in time order, then Bert's (one of each
+      sensor), as Movebank sorts an export by animal and time.
   movebank_export.py check-vedba EPOCHS_CSV VEDBA_G COUNT
       every epoch's vedba_g equals VEDBA_G as written (5 decimals: within 5e-6 g), and there are COUNT epochs.
 """
@@ -105,6 +109,28 @@ def eobs(out_dir):
           (vedba_g, epochs, duty, BURSTS, burst_s, PERIOD_S), end="")
 
 
+def eobs_mag(out_dir):
+    eobs(out_dir)
+    with open(out_dir + "/export.csv") as f:
+        header = f.readline().rstrip("\n")
+        rows = [line.rstrip("\n") for line in f]
+    extra = ",mag:magnetic-field-raw-x,mag:magnetic-field-raw-y,mag:magnetic-field-raw-z"
+    anna, bert = [], []
+    for line in rows:
+        (bert if ",Bert," in line else anna).append((line.split(",")[1], line + ",,,"))
+    with open(out_dir + "/mag.csv") as f:
+        next(f)
+        for line in f:
+            t, x, y, z = line.rstrip("\n").split(",")
+            anna.append((stamp(float(t)), "0,%s,,,magnetometer,Anna,,,,,%s,%s,%s" % (stamp(float(t)), x, y, z)))
+    bert.append((stamp(T0_S), "0,%s,,,magnetometer,Bert,,,,,1.0,2.0,3.0" % stamp(T0_S)))
+    with open(out_dir + "/export_mag.csv", "w") as out:
+        out.write(header + extra + "\n")
+        # Stable: at one timestamp the export's own order (the burst, then the magnetometer sample) is kept.
+        for _, line in sorted(anna, key=lambda r: r[0]) + bert:
+            out.write(line + "\n")
+
+
 def check_vedba(epochs_csv, vedba_g, count):
     with open(epochs_csv) as f:
         rows = list(csv.DictReader(f))
@@ -121,5 +147,7 @@ if __name__ == "__main__":
         accuracy(sys.argv[2], sys.argv[3])
     elif sys.argv[1] == "eobs":
         eobs(sys.argv[2])
+    elif sys.argv[1] == "eobs-mag":
+        eobs_mag(sys.argv[2])
     else:
         sys.exit(check_vedba(sys.argv[2], sys.argv[3], sys.argv[4]))
