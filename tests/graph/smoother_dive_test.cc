@@ -67,7 +67,7 @@ TEST(SmootherDive, TheProjectionRecoversTheSpeedThroughTheWaterAndThePath) {
   EXPECT_LT(rms_m, 1.0);
 
   // The same epochs taken as level: one line cannot be both the level and the diving speed, so the fit and the
-  // path are worse. (Its m falls towards the dives' 0.8 × 5.)
+  // path are worse. (Its m falls between the level 5 and the dives' 0.8 × 5: 4.29 when measured.)
   sim::SyntheticTrial level = trial;
   for (Epoch& e : level.epochs) e.depth_rate_mps = kNaN;
   const SmootherResult l = Smooth(level.epochs, level.fixes, White(), nullptr);
