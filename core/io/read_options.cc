@@ -42,6 +42,10 @@ bool Vec3ReadOptions::IsValid(std::string* error) const {
     *error = stream + ": gap_s must be > 0 s";
     return false;
   }
+  if (!depth_column.empty() && !(std::isfinite(depth_m_per_unit) && depth_m_per_unit > 0.0)) {
+    *error = stream + ": depth_m_per_unit must be a finite number of metres > 0, not " + Shown(depth_m_per_unit);
+    return false;
+  }
   return true;
 }
 

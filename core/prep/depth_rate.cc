@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/error.h"
+
 namespace reckon {
 namespace {
 
@@ -39,6 +41,10 @@ double Median(std::vector<double> v) {
 DepthRateSummary AttachDepthRates(const DepthSeries& depth, std::vector<Epoch>* epochs) {
   DepthRateSummary s;
   if (!depth.declared()) return s;
+  if (!(depth.rate_window_s > 0.0 && std::isfinite(depth.rate_window_s))) {
+    throw InputError("depth column '" + depth.column + "': the depth rate's window must be a finite number of "
+                     "seconds > 0 ([accel] depth_rate_window_s)");
+  }
   s.declared = true;
   s.column = depth.column;
   s.samples = depth.size();

@@ -27,7 +27,8 @@ struct DepthRateSummary {
 /// max(depth.rate_window_s, epoch length) centred on the epoch's middle. Fewer than 2 samples there, or samples
 /// spanning less than half the window (the logger's depth stops, or the epoch sits at the edge of the record),
 /// leave NaN: that epoch's speed is taken as horizontal, and counted. One pass over the epochs and the samples
-/// (both sorted by time). Without a declared depth the epochs are left as they are.
+/// (both sorted by time). Without a declared depth the epochs are left as they are. Throws InputError for a
+/// window that is not a finite number of seconds > 0.
 DepthRateSummary AttachDepthRates(const DepthSeries& depth, std::vector<Epoch>* epochs);
 
 }  // namespace reckon

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <vector>
 
+#include "core/error.h"
+
 namespace reckon {
 namespace {
 
@@ -89,6 +91,15 @@ TEST(DepthRate, WithoutADeclaredDepthTheEpochsAreUntouched) {
   const DepthRateSummary s = AttachDepthRates(DepthSeries{}, &epochs);
   EXPECT_FALSE(s.declared);
   for (const Epoch& e : epochs) EXPECT_TRUE(std::isnan(e.depth_rate_mps));
+}
+
+TEST(DepthRate, AWindowThatIsNoDurationIsRefused) {
+  std::vector<Epoch> epochs = Epochs(3, 2.0);
+  DepthSeries depth = Sampled(0.0, 6.0, [](double t) { return t; });
+  for (double window_s : {0.0, -1.0, kNaN}) {
+    depth.rate_window_s = window_s;
+    EXPECT_THROW(AttachDepthRates(depth, &epochs), InputError) << window_s;
+  }
 }
 
 TEST(HorizontalSpeed, IsTheSideOfTheRightTriangle) {
