@@ -84,7 +84,7 @@ void RunEpochs(const EpochsArgs& args) {
     WriteFileAtomically(record_path, record_text);
   } else {
     AtomicFile csv_file(args.out);
-    WriteEpochsCsv(prepared.epochs, &csv_file, WorkerThreads(args.threads));
+    WriteEpochsCsv(prepared.epochs, &csv_file, prepared.summary.depth.declared, WorkerThreads(args.threads));
     AtomicFile record_file(record_path);
     record_file.Write(record_text);
     csv_file.Commit();
