@@ -81,8 +81,10 @@ int main(int argc, char** argv) {
     }
     for (const char* method : {"dcdr", "smoother"}) {
       const std::string out = dir + "/" + method, log = dir + "/" + method + ".log";
+      // Without the map: it is drawn with gnuplot from a thinned copy, and its DR track would be counted as the
+      // method's (docs/performance.md, "The scaling curve").
       const Measured m = Run({"run", dir + "/data/deployment.toml", "--method", method, "--speed-model", "4,0.1",
-                              "--format", format, "--out", out},
+                              "--format", format, "--no-figure", "--out", out},
                              log);
       if (m.status != 0) {
         std::fprintf(stderr, "run --method %s failed for %d days (see %s)\n", method, d, log.c_str());
