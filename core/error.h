@@ -3,7 +3,10 @@
 // Programmer errors (broken invariants) are assert()s, not InputErrors.
 #pragma once
 
+#include <cerrno>
 #include <cstddef>
+#include <cstdio>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -40,5 +43,15 @@ inline std::string ShownText(std::string_view text, std::size_t max_chars = 40) 
   if (text.size() > max_chars) shown += "...";
   return shown;
 }
+
+/// A number as a message shows it (printf's %g: 0.5, 1e+20).
+inline std::string ShownNumber(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", v);
+  return buffer;
+}
+
+/// What errno says, for a message about a failed system call.
+inline std::string ErrnoText() { return std::strerror(errno); }
 
 }  // namespace reckon

@@ -372,7 +372,7 @@ std::string Num(double v, int decimals) {
 
 // A stream's share of its span with data, and its bursts when it has gaps: "6.7 % of the time (28 bursts, median
 // 4.0 s every 60.0 s)".
-std::string Coverage(const StreamCoverage& c) {
+std::string CoverageText(const StreamCoverage& c) {
   std::string text = Num(100.0 * c.duty_cycle, 1) + " % of the time";
   if (c.bursts > 1) {
     text += " (" + std::to_string(c.bursts) + " bursts, median " + Num(c.median_burst_s, 1) + " s every " +
@@ -412,8 +412,8 @@ void PrintPrepareSummary(std::ostream& out, const PreparedDeployment& p) {
       << s.epochs.windows_skipped << " window(s) skipped for gaps, " << s.stationary_epochs << " stationary, "
       << s.epochs_with_gps_speed << " with GPS speed)\n";
   if (s.epochs.accel_coverage.rows > 0) {
-    out << "  recording          accel " << Coverage(s.epochs.accel_coverage);
-    if (s.epochs.mag_coverage.rows > 0) out << ", mag " << Coverage(s.epochs.mag_coverage);
+    out << "  recording          accel " << CoverageText(s.epochs.accel_coverage);
+    if (s.epochs.mag_coverage.rows > 0) out << ", mag " << CoverageText(s.epochs.mag_coverage);
     out << "\n";
   }
   if (p.settings.declination_deg != 0.0) {

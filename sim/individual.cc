@@ -24,7 +24,6 @@ namespace {
 double Clamped(Rng* rng, double mean, double sd, double lo, double hi) {
   return std::clamp(rng->Normal(mean, sd), lo, hi);
 }
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 }  // namespace
 
 Individual DrawIndividual(const std::string& id, std::uint64_t seed) {

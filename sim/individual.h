@@ -9,6 +9,9 @@
 
 namespace reckon::sim {
 
+/// One degree in radians (π as core/types.h's kPi).
+inline constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
 enum class Gait { kRest = 0, kWalk = 1, kTrot = 2, kGallop = 3 };
 inline constexpr int kGaits = 4;
 

@@ -18,7 +18,6 @@ namespace {
 constexpr double kEpoch_s = 2.0;
 constexpr double kFirstWalk_h = 1.0;   // after the start (09:00 UTC by default)
 constexpr double kWalkSpacing_h = 8.0; // walks spread over the day from the first
-constexpr double kMagNoise_counts = 2.0;
 
 
 // The walks: walks_per_day a day at fixed hours after the start, each of a random length.

@@ -29,6 +29,8 @@ Eigen::Vector3d CollarToAccelSensor(const Eigen::Vector3d& collar);
 Eigen::Vector3d CollarToMagSensor(const Eigen::Vector3d& collar);
 /// HMC5883L at its default ±1.3 Ga range: 1090 counts per gauss = 10.9 counts per µT.
 inline constexpr double kMagCountsPerUt = 10.9;
+/// Its noise: ~2 mG noise floor = 0.2 µT ≈ 2 counts.
+inline constexpr double kMagNoise_counts = 2.0;
 /// MMA8652FC at ±8 g, 12 bits: 256 counts per g.
 inline constexpr double kAccelCountsPerG = 256.0;
 inline constexpr double kAccelRate_hz = 50.0, kMagRate_hz = 15.0, kGpsRate_hz = 5.0;

@@ -27,12 +27,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Fmt(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%g", v);
-  return buffer;
-}
-
 std::string Resolve(const fs::path& base, const std::string& relative) {
   const fs::path p(relative);
   return (p.is_absolute() ? p : base / p).lexically_normal().string();
@@ -150,7 +144,7 @@ bool IsValidSettings(const DeploymentSettings& s, std::string* error) {
     return false;
   }
   if (s.gap_s < s.epoch_s) {
-    *error = "gap_s (" + Fmt(s.gap_s) + " s) is shorter than epoch_s (" + Fmt(s.epoch_s) +
+    *error = "gap_s (" + ShownNumber(s.gap_s) + " s) is shorter than epoch_s (" + ShownNumber(s.epoch_s) +
              " s): an epoch must fit between two gaps; raise gap_s";
     return false;
   }

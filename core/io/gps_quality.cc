@@ -8,15 +8,6 @@
 #include "core/error.h"
 
 namespace reckon {
-namespace {
-
-std::string Fmt(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%g", v);
-  return buffer;
-}
-
-}  // namespace
 
 double HdopToHorizontalAccuracy_m(double hdop, double uere_m) { return hdop * uere_m; }
 
@@ -26,7 +17,7 @@ double FixQualityJudge::Accuracy_m(const FixQuality& q, std::size_t line) {
   if (std::isnan(rules_.uere_m)) {
     // No default UERE (docs/formats.md, "HDOP"): a guessed one would decide which fixes pass max_h_acc_m.
     throw InputError(At(rules_.path, line,
-                        "the fix has " + rules_.hdop_column + " " + Fmt(q.hdop) +
+                        "the fix has " + rules_.hdop_column + " " + ShownNumber(q.hdop) +
                             (rules_.h_acc_column.empty() ? "" : " but no " + rules_.h_acc_column) +
                             ": turning HDOP into metres needs the receiver's range error; add [gps] uere_m = ... "
                             "(1-sigma, metres, from the collar's data sheet or a test at a surveyed point; "
@@ -39,7 +30,7 @@ double FixQualityJudge::Accuracy_m(const FixQuality& q, std::size_t line) {
 bool FixQualityJudge::Keep(const FixQuality& q, std::size_t line) {
   if (std::isnan(q.satellites)) return true;
   if (!std::isnan(q.satellites) && q.satellites != std::floor(q.satellites)) {
-    throw InputError(At(rules_.path, line, "column '" + rules_.satellite_column + "': " + Fmt(q.satellites) +
+    throw InputError(At(rules_.path, line, "column '" + rules_.satellite_column + "': " + ShownNumber(q.satellites) +
                                                " is not a whole number of satellites; correct the row, or list its "
                                                "line in [gps] skip_lines"));
   }
@@ -57,7 +48,7 @@ void FixQualityJudge::Report(ReadReport* report) const {
   if (from_hdop_ > 0) {
     report->notes.push_back(name + ": " + std::to_string(from_hdop_) + " fix(es) without " +
                             (rules_.h_acc_column.empty() ? std::string("an accuracy") : rules_.h_acc_column) +
-                            " took h_acc = " + rules_.hdop_column + " x " + Fmt(rules_.uere_m) + " m (uere_m)");
+                            " took h_acc = " + rules_.hdop_column + " x " + ShownNumber(rules_.uere_m) + " m (uere_m)");
   }
   if (below_3d_ > 0) {
     report->notes.push_back(name + ": " + std::to_string(below_3d_) + " fix(es) from fewer than " +

@@ -19,7 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string ErrnoText() { return std::strerror(errno); }
 
 fs::path LockPath(const fs::path& path) {
   const fs::path p = path.lexically_normal();

@@ -16,7 +16,7 @@ constexpr std::size_t kMinEpochs = 3;
 
 bool Usable(const Epoch& e) { return std::isfinite(e.vedba_g) && std::isfinite(e.gps_speed_mps); }
 
-[[noreturn]] void Fail(const std::string& what, const std::string& reason) {
+[[noreturn]] void FailSpeedModel(const std::string& what, const std::string& reason) {
   throw InputError(what + ": cannot fit the speed model v = m*VeDBA + c: " + reason +
                    "; give the model with --speed-model M,C or train on another trial with --train-on");
 }
@@ -39,7 +39,7 @@ SpeedModel FitSpeedModelPooled(const std::vector<const std::vector<Epoch>*>& tri
   if (n < kMinEpochs) {
     std::ostringstream reason;
     reason << "only " << n << " epochs have both VeDBA and GPS speed (at least " << kMinEpochs << " needed)";
-    Fail(what, reason.str());
+    FailSpeedModel(what, reason.str());
   }
   const double mean_x = sum_x / static_cast<double>(n), mean_y = sum_y / static_cast<double>(n);
   double sxx = 0.0, sxy = 0.0, syy = 0.0;
@@ -54,7 +54,7 @@ SpeedModel FitSpeedModelPooled(const std::vector<const std::vector<Epoch>*>& tri
     }
   }
   if (!(sxx > kMinRelativeVedbaVariance * sum_xx)) {
-    Fail(what, "VeDBA is the same in every usable epoch, so its slope is undetermined");
+    FailSpeedModel(what, "VeDBA is the same in every usable epoch, so its slope is undetermined");
   }
   SpeedModel model;
   model.n = n;

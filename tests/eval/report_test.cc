@@ -16,7 +16,7 @@ namespace reckon {
 namespace {
 
 // Table 1 prints two decimals; a percentile of rounded inputs can be off by the input and output rounding.
-constexpr double kTableRounding = 0.01;
+constexpr double kTable1Rounding = 0.01;
 // The % difference recomputed from rounded d_t and d_a: an error of 0.005 km in each, on the shortest d_t
 // (10.67 km), moves 100·(d_t − d_a)/d_t by up to 100·0.005·(1 + d_a/d_t)/d_t < 0.1 percentage points.
 constexpr double kPercentRounding = 0.1;
@@ -104,7 +104,7 @@ TEST(Table1, CsvPercentileRowsMatchThePaper) {
   struct Expect {
     const char* column;
     double p25, median, p75;
-    double tolerance = kTableRounding;
+    double tolerance = kTable1Rounding;
   };
   const Expect expected[] = {
       {"d_t_km", 13.08, 16.42, 19.92},        {"dcdr_rms_m", 20.05, 26.30, 29.93},
@@ -165,8 +165,8 @@ TEST(SummaryJson, HasIssueFoursShape) {
   const BatteryModel battery;
   const nlohmann::json j = SummaryJson(PaperResults(false), 99, battery);
   EXPECT_NEAR(j["methods"]["gps"]["12"]["rms_m"]["median"].get<double>(), 274.96, 1e-9);
-  EXPECT_NEAR(j["methods"]["gps"]["12"]["rms_m"]["p25"].get<double>(), 222.17, kTableRounding);
-  EXPECT_NEAR(j["methods"]["dcdr"]["12"]["dp"]["p75"].get<double>(), 1.04, kTableRounding);
+  EXPECT_NEAR(j["methods"]["gps"]["12"]["rms_m"]["p25"].get<double>(), 222.17, kTable1Rounding);
+  EXPECT_NEAR(j["methods"]["dcdr"]["12"]["dp"]["p75"].get<double>(), 1.04, kTable1Rounding);
   EXPECT_NEAR(j["methods"]["dcdr"]["12"]["distance_km"]["median"].get<double>(), 16.77, 1e-9);
   EXPECT_TRUE(j["methods"]["gps"].contains("2"));
   EXPECT_EQ(j["trials_scored"].get<int>(), 18);  // 9 dogs × {t2, t3}

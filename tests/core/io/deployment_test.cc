@@ -30,7 +30,7 @@ const std::string kFixtures = std::string(RECKON_DATA_DIR) + "/fixtures";
 
 std::string Tmp(const std::string& name) { return std::string(RECKON_TEST_TMP) + "/deployment_" + name; }
 
-std::string WriteFile(const std::string& name, const std::string& text) {
+std::string WriteTmp(const std::string& name, const std::string& text) {
   return test::WriteTestFile(Tmp(name), text);
 }
 
@@ -122,13 +122,13 @@ TEST(DeploymentTest, FurSealGapToml) {
 
 // A complete deployment in reckon's layout, written into the scratch folder.
 std::string WriteReckonDeployment(const std::string& dir, const std::string& toml) {
-  WriteFile(dir + "/gps.csv", "time,lat_deg,lon_deg,h_acc_m\n1700000000,43.5,1.39,3\n1700000010,43.5001,1.39,4\n");
-  WriteFile(dir + "/accel.csv", "time,x,y,z\n1700000000.00,0.1,0.2,1.0\n1700000000.02,0.1,0.2,1.0\n");
-  WriteFile(dir + "/mag.csv", "time,x,y,z\n1700000000.00,20,5,-40\n1700000000.02,20,5,-40\n");
-  WriteFile(dir + "/mag_cal.csv", "time,x,y,z\n1699999000,1,2,3\n1699999001,4,5,6\n");
-  WriteFile(dir + "/epochs.csv", "time,vedba_g,acc_x_g,acc_y_g,acc_z_g,mag_x,mag_y,mag_z\n1700000000,0.1,0,0,-1,20,0,-40\n");
-  WriteFile(dir + "/truth.csv", "time,lat_deg,lon_deg,east_m,north_m,speed_mps\n");
-  return WriteFile(dir + "/deployment.toml", toml);
+  WriteTmp(dir + "/gps.csv", "time,lat_deg,lon_deg,h_acc_m\n1700000000,43.5,1.39,3\n1700000010,43.5001,1.39,4\n");
+  WriteTmp(dir + "/accel.csv", "time,x,y,z\n1700000000.00,0.1,0.2,1.0\n1700000000.02,0.1,0.2,1.0\n");
+  WriteTmp(dir + "/mag.csv", "time,x,y,z\n1700000000.00,20,5,-40\n1700000000.02,20,5,-40\n");
+  WriteTmp(dir + "/mag_cal.csv", "time,x,y,z\n1699999000,1,2,3\n1699999001,4,5,6\n");
+  WriteTmp(dir + "/epochs.csv", "time,vedba_g,acc_x_g,acc_y_g,acc_z_g,mag_x,mag_y,mag_z\n1700000000,0.1,0,0,-1,20,0,-40\n");
+  WriteTmp(dir + "/truth.csv", "time,lat_deg,lon_deg,east_m,north_m,speed_mps\n");
+  return WriteTmp(dir + "/deployment.toml", toml);
 }
 
 const char* kFullToml = R"(id = "dog3-t2"
@@ -272,7 +272,7 @@ TEST(DeploymentTest, MissingSensorStreamsNameTheDeploymentAndTheRemedy) {
 }
 
 TEST(DeploymentTest, PhyphoxFormatToml) {
-  const std::string path = WriteFile("phyphox_toml/walk.toml",
+  const std::string path = WriteTmp("phyphox_toml/walk.toml",
                                      "id = \"walk\"\nformat = \"phyphox\"\nepoch_s = 1.0\n[files]\nfolder = \"" +
                                          kFixtures + "/phyphox-walk-toulouse\"\n[accel]\naxes = [\"+y\", \"+x\", \"-z\"]\n"
                                                      "[mag]\ncalibration = \"none\"\n");
@@ -283,7 +283,7 @@ TEST(DeploymentTest, PhyphoxFormatToml) {
   ASSERT_EQ(d.accel_g.size(), 10577u);
   EXPECT_NEAR(d.accel_g.z[0], -9.449848938 / kStandardGravity_mps2, kToleranceUnits);
   EXPECT_EQ(d.mag.x[0], 3.549049377);  // The mag follows the accel axes.
-  const std::string bad = WriteFile("phyphox_toml/bad.toml", "id = \"walk\"\nformat = \"phyphox\"\n[accel]\nunits = \"g\"\n");
+  const std::string bad = WriteTmp("phyphox_toml/bad.toml", "id = \"walk\"\nformat = \"phyphox\"\n[accel]\nunits = \"g\"\n");
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(bad); }), "unknown key 'units' in [accel] (format = \"phyphox\")"));
 }
 
@@ -304,14 +304,14 @@ TEST(DeploymentTest, ALocalClockIsConvertedToUtc) {
   // Berlin (CET, UTC+1 in November) as calendar stamps without a zone.
   const std::string dir = "berlin";
   WriteReckonDeployment(dir, "");
-  WriteFile(dir + "/gps.csv",
+  WriteTmp(dir + "/gps.csv",
             "time,lat_deg,lon_deg,h_acc_m\n2023-11-14 23:13:20,43.5,1.39,3\n2023-11-14 23:13:30,43.5001,1.39,4\n");
-  WriteFile(dir + "/accel.csv", "time,x,y,z\n2023-11-14T23:13:20.00,0.1,0.2,1.0\n2023-11-14T22:13:20.02Z,0.1,0.2,1.0\n");
-  const std::string path = WriteFile(dir + "/deployment.toml",
+  WriteTmp(dir + "/accel.csv", "time,x,y,z\n2023-11-14T23:13:20.00,0.1,0.2,1.0\n2023-11-14T22:13:20.02Z,0.1,0.2,1.0\n");
+  const std::string path = WriteTmp(dir + "/deployment.toml",
                                      "id = \"b\"\ntime_zone = \"Europe/Berlin\"\n[files]\ngps = \"gps.csv\"\n"
                                      "accel = \"accel.csv\"\nmag = \"mag.csv\"\n[accel]\nunits = \"g\"\n"
                                      "[mag]\ncalibration = \"none\"\n");
-  WriteFile(dir + "/mag.csv", "time,x,y,z\n2023-11-14 23:13:20.00,20,5,-40\n2023-11-14 23:13:20.02,20,5,-40\n");
+  WriteTmp(dir + "/mag.csv", "time,x,y,z\n2023-11-14 23:13:20.00,20,5,-40\n2023-11-14 23:13:20.02,20,5,-40\n");
   const Deployment d = ReadDeployment(path);
   ASSERT_EQ(d.gps.size(), 2u);
   EXPECT_DOUBLE_EQ(d.gps[0].t_s, 1700000000.0);
@@ -321,13 +321,13 @@ TEST(DeploymentTest, ALocalClockIsConvertedToUtc) {
   bool noted = false;
   for (const std::string& n : d.report.notes) noted = noted || Contains(n, "in Europe/Berlin and converted to UTC");
   EXPECT_TRUE(noted);
-  const std::string bad = WriteFile(dir + "/bad.toml", "id = \"b\"\ntime_zone = \"Europe/Atlantis\"\n[files]\n"
+  const std::string bad = WriteTmp(dir + "/bad.toml", "id = \"b\"\ntime_zone = \"Europe/Atlantis\"\n[files]\n"
                                                        "gps = \"gps.csv\"\n");
   const std::string message = ErrorOf([&] { ReadDeployment(bad); });
   EXPECT_TRUE(Contains(message, "bad.toml:2")) << message;
   EXPECT_TRUE(Contains(message, "Europe/Atlantis")) << message;
   // A phyphox export is in Unix seconds: a zone would change nothing, and saying so beats ignoring it.
-  const std::string phone = WriteFile(dir + "/phone.toml", "id = \"p\"\nformat = \"phyphox\"\n"
+  const std::string phone = WriteTmp(dir + "/phone.toml", "id = \"p\"\nformat = \"phyphox\"\n"
                                                            "time_zone = \"Europe/Paris\"\n");
   const std::string refused = ErrorOf([&] { ReadDeployment(phone); });
   EXPECT_TRUE(Contains(refused, "phone.toml:3")) << refused;
@@ -342,7 +342,7 @@ namespace {
 
 TEST(DeploymentTest, ItsFilesAreTheDescriptionAndWhatItNames) {
   const std::string path = WriteReckonDeployment("files", kFullToml);
-  WriteFile("files/README.md", "not an input\n");
+  WriteTmp("files/README.md", "not an input\n");
   const std::vector<std::string> files = DeploymentFiles(path);
   std::vector<std::string> names;
   for (const std::string& f : files) names.push_back(std::filesystem::path(f).filename().string());
@@ -351,7 +351,7 @@ TEST(DeploymentTest, ItsFilesAreTheDescriptionAndWhatItNames) {
                                              "mag.csv",     "mag_cal.csv",     "truth.csv"};
   EXPECT_EQ(names, expected);
   // One file for two streams is listed once; a named file that does not exist is ReadDeployment's to report.
-  const std::string shared = WriteFile("files/shared.toml", "id = \"s\"\nformat = \"columns\"\n[accel]\n"
+  const std::string shared = WriteTmp("files/shared.toml", "id = \"s\"\nformat = \"columns\"\n[accel]\n"
                                                             "file = \"accel.csv\"\n[mag]\nfile = \"accel.csv\"\n"
                                                             "[gps]\nfile = \"missing.csv\"\n");
   EXPECT_EQ(DeploymentFiles(shared).size(), 2u);
@@ -359,7 +359,7 @@ TEST(DeploymentTest, ItsFilesAreTheDescriptionAndWhatItNames) {
 
 TEST(DeploymentTest, AnUnknownGpsLayoutIsRefusedWithItsLine) {
   WriteReckonDeployment("layout", "");
-  const std::string path = WriteFile("layout/deployment.toml", "id = \"l\"\n[files]\naccel = \"accel.csv\"\n"
+  const std::string path = WriteTmp("layout/deployment.toml", "id = \"l\"\n[files]\naccel = \"accel.csv\"\n"
                                                                "mag = \"mag.csv\"\n[mag]\ncalibration = \"none\"\n"
                                                                "[gps]\nfile = \"gps.csv\"\nlayout = \"vectronic\"\n");
   const std::string message = ErrorOf([&] { ReadDeployment(path); });
@@ -383,15 +383,15 @@ TEST(DeploymentTest, DeclinationIsReadAndHeldToItsRange) {
 TEST(DeploymentTest, AVendorCsvWithSemicolonsDecimalCommasAndTabsIsRead) {
   // Excel in a German locale: ';' between fields, '1,5' for one and a half, date and time in their own columns;
   // the GPS from a logger that writes tabs.
-  WriteFile("vendor/sensors.csv",
+  WriteTmp("vendor/sensors.csv",
             "Datum;Zeit;AccX;AccY;AccZ;MagX;MagY;MagZ\n"
             "22.07.2009;01:18:55;0,125;-0,25;-1,0;20,5;5;-40\n"
             "22.07.2009;01:18:55;0,5;-0,25;-1,0;21,5;5;-40\n"
             "22.07.2009;01:18:56;0,125;0,25;-1,0;22;5,5;-40,25\n");
-  WriteFile("vendor/gps.txt", "Date\tTime\tLat\tLon\n22.07.2009\t01:18:55\t53.93\t-168.03\n");
+  WriteTmp("vendor/gps.txt", "Date\tTime\tLat\tLon\n22.07.2009\t01:18:55\t53.93\t-168.03\n");
   const std::string stream = "time_columns = [\"Datum\", \"Zeit\"]\ntime_format = \"%d.%m.%Y %H:%M:%S\"\n"
                              "file = \"sensors.csv\"\ndelimiter = \";\"\ndecimal = \",\"\nrate_hz = 2\n";
-  const std::string toml = WriteFile(
+  const std::string toml = WriteTmp(
       "vendor/deployment.toml",
       "id = \"vendor\"\nformat = \"columns\"\n[accel]\ncolumns = [\"AccX\", \"AccY\", \"AccZ\"]\n" + stream +
           "[mag]\ncolumns = [\"MagX\", \"MagY\", \"MagZ\"]\ncalibration = \"none\"\n" + stream +
@@ -412,7 +412,7 @@ TEST(DeploymentTest, AVendorCsvWithSemicolonsDecimalCommasAndTabsIsRead) {
   EXPECT_DOUBLE_EQ(d.gps[0].t_s, 1248225535.0);
 
   // The same file without its delimiter: the message says which one it is and which key to set.
-  const std::string undeclared = WriteFile(
+  const std::string undeclared = WriteTmp(
       "vendor/undeclared.toml",
       "id = \"vendor\"\nformat = \"columns\"\n[accel]\nfile = \"sensors.csv\"\ncolumns = [\"AccX\", \"AccY\", "
       "\"AccZ\"]\n[mag]\nfile = \"sensors.csv\"\ncolumns = [\"MagX\", \"MagY\", \"MagZ\"]\n");
@@ -420,39 +420,39 @@ TEST(DeploymentTest, AVendorCsvWithSemicolonsDecimalCommasAndTabsIsRead) {
   EXPECT_TRUE(Contains(m, "separated by ';'")) << m;
   EXPECT_TRUE(Contains(m, "delimiter = \";\"")) << m;
   // A decimal comma with comma-separated fields cannot be read: refused at its line.
-  const std::string clash = WriteFile("vendor/clash.toml",
+  const std::string clash = WriteTmp("vendor/clash.toml",
                                       "id = \"vendor\"\nformat = \"columns\"\n[accel]\nfile = \"sensors.csv\"\n"
                                       "columns = [\"AccX\", \"AccY\", \"AccZ\"]\ndecimal = \",\"\n");
   const std::string c = ErrorOf([&] { ReadDeployment(clash); });
   EXPECT_TRUE(Contains(c, clash + ":6: [accel] decimal")) << c;
-  const std::string pipe = WriteFile("vendor/pipe.toml",
+  const std::string pipe = WriteTmp("vendor/pipe.toml",
                                      "id = \"vendor\"\nformat = \"columns\"\n[accel]\nfile = \"sensors.csv\"\n"
                                      "columns = [\"AccX\", \"AccY\", \"AccZ\"]\ndelimiter = \"|\"\n");
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(pipe); }), pipe + ":6: [accel] delimiter"));
 }
 
 TEST(DeploymentTest, AnHdopColumnBecomesMetresWithTheStatedRangeError) {
-  WriteFile("hdop/accel.csv", "time,x,y,z\n1700000000.00,0.1,0.2,1.0\n1700000000.02,0.1,0.2,1.0\n");
-  WriteFile("hdop/gps.csv", "time,lat,lon,hdop,acc\n1700000000,43.5,1.39,0.9,\n1700000010,43.5001,1.39,2.5,\n"
+  WriteTmp("hdop/accel.csv", "time,x,y,z\n1700000000.00,0.1,0.2,1.0\n1700000000.02,0.1,0.2,1.0\n");
+  WriteTmp("hdop/gps.csv", "time,lat,lon,hdop,acc\n1700000000,43.5,1.39,0.9,\n1700000010,43.5001,1.39,2.5,\n"
                             "1700000020,43.5002,1.39,1.2,7.5\n");
   const std::string stream = "[accel]\nfile = \"accel.csv\"\ncolumns = [\"x\", \"y\", \"z\"]\n"
                              "[mag]\nfile = \"accel.csv\"\ncolumns = [\"x\", \"y\", \"z\"]\n"
                              "[gps]\nfile = \"gps.csv\"\nlat_column = \"lat\"\nlon_column = \"lon\"\n"
                              "h_acc_column = \"acc\"\nhdop_column = \"hdop\"\n";
   const std::string toml =
-      WriteFile("hdop/deployment.toml", "id = \"h\"\nformat = \"columns\"\n" + stream + "uere_m = 4.0\n");
+      WriteTmp("hdop/deployment.toml", "id = \"h\"\nformat = \"columns\"\n" + stream + "uere_m = 4.0\n");
   const Deployment d = ReadDeployment(toml);
   ASSERT_EQ(d.gps.size(), 3u);
   EXPECT_DOUBLE_EQ(d.gps[0].h_acc_m, 0.9 * 4.0);  // HDOP x UERE where the fix has no accuracy of its own
   EXPECT_DOUBLE_EQ(d.gps[1].h_acc_m, 2.5 * 4.0);
   EXPECT_DOUBLE_EQ(d.gps[2].h_acc_m, 7.5);        // the receiver's own estimate wins
   // HDOP without the range error that makes it metres is refused at its line, and so is an impossible UERE.
-  const std::string alone = WriteFile("hdop/alone.toml", "id = \"h\"\nformat = \"columns\"\n" + stream);
+  const std::string alone = WriteTmp("hdop/alone.toml", "id = \"h\"\nformat = \"columns\"\n" + stream);
   const std::string m = ErrorOf([&] { ReadDeployment(alone); });
   EXPECT_TRUE(Contains(m, alone + ":14: [gps] hdop_column")) << m;
   EXPECT_TRUE(Contains(m, "uere_m")) << m;
   const std::string zero =
-      WriteFile("hdop/zero.toml", "id = \"h\"\nformat = \"columns\"\n" + stream + "uere_m = 0\n");
+      WriteTmp("hdop/zero.toml", "id = \"h\"\nformat = \"columns\"\n" + stream + "uere_m = 0\n");
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(zero); }), zero + ":15: [gps] uere_m"));
 }
 

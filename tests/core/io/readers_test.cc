@@ -28,7 +28,7 @@ constexpr double kToleranceUnits = 1e-12;
 
 std::string Tmp(const std::string& name) { return std::string(RECKON_TEST_TMP) + "/readers_" + name; }
 
-std::string WriteFile(const std::string& name, const std::string& text) {
+std::string WriteTmp(const std::string& name, const std::string& text) {
   return test::WriteTestFile(Tmp(name), text);
 }
 
@@ -39,7 +39,7 @@ Vec3ReadOptions Accel(const std::string& units = "g") {
 }
 
 TEST(ReadersTest, GpsCsvAllColumns) {
-  const std::string path = WriteFile("gps_all.csv",
+  const std::string path = WriteTmp("gps_all.csv",
                                      "time,lat_deg,lon_deg,h_acc_m,speed_mps,speed_acc_mps,course_deg,course_acc_deg\n"
                                      "2023-11-14T22:13:20Z,43.5,1.39,4.5,1.25,0.5,90,10\n"
                                      "2023-11-14T22:13:21.5Z,43.6,1.40,,,,-90,\n");
@@ -60,13 +60,13 @@ TEST(ReadersTest, GpsCsvAllColumns) {
 }
 
 TEST(ReadersTest, GpsOutOfRangeLatitudeIsAnError) {
-  const std::string path = WriteFile("gps_swapped.csv", "time,lat_deg,lon_deg\n0,1.39,143.5\n1,143.5,1.39\n");
+  const std::string path = WriteTmp("gps_swapped.csv", "time,lat_deg,lon_deg\n0,1.39,143.5\n1,143.5,1.39\n");
   ReadReport report;
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadGpsCsv(path, &report); }), "swapped"));
 }
 
 TEST(ReadersTest, AccelInMetresPerSecondSquaredBecomesG) {
-  const std::string path = WriteFile("accel_mps2.csv",
+  const std::string path = WriteTmp("accel_mps2.csv",
                                      "time,x,y,z\n0,0,0,9.80665\n0.02,9.80665,0,0\n0.04,0,-9.80665,0\n");
   ReadReport report;
   const Vec3Series s = ReadVec3Csv(path, Accel("m/s2"), &report);
@@ -79,7 +79,7 @@ TEST(ReadersTest, AccelInMetresPerSecondSquaredBecomesG) {
 
 TEST(ReadersTest, NanRowsAreDroppedAndCounted) {
   const std::string path =
-      WriteFile("accel_nan.csv", "time,x,y,z\n0,0,0,1\n1,NaN,0,1\n2,0,,1\n,0,0,1\n3,0,NA,1\n4,0,0,1\n");
+      WriteTmp("accel_nan.csv", "time,x,y,z\n0,0,0,1\n1,NaN,0,1\n2,0,,1\n,0,0,1\n3,0,NA,1\n4,0,0,1\n");
   ReadReport report;
   const Vec3Series s = ReadVec3Csv(path, Accel(), &report);
   ASSERT_EQ(s.size(), 2u);
@@ -92,7 +92,7 @@ TEST(ReadersTest, NanRowsAreDroppedAndCounted) {
 }
 
 TEST(ReadersTest, UnsortedTimeIsAnErrorNamingTheLine) {
-  const std::string path = WriteFile("accel_unsorted.csv", "time,x,y,z\n0,0,0,1\n2,0,0,1\n1,0,0,1\n");
+  const std::string path = WriteTmp("accel_unsorted.csv", "time,x,y,z\n0,0,0,1\n2,0,0,1\n1,0,0,1\n");
   ReadReport report;
   const std::string message = ErrorOf([&] { ReadVec3Csv(path, Accel(), &report); });
   EXPECT_TRUE(Contains(message, path + ":4:")) << message;
@@ -101,7 +101,7 @@ TEST(ReadersTest, UnsortedTimeIsAnErrorNamingTheLine) {
 }
 
 TEST(ReadersTest, DuplicateTimeKeepsTheFirstRow) {
-  const std::string path = WriteFile("accel_dup.csv", "time,x,y,z\n0,0.1,0,1\n1,0.2,0,1\n1,0.3,0,1\n2,0.4,0,1\n");
+  const std::string path = WriteTmp("accel_dup.csv", "time,x,y,z\n0,0.1,0,1\n1,0.2,0,1\n1,0.3,0,1\n2,0.4,0,1\n");
   ReadReport report;
   const Vec3Series s = ReadVec3Csv(path, Accel(), &report);
   ASSERT_EQ(s.size(), 3u);
@@ -112,7 +112,7 @@ TEST(ReadersTest, DuplicateTimeKeepsTheFirstRow) {
 
 TEST(ReadersTest, GapIsCountedWithTheLongestAndDataKept) {
   const std::string path =
-      WriteFile("accel_gap.csv", "time,x,y,z\n0,0,0,1\n1,0,0,1\n7.5,0,0,1\n8,0,0,1\n20,0,0,1\n21,0,0,1\n");
+      WriteTmp("accel_gap.csv", "time,x,y,z\n0,0,0,1\n1,0,0,1\n7.5,0,0,1\n8,0,0,1\n20,0,0,1\n21,0,0,1\n");
   ReadReport report;
   Vec3ReadOptions o = Accel();
   o.gap_s = 5.0;
@@ -124,9 +124,9 @@ TEST(ReadersTest, GapIsCountedWithTheLongestAndDataKept) {
 
 TEST(ReadersTest, EmptyAndHeaderOnlyFilesAreErrors) {
   ReadReport report;
-  const std::string empty = WriteFile("accel_empty.csv", "");
+  const std::string empty = WriteTmp("accel_empty.csv", "");
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadVec3Csv(empty, Accel(), &report); }), "empty"));
-  const std::string header = WriteFile("accel_header.csv", "time,x,y,z\n");
+  const std::string header = WriteTmp("accel_header.csv", "time,x,y,z\n");
   const std::string message = ErrorOf([&] { ReadVec3Csv(header, Accel(), &report); });
   EXPECT_TRUE(Contains(message, header)) << message;
   EXPECT_TRUE(Contains(message, "no data rows")) << message;
@@ -136,7 +136,7 @@ TEST(ReadersTest, MissingFileAndMissingColumn) {
   ReadReport report;
   const std::string absent = Tmp("no_such_accel.csv");
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadVec3Csv(absent, Accel(), &report); }), absent));
-  const std::string path = WriteFile("accel_no_z.csv", "time,x,y,w\n0,0,0,1\n");
+  const std::string path = WriteTmp("accel_no_z.csv", "time,x,y,w\n0,0,0,1\n");
   const std::string message = ErrorOf([&] { ReadVec3Csv(path, Accel(), &report); });
   EXPECT_TRUE(Contains(message, "no column 'z'")) << message;
   EXPECT_TRUE(Contains(message, "'time', 'x', 'y', 'w'")) << message;
@@ -144,19 +144,19 @@ TEST(ReadersTest, MissingFileAndMissingColumn) {
 
 TEST(ReadersTest, UnparsableNumber) {
   ReadReport report;
-  const std::string path = WriteFile("accel_bad_number.csv", "time,x,y,z\n0,0,0,1\n1,0,abc,1\n");
+  const std::string path = WriteTmp("accel_bad_number.csv", "time,x,y,z\n0,0,0,1\n1,0,abc,1\n");
   const std::string message = ErrorOf([&] { ReadVec3Csv(path, Accel(), &report); });
   EXPECT_TRUE(Contains(message, path + ":3: column 'y': cannot read 'abc' as a number")) << message;
 }
 
 TEST(ReadersTest, WrongUnitsGuard) {
   ReadReport report;
-  const std::string mps2 = WriteFile("accel_really_mps2.csv", "time,x,y,z\n0,0.1,0.2,9.7\n1,0.3,-0.1,9.9\n2,0,0,9.8\n");
+  const std::string mps2 = WriteTmp("accel_really_mps2.csv", "time,x,y,z\n0,0.1,0.2,9.7\n1,0.3,-0.1,9.9\n2,0,0,9.8\n");
   const std::string as_g = ErrorOf([&] { ReadVec3Csv(mps2, Accel("g"), &report); });
   EXPECT_TRUE(Contains(as_g, "looks like m/s²")) << as_g;
   EXPECT_TRUE(Contains(as_g, "[accel] units")) << as_g;
   EXPECT_TRUE(Contains(as_g, "\"m/s2\"")) << as_g;
-  const std::string g = WriteFile("accel_really_g.csv", "time,x,y,z\n0,0.01,0.02,-0.99\n1,0.03,-0.01,-1.01\n");
+  const std::string g = WriteTmp("accel_really_g.csv", "time,x,y,z\n0,0.01,0.02,-0.99\n1,0.03,-0.01,-1.01\n");
   const std::string as_mps2 = ErrorOf([&] { ReadVec3Csv(g, Accel("m/s2"), &report); });
   EXPECT_TRUE(Contains(as_mps2, "looks like g")) << as_mps2;
   // A magnetometer (no units declared) is never checked: 9.8 µT is a plausible field.
@@ -174,7 +174,7 @@ TEST(ReadersTest, WholeSecondStampsAreSpreadByTheDocumentedRule) {
   for (const auto& c : counts) {
     for (int j = 0; j < c[1]; ++j) text += std::to_string(c[0]) + ",0,0,1\n";
   }
-  const std::string path = WriteFile("accel_whole_seconds.csv", text);
+  const std::string path = WriteTmp("accel_whole_seconds.csv", text);
   Vec3ReadOptions o = Accel();
   o.rate_hz = 4;
   ReadReport report;
@@ -190,11 +190,11 @@ TEST(ReadersTest, WholeSecondOverflowAndFractionAreErrors) {
   Vec3ReadOptions o = Accel();
   o.rate_hz = 2;
   ReadReport report;
-  const std::string path = WriteFile("accel_overflow.csv", "time,x,y,z\n5,0,0,1\n5,0,0,1\n5,0,0,1\n");
+  const std::string path = WriteTmp("accel_overflow.csv", "time,x,y,z\n5,0,0,1\n5,0,0,1\n5,0,0,1\n");
   const std::string message = ErrorOf([&] { ReadVec3Csv(path, o, &report); });
   EXPECT_TRUE(Contains(message, path + ":4:")) << message;
   EXPECT_TRUE(Contains(message, "rate_hz = 2")) << message;
-  const std::string fraction = WriteFile("accel_fraction.csv", "time,x,y,z\n5.5,0,0,1\n");
+  const std::string fraction = WriteTmp("accel_fraction.csv", "time,x,y,z\n5.5,0,0,1\n");
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadVec3Csv(fraction, o, &report); }), "whole seconds"));
   Vec3ReadOptions bad_rate = Accel();
   bad_rate.rate_hz = 12.5;
@@ -202,7 +202,7 @@ TEST(ReadersTest, WholeSecondOverflowAndFractionAreErrors) {
 }
 
 TEST(ReadersTest, SkipLinesIgnoresDeclaredRows) {
-  const std::string path = WriteFile("accel_skip.csv", "time,x,y,z\n0,0,0,1\n99,0,0,1\n1,0,0,1\n");
+  const std::string path = WriteTmp("accel_skip.csv", "time,x,y,z\n0,0,0,1\n99,0,0,1\n1,0,0,1\n");
   Vec3ReadOptions o = Accel();
   ReadReport report;
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadVec3Csv(path, o, &report); }), "sort the file by time"));
@@ -213,7 +213,7 @@ TEST(ReadersTest, SkipLinesIgnoresDeclaredRows) {
 }
 
 TEST(ReadersTest, CollarEpochs) {
-  const std::string path = WriteFile("epochs.csv",
+  const std::string path = WriteTmp("epochs.csv",
                                      "time,vedba_g,acc_x_g,acc_y_g,acc_z_g,mag_x,mag_y,mag_z\n"
                                      "0,0.1,0.01,0.02,-0.99,20,0,-40\n"
                                      "2,0.2,0.03,0.04,-0.98,21,1,-41\n"
@@ -234,18 +234,18 @@ TEST(ReadersTest, PhyphoxNewerHeadersWithMetaTimeAndAPause) {
   namespace fs = std::filesystem;
   const std::string dir = Tmp("phyphox_new");
   fs::create_directories(dir + "/meta");
-  WriteFile("phyphox_new/Accelerometer.csv",
+  WriteTmp("phyphox_new/Accelerometer.csv",
             "\"Time (s)\",\"Acceleration x (m/s^2)\",\"Acceleration y (m/s^2)\",\"Acceleration z (m/s^2)\"\n"
             "0.0,0,0,9.80665\n1.0,0,0,9.80665\n2.0,NaN,NaN,NaN\n3.0,0,0,9.80665\n");
-  WriteFile("phyphox_new/Magnetometer.csv",
+  WriteTmp("phyphox_new/Magnetometer.csv",
             "\"Time (s)\",\"Magnetic field x (µT)\",\"Magnetic field y (µT)\",\"Magnetic field z (µT)\"\n"
             "0.5,20,0,-40\n2.5,21,0,-41\n");
-  WriteFile("phyphox_new/Location.csv",
+  WriteTmp("phyphox_new/Location.csv",
             "\"Time (s)\",\"Latitude (°)\",\"Longitude (°)\",\"Height (m)\",\"Velocity (m/s)\",\"Direction (°)\","
             "\"Horizontal Accuracy (m)\",\"Vertical Accuracy (m)\"\n"
             "0.5,43.5,1.39,150,-1,-1,5,5\n2.5,43.6,1.40,150,1.5,45,4,4\n");
   // Recorded 0–2 s from 1700000000, paused, restarted 100 s later at experiment time 2 s.
-  WriteFile("phyphox_new/meta/time.csv",
+  WriteTmp("phyphox_new/meta/time.csv",
             "\"event\",\"experiment time\",\"system time\",\"system time text\"\n"
             "\"START\",0.0,1700000000.0,\"2023-11-14 22:13:20 UTC\"\n"
             "\"PAUSE\",2.0,1700000002.0,\"2023-11-14 22:13:22 UTC\"\n"
@@ -276,7 +276,7 @@ TEST(ReadersTest, PhyphoxFolderErrors) {
   std::filesystem::create_directories(Tmp("phyphox_empty"));
   EXPECT_TRUE(
       Contains(ErrorOf([&] { ReadPhyphoxFolder(Tmp("phyphox_empty"), 5.0, &report); }), "no Accelerometer.csv"));
-  WriteFile("phyphox_wrong/Accelerometer.csv", "\"Time (s)\",\"A\",\"B\",\"C\"\n0,0,0,9.8\n");
+  WriteTmp("phyphox_wrong/Accelerometer.csv", "\"Time (s)\",\"A\",\"B\",\"C\"\n0,0,0,9.8\n");
   const std::string message = ErrorOf([&] { ReadPhyphoxFolder(Tmp("phyphox_wrong"), 5.0, &report); });
   EXPECT_TRUE(Contains(message, "'X (m/s^2)' or 'Acceleration x (m/s^2)'")) << message;
 }
@@ -385,39 +385,39 @@ TEST(ReadersTest, RealFurSealGps) {
 
 TEST(ReadersTest, ValuesOutsideTheirColumnsRangeStopAtTheirLine) {
   ReadReport report;
-  const std::string gps = WriteFile("range_gps.csv", "time,lat_deg,lon_deg,speed_mps\n1,10,20,1\n2,10,200,1\n");
+  const std::string gps = WriteTmp("range_gps.csv", "time,lat_deg,lon_deg,speed_mps\n1,10,20,1\n2,10,200,1\n");
   const std::string lon = ErrorOf([&] { ReadGpsCsv(gps, &report); });
   EXPECT_TRUE(Contains(lon, "range_gps.csv:3: column 'lon_deg': value 200 is outside the valid range")) << lon;
   EXPECT_TRUE(Contains(lon, "swapped")) << lon;
-  const std::string speed = WriteFile("range_speed.csv", "time,lat_deg,lon_deg,speed_mps\n1,10,20,-0.5\n");
+  const std::string speed = WriteTmp("range_speed.csv", "time,lat_deg,lon_deg,speed_mps\n1,10,20,-0.5\n");
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadGpsCsv(speed, &report); }), "range_speed.csv:2: column 'speed_mps'"));
   // An m/s² stream is held to the range in its own unit: 1000 m/s² (102 g) passes, 1e6 does not.
-  const std::string accel = WriteFile("range_accel.csv", "time,x,y,z\n1,0,0,9.8\n2,0,0,1000\n3,0,0,9.8\n");
+  const std::string accel = WriteTmp("range_accel.csv", "time,x,y,z\n1,0,0,9.8\n2,0,0,1000\n3,0,0,9.8\n");
   EXPECT_EQ(ReadVec3Csv(accel, Accel("m/s2"), &report).size(), 3u);
-  const std::string shock = WriteFile("range_shock.csv", "time,x,y,z\n1,0,0,9.8\n2,0,0,1e6\n");
+  const std::string shock = WriteTmp("range_shock.csv", "time,x,y,z\n1,0,0,9.8\n2,0,0,1e6\n");
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadVec3Csv(shock, Accel("m/s2"), &report); }), "range_shock.csv:3:"));
 }
 
 TEST(ReadersTest, StreamsWithoutSignalAreRefused) {
   ReadReport report;
-  const std::string zeros = WriteFile("zeros.csv", "time,x,y,z\n1,0,0,0\n2,0,0,0\n3,0,0,0.1\n");
+  const std::string zeros = WriteTmp("zeros.csv", "time,x,y,z\n1,0,0,0\n2,0,0,0\n3,0,0,0.1\n");
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadVec3Csv(zeros, Vec3ReadOptions{}, &report); }), "not recording"));
-  const std::string linear = WriteFile("linear.csv", "time,x,y,z\n1,0.01,0,0\n2,0,0.02,0\n3,0,0,0.01\n");
+  const std::string linear = WriteTmp("linear.csv", "time,x,y,z\n1,0.01,0,0\n2,0,0.02,0\n3,0,0,0.01\n");
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadVec3Csv(linear, Accel("g"), &report); }), "without gravity"));
 }
 
 TEST(ReadersTest, AByteOrderMarkIsNotPartOfTheFirstColumn) {
   ReadReport report;
-  const std::string path = WriteFile("bom.csv", "\xEF\xBB\xBFtime,x,y,z\n1,0,0,-1\n2,0,0,-1\n");
+  const std::string path = WriteTmp("bom.csv", "\xEF\xBB\xBFtime,x,y,z\n1,0,0,-1\n2,0,0,-1\n");
   EXPECT_EQ(ReadVec3Csv(path, Accel("g"), &report).size(), 2u);
 }
 
 TEST(ReadersTest, APhyphoxStartBackInTimeIsRefused) {
   const std::string dir = Tmp("phyphox_back");
-  WriteFile("phyphox_back/Accelerometer.csv", "\"Time (s)\",\"X (m/s^2)\",\"Y (m/s^2)\",\"Z (m/s^2)\"\n"
+  WriteTmp("phyphox_back/Accelerometer.csv", "\"Time (s)\",\"X (m/s^2)\",\"Y (m/s^2)\",\"Z (m/s^2)\"\n"
                                              "0,0,0,9.8\n1,0,0,9.8\n3,0,0,9.8\n");
   // The second START's system time runs 1 s for 2 s of experiment: the clock was set back.
-  WriteFile("phyphox_back/meta/time.csv",
+  WriteTmp("phyphox_back/meta/time.csv",
             "\"event\",\"experiment time\",\"system time\",\"system time text\"\n"
             "\"START\",0.0,1700000000.0,\"x\"\n\"START\",2.0,1700000001.0,\"x\"\n");
   ReadReport report;
@@ -428,9 +428,9 @@ TEST(ReadersTest, APhyphoxStartBackInTimeIsRefused) {
 TEST(ReadersTest, APhyphoxStartPlusExperimentTimeOutOfRangeIsRefused) {
   // Each part is in range (START in 2099, experiment time 4e9 s), but their sum lies past 2099.
   const std::string dir = Tmp("phyphox_sum");
-  WriteFile("phyphox_sum/Accelerometer.csv", "\"Time (s)\",\"X (m/s^2)\",\"Y (m/s^2)\",\"Z (m/s^2)\"\n"
+  WriteTmp("phyphox_sum/Accelerometer.csv", "\"Time (s)\",\"X (m/s^2)\",\"Y (m/s^2)\",\"Z (m/s^2)\"\n"
                                             "0,0,0,9.8\n4000000000,0,0,9.8\n");
-  WriteFile("phyphox_sum/meta/time.csv",
+  WriteTmp("phyphox_sum/meta/time.csv",
             "\"event\",\"experiment time\",\"system time\",\"system time text\"\n"
             "\"START\",0.0,4000000000.0,\"x\"\n");
   ReadReport report;

@@ -15,15 +15,15 @@ using test::Contains;
 using test::ErrorOf;
 using test::WriteTestFile;
 
-const std::string kTmp = std::string(RECKON_TEST_TMP) + "/study_test";
+const std::string kStudyTmp = std::string(RECKON_TEST_TMP) + "/study_test";
 
 TEST(StudyTest, ManifestListsDeploymentsWithTheirIndividualAndTrial) {
-  WriteTestFile(kTmp + "/m/a/deployment.toml", "id = \"a\"\n");
-  WriteTestFile(kTmp + "/m/b.toml", "id = \"b\"\n");
-  const std::string manifest = WriteTestFile(kTmp + "/m/study.toml",
+  WriteTestFile(kStudyTmp + "/m/a/deployment.toml", "id = \"a\"\n");
+  WriteTestFile(kStudyTmp + "/m/b.toml", "id = \"b\"\n");
+  const std::string manifest = WriteTestFile(kStudyTmp + "/m/study.toml",
                                              "name = \"dogs\"\n[[deployment]]\npath = \"a/deployment.toml\"\n"
                                              "individual = \"d1\"\ntrial = \"t1\"\n[[deployment]]\npath = \"b.toml\"\n");
-  for (const std::string& given : {manifest, kTmp + "/m"}) {  // The file, or the folder that holds study.toml.
+  for (const std::string& given : {manifest, kStudyTmp + "/m"}) {  // The file, or the folder that holds study.toml.
     const Study s = LoadStudy(given);
     EXPECT_EQ(s.name, "dogs");
     ASSERT_EQ(s.entries.size(), 2u);
@@ -35,28 +35,28 @@ TEST(StudyTest, ManifestListsDeploymentsWithTheirIndividualAndTrial) {
 }
 
 TEST(StudyTest, FolderOfDeploymentsAndSingleDeployments) {
-  WriteTestFile(kTmp + "/f/z.toml", "id = \"z\"\n");
-  WriteTestFile(kTmp + "/f/y/deployment.toml", "id = \"y\"\n");
-  WriteTestFile(kTmp + "/f/x/Accelerometer.csv", "\"Time (s)\",\"X (m/s^2)\"\n");
-  const Study folder = LoadStudy(kTmp + "/f");
+  WriteTestFile(kStudyTmp + "/f/z.toml", "id = \"z\"\n");
+  WriteTestFile(kStudyTmp + "/f/y/deployment.toml", "id = \"y\"\n");
+  WriteTestFile(kStudyTmp + "/f/x/Accelerometer.csv", "\"Time (s)\",\"X (m/s^2)\"\n");
+  const Study folder = LoadStudy(kStudyTmp + "/f");
   ASSERT_EQ(folder.entries.size(), 3u);  // Sorted by path: x (phyphox), y/deployment.toml, z.toml.
   EXPECT_TRUE(Contains(folder.entries[0].path, "/f/x"));
   EXPECT_TRUE(Contains(folder.entries[1].path, "y/deployment.toml"));
   EXPECT_TRUE(Contains(folder.entries[2].path, "z.toml"));
-  EXPECT_EQ(LoadStudy(kTmp + "/f/z.toml").entries.size(), 1u);
-  EXPECT_EQ(LoadStudy(kTmp + "/f/x").entries.size(), 1u);
-  EXPECT_TRUE(IsPhyphoxFolder(kTmp + "/f/x"));
+  EXPECT_EQ(LoadStudy(kStudyTmp + "/f/z.toml").entries.size(), 1u);
+  EXPECT_EQ(LoadStudy(kStudyTmp + "/f/x").entries.size(), 1u);
+  EXPECT_TRUE(IsPhyphoxFolder(kStudyTmp + "/f/x"));
 }
 
 TEST(StudyTest, BadStudiesAreErrorsNamingThePath) {
-  EXPECT_TRUE(Contains(ErrorOf([] { LoadStudy(kTmp + "/nothing"); }), "/nothing"));
-  std::filesystem::create_directories(kTmp + "/empty");
-  EXPECT_TRUE(Contains(ErrorOf([] { LoadStudy(kTmp + "/empty"); }), "no deployments found"));
-  const std::string missing = WriteTestFile(kTmp + "/bad/study.toml", "[[deployment]]\npath = \"gone.toml\"\n");
+  EXPECT_TRUE(Contains(ErrorOf([] { LoadStudy(kStudyTmp + "/nothing"); }), "/nothing"));
+  std::filesystem::create_directories(kStudyTmp + "/empty");
+  EXPECT_TRUE(Contains(ErrorOf([] { LoadStudy(kStudyTmp + "/empty"); }), "no deployments found"));
+  const std::string missing = WriteTestFile(kStudyTmp + "/bad/study.toml", "[[deployment]]\npath = \"gone.toml\"\n");
   EXPECT_TRUE(Contains(ErrorOf([&] { LoadStudy(missing); }), "does not exist"));
-  const std::string no_path = WriteTestFile(kTmp + "/bad2/study.toml", "[[deployment]]\ntrial = \"t\"\n");
+  const std::string no_path = WriteTestFile(kStudyTmp + "/bad2/study.toml", "[[deployment]]\ntrial = \"t\"\n");
   EXPECT_TRUE(Contains(ErrorOf([&] { LoadStudy(no_path); }), "without `path`"));
-  const std::string broken = WriteTestFile(kTmp + "/bad3/study.toml", "[[deployment]\n");
+  const std::string broken = WriteTestFile(kStudyTmp + "/bad3/study.toml", "[[deployment]\n");
   EXPECT_TRUE(Contains(ErrorOf([&] { LoadStudy(broken); }), "study.toml:1"));
 }
 

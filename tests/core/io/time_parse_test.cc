@@ -21,7 +21,7 @@ using test::ErrorOf;
 using test::Contains;
 
 // Doubles near 1.7e9 s carry about 2.4e-7 s of resolution; parsed fractions must land within that.
-constexpr double kToleranceTime_s = 1e-6;
+constexpr double kParsedTimeTolerance_s = 1e-6;
 
 double Iso(const std::string& text) {
   double t = kNaN;
@@ -41,10 +41,10 @@ TEST(TimeParseTest, KnownEpochValues) {
 
 TEST(TimeParseTest, Iso8601Variants) {
   const double base = 1700000000.0;
-  EXPECT_NEAR(Iso("2023-11-14T22:13:20.02Z"), base + 0.02, kToleranceTime_s);
-  EXPECT_NEAR(Iso("2023-11-14 22:13:20.02"), base + 0.02, kToleranceTime_s);
-  EXPECT_NEAR(Iso("2023-11-14T22:13:20.123456789+00:00"), base + 0.123456789, kToleranceTime_s);
-  EXPECT_NEAR(Iso("2023-11-14T22:13:20.5+0000"), base + 0.5, kToleranceTime_s);
+  EXPECT_NEAR(Iso("2023-11-14T22:13:20.02Z"), base + 0.02, kParsedTimeTolerance_s);
+  EXPECT_NEAR(Iso("2023-11-14 22:13:20.02"), base + 0.02, kParsedTimeTolerance_s);
+  EXPECT_NEAR(Iso("2023-11-14T22:13:20.123456789+00:00"), base + 0.123456789, kParsedTimeTolerance_s);
+  EXPECT_NEAR(Iso("2023-11-14T22:13:20.5+0000"), base + 0.5, kParsedTimeTolerance_s);
   double t;
   EXPECT_FALSE(ParseIso8601("2023-11-14T22:13:20+25:00", &t));  // No zone is 25 hours from UTC.
   EXPECT_FALSE(ParseIso8601("2023-11-14T22:13:20+2", &t));
@@ -98,7 +98,7 @@ TEST(TimeParseTest, DeclaredFormat) {
 
   TimeFormat slashes("%Y/%m/%d %H:%M:%S", "test: ");
   ASSERT_TRUE(slashes.Parse("2023/11/14 22:13:20.25", &t));
-  EXPECT_NEAR(t, 1700000000.25, kToleranceTime_s);
+  EXPECT_NEAR(t, 1700000000.25, kParsedTimeTolerance_s);
   ASSERT_TRUE(slashes.Parse("2000/1/1 0:0:0", &t));  // One-digit fields as strptime accepts them.
   EXPECT_EQ(t, 946684800.0);
 
@@ -136,7 +136,7 @@ TEST(TimeParseTest, FormatIso8601RoundsToMilliseconds) {
   EXPECT_EQ(FormatIso8601(1700000000.9996), "2023-11-14T22:13:21.000Z");
   EXPECT_EQ(FormatIso8601(-0.5), "1969-12-31T23:59:59.500Z");
   // Round trip through the parser.
-  EXPECT_NEAR(Iso(FormatIso8601(1248225535.125)), 1248225535.125, kToleranceTime_s);
+  EXPECT_NEAR(Iso(FormatIso8601(1248225535.125)), 1248225535.125, kParsedTimeTolerance_s);
 }
 
 TEST(TimeParseTest, ColumnParserDetectsKindAndRejectsMixing) {

@@ -11,7 +11,7 @@
 namespace reckon {
 namespace {
 
-constexpr double kRateTolerance_hz = 1e-9;
+constexpr double kGpsRateTolerance_hz = 1e-9;
 constexpr double kPassbandRelTolerance = 0.01;    // 0.1 Hz passes within 1%
 constexpr double kStopbandAmplitudeRatio = 0.1;   // 2 Hz attenuated by more than 20 dB
 constexpr double kSpeedTolerance_mps = 1e-9;
@@ -33,7 +33,7 @@ TEST(DetectRateTest, MedianIntervalIgnoresGapsAndJitter) {
   for (int i = 0; i < 20; ++i) t.push_back(100.0 + 0.2 * i);  // after an 80 s gap
   EXPECT_NEAR(DetectRateHz(t), 5.0, 0.2);
   const std::vector<double> regular = {10.0, 11.0, 12.0, 13.0};
-  EXPECT_NEAR(DetectRateHz(regular), 1.0, kRateTolerance_hz);
+  EXPECT_NEAR(DetectRateHz(regular), 1.0, kGpsRateTolerance_hz);
   EXPECT_TRUE(std::isnan(DetectRateHz({})));
   EXPECT_TRUE(std::isnan(DetectRateHz({3.0})));
 }

@@ -14,10 +14,10 @@
 namespace reckon {
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
-constexpr double kHeadingTolerance_rad = 0.1 * kDeg;
+constexpr double kDegree = kPi / 180.0;
+constexpr double kTiltHeadingTolerance_rad = 0.1 * kDegree;
 constexpr double kAtan2AgreementTolerance_rad = 1e-12;
-constexpr double kInclination_rad = 66.0 * kDeg;  // UK-like field, steep enough to punish a bad tilt correction
+constexpr double kInclination_rad = 66.0 * kDegree;  // UK-like field, steep enough to punish a bad tilt correction
 
 // Collar-to-NED rotation for heading ψ, pitch θ, roll φ (aerospace z-y-x order).
 Eigen::Matrix3d Attitude(double heading, double pitch, double roll) {
@@ -44,12 +44,12 @@ TEST(HeadingTest, RecoversHeadingInAllQuadrantsUnderTilt) {
   for (double heading_deg = 0.0; heading_deg < 360.0; heading_deg += 7.5) {
     for (double pitch_deg : {-60.0, -35.0, 0.0, 20.0, 60.0}) {
       for (double roll_deg : {-60.0, -10.0, 0.0, 45.0, 60.0}) {
-        const Reading r = Sense(Attitude(heading_deg * kDeg, pitch_deg * kDeg, roll_deg * kDeg));
+        const Reading r = Sense(Attitude(heading_deg * kDegree, pitch_deg * kDegree, roll_deg * kDegree));
         const double phi = TiltCompensatedHeading(r.acc_g, r.field);
         ASSERT_TRUE(std::isfinite(phi));
         EXPECT_GE(phi, 0.0);
         EXPECT_LT(phi, 2.0 * kPi);
-        EXPECT_LT(AngleDiff(phi, heading_deg * kDeg), kHeadingTolerance_rad)
+        EXPECT_LT(AngleDiff(phi, heading_deg * kDegree), kTiltHeadingTolerance_rad)
             << "heading " << heading_deg << " pitch " << pitch_deg << " roll " << roll_deg;
       }
     }
@@ -64,8 +64,8 @@ TEST(HeadingTest, AgreesWithAtan2OfTheLevelledField) {
   };
   for (int i = 0; i < 2000; ++i) {
     const double heading = uniform(0.0, 2.0 * kPi);
-    const double pitch = uniform(-60.0, 60.0) * kDeg;
-    const double roll = uniform(-60.0, 60.0) * kDeg;
+    const double pitch = uniform(-60.0, 60.0) * kDegree;
+    const double roll = uniform(-60.0, 60.0) * kDegree;
     const Reading r = Sense(Attitude(heading, pitch, roll), uniform(0.2, 600.0));
     const Eigen::Matrix3d level = Attitude(0.0, pitch, roll);  // collar -> level frame
     const Eigen::Vector3d h = level * r.field;

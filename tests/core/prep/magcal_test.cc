@@ -24,7 +24,7 @@ constexpr double kNoisySphereTolerance = 0.03;     // the same with 1% sensor no
 constexpr double kBiasRelTolerance = 0.01;         // |B − B_true| / field strength
 constexpr double kNoisyBiasRelTolerance = 0.02;
 constexpr double kRotationTolerance = 1e-9;
-constexpr double kHeadingTolerance_rad = 0.5 * kPi / 180.0;
+constexpr double kCalibratedHeadingTolerance_rad = 0.5 * kPi / 180.0;
 constexpr double kField_uT = 48.0;
 constexpr double kBandHeadingTolerance_rad = 1.0 * kPi / 180.0;  // partial coverage: looser than a full sphere
 
@@ -181,7 +181,7 @@ TEST(MagCalTest, FlatRingUsesThePlanarFallback) {
   for (std::size_t i = 0; i < ring.size(); i += 17) {
     const Eigen::Vector3d h = cal.Apply(Eigen::Vector3d(ring.x[i], ring.y[i], ring.z[i]));
     const double phi = TiltCompensatedHeading(Eigen::Vector3d(0, 0, -1), h);
-    EXPECT_LT(std::fabs(WrapPi(phi - 2.0 * kPi * i / ring.size())), kHeadingTolerance_rad) << i;
+    EXPECT_LT(std::fabs(WrapPi(phi - 2.0 * kPi * i / ring.size())), kCalibratedHeadingTolerance_rad) << i;
   }
 }
 
