@@ -9,7 +9,6 @@
 namespace reckon::sim {
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
 constexpr double kG = kStandardGravity_mps2;
 
 // Head yaw relative to the direction of travel (looking around, sniffing), SD per gait (rest, walk, trot, gallop).
@@ -157,7 +156,11 @@ void Collar::Step(const MotionSample& m, Rng* rng) {
 
   // Collar slop: the loose collar knocks about on the neck in proportion to the stride's vigour.
   const double slop = ind_.slop * av * std::exp(slop_level_.value()) / kG;
-  force_g_ += slop * Eigen::Vector3d(slop_x_.Step(rng), slop_y_.Step(rng), slop_z_.Step(rng));
+  // Drawn z, y, x, as NormalVector (GCC's order for the constructor's arguments when data/sample was made).
+  const double slop_z = slop_z_.Step(rng);
+  const double slop_y = slop_y_.Step(rng);
+  const double slop_x = slop_x_.Step(rng);
+  force_g_ += slop * Eigen::Vector3d(slop_x, slop_y, slop_z);
 
   // Non-locomotor head movements (sniffing, shaking) when resting or walking.
   if (burst_left_s_ > 0.0) {
@@ -202,7 +205,9 @@ EpochValues Collar::StepEpoch(const MotionSample& m, Rng* rng) {
   ms += wobble;
   double vedba = std::sqrt(ms) / kG;
   if ((m.gait == Gait::kRest || m.gait == Gait::kWalk) && rng->Bernoulli(ind_.head_move_rate_hz * dt_s_)) {
-    const double b = rng->Uniform(0.1, 0.6) * std::sqrt(rng->Uniform(0.25, 1.0));  // part of a burst in the window
+    // Part of a burst in the window; the two draws in a written-out order (the operands of * have none).
+    const double peak_g = rng->Uniform(0.1, 0.6);
+    const double b = peak_g * std::sqrt(rng->Uniform(0.25, 1.0));
     vedba = std::sqrt(vedba * vedba + 0.5 * b * b);
   }
   // A 2 s window holds a few stride cycles: the estimate scatters by several per cent around its expectation.

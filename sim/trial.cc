@@ -22,7 +22,6 @@
 namespace reckon::sim {
 namespace {
 
-constexpr double kMagNoise_counts = 2.0;  // HMC5883L: ~2 mG noise floor = 0.2 µT ≈ 2 counts
 constexpr double kCalAngularSd_radps = 1.5;  // a person turning a collar by hand
 constexpr double kCalAngularTau_s = 2.0;
 constexpr double kCalLead_s = 600.0;  // the calibration recording ends 10 minutes before the trial
@@ -68,7 +67,12 @@ Vec3Series SimulateMagCalibration(const SimulationOptions& options, const Indivi
   wy.Start(kCalAngularSd_radps, rng);
   wz.Start(kCalAngularSd_radps, rng);
   for (int k = 0; k < n; ++k) {
-    const Eigen::Vector3d w(wx.Step(rng), wy.Step(rng), wz.Step(rng));
+    // Drawn z, y, x: GCC's order for the constructor's arguments when data/sample was made (the order is
+    // unspecified and clang's differs), written out so that every compiler gives the same bytes for a seed.
+    const double w_z = wz.Step(rng);
+    const double w_y = wy.Step(rng);
+    const double w_x = wx.Step(rng);
+    const Eigen::Vector3d w(w_x, w_y, w_z);
     const double angle = w.norm() * dt;
     if (angle > 0) q = (q * Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / w.norm()))).normalized();
     const Eigen::Vector3d c = MagCounts(ind, q.toRotationMatrix().transpose() * field, rng);
