@@ -6,6 +6,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <ostream>
 #include <map>
 #include <sstream>
@@ -103,6 +104,33 @@ void ParseShard(const std::string& text, BatchOptions* o) {
   }
   o->shard_index = static_cast<std::size_t>(k);
   o->shard_count = static_cast<std::size_t>(n);
+}
+
+void RemoveKilledRuns(const fs::path& dir) {
+  CleanUpKilledRuns(dir.string());
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
+  std::vector<fs::path> temporary;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) temporary.push_back(e.path());
+  }
+  for (const fs::path& t : temporary) fs::remove_all(t, ec);
+}
+
+void WriteMethodFolder(const fs::path& dir, const std::function<void(const fs::path& staging)>& fill) {
+  const fs::path staging = dir.string() + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+  std::error_code ec;
+  fs::remove_all(staging, ec);
+  fs::create_directories(staging);
+  struct Discard {  // The staging folder goes unless it was put in place.
+    const fs::path& path;
+    ~Discard() {
+      std::error_code e;
+      fs::remove_all(path, e);
+    }
+  } discard{staging};
+  fill(staging);
+  ReplaceFolder(staging.string(), dir.string());
 }
 
 namespace {
@@ -225,36 +253,9 @@ void FillFromResults(const nlohmann::json& results, BatchRow* row) {
   row->cv_rms_m = number(results.value("cross_validation", none), "rms_m");
 }
 
-// Clears what killed batches left in a method's folder and beside it, before its run is redone (the batch holds
-// the folder's lock): the staging folder METHOD.tmp.PID (or METHOD.old.PID, restored), and the per-file
-// temporaries (NAME.tmp.PID) that batches before the staging folder wrote inside it.
-void RemoveKilledRuns(const fs::path& dir) {
-  CleanUpKilledRuns(dir.string());
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return;
-  std::vector<fs::path> temporary;
-  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
-    if (e.path().filename().string().find(".tmp.") != std::string::npos) temporary.push_back(e.path());
-  }
-  for (const fs::path& t : temporary) fs::remove_all(t, ec);
-}
-
-// Runs one method on a prepared deployment and writes its run record, with the log in it, into the staging folder
-// DIR.tmp.PID, which then replaces `dir` as a whole (ReplaceFolder): a run killed or failed at any moment leaves
-// the previous complete outputs, a rerun none of the previous run's files. Returns the run's results.
-nlohmann::json RunMethodInto(const RunOptions& run, const GivenModel& given, const PreparedDeployment& p,
-                             const std::string& deployment, const fs::path& dir, RunRecord* record) {
-  const fs::path staging = dir.string() + ".tmp." + std::to_string(static_cast<long>(::getpid()));
-  std::error_code ec;
-  fs::remove_all(staging, ec);
-  fs::create_directories(staging);
-  struct Discard {  // The staging folder goes unless it was put in place.
-    const fs::path& path;
-    ~Discard() {
-      std::error_code e;
-      fs::remove_all(path, e);
-    }
-  } discard{staging};
+// One method on a prepared deployment, its outputs and its run record (with the log in it) written into `staging`.
+nlohmann::json RunStaged(const RunOptions& run, const GivenModel& given, const PreparedDeployment& p,
+                         const std::string& deployment, const fs::path& staging, RunRecord* record) {
   std::ostringstream log;
   PrintPrepareSummary(log, p);
   const RunOutcome outcome = RunPrepared(run, given, p, staging.string(), log, /*progress=*/false);
@@ -273,8 +274,18 @@ nlohmann::json RunMethodInto(const RunOptions& run, const GivenModel& given, con
   for (std::string line; std::getline(text, line);) lines.push_back(line);
   record->results["log"] = lines;
   WriteRunRecord(*record, (staging / "run.json").string());
-  ReplaceFolder(staging.string(), dir.string());
   return outcome.results;
+}
+
+// Runs one method on a prepared deployment and writes its run record, with the log in it, into the method folder
+// as a whole (WriteMethodFolder). Returns the run's results.
+nlohmann::json RunMethodInto(const RunOptions& run, const GivenModel& given, const PreparedDeployment& p,
+                             const std::string& deployment, const fs::path& dir, RunRecord* record) {
+  nlohmann::json results;
+  WriteMethodFolder(dir, [&](const fs::path& staging) {
+    results = RunStaged(run, given, p, deployment, staging, record);
+  });
+  return results;
 }
 
 // Every method on one deployment: those up to date are taken from their records, the rest share one reading.

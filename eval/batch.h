@@ -7,6 +7,8 @@
 #pragma once
 
 #include <cstddef>
+#include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -85,10 +87,24 @@ std::vector<BatchRow> RunBatch(const std::string& study_path, const std::string&
                                const BatchOptions& options, std::ostream& out);
 
 /// Joins the shard summaries found in `shard_dirs` (every summary.shard-K-of-N.csv, K = 0..N-1, each exactly once)
-/// into `out_dir`/summary.csv, copying each shard's deployment folders into `out_dir` when it is elsewhere, and
-/// prints the table to `out`; `argv` is recorded in the merged run record. Throws InputError when a shard is missing or repeated or the shards ran different batches.
+/// into `out_dir`/summary.csv, copying each shard's method folders into `out_dir` when it is elsewhere (each staged
+/// and put in place whole, WriteMethodFolder), and prints the table to `out`; `argv` is recorded in the merged run
+/// record. Throws InputError when a shard is missing or repeated or the shards ran different batches.
 std::vector<BatchRow> MergeBatches(const std::vector<std::string>& shard_dirs, const std::string& out_dir,
                                    const std::vector<std::string>& argv, std::ostream& out);
+
+// --- A method folder, DIR/<id>/<method> (eval/batch.cc) ----------------------------------------------------------
+
+/// Clears what killed batches or merges left in a method folder and beside it, before it is written again (the
+/// caller holds the batch's lock): the staging folder METHOD.tmp.PID (or METHOD.old.PID, restored), and the per-file
+/// temporaries (NAME.tmp.PID, NAME.tmp.merge) that batches and merges before the staging folder wrote inside it.
+void RemoveKilledRuns(const std::filesystem::path& dir);
+/// Writes a method folder as a whole: `fill` writes every file into the staging folder DIR.tmp.PID, which then
+/// replaces `dir` in one step (ReplaceFolder), so that a batch or merge killed or failed at any moment leaves the
+/// previous complete outputs, and a rerun none of the previous run's files. The caller holds the batch's lock. If
+/// `fill` throws, the staging folder is removed and the exception passes on.
+void WriteMethodFolder(const std::filesystem::path& dir,
+                       const std::function<void(const std::filesystem::path& staging)>& fill);
 
 // --- The summary file (eval/batch_summary.cc) -------------------------------------------------------------------
 

@@ -71,13 +71,6 @@ void CheckShardSet(const std::vector<ShardFile>& shards) {
   }
 }
 
-// Copies `from` onto `to` under a temporary name, then renames, so that a killed merge leaves no partial file.
-void CopyFileAtomically(const fs::path& from, const fs::path& to) {
-  const fs::path temp = to.string() + ".tmp.merge";
-  fs::copy_file(from, temp, fs::copy_options::overwrite_existing);
-  fs::rename(temp, to);
-}
-
 double RecordedWallTime(const fs::path& record_path) {
   std::ifstream in(record_path);
   if (!in) return kNaN;
@@ -121,14 +114,14 @@ std::vector<BatchRow> MergeBatches(const std::vector<std::string>& shard_dirs, c
     const fs::path to = fs::path(out_dir) / r.id / r.method;
     const bool elsewhere = !fs::exists(to) || !fs::equivalent(from, to);
     if (r.status == "ok" && fs::is_directory(from) && elsewhere) {
-      fs::create_directories(to);
-      // run.json last, as batch writes it: its presence says the folder is complete.
-      for (const fs::directory_entry& e : fs::directory_iterator(from)) {
-        if (e.is_regular_file() && e.path().filename() != "run.json") {
-          CopyFileAtomically(e.path(), to / e.path().filename());
+      // Staged and swapped in whole, as batch writes it: a merge killed or failed midway leaves each method folder
+      // with its previous complete set (tests/apps/batch_merge_faults.cmake).
+      RemoveKilledRuns(to);
+      WriteMethodFolder(to, [&from](const fs::path& staging) {
+        for (const fs::directory_entry& e : fs::directory_iterator(from)) {
+          if (e.is_regular_file()) fs::copy_file(e.path(), staging / e.path().filename());
         }
-      }
-      if (fs::exists(from / "run.json")) CopyFileAtomically(from / "run.json", to / "run.json");
+      });
     }
     r.wall_s = RecordedWallTime(to / "run.json");
   }
