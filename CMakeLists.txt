@@ -29,6 +29,10 @@ if(RECKON_FUZZ)
   add_compile_options(-fsanitize=${RECKON_SANITIZE},fuzzer-no-link -fno-sanitize-recover=all -fno-omit-frame-pointer
                       -gline-tables-only -O1 -ffp-contract=off)
   add_link_options(-fsanitize=${RECKON_SANITIZE})
+  # One object per 8 sources (CMake's unity build): CI builds this tree from scratch beside the release one, and the
+  # sources of one folder share most of their headers (Eigen, Ceres, gtest) and template instances, which each
+  # object otherwise parses and optimises again (docs/fuzzing.md, "Where CI's time goes").
+  set(CMAKE_UNITY_BUILD ON CACHE BOOL "Build the instrumented tree in unity batches")
 endif()
 # The test suite under GCC's AddressSanitizer and UndefinedBehaviorSanitizer, without the fuzz targets (CI uses the
 # clang tree above instead: docs/fuzzing.md); the benchmarks are left out.

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# Builds reckon (Release, warnings as errors) and runs the whole test suite through CTest, then a short fuzzing pass
-# over every reader under AddressSanitizer and UndefinedBehaviorSanitizer (docs/fuzzing.md). RECKON_SANITIZE=1 adds,
-# before the fuzzing, the test suite built with clang's ASan, UBSan and float-cast-overflow in build-fuzz/, the fuzz
-# targets' tree, any sanitizer report failing it (scripts/test_sanitized.sh; its long tests left out). It is not on
-# by default: measured, it does not fit CI's 20 minutes on this 2-core machine (docs/fuzzing.md, "The test suite
-# under sanitizers"). Each step prints its wall and CPU time.
+# Builds reckon (Release, warnings as errors) and runs the whole test suite through CTest; then the test suite again,
+# built with clang's ASan, UBSan and float-cast-overflow in build-fuzz/ (the fuzz targets' tree, unity batches), any
+# sanitizer report failing it (scripts/test_sanitized.sh; its long tests left out); then a short fuzzing pass over
+# every reader under the same sanitizers (docs/fuzzing.md). RECKON_SANITIZE=0 leaves the sanitizer suite out (about
+# 9 minutes less on this 2-core machine: docs/fuzzing.md, "Where CI's time goes"). Each step prints its wall and
+# CPU time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # step NAME COMMAND...: runs it, then prints its wall time and the CPU time of everything it ran.
@@ -19,7 +19,7 @@ step "release build" cmake --build build -j"$(nproc)"
 step "release tests" ctest --test-dir build --output-on-failure -j"$(nproc)"
 # CTest names a skipped test but not why; the tests that can be skipped say it in a line of their own.
 grep -h "^SKIPPED: " build/Testing/Temporary/LastTest.log || true
-if [[ "${RECKON_SANITIZE:-0}" == 1 ]]; then
+if [[ "${RECKON_SANITIZE:-1}" == 1 ]]; then
   step "sanitizer build and tests" scripts/test_sanitized.sh build-fuzz
 fi
 # Every reader's fuzz target from its seed corpus for 15 s (clang; the tree above if it was built).
