@@ -17,7 +17,7 @@ namespace {
 using test::Contains;
 using test::ErrorOf;
 
-std::string WriteFile(const std::string& name, const std::string& text) {
+std::string WriteEobs(const std::string& name, const std::string& text) {
   return test::WriteTestFile(std::string(RECKON_TEST_TMP) + "/eobs_" + name, text);
 }
 
@@ -62,7 +62,7 @@ TEST(EobsReaderTest, AMalformedCellSaysWhatIsWrong) {
 
 TEST(EobsReaderTest, BurstsBecomeTimedSamplesInG) {
   // Two bursts of one animal at 10 Hz, 60 s apart, among a GPS row and another animal's burst.
-  const std::string path = WriteFile(
+  const std::string path = WriteEobs(
       "two_bursts.csv",
       std::string(kHeader) +
           "1,2021-05-01 10:00:00.000,,,acceleration,Anna,XYZ,10,2148 2048 1048 1948 2048 1048 2148 2048 1048\n"
@@ -95,7 +95,7 @@ TEST(EobsReaderTest, BurstsBecomeTimedSamplesInG) {
 }
 
 TEST(EobsReaderTest, PerAxisCalibrationAppliesToTheSensorAxes) {
-  const std::string path = WriteFile("per_axis.csv", std::string(kHeader) +
+  const std::string path = WriteEobs("per_axis.csv", std::string(kHeader) +
                                                          "1,2021-05-01 10:00:00.000,,,acceleration,Anna,YXZ,20,"
                                                          "2000 2100 1100\n");
   EobsReadOptions o = Options();
@@ -111,7 +111,7 @@ TEST(EobsReaderTest, PerAxisCalibrationAppliesToTheSensorAxes) {
 
 // The file's line 2 holds `row`; the read stops there with `expected` in the message and the way out.
 void ExpectRowError(const std::string& name, const std::string& row, const std::string& expected) {
-  const std::string path = WriteFile(name, std::string(kHeader) + row);
+  const std::string path = WriteEobs(name, std::string(kHeader) + row);
   ReadReport report;
   const std::string e = ErrorOf([&] { ReadEobsAccelerations(path, Options(), &report); });
   EXPECT_TRUE(Contains(e, path + ":2: ")) << e;
@@ -136,19 +136,19 @@ TEST(EobsReaderTest, MalformedRowsStopAtTheirLine) {
 
 TEST(EobsReaderTest, BurstsOutOfOrderOrOverlappingAreRefusedAndRepeatsDropped) {
   const std::string row = ",,,acceleration,Anna,XYZ,10,2148 2048 1048 1948 2048 1048\n";
-  const std::string back = WriteFile("back.csv", std::string(kHeader) + "1,2021-05-01 10:01:00.000" + row +
+  const std::string back = WriteEobs("back.csv", std::string(kHeader) + "1,2021-05-01 10:01:00.000" + row +
                                                      "2,2021-05-01 10:00:00.000" + row);
   ReadReport report;
   const std::string e = ErrorOf([&] { ReadEobsAccelerations(back, Options(), &report); });
   EXPECT_TRUE(Contains(e, back + ":3: burst at 2021-05-01T10:00:00.000Z is earlier than the burst on line 2")) << e;
   EXPECT_TRUE(Contains(e, "sort the file")) << e;
   // The first burst's two samples end at 10:00:00.1; one starting at 10:00:00.05 overlaps it.
-  const std::string overlap = WriteFile("overlap.csv", std::string(kHeader) + "1,2021-05-01 10:00:00.000" + row +
+  const std::string overlap = WriteEobs("overlap.csv", std::string(kHeader) + "1,2021-05-01 10:00:00.000" + row +
                                                            "2,2021-05-01 10:00:00.050" + row);
   const std::string o = ErrorOf([&] { ReadEobsAccelerations(overlap, Options(), &report); });
   EXPECT_TRUE(Contains(o, overlap + ":3: burst at 2021-05-01T10:00:00.050Z starts before the burst on line 2 ends"))
       << o;
-  const std::string repeat = WriteFile("repeat.csv", std::string(kHeader) + "1,2021-05-01 10:00:00.000" + row +
+  const std::string repeat = WriteEobs("repeat.csv", std::string(kHeader) + "1,2021-05-01 10:00:00.000" + row +
                                                          "2,2021-05-01 10:00:00.000" + row);
   ReadReport repeat_report;
   EXPECT_EQ(ReadEobsAccelerations(repeat, Options(), &repeat_report).size(), 2u);
@@ -156,7 +156,7 @@ TEST(EobsReaderTest, BurstsOutOfOrderOrOverlappingAreRefusedAndRepeatsDropped) {
 }
 
 TEST(EobsReaderTest, AConversionThatGivesNoGravityIsRefused) {
-  const std::string path = WriteFile("slope.csv", std::string(kHeader) +
+  const std::string path = WriteEobs("slope.csv", std::string(kHeader) +
                                                       "1,2021-05-01 10:00:00.000,,,acceleration,Anna,XYZ,10,"
                                                       "2148 2048 1048 1948 2048 1048\n");
   EobsReadOptions o = Options();

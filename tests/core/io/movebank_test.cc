@@ -18,7 +18,7 @@ namespace {
 using test::Contains;
 using test::ErrorOf;
 
-std::string WriteFile(const std::string& name, const std::string& text) {
+std::string WriteExport(const std::string& name, const std::string& text) {
   return test::WriteTestFile(std::string(RECKON_TEST_TMP) + "/movebank_" + name, text);
 }
 
@@ -26,9 +26,9 @@ std::string WriteFile(const std::string& name, const std::string& text) {
 void WriteStreams(const std::string& folder) {
   std::string accel = "time,x,y,z\n";
   for (int i = 0; i < 20; ++i) accel += "1619863200." + std::to_string(i / 10) + std::to_string(i % 10) + ",0,0,-1\n";
-  WriteFile(folder + "/accel.csv", accel);
-  WriteFile(folder + "/mag.csv", accel);
-  WriteFile(folder + "/export.csv",
+  WriteExport(folder + "/accel.csv", accel);
+  WriteExport(folder + "/mag.csv", accel);
+  WriteExport(folder + "/export.csv",
             "timestamp,location-long,location-lat,sensor-type,individual-local-identifier,"
             "eobs:horizontal-accuracy-estimate,gps:hdop,gps:satellite-count\n"
             "2021-05-01 10:00:00.000,8.10,47.70,gps,Anna,3.5,9.0,8\n"
@@ -37,7 +37,7 @@ void WriteStreams(const std::string& folder) {
 }
 
 std::string Description(const std::string& folder, const std::string& gps_keys) {
-  return WriteFile(folder + "/deployment.toml",
+  return WriteExport(folder + "/deployment.toml",
                    "id = \"anna\"\nindividual = \"Anna\"\n[files]\naccel = \"accel.csv\"\nmag = \"mag.csv\"\n"
                    "[mag]\ncalibration = \"none\"\n[gps]\nfile = \"export.csv\"\nlayout = \"movebank\"\n" +
                        gps_keys);
@@ -75,11 +75,11 @@ TEST(MovebankTest, GpsKeysAreCheckedAtTheirLines) {
 // One e-obs burst of Anna (3 samples at 10 Hz, axes ZYX) in an export that also holds her fixes.
 std::string AccelDescription(const std::string& folder, const std::string& accel_keys) {
   WriteStreams(folder);
-  WriteFile(folder + "/bursts.csv",
+  WriteExport(folder + "/bursts.csv",
             "timestamp,sensor-type,individual-local-identifier,eobs:acceleration-axes,"
             "eobs:acceleration-sampling-frequency-per-axis,eobs:accelerations-raw\n"
             "2021-05-01 10:00:00.000,acceleration,Anna,ZYX,10,1048 2048 2148 1048 2048 1948 1048 2048 2148\n");
-  return WriteFile(folder + "/deployment.toml",
+  return WriteExport(folder + "/deployment.toml",
                    "id = \"anna\"\nindividual = \"Anna\"\n[files]\nmag = \"mag.csv\"\n[accel]\nfile = \"bursts.csv\"\n"
                    "layout = \"movebank\"\naxes = [\"+y\", \"+x\", \"-z\"]\n" + accel_keys +
                        "[mag]\ncalibration = \"none\"\n[gps]\nfile = \"export.csv\"\nlayout = \"movebank\"\n"
