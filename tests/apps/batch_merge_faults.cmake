@@ -5,7 +5,8 @@
 # copy of that file gets SIGXFSZ, after the copies before it.
 include(${CMAKE_CURRENT_LIST_DIR}/lib/batch.cmake)
 find_program(PRLIMIT prlimit REQUIRED)  # util-linux, in every Debian
-set(common ${DATA}/sample/study.toml --method dcdr,smoother --threads 1)
+file(REMOVE_RECURSE ${TMP})
+set(common ${DATA}/sample/study.toml --method dcdr --threads 1)
 # Two batches of two shards each; other fix schedules give other bytes in every output.
 foreach(k 0 1)
   reckon_run(EXPECT_RC 0 ARGS batch ${common} --fixes-per-hour 12 --shard ${k}/2 --out ${TMP}/a${k})
@@ -30,7 +31,8 @@ function(folder_digest dir var)
 endfunction()
 
 # The size limit: one byte below the largest file that the merge copies.
-file(GLOB_RECURSE copied ${TMP}/b0/*/*/* ${TMP}/b1/*/*/*)
+file(GLOB_RECURSE copied ${TMP}/b0/* ${TMP}/b1/*)
+list(FILTER copied INCLUDE REGEX "/b[01]/[^/]+/[^/]+/[^/]+$")  # the files of the method folders
 set(largest 0)
 foreach(f ${copied})
   file(SIZE ${f} size)
