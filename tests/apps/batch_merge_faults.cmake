@@ -1,16 +1,19 @@
 # batch --merge killed midway (issue 13): a merge that dies while copying leaves every method folder of its --out with
 # the previous complete set (or the new one, for those it finished), never a mix of the two merges' files; the next
 # merge removes what the killed one left and completes with a single merge's outputs. The kill comes from the
-# kernel at a known point: under a file-size limit (prlimit --fsize) just below the largest file of the shards, the
-# copy of that file gets SIGXFSZ, after the copies before it.
+# kernel at a known point: under a file-size limit (prlimit --fsize) one byte below the smallest run.json, larger
+# here than the tracks (one-minute deployments), the copy of the first run.json gets SIGXFSZ. A merge that copied
+# file by file, run.json last, was killed there with the new track beside the old record: this test failed on it.
 include(${CMAKE_CURRENT_LIST_DIR}/lib/batch.cmake)
 find_program(PRLIMIT prlimit REQUIRED)  # util-linux, in every Debian
 file(REMOVE_RECURSE ${TMP})
-set(common ${DATA}/sample/study.toml --method dcdr --threads 1)
+reckon_run(EXPECT_RC 0 ARGS simulate --out ${TMP}/study --seed 2 --study --individuals 1 --min-trials 2 --max-trials 2
+           --minutes 1)
+set(common ${TMP}/study --method gps --threads 1)
 # Two batches of two shards each; other fix schedules give other bytes in every output.
 foreach(k 0 1)
-  reckon_run(EXPECT_RC 0 ARGS batch ${common} --fixes-per-hour 12 --shard ${k}/2 --out ${TMP}/a${k})
-  reckon_run(EXPECT_RC 0 ARGS batch ${common} --fixes-per-hour 6 --shard ${k}/2 --out ${TMP}/b${k})
+  reckon_run(EXPECT_RC 0 ARGS batch ${common} --fixes-per-hour 720 --shard ${k}/2 --out ${TMP}/a${k})
+  reckon_run(EXPECT_RC 0 ARGS batch ${common} --fixes-per-hour 360 --shard ${k}/2 --out ${TMP}/b${k})
 endforeach()
 reckon_run(EXPECT_RC 0 ARGS batch --merge ${TMP}/b0 ${TMP}/b1 --out ${TMP}/ref_b)
 reckon_run(EXPECT_RC 0 ARGS batch --merge ${TMP}/a0 ${TMP}/a1 --out ${TMP}/merged)
@@ -30,17 +33,25 @@ function(folder_digest dir var)
   set(${var} "${digest}" PARENT_SCOPE)
 endfunction()
 
-# The size limit: one byte below the largest file that the merge copies.
+# The size limit: one byte below the smallest run.json that the merge copies, above every other file.
 file(GLOB_RECURSE copied ${TMP}/b0/* ${TMP}/b1/*)
 list(FILTER copied INCLUDE REGEX "/b[01]/[^/]+/[^/]+/[^/]+$")  # the files of the method folders
-set(largest 0)
-foreach(f ${copied})
+set(records ${copied})
+list(FILTER records INCLUDE REGEX "/run\\.json$")
+list(FILTER copied EXCLUDE REGEX "/run\\.json$")
+set(limit 1000000000)
+foreach(f ${records})
   file(SIZE ${f} size)
-  if(size GREATER largest)
-    set(largest ${size})
+  if(size LESS_EQUAL limit)
+    math(EXPR limit "${size} - 1")
   endif()
 endforeach()
-math(EXPR limit "${largest} - 1")
+foreach(f ${copied})
+  file(SIZE ${f} size)
+  if(NOT size LESS limit)
+    message(FATAL_ERROR "${f} (${size} bytes) is not smaller than every run.json: the kill would come before them")
+  endif()
+endforeach()
 execute_process(COMMAND ${PRLIMIT} --fsize=${limit} ${RECKON} batch --merge ${TMP}/b0 ${TMP}/b1 --out ${TMP}/merged
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out TIMEOUT 120)
 if(rc EQUAL 0)
