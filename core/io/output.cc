@@ -17,7 +17,6 @@
 namespace reckon {
 namespace {
 
-
 constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
 // Below this magnitude a scaled value is an exact integer in a double and fits an int64 comfortably.
 constexpr double kMaxScaled = 9.0e15;

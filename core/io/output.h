@@ -78,6 +78,7 @@ class CsvWriter {
   /// Writes whatever is buffered to the file.
   void Flush();
 
+  /// Rows ended through this writer (WriteRowsInParallel's blocks, formatted by writers of their own, are not counted).
   std::uint64_t rows() const { return rows_; }
 
  private:
