@@ -3,7 +3,7 @@
 # built with clang's ASan, UBSan and float-cast-overflow in build-fuzz/ (the fuzz targets' tree, unity batches), any
 # sanitizer report failing it (scripts/test_sanitized.sh; its long tests left out); then a short fuzzing pass over
 # every reader under the same sanitizers (docs/fuzzing.md). RECKON_SANITIZE=0 leaves the sanitizer suite out (about
-# 8 minutes less on 2 idle cores, estimated: docs/fuzzing.md, "Where CI's time goes"). Each step prints its wall and
+# 13 minutes less on 2 nearly idle cores: docs/fuzzing.md, "Where CI's time goes"). Each step prints its wall and
 # CPU time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
