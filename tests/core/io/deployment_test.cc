@@ -458,11 +458,11 @@ TEST(DeploymentTest, AnHdopColumnBecomesMetresWithTheStatedRangeError) {
 
 TEST(DeploymentTest, ADecimalCommaFileMayWriteFractionsOfASecondWithAComma) {
   // A vendor's 50 Hz stream in a German locale: 01:18:55,02 as 1,5.
-  WriteFile("comma_time/sensors.csv", "Datum;Zeit;AccX;AccY;AccZ\n22.07.2009;01:18:55,00;0,125;-0,25;-1,0\n"
-                                      "22.07.2009;01:18:55,02;0,5;-0,25;-1,0\n22.07.2009;01:18:55,04;0,5;0;-1\n");
+  WriteTmp("comma_time/sensors.csv", "Datum;Zeit;AccX;AccY;AccZ\n22.07.2009;01:18:55,00;0,125;-0,25;-1,0\n"
+                                     "22.07.2009;01:18:55,02;0,5;-0,25;-1,0\n22.07.2009;01:18:55,04;0,5;0;-1\n");
   const std::string stream = "file = \"sensors.csv\"\ndelimiter = \";\"\ndecimal = \",\"\n"
                              "time_columns = [\"Datum\", \"Zeit\"]\ntime_format = \"%d.%m.%Y %H:%M:%S\"\n";
-  const std::string toml = WriteFile(
+  const std::string toml = WriteTmp(
       "comma_time/deployment.toml", "id = \"c\"\nformat = \"columns\"\n[accel]\ncolumns = [\"AccX\", \"AccY\", "
                                     "\"AccZ\"]\n" + stream + "[mag]\ncolumns = [\"AccX\", \"AccY\", \"AccZ\"]\n" +
                                     stream + "calibration = \"none\"\n");

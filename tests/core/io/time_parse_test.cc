@@ -259,9 +259,9 @@ TEST(DecimalComma, AFractionOfASecondAfterACommaInADecimalCommaFile) {
   double t = 0.0;
   const TimeFormat comma("%d.%m.%Y %H:%M:%S", "", /*decimal_comma=*/true);
   ASSERT_TRUE(comma.Parse("14.11.2023 22:13:20,25", &t));
-  EXPECT_NEAR(t, kReference_s + 0.25, kToleranceTime_s);
+  EXPECT_NEAR(t, kReference_s + 0.25, kParsedTimeTolerance_s);
   ASSERT_TRUE(comma.Parse("14.11.2023 22:13:20.25", &t));  // A point is still read.
-  EXPECT_NEAR(t, kReference_s + 0.25, kToleranceTime_s);
+  EXPECT_NEAR(t, kReference_s + 0.25, kParsedTimeTolerance_s);
   ASSERT_TRUE(comma.Parse("14.11.2023 22:13:20", &t));
   EXPECT_DOUBLE_EQ(t, kReference_s);
   EXPECT_FALSE(comma.Parse("14.11.2023 22:13:20,", &t));  // A comma without digits is no fraction.
@@ -273,18 +273,18 @@ TEST(DecimalComma, AFractionOfASecondAfterACommaInADecimalCommaFile) {
   EXPECT_DOUBLE_EQ(t, kReference_s);
 
   ASSERT_TRUE(ParseIso8601("2023-11-14T22:13:20,125Z", &t, nullptr, true));
-  EXPECT_NEAR(t, kReference_s + 0.125, kToleranceTime_s);
+  EXPECT_NEAR(t, kReference_s + 0.125, kParsedTimeTolerance_s);
   EXPECT_FALSE(ParseIso8601("2023-11-14T22:13:20,125Z", &t));
 }
 
 TEST(DecimalComma, TheColumnParserTakesCommasInCalendarStampsAndUnixSeconds) {
   TimeColumnParser iso("", "", ClockZone{}, /*decimal_comma=*/true);
-  EXPECT_NEAR(iso.Parse("2023-11-14 22:13:20,5", "s.csv", 2), kReference_s + 0.5, kToleranceTime_s);
+  EXPECT_NEAR(iso.Parse("2023-11-14 22:13:20,5", "s.csv", 2), kReference_s + 0.5, kParsedTimeTolerance_s);
   TimeColumnParser unix_seconds("", "", ClockZone{}, true);
-  EXPECT_NEAR(unix_seconds.Parse("1700000000,25", "s.csv", 2), 1700000000.25, kToleranceTime_s);
-  EXPECT_NEAR(unix_seconds.Parse("1700000001.5", "s.csv", 3), 1700000001.5, kToleranceTime_s);
+  EXPECT_NEAR(unix_seconds.Parse("1700000000,25", "s.csv", 2), 1700000000.25, kParsedTimeTolerance_s);
+  EXPECT_NEAR(unix_seconds.Parse("1700000001.5", "s.csv", 3), 1700000001.5, kParsedTimeTolerance_s);
   TimeColumnParser declared("%H:%M:%S %d/%m/%Y", "", ClockZone{}, true);
-  EXPECT_NEAR(declared.Parse("12:30:05,250 22/07/2009", "s.csv", 2), 1248265805.25, kToleranceTime_s);
+  EXPECT_NEAR(declared.Parse("12:30:05,250 22/07/2009", "s.csv", 2), 1248265805.25, kParsedTimeTolerance_s);
   // A file without a decimal comma names the line of such a stamp.
   TimeColumnParser point("", "", ClockZone{});
   const std::string m = ErrorOf([&] { point.Parse("1700000000,25", "s.csv", 7); });
