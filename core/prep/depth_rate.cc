@@ -30,7 +30,8 @@ double Slope(const DepthSeries& depth, std::size_t lo, std::size_t hi) {
   return stt > 0.0 ? stz / stt : kNaN;
 }
 
-double Median(std::vector<double> v) {
+// The upper of the two middle values for an even count (gps_prep.cc's Median averages them): a printed summary.
+double UpperMedian(std::vector<double> v) {
   if (v.empty()) return kNaN;
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
   return v[v.size() / 2];
@@ -74,7 +75,7 @@ DepthRateSummary AttachDepthRates(const DepthSeries& depth, std::vector<Epoch>* 
       ++s.epochs_without_rate;
     }
   }
-  s.median_abs_rate_mps = Median(rates);
+  s.median_abs_rate_mps = UpperMedian(rates);
   if (!rates.empty()) s.max_abs_rate_mps = *std::max_element(rates.begin(), rates.end());
   return s;
 }
