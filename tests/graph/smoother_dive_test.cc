@@ -15,7 +15,6 @@ namespace reckon {
 namespace {
 
 using smoother_test::RmsInterpolated;
-using smoother_test::White;
 
 constexpr double kM_mps_per_g = 5.0;
 constexpr double kC_mps = 0.2;
@@ -59,7 +58,7 @@ sim::SyntheticTrial DiveTrial() {
 
 TEST(SmootherDive, TheProjectionRecoversTheSpeedThroughTheWaterAndThePath) {
   const sim::SyntheticTrial trial = DiveTrial();
-  const SmootherResult r = Smooth(trial.epochs, trial.fixes, White(), nullptr);
+  const SmootherResult r = Smooth(trial.epochs, trial.fixes, smoother_test::White(), nullptr);
   EXPECT_TRUE(r.summary.converged) << r.summary.termination;
   EXPECT_NEAR(r.speed_model.m_mps_per_g, kM_mps_per_g, 0.03 * kM_mps_per_g);
   EXPECT_NEAR(r.speed_model.c_mps, kC_mps, 0.05);
@@ -70,7 +69,7 @@ TEST(SmootherDive, TheProjectionRecoversTheSpeedThroughTheWaterAndThePath) {
   // path are worse. (Its m falls between the level 5 and the dives' 0.8 × 5: 4.29 when measured.)
   sim::SyntheticTrial level = trial;
   for (Epoch& e : level.epochs) e.depth_rate_mps = kNaN;
-  const SmootherResult l = Smooth(level.epochs, level.fixes, White(), nullptr);
+  const SmootherResult l = Smooth(level.epochs, level.fixes, smoother_test::White(), nullptr);
   const double rms_level_m = RmsInterpolated(l.track, trial);
   EXPECT_LT(l.speed_model.m_mps_per_g, 0.95 * kM_mps_per_g);
   EXPECT_LT(3.0 * rms_m, rms_level_m) << "with depth " << rms_m << " m, level " << rms_level_m << " m";
@@ -86,9 +85,11 @@ TEST(SmootherDive, OdometryScalesADivingEpochByItsHorizontalFraction) {
   const graph_internal::WeightingModel weighting{kM_mps_per_g, kC_mps, 1.0};
   const double v = kM_mps_per_g * 0.3 + kC_mps;
   const graph_internal::Piece piece{0.0, 2.0, 0, false};
-  const graph_internal::OdometrySums level = graph_internal::PieceSums(piece, epochs, weighting, White());
+  const graph_internal::OdometrySums level =
+      graph_internal::PieceSums(piece, epochs, weighting, smoother_test::White());
   epochs[0].depth_rate_mps = -0.6 * v;
-  const graph_internal::OdometrySums dive = graph_internal::PieceSums(piece, epochs, weighting, White());
+  const graph_internal::OdometrySums dive =
+      graph_internal::PieceSums(piece, epochs, weighting, smoother_test::White());
   EXPECT_NEAR((dive.Mean(kM_mps_per_g, kC_mps) - 0.8 * level.Mean(kM_mps_per_g, kC_mps)).norm(), 0.0, 1e-12);
   EXPECT_NEAR(dive.Mean(kM_mps_per_g, kC_mps).norm(), 0.8 * v * 2.0, 1e-12);
   EXPECT_EQ(dive.q, level.q);  // The noise model stays at the speed through the water (docs/smoother.md).

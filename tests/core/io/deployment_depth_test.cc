@@ -15,9 +15,9 @@ namespace {
 using test::Contains;
 using test::ErrorOf;
 
-const std::string kFixtures = std::string(RECKON_DATA_DIR) + "/fixtures";
+const std::string kDepthFixtures = std::string(RECKON_DATA_DIR) + "/fixtures";
 
-std::string WriteFile(const std::string& name, const std::string& text) {
+std::string WriteDepthFile(const std::string& name, const std::string& text) {
   return test::WriteTestFile(std::string(RECKON_TEST_TMP) + "/depth_" + name, text);
 }
 
@@ -37,7 +37,7 @@ std::string Description(const std::string& depth_keys) {
 }
 
 TEST(DeploymentDepth, TheFurSealsGaugeIsReadWithItsRows) {
-  const Deployment d = ReadDeployment(kFixtures + "/furseal-trackreconstruction/deployment-depth.toml");
+  const Deployment d = ReadDeployment(kDepthFixtures + "/furseal-trackreconstruction/deployment-depth.toml");
   EXPECT_EQ(d.depth.column, "Depth");
   EXPECT_DOUBLE_EQ(d.depth.rate_window_s, 6.0);
   ASSERT_EQ(d.depth.size(), 8319u);  // awk: rows of rawdata.csv whose Depth is not NA.
@@ -46,12 +46,12 @@ TEST(DeploymentDepth, TheFurSealsGaugeIsReadWithItsRows) {
   EXPECT_EQ(d.depth.t_s.front(), 1248225535.5);
   EXPECT_EQ(d.depth.depth_m.front(), 2.5);
   // Without the key the same file has no depth.
-  EXPECT_FALSE(ReadDeployment(kFixtures + "/furseal-trackreconstruction/deployment.toml").depth.declared());
+  EXPECT_FALSE(ReadDeployment(kDepthFixtures + "/furseal-trackreconstruction/deployment.toml").depth.declared());
 }
 
 TEST(DeploymentDepth, RowsWithoutDepthKeepTheirSensorValues) {
-  WriteFile("rows/sensors.csv", kSensors);
-  const Deployment d = ReadDeployment(WriteFile("rows/d.toml", Description("depth_m_column = \"D\"\n")));
+  WriteDepthFile("rows/sensors.csv", kSensors);
+  const Deployment d = ReadDeployment(WriteDepthFile("rows/d.toml", Description("depth_m_column = \"D\"\n")));
   EXPECT_EQ(d.accel_g.size(), 5u);
   ASSERT_EQ(d.depth.size(), 3u);
   EXPECT_EQ(d.depth.t_s[1], 1700000001.0);
@@ -59,9 +59,9 @@ TEST(DeploymentDepth, RowsWithoutDepthKeepTheirSensorValues) {
 }
 
 TEST(DeploymentDepth, PressureInDecibarsBecomesMetresOfSeawater) {
-  WriteFile("pressure/sensors.csv", kSensors);
+  WriteDepthFile("pressure/sensors.csv", kSensors);
   const Deployment d = ReadDeployment(
-      WriteFile("pressure/d.toml", Description("pressure_dbar_column = \"D\"\ndepth_rate_window_s = 10\n")));
+      WriteDepthFile("pressure/d.toml", Description("pressure_dbar_column = \"D\"\ndepth_rate_window_s = 10\n")));
   ASSERT_EQ(d.depth.size(), 3u);
   // 1 dbar = 10^4 Pa; seawater at 1025 kg/m^3 under 9.80665 m/s^2: 0.99485 m per dbar.
   EXPECT_NEAR(d.depth.depth_m[0], 3.97938, 1e-5);  // 4 dbar
@@ -69,35 +69,36 @@ TEST(DeploymentDepth, PressureInDecibarsBecomesMetresOfSeawater) {
 }
 
 TEST(DeploymentDepth, AnImpossibleDepthStopsAtItsLine) {
-  const std::string csv = WriteFile("range/sensors.csv", "time,x,y,z,D\n1700000000.0,0.1,0.2,-1.0,4.0\n"
+  const std::string csv = WriteDepthFile("range/sensors.csv", "time,x,y,z,D\n1700000000.0,0.1,0.2,-1.0,4.0\n"
                                                          "1700000000.5,0.1,0.2,-1.0,-60\n");
-  const std::string toml = WriteFile("range/d.toml", Description("depth_m_column = \"D\"\n"));
+  const std::string toml = WriteDepthFile("range/d.toml", Description("depth_m_column = \"D\"\n"));
   const std::string m = ErrorOf([&] { ReadDeployment(toml); });
   EXPECT_TRUE(Contains(m, csv + ":3: column 'D': value -60 is outside the valid range [-50, 11000] m")) << m;
   EXPECT_TRUE(Contains(m, "skip_lines")) << m;
-  const std::string dbar = WriteFile("range/p.toml", Description("pressure_dbar_column = \"D\"\n"));
+  const std::string dbar = WriteDepthFile("range/p.toml", Description("pressure_dbar_column = \"D\"\n"));
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(dbar); }), "[-50, 12000] dbar"));
 }
 
 TEST(DeploymentDepth, BadKeysStopAtTheirLine) {
-  WriteFile("keys/sensors.csv", kSensors);
+  WriteDepthFile("keys/sensors.csv", kSensors);
   const std::string both =
-      WriteFile("keys/both.toml", Description("depth_m_column = \"D\"\npressure_dbar_column = \"D\"\n"));
+      WriteDepthFile("keys/both.toml", Description("depth_m_column = \"D\"\npressure_dbar_column = \"D\"\n"));
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(both); }), both + ":7: [accel] pressure_dbar_column"));
-  const std::string alone = WriteFile("keys/alone.toml", Description("depth_rate_window_s = 4\n"));
+  const std::string alone = WriteDepthFile("keys/alone.toml", Description("depth_rate_window_s = 4\n"));
   const std::string m = ErrorOf([&] { ReadDeployment(alone); });
   EXPECT_TRUE(Contains(m, alone + ":6: [accel] depth_rate_window_s without a depth column")) << m;
-  const std::string zero = WriteFile("keys/zero.toml", Description("depth_m_column = \"D\"\ndepth_rate_window_s = 0\n"));
+  const std::string zero =
+      WriteDepthFile("keys/zero.toml", Description("depth_m_column = \"D\"\ndepth_rate_window_s = 0\n"));
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(zero); }), zero + ":7: [accel] depth_rate_window_s"));
-  const std::string absent = WriteFile("keys/absent.toml", Description("depth_m_column = \"Depth\"\n"));
+  const std::string absent = WriteDepthFile("keys/absent.toml", Description("depth_m_column = \"Depth\"\n"));
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(absent); }), "Depth"));
-  const std::string empty = WriteFile("keys/empty.toml", Description("depth_m_column = \"\"\n"));
+  const std::string empty = WriteDepthFile("keys/empty.toml", Description("depth_m_column = \"\"\n"));
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(empty); }), empty + ":6: [accel] depth_m_column"));
 }
 
 TEST(DeploymentDepth, AColumnWithFewerThanTwoDepthsIsRefused) {
-  WriteFile("few/sensors.csv", "time,x,y,z,D\n1700000000.0,0.1,0.2,-1.0,4.0\n1700000000.5,0.1,0.2,-1.0,NA\n");
-  const std::string toml = WriteFile("few/d.toml", Description("depth_m_column = \"D\"\n"));
+  WriteDepthFile("few/sensors.csv", "time,x,y,z,D\n1700000000.0,0.1,0.2,-1.0,4.0\n1700000000.5,0.1,0.2,-1.0,NA\n");
+  const std::string toml = WriteDepthFile("few/d.toml", Description("depth_m_column = \"D\"\n"));
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadDeployment(toml); }), "holds 1 value(s)"));
 }
 

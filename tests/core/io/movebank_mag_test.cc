@@ -16,18 +16,18 @@ namespace {
 using test::Contains;
 using test::ErrorOf;
 
-std::string WriteFile(const std::string& name, const std::string& text) {
+std::string WriteMagFile(const std::string& name, const std::string& text) {
   return test::WriteTestFile(std::string(RECKON_TEST_TMP) + "/movebank_mag_" + name, text);
 }
 
-const char kHeader[] =
+const char kMagHeader[] =
     "timestamp,location-long,location-lat,sensor-type,individual-local-identifier,mag:magnetic-field-raw-x,"
     "mag:magnetic-field-raw-y,mag:magnetic-field-raw-z\n";
 
 // Anna's fix and four magnetometer samples at 10 Hz, then Bert's sample (Movebank sorts by animal, then time).
 // With burst_column, every row ends with an empty mag:magnetic-fields-raw.
 std::string Export(bool burst_column = false) {
-  std::string text = std::string(kHeader) +
+  std::string text = std::string(kMagHeader) +
                      "2021-05-01 10:00:00.000,8.10,47.70,gps,Anna,,,\n"
                      "2021-05-01 10:00:00.000,,,magnetometer,Anna,-120.5,33,410\n"
                      "2021-05-01 10:00:00.100,,,magnetometer,Anna,-121.0,34,409\n"
@@ -43,18 +43,19 @@ std::string Export(bool burst_column = false) {
 }
 
 // A still collar in reckon's layout for the accelerometer; the magnetometer and the GPS from the export.
-std::string Description(const std::string& folder, const std::string& individual) {
+std::string MagDescription(const std::string& folder, const std::string& individual) {
   std::string accel = "time,x,y,z\n";
   for (int i = 0; i < 4; ++i) accel += "1619863200." + std::to_string(i) + ",0,0,-1\n";
-  WriteFile(folder + "/accel.csv", accel);
-  return WriteFile(folder + "/deployment.toml",
-                   "id = \"a\"\n" + individual + "[files]\naccel = \"accel.csv\"\n[mag]\nfile = \"export.csv\"\n"
-                   "layout = \"movebank\"\ncalibration = \"none\"\n[gps]\nfile = \"export.csv\"\nlayout = \"movebank\"\n");
+  WriteMagFile(folder + "/accel.csv", accel);
+  return WriteMagFile(folder + "/deployment.toml",
+                      "id = \"a\"\n" + individual + "[files]\naccel = \"accel.csv\"\n[mag]\nfile = \"export.csv\"\n"
+                      "layout = \"movebank\"\ncalibration = \"none\"\n[gps]\nfile = \"export.csv\"\n"
+                      "layout = \"movebank\"\n");
 }
 
 TEST(MovebankMagnetometer, OneAnimalsSamplesAreReadInOrder) {
-  WriteFile("anna/export.csv", Export());
-  const Deployment d = ReadDeployment(Description("anna", "individual = \"Anna\"\n"));
+  WriteMagFile("anna/export.csv", Export());
+  const Deployment d = ReadDeployment(MagDescription("anna", "individual = \"Anna\"\n"));
   ASSERT_EQ(d.mag.size(), 4u);
   EXPECT_DOUBLE_EQ(d.mag.t_s[0], 1619863200.0);  // 2021-05-01 10:00:00 UTC
   EXPECT_NEAR(d.mag.t_s[3] - d.mag.t_s[0], 0.3, 1e-6);
@@ -64,8 +65,8 @@ TEST(MovebankMagnetometer, OneAnimalsSamplesAreReadInOrder) {
 }
 
 TEST(MovebankMagnetometer, ASecondAnimalWithoutIndividualIsAnError) {
-  WriteFile("two/export.csv", Export());
-  const std::string m = ErrorOf([&] { ReadDeployment(Description("two", "")); });
+  WriteMagFile("two/export.csv", Export());
+  const std::string m = ErrorOf([&] { ReadDeployment(MagDescription("two", "")); });
   EXPECT_TRUE(Contains(m, "Bert")) << m;
   EXPECT_TRUE(Contains(m, "Anna")) << m;
 }
@@ -74,23 +75,23 @@ TEST(MovebankMagnetometer, BurstCellsAreRefusedAtTheirLine) {
   std::string text = Export(true);
   const std::string row = "magnetometer,Anna,-121.0,34,409,\n";
   text.replace(text.find(row), row.size(), "magnetometer,Anna,,,,-121 34 409 -120 33 410\n");
-  const std::string csv = WriteFile("burst/export.csv", text);
-  const std::string m = ErrorOf([&] { ReadDeployment(Description("burst", "individual = \"Anna\"\n")); });
+  const std::string csv = WriteMagFile("burst/export.csv", text);
+  const std::string m = ErrorOf([&] { ReadDeployment(MagDescription("burst", "individual = \"Anna\"\n")); });
   EXPECT_TRUE(Contains(m, csv + ":4: this magnetometer row holds magnetometer bursts (mag:magnetic-fields-raw"))
       << m;
   // Another animal's burst is not this deployment's business.
   std::string other = Export(true);
   const std::string bert = "magnetometer,Bert,1,2,3,\n";
   other.replace(other.find(bert), bert.size(), "magnetometer,Bert,,,,1 2 3\n");
-  WriteFile("bert/export.csv", other);
-  EXPECT_EQ(ReadDeployment(Description("bert", "individual = \"Anna\"\n")).mag.size(), 4u);
+  WriteMagFile("bert/export.csv", other);
+  EXPECT_EQ(ReadDeployment(MagDescription("bert", "individual = \"Anna\"\n")).mag.size(), 4u);
 }
 
 TEST(MovebankMagnetometer, TheLayoutsKeysAreItsOwn) {
   EXPECT_EQ(MovebankMagKeys(), (std::vector<std::string>{"file", "layout", "axes", "calibration", "skip_lines"}));
-  WriteFile("keys/export.csv", Export());
-  const std::string toml = Description("keys", "individual = \"Anna\"\n");
-  WriteFile("keys/deployment.toml",
+  WriteMagFile("keys/export.csv", Export());
+  const std::string toml = MagDescription("keys", "individual = \"Anna\"\n");
+  WriteMagFile("keys/deployment.toml",
             "id = \"a\"\nindividual = \"Anna\"\n[files]\naccel = \"accel.csv\"\n[mag]\nfile = \"export.csv\"\n"
             "layout = \"movebank\"\nrate_hz = 10\n[gps]\nfile = \"export.csv\"\nlayout = \"movebank\"\n");
   const std::string m = ErrorOf([&] { ReadDeployment(toml); });

@@ -18,7 +18,7 @@
 namespace reckon {
 namespace {
 
-std::string TmpPath(const std::string& name) {
+std::string OutputTmpPath(const std::string& name) {
   const std::string dir = std::string(RECKON_TEST_TMP) + "/output_test";
   ::mkdir(dir.c_str(), 0755);
   return dir + "/" + name;
@@ -37,7 +37,7 @@ std::string Slurp(const std::string& path) {
 }
 
 TEST(AtomicFileTest, CommitWritesTheWholeFileUnderItsName) {
-  const std::string path = TmpPath("commit.txt");
+  const std::string path = OutputTmpPath("commit.txt");
   std::remove(path.c_str());
   {
     AtomicFile file(path);
@@ -52,7 +52,7 @@ TEST(AtomicFileTest, CommitWritesTheWholeFileUnderItsName) {
 }
 
 TEST(AtomicFileTest, AbandonedWriteLeavesNoFile) {
-  const std::string path = TmpPath("abandoned.txt");
+  const std::string path = OutputTmpPath("abandoned.txt");
   std::remove(path.c_str());
   std::string temp;
   try {
@@ -67,14 +67,14 @@ TEST(AtomicFileTest, AbandonedWriteLeavesNoFile) {
 }
 
 TEST(AtomicFileTest, AbandonedRewriteKeepsTheOldFile) {
-  const std::string path = TmpPath("keep.txt");
+  const std::string path = OutputTmpPath("keep.txt");
   WriteFileAtomically(path, "old\n");
   { AtomicFile file(path); file.Write("new but unfinished"); }
   EXPECT_EQ(Slurp(path), "old\n");
 }
 
 TEST(AtomicFileTest, UnwritableDirectoryIsAnInputErrorNamingThePath) {
-  const std::string path = TmpPath("no_such_dir/out.csv");
+  const std::string path = OutputTmpPath("no_such_dir/out.csv");
   try {
     AtomicFile file(path);
     FAIL() << "expected InputError";
@@ -115,7 +115,7 @@ TEST(FormatFixedTest, HugeValuesUseTheGeneralPathAndNanIsEmpty) {
 }
 
 TEST(CsvWriterTest, RowsSurviveManyBufferFlushes) {
-  const std::string path = TmpPath("rows.csv");
+  const std::string path = OutputTmpPath("rows.csv");
   const int kRows = 5000;
   {
     AtomicFile file(path);
@@ -156,7 +156,7 @@ TEST(CsvWriterTest, RowsFormattedInParallelAreTheBytesOfOneLoop) {
   };
   for (std::size_t n : {std::size_t{0}, std::size_t{65535}, std::size_t{65536}, std::size_t{4 * 32768 + 1},
                         std::size_t{8 * 32768 + 5}, std::size_t{12 * 32768 + 17}}) {
-    const std::string loop_path = TmpPath("loop.csv");
+    const std::string loop_path = OutputTmpPath("loop.csv");
     {
       AtomicFile file(loop_path);
       CsvWriter csv(&file);
@@ -167,7 +167,7 @@ TEST(CsvWriterTest, RowsFormattedInParallelAreTheBytesOfOneLoop) {
     }
     const std::string expected = Slurp(loop_path);
     for (unsigned threads : {1u, 2u, 3u}) {
-      const std::string path = TmpPath("parallel.csv");
+      const std::string path = OutputTmpPath("parallel.csv");
       {
         AtomicFile file(path);
         CsvWriter csv(&file);
