@@ -153,11 +153,15 @@ struct Epoch {
   double vedba_g = kNaN;          ///< VeDBA over the window, g.
   double heading_rad = kNaN;      ///< Tilt-compensated magnetic heading, radians clockwise from north, [0, 2π).
   bool stationary = false;        ///< VeDBA below the stationary threshold.
-  double gps_speed_mps = kNaN;    ///< Mean GPS speed over the window where GPS covers it (training target).
   /// Rate of change of depth over the window, m/s, positive descending (core/prep/depth_rate.h); NaN where no depth
-  /// is declared or none covers the window: the speed is then taken as horizontal.
-  double depth_rate_mps = kNaN;
+  /// is declared or none covers the window: the speed is then taken as horizontal. A float beside `stationary`, so
+  /// that the two share 8 bytes and an epoch of a deployment without depth costs what it did before depth existed
+  /// (48 bytes, docs/performance.md; a double here cost 126 MB more on a year of 2 s epochs). Its 7 significant
+  /// digits are far below the resolution of a depth gauge's rate (0.5 m steps over a 6 s window, 0.08 m/s).
+  float depth_rate_mps = std::numeric_limits<float>::quiet_NaN();
+  double gps_speed_mps = kNaN;    ///< Mean GPS speed over the window where GPS covers it (training target).
 };
+static_assert(sizeof(double) != 8 || sizeof(Epoch) == 48, "an Epoch is 48 bytes (docs/performance.md)");
 
 /// A reconstructed (or true) path: positions at increasing times. sigma_m is the 1-σ horizontal uncertainty where
 /// the method knows it, NaN otherwise.

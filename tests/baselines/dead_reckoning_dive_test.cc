@@ -18,11 +18,13 @@ using testing::FixAt;
 using testing::MakeEpoch;
 
 constexpr double kT0_s = 1.7e9;
-constexpr double kSpeed_mps = 2.0;    // Through the water, along the body: m·VeDBA + c with the model below.
-constexpr double kDescent_mps = 1.2;  // Then the same rate up: horizontal speed sqrt(2² − 1.2²) = 1.6 m/s.
+// A 3-4-5 triangle whose sides are exact in the float an epoch keeps its depth rate in (core/types.h), so that the
+// closed forms below hold to the double's precision.
+constexpr double kSpeed_mps = 2.5;    // Through the water, along the body: m·VeDBA + c with the model below.
+constexpr double kDescent_mps = 1.5;  // Then the same rate up: horizontal speed sqrt(2.5² − 1.5²) = 2 m/s.
 constexpr double kPhase_s = 20.0;     // Level, down, up, level: 20 s each.
 
-// The dive's depth, m, at t seconds after kT0_s: level at 1 m, down to 25 m, back up to 1 m, level.
+// The dive's depth, m, at t seconds after kT0_s: level at 1 m, down to 31 m, back up to 1 m, level.
 double DiveDepth(double t_s) {
   if (t_s <= kPhase_s) return 1.0;
   if (t_s <= 2.0 * kPhase_s) return 1.0 + kDescent_mps * (t_s - kPhase_s);
@@ -40,7 +42,7 @@ struct Dive {
 // samples straddle a change of phase (phases start on even seconds).
 Dive MakeDive() {
   Dive d;
-  d.model.m_mps_per_g = 3.0;
+  d.model.m_mps_per_g = 4.0;
   d.model.c_mps = 0.5;
   const double vedba_g = (kSpeed_mps - d.model.c_mps) / d.model.m_mps_per_g;
   for (int k = 0; k < 40; ++k) d.epochs.push_back(MakeEpoch(kT0_s + 2.0 * k, vedba_g, d.heading_rad));
@@ -58,17 +60,17 @@ Dive MakeDive() {
 
 TEST(DeadReckonDive, CoversTheClosedFormHorizontalDistance) {
   const Dive d = MakeDive();
-  // Level 20 s at 2 m/s, down and up 40 s at sqrt(2² − 1.2²) = 1.6 m/s, level 20 s at 2 m/s: 40 + 64 + 40 m.
+  // Level 20 s at 2.5 m/s, down and up 40 s at sqrt(2.5² − 1.5²) = 2 m/s, level 20 s at 2.5 m/s: 50 + 80 + 50 m.
   const double horizontal_m = 2.0 * kPhase_s * kSpeed_mps +
                               2.0 * kPhase_s * std::sqrt(kSpeed_mps * kSpeed_mps - kDescent_mps * kDescent_mps);
-  ASSERT_DOUBLE_EQ(horizontal_m, 144.0);
+  ASSERT_DOUBLE_EQ(horizontal_m, 180.0);
   DeadReckonSummary summary;
   const Track t = DeadReckon(d.epochs, d.model, FixAt(kT0_s, 0.0, 0.0), &summary);
   EXPECT_NEAR(t.points.back().east_m, horizontal_m, 1e-9);
   EXPECT_NEAR(t.points.back().north_m, 0.0, 1e-9);
   EXPECT_NEAR(summary.distance_m, horizontal_m, 1e-9);
-  // Mid-descent (t = 30 s): 40 m level, then 10 s at 1.6 m/s.
-  EXPECT_NEAR(DeadReckonAt(t, kT0_s + 30.0).east_m, 40.0 + 16.0, 1e-9);
+  // Mid-descent (t = 30 s): 50 m level, then 10 s at 2 m/s.
+  EXPECT_NEAR(DeadReckonAt(t, kT0_s + 30.0).east_m, 50.0 + 20.0, 1e-9);
 }
 
 TEST(DeadReckonDive, WithoutDepthTheWholeSpeedIsHorizontal) {
@@ -80,9 +82,9 @@ TEST(DeadReckonDive, WithoutDepthTheWholeSpeedIsHorizontal) {
 
 TEST(DeadReckonDive, DcdrBetweenTrueFixesNeedsNoCorrection) {
   // Fixes at the start and at the end of the dive's true horizontal track: DR with the projection meets the second
-  // one, so DCDR's correction is zero; without the projection it is the 16 m the dive did not go.
+  // one, so DCDR's correction is zero; without the projection it is the 20 m the dive did not go.
   const Dive d = MakeDive();
-  const std::vector<LocalFix> fixes = {FixAt(kT0_s, 0.0, 0.0), FixAt(kT0_s + 80.0, 144.0, 0.0)};
+  const std::vector<LocalFix> fixes = {FixAt(kT0_s, 0.0, 0.0), FixAt(kT0_s + 80.0, 180.0, 0.0)};
   DcdrSummary with_depth;
   Dcdr(d.epochs, d.model, fixes, &with_depth);
   EXPECT_NEAR(with_depth.max_correction_m, 0.0, 1e-9);
@@ -90,7 +92,7 @@ TEST(DeadReckonDive, DcdrBetweenTrueFixesNeedsNoCorrection) {
   for (Epoch& e : level.epochs) e.depth_rate_mps = kNaN;
   DcdrSummary without;
   Dcdr(level.epochs, level.model, fixes, &without);
-  EXPECT_NEAR(without.max_correction_m, 160.0 - 144.0, 1e-9);
+  EXPECT_NEAR(without.max_correction_m, 200.0 - 180.0, 1e-9);
 }
 
 }  // namespace

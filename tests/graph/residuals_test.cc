@@ -234,7 +234,7 @@ TEST(Odometry, SplittingAnEpochKeepsTheTotals) {
 
 TEST(Odometry, EpochVarianceFollowsTheNoiseModel) {
   std::vector<Epoch> epochs(1);
-  epochs[0] = Epoch{100.0, 2.0, 0.4, 0.0, false, kNaN};  // Heading north: along = north, across = east.
+  epochs[0] = Epoch{100.0, 2.0, 0.4, 0.0, false};  // Heading north: along = north, across = east.
   SmootherOptions options;
   const WeightingModel w{5.0, 0.2};
   const OdometrySums s = PieceSums(Piece{100.0, 102.0, 0, false}, epochs, w, options);
@@ -255,7 +255,7 @@ TEST(Odometry, EpochVarianceFollowsTheNoiseModel) {
 }
 
 TEST(Odometry, GapsBetweenEpochsBecomeGapPieces) {
-  std::vector<Epoch> epochs = {Epoch{0.0, 2.0, 0.3, 1.0, false, kNaN}, Epoch{10.0, 2.0, 0.3, 1.0, false, kNaN}};
+  std::vector<Epoch> epochs = {Epoch{0.0, 2.0, 0.3, 1.0, false}, Epoch{10.0, 2.0, 0.3, 1.0, false}};
   PieceWalker walker(epochs, 0.0);
   std::vector<Piece> pieces;
   walker.AdvanceTo(12.0, [&](const Piece& p) { pieces.push_back(p); });

@@ -76,14 +76,15 @@ TEST(SmootherDive, TheProjectionRecoversTheSpeedThroughTheWaterAndThePath) {
 }
 
 TEST(SmootherDive, OdometryScalesADivingEpochByItsHorizontalFraction) {
-  // At the weighting model (m, c) an epoch with depth rate 0.6·v moves 0.8 of a level one's m·A + c·B.
+  // At the weighting model (m, c) an epoch with depth rate 0.6·v moves 0.8 of a level one's m·A + c·B. v = 1.25 m/s
+  // and ż = 0.75 m/s (a 3-4-5 triangle) are exact in the float an epoch keeps its depth rate in (core/types.h).
+  const double v = 1.25;
   std::vector<Epoch> epochs(1);
   epochs[0].t_s = 0.0;
   epochs[0].dt_s = 2.0;
-  epochs[0].vedba_g = 0.3;
+  epochs[0].vedba_g = (v - kC_mps) / kM_mps_per_g;
   epochs[0].heading_rad = 1.0;
   const graph_internal::WeightingModel weighting{kM_mps_per_g, kC_mps, 1.0};
-  const double v = kM_mps_per_g * 0.3 + kC_mps;
   const graph_internal::Piece piece{0.0, 2.0, 0, false};
   const graph_internal::OdometrySums level =
       graph_internal::PieceSums(piece, epochs, weighting, smoother_test::White());

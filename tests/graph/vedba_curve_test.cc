@@ -148,9 +148,9 @@ TEST(VedbaCurve, WhatEverItChoosesOnALineIsThatLine) {
 TEST(VedbaCurve, BendsTheGaitLevelNotEachEpoch) {
   // Two moving epochs of one stretch: both move by the same h(x̄) − x̄, so their difference keeps the line's slope.
   std::vector<Epoch> epochs;
-  for (int i = 0; i < 5; ++i) epochs.push_back({1000.0 + 2.0 * i, 2.0, 0.2 + 0.02 * i, 0.0, false, kNaN});
-  epochs.push_back({1010.0, 2.0, 0.004, 0.0, true, kNaN});    // Stationary: left as it is, not in the level.
-  epochs.push_back({1100.0, 2.0, 0.5, 0.0, false, kNaN});     // After a gap: its own level.
+  for (int i = 0; i < 5; ++i) epochs.push_back({1000.0 + 2.0 * i, 2.0, 0.2 + 0.02 * i, 0.0, false});
+  epochs.push_back({1010.0, 2.0, 0.004, 0.0, true});    // Stationary: left as it is, not in the level.
+  epochs.push_back({1100.0, 2.0, 0.5, 0.0, false});     // After a gap: its own level.
   const std::vector<double> levels = GaitLevels(epochs);
   EXPECT_NEAR(levels[0], 0.24, 1e-12);  // The mean of 0.20 ... 0.28.
   EXPECT_NEAR(levels[5], 0.24, 1e-12);

@@ -13,6 +13,9 @@ namespace reckon {
 namespace {
 
 constexpr double kT0_s = 1.7e9;
+// An epoch keeps its depth rate as a float (core/types.h: 7 significant digits, 0.8 stored to 1.2e-8), so a rate
+// computed exactly is compared at the float's resolution, not the double's.
+constexpr double kStoredDepthRateTolerance_mps = 1e-6;
 
 std::vector<Epoch> Epochs(std::size_t n, double dt_s) {
   std::vector<Epoch> epochs(n);
@@ -45,8 +48,8 @@ TEST(DepthRate, AStraightDescentGivesItsRateInEveryEpoch) {
   EXPECT_EQ(s.epochs_with_rate, 30u);
   EXPECT_EQ(s.epochs_without_rate, 0u);
   EXPECT_DOUBLE_EQ(s.window_s, 6.0);
-  for (const Epoch& e : epochs) EXPECT_NEAR(e.depth_rate_mps, 0.8, 1e-9);
-  EXPECT_NEAR(s.median_abs_rate_mps, 0.8, 1e-9);
+  for (const Epoch& e : epochs) EXPECT_NEAR(e.depth_rate_mps, 0.8, kStoredDepthRateTolerance_mps);
+  EXPECT_NEAR(s.median_abs_rate_mps, 0.8, kStoredDepthRateTolerance_mps);
   EXPECT_NEAR(s.min_depth_m, 3.0 - 8.0, 1e-12);
   EXPECT_NEAR(s.max_depth_m, 3.0 + 56.0, 1e-12);
 }
@@ -57,7 +60,7 @@ TEST(DepthRate, AscentIsNegativeAndTheWindowIsNeverShorterThanTheEpoch) {
   depth.rate_window_s = 1.0;  // Shorter than a 10 s epoch: the epoch's own length is used.
   const DepthRateSummary s = AttachDepthRates(depth, &epochs);
   EXPECT_DOUBLE_EQ(s.window_s, 10.0);
-  for (const Epoch& e : epochs) EXPECT_NEAR(e.depth_rate_mps, -0.5, 1e-9);
+  for (const Epoch& e : epochs) EXPECT_NEAR(e.depth_rate_mps, -0.5, kStoredDepthRateTolerance_mps);
 }
 
 TEST(DepthRate, AGaugesStepsAreSmoothedOverTheWindow) {
@@ -80,10 +83,10 @@ TEST(DepthRate, EpochsWithoutDepthAroundThemAreLeftLevelAndCounted) {
   EXPECT_EQ(s.epochs_with_rate + s.epochs_without_rate, 20u);
   EXPECT_GT(s.epochs_without_rate, 0u);
   EXPECT_TRUE(std::isnan(epochs.back().depth_rate_mps));
-  EXPECT_NEAR(epochs.front().depth_rate_mps, 0.2, 1e-9);
+  EXPECT_NEAR(epochs.front().depth_rate_mps, 0.2, kStoredDepthRateTolerance_mps);
   // Epoch 10 = [20, 22) s, window [18, 24]: samples at 18, 19, 20 span 2 s < 3 s.
   EXPECT_TRUE(std::isnan(epochs[10].depth_rate_mps));
-  EXPECT_NEAR(epochs[9].depth_rate_mps, 0.2, 1e-9);  // [18, 20): window [16, 22], samples 16-20 span 4 s.
+  EXPECT_NEAR(epochs[9].depth_rate_mps, 0.2, kStoredDepthRateTolerance_mps);  // [18, 20): window [16, 22], samples 16-20 span 4 s.
 }
 
 TEST(DepthRate, WithoutADeclaredDepthTheEpochsAreUntouched) {
