@@ -1,7 +1,8 @@
 // Benchmark of the collapsed smoother (graph/smoother.h) against DCDR (baselines/dcdr.h) on synthetic trials of
 // growing length: a 2-hour trial, a day, a week, a month (2 s epochs, 12 fixes per hour). Prints wall-clock times
 // (median of repeats), the smoother's stages, and the process's peak resident memory after each size.
-// Usage: bench_smoother [max_days=30] [threads=1]   (max_days 90 adds 3 months, 365 a year: ~1 and ~4 GB)
+// Usage: bench_smoother [max_days=30] [threads=1] [function_tolerance]   (max_days 90 adds 3 months, 365 a year:
+// ~1 and ~4 GB; function_tolerance replaces SmootherOptions' default, to measure what the solve's stopping rule costs)
 #include "graph/smoother.h"
 
 #include <sys/resource.h>
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
   using reckon::sim::SyntheticOptions;
   const double max_days = argc > 1 ? std::atof(argv[1]) : 30.0;
   const int threads = argc > 2 ? std::atoi(argv[2]) : 1;
+  const double function_tolerance = argc > 3 ? std::atof(argv[3]) : reckon::SmootherOptions{}.function_tolerance;
   struct Size {
     const char* name;
     std::size_t epochs;
@@ -50,7 +52,8 @@ int main(int argc, char** argv) {
   };
   const std::vector<Size> sizes = {{"2 hours", 3600, 0.5},    {"1 day", 43200, 5.0},      {"1 week", 302400, 0.0},
                                    {"1 month", 1296000, 0.0}, {"3 months", 3888000, 0.0}, {"1 year", 15768000, 0.0}};
-  std::printf("smoother vs DCDR, 2 s epochs, 12 fixes/h, %d thread(s) for the per-epoch passes\n", threads);
+  std::printf("smoother vs DCDR, 2 s epochs, 12 fixes/h, %d thread(s) for the per-epoch passes, function_tolerance %g\n",
+              threads, function_tolerance);
   std::printf("%-8s %9s %6s | %9s %8s %8s %8s %8s | %8s | %8s %s\n", "trial", "epochs", "fixes", "smoother", "prepare",
               "solve", "uncert", "recover", "DCDR", "peakRSS", "");
   for (const Size& size : sizes) {
@@ -62,6 +65,7 @@ int main(int argc, char** argv) {
     const int repeats = size.epochs <= 43200 ? 7 : 3;
     reckon::SmootherOptions options;
     options.num_threads = threads;
+    options.function_tolerance = function_tolerance;
     reckon::SmootherResult result;
     const double t_smooth =
         MedianSeconds(repeats, [&] { result = reckon::Smooth(trial.epochs, trial.fixes, options, nullptr); });

@@ -128,8 +128,12 @@ struct SmootherOptions {
   /// Solves with the noise model re-evaluated at the latest speed model between them (the odometry weights
   /// depend on the speed) and outliers rejected (reject_outliers). 1 = initial weights, no rejection.
   int weight_passes = 3;
-  /// Ceres convergence: relative cost change.
-  double function_tolerance = 1e-12;
+  /// Ceres convergence: relative cost change. The solve's tail converges linearly (each cost change about 0.6 of the
+  /// one before, docs/performance.md), so stopping at a relative change δ leaves about 1.5·δ·cost to the optimum:
+  /// with a cost of order the number of fixes, the slowest direction of the parameters is then within
+  /// sqrt(3·δ·cost) of its own 1-σ, 0.02 σ for a year of 12 fixes/h at 1e-9. 1e-12 (the earlier default) spent
+  /// 13 iterations per pass on the last thousandth of that.
+  double function_tolerance = 1e-9;
   /// Threads for the per-epoch passes (collapsing, recovery). Work is split by segment and joined in a fixed
   /// order, and Ceres itself runs on one thread, so results are identical for every thread count.
   int num_threads = 1;

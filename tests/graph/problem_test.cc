@@ -156,6 +156,9 @@ TEST(Problem, CeresSolutionMatchesDenseGaussNewton) {
   }
   ProblemState solved = t.state;
   SmootherOptions options;
+  // Solved to a relative cost change of 1e-12, tighter than the default's 1e-9 (which leaves the state about 1e-5
+  // from the optimum here): this compares Ceres' problem with the dense one, not the stopping rule.
+  options.function_tolerance = 1e-12;
   const ceres::Solver::Summary summary = SolveProblem(t.spec, &solved, options);
   EXPECT_EQ(summary.termination_type, ceres::CONVERGENCE);
   EXPECT_EQ(summary.linear_solver_type_used, ceres::SPARSE_NORMAL_CHOLESKY);

@@ -30,7 +30,8 @@ using namespace smoother_test;
 TEST(Smoother, CollapsedAgreesWithPerEpochOracle) {
   // Marginalising the interior positions of the per-epoch problem gives the collapsed segment residuals exactly
   // (linear-Gaussian in those positions, same Gauss-Newton model), so the two differ only by where Ceres stops:
-  // with function_tolerance 1e-12 the optimum moves by far less than a millimetre.
+  // solved to a relative cost change of 1e-12 (tighter than the default: this compares layouts, not stopping
+  // rules), the optimum moves by far less than a millimetre.
   constexpr double kPositionAgreement_m = 1e-3;
   constexpr double kSigmaAgreement_m = 1e-3;
   constexpr double kParameterAgreement = 1e-5;
@@ -41,6 +42,7 @@ TEST(Smoother, CollapsedAgreesWithPerEpochOracle) {
   // (PrepareProblem); what is compared here is the layout.
   SmootherOptions options = White();
   options.estimate_noise_scale = false;
+  options.function_tolerance = 1e-12;
   const SmootherResult a = Smooth(trial.epochs, trial.fixes, options, nullptr);
   const SmootherResult b = SmoothPerEpoch(trial.epochs, trial.fixes, options, nullptr);
   EXPECT_EQ(a.summary.formulation, "collapsed");
