@@ -168,9 +168,21 @@ struct TrackPoint {
   double sigma_m = kNaN;
 };
 
+/// The shape of a track point's 1-σ error ellipse, kept beside the point's sigma_m (the DRMS, sigma_m² = major² +
+/// minor²): with it, the point's whole 2×2 horizontal covariance in 8 bytes (core/ellipse.h turns it back into
+/// axes). Floats, because a year of 2 s points is 15.8 M of them and 7 significant digits are far beyond what a 1-σ
+/// means; NaN where unknown.
+struct EllipseShape {
+  float minor_m = std::numeric_limits<float>::quiet_NaN();      ///< Semi-minor 1-σ axis, metres.
+  float azimuth_deg = std::numeric_limits<float>::quiet_NaN();  ///< Major axis, degrees clockwise from north, [0, 180).
+};
+
 struct Track {
   std::string method;  ///< "gps", "dr", "dcdr", "smoother", "truth", ...
   std::vector<TrackPoint> points;
+  /// One per point where the method knows each point's covariance (the smoother), else empty: a method without an
+  /// ellipse (GPS alone, DR, DCDR) pays nothing for it per point.
+  std::vector<EllipseShape> ellipses;
 };
 
 /// Speed model v = m·VeDBA + c (paper, Methods), with the fit's quality.

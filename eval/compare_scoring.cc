@@ -46,7 +46,7 @@ void RunItem(const std::vector<Trial>& trials, const CompareOptions& o, const st
   }
   const double t0 = fixes.front().t_s, t1 = fixes.back().t_s;
   if (!t.data.true_path.empty()) {
-    item->reference_vs_true = ScoreTrack(Track{"gps_1hz", t.truth}, t.data.true_path, t0, t1);
+    item->reference_vs_true = ScoreTrack(Track{"gps_1hz", t.truth, {}}, t.data.true_path, t0, t1);
   }
   const std::string context = t.data.id + " at " + RateKey(rate) + " fixes/h";
   for (std::size_t k = 0; k < methods.size(); ++k) {
@@ -89,7 +89,10 @@ void RunItem(const std::vector<Trial>& trials, const CompareOptions& o, const st
       CountCoverage(out.track, t.truth, t0, t1, &out.coverage_gps);
       CountCoverage(out.track, t.data.true_path, t0, t1, &out.coverage_true);
     }
-    if (!keep_tracks) out.track.points.clear();
+    if (!keep_tracks) {
+      out.track.points.clear();
+      out.track.ellipses.clear();
+    }
   }
   if (keep_tracks) item->fixes = fixes;
 }

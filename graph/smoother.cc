@@ -135,7 +135,7 @@ void Finish(const SmootherContext& ctx, const PassState& pass, const Collapsed& 
   const CollapsedSolution solution{pass.state, collapsed.segments(), pass.weighting,
                                    ctx.options.compute_uncertainty ? marginals : nullptr};
   graph_internal::RecoverPositions(ctx, solution, graph_internal::EpochBoundaryTimes(ctx.epochs),
-                                   &result->track.points);
+                                   &result->track.points, &result->track.ellipses);
   graph_internal::Uncertainty uncertainty;
   if (marginals) {
     for (const auto& n : marginals->node) uncertainty.bias_sigma_rad.push_back(std::sqrt(std::max(0.0, n(2, 2))));

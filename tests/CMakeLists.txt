@@ -19,7 +19,8 @@ function(reckon_test_folder folder)
 endfunction()
 
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
-reckon_test_folder(core reckon_core)
+# Eigen: the ellipse test checks the closed-form decomposition against its eigen-solver.
+reckon_test_folder(core reckon_core Eigen3::Eigen)
 reckon_test_folder(core/io reckon_io)
 reckon_test_folder(core/prep reckon_prep)
 reckon_test_folder(eval reckon_eval)

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "core/ellipse.h"
 #include "core/version.h"
 
 namespace reckon {
@@ -156,6 +157,25 @@ NetcdfTable TrackTable(const Track& track, const LocalFrame& frame, const std::s
                        with({{"long_name", "1-sigma horizontal uncertainty (DRMS) where the method gives it"},
                              {"units", "m"}}),
                        [&p](std::size_t i) { return p[i].sigma_m; }});
+  // The 1-σ ellipse, NaN (the fill value) throughout for a method without one: the file's layout is the same
+  // whatever the method.
+  const struct {
+    const char* name;
+    const char* long_name;
+    const char* units;
+    double ErrorEllipse::*member;
+  } ellipse_columns[] = {
+      {"sigma_major_m", "semi-major axis of the 1-sigma horizontal error ellipse where the method gives it", "m",
+       &ErrorEllipse::major_m},
+      {"sigma_minor_m", "semi-minor axis of the 1-sigma horizontal error ellipse where the method gives it", "m",
+       &ErrorEllipse::minor_m},
+      {"ellipse_azimuth_deg", "direction of the error ellipse's major axis, clockwise from true north, in [0, 180)",
+       "degree", &ErrorEllipse::azimuth_deg},
+  };
+  for (const auto& c : ellipse_columns) {
+    t.columns.push_back({c.name, false, with({{"long_name", c.long_name}, {"units", c.units}}),
+                         [&track, member = c.member](std::size_t i) { return PointEllipse(track, i).*member; }});
+  }
   return t;
 }
 

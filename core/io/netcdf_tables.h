@@ -19,8 +19,9 @@ NetcdfTable EpochsTable(const std::vector<Epoch>& epochs, const std::string& dep
 /// vedba_g, acc_x_g, acc_y_g, acc_z_g, mag_x, mag_y, mag_z. The table refers to `epochs`.
 NetcdfTable CollarEpochsTable(const std::vector<CollarEpoch>& epochs, const std::string& deployment_id);
 
-/// A track (`reckon run --format netcdf`) as a CF trajectory: time, lat, lon, east_m, north_m, sigma_m, with the
-/// local frame's origin as attributes. The table refers to `track` and `frame`, which must outlive it.
+/// A track (`reckon run --format netcdf`) as a CF trajectory: time, lat, lon, east_m, north_m, sigma_m and the 1-σ
+/// ellipse (sigma_major_m, sigma_minor_m, ellipse_azimuth_deg; NaN where the method has none), with the local
+/// frame's origin as attributes. The table refers to `track` and `frame`, which must outlive it.
 NetcdfTable TrackTable(const Track& track, const LocalFrame& frame, const std::string& deployment_id);
 
 }  // namespace reckon

@@ -1,5 +1,6 @@
 #include "core/io/output_tables.h"
 
+#include "core/ellipse.h"
 #include "core/io/output.h"
 #include "core/io/time_parse.h"
 
@@ -8,7 +9,8 @@ namespace reckon {
 void WriteTrackCsv(const std::string& path, const Track& track, const LocalFrame& frame, unsigned threads) {
   AtomicFile file(path);
   CsvWriter csv(&file);
-  csv.Header({"time", "t_s", "lat_deg", "lon_deg", "east_m", "north_m", "sigma_m"});
+  csv.Header({"time", "t_s", "lat_deg", "lon_deg", "east_m", "north_m", "sigma_m", "sigma_major_m", "sigma_minor_m",
+              "ellipse_azimuth_deg"});
   WriteRowsInParallel(&csv, &file, track.points.size(), threads, [&](std::size_t i, CsvWriter& row) {
     const TrackPoint& p = track.points[i];
     double lat, lon;
@@ -16,6 +18,8 @@ void WriteTrackCsv(const std::string& path, const Track& track, const LocalFrame
     char iso[kMaxIso8601Chars];
     row.Text(std::string_view(iso, FormatIso8601(p.t_s, iso))).Fixed(p.t_s, 3).Fixed(lat, 8).Fixed(lon, 8);
     row.Fixed(p.east_m, 3).Fixed(p.north_m, 3).Fixed(p.sigma_m, 3);
+    const ErrorEllipse e = PointEllipse(track, i);  // All NaN (empty cells) for a method without one.
+    row.Fixed(e.major_m, 3).Fixed(e.minor_m, 3).Fixed(e.azimuth_deg, 3);
     row.EndRow();
   });
   file.Commit();

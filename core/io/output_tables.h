@@ -11,8 +11,9 @@
 
 namespace reckon {
 
-/// time, t_s, lat_deg, lon_deg, east_m, north_m, sigma_m; written atomically (core/io/output.h), formatted on
-/// `threads` workers (the bytes do not depend on it: WriteRowsInParallel).
+/// time, t_s, lat_deg, lon_deg, east_m, north_m, sigma_m, sigma_major_m, sigma_minor_m, ellipse_azimuth_deg (the
+/// point's 1-σ ellipse, core/ellipse.h: empty where the method has none, as sigma_m is); written atomically
+/// (core/io/output.h), formatted on `threads` workers (the bytes do not depend on it: WriteRowsInParallel).
 void WriteTrackCsv(const std::string& path, const Track& track, const LocalFrame& frame, unsigned threads = 1);
 
 /// time, t_s, dt_s, vedba_g, heading_deg, stationary, gps_speed_mps, into `file` under its temporary name; the

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/choice.h"
+#include "core/ellipse.h"
 #include "core/error.h"
 #include "core/io/output.h"
 #include "core/io/time_parse.h"
@@ -74,39 +75,67 @@ std::string Xml(const std::string& s) {
   return out;
 }
 
-// A track point in WGS 84 (only points whose position is finite are kept).
+// A track point in WGS 84 (only points whose position is finite are kept). The rest of the point (time, 1-σ,
+// ellipse) is read from the track by index rather than copied: this list lives beside a year's track.
 struct GeoPoint {
-  double t_s, lat_deg, lon_deg, sigma_m;
+  std::size_t index;  // Into track.points (and track.ellipses).
+  double lat_deg, lon_deg;
 };
 
 std::vector<GeoPoint> ToGeo(const Track& track, const LocalFrame& frame) {
   std::vector<GeoPoint> out;
   out.reserve(track.points.size());
-  for (const TrackPoint& p : track.points) {
+  for (std::size_t i = 0; i < track.points.size(); ++i) {
+    const TrackPoint& p = track.points[i];
     if (!std::isfinite(p.east_m) || !std::isfinite(p.north_m) || !std::isfinite(p.t_s)) continue;
-    GeoPoint g{p.t_s, kNaN, kNaN, p.sigma_m};
+    GeoPoint g{i, kNaN, kNaN};
     frame.Reverse(p.east_m, p.north_m, &g.lat_deg, &g.lon_deg);
     out.push_back(g);
   }
   return out;
 }
 
+// A value in metres or degrees to 1e-3 (a millimetre, a thousandth of a degree), or `missing` where it is not finite.
+std::string ThreeDecimalsOr(double v, const char* missing) { return std::isfinite(v) ? Metres(v) : missing; }
+
+// The points' track, with their times and 1-σ ellipses, as the writers read it.
+struct GeoTrack {
+  const Track& track;
+  std::vector<GeoPoint> points;
+  double t_s(std::size_t k) const { return track.points[points[k].index].t_s; }
+  double sigma_m(std::size_t k) const { return track.points[points[k].index].sigma_m; }
+  ErrorEllipse ellipse(std::size_t k) const { return PointEllipse(track, points[k].index); }
+};
+
+// One per-vertex property of the GeoJSON line: ,"name":[v0,v1,...] with null where a value is unknown.
+template <typename Value>
+void JsonColumn(BufferedText& out, const char* name, std::size_t n, Value value) {
+  out << ",\"" << name << "\":[";
+  for (std::size_t k = 0; k < n; ++k) out << (k ? "," : "") << ThreeDecimalsOr(value(k), "null");
+  out << "]";
+}
+
 std::string Title(const TrackLabel& label) {
   return label.individual + " / " + label.deployment + " / " + label.method;
 }
 
-void WriteGeoJson(BufferedText& out, const std::vector<GeoPoint>& points, const TrackLabel& label,
+void WriteGeoJson(BufferedText& out, const GeoTrack& geo, const TrackLabel& label,
                   const std::vector<ExportFix>& fixes) {
+  const std::vector<GeoPoint>& points = geo.points;
   out << "{\"type\":\"FeatureCollection\",\"features\":[\n";
   out << "{\"type\":\"Feature\",\"properties\":{\"kind\":\"track\",\"individual\":" << JsonString(label.individual)
       << ",\"deployment\":" << JsonString(label.deployment) << ",\"method\":" << JsonString(label.method)
       << ",\"crs\":\"EPSG:4326\",\"generator\":" << JsonString(std::string("reckon ") + kVersion) << ",\"times\":[";
-  for (std::size_t i = 0; i < points.size(); ++i) out << (i ? "," : "") << JsonString(FormatIso8601(points[i].t_s));
-  out << "],\"sigma_m\":[";
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    out << (i ? "," : "") << (std::isfinite(points[i].sigma_m) ? Metres(points[i].sigma_m) : "null");
-  }
-  out << "]},\"geometry\":{\"type\":\"LineString\",\"coordinates\":[";
+  for (std::size_t i = 0; i < points.size(); ++i) out << (i ? "," : "") << JsonString(FormatIso8601(geo.t_s(i)));
+  out << "]";
+  const std::size_t n = points.size();
+  JsonColumn(out, "sigma_m", n, [&](std::size_t k) { return geo.sigma_m(k); });
+  // The ellipse is computed once per column rather than stored: three short passes over the track cost less than
+  // a second copy of it.
+  JsonColumn(out, "sigma_major_m", n, [&](std::size_t k) { return geo.ellipse(k).major_m; });
+  JsonColumn(out, "sigma_minor_m", n, [&](std::size_t k) { return geo.ellipse(k).minor_m; });
+  JsonColumn(out, "ellipse_azimuth_deg", n, [&](std::size_t k) { return geo.ellipse(k).azimuth_deg; });
+  out << "},\"geometry\":{\"type\":\"LineString\",\"coordinates\":[";
   for (std::size_t i = 0; i < points.size(); ++i) {
     out << (i ? "," : "") << "[" << Degrees(points[i].lon_deg) << "," << Degrees(points[i].lat_deg) << "]";
   }
@@ -121,8 +150,8 @@ void WriteGeoJson(BufferedText& out, const std::vector<GeoPoint>& points, const 
   out << "\n]}\n";
 }
 
-void WriteGpx(BufferedText& out, const std::vector<GeoPoint>& points, const TrackLabel& label,
-              const std::vector<ExportFix>& fixes) {
+void WriteGpx(BufferedText& out, const GeoTrack& geo, const TrackLabel& label, const std::vector<ExportFix>& fixes) {
+  const std::vector<GeoPoint>& points = geo.points;
   // GPX 1.1 orders a file's parts: metadata, waypoints, routes, tracks.
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << "<gpx version=\"1.1\" creator=\"reckon " << kVersion << "\" xmlns=\"http://www.topografix.com/GPX/1/1\">\n"
@@ -133,23 +162,23 @@ void WriteGpx(BufferedText& out, const std::vector<GeoPoint>& points, const Trac
         << "</type></wpt>\n";
   }
   out << "<trk><name>" << Xml(Title(label)) << "</name><type>" << Xml(label.method) << "</type><trkseg>\n";
-  for (const GeoPoint& p : points) {
-    out << "<trkpt lat=\"" << Degrees(p.lat_deg) << "\" lon=\"" << Degrees(p.lon_deg) << "\"><time>"
-        << FormatIso8601(p.t_s) << "</time></trkpt>\n";
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    out << "<trkpt lat=\"" << Degrees(points[k].lat_deg) << "\" lon=\"" << Degrees(points[k].lon_deg) << "\"><time>"
+        << FormatIso8601(geo.t_s(k)) << "</time></trkpt>\n";
   }
   out << "</trkseg></trk>\n</gpx>\n";
 }
 
-void WriteKml(BufferedText& out, const std::vector<GeoPoint>& points, const TrackLabel& label,
-              const std::vector<ExportFix>& fixes) {
+void WriteKml(BufferedText& out, const GeoTrack& geo, const TrackLabel& label, const std::vector<ExportFix>& fixes) {
+  const std::vector<GeoPoint>& points = geo.points;
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document><name>"
       << Xml(Title(label)) << "</name>\n<Placemark><name>" << Xml(label.method) << " track</name><ExtendedData>"
       << "<Data name=\"individual\"><value>" << Xml(label.individual) << "</value></Data>"
       << "<Data name=\"deployment\"><value>" << Xml(label.deployment) << "</value></Data>"
       << "<Data name=\"method\"><value>" << Xml(label.method) << "</value></Data></ExtendedData>";
   if (!points.empty()) {
-    out << "<TimeSpan><begin>" << FormatIso8601(points.front().t_s) << "</begin><end>"
-        << FormatIso8601(points.back().t_s) << "</end></TimeSpan>";
+    out << "<TimeSpan><begin>" << FormatIso8601(geo.t_s(0)) << "</begin><end>"
+        << FormatIso8601(geo.t_s(points.size() - 1)) << "</end></TimeSpan>";
   }
   out << "<LineString><tessellate>1</tessellate><coordinates>\n";
   for (const GeoPoint& p : points) out << Degrees(p.lon_deg) << "," << Degrees(p.lat_deg) << "\n";
@@ -178,15 +207,21 @@ std::string CsvField(const std::string& s) {
   return out + "\"";
 }
 
-void WriteMovebank(BufferedText& out, const std::vector<GeoPoint>& points, const TrackLabel& label) {
+// Movebank's dictionary has error-ellipse attributes only for particular systems (argos:semi-major, -minor and
+// orientation for an Argos Kalman-filter location, atlas:varx/vary/varxy for ATLAS), none for a location in
+// general: the DRMS stays location-error-numerical and the ellipse goes into reckon's own columns beside it
+// (docs/formats.md).
+void WriteMovebank(BufferedText& out, const GeoTrack& geo, const TrackLabel& label) {
   out << "timestamp,location-long,location-lat,individual-local-identifier,location-error-numerical,"
-         "reckon:method,reckon:deployment\n";
-  const std::string tail =
-      "," + CsvField(label.method) + "," + CsvField(label.deployment) + "\n";
+         "reckon:method,reckon:deployment,reckon:sigma-major-m,reckon:sigma-minor-m,reckon:ellipse-azimuth-deg\n";
+  const std::string label_cells = "," + CsvField(label.method) + "," + CsvField(label.deployment) + ",";
   const std::string who = CsvField(label.individual);
-  for (const GeoPoint& p : points) {
-    out << MovebankTime(p.t_s) << "," << Degrees(p.lon_deg) << "," << Degrees(p.lat_deg) << "," << who << ","
-        << (std::isfinite(p.sigma_m) ? Metres(p.sigma_m) : "") << tail;
+  for (std::size_t k = 0; k < geo.points.size(); ++k) {
+    const GeoPoint& p = geo.points[k];
+    const ErrorEllipse e = geo.ellipse(k);
+    out << MovebankTime(geo.t_s(k)) << "," << Degrees(p.lon_deg) << "," << Degrees(p.lat_deg) << "," << who << ","
+        << ThreeDecimalsOr(geo.sigma_m(k), "") << label_cells << ThreeDecimalsOr(e.major_m, "") << ","
+        << ThreeDecimalsOr(e.minor_m, "") << "," << ThreeDecimalsOr(e.azimuth_deg, "") << "\n";
   }
 }
 
@@ -249,13 +284,13 @@ void WriteTrackExport(const std::string& path, TrackFormat format, const Track& 
     throw InputError(path + ": " + std::string(ToString(format)) +
                      " tracks are written by WriteTrackCsv / the netCDF writer, not WriteTrackExport");
   }
-  const std::vector<GeoPoint> points = ToGeo(track, frame);
+  const GeoTrack geo{track, ToGeo(track, frame)};
   AtomicFile file(path);
   BufferedText out(&file);
-  if (format == TrackFormat::kGeoJson) WriteGeoJson(out, points, label, fixes);
-  if (format == TrackFormat::kGpx) WriteGpx(out, points, label, fixes);
-  if (format == TrackFormat::kKml) WriteKml(out, points, label, fixes);
-  if (format == TrackFormat::kMovebank) WriteMovebank(out, points, label);
+  if (format == TrackFormat::kGeoJson) WriteGeoJson(out, geo, label, fixes);
+  if (format == TrackFormat::kGpx) WriteGpx(out, geo, label, fixes);
+  if (format == TrackFormat::kKml) WriteKml(out, geo, label, fixes);
+  if (format == TrackFormat::kMovebank) WriteMovebank(out, geo, label);
   out.Flush();
   file.Commit();
 }

@@ -53,11 +53,14 @@ struct ExportFix {
 /// (core/io/output.h). Positions are converted from the track's local frame to WGS 84 with `frame`, printed to
 /// 1e-8 degrees (about a millimetre). Points whose position is not finite are left out of the line (a gap in DR is
 /// not a place); times are ISO 8601 UTC. GeoJSON: a FeatureCollection of one LineString feature whose properties
-/// hold the label, the times and each point's 1-σ (sigma_m, null where unknown), then one Point feature per fix.
+/// hold the label, the times and each point's 1-σ (sigma_m) and 1-σ ellipse (sigma_major_m, sigma_minor_m,
+/// ellipse_azimuth_deg; core/ellipse.h), null where unknown, then one Point feature per fix.
 /// GPX: the fixes as waypoints, then one track of one segment. KML: a LineString placemark and a folder of fix
 /// placemarks. Movebank: a CSV with Movebank's attribute names, one row per point: `timestamp` (yyyy-MM-dd
 /// HH:mm:ss.SSS, UTC), `location-long`, `location-lat`, `individual-local-identifier`, `location-error-numerical`
-/// (the point's 1-σ in metres, empty where unknown), `reckon:method` and `reckon:deployment`. Throws InputError for kCsv or kNetcdf (written by their own writers) and on any write failure.
+/// (the point's 1-σ DRMS in metres, empty where unknown), `reckon:method`, `reckon:deployment`, and the 1-σ ellipse
+/// in `reckon:sigma-major-m`, `reckon:sigma-minor-m`, `reckon:ellipse-azimuth-deg` (empty where unknown: Movebank's
+/// dictionary has ellipse attributes only for Argos and ATLAS locations). Throws InputError for kCsv or kNetcdf (written by their own writers) and on any write failure.
 void WriteTrackExport(const std::string& path, TrackFormat format, const Track& track, const LocalFrame& frame,
                       const TrackLabel& label, const std::vector<ExportFix>& fixes);
 

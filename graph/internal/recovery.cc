@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/ellipse.h"
+
 namespace reckon::graph_internal {
 
 namespace {
@@ -20,10 +22,13 @@ Eigen::Matrix2d RotationGenerator() {
 class Recovery {
  public:
   Recovery(const SmootherContext& ctx, const CollapsedSolution& solution, const std::vector<double>& times_s,
-           std::vector<TrackPoint>* points)
-      : ctx_(ctx), sol_(solution), times_s_(times_s), points_(points), m_(solution.state.m()),
-        c_(solution.state.c_mps), kgen_(RotationGenerator()) {
+           std::vector<TrackPoint>* points, std::vector<EllipseShape>* ellipses)
+      : ctx_(ctx), sol_(solution), times_s_(times_s), points_(points),
+        ellipses_(solution.marginals ? ellipses : nullptr), m_(solution.state.m()), c_(solution.state.c_mps),
+        kgen_(RotationGenerator()) {
     points_->resize(times_s.size());
+    if (ellipses) ellipses->clear();
+    if (ellipses_) ellipses_->resize(times_s.size());
   }
 
   void Head();
@@ -44,6 +49,14 @@ class Recovery {
     p.north_m = x.y();
     p.sigma_m = sol_.marginals ? std::sqrt(std::max(0.0, var_trace)) : kNaN;
   }
+  // The point's ellipse from its whole covariance: the parameters' part and the odometry's (magnetic frame, turned
+  // into east/north by r). sigma_m keeps its own expression, the two traces, so that its bits are what they were;
+  // the product is formed again here rather than shared, since Eigen may evaluate a trace of a product another way.
+  void WriteEllipse(std::size_t j, const Eigen::Matrix2d& parameters, const Eigen::Matrix2d& r,
+                    const Eigen::Matrix2d& odometry) const {
+    const Eigen::Matrix2d cov = parameters + r * odometry * r.transpose();
+    (*ellipses_)[j] = ShapeOfCovariance(HorizontalCovariance{cov(0, 0), 0.5 * (cov(0, 1) + cov(1, 0)), cov(1, 1)});
+  }
   void OpenEnd(std::size_t node, double sign, const OdometrySums& s, std::size_t j) const;
   Eigen::Matrix<double, 8, 8> SegmentCovariance(std::size_t s) const;
 
@@ -51,6 +64,7 @@ class Recovery {
   const CollapsedSolution& sol_;
   const std::vector<double>& times_s_;
   std::vector<TrackPoint>* points_;
+  std::vector<EllipseShape>* ellipses_;  // nullptr: no ellipses wanted, or no marginals to give them.
   const double m_;
   const double c_;
   const Eigen::Matrix2d kgen_;
@@ -75,6 +89,7 @@ void Recovery::OpenEnd(std::size_t node, double sign, const OdometrySums& s, std
     cov.block<2, 3>(3, 0) = marginals.global[node].transpose();
     cov.block<2, 2>(3, 3) = marginals.speed_model;
     var = (jac * cov * jac.transpose()).trace() + s.q.trace();  // Rotation keeps the trace.
+    if (ellipses_) WriteEllipse(j, jac * cov * jac.transpose(), r, s.q);
   }
   Write(j, x, var);
 }
@@ -159,6 +174,7 @@ void Recovery::Segment(std::size_t s) {
       jac.col(7) = r * (cum.b - g * tot.b);
       const Eigen::Matrix2d bridge = cum.q - cum.q * q_tot_inv * cum.q;
       var = (jac * cov * jac.transpose()).trace() + bridge.trace();
+      if (ellipses_) WriteEllipse(j, jac * cov * jac.transpose(), r, bridge);
     }
     Write(j, x, var);
   }
@@ -178,8 +194,8 @@ std::vector<double> EpochBoundaryTimes(const std::vector<Epoch>& epochs) {
 }
 
 void RecoverPositions(const SmootherContext& ctx, const CollapsedSolution& solution, const std::vector<double>& times_s,
-                      std::vector<TrackPoint>* points) {
-  Recovery recovery(ctx, solution, times_s, points);
+                      std::vector<TrackPoint>* points, std::vector<EllipseShape>* ellipses) {
+  Recovery recovery(ctx, solution, times_s, points, ellipses);
   recovery.Head();
   recovery.Tail();
   const std::size_t k = ctx.prep.fix_times_s.size();

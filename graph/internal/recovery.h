@@ -26,7 +26,9 @@ struct CollapsedSolution {
 /// Conditional mean (and, with marginals, 1-σ) of the position at every time in times_s (sorted) given the collapsed
 /// solution: dead reckoning from the first fix backwards and from the last forwards, and between two fixes its
 /// conditional mean given both. Segments are shared among ctx.num_threads threads (each point is written by one).
+/// With `ellipses` (and marginals), also each point's 1-σ ellipse from its whole 2×2 covariance, one per point;
+/// without marginals *ellipses is left empty.
 void RecoverPositions(const SmootherContext& ctx, const CollapsedSolution& solution, const std::vector<double>& times_s,
-                      std::vector<TrackPoint>* points);
+                      std::vector<TrackPoint>* points, std::vector<EllipseShape>* ellipses = nullptr);
 
 }  // namespace reckon::graph_internal

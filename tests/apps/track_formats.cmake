@@ -58,6 +58,27 @@ if(EXISTS ${TMP}/shp)
   message(FATAL_ERROR "a refused --format must not leave an output folder")
 endif()
 
+# The 1-σ ellipse (issue 11): the smoother gives every vertex one, the same in track.csv, the GeoJSON, the Movebank
+# CSV and track.nc; DCDR (above) has none, and check_track_formats.py held its cells empty and null. Both GeoJSONs
+# go through the schema below.
+set(sm ${TMP}/smoother)
+file(REMOVE_RECURSE ${sm})
+reckon_run(EXPECT_RC 0 ARGS run ${TMP}/t1/deployment.toml --method smoother --speed-model 4,0.1 --fixes-per-hour 12
+           --no-figure --format csv,geojson,gpx,kml,movebank,netcdf --out ${sm} OUT_VAR log)
+execute_process(COMMAND ${PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/lib/check_track_formats.py ${sm} d01 d01-t1 smoother
+                RESULT_VARIABLE rc OUTPUT_VARIABLE check)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the smoother's ellipse disagrees between the formats:\n${check}")
+endif()
+file(STRINGS ${sm}/track.csv header LIMIT_COUNT 1)
+reckon_expect_contains("${header}" "sigma_m,sigma_major_m,sigma_minor_m,ellipse_azimuth_deg" "track.csv's columns")
+find_program(NCDUMP ncdump REQUIRED)
+execute_process(COMMAND ${NCDUMP} -h ${sm}/track.nc OUTPUT_VARIABLE nc)
+foreach(v sigma_major_m sigma_minor_m ellipse_azimuth_deg)
+  reckon_expect_contains("${nc}" "double ${v}(time)" "track.nc holds ${v}")
+endforeach()
+reckon_expect_contains("${nc}" "ellipse_azimuth_deg:units = \"degree\"" "the azimuth's CF unit")
+
 # Schemas (issue 11): the GPX against a subset of GPX 1.1 written from the specification's rules
 # (lib/gpx11_subset.xsd, with xmllint from libxml2-utils), the GeoJSON against a JSON Schema of RFC 7946 and
 # reckon's properties (lib/track_geojson.schema.json, with python3-jsonschema). Each schema must also refuse a
@@ -82,9 +103,11 @@ foreach(spoil "</trk>;</trk><wpt lat=\"0\" lon=\"0\"/>;a waypoint after the trac
     message(FATAL_ERROR "the GPX schema admits ${what}")
   endif()
 endforeach()
-execute_process(COMMAND ${PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/lib/check_schemas.py
-                        ${CMAKE_CURRENT_LIST_DIR}/lib/track_geojson.schema.json ${out}/track.geojson
-                RESULT_VARIABLE rc OUTPUT_VARIABLE why)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "track.geojson and its JSON Schema: ${why}")
-endif()
+foreach(geojson ${out}/track.geojson ${sm}/track.geojson)
+  execute_process(COMMAND ${PYTHON3} ${CMAKE_CURRENT_LIST_DIR}/lib/check_schemas.py
+                          ${CMAKE_CURRENT_LIST_DIR}/lib/track_geojson.schema.json ${geojson}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE why)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${geojson} and its JSON Schema: ${why}")
+  endif()
+endforeach()

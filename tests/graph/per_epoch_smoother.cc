@@ -9,6 +9,7 @@
 #include <cmath>
 #include <utility>
 
+#include "core/ellipse.h"
 #include "core/time.h"
 #include "graph/internal/context.h"
 #include "graph/internal/passes.h"
@@ -134,6 +135,7 @@ class PerEpoch : public Formulation {
 // The 1-σ of the output positions, the biases and the speed model from ceres::Covariance at the solution.
 struct FinalCovariance {
   std::vector<double> sigma_m;  ///< Per output time; NaN without.
+  std::vector<EllipseShape> ellipses;  ///< Per output time from its whole 2×2 block; empty without.
   std::vector<double> bias_sigma_rad;
   Eigen::Matrix2d speed_model = Eigen::Matrix2d::Zero();
   bool ok = false;
@@ -162,6 +164,7 @@ FinalCovariance ComputeFinalCovariance(const PassState& pass, const NodeLayout& 
     const double* node = &copy.positions[2 * layout.out_nodes[i]];
     covariance.GetCovarianceBlock(node, node, c);
     out.sigma_m[i] = std::sqrt(std::max(0.0, c[0] + c[3]));
+    out.ellipses.push_back(ShapeOfCovariance(HorizontalCovariance{c[0], c[1], c[3]}));
   }
   for (std::size_t i = 0; i < k; ++i) {
     double c;
@@ -215,6 +218,7 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
     p.north_m = pass.state.positions[2 * layout.out_nodes[i] + 1];
     p.sigma_m = cov.sigma_m[i];
   }
+  result.track.ellipses = std::move(cov.ellipses);
   FillSolution(ctx, pass, Uncertainty{cov.bias_sigma_rad, cov.ok ? &cov.speed_model : nullptr}, &result);
   result.speed_model.n = epochs.size();
   sum.time_recover_s = Seconds(t_rec);

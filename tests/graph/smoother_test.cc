@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "baselines/dcdr.h"
+#include "core/ellipse.h"
 #include "core/error.h"
 #include "core/prep/speed_model.h"
 #include "graph/internal/odometry.h"
@@ -55,7 +56,17 @@ TEST(Smoother, CollapsedAgreesWithPerEpochOracle) {
     EXPECT_NEAR(p.east_m, q.east_m, kPositionAgreement_m) << "point " << i;
     EXPECT_NEAR(p.north_m, q.north_m, kPositionAgreement_m) << "point " << i;
     EXPECT_NEAR(p.sigma_m, q.sigma_m, kSigmaAgreement_m) << "point " << i;
+    // The whole 2×2 covariance, analytic (J·Σ_z·Jᵀ + bridge) against ceres::Covariance at the epoch's node.
+    const ErrorEllipse ea = PointEllipse(a.track, i), eb = PointEllipse(b.track, i);
+    EXPECT_NEAR(ea.major_m, eb.major_m, kSigmaAgreement_m) << "point " << i;
+    EXPECT_NEAR(ea.minor_m, eb.minor_m, kSigmaAgreement_m) << "point " << i;
+    const HorizontalCovariance ca = CovarianceOf(ea), cb = CovarianceOf(eb);
+    const double cov_tolerance_m2 = 2.0 * kSigmaAgreement_m * p.sigma_m;  // d(σ²) = 2σ·dσ.
+    EXPECT_NEAR(ca.east_m2, cb.east_m2, cov_tolerance_m2) << "point " << i;
+    EXPECT_NEAR(ca.east_north_m2, cb.east_north_m2, cov_tolerance_m2) << "point " << i;
+    EXPECT_NEAR(ca.north_m2, cb.north_m2, cov_tolerance_m2) << "point " << i;
   }
+  ASSERT_EQ(a.track.ellipses.size(), a.track.points.size());
   EXPECT_NEAR(a.speed_model.m_mps_per_g, b.speed_model.m_mps_per_g, kParameterAgreement);
   EXPECT_NEAR(a.speed_model.c_mps, b.speed_model.c_mps, kParameterAgreement);
   EXPECT_NEAR(a.m_sigma_mps_per_g, b.m_sigma_mps_per_g, kParameterAgreement);
@@ -332,21 +343,45 @@ TEST(Smoother, NoWorseThanDcdrOnWhiteNoise) {
   EXPECT_LT(rms_smoother, kAllowedRatio * rms_dcdr);
 }
 
+// The squared Mahalanobis distance of the truth from a point under its 1-σ ellipse: the error's components along
+// the major and minor axes (east, north of the major axis = sin, cos of its azimuth), each over its axis.
+double EllipseMahalanobis2(const TrackPoint& p, const ErrorEllipse& e, const TrackPoint& truth) {
+  const double a = e.azimuth_deg * kPi / 180.0;
+  const double de = truth.east_m - p.east_m, dn = truth.north_m - p.north_m;
+  const double along_major = de * std::sin(a) + dn * std::cos(a), along_minor = de * std::cos(a) - dn * std::sin(a);
+  return std::pow(along_major / e.major_m, 2) + std::pow(along_minor / e.minor_m, 2);
+}
+
 TEST(Smoother, UncertaintyIsCalibrated) {
   // Over ten 2 h trials, the fraction of true positions inside the 2·sigma_m circle (2DRMS). A correct Gaussian
-  // gives 95.4 % (flat error ellipse) to 98.2 % (round); the issue asks for 85-99 %.
-  std::size_t inside = 0, total = 0;
+  // gives 95.4 % (flat error ellipse) to 98.2 % (round); the issue asks for 85-99 %. The ellipse is held to the
+  // stronger test: the truth's squared Mahalanobis distance under it is χ² with 2 degrees of freedom, so 95 % of
+  // the true positions lie inside the ellipse scaled to χ²₂(0.95) = 5.991, whatever its shape (85-99 % required).
+  constexpr double kChi2TwoDof95 = 5.991;
+  std::size_t inside = 0, total = 0, inside_ellipse = 0, total_ellipse = 0;
   for (std::uint64_t seed = 61; seed < 71; ++seed) {
     SyntheticOptions so;
     so.epochs = 3600;
     so.seed = seed;
     const SyntheticTrial trial = MakeTrial(so);
-    CountCoverage(Smooth(trial.epochs, trial.fixes, White(), nullptr), trial, &inside, &total);
+    const SmootherResult r = Smooth(trial.epochs, trial.fixes, White(), nullptr);
+    CountCoverage(r, trial, &inside, &total);
+    ASSERT_EQ(r.track.ellipses.size(), r.track.points.size());
+    for (std::size_t i = 0; i < r.track.points.size(); ++i) {
+      const TrackPoint& p = r.track.points[i];
+      if (p.t_s < trial.fixes.front().t_s || p.t_s > trial.fixes.back().t_s) continue;
+      ++total_ellipse;
+      if (EllipseMahalanobis2(p, PointEllipse(r.track, i), trial.truth[i]) <= kChi2TwoDof95) ++inside_ellipse;
+    }
   }
   const double fraction = static_cast<double>(inside) / static_cast<double>(total);
-  std::printf("fraction of true positions within 2 sigma: %.3f (%zu of %zu)\n", fraction, inside, total);
+  const double fraction_ellipse = static_cast<double>(inside_ellipse) / static_cast<double>(total_ellipse);
+  std::printf("fraction of true positions within 2 sigma: %.3f (%zu of %zu); inside the 95 %% ellipse: %.3f\n",
+              fraction, inside, total, fraction_ellipse);
   EXPECT_GE(fraction, 0.85);
   EXPECT_LE(fraction, 0.99);
+  EXPECT_GE(fraction_ellipse, 0.85);
+  EXPECT_LE(fraction_ellipse, 0.99);
 }
 
 }  // namespace

@@ -38,6 +38,9 @@ def main(schema_path, geojson_path):
             {"coordinates": d["features"][0]["geometry"]["coordinates"][:1]}),
         "a fix with another status": lambda d: d["features"][-1]["properties"].update({"status": "maybe"}),
         "a time with an offset": lambda d: d["features"][0]["properties"]["times"].__setitem__(0, "2023-11-14T23:13:20+01:00"),
+        "an ellipse azimuth of 180 degrees (axes are in [0, 180))":
+            lambda d: d["features"][0]["properties"]["ellipse_azimuth_deg"].__setitem__(0, 180.0),
+        "a track without its ellipse": lambda d: d["features"][0]["properties"].pop("sigma_minor_m"),
     }
     for what, spoil in spoilers.items():
         bad = copy.deepcopy(doc)

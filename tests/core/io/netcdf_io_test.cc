@@ -248,6 +248,25 @@ TEST(NetcdfTablesTest, TrackLatLonAreTheFramesReverse) {
   }
   EXPECT_EQ(nc.TextAttribute("", "featureType"), "trajectory");
   EXPECT_EQ(nc.TextAttribute("lat", "units"), "degrees_north");
+  // DCDR has no ellipse: its variables are there, all missing.
+  EXPECT_TRUE(std::isnan(ReadAll(nc, "sigma_major_m")[0]));
+  EXPECT_EQ(nc.TextAttribute("ellipse_azimuth_deg", "units"), "degree");
+}
+
+TEST(NetcdfTablesTest, TrackHoldsTheEllipseWhereTheMethodHasOne) {
+  const LocalFrame frame(51.5, -0.25);
+  Track track;
+  track.method = "smoother";
+  track.points = {{1.7e9, 0.0, 0.0, 5.0}, {1.7e9 + 2, 1.0, 0.0, 5.0}};
+  track.ellipses = {{3.0f, 45.0f}, {}};
+  const std::string path = TmpPath("ellipse.nc");
+  WriteNetcdf(path, TrackTable(track, frame, "dog-1"));
+  const NetcdfReader nc(path);
+  EXPECT_EQ(ReadAll(nc, "sigma_major_m")[0], 4.0);  // sqrt(5² − 3²).
+  EXPECT_EQ(ReadAll(nc, "sigma_minor_m")[0], 3.0);
+  EXPECT_EQ(ReadAll(nc, "ellipse_azimuth_deg")[0], 45.0);
+  EXPECT_TRUE(std::isnan(ReadAll(nc, "sigma_minor_m")[1]));
+  EXPECT_EQ(nc.TextAttribute("sigma_major_m", "units"), "m");
 }
 
 }  // namespace

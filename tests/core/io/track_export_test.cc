@@ -38,6 +38,8 @@ Track ThreePoints() {
   t.method = "smoother";
   t.points = {{1.7e9, 0.0, 0.0, 2.5}, {1.7e9 + 2, 10.0, 5.0, kNaN}, {1.7e9 + 4, kNaN, kNaN, kNaN},
               {1.7e9 + 6, 30.0, -20.0, 4.0}};
+  // Ellipses: 2 × 1.5 m at 30° (2² + 1.5² = 2.5²), none where sigma_m is NaN, a line 4 m long east-west.
+  t.ellipses = {{1.5f, 30.0f}, {}, {}, {0.0f, 90.0f}};
   return t;
 }
 
@@ -98,6 +100,17 @@ TEST(TrackExport, GeoJsonHoldsTheTrackItsLabelAndTheFixes) {
   EXPECT_EQ(line["properties"]["times"][1], "2023-11-14T22:13:22.000Z");
   EXPECT_DOUBLE_EQ(line["properties"]["sigma_m"][0].get<double>(), 2.5);
   EXPECT_TRUE(line["properties"]["sigma_m"][1].is_null());
+  // The ellipse, per vertex: the third vertex is the track's fourth point (the third has no position).
+  const nlohmann::json& props = line["properties"];
+  EXPECT_DOUBLE_EQ(props["sigma_major_m"][0].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(props["sigma_minor_m"][0].get<double>(), 1.5);
+  EXPECT_DOUBLE_EQ(props["ellipse_azimuth_deg"][0].get<double>(), 30.0);
+  for (const char* key : {"sigma_major_m", "sigma_minor_m", "ellipse_azimuth_deg"}) {
+    ASSERT_EQ(props[key].size(), 3u) << key;
+    EXPECT_TRUE(props[key][1].is_null()) << key;
+  }
+  EXPECT_DOUBLE_EQ(props["sigma_major_m"][2].get<double>(), 4.0);
+  EXPECT_DOUBLE_EQ(props["ellipse_azimuth_deg"][2].get<double>(), 90.0);
   const nlohmann::json& point = j["features"][1];
   EXPECT_EQ(point["geometry"]["type"], "Point");
   EXPECT_EQ(point["properties"]["status"], "rejected");
@@ -141,14 +154,14 @@ TEST(TrackExport, MovebankCsvHasMovebanksNamesAndTime) {
   std::remove(path.c_str());
   EXPECT_EQ(header,
             "timestamp,location-long,location-lat,individual-local-identifier,location-error-numerical,"
-            "reckon:method,reckon:deployment");
+            "reckon:method,reckon:deployment,reckon:sigma-major-m,reckon:sigma-minor-m,reckon:ellipse-azimuth-deg");
   double lat = 0, lon = 0;
   frame.Reverse(0.0, 0.0, &lat, &lon);
   char expect[160];
-  std::snprintf(expect, sizeof expect, "2023-11-14 22:13:20.000,%.8f,%.8f,\"Rex, the dog\",2.500,smoother,d1-t1", lon,
-                lat);
+  std::snprintf(expect, sizeof expect,
+                "2023-11-14 22:13:20.000,%.8f,%.8f,\"Rex, the dog\",2.500,smoother,d1-t1,2.000,1.500,30.000", lon, lat);
   EXPECT_EQ(first, expect);
-  EXPECT_NE(second.find(",\"Rex, the dog\",,smoother"), std::string::npos) << second;  // No σ: an empty field.
+  EXPECT_NE(second.find(",\"Rex, the dog\",,smoother,d1-t1,,,"), std::string::npos) << second;  // No σ: empty.
 }
 
 TEST(TrackExport, CsvAndNetcdfAreNotItsToWrite) {
