@@ -55,6 +55,8 @@ printf 'id = "c"\nformat = "columns"\n[accel]\nfile = "raw.csv"\ntime_columns = 
 printf 'id = "p"\nformat = "phyphox"\n[files]\nfolder = "phone"\n[accel]\naxes = "+y,+x,-z"\n' > "$seeds/deployment_toml/phyphox.toml"
 # An e-obs export of two bursts and a fix (the selector byte first: 1 chooses the animal "Anna").
 printf '\001timestamp,location-long,location-lat,sensor-type,individual-local-identifier,eobs:acceleration-axes,eobs:acceleration-sampling-frequency-per-axis,eobs:accelerations-raw\n2021-05-01 10:00:00.000,,,acceleration,Anna,XYZ,10,2148 2098 1048 1948 2098 1048\n2021-05-01 10:00:30.000,8.1,47.7,gps,Anna,,,\n2021-05-01 10:01:00.000,,,acceleration,Anna,XYZ,10,2148 1998 1048 1948 1998 1048\n' > "$seeds/eobs_bursts/bursts"
+# Magnetometer bursts of the same layout (the selector byte 3: Anna's, read as magnetometer bursts).
+printf '\003timestamp,location-long,location-lat,sensor-type,individual-local-identifier,mag:magnetic-field-axes,mag:magnetic-field-sampling-frequency-per-axis,mag:magnetic-fields-raw,mag:magnetic-field-raw-x\n2021-05-01 10:00:00.000,,,magnetometer,Anna,ZXY,4,40 30 5 41 31 6\n2021-05-01 10:00:30.000,8.1,47.7,gps,Anna,,,,\n2021-05-01 10:01:00.000,,,magnetometer,Anna,XYZ,4,-120.5 33 410 -121 34 409.5\n' > "$seeds/eobs_bursts/mag_bursts"
 printf 'name = "s"\n[[deployment]]\npath = "d1/deployment.toml"\nindividual = "a"\ntrial = "t1"\n' > "$seeds/study_toml/manifest.toml"
 {
   head -30 $phone/Accelerometer.csv; printf '\n===\n'; head -10 $phone/Location.csv; printf '\n===\n'

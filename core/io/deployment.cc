@@ -313,8 +313,11 @@ void ReadCsvStreams(const Description& desc, const ReadOverrides& overrides, Dep
     const bool movebank = StreamLayout(desc.mag, path, "mag.csv") == "movebank";
     const Vec3ReadOptions o = movebank ? MovebankMagOptions(desc.mag, desc.individual, d->settings.gap_s)
                                        : Vec3Options(desc, desc.mag, "mag", d->settings.gap_s);
-    if (movebank) RefuseMagnetometerBursts(*f, o);
-    d->mag = ReadVec3Csv(*f, o, &d->report);
+    if (movebank && HoldsMagnetometerBursts(*f, o)) {
+      d->mag = ReadMagnetometerBursts(*f, {desc.individual, d->settings.gap_s, o.skip_lines, ""}, &d->report);
+    } else {
+      d->mag = ReadVec3Csv(*f, o, &d->report);
+    }
   }
   if (const std::optional<std::string> f = StreamFile(desc, desc.gps, "gps")) {
     d->gps = ReadGpsCsv(*f, GpsOptions(desc), &d->report);

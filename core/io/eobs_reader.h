@@ -2,15 +2,16 @@
 // accelerometer in bursts and Movebank keeps each burst as one row: `timestamp` (the burst's first sample),
 // `eobs:acceleration-axes` (e.g. "XYZ"), `eobs:acceleration-sampling-frequency-per-axis` (Hz) and
 // `eobs:accelerations-raw`, the burst's raw counts separated by spaces, interleaved by axis ("X Y Z X Y Z ...").
-// Each burst becomes timed samples in g; the pauses between bursts stay gaps (core/prep/duty_cycle.h).
+// Each burst becomes timed samples in g (the reading is core/io/movebank_bursts.h's, shared with the magnetometer's
+// bursts); the pauses between bursts stay gaps (core/prep/duty_cycle.h).
 #pragma once
 
 #include <array>
 #include <cstddef>
 #include <string>
-#include <string_view>
 #include <vector>
 
+#include "core/io/movebank_bursts.h"
 #include "core/types.h"
 
 namespace reckon {
@@ -33,15 +34,9 @@ struct EobsReadOptions {
   bool IsValid(std::string* error) const;
 };
 
-/// One burst's cell parsed: `counts` interleaved as `axes` says; on failure *error says what is wrong (a token
-/// that is not a whole number in [0, 4095], a count that is not a multiple of the axes, axes that are not X, Y
-/// and Z once each) and false is returned.
-struct EobsBurst {
-  std::array<int, 3> axis_of_column = {0, 1, 2};  ///< Sensor axis (0 = X, 1 = Y, 2 = Z) of each interleaved column.
-  std::vector<int> counts;                        ///< The raw counts in file order.
-  std::size_t samples_per_axis() const { return counts.size() / 3; }
-};
-bool ParseEobsBurst(std::string_view raw, std::string_view axes, EobsBurst* burst, std::string* error);
+/// The e-obs accelerations as a kind of Movebank burst (core/io/movebank_bursts.h): whole 12-bit counts under the
+/// Attribute Dictionary's eobs: names.
+extern const MovebankBurstKind kEobsAccelerationBursts;
 
 /// Reads the acceleration rows (`sensor-type` "acceleration", where the file has that column) of one animal:
 /// sample i of a burst starting at t0 with frequency f is at t0 + i/f, in the sensor's axes, in g. Rows without

@@ -18,6 +18,13 @@ constexpr const char* kMagRawY = "mag:magnetic-field-raw-y";
 constexpr const char* kMagRawZ = "mag:magnetic-field-raw-z";
 constexpr const char* kMagBursts = "mag:magnetic-fields-raw";
 
+// The magnetometer's bursts, laid out as e-obs's accelerations (core/io/movebank_bursts.h) under the dictionary's
+// mag: names; the values are raw, in the tag's own units, so any number in the field's valid range is taken.
+constexpr MovebankBurstKind kMagnetometerBursts{
+    "magnetometer", kMagBursts, "mag:magnetic-field-axes", "mag:magnetic-field-sampling-frequency-per-axis", "mag",
+    "magnetometer burst", "value", "a burst of fewer axes gives no heading", /*whole_values=*/false, kMagneticRange,
+    "a number in the magnetic field's valid range [-1e7, 1e7]", /*per_row_column=*/kMagRawX};
+
 // One number for every axis, or one per sensor axis X, Y, Z; NaN where the key is absent.
 std::array<double, 3> PerAxis(const TomlSection& section, const char* key) {
   const toml::node* node = section.Get(key);
@@ -137,22 +144,21 @@ Vec3ReadOptions MovebankMagOptions(const TomlSection& mag, const std::string& in
   return o;
 }
 
-void RefuseMagnetometerBursts(const std::string& path, const Vec3ReadOptions& options) {
+bool HoldsMagnetometerBursts(const std::string& path, const Vec3ReadOptions& options) {
   CsvReader csv(path);
   const int bursts = csv.FindColumn(kMagBursts);
-  if (bursts < 0) return;
-  const int x = csv.FindColumn(kMagRawX);
+  if (bursts < 0) return false;
   RowFilters filters(csv, options.filters);
-  const std::string why = std::string(" holds magnetometer bursts (") + kMagBursts +
-                          ", many values in one cell), which reckon does not read: it has no stated layout and "
-                          "unit of such a cell to rely on (docs/formats.md, \"Magnetometer rows\"); export the "
-                          "magnetometer one sample per row (" + kMagRawX + ", -y, -z), or give it in its own file";
   while (csv.NextRow()) {
-    if (!filters.Keep(csv) || IsMissingField(csv.Field(static_cast<std::size_t>(bursts)))) continue;
-    if (x < 0 || IsMissingField(csv.Field(static_cast<std::size_t>(x)))) {
-      throw InputError(csv.Where(std::string("this magnetometer row") + why));
-    }
+    if (filters.Keep(csv) && !IsMissingField(csv.Field(static_cast<std::size_t>(bursts)))) return true;
   }
+  return false;
+}
+
+Vec3Series ReadMagnetometerBursts(const std::string& path, const MovebankBurstOptions& options, ReadReport* report) {
+  MovebankBurstOptions o = options;
+  o.conversion = "raw values kept in the tag's own units (the calibration scales them)";
+  return ReadMovebankBursts(path, kMagnetometerBursts, o, report);
 }
 
 }  // namespace reckon

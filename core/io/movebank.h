@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/io/eobs_reader.h"
+#include "core/io/movebank_bursts.h"
 #include "core/io/readers.h"
 #include "core/io/toml_file.h"
 
@@ -47,10 +48,17 @@ std::vector<std::string> MovebankMagKeys();
 /// in its own units: the calibration scales them away), with the section's skip_lines.
 Vec3ReadOptions MovebankMagOptions(const TomlSection& mag, const std::string& individual, double gap_s);
 
-/// A Movebank export whose magnetometer rows hold bursts (`mag:magnetic-fields-raw`, many values in one cell)
-/// instead of one sample per row: reckon does not read them (docs/formats.md, "Magnetometer rows"), so such a row
-/// stops the read at its line instead of being dropped as a row without values. Looks only where the header has
-/// that column; returns when the file has no burst cell of the animal.
-void RefuseMagnetometerBursts(const std::string& path, const Vec3ReadOptions& options);
+/// Whether the export's magnetometer rows of the animal (options.filters, as MovebankMagOptions makes them) hold
+/// bursts (`mag:magnetic-fields-raw`, many values in one cell) rather than one sample each: looks only where the
+/// header has that column, and stops at the first such row.
+bool HoldsMagnetometerBursts(const std::string& path, const Vec3ReadOptions& options);
+
+/// The magnetometer's bursts (docs/formats.md, "Magnetometer rows"), read as the e-obs accelerations are
+/// (core/io/movebank_bursts.h): rows of `sensor-type` "magnetometer" of options.individual, `timestamp` (the first
+/// sample), `mag:magnetic-fields-raw` (the raw values separated by spaces, interleaved by axis),
+/// `mag:magnetic-field-axes` ("XYZ") and `mag:magnetic-field-sampling-frequency-per-axis` (Hz). The values are kept
+/// as read, in the tag's own units. A row of the animal holding one sample (mag:magnetic-field-raw-x) and no burst
+/// stops the read at its line.
+Vec3Series ReadMagnetometerBursts(const std::string& path, const MovebankBurstOptions& options, ReadReport* report);
 
 }  // namespace reckon

@@ -52,23 +52,9 @@ reckon_expect_contains("${refused}" "add [accel] zero_count = ... (one number, o
 # Malformed cells, each on the first burst's row (line 2 of export.csv): exit 2 with file, line and the way out.
 file(READ ${TMP}/export.csv text)
 # Each case: its name, the text whose first occurrence (on line 2) is spoiled, what it becomes, the message.
-foreach(case "token;,10,2148 2098 1048;,10,2148 2098 1O48;value 3, '1O48', is not a whole count"
-             "count;1948 1998 1048\n;1948 1998\n;holds 239 counts, not a multiple of the 3 axes 'XYZ'"
-             "frequency;,XYZ,10,;,XYZ,,;eobs:acceleration-sampling-frequency-per-axis is missing")
-  list(GET case 0 name)
-  list(GET case 1 from)
-  list(GET case 2 to)
-  list(GET case 3 message)
-  string(FIND "${text}" "${from}" at)
-  string(SUBSTRING "${text}" 0 ${at} before)
-  string(LENGTH "${from}" n)
-  math(EXPR after_at "${at} + ${n}")
-  string(SUBSTRING "${text}" ${after_at} -1 after)
-  file(MAKE_DIRECTORY ${TMP}/${name})
-  file(WRITE ${TMP}/${name}/export.csv "${before}${to}${after}")
-  file(COPY ${TMP}/mag.csv ${TMP}/anna.toml DESTINATION ${TMP}/${name})
-  reckon_run(EXPECT_RC 2 ARGS epochs ${TMP}/${name}/anna.toml --out ${TMP}/${name}/e.csv OUT_VAR bad)
-  reckon_expect_contains("${bad}" "${name}/export.csv:2: " "${name}: the message names the file and line")
-  reckon_expect_contains("${bad}" "${message}" "${name}: the message says what is wrong")
-  reckon_expect_contains("${bad}" "list its line in [accel] skip_lines" "${name}: and what to do")
-endforeach()
+set(REFUSE_BESIDE ${TMP}/mag.csv)
+reckon_epochs_refuse_each("${text}" export.csv ${TMP}/anna.toml 2 "list its line in [accel] skip_lines"
+  "token;,10,2148 2098 1048;,10,2148 2098 1O48;value 3, '1O48', is not a whole count"
+  "count;1948 1998 1048\n;1948 1998\n;holds 239 counts, not a multiple of the 3 axes 'XYZ'"
+  "frequency;,XYZ,10,;,XYZ,,;eobs:acceleration-sampling-frequency-per-axis is missing")
+unset(REFUSE_BESIDE)

@@ -83,3 +83,52 @@ endfunction()
 
 file(REMOVE_RECURSE "${TMP}")
 file(MAKE_DIRECTORY "${TMP}")
+
+# reckon_replace_first(<text> <from> <to> <out_var>): <text> with its first <from> replaced by <to>, into <out_var>;
+# fails where <text> holds no <from>.
+function(reckon_replace_first text from to out_var)
+  string(FIND "${text}" "${from}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "reckon_replace_first: '${from}' is not in the text")
+  endif()
+  string(SUBSTRING "${text}" 0 ${at} before)
+  string(LENGTH "${from}" n)
+  math(EXPR after_at "${at} + ${n}")
+  string(SUBSTRING "${text}" ${after_at} -1 after)
+  set(${out_var} "${before}${to}${after}" PARENT_SCOPE)
+endfunction()
+
+# reckon_epochs_refuse(<dir> <file> <text> <toml> <line> <message>): writes <text> as <dir>/<file> beside a copy of
+# the description <toml>, runs `reckon epochs` on the copy and expects exit status 2 with "<dir's name>/<file>:<line>: "
+# (the file and line) and <message> (what is wrong) in what it printed, which is left in REFUSED.
+function(reckon_epochs_refuse dir file text toml line message)
+  get_filename_component(leaf "${dir}" NAME)
+  get_filename_component(name "${toml}" NAME)
+  file(MAKE_DIRECTORY "${dir}")
+  file(WRITE "${dir}/${file}" "${text}")
+  file(COPY "${toml}" DESTINATION "${dir}")
+  reckon_run(EXPECT_RC 2 ARGS epochs ${dir}/${name} --out ${dir}/e.csv OUT_VAR bad)
+  reckon_expect_contains("${bad}" "${leaf}/${file}:${line}: " "${leaf}: the message names the file and line")
+  reckon_expect_contains("${bad}" "${message}" "${leaf}: the message says what is wrong")
+  set(REFUSED "${bad}" PARENT_SCOPE)
+endfunction()
+
+# reckon_epochs_refuse_each(<text> <file> <toml> <line> <hint> <case>...): for each case "<name>;<from>;<to>;<message>",
+# <text> with its first <from> made <to> goes through reckon_epochs_refuse in ${TMP}/<name> (beside copies of the
+# files listed in REFUSE_BESIDE, if any), which must also say <hint> (what to do).
+function(reckon_epochs_refuse_each text file toml line hint)
+  math(EXPR last "${ARGC} - 1")
+  foreach(i RANGE 5 ${last})
+    set(case "${ARGV${i}}")
+    list(GET case 0 name)
+    list(GET case 1 from)
+    list(GET case 2 to)
+    list(GET case 3 message)
+    reckon_replace_first("${text}" "${from}" "${to}" spoiled)
+    if(REFUSE_BESIDE)
+      file(COPY ${REFUSE_BESIDE} DESTINATION ${TMP}/${name})
+    endif()
+    reckon_epochs_refuse(${TMP}/${name} ${file} "${spoiled}" ${toml} ${line} "${message}")
+    reckon_expect_contains("${REFUSED}" "${hint}" "${name}: and what to do")
+  endforeach()
+endfunction()

@@ -14,6 +14,10 @@ need arithmetic CMake does not have. Standard library only.
       as eobs, and export_mag.csv: the same export with the magnetometer of mag.csv as its magnetometer rows
       (mag:magnetic-field-raw-x, -y, -z, one sample per row), Anna's rows in time order, then Bert's (one of each
       sensor), as Movebank sorts an export by animal and time.
+  movebank_export.py eobs-magbursts OUT_DIR
+      as eobs, and export_magb.csv: the same export with the magnetometer of mag.csv as magnetometer bursts, one
+      beside each acceleration burst (same start, rate and length: mag:magnetic-fields-raw, interleaved as
+      mag:magnetic-field-axes = ZXY says, mag:magnetic-field-sampling-frequency-per-axis), and a burst of Bert's.
   movebank_export.py check-vedba EPOCHS_CSV VEDBA_G COUNT
       every epoch's vedba_g equals VEDBA_G as written (5 decimals: within 5e-6 g), and there are COUNT epochs.
 """
@@ -109,11 +113,16 @@ def eobs(out_dir):
           (vedba_g, epochs, duty, BURSTS, burst_s, PERIOD_S), end="")
 
 
-def eobs_mag(out_dir):
+def eobs_export(out_dir):
+    """Writes the eobs export and returns its header and rows, for the magnetometer's layouts to extend."""
     eobs(out_dir)
     with open(out_dir + "/export.csv") as f:
         header = f.readline().rstrip("\n")
-        rows = [line.rstrip("\n") for line in f]
+        return header, [line.rstrip("\n") for line in f]
+
+
+def eobs_mag(out_dir):
+    header, rows = eobs_export(out_dir)
     extra = ",mag:magnetic-field-raw-x,mag:magnetic-field-raw-y,mag:magnetic-field-raw-z"
     anna, bert = [], []
     for line in rows:
@@ -129,6 +138,21 @@ def eobs_mag(out_dir):
         # Stable: at one timestamp the export's own order (the burst, then the magnetometer sample) is kept.
         for _, line in sorted(anna, key=lambda r: r[0]) + bert:
             out.write(line + "\n")
+
+
+def eobs_magbursts(out_dir):
+    header, rows = eobs_export(out_dir)
+    extra = ",mag:magnetic-field-axes,mag:magnetic-field-sampling-frequency-per-axis,mag:magnetic-fields-raw"
+    # mag.csv's field is (30, 5, 40) at every sample; in Z, X, Y order that is 40 30 5.
+    cell = " ".join(["40.0 30.0 5.0"] * SAMPLES)
+    with open(out_dir + "/export_magb.csv", "w") as out:
+        out.write(header + extra + "\n")
+        for line in rows:
+            out.write(line + ",,,\n")
+            if ",acceleration,Anna," in line:  # The magnetometer's burst right after the accelerometer's.
+                t = line.split(",")[1]
+                out.write("0,%s,,,magnetometer,Anna,,,,,ZXY,%g,%s\n" % (t, RATE_HZ, cell))
+        out.write("0,%s,,,magnetometer,Bert,,,,,XYZ,10,1 2 3\n" % stamp(T0_S))
 
 
 def check_vedba(epochs_csv, vedba_g, count):
@@ -149,5 +173,7 @@ if __name__ == "__main__":
         eobs(sys.argv[2])
     elif sys.argv[1] == "eobs-mag":
         eobs_mag(sys.argv[2])
+    elif sys.argv[1] == "eobs-magbursts":
+        eobs_magbursts(sys.argv[2])
     else:
         sys.exit(check_vedba(sys.argv[2], sys.argv[3], sys.argv[4]))

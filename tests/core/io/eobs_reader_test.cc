@@ -29,35 +29,37 @@ EobsReadOptions Options() {
   return o;
 }
 
+const MovebankBurstKind& kEobsKind = kEobsAccelerationBursts;  // The cell parser is every Movebank burst's.
+
 constexpr const char* kHeader =
     "event-id,timestamp,location-long,location-lat,sensor-type,individual-local-identifier,eobs:acceleration-axes,"
     "eobs:acceleration-sampling-frequency-per-axis,eobs:accelerations-raw\n";
 
 TEST(EobsReaderTest, ACellIsInterleavedByItsAxes) {
-  EobsBurst burst;
+  MovebankBurst burst;
   std::string error;
-  ASSERT_TRUE(ParseEobsBurst("2034 2377 1980 2035  2378 1981", "XYZ", &burst, &error)) << error;
+  ASSERT_TRUE(ParseMovebankBurst("2034 2377 1980 2035  2378 1981", "XYZ", kEobsKind, &burst, &error)) << error;
   EXPECT_EQ(burst.samples_per_axis(), 2u);
-  EXPECT_EQ(burst.counts[3], 2035);
+  EXPECT_EQ(burst.values[3], 2035);
   EXPECT_EQ(burst.axis_of_column, (std::array<int, 3>{0, 1, 2}));
-  ASSERT_TRUE(ParseEobsBurst("1 2 3", "zxy", &burst, &error)) << error;
+  ASSERT_TRUE(ParseMovebankBurst("1 2 3", "zxy", kEobsKind, &burst, &error)) << error;
   EXPECT_EQ(burst.axis_of_column, (std::array<int, 3>{2, 0, 1}));  // Column 0 is Z, 1 is X, 2 is Y.
 }
 
 TEST(EobsReaderTest, AMalformedCellSaysWhatIsWrong) {
-  EobsBurst burst;
+  MovebankBurst burst;
   std::string e;
-  EXPECT_FALSE(ParseEobsBurst("2034 20x7 1980", "XYZ", &burst, &e));
+  EXPECT_FALSE(ParseMovebankBurst("2034 20x7 1980", "XYZ", kEobsKind, &burst, &e));
   EXPECT_TRUE(Contains(e, "value 2, '20x7', is not a whole count in [0, 4095]")) << e;
-  EXPECT_FALSE(ParseEobsBurst("2034 2377.5 1980", "XYZ", &burst, &e));
+  EXPECT_FALSE(ParseMovebankBurst("2034 2377.5 1980", "XYZ", kEobsKind, &burst, &e));
   EXPECT_TRUE(Contains(e, "'2377.5'")) << e;
-  EXPECT_FALSE(ParseEobsBurst("2034 4096 1980", "XYZ", &burst, &e));  // Beyond 12 bits.
-  EXPECT_FALSE(ParseEobsBurst("2034 -3 1980", "XYZ", &burst, &e));
-  EXPECT_FALSE(ParseEobsBurst("2034 2377 1980 2035", "XYZ", &burst, &e));
+  EXPECT_FALSE(ParseMovebankBurst("2034 4096 1980", "XYZ", kEobsKind, &burst, &e));  // Beyond 12 bits.
+  EXPECT_FALSE(ParseMovebankBurst("2034 -3 1980", "XYZ", kEobsKind, &burst, &e));
+  EXPECT_FALSE(ParseMovebankBurst("2034 2377 1980 2035", "XYZ", kEobsKind, &burst, &e));
   EXPECT_TRUE(Contains(e, "holds 4 counts, not a multiple of the 3 axes 'XYZ'")) << e;
-  EXPECT_FALSE(ParseEobsBurst("2034 2377", "XY", &burst, &e));
+  EXPECT_FALSE(ParseMovebankBurst("2034 2377", "XY", kEobsKind, &burst, &e));
   EXPECT_TRUE(Contains(e, "eobs:acceleration-axes 'XY': reckon needs the three axes X, Y and Z once each")) << e;
-  EXPECT_FALSE(ParseEobsBurst("1 2 3", "XXZ", &burst, &e));
+  EXPECT_FALSE(ParseMovebankBurst("1 2 3", "XXZ", kEobsKind, &burst, &e));
 }
 
 TEST(EobsReaderTest, BurstsBecomeTimedSamplesInG) {
