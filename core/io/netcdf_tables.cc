@@ -27,7 +27,7 @@ NetcdfAttributes GlobalAttributes(const std::string& title, const std::string& d
           {"references", "docs/formats.md of reckon (netCDF)"}};
 }
 
-std::string Degrees(double v) {
+std::string OriginDegrees(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.8f", v);
   return buf;
@@ -127,8 +127,8 @@ NetcdfTable TrackTable(const Track& track, const LocalFrame& frame, const std::s
   t.attributes = GlobalAttributes("reckon track (" + track.method + ")", deployment_id);
   t.attributes.push_back({"featureType", "trajectory"});
   t.attributes.push_back({"method", track.method});
-  t.attributes.push_back({"local_frame_origin_lat_deg", Degrees(frame.lat0_deg())});
-  t.attributes.push_back({"local_frame_origin_lon_deg", Degrees(frame.lon0_deg())});
+  t.attributes.push_back({"local_frame_origin_lat_deg", OriginDegrees(frame.lat0_deg())});
+  t.attributes.push_back({"local_frame_origin_lon_deg", OriginDegrees(frame.lon0_deg())});
   const std::vector<TrackPoint>& p = track.points;
   auto cache = std::make_shared<GeodeticCache>(track, frame);
   t.columns.push_back(TimeColumn("time of the position", [&p](std::size_t i) { return p[i].t_s; }));
