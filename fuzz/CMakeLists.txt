@@ -13,3 +13,7 @@ foreach(src ${fuzz_srcs})
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   add_dependencies(fuzzers fuzz_${name})
 endforeach()
+# The CSV target takes a depth column on to the epochs' depth rates (core/prep/depth_rate.cc, which uses nothing
+# else of reckon_prep): its one source, rather than the library, so that a tree built for the fuzzers alone
+# (scripts/test.sh with RECKON_SANITIZE=0) does not compile the rest of core/prep.
+target_sources(fuzz_csv_readers PRIVATE ${RECKON_SOURCE_DIR}/core/prep/depth_rate.cc)

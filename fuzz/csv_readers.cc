@@ -1,6 +1,7 @@
 // Every CSV reader on arbitrary bytes: the first byte picks the reader and its layout, the rest is the file. A
 // reader may refuse the file (InputError); anything else (a crash, a sanitizer report, another exception, a hang)
 // is a bug. What a reader returns is checked against its contract: times sorted and inside the valid range.
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
@@ -11,6 +12,7 @@
 #include "core/io/readers.h"
 #include "core/io/truth.h"
 #include "core/local_frame.h"
+#include "core/prep/depth_rate.h"
 #include "fuzz/fuzz_support.h"
 
 namespace {
@@ -21,6 +23,28 @@ void CheckTimes(const std::vector<double>& t) {
   for (std::size_t i = 0; i < t.size(); ++i) {
     if (!(t[i] >= kMinTime_s - 1.0 && t[i] <= kMaxTime_s + 1.0)) std::abort();
     if (i > 0 && !(t[i] > t[i - 1])) std::abort();
+  }
+}
+
+// What the pipeline does next with a depth column (core/prep/depth_rate.h): each epoch's depth rate, on epochs of
+// 2 s (or 0.5 s) tiling the stream's span, with a window of 6 s or of one epoch (bit 5 of the selector). Every
+// epoch is counted once, with a finite rate or none (NaN).
+void CheckDepthRates(DepthSeries depth, const Vec3Series& stream, std::uint8_t choice) {
+  if (stream.empty()) return;
+  depth.rate_window_s = (choice & 32) ? 1e-3 : 6.0;
+  const double dt_s = (choice & 64) ? 0.5 : 2.0;
+  std::vector<Epoch> epochs;
+  // Bounded: the span is an input's (a second per row at most, as the stream is 16 Hz of whole-second stamps).
+  for (double t = stream.t_s.front(); t + dt_s <= stream.t_s.back() && epochs.size() < 100000; t += dt_s) {
+    Epoch e;
+    e.t_s = t;
+    e.dt_s = dt_s;
+    epochs.push_back(e);
+  }
+  const DepthRateSummary s = AttachDepthRates(depth, &epochs);
+  if (s.epochs_with_rate + s.epochs_without_rate != epochs.size() || s.samples != depth.size()) std::abort();
+  for (const Epoch& e : epochs) {
+    if (std::isinf(e.depth_rate_mps)) std::abort();
   }
 }
 
@@ -58,11 +82,16 @@ void ReadOne(std::uint8_t choice, const std::string& path) {
         o.depth_is_pressure = (choice & 16) != 0;
         o.depth_m_per_unit = o.depth_is_pressure ? kMetresPerDecibar : 1.0;
       }
-      CheckTimes(ReadVec3Csv(path, o, &report, &depth).t_s);
+      const Vec3Series mag = ReadVec3Csv(path, o, &report, &depth);
+      CheckTimes(mag.t_s);
       CheckTimes(depth.t_s);
+      // Each depth inside its column's range, in metres (a pressure times kMetresPerDecibar: rounding is monotone).
+      const double k = o.depth_m_per_unit;
+      const ValueRange& range = o.depth_is_pressure ? kPressureRange_dbar : kDepthRange_m;
       for (double z : depth.depth_m) {
-        if (!(z >= kPressureRange_dbar.min && z <= kPressureRange_dbar.max)) std::abort();
+        if (!(z >= range.min * k && z <= range.max * k)) std::abort();
       }
+      if (choice & 8) CheckDepthRates(depth, mag, choice);
       break;
     }
     case 5: {

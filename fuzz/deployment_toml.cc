@@ -1,6 +1,7 @@
 // ReadDeployment on an arbitrary description, in a folder holding small valid recordings (gps.csv, accel.csv,
-// mag.csv, epochs.csv, a phyphox export) that a description may name, so that the formats "reckon", "columns" and
-// "phyphox" are all reached. Refusals are InputErrors; anything else is a bug.
+// mag.csv, epochs.csv, dive.csv with depth columns, a phyphox export) that a description may name, so that the
+// formats "reckon", "columns" and "phyphox" and the depth keys are all reached. Refusals are InputErrors; anything
+// else is a bug.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -15,14 +16,20 @@ namespace {
 void WriteRecordings(const std::string& dir) {
   using reckon::fuzz::WriteInPlace;
   std::string accel = "time,x,y,z\n", mag = "time,x,y,z\n", gps = "time,lat_deg,lon_deg,h_acc_m,speed_mps\n";
+  // A diving animal's accelerometer with its depth gauge, in metres and as pressure, once a second ([accel]
+  // depth_m_column, pressure_dbar_column: docs/formats.md, "Depth of a diving animal").
+  std::string dive = "time,x,y,z,depth,pressure\n";
   for (int i = 0; i < 40; ++i) {
     const std::string t = std::to_string(1700000000 + i / 4) + "." + std::to_string(25 * (i % 4));
     accel += t + ",0.1,0.0" + std::to_string(i % 7) + ",-0.98\n";
+    dive += t + ",0.1,0.0" + std::to_string(i % 7) + ",-0.98," +
+            (i % 4 == 0 ? std::to_string(i / 2) + ".5," + std::to_string(i / 2 + 10) : std::string(",")) + "\n";
     mag += t + ",20,0." + std::to_string(i % 9) + ",-40\n";
     if (i % 4 == 0) gps += t + ",51.76,-0.24,3,1.2\n";
   }
   WriteInPlace(dir + "/accel.csv", accel);
   WriteInPlace(dir + "/mag.csv", mag);
+  WriteInPlace(dir + "/dive.csv", dive);
   WriteInPlace(dir + "/gps.csv", gps);
   WriteInPlace(dir + "/epochs.csv", "time,vedba_g,acc_x_g,acc_y_g,acc_z_g,mag_x,mag_y,mag_z\n"
                                     "1700000000,0.1,0,0,-1,20,0,-40\n1700000002,0.2,0,0.1,-1,20,1,-40\n");
