@@ -4,6 +4,7 @@
 
 #include "apps/commands.h"
 #include "apps/common.h"
+#include "apps/options.h"
 #include "apps/run_options.h"
 #include "eval/batch.h"
 #include "core/error.h"
@@ -62,8 +63,9 @@ void RegisterBatch(CLI::App& app) {
   cmd->add_option("--method", args->methods, "methods to run, comma separated: gps, dr, dcdr, smoother")
       ->delimiter(',')
       ->capture_default_str();
-  cmd->add_option("--threads", o.threads, "worker threads across deployments (0 = all cores; outputs do not change)")
-      ->capture_default_str();
+  // A count, as compare's and run's --threads: "-2" is refused naming the rule, the same words in every subcommand.
+  AddCountOption(cmd, "--threads", &o.threads, 0, 1024,
+                 "worker threads across deployments (0 = all cores; outputs do not change)");
   cmd->add_option("--shard", args->shard, "run only deployments K, K+N, K+2N, ... of the study (0 <= K < N)");
   cmd->add_option("--merge", args->merge, "join the summaries of these shard folders into --out")->expected(1, -1);
   cmd->add_flag("--no-resume", args->no_resume, "redo every deployment, even those whose outputs are up to date");

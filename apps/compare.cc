@@ -67,7 +67,10 @@ void PrintComparison(const CompareResult& r, const ComparisonFiles& files) {
   std::cout << SweepText(r.results, BatteryModel()) << "\n";
   PrintCoverage(c, r.summary);
   PrintReference(c, r.summary);
+  // NaN widths are not printed as "nan": with --no-smoother nothing was trained, and where no training trial was long
+  // enough to split the smoother keeps its options' default widths; summary.json has them as null.
   if (c.prior_spread.is_object() && c.prior_spread["m_sigma_log"].is_number() &&
+      std::isfinite(c.prior_spread["m_sigma_log"].get<double>()) &&
       c.prior_spread["individuals"].get<std::size_t>() > 0) {
     char buf[240];
     std::snprintf(buf, sizeof buf,

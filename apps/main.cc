@@ -19,6 +19,14 @@ int main(int argc, char** argv) {
   reckon::app::RegisterBatch(app);
   reckon::app::RegisterCompare(app);
   reckon::app::RegisterSimulate(app);
+  // A first word that is neither an option nor a subcommand: CLI11 would only say "A subcommand is required".
+  bool known = argc < 2 || argv[1][0] == '-';
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) known = known || sub->check_name(argv[1]);
+  if (!known) {
+    std::cerr << "reckon: unknown subcommand '" << reckon::ShownText(argv[1])
+              << "': choose epochs, run, batch, compare or simulate (reckon --help lists them)\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -10,6 +10,11 @@ reckon_expect_contains("${out}" "left out of the study" "the failure is reported
 reckon_expect_contains("${out}" "d02/t2/deployment.toml" "the failed deployment is named")
 reckon_expect_contains("${out}" "gps.csv" "the reason names the file")
 reckon_expect_contains("${out}" "Table 1" "the rest are still scored and printed")
+# --no-smoother trains no smoother: its prior widths are NaN and not printed as such.
+string(FIND "${out}" "nan in log m" nan_widths)
+if(NOT nan_widths EQUAL -1)
+  message(FATAL_ERROR "compare --no-smoother printed the untrained smoother's prior widths as nan:\n${out}")
+endif()
 foreach(f table1.md summary.json sweep.csv run.json)
   reckon_expect_file(${TMP}/out/${f})
 endforeach()

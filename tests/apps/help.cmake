@@ -8,3 +8,7 @@ foreach(cmd epochs run batch compare simulate)
 endforeach()
 # No subcommand is a usage error (bad input: status 2, as every other), not a crash.
 reckon_run(EXPECT_RC 2 ARGS OUT_VAR out)
+# An unknown subcommand is named, with the ones there are.
+reckon_run(EXPECT_RC 2 ARGS frobnicate --out ${TMP}/x OUT_VAR out)
+reckon_expect_contains("${out}" "unknown subcommand 'frobnicate': choose epochs, run, batch, compare or simulate"
+                       "an unknown subcommand")

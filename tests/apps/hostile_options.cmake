@@ -34,6 +34,10 @@ refuse("--seed: '1.5' ${bad_count}" simulate --seed 1.5 ${o})
 refuse("--seed: '-1' ${bad_count}" simulate --seed -1 ${o})
 refuse("--seed: '99999999999999999999'" simulate --seed 99999999999999999999 ${o})
 refuse("--threads: '-2' ${bad_count}" compare ${study} --threads -2 ${o})
+# batch's --threads is a count too (it was CLI11's "Could not convert"), and so is its --cross-validate.
+refuse("--threads: '-2' ${bad_count}" batch ${study} --threads -2 ${o})
+refuse("--threads: '1e3' ${bad_count}" batch ${study} --threads 1e3 ${o})
+refuse("--cross-validate: '-1' ${bad_count}" batch ${study} --cross-validate -1 ${o})
 # Outliers: an absurd displacement used to write NaN tables.
 refuse("--outlier-max-m: value 1e+300 is outside" compare ${study} --outlier-max-m 1e300 ${o})
 refuse("--outlier-fraction: 'nan' ${bad_number}" compare ${study} --outlier-fraction nan ${o})
