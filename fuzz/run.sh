@@ -2,7 +2,8 @@
 # Builds the fuzz targets (clang, ASan + UBSan + float-cast-overflow), seeds each corpus from data/, and runs every
 # target for a bounded time. Usage: fuzz/run.sh [SECONDS_PER_TARGET (default 60)] [BUILD_DIR (default build-fuzz)]
 # [TARGET...] (default: all of csv_readers time_parse deployment_toml study_toml phyphox_folder eobs_bursts). The corpus each
-# run grows is kept in BUILD_DIR/corpus, so a second run continues where the first stopped.
+# run grows is kept in BUILD_DIR/corpus, so a second run continues where the first stopped. RECKON_FUZZ_RUNS=N
+# stops each target after N executions instead, if it gets there first (docs/fuzzing.md, "Executions reached").
 # Prints executions per target; exits non-zero if any target found a crash (its input is kept in BUILD_DIR/crashes).
 set -eu
 seconds=${1:-60}
@@ -90,6 +91,7 @@ for target in $targets; do
   scratch=$(mktemp -d /dev/shm/reckon-fuzz.XXXXXX 2>/dev/null || mktemp -d)
   if RECKON_FUZZ_SCRATCH="$scratch" "$build/fuzz/fuzz_$target" "$corpus" "$seeds/$target" -max_total_time="$seconds" -timeout=10 \
       -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 -artifact_prefix="$build/crashes/$target-" \
+      ${RECKON_FUZZ_RUNS:+-runs="$RECKON_FUZZ_RUNS"} \
       > "$log" 2>&1; then
     result=ok
   else
