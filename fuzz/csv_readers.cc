@@ -34,8 +34,10 @@ void CheckDepthRates(DepthSeries depth, const Vec3Series& stream, std::uint8_t c
   depth.rate_window_s = (choice & 32) ? 1e-3 : 6.0;
   const double dt_s = (choice & 64) ? 0.5 : 2.0;
   std::vector<Epoch> epochs;
-  // Bounded: the span is an input's (a second per row at most, as the stream is 16 Hz of whole-second stamps).
-  for (double t = stream.t_s.front(); t + dt_s <= stream.t_s.back() && epochs.size() < 100000; t += dt_s) {
+  // Bounded: the span is an input's, and a far stamp would make it years. An input of at most 8 KB has a few
+  // hundred rows, 16 to a second: 2,000 epochs reach past every depth sample of one without a gap, and epochs
+  // without samples only take the NaN branch (100,000 held the target to a tenth of its rate).
+  for (double t = stream.t_s.front(); t + dt_s <= stream.t_s.back() && epochs.size() < 2000; t += dt_s) {
     Epoch e;
     e.t_s = t;
     e.dt_s = dt_s;
