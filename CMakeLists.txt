@@ -34,6 +34,13 @@ if(RECKON_FUZZ)
   # object otherwise parses and optimises again (docs/fuzzing.md, "Where CI's time goes").
   set(CMAKE_UNITY_BUILD ON CACHE BOOL "Build the instrumented tree in unity batches")
 endif()
+# CI's release build (scripts/test.sh) compiles the libraries, apps/ and the test folders in unity batches of 8 as
+# the instrumented tree does: their sources share most of their headers (gtest, Eigen, CLI11, nlohmann/json,
+# toml++), which each object otherwise parses and instantiates again, and CI builds from scratch (docs/fuzzing.md,
+# "Where CI's time goes"). graph/ and core/prep are left out: optimisation, not parsing, is most of their time, and
+# one batch would put their longest objects (outlier_tests, magcal) into one compile. Off by default: a developer's
+# rebuild after changing one source then recompiles that source alone, not its batch of 8.
+option(RECKON_UNITY_RELEASE "Build the libraries but graph/ and core/prep, apps/ and the tests in unity batches" OFF)
 # The test suite under GCC's AddressSanitizer and UndefinedBehaviorSanitizer, without the fuzz targets (CI uses the
 # clang tree above instead: docs/fuzzing.md); the benchmarks are left out.
 option(RECKON_ASAN "Build reckon and its tests with -fsanitize=address,undefined (GCC or clang), -O1 -g1" OFF)
@@ -117,6 +124,10 @@ file(GLOB reckon_graph_internal_srcs CONFIGURE_DEPENDS graph/internal/*.cc)
 target_sources(reckon_graph PRIVATE ${reckon_graph_internal_srcs})
 # The study evaluation above the methods: scoring, the method dispatch, the comparison, reports.
 reckon_library(reckon_eval eval reckon_graph reckon_baselines reckon_prep reckon_io reckon_core)
+if(RECKON_UNITY_RELEASE)
+  set_target_properties(reckon_core reckon_io reckon_sim reckon_baselines reckon_eval
+                        PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+endif()
 
 add_subdirectory(apps)
 

@@ -14,7 +14,9 @@ step() {
   time "$@"
 }
 "$(pwd)/scripts/install-deps.sh"
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DRECKON_WERROR=ON > /dev/null
+# Unity batches outside graph/ and core/prep: CI builds from scratch, and the batches cost less than their sources
+# one by one (CMakeLists.txt, RECKON_UNITY_RELEASE; docs/fuzzing.md, "Where CI's time goes").
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DRECKON_WERROR=ON -DRECKON_UNITY_RELEASE=ON > /dev/null
 step "release build" cmake --build build -j"$(nproc)"
 step "release tests" ctest --test-dir build --output-on-failure -j"$(nproc)"
 # CTest names a skipped test but not why; the tests that can be skipped say it in a line of their own.

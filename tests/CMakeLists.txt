@@ -10,6 +10,9 @@ function(reckon_test_folder folder)
   endif()
   string(REPLACE "/" "_" target ${folder}_tests)
   add_executable(${target} ${srcs})
+  if(RECKON_UNITY_RELEASE)  # CI's release build (CMakeLists.txt); the instrumented tree is unity throughout.
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
   target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main)
   target_compile_definitions(${target} PRIVATE
     RECKON_DATA_DIR="${RECKON_SOURCE_DIR}/data"
