@@ -49,9 +49,8 @@ class Recovery {
     p.north_m = x.y();
     p.sigma_m = sol_.marginals ? std::sqrt(std::max(0.0, var_trace)) : kNaN;
   }
-  // The point's ellipse from its whole covariance: the parameters' part and the odometry's (magnetic frame, turned
-  // into east/north by r). sigma_m keeps its own expression, the two traces, so that its bits are what they were;
-  // the product is formed again here rather than shared, since Eigen may evaluate a trace of a product another way.
+  // The point's ellipse from its whole covariance: the parameters' part (the product sigma_m's trace is taken of,
+  // formed once) and the odometry's (magnetic frame, turned into east/north by r).
   void WriteEllipse(std::size_t j, const Eigen::Matrix2d& parameters, const Eigen::Matrix2d& r,
                     const Eigen::Matrix2d& odometry) const {
     const Eigen::Matrix2d cov = parameters + r * odometry * r.transpose();
@@ -88,8 +87,9 @@ void Recovery::OpenEnd(std::size_t node, double sign, const OdometrySums& s, std
     cov.block<3, 2>(0, 3) = marginals.global[node];
     cov.block<2, 3>(3, 0) = marginals.global[node].transpose();
     cov.block<2, 2>(3, 3) = marginals.speed_model;
-    var = (jac * cov * jac.transpose()).trace() + s.q.trace();  // Rotation keeps the trace.
-    if (ellipses_) WriteEllipse(j, jac * cov * jac.transpose(), r, s.q);
+    const Eigen::Matrix2d parameters = jac * cov * jac.transpose();
+    var = parameters.trace() + s.q.trace();  // Rotation keeps the trace.
+    if (ellipses_) WriteEllipse(j, parameters, r, s.q);
   }
   Write(j, x, var);
 }
@@ -173,8 +173,9 @@ void Recovery::Segment(std::size_t s) {
       jac.col(6) = r * (cum.a - g * tot.a) * m_;
       jac.col(7) = r * (cum.b - g * tot.b);
       const Eigen::Matrix2d bridge = cum.q - cum.q * q_tot_inv * cum.q;
-      var = (jac * cov * jac.transpose()).trace() + bridge.trace();
-      if (ellipses_) WriteEllipse(j, jac * cov * jac.transpose(), r, bridge);
+      const Eigen::Matrix2d parameters = jac * cov * jac.transpose();
+      var = parameters.trace() + bridge.trace();
+      if (ellipses_) WriteEllipse(j, parameters, r, bridge);
     }
     Write(j, x, var);
   }
