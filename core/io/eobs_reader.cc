@@ -68,9 +68,9 @@ Vec3Series ReadEobsAccelerations(const std::string& path, const EobsReadOptions&
   const auto& z = options.zero_count;
   const auto& k = options.slope_g_per_count;
   MovebankBurstOptions bursts{options.individual, options.gap_s, options.skip_lines,
-                              "raw counts to g by (raw - zero_count) x slope_g_per_count, X " + EobsFmt("%g", z[0]) +
-                                  " / " + EobsFmt("%g", k[0]) + ", Y " + EobsFmt("%g", z[1]) + " / " +
-                                  EobsFmt("%g", k[1]) + ", Z " + EobsFmt("%g", z[2]) + " / " + EobsFmt("%g", k[2])};
+                              "raw counts to g by (raw - zero_count) x slope_g_per_count, X " + ShownNumber(z[0]) +
+                                  " / " + ShownNumber(k[0]) + ", Y " + ShownNumber(z[1]) + " / " +
+                                  ShownNumber(k[1]) + ", Z " + ShownNumber(z[2]) + " / " + ShownNumber(k[2])};
   Vec3Series out = ReadMovebankBursts(path, kEobsAccelerationBursts, bursts, report);
   // Counts to g on each sensor axis, in place: a year of bursts is not held twice.
   for (std::size_t i = 0; i < out.size(); ++i) {

@@ -128,7 +128,7 @@ void ReportBursts(const std::string& path, const MovebankBurstKind& kind, const 
   note(n.duplicates, "burst(s) repeating the previous burst's timestamp dropped");
   if (n.gaps > 0) {
     report->notes.push_back(name + ": " + std::to_string(n.gaps) + " gap(s) longer than " +
-                            BurstFmt("%g", o.gap_s) + " s between bursts (longest " +
+                            ShownNumber(o.gap_s) + " s between bursts (longest " +
                             BurstFmt("%.1f", n.longest_gap_s) + " s); data kept, no epoch spans a gap");
   }
 }
