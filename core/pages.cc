@@ -1,8 +1,12 @@
-// ReleasePages (core/pages.h): madvise(MADV_DONTNEED) on the pages wholly inside the range.
+// ReleasePages (core/pages.h): madvise(MADV_DONTNEED) on the pages wholly inside the range; ReturnFreedHeap:
+// malloc_trim.
 #include "core/pages.h"
 
 #include <cstdint>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #if defined(__linux__)
 #include <sys/mman.h>
 #include <unistd.h>
@@ -20,6 +24,12 @@ void ReleasePages(const void* p, std::size_t bytes) {
 #else
   (void)p;
   (void)bytes;
+#endif
+}
+
+void ReturnFreedHeap() {
+#if defined(__GLIBC__)
+  ::malloc_trim(0);  // Returns 1 if memory was released; either way there is nothing to do.
 #endif
 }
 

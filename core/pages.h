@@ -12,4 +12,10 @@ namespace reckon {
 /// vector is freed or overwritten afterwards). A no-op where the system has no such advice.
 void ReleasePages(const void* p, std::size_t bytes);
 
+/// Gives the heap's free pages back to the system (glibc's malloc_trim; a no-op elsewhere). A stage that made
+/// millions of small allocations and freed them (the smoother's Ceres problem: about 4 KB per fix, 400 MB for a
+/// year of 12 fixes/h) leaves them in malloc's free lists, resident, where the next stage's large vectors cannot
+/// reuse them; without this they count in the peak a second time when the next stage allocates.
+void ReturnFreedHeap();
+
 }  // namespace reckon

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/pages.h"
 #include "core/time.h"
 #include "graph/internal/chain_marginals.h"
 #include "graph/internal/context.h"
@@ -134,8 +135,8 @@ void Finish(const SmootherContext& ctx, const PassState& pass, const Collapsed& 
   const ChainMarginals* marginals = collapsed.marginals();
   const CollapsedSolution solution{pass.state, collapsed.segments(), pass.weighting,
                                    ctx.options.compute_uncertainty ? marginals : nullptr};
-  graph_internal::RecoverPositions(ctx, solution, graph_internal::EpochBoundaryTimes(ctx.epochs),
-                                   &result->track.points, &result->track.ellipses);
+  result->track.points = graph_internal::PointsAtEpochBoundaries(ctx.epochs);
+  graph_internal::RecoverPositions(ctx, solution, &result->track.points, &result->track.ellipses);
   graph_internal::Uncertainty uncertainty;
   if (marginals) {
     for (const auto& n : marginals->node) uncertainty.bias_sigma_rad.push_back(std::sqrt(std::max(0.0, n(2, 2))));
@@ -177,6 +178,8 @@ SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<Lo
   sum.time_solve_s = Seconds(t_solve) - sum.time_uncertainty_s;
 
   const auto t_rec = std::chrono::steady_clock::now();
+  // The solve's small allocations are freed by now; the track about to be allocated is the run's largest vector.
+  ReturnFreedHeap();
   Finish(ctx, pass, collapsed, &result);
   sum.time_recover_s = Seconds(t_rec);
   sum.time_total_s = Seconds(t_start);

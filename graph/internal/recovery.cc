@@ -21,14 +21,12 @@ Eigen::Matrix2d RotationGenerator() {
 // One recovery: the solution and where the points go, with the pieces every time needs.
 class Recovery {
  public:
-  Recovery(const SmootherContext& ctx, const CollapsedSolution& solution, const std::vector<double>& times_s,
-           std::vector<TrackPoint>* points, std::vector<EllipseShape>* ellipses)
-      : ctx_(ctx), sol_(solution), times_s_(times_s), points_(points),
-        ellipses_(solution.marginals ? ellipses : nullptr), m_(solution.state.m()), c_(solution.state.c_mps),
-        kgen_(RotationGenerator()) {
-    points_->resize(times_s.size());
+  Recovery(const SmootherContext& ctx, const CollapsedSolution& solution, std::vector<TrackPoint>* points,
+           std::vector<EllipseShape>* ellipses)
+      : ctx_(ctx), sol_(solution), points_(points), ellipses_(solution.marginals ? ellipses : nullptr),
+        m_(solution.state.m()), c_(solution.state.c_mps), kgen_(RotationGenerator()) {
     if (ellipses) ellipses->clear();
-    if (ellipses_) ellipses_->resize(times_s.size());
+    if (ellipses_) ellipses_->resize(points->size());
   }
 
   void Head();
@@ -39,12 +37,14 @@ class Recovery {
   Eigen::Vector2d Position(std::size_t node) const {
     return Eigen::Vector2d(sol_.state.positions[2 * node], sol_.state.positions[2 * node + 1]);
   }
+  // Threads read every point's t_s here while others write other points' positions: distinct fields, no race.
   std::size_t FirstAtOrAfter(double t) const {
-    return static_cast<std::size_t>(std::lower_bound(times_s_.begin(), times_s_.end(), t) - times_s_.begin());
+    const auto before = [](const TrackPoint& p, double time_s) { return p.t_s < time_s; };
+    return static_cast<std::size_t>(std::lower_bound(points_->begin(), points_->end(), t, before) - points_->begin());
   }
+  double Time(std::size_t j) const { return (*points_)[j].t_s; }
   void Write(std::size_t j, const Eigen::Vector2d& x, double var_trace) const {
     TrackPoint& p = (*points_)[j];
-    p.t_s = times_s_[j];
     p.east_m = x.x();
     p.north_m = x.y();
     p.sigma_m = sol_.marginals ? std::sqrt(std::max(0.0, var_trace)) : kNaN;
@@ -61,7 +61,6 @@ class Recovery {
 
   const SmootherContext& ctx_;
   const CollapsedSolution& sol_;
-  const std::vector<double>& times_s_;
   std::vector<TrackPoint>* points_;
   std::vector<EllipseShape>* ellipses_;  // nullptr: no ellipses wanted, or no marginals to give them.
   const double m_;
@@ -100,12 +99,12 @@ void Recovery::Head() {
   const std::vector<double>& fix_times_s = ctx_.prep.fix_times_s;
   const std::size_t end = FirstAtOrAfter(fix_times_s.front());
   if (end == 0) return;
-  PieceWalker walker(epochs, times_s_.front());
+  PieceWalker walker(epochs, Time(0));
   const OdometrySums head =
-      PieceWalker(epochs, times_s_.front()).SumTo(fix_times_s.front(), sol_.weighting, ctx_.options);
+      PieceWalker(epochs, Time(0)).SumTo(fix_times_s.front(), sol_.weighting, ctx_.options);
   OdometrySums cum;
   for (std::size_t j = 0; j < end; ++j) {
-    cum.Add(walker.SumTo(times_s_[j], sol_.weighting, ctx_.options));
+    cum.Add(walker.SumTo(Time(j), sol_.weighting, ctx_.options));
     OdometrySums rest;
     rest.a = head.a - cum.a;
     rest.b = head.b - cum.b;
@@ -120,8 +119,8 @@ void Recovery::Tail() {
   const std::size_t begin = FirstAtOrAfter(fix_times_s.back());
   PieceWalker walker(ctx_.epochs, fix_times_s.back());
   OdometrySums cum;
-  for (std::size_t j = begin; j < times_s_.size(); ++j) {
-    cum.Add(walker.SumTo(times_s_[j], sol_.weighting, ctx_.options));
+  for (std::size_t j = begin; j < points_->size(); ++j) {
+    cum.Add(walker.SumTo(Time(j), sol_.weighting, ctx_.options));
     OpenEnd(fix_times_s.size() - 1, 1.0, cum, j);
   }
 }
@@ -159,7 +158,7 @@ void Recovery::Segment(std::size_t s) {
   PieceWalker walker(ctx_.epochs, fix_times_s[s]);
   OdometrySums cum;
   for (std::size_t j = j0; j < j1; ++j) {
-    cum.Add(walker.SumTo(times_s_[j], sol_.weighting, ctx_.options));
+    cum.Add(walker.SumTo(Time(j), sol_.weighting, ctx_.options));
     const Eigen::Matrix2d g = cum.q * q_tot_inv;  // Share of the closure error up to here, magnetic frame.
     const Eigen::Vector2d inner = cum.Mean(m_, c_) + g * closure;
     const Eigen::Vector2d x = p0 + r * inner;
@@ -183,20 +182,20 @@ void Recovery::Segment(std::size_t s) {
 
 }  // namespace
 
-std::vector<double> EpochBoundaryTimes(const std::vector<Epoch>& epochs) {
-  std::vector<double> t;
-  t.reserve(epochs.size() + 1);
+std::vector<TrackPoint> PointsAtEpochBoundaries(const std::vector<Epoch>& epochs) {
+  std::vector<TrackPoint> points;
+  points.reserve(epochs.size() + 1);
   for (std::size_t i = 0; i < epochs.size(); ++i) {
-    t.push_back(epochs[i].t_s);
+    points.emplace_back().t_s = epochs[i].t_s;
     const double end = epochs[i].t_s + epochs[i].dt_s;
-    if (i + 1 == epochs.size() || epochs[i + 1].t_s > end) t.push_back(end);
+    if (i + 1 == epochs.size() || epochs[i + 1].t_s > end) points.emplace_back().t_s = end;
   }
-  return t;
+  return points;
 }
 
-void RecoverPositions(const SmootherContext& ctx, const CollapsedSolution& solution, const std::vector<double>& times_s,
-                      std::vector<TrackPoint>* points, std::vector<EllipseShape>* ellipses) {
-  Recovery recovery(ctx, solution, times_s, points, ellipses);
+void RecoverPositions(const SmootherContext& ctx, const CollapsedSolution& solution, std::vector<TrackPoint>* points,
+                      std::vector<EllipseShape>* ellipses) {
+  Recovery recovery(ctx, solution, points, ellipses);
   recovery.Head();
   recovery.Tail();
   const std::size_t k = ctx.prep.fix_times_s.size();

@@ -12,8 +12,10 @@
 
 namespace reckon::graph_internal {
 
-/// The output times: every epoch boundary (starts, and the end of an epoch that no epoch follows at once).
-std::vector<double> EpochBoundaryTimes(const std::vector<Epoch>& epochs);
+/// The track's points at its output times, every epoch boundary (starts, and the end of an epoch that no epoch
+/// follows at once), with only t_s set, for RecoverPositions to fill. The times live in the points themselves: a
+/// separate vector of them would be 8 bytes more per epoch (126 MB on a year of 2 s epochs) while the track is made.
+std::vector<TrackPoint> PointsAtEpochBoundaries(const std::vector<Epoch>& epochs);
 
 /// What the positions are recovered from. The references must outlive it.
 struct CollapsedSolution {
@@ -23,12 +25,13 @@ struct CollapsedSolution {
   const ChainMarginals* marginals = nullptr;  ///< nullptr: no 1-σ (sigma_m NaN).
 };
 
-/// Conditional mean (and, with marginals, 1-σ) of the position at every time in times_s (sorted) given the collapsed
+/// Conditional mean (and, with marginals, 1-σ) of the position at the time t_s of every point of *points (sorted;
+/// the rest of each point is written here) given the collapsed
 /// solution: dead reckoning from the first fix backwards and from the last forwards, and between two fixes its
 /// conditional mean given both. Segments are shared among ctx.num_threads threads (each point is written by one).
 /// With `ellipses` (and marginals), also each point's 1-σ ellipse from its whole 2×2 covariance, one per point;
 /// without marginals *ellipses is left empty.
-void RecoverPositions(const SmootherContext& ctx, const CollapsedSolution& solution, const std::vector<double>& times_s,
-                      std::vector<TrackPoint>* points, std::vector<EllipseShape>* ellipses = nullptr);
+void RecoverPositions(const SmootherContext& ctx, const CollapsedSolution& solution, std::vector<TrackPoint>* points,
+                      std::vector<EllipseShape>* ellipses = nullptr);
 
 }  // namespace reckon::graph_internal

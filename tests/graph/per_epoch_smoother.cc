@@ -38,7 +38,7 @@ struct NodeLayout {
 NodeLayout LayOutNodes(const std::vector<Epoch>& epochs, const Preparation& prep) {
   NodeLayout l;
   const std::size_t k = prep.used.size();
-  l.out_times = EpochBoundaryTimes(epochs);
+  for (const TrackPoint& p : PointsAtEpochBoundaries(epochs)) l.out_times.push_back(p.t_s);
   l.out_nodes.resize(l.out_times.size());
   l.fix_nodes.resize(k);
   std::size_t i = 0, j = 0;
@@ -70,8 +70,9 @@ ProblemState InitialState(const SmootherContext& ctx, const WeightingModel& weig
   init_fix_state.log_m = std::log(prep.init.m_mps_per_g);
   init_fix_state.c_mps = prep.init.c_mps;
   const std::vector<OdometrySums> segs = CollapseSegments(ctx.epochs, prep.fix_times_s, weighting, ctx.options, 1);
-  std::vector<TrackPoint> pts;
-  RecoverPositions(ctx, CollapsedSolution{init_fix_state, segs, weighting, nullptr}, node_times, &pts);
+  std::vector<TrackPoint> pts(node_times.size());
+  for (std::size_t j = 0; j < pts.size(); ++j) pts[j].t_s = node_times[j];
+  RecoverPositions(ctx, CollapsedSolution{init_fix_state, segs, weighting, nullptr}, &pts);
   const std::size_t n = node_times.size();
   init_fix_state.positions.resize(2 * n);
   for (std::size_t j = 0; j < n; ++j) {

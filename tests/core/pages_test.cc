@@ -1,0 +1,78 @@
+// Giving memory back (core/pages.h), checked on the process's own resident set (/proc/self/statm): the oracle is
+// the kernel's count of resident pages, not the functions' word.
+#include "core/pages.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <vector>
+
+#include <unistd.h>
+
+namespace reckon {
+namespace {
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define RECKON_TEST_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define RECKON_TEST_ASAN 1
+#endif
+
+// The process's resident set, bytes; -1 where /proc is not there.
+long long ResidentBytes() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (f == nullptr) return -1;
+  long long size = 0, resident = 0;
+  const int read = std::fscanf(f, "%lld %lld", &size, &resident);
+  std::fclose(f);
+  return read == 2 ? resident * static_cast<long long>(::sysconf(_SC_PAGESIZE)) : -1;
+}
+
+// Much more than the noise of a test process's resident set (a few MB), much less than any machine's memory.
+constexpr long long kBlockBytes = 64ll << 20;
+// What must come back of it: pages shared with neighbouring allocations may stay.
+constexpr double kReturnedShare = 0.9;
+
+TEST(Pages, ReleasePagesDropsTouchedPagesFromTheResidentSet) {
+  if (ResidentBytes() < 0) GTEST_SKIP() << "no /proc/self/statm here";
+  std::vector<char> block(static_cast<std::size_t>(kBlockBytes));
+  std::memset(block.data(), 1, block.size());  // Every page touched, so resident.
+  const long long before = ResidentBytes();
+  ReleasePages(block.data(), block.size());
+  const long long after = ResidentBytes();
+  EXPECT_GT(before - after, static_cast<long long>(kReturnedShare * kBlockBytes)) << before << " -> " << after;
+  // Released pages read back as zeros (the documented contract: only for values already consumed).
+  EXPECT_EQ(block[block.size() / 2], 0);
+}
+
+TEST(Pages, ReturnFreedHeapGivesBackSmallBlocksThatWereFreed) {
+#if defined(RECKON_TEST_ASAN) || !defined(__GLIBC__)
+  GTEST_SKIP() << "glibc's own allocator only (a sanitizer replaces malloc)";
+#endif
+  if (ResidentBytes() < 0) GTEST_SKIP() << "no /proc/self/statm here";
+  // Many small blocks, as a Ceres problem makes: below malloc's mmap threshold, so they come from its heap.
+  constexpr std::size_t kSmall = 1024;
+  std::vector<std::unique_ptr<char[]>> blocks(static_cast<std::size_t>(kBlockBytes) / kSmall);
+  for (auto& b : blocks) {
+    b.reset(new char[kSmall]);
+    std::memset(b.get(), 1, kSmall);
+  }
+  // One block allocated last stays alive, so that the freed ones lie below it: malloc cannot simply lower the heap's
+  // top, which is where freed memory stays resident.
+  std::unique_ptr<char[]> last(new char[kSmall]);
+  std::memset(last.get(), 1, kSmall);
+  blocks.clear();
+  const long long freed = ResidentBytes();
+  ReturnFreedHeap();
+  const long long after = ResidentBytes();
+  EXPECT_GT(freed - after, static_cast<long long>(kReturnedShare * kBlockBytes)) << freed << " -> " << after;
+  EXPECT_EQ(last[0], 1);  // Live memory is untouched.
+}
+
+}  // namespace
+}  // namespace reckon
