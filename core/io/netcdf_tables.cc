@@ -1,9 +1,9 @@
 #include "core/io/netcdf_tables.h"
 
-#include <cstdio>
 #include <memory>
 
 #include "core/ellipse.h"
+#include "core/io/output.h"
 #include "core/version.h"
 
 namespace reckon {
@@ -25,12 +25,6 @@ NetcdfAttributes GlobalAttributes(const std::string& title, const std::string& d
           {"source", std::string("reckon ") + kVersion},
           {"deployment_id", deployment_id},
           {"references", "docs/formats.md of reckon (netCDF)"}};
-}
-
-std::string OriginDegrees(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.8f", v);
-  return buf;
 }
 
 // Latitude and longitude of the track's points, computed a block at a time and shared by the two columns, so that
@@ -127,8 +121,8 @@ NetcdfTable TrackTable(const Track& track, const LocalFrame& frame, const std::s
   t.attributes = GlobalAttributes("reckon track (" + track.method + ")", deployment_id);
   t.attributes.push_back({"featureType", "trajectory"});
   t.attributes.push_back({"method", track.method});
-  t.attributes.push_back({"local_frame_origin_lat_deg", OriginDegrees(frame.lat0_deg())});
-  t.attributes.push_back({"local_frame_origin_lon_deg", OriginDegrees(frame.lon0_deg())});
+  t.attributes.push_back({"local_frame_origin_lat_deg", FixedText(frame.lat0_deg(), 8)});
+  t.attributes.push_back({"local_frame_origin_lon_deg", FixedText(frame.lon0_deg(), 8)});
   const std::vector<TrackPoint>& p = track.points;
   auto cache = std::make_shared<GeodeticCache>(track, frame);
   t.columns.push_back(TimeColumn("time of the position", [&p](std::size_t i) { return p[i].t_s; }));

@@ -116,6 +116,11 @@ std::size_t FormatFixed(double value, int decimals, char* out) {
   return static_cast<std::size_t>(res.ptr - out);
 }
 
+std::string FixedText(double value, int decimals) {
+  char digits[kMaxFixedChars];
+  return std::string(digits, FormatFixed(value, decimals, digits));
+}
+
 CsvWriter::CsvWriter(AtomicFile* file, std::size_t buffer_bytes)
     : file_(file), buffer_(std::max<std::size_t>(buffer_bytes, 4 * kMaxFixedChars)) {}
 

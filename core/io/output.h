@@ -131,4 +131,8 @@ inline constexpr std::size_t kMaxFixedChars = 352;
 /// The formatting CsvWriter::Fixed uses, exposed so that tests can check it against an independent formatter.
 std::size_t FormatFixed(double value, int decimals, char* out);
 
+/// FormatFixed's digits as a string (empty for NaN or ±inf): for numbers written outside a CsvWriter's rows, such as
+/// a GeoJSON coordinate or a netCDF attribute, so that every file prints a number the same way.
+std::string FixedText(double value, int decimals);
+
 }  // namespace reckon

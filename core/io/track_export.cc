@@ -2,7 +2,6 @@
 #include "core/io/track_export.h"
 
 #include <cmath>
-#include <cstdio>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -44,17 +43,9 @@ class BufferedText {
 };
 
 // Degrees to 1e-8 (about a millimetre on the ground).
-std::string Degrees(double deg) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.8f", deg);
-  return buf;
-}
+std::string Degrees(double deg) { return FixedText(deg, 8); }
 
-std::string Metres(double m) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f", m);
-  return buf;
-}
+std::string Metres(double m) { return FixedText(m, 3); }
 
 // A JSON string literal (quotes and escapes included).
 std::string JsonString(const std::string& s) { return nlohmann::json(s).dump(); }

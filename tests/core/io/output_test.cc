@@ -114,6 +114,20 @@ TEST(FormatFixedTest, HugeValuesUseTheGeneralPathAndNanIsEmpty) {
   EXPECT_EQ(std::string(ours, FormatFixed(-0.004, 2, ours)), "0.00");
 }
 
+TEST(FormatFixedTest, FixedTextIsThePrintfDegreesOfTheExports) {
+  // The exports' coordinates (GeoJSON, GPX, KML, Movebank, the netCDF origin) were printf's %.8f; FixedText must
+  // give the same characters over the whole range of latitudes and longitudes.
+  std::mt19937_64 engine(11);
+  char theirs[64];
+  for (int i = 0; i < 20000; ++i) {
+    const double v = (static_cast<double>(engine() >> 11) * 0x1.0p-53 * 2.0 - 1.0) * 180.0;
+    std::snprintf(theirs, sizeof(theirs), "%.8f", v);
+    ASSERT_EQ(FixedText(v, 8), theirs) << "value " << v;
+  }
+  EXPECT_EQ(FixedText(std::nan(""), 8), "");
+  EXPECT_EQ(FixedText(12.3456, 3), "12.346");
+}
+
 TEST(CsvWriterTest, RowsSurviveManyBufferFlushes) {
   const std::string path = OutputTmpPath("rows.csv");
   const int kRows = 5000;
