@@ -162,6 +162,50 @@ TEST(Smoother, TrainingByDisplacementIsFreeOfTheSpeedMagnitudeBias) {
   EXPECT_TRUE(test::Contains(error, "dog7-t2")) << error;
 }
 
+// Why the smoother's track can be long by a few per cent where the collar's heading yaws about the course
+// (docs/smoother.md, "Not done / known limits"): over a span of many epochs a step along u(course + j) advances
+// along the course by cos j on average, so fitting the speed to the fixes' displacement scales it by
+// 1/E[cos j] = exp(σ_j²/2) for a Gaussian yaw of SD σ_j. Oracle: that closed form, on trials whose heading noise is
+// exactly such a yaw (sim/synthetic.h draws it white, per epoch), self-calibrated on fixes 2 minutes apart.
+TEST(Smoother, DisplacementFitOverLongSpansLengthensTheSpeedByTheYawsMeanCosine) {
+  // Between the simulator's walking yaw (15°) and its resting one (35°), where the effect is plain against the
+  // fit's own scatter; 0.02 rad, next to no yaw, for the contrast.
+  constexpr double kYawSigma_rad = 0.45;
+  constexpr double kQuietSigma_rad = 0.02;
+  // 60 epochs per span: many times the yaw's correlation (white here), as 12 fixes/h is for the simulator's 4 s.
+  constexpr double kFixInterval_s = 120.0;
+  // Relative error allowed on the fitted speed at the trial's mean VeDBA: four hours of fixes pin it to about 1 %
+  // (seeds 31–33: within 0.4 % of the closed form; seed 31 at 5 minutes, 0.8 %), against the 10 % the yaw makes.
+  constexpr double kRelativeTolerance = 0.02;
+  for (std::uint64_t seed : {31u, 32u, 33u}) {
+    for (double sigma : {kQuietSigma_rad, kYawSigma_rad}) {
+      SyntheticOptions so;
+      so.epochs = 7200;  // 4 hours.
+      so.fix_interval_s = kFixInterval_s;
+      so.h_acc_m = 1.0;
+      so.heading_sigma_rad = sigma;
+      so.m_mps_per_g = 6.0;
+      so.c_mps = 0.3;
+      so.seed = seed;
+      const SyntheticTrial trial = MakeTrial(so);
+      double vedba_sum = 0.0;
+      std::size_t moving = 0;
+      for (const Epoch& e : trial.epochs) {
+        if (e.stationary) continue;
+        vedba_sum += e.vedba_g;
+        ++moving;
+      }
+      const double mean_vedba_g = vedba_sum / static_cast<double>(moving);
+      const SpeedModel fit = TrainSpeedModelByDisplacement(trial.epochs, trial.fixes, White(), "yaw");
+      const double ratio = (fit.m_mps_per_g * mean_vedba_g + fit.c_mps) / (so.m_mps_per_g * mean_vedba_g + so.c_mps);
+      const double expected = std::exp(0.5 * sigma * sigma);
+      std::printf("seed %d, yaw %.2f rad: fitted speed / true speed %.4f, 1/E[cos j] %.4f\n",
+                  static_cast<int>(seed), sigma, ratio, expected);
+      EXPECT_NEAR(ratio, expected, kRelativeTolerance * expected) << "seed " << seed << " yaw " << sigma;
+    }
+  }
+}
+
 TEST(Smoother, OutliersDoNotPullTheTrackAndAreFlagged) {
   SyntheticOptions so;
   so.epochs = 7200;  // 4 h, 48 fixes.
