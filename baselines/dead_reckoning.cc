@@ -39,20 +39,17 @@ void CheckEpochs(const std::vector<Epoch>& epochs, const std::string& context) {
   }
 }
 
-Track DeadReckon(const std::vector<Epoch>& epochs, const SpeedModel& model, const LocalFix& start,
-                 DeadReckonSummary* summary) {
+void DeadReckonEach(const std::vector<Epoch>& epochs, const SpeedModel& model, const LocalFix& start,
+                    const std::function<void(const TrackPoint&)>& emit, DeadReckonSummary* summary) {
   if (!std::isfinite(start.t_s) || !std::isfinite(start.east_m) || !std::isfinite(start.north_m)) {
     throw InputError("dead reckoning: the start fix has a non-finite time or position; start from a valid fix");
   }
   CheckEpochs(epochs, "dead reckoning");
   DeadReckonSummary s;
-  Track track;
-  track.method = "dr";
-  track.points.reserve(epochs.size() + 2);
   double x = start.east_m;
   double y = start.north_m;
   double t = start.t_s;  // time of the last point emitted
-  track.points.push_back(TrackPoint{t, x, y, kNaN});
+  emit(TrackPoint{t, x, y, kNaN});
   for (const Epoch& e : epochs) {
     const double end = e.t_s + e.dt_s;
     if (end <= t + kGapThreshold_s) {
@@ -63,7 +60,7 @@ Track DeadReckon(const std::vector<Epoch>& epochs, const SpeedModel& model, cons
     if (begin > t + kGapThreshold_s) {
       ++s.gaps;
       s.gap_s += begin - t;
-      track.points.push_back(TrackPoint{begin, x, y, kNaN});
+      emit(TrackPoint{begin, x, y, kNaN});
     }
     const double dt = end - begin;
     // A diving animal's speed through the water, projected on the horizontal (core/types.h HorizontalSpeed);
@@ -77,10 +74,18 @@ Track DeadReckon(const std::vector<Epoch>& epochs, const SpeedModel& model, cons
     } else {
       ++s.epochs_not_finite;
     }
-    track.points.push_back(TrackPoint{end, x, y, kNaN});
+    emit(TrackPoint{end, x, y, kNaN});
     t = end;
   }
   if (summary != nullptr) *summary = s;
+}
+
+Track DeadReckon(const std::vector<Epoch>& epochs, const SpeedModel& model, const LocalFix& start,
+                 DeadReckonSummary* summary) {
+  Track track;
+  track.method = "dr";
+  track.points.reserve(epochs.size() + 2);
+  DeadReckonEach(epochs, model, start, [&](const TrackPoint& p) { track.points.push_back(p); }, summary);
   return track;
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,12 @@ struct DeadReckonSummary {
 /// or starts before the previous epoch ends (beyond kEpochOverlapTolerance_s); the message names the epoch index.
 Track DeadReckon(const std::vector<Epoch>& epochs, const SpeedModel& model, const LocalFix& start,
                  DeadReckonSummary* summary = nullptr);
+
+/// DeadReckon's points handed one by one to `emit`, in time order, instead of kept: for a caller that keeps only
+/// some of them (the map of `reckon run` draws a few thousand of a year's 15.8 M), without the whole track's
+/// 32 bytes per epoch. The same points, bit for bit, and the same errors.
+void DeadReckonEach(const std::vector<Epoch>& epochs, const SpeedModel& model, const LocalFix& start,
+                    const std::function<void(const TrackPoint&)>& emit, DeadReckonSummary* summary = nullptr);
 
 /// DR position at an arbitrary time t_s: linear between the DR track's points, which is exact within an epoch
 /// because the DR velocity is constant there (and the position is held over gaps). Before the track's start or

@@ -5,24 +5,49 @@
 #include <cmath>
 #include <filesystem>
 
+#include "baselines/dead_reckoning.h"
 #include "eval/figures.h"
 
 namespace reckon {
 namespace {
 
-// Every k-th point, so that at most kMaxFigurePoints (+ the last) remain; taken before any conversion, so that a
-// year's 1 Hz reference (31 M fixes) is never copied whole.
+// The thinning stride for n points: 1 when they fit.
+std::size_t ThinningStride(std::size_t n) {
+  return n <= kMaxFigurePoints ? 1 : (n + kMaxFigurePoints - 1) / kMaxFigurePoints;
+}
+
+// Whether point i of n stays at stride k: every k-th, and the last.
+bool KeptByThinning(std::size_t i, std::size_t n, std::size_t k) { return i % k == 0 || i + 1 == n; }
+
+// Thinned before any conversion, so that a year's 1 Hz reference (31 M fixes) is never copied whole.
 template <typename Point>
 std::vector<Point> Thinned(const std::vector<Point>& points) {
-  if (points.size() <= kMaxFigurePoints) return points;
-  const std::size_t k = (points.size() + kMaxFigurePoints - 1) / kMaxFigurePoints;
+  const std::size_t n = points.size(), k = ThinningStride(n);
+  if (k == 1) return points;
   std::vector<Point> out;
-  for (std::size_t i = 0; i < points.size(); i += k) out.push_back(points[i]);
-  if ((points.size() - 1) % k != 0) out.push_back(points.back());
+  for (std::size_t i = 0; i < n; ++i) {
+    if (KeptByThinning(i, n, k)) out.push_back(points[i]);
+  }
   return out;
 }
 
 }  // namespace
+
+std::vector<TrackPoint> ThinnedForFigure(const std::vector<TrackPoint>& points) { return Thinned(points); }
+
+std::vector<TrackPoint> ThinnedDeadReckoning(const std::vector<Epoch>& epochs, const SpeedModel& model,
+                                             const LocalFix& start) {
+  // Twice through the epochs: the count sets the stride, as Thinned's would from the whole track.
+  std::size_t n = 0;
+  DeadReckonEach(epochs, model, start, [&](const TrackPoint&) { ++n; });
+  const std::size_t k = ThinningStride(n);
+  std::vector<TrackPoint> out;
+  std::size_t i = 0;
+  DeadReckonEach(epochs, model, start, [&](const TrackPoint& q) {
+    if (KeptByThinning(i++, n, k)) out.push_back(q);
+  });
+  return out;
+}
 
 std::vector<std::string> WriteRunFigure(const RunFigureInput& in, const std::string& out_dir, std::ostream& log) {
   namespace fs = std::filesystem;
@@ -35,8 +60,7 @@ std::vector<std::string> WriteRunFigure(const RunFigureInput& in, const std::str
   if (has_sigma) series.push_back({in.track->method + " 2-sigma region", track, PathStyle::kSigmaBand});  // Under all.
   if (!p.truth_1hz.empty()) series.push_back({"GPS (1 Hz)", AsTrackPoints(Thinned(p.truth_1hz)), PathStyle::kLine});
   if (in.method != Method::kGps && in.method != Method::kDr && in.dr_model) {
-    const Track dr = RunMethod(Method::kDr, p, *in.fixes, in.dr_model, SmootherOptions{}, nullptr);
-    series.push_back({"DR", Thinned(dr.points), PathStyle::kLine});
+    series.push_back({"DR", ThinnedDeadReckoning(p.epochs, *in.dr_model, in.fixes->front()), PathStyle::kLine});
   }
   series.push_back({in.track->method + " (" + rate + ")", track, PathStyle::kLine});
   series.push_back({"Fixes used", AsTrackPoints(Thinned(*in.fixes)), PathStyle::kMarkers});
