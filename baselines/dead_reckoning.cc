@@ -84,7 +84,13 @@ Track DeadReckon(const std::vector<Epoch>& epochs, const SpeedModel& model, cons
                  DeadReckonSummary* summary) {
   Track track;
   track.method = "dr";
-  track.points.reserve(epochs.size() + 2);
+  // A point per epoch, the start, and one more at each gap: reserved at that bound, so that a year's track (32 bytes
+  // a point) is never copied into a bigger vector while the old one is alive.
+  std::size_t gaps = 0;
+  for (std::size_t i = 1; i < epochs.size(); ++i) {
+    gaps += epochs[i].t_s > epochs[i - 1].t_s + epochs[i - 1].dt_s + kGapThreshold_s ? 1 : 0;
+  }
+  track.points.reserve(epochs.size() + 2 + gaps);
   DeadReckonEach(epochs, model, start, [&](const TrackPoint& p) { track.points.push_back(p); }, summary);
   return track;
 }

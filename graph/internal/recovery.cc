@@ -183,12 +183,19 @@ void Recovery::Segment(std::size_t s) {
 }  // namespace
 
 std::vector<TrackPoint> PointsAtEpochBoundaries(const std::vector<Epoch>& epochs) {
+  // An epoch's end is a point of its own where no epoch starts there: at a gap, and after the last.
+  const auto ends_alone = [&](std::size_t i) {
+    return i + 1 == epochs.size() || epochs[i + 1].t_s > epochs[i].t_s + epochs[i].dt_s;
+  };
+  // Counted first, so that the track (32 bytes a point) is allocated once at its size: a vector that grew past a
+  // reserve would hold the old and the new copy at once.
+  std::size_t n = epochs.size();
+  for (std::size_t i = 0; i < epochs.size(); ++i) n += ends_alone(i) ? 1 : 0;
   std::vector<TrackPoint> points;
-  points.reserve(epochs.size() + 1);
+  points.reserve(n);
   for (std::size_t i = 0; i < epochs.size(); ++i) {
     points.emplace_back().t_s = epochs[i].t_s;
-    const double end = epochs[i].t_s + epochs[i].dt_s;
-    if (i + 1 == epochs.size() || epochs[i + 1].t_s > end) points.emplace_back().t_s = end;
+    if (ends_alone(i)) points.emplace_back().t_s = epochs[i].t_s + epochs[i].dt_s;
   }
   return points;
 }
