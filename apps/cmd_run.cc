@@ -4,6 +4,7 @@
 // (eval/run.h), which `batch` shares.
 #include <chrono>
 #include <filesystem>
+#include <future>
 #include <iostream>
 #include <memory>
 
@@ -14,6 +15,7 @@
 #include "core/error.h"
 #include "core/io/output_folder.h"
 #include "core/io/run_record.h"
+#include "core/parallel.h"
 #include "core/time.h"
 
 namespace reckon::app {
@@ -41,12 +43,18 @@ void RunOne(RunArgs& a) {
   RunRecord record = StartRunRecord("run");
   const PreparedDeployment p = ReadAndPrepare(a.deployment, a.options.overrides);
   const double read_s = Seconds(record.start);
+  // The run record's checksums of the files as they were read, taken beside the method where a second thread is
+  // allowed: a year's epochs are 1 GB, 1.4 s of hashing at the end otherwise, while the smoother's solve leaves a
+  // core idle. (If the run fails first, the failure waits for the hashing to end.)
+  record.inputs = RunInputs(a.options, a.deployment);
+  std::future<std::vector<std::string>> hashes;
+  if (WorkerThreads(a.options.threads) > 1) hashes = std::async(std::launch::async, Sha256OfFiles, record.inputs);
   PrintPrepareSummary(std::cout, p);
   const GivenModel given = ChooseGivenModel(a.options);
   const RunOutcome outcome = RunPrepared(a.options, given, p, dir.string(), std::cout, /*progress=*/true);
   record.options = a.options.ToJson(a.deployment);
   record.options["speed_model_source"] = outcome.model_source;
-  record.inputs = RunInputs(a.options, a.deployment);
+  if (hashes.valid()) record.input_sha256 = hashes.get();
   record.results = outcome.results;
   // Where the time went, for the scaling benchmark (bench/scaling.cc) and the reader of a slow run.
   record.results["stage_s"] = outcome.stage_s;

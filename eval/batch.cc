@@ -211,9 +211,7 @@ struct HashedInputs {
 };
 
 HashedInputs HashInputs(const std::vector<std::string>& files) {
-  HashedInputs h{files, {}};
-  for (const std::string& f : files) h.sha256.push_back(Sha256OfFile(f));
-  return h;
+  return HashedInputs{files, Sha256OfFiles(files)};
 }
 
 // The results of an earlier run of the same work in `dir`, or null when it must be redone: no record, another

@@ -52,6 +52,13 @@ bool IsRunBookkeeping(const std::string& name) {
 
 }  // namespace
 
+std::vector<std::string> Sha256OfFiles(const std::vector<std::string>& paths) {
+  std::vector<std::string> out;
+  out.reserve(paths.size());
+  for (const std::string& p : paths) out.push_back(Sha256OfFile(p));
+  return out;
+}
+
 std::vector<std::string> FilesUnder(const std::string& path) {
   namespace fs = std::filesystem;
   std::vector<std::string> files;

@@ -15,6 +15,9 @@ namespace reckon {
 /// SHA-256 of a file's bytes as 64 lowercase hex digits. Throws InputError if the file cannot be read.
 std::string Sha256OfFile(const std::string& path);
 
+/// Sha256OfFile of each path, in order.
+std::vector<std::string> Sha256OfFiles(const std::vector<std::string>& paths);
+
 /// Every regular file under `path` (or `path` itself if it is a file), sorted, for checksumming.
 std::vector<std::string> FilesUnder(const std::string& path);
 

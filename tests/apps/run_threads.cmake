@@ -1,7 +1,7 @@
 # --threads through the real binary: run (the smoother's passes over the epochs and track.csv's formatting) and
 # epochs (epochs.csv's formatting) write the same bytes with 1 and 3 threads. Two simulated days give 86,400 epochs,
 # more than two of the parallel writer's 32,768-row blocks, so the threaded path is the one taken; run.json records
-# the thread count it was given.
+# the thread count it was given, and the inputs' checksums however they were taken.
 include(${CMAKE_CURRENT_LIST_DIR}/lib/cli.cmake)
 function(expect_same_file a b what)
   file(SHA256 ${a} ha)
@@ -31,5 +31,22 @@ string(JSON threads GET "${record}" options threads)
 if(NOT threads EQUAL 3)
   message(FATAL_ERROR "run.json records options.threads = ${threads}, expected 3")
 endif()
+# The run record's checksums are the inputs' own, whether hashed at the end (1 thread) or beside the method (3).
+foreach(threads 1 3)
+  file(READ ${TMP}/run_${threads}/run.json record)
+  string(JSON count LENGTH "${record}" inputs)
+  if(count LESS 2)
+    message(FATAL_ERROR "run.json with ${threads} thread(s) lists ${count} input(s); expected the description and its files")
+  endif()
+  math(EXPR last "${count} - 1")
+  foreach(i RANGE ${last})
+    string(JSON path GET "${record}" inputs ${i} path)
+    string(JSON recorded GET "${record}" inputs ${i} sha256)
+    file(SHA256 ${path} actual)
+    if(NOT recorded STREQUAL actual)
+      message(FATAL_ERROR "run.json with ${threads} thread(s): ${path} recorded as ${recorded}, is ${actual}")
+    endif()
+  endforeach()
+endforeach()
 reckon_run(EXPECT_RC 2 ARGS run ${TMP}/two_days/deployment.toml --threads -1 --out ${TMP}/bad OUT_VAR out)
 reckon_expect_contains("${out}" "--threads" "a negative thread count is refused by name")
