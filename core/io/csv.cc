@@ -127,7 +127,7 @@ void CsvReader::File::Close() {
 }
 
 CsvReader::CsvReader(std::string path, CsvDialect dialect, std::size_t block_bytes)
-    : path_(std::move(path)), dialect_(dialect) {
+    : path_(std::move(path)), dialect_(dialect), row_(path_, dialect_, &header_) {
   file_.fd = OpenInputFile(path_);  // Refuses a FIFO or device before a read could block.
   struct stat info;
   if (::fstat(file_.fd, &info) != 0) {
@@ -149,8 +149,8 @@ CsvReader::CsvReader(std::string path, CsvDialect dialect, std::size_t block_byt
   if (!NextRow()) {
     throw InputError(At(path_, 0, "no header line (the file has only blank or comment lines)"));
   }
-  header_.reserve(fields_.size());
-  for (std::string_view f : fields_) header_.emplace_back(Trim(f));
+  header_.reserve(row_.size());
+  for (std::string_view f : row_.fields()) header_.emplace_back(Trim(f));
 }
 
 bool CsvReader::Refill() {
@@ -181,20 +181,27 @@ bool CsvReader::Refill() {
   }
 }
 
-bool CsvReader::SplitLine(std::size_t begin, std::size_t end) {
+const std::vector<std::string>& CsvRow::header() const {
+  static const std::vector<std::string> kNone;
+  return header_ != nullptr ? *header_ : kNone;
+}
+
+bool CsvRow::Split(std::string_view text, std::size_t line) {
+  line_ = line;
   fields_.clear();
   unescaped_.clear();
-  const char* base = buffer_.get();
-  if (end > begin && base[end - 1] == '\r') --end;
+  const char* base = text.data();
+  std::size_t end = text.size();
+  if (end > 0 && base[end - 1] == '\r') --end;
   // Blank or comment line?
-  std::size_t first = begin;
+  std::size_t first = 0;
   while (first < end && (base[first] == ' ' || base[first] == '\t')) ++first;
   if (first == end || base[first] == '#') return false;
 
   const char delimiter = dialect_.delimiter;
   // Blanks around a quoted field are skipped; a tab is no blank where it separates fields.
   const auto blank = [delimiter](char c) { return c == ' ' || (c == '\t' && delimiter != '\t'); };
-  std::size_t i = begin;
+  std::size_t i = 0;
   while (true) {
     // Skip blanks before a possible opening quote.
     std::size_t j = i;
@@ -244,6 +251,48 @@ bool CsvReader::SplitLine(std::size_t begin, std::size_t end) {
   return true;
 }
 
+std::string_view CsvRow::Field(std::size_t column) const {
+  if (column >= fields_.size()) {
+    const std::vector<std::string>& names = header();
+    const std::string name = column < names.size() ? names[column] : std::to_string(column + 1);
+    throw InputError(Where("the row has " + std::to_string(fields_.size()) + " fields but column '" + name +
+                           "' is field " + std::to_string(column + 1) + "; is the line truncated?"));
+  }
+  return fields_[column];
+}
+
+double CsvRow::Number(std::size_t column) const {
+  std::string_view f = Field(column);
+  std::string dotted;  // Only a decimal-comma file pays for the copy.
+  if (dialect_.decimal_comma && f.find(',') != std::string_view::npos) {
+    dotted.assign(f);
+    std::replace(dotted.begin(), dotted.end(), ',', '.');
+    f = dotted;
+  }
+  double v;
+  if (ParseCsvNumber(f, &v)) return v;
+  const std::vector<std::string>& names = header();
+  const std::string name = column < names.size() ? names[column] : std::to_string(column + 1);
+  throw InputError(Where("column '" + name + "': cannot read '" + ShownText(f) +
+                         "' as a number; write a decimal number, or leave the field empty (or NaN) for missing"));
+}
+
+std::string CsvRow::Where(const std::string& what) const { return At(path_, line_, what); }
+
+bool CsvLineRows::NextRow() {
+  const std::string_view text = lines_.text;
+  while (pos_ < text.size()) {
+    const void* nl = std::memchr(text.data() + pos_, '\n', text.size() - pos_);
+    const std::size_t begin = pos_;
+    const std::size_t end =
+        nl == nullptr ? text.size() : static_cast<std::size_t>(static_cast<const char*>(nl) - text.data());
+    pos_ = nl == nullptr ? text.size() : end + 1;
+    if (row_.Split(text.substr(begin, end - begin), lines_.first_line + next_line_++)) return true;
+  }
+  row_.Clear();
+  return false;
+}
+
 bool CsvReader::NextRow() {
   while (true) {
     const char* base = buffer_.get();
@@ -254,35 +303,66 @@ bool CsvReader::NextRow() {
     const std::size_t begin = pos_;
     const std::size_t end = nl == nullptr ? end_ : static_cast<std::size_t>(static_cast<const char*>(nl) - base);
     pos_ = nl == nullptr ? end_ : end + 1;
-    ++line_;
-    if (SplitLine(begin, end)) return true;
+    if (row_.Split(std::string_view(base + begin, end - begin), ++line_)) return true;
   }
-  fields_.clear();
+  row_.Clear();
   return false;
 }
 
-std::string_view CsvReader::Field(std::size_t column) const {
-  if (column >= fields_.size()) {
-    const std::string name = column < header_.size() ? header_[column] : std::to_string(column + 1);
-    throw InputError(Where("the row has " + std::to_string(fields_.size()) + " fields but column '" + name +
-                           "' is field " + std::to_string(column + 1) + "; is the line truncated?"));
+void CsvReader::TakeLines(std::size_t pieces, std::size_t piece_bytes, std::vector<CsvLines>* out) {
+  out->clear();
+  row_.Clear();  // Its views would point into text that moves.
+  pieces = std::max<std::size_t>(pieces, 1);
+  piece_bytes = std::max<std::size_t>(piece_bytes, 1);
+  const std::size_t want = pieces * piece_bytes;
+  if (capacity_ < want + 1) {
+    // Room for the run and the start of the next line, so that its end is seen without another grow.
+    const std::size_t unread = end_ - pos_;
+    const std::size_t capacity = std::max(want + 1, capacity_);
+    std::unique_ptr<char[]> bigger(new char[capacity]);
+    std::memcpy(bigger.get(), buffer_.get() + pos_, unread);
+    buffer_ = std::move(bigger);
+    capacity_ = capacity;
+    pos_ = 0;
+    end_ = unread;
   }
-  return fields_[column];
-}
-
-double CsvReader::Number(std::size_t column) const {
-  std::string_view f = Field(column);
-  std::string dotted;  // Only a decimal-comma file pays for the copy.
-  if (dialect_.decimal_comma && f.find(',') != std::string_view::npos) {
-    dotted.assign(f);
-    std::replace(dotted.begin(), dotted.end(), ',', '.');
-    f = dotted;
+  while (end_ - pos_ < want + 1 && Refill()) {
   }
-  double v;
-  if (ParseCsvNumber(f, &v)) return v;
-  const std::string name = column < header_.size() ? header_[column] : std::to_string(column + 1);
-  throw InputError(Where("column '" + name + "': cannot read '" + ShownText(f) +
-                         "' as a number; write a decimal number, or leave the field empty (or NaN) for missing"));
+  // The run ends after the last newline within `want` bytes, or after the first one beyond (a long line), or at
+  // the end of the file.
+  const char* base = buffer_.get();
+  std::size_t cut = 0;
+  while (true) {
+    base = buffer_.get();
+    const std::size_t limit = std::min(end_, pos_ + want);
+    const void* last = limit > pos_ ? memrchr(base + pos_, '\n', limit - pos_) : nullptr;
+    if (last != nullptr) {
+      cut = static_cast<std::size_t>(static_cast<const char*>(last) - base) + 1;
+      break;
+    }
+    const void* next = std::memchr(base + limit, '\n', end_ - limit);
+    if (next != nullptr) {
+      cut = static_cast<std::size_t>(static_cast<const char*>(next) - base) + 1;
+      break;
+    }
+    if (!Refill()) {
+      cut = end_;  // The file's last line, without a newline (or nothing left).
+      break;
+    }
+  }
+  base = buffer_.get();
+  for (std::size_t start = pos_; start < cut;) {
+    std::size_t stop = cut;
+    if (cut - start > piece_bytes) {
+      const void* nl = std::memchr(base + start + piece_bytes - 1, '\n', cut - (start + piece_bytes - 1));
+      if (nl != nullptr) stop = static_cast<std::size_t>(static_cast<const char*>(nl) - base) + 1;
+    }
+    const std::string_view text(base + start, stop - start);
+    out->push_back({text, line_ + 1});
+    line_ += static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + (text.back() != '\n' ? 1 : 0);
+    start = stop;
+  }
+  pos_ = cut;
 }
 
 int CsvReader::FindColumn(std::string_view name) const {
@@ -350,7 +430,5 @@ std::size_t CsvReader::RequireAnyColumn(const std::vector<std::string>& candidat
   }
   return static_cast<std::size_t>(i);
 }
-
-std::string CsvReader::Where(const std::string& what) const { return At(path_, line_, what); }
 
 }  // namespace reckon

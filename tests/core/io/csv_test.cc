@@ -177,6 +177,80 @@ TEST(CsvTest, ARowStraddlingABlockBoundaryIsReadWhole) {
   EXPECT_EQ(csv.bytes(), 34u);
 }
 
+// Every row's line and fields as AllRows gives them, from runs of `pieces` pieces of `piece_bytes` each
+// (CsvReader::TakeLines, CsvLineRows), after the header.
+std::vector<std::string> AllRowsInPieces(const std::string& path, std::size_t block_bytes, std::size_t pieces,
+                                         std::size_t piece_bytes) {
+  CsvReader csv(path, CsvDialect{}, block_bytes);
+  std::vector<std::string> rows = {"header:" + csv.ColumnList()};
+  std::vector<CsvLines> lines;
+  while (true) {
+    csv.TakeLines(pieces, piece_bytes, &lines);
+    if (lines.empty()) break;
+    EXPECT_LE(lines.size(), pieces);
+    for (const CsvLines& piece : lines) {
+      EXPECT_TRUE(!piece.text.empty() && (piece.text.back() == '\n' || &piece == &lines.back()));
+      CsvLineRows piece_rows(csv.row(), piece);
+      while (piece_rows.NextRow()) {
+        std::string row = std::to_string(piece_rows.line()) + ":";
+        for (std::size_t i = 0; i < piece_rows.size(); ++i) {
+          row += (i > 0 ? "|" : "") + std::string(piece_rows.Field(i));
+        }
+        rows.push_back(row);
+      }
+    }
+  }
+  return rows;
+}
+
+TEST(CsvTest, RunsOfLinesCutIntoPiecesGiveTheSameRowsAndLines) {
+  const std::string path = WriteFile("pieces.csv", kMixedText);
+  const std::vector<std::string> whole = AllRows(path, CsvReader::kDefaultBlockBytes);
+  // Pieces of 1 to 40 bytes end at every line's end, runs of 1 to 3 pieces at every line's end too; blocks of 1
+  // and 7 bytes make the buffer grow to a run while the run is gathered.
+  for (std::size_t block : {std::size_t{1}, std::size_t{7}, CsvReader::kDefaultBlockBytes}) {
+    for (std::size_t pieces = 1; pieces <= 3; ++pieces) {
+      for (std::size_t piece_bytes = 1; piece_bytes <= 40; ++piece_bytes) {
+        EXPECT_EQ(AllRowsInPieces(path, block, pieces, piece_bytes), whole)
+            << "block " << block << ", " << pieces << " pieces of " << piece_bytes << " bytes";
+      }
+    }
+  }
+}
+
+TEST(CsvTest, ErrorsInAPieceNameTheFileAndLineAsNextRowDoes) {
+  const std::string path = WriteFile("piece_errors.csv", "time,x\r\n1,2\n# c\n\n2,abc\n3\n\"3,4\n5,\"6\"x\n");
+  for (std::size_t piece_bytes : {std::size_t{1}, std::size_t{4}, std::size_t{1000}}) {
+    CsvReader csv(path);
+    std::vector<CsvLines> lines;
+    csv.TakeLines(1, 1000, &lines);
+    ASSERT_EQ(lines.size(), 1u);
+    EXPECT_EQ(lines[0].first_line, 2u);
+    CsvReader cut(path);
+    cut.TakeLines(100, piece_bytes, &lines);
+    std::vector<std::string> messages;
+    for (const CsvLines& piece : lines) {
+      CsvLineRows rows(cut.row(), piece);
+      while (true) {
+        const std::string error = ErrorOf([&] {
+          if (!rows.NextRow()) throw InputError("end");
+          rows.Number(1);
+        });
+        if (error == "end") break;
+        if (!error.empty()) messages.push_back(error);
+      }
+    }
+    ASSERT_EQ(messages.size(), 4u) << piece_bytes;
+    EXPECT_EQ(messages[0], path + ":5: column 'x': cannot read 'abc' as a number; write a decimal number, or leave "
+                                  "the field empty (or NaN) for missing");
+    EXPECT_NE(messages[1].find(path + ":6: the row has 1 fields but column 'x' is field 2"), std::string::npos)
+        << messages[1];
+    EXPECT_NE(messages[2].find(path + ":7: a quoted field has no closing quote"), std::string::npos) << messages[2];
+    EXPECT_NE(messages[3].find(path + ":8: unexpected text after a closing quote"), std::string::npos)
+        << messages[3];
+  }
+}
+
 TEST(CsvTest, ErrorsNameTheSameLineWithTinyBlocks) {
   const std::string path = WriteFile("tiny_errors.csv", "time,x\n1,2\n# c\n2,abc\n\"3,4\n");
   for (std::size_t block : {std::size_t{1}, std::size_t{3}, std::size_t{7}, CsvReader::kDefaultBlockBytes}) {
