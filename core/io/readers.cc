@@ -1,5 +1,5 @@
-// The stream readers. All of them go through ReadTable(), which applies the row rules of readers.h once, so that
-// every stream and every format is handled the same way.
+// The stream readers. All of them go through ReadTable() (core/io/table_reader.h), which applies the row rules of
+// readers.h once, so that every stream and every format is handled the same way.
 #include "core/io/readers.h"
 
 #include <algorithm>
@@ -14,262 +14,17 @@
 #include "core/io/gps_quality.h"
 #include "core/io/ranges.h"
 #include "core/io/row_filters.h"
-#include "core/io/second_spreader.h"
+#include "core/io/table_reader.h"
 #include "core/io/time_parse.h"
 
 namespace reckon {
 namespace {
 
-struct ColumnSpec {
-  std::string name;
-  bool required = true;
-  ValueRange range;  // Valid values in the file's own units (core/io/ranges.h).
-  std::string unit;  // For messages.
-  std::string hint = "correct the row, or list its line in the stream's skip_lines";
-  bool negative_means_missing = false;  // phyphox writes -1 for "no value".
-};
-
-// One value of the current row: NaN when missing (or negative where the format writes -1 for missing). A value
-// outside the column's valid range stops the read with the file, the line and what to do.
-double ReadValue(const CsvReader& csv, int index, const ColumnSpec& spec, std::size_t* negatives) {
-  if (index < 0) return kNaN;
-  const double v = csv.Number(static_cast<std::size_t>(index));
-  if (std::isnan(v)) return v;
-  if (spec.negative_means_missing && v < 0.0) {
-    ++*negatives;
-    return kNaN;
-  }
-  if (!spec.range.Contains(v)) {
-    throw InputError(csv.Where("column '" + ShownText(csv.header()[static_cast<std::size_t>(index)]) + "': " +
-                               OutOfRangeText(v, spec.range, spec.unit) + "; " + spec.hint));
-  }
-  return v;
-}
-
-// How ReadTable treats rows.
-struct RowRules {
-  std::string stream;                  // For notes.
-  double rate_hz = 0.0;                // Whole-second spreading; 0 = off.
-  double gap_s = 0.0;                  // <= 0: gaps are not counted.
-  bool require_named_columns = true;   // Optional columns that are named must exist.
-  std::vector<std::size_t> skip_lines; // Any order.
-  std::vector<RowFilter> filters;      // A filter whose column the file lacks keeps every row.
-  std::string time_zone;               // The clock's zone for calendar stamps (ClockZone); "" = UTC.
-  CsvDialect dialect;                  // Delimiter and decimal mark.
-  bool keep_lines = false;             // Table::line is filled, so that a later check can name a row's line.
-};
-
-// Columns of numbers with their times, after the row rules.
-struct Table {
-  std::vector<double> t_s;
-  std::vector<std::vector<double>> values;  // One vector per ColumnSpec, NaN where an optional value is missing.
-  std::vector<std::size_t> line;            // Each row's file line, when RowRules::keep_lines (GPS: few rows).
-};
-
-std::string Fmt(const char* format, double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, v);
-  return buffer;
-}
-
-// What the reading and compaction of a table counted, for the read report.
-struct TableCounts {
-  std::size_t rows = 0, skipped = 0, missing_time = 0, negatives = 0, shifted_seconds = 0, filtered = 0;
-  std::size_t kept = 0, missing_value = 0, duplicates = 0, gaps = 0;
-  double longest_gap_s = 0.0;
-};
-
-// The column of each spec in the header (-1: not named, or optional and absent).
-std::vector<int> ColumnIndices(CsvReader& csv, const std::vector<ColumnSpec>& columns, const RowRules& rules) {
-  std::vector<int> index;
-  for (const ColumnSpec& c : columns) {
-    if (c.name.empty()) {
-      index.push_back(-1);
-    } else if (c.required || rules.require_named_columns) {
-      index.push_back(static_cast<int>(csv.RequireColumn(c.name)));
-    } else {
-      index.push_back(csv.FindColumn(c.name));
-    }
-  }
-  return index;
-}
-
-// The time of the current row from its time column(s), joined by spaces when there are several.
-double RowTime(const CsvReader& csv, const std::vector<std::size_t>& time_index, TimeColumnParser& parser,
-               const std::string& path, std::string* joined) {
-  if (time_index.size() == 1) return parser.Parse(csv.Field(time_index[0]), path, csv.line());
-  joined->clear();
-  for (std::size_t k = 0; k < time_index.size(); ++k) {
-    if (k > 0) joined->push_back(' ');
-    joined->append(csv.Field(time_index[k]));
-  }
-  return parser.Parse(*joined, path, csv.line());
-}
-
-// Every row of `csv` with a time into *table (times in file order, spread when rules.rate_hz is set), the rows of
-// rules.skip_lines left out; returns what it counted. Throws InputError for time that goes back, for bad
-// whole-second stamps, for a value out of range, and for a file without data rows.
-TableCounts ReadRows(CsvReader& csv, const std::vector<std::string>& time_columns, const std::string& time_format,
-                     const std::vector<ColumnSpec>& columns, const RowRules& rules, Table* table) {
-  TableCounts counts;
-  TableCounts* n = &counts;
-  const std::string& path = csv.path();
-  std::vector<std::size_t> time_index;
-  for (const std::string& c : time_columns) time_index.push_back(csv.RequireColumn(c));
-  const std::vector<int> index = ColumnIndices(csv, columns, rules);
-  TimeColumnParser time_parser(time_format, path + ": ", ClockZone(rules.time_zone, path + ": "),
-                               rules.dialect.decimal_comma);
-  std::vector<std::size_t> skip = rules.skip_lines;
-  std::sort(skip.begin(), skip.end());
-  std::size_t next_skip = 0;
-
-  table->values.resize(columns.size());
-  // A rough row count from the file size keeps the vectors from regrowing on a long file.
-  const std::size_t guess = csv.bytes() / 32 + 16;
-  table->t_s.reserve(guess);
-  AdviseHugePages(table->t_s.data(), guess * sizeof(double));
-  for (auto& v : table->values) {
-    v.reserve(guess);
-    AdviseHugePages(v.data(), guess * sizeof(double));
-  }
-
-  RowFilters filters(csv, rules.filters);
-  double previous_raw_t = -INFINITY;
-  std::size_t previous_line = 0;
-  SecondSpreader spreader(static_cast<int>(std::lround(rules.rate_hz)));
-  std::string joined;
-  while (csv.NextRow()) {
-    if (next_skip < skip.size()) {
-      while (next_skip < skip.size() && skip[next_skip] < csv.line()) ++next_skip;
-      if (next_skip < skip.size() && skip[next_skip] == csv.line()) {
-        ++n->skipped;
-        continue;
-      }
-    }
-    if (!filters.Keep(csv)) {
-      ++n->filtered;
-      continue;
-    }
-    ++n->rows;
-    double t = RowTime(csv, time_index, time_parser, path, &joined);
-    if (std::isnan(t)) {
-      ++n->missing_time;
-      continue;
-    }
-    if (t < previous_raw_t) {
-      throw InputError(csv.Where("time " + Fmt("%.6f", t) + " (" + FormatIso8601(t) + ") is earlier than " +
-                                 Fmt("%.6f", previous_raw_t) + " (" + FormatIso8601(previous_raw_t) +
-                                 ") on line " + std::to_string(previous_line) +
-                                 "; sort the file by time (or, for a single corrupt row, list its line in "
-                                 "skip_lines)"));
-    }
-    previous_raw_t = t;
-    previous_line = csv.line();
-    if (spreader.on()) t = spreader.Place(t, csv, &table->t_s);
-    table->t_s.push_back(t);
-    if (rules.keep_lines) table->line.push_back(csv.line());
-    for (std::size_t c = 0; c < columns.size(); ++c) {
-      table->values[c].push_back(ReadValue(csv, index[c], columns[c], &n->negatives));
-    }
-  }
-  spreader.Finish(&table->t_s);
-  n->shifted_seconds = spreader.shifted_seconds();
-  if (n->rows == 0 && n->filtered > 0) filters.ThrowNothingKept(path, n->filtered);
-  if (n->rows == 0) {
-    throw InputError(At(path, 0, "the file has a header but no data rows; add rows or remove the file from the "
-                                 "description"));
-  }
-  return counts;
-}
-
-// Compaction: drops rows missing a required value and exact duplicates; counts gaps.
-void Compact(const std::vector<ColumnSpec>& columns, const RowRules& rules, Table* table, TableCounts* n) {
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < table->t_s.size(); ++i) {
-    bool complete = true;
-    for (std::size_t c = 0; c < columns.size(); ++c) {
-      if (columns[c].required && std::isnan(table->values[c][i])) complete = false;
-    }
-    if (!complete) {
-      ++n->missing_value;
-      continue;
-    }
-    if (kept > 0) {
-      const double step = table->t_s[i] - table->t_s[kept - 1];
-      if (step == 0.0) {
-        ++n->duplicates;
-        continue;
-      }
-      if (rules.gap_s > 0.0 && step > rules.gap_s) {
-        ++n->gaps;
-        n->longest_gap_s = std::max(n->longest_gap_s, step);
-      }
-    }
-    table->t_s[kept] = table->t_s[i];
-    for (auto& v : table->values) v[kept] = v[i];
-    if (!table->line.empty()) table->line[kept] = table->line[i];
-    ++kept;
-  }
-  table->t_s.resize(kept);
-  if (!table->line.empty()) table->line.resize(kept);
-  for (auto& v : table->values) v.resize(kept);
-  n->kept = kept;
-}
-
-// Adds what was counted to the read report, with a note for each kind of row dropped or changed.
-void ReportCounts(const std::string& path, const RowRules& rules, const TableCounts& n, ReadReport* report) {
-  report->rows_read += n.rows;
-  const std::size_t dropped_nan = n.missing_time + n.missing_value;
-  report->nan_rows_dropped += dropped_nan;
-  report->duplicate_rows_dropped += n.duplicates;
-  report->gaps += n.gaps;
-  report->longest_gap_s = std::max(report->longest_gap_s, n.longest_gap_s);
-  const std::string name = path + " (" + rules.stream + ")";
-  if (n.filtered > 0) {
-    report->notes.push_back(path + ": left out " + std::to_string(n.filtered) + " row(s) of other " +
-                            (rules.filters.size() == 1 ? rules.filters[0].what + "s" : std::string("animals or sensors")));
-  }
-  if (n.skipped > 0) {
-    report->notes.push_back(name + ": skipped " + std::to_string(n.skipped) + " line(s) listed in skip_lines");
-  }
-  if (dropped_nan > 0) {
-    report->notes.push_back(name + ": dropped " + std::to_string(dropped_nan) +
-                            " row(s) with a missing time or required value");
-  }
-  if (n.duplicates > 0) {
-    report->notes.push_back(name + ": dropped " + std::to_string(n.duplicates) +
-                            " row(s) repeating the previous row's time");
-  }
-  if (n.gaps > 0) {
-    report->notes.push_back(name + ": " + std::to_string(n.gaps) + " gap(s) longer than " + Fmt("%g", rules.gap_s) +
-                            " s (longest " + Fmt("%.1f", n.longest_gap_s) + " s); data kept, no epoch spans a gap");
-  }
-  if (n.negatives > 0) {
-    report->notes.push_back(name + ": " + std::to_string(n.negatives) +
-                            " negative speed/course/accuracy value(s) read as missing (this format writes -1)");
-  }
-  const int rate = static_cast<int>(std::lround(rules.rate_hz));
-  if (rate > 0) {
-    report->notes.push_back(name + ": whole-second stamps spread at " + std::to_string(rate) + " Hz" +
-                            (n.shifted_seconds > 0 ? "; " + std::to_string(n.shifted_seconds) +
-                                                         " partial first second(s) of a run aligned to end"
-                                                   : ""));
-  }
-}
-
-Table ReadTable(const std::string& path, const std::vector<std::string>& time_columns,
-                const std::string& time_format, const std::vector<ColumnSpec>& columns, const RowRules& rules,
-                ReadReport* report) {
-  CsvReader csv(path, rules.dialect);
-  Table table;
-  TableCounts counts = ReadRows(csv, time_columns, time_format, columns, rules, &table);
-  Compact(columns, rules, &table, &counts);
-  ReportCounts(path, rules, counts, report);
-  if (counts.kept == 0) {
-    throw InputError(At(path, 0, "no usable rows: every row lacks a time or a required value"));
-  }
-  return table;
-}
+using table_reader::ColumnSpec;
+using table_reader::Fmt;
+using table_reader::ReadTable;
+using table_reader::RowRules;
+using table_reader::Table;
 
 // Median of |v| over (up to ~200k evenly strided) samples: enough to tell g from m/s².
 double MedianNorm(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z) {
@@ -460,7 +215,8 @@ Vec3Series ReadVec3Csv(const std::string& path, const Vec3ReadOptions& options, 
   return series;
 }
 
-std::vector<CollarEpoch> ReadCollarEpochsCsv(const std::string& path, ReadReport* report, double gap_s) {
+std::vector<CollarEpoch> ReadCollarEpochsCsv(const std::string& path, ReadReport* report, double gap_s,
+                                             const ParallelRead& parallel) {
   const std::vector<ColumnSpec> columns = {
       {"vedba_g", true, kVedbaRange_g, "g"},         {"acc_x_g", true, kAccelerationRange_g, "g"},
       {"acc_y_g", true, kAccelerationRange_g, "g"},  {"acc_z_g", true, kAccelerationRange_g, "g"},
@@ -469,6 +225,7 @@ std::vector<CollarEpoch> ReadCollarEpochsCsv(const std::string& path, ReadReport
   RowRules rules;
   rules.stream = "epochs";
   rules.gap_s = gap_s;
+  rules.parallel = parallel;
   Table table = ReadTable(path, {"time"}, "", columns, rules, report);
   // The columns are given back a slab at a time as the epochs fill (reserved, so touched only as they fill): a
   // year's 64 bytes per epoch are then resident once, not twice.

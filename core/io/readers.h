@@ -127,9 +127,20 @@ inline constexpr double kMetresPerDecibar = 1.0e4 / (1025.0 * kStandardGravity_m
 Vec3Series ReadVec3Csv(const std::string& path, const Vec3ReadOptions& options, ReadReport* report,
                        DepthSeries* depth = nullptr);
 
+/// How a reader may share a file's parsing among threads: runs of threads * 2 pieces of whole lines, each piece
+/// parsed by one thread, joined in file order. The rows, values, counts and errors (message, file and line) are
+/// those of the serial read for any setting.
+struct ParallelRead {
+  unsigned threads = 1;  ///< 1: the serial read, row by row.
+  /// Text per piece: large enough that a thread's start-up and the join are small beside its parse, small enough
+  /// that a run's pieces (and their columns) stay a few MiB. Tests use a few bytes, to put a boundary everywhere.
+  std::size_t piece_bytes = std::size_t{2} << 20;
+};
+
 /// Reads reckon's epochs.csv (time = window start, vedba_g, acc_x_g, acc_y_g, acc_z_g, mag_x, mag_y, mag_z; already
 /// in the collar frame). Gaps longer than gap_s between window starts are counted.
-std::vector<CollarEpoch> ReadCollarEpochsCsv(const std::string& path, ReadReport* report, double gap_s = 5.0);
+std::vector<CollarEpoch> ReadCollarEpochsCsv(const std::string& path, ReadReport* report, double gap_s = 5.0,
+                                             const ParallelRead& parallel = {});
 
 /// A phyphox export folder, in the phone's axes (x right of the screen, y up the screen, z out of the screen).
 struct PhyphoxRecording {

@@ -1,0 +1,378 @@
+// ReadTable (core/io/table_reader.h): the serial read of a file row by row, and the read in pieces that threads
+// parse apart and a join puts back in file order.
+#include "core/io/table_reader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <optional>
+#include <utility>
+
+#include "core/error.h"
+#include "core/parallel.h"
+#include "core/io/second_spreader.h"
+#include "core/io/time_parse.h"
+
+namespace reckon::table_reader {
+
+std::string Fmt(const char* format, double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, v);
+  return buffer;
+}
+
+namespace {
+
+// One value of the current row: NaN when missing (or negative where the format writes -1 for missing). A value
+// outside the column's valid range stops the read with the file, the line and what to do. `Rows` is a CsvReader
+// (the serial read) or a CsvLineRows (a piece read by a thread): one rule for both.
+template <typename Rows>
+double ReadValue(const Rows& csv, int index, const ColumnSpec& spec, std::size_t* negatives) {
+  if (index < 0) return kNaN;
+  const double v = csv.Number(static_cast<std::size_t>(index));
+  if (std::isnan(v)) return v;
+  if (spec.negative_means_missing && v < 0.0) {
+    ++*negatives;
+    return kNaN;
+  }
+  if (!spec.range.Contains(v)) {
+    throw InputError(csv.Where("column '" + ShownText(csv.header()[static_cast<std::size_t>(index)]) + "': " +
+                               OutOfRangeText(v, spec.range, spec.unit) + "; " + spec.hint));
+  }
+  return v;
+}
+
+// What the reading and compaction of a table counted, for the read report.
+struct TableCounts {
+  std::size_t rows = 0, skipped = 0, missing_time = 0, negatives = 0, shifted_seconds = 0, filtered = 0;
+  std::size_t kept = 0, missing_value = 0, duplicates = 0, gaps = 0;
+  double longest_gap_s = 0.0;
+};
+
+// The column of each spec in the header (-1: not named, or optional and absent).
+std::vector<int> ColumnIndices(CsvReader& csv, const std::vector<ColumnSpec>& columns, const RowRules& rules) {
+  std::vector<int> index;
+  for (const ColumnSpec& c : columns) {
+    if (c.name.empty()) {
+      index.push_back(-1);
+    } else if (c.required || rules.require_named_columns) {
+      index.push_back(static_cast<int>(csv.RequireColumn(c.name)));
+    } else {
+      index.push_back(csv.FindColumn(c.name));
+    }
+  }
+  return index;
+}
+
+// Where a row's values are: its time column(s), and each spec's column (-1: none).
+struct RowLayout {
+  std::vector<std::size_t> time_index;
+  const std::vector<ColumnSpec>* columns = nullptr;
+  std::vector<int> index;
+};
+
+// A row's time and line, for the check that time does not go back.
+struct TimeMark {
+  double t_s = -INFINITY;
+  std::size_t line = 0;  // 0: no row yet.
+};
+
+// The values of the current row onto the ends of *values (one vector per spec).
+template <typename Rows>
+void PushValues(const Rows& csv, const RowLayout& layout, std::size_t* negatives,
+                std::vector<std::vector<double>>* values) {
+  const std::vector<ColumnSpec>& columns = *layout.columns;
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    (*values)[c].push_back(ReadValue(csv, layout.index[c], columns[c], negatives));
+  }
+}
+
+// The time of the current row from its time column(s), joined by spaces when there are several.
+template <typename Rows>
+double RowTime(const Rows& csv, const std::vector<std::size_t>& time_index, TimeColumnParser& parser,
+               const std::string& path, std::string* joined) {
+  if (time_index.size() == 1) return parser.Parse(csv.Field(time_index[0]), path, csv.line());
+  joined->clear();
+  for (std::size_t k = 0; k < time_index.size(); ++k) {
+    if (k > 0) joined->push_back(' ');
+    joined->append(csv.Field(time_index[k]));
+  }
+  return parser.Parse(*joined, path, csv.line());
+}
+
+// Throws InputError for a row whose time t is earlier than the previous row's.
+template <typename Rows>
+void CheckTimeOrder(const Rows& csv, double t, const TimeMark& previous) {
+  if (t < previous.t_s) {
+    throw InputError(csv.Where("time " + Fmt("%.6f", t) + " (" + FormatIso8601(t) + ") is earlier than " +
+                               Fmt("%.6f", previous.t_s) + " (" + FormatIso8601(previous.t_s) +
+                               ") on line " + std::to_string(previous.line) +
+                               "; sort the file by time (or, for a single corrupt row, list its line in "
+                               "skip_lines)"));
+  }
+}
+
+// The rows of one piece of a file, read apart from the pieces around it (ReadRowsInPieces), and what the join
+// needs to check them against the pieces before.
+struct PieceRows {
+  std::optional<TimeColumnParser> parser;  // The piece's own (its kind is that of its first stamp).
+  std::vector<double> t_s;
+  std::vector<std::vector<double>> values;
+  std::size_t rows = 0, missing_time = 0, negatives = 0;
+  TimeMark first;            // The first row with a time (line 0: none).
+  TimeMark last;             // The last row with a time (or the one given before the piece, if none).
+  std::exception_ptr error;  // The piece's first error, when reading it alone failed.
+};
+
+// Reads the rows of `lines` as ReadRows reads them when no rule ties rows together but the order of time (one
+// parser, no spreading, skip_lines or filters), the first row's time checked against `previous`. Throws the first
+// error, as ReadRows would at that row.
+void ReadPiece(const CsvRow& prototype, const CsvLines& lines, const RowLayout& layout, TimeColumnParser& parser,
+               TimeMark previous, PieceRows* out) {
+  CsvLineRows csv(prototype, lines);
+  out->t_s.clear();
+  out->values.resize(layout.columns->size());
+  for (std::vector<double>& v : out->values) v.clear();
+  out->rows = out->missing_time = out->negatives = 0;
+  out->first = TimeMark{kNaN, 0};
+  std::string joined;
+  while (csv.NextRow()) {
+    ++out->rows;
+    const double t = RowTime(csv, layout.time_index, parser, csv.path(), &joined);
+    if (std::isnan(t)) {
+      ++out->missing_time;
+      continue;
+    }
+    CheckTimeOrder(csv, t, previous);
+    previous = TimeMark{t, csv.line()};
+    if (out->first.line == 0) out->first = previous;
+    out->t_s.push_back(t);
+    PushValues(csv, layout, &out->negatives, &out->values);
+  }
+  out->last = previous;
+}
+
+// ReadRows for rules whose rows depend on each other only through the order of time: runs of whole lines are cut
+// into pieces that threads read apart (ReadPiece), and the pieces are joined in file order. At the join a piece
+// that failed, whose first stamp is of another kind than the file's (Unix seconds or ISO 8601), or whose first
+// time is earlier than the last before it is read again from the state the pieces before it left, as the serial
+// read meets it: the error is then the serial read's, at the earliest line.
+TableCounts ReadRowsInPieces(CsvReader& csv, const RowLayout& layout, const TimeColumnParser& fresh_parser,
+                             const ParallelRead& parallel, Table* table) {
+  TableCounts counts;
+  TimeColumnParser file_parser = fresh_parser;  // The serial read's: its kind is set by the file's first stamp.
+  TimeMark previous;
+  const unsigned threads = std::max(1u, parallel.threads);
+  std::vector<CsvLines> lines;
+  std::vector<PieceRows> pieces(2 * static_cast<std::size_t>(threads));  // Two per thread even out their speeds.
+  while (true) {
+    csv.TakeLines(pieces.size(), parallel.piece_bytes, &lines);
+    if (lines.empty()) break;
+    ParallelFor(lines.size(), threads, nullptr, [&](std::size_t i) {
+      PieceRows& p = pieces[i];
+      p.parser = fresh_parser;
+      p.error = nullptr;
+      try {
+        ReadPiece(csv.row(), lines[i], layout, *p.parser, TimeMark{}, &p);
+      } catch (...) {
+        p.error = std::current_exception();
+      }
+    });
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      PieceRows& p = pieces[i];
+      const TimeColumnParser::Kind kind = p.parser->kind();
+      const bool kind_agrees = kind == TimeColumnParser::Kind::kUnknown ||
+                               file_parser.kind() == TimeColumnParser::Kind::kUnknown || kind == file_parser.kind();
+      const bool in_order = p.first.line == 0 || !(p.first.t_s < previous.t_s);
+      if (p.error || !kind_agrees || !in_order) {
+        ReadPiece(csv.row(), lines[i], layout, file_parser, previous, &p);
+      } else if (file_parser.kind() == TimeColumnParser::Kind::kUnknown) {
+        file_parser = *p.parser;  // The file's first stamp was in this piece.
+      }
+      if (p.first.line != 0) previous = p.last;
+      counts.rows += p.rows;
+      counts.missing_time += p.missing_time;
+      counts.negatives += p.negatives;
+      table->t_s.insert(table->t_s.end(), p.t_s.begin(), p.t_s.end());
+      for (std::size_t c = 0; c < p.values.size(); ++c) {
+        table->values[c].insert(table->values[c].end(), p.values[c].begin(), p.values[c].end());
+      }
+    }
+  }
+  return counts;
+}
+
+// The rows of `csv` one by one, as ReadRows describes, into *table and *n.
+void ReadRowsOneByOne(CsvReader& csv, const RowLayout& layout, TimeColumnParser& time_parser, const RowRules& rules,
+                      Table* table, TableCounts* n) {
+  const std::string& path = csv.path();
+  std::vector<std::size_t> skip = rules.skip_lines;
+  std::sort(skip.begin(), skip.end());
+  std::size_t next_skip = 0;
+  RowFilters filters(csv, rules.filters);
+  TimeMark previous;
+  SecondSpreader spreader(static_cast<int>(std::lround(rules.rate_hz)));
+  std::string joined;
+  while (csv.NextRow()) {
+    if (next_skip < skip.size()) {
+      while (next_skip < skip.size() && skip[next_skip] < csv.line()) ++next_skip;
+      if (next_skip < skip.size() && skip[next_skip] == csv.line()) {
+        ++n->skipped;
+        continue;
+      }
+    }
+    if (!filters.Keep(csv)) {
+      ++n->filtered;
+      continue;
+    }
+    ++n->rows;
+    double t = RowTime(csv, layout.time_index, time_parser, path, &joined);
+    if (std::isnan(t)) {
+      ++n->missing_time;
+      continue;
+    }
+    CheckTimeOrder(csv, t, previous);
+    previous = TimeMark{t, csv.line()};
+    if (spreader.on()) t = spreader.Place(t, csv, &table->t_s);
+    table->t_s.push_back(t);
+    if (rules.keep_lines) table->line.push_back(csv.line());
+    PushValues(csv, layout, &n->negatives, &table->values);
+  }
+  spreader.Finish(&table->t_s);
+  n->shifted_seconds = spreader.shifted_seconds();
+  if (n->rows == 0 && n->filtered > 0) filters.ThrowNothingKept(path, n->filtered);
+}
+
+// Every row of `csv` with a time into *table (times in file order, spread when rules.rate_hz is set), the rows of
+// rules.skip_lines left out; returns what it counted. Throws InputError for time that goes back, for bad
+// whole-second stamps, for a value out of range, and for a file without data rows.
+TableCounts ReadRows(CsvReader& csv, const std::vector<std::string>& time_columns, const std::string& time_format,
+                     const std::vector<ColumnSpec>& columns, const RowRules& rules, Table* table) {
+  TableCounts counts;
+  const std::string& path = csv.path();
+  RowLayout layout;
+  for (const std::string& c : time_columns) layout.time_index.push_back(csv.RequireColumn(c));
+  layout.columns = &columns;
+  layout.index = ColumnIndices(csv, columns, rules);
+  TimeColumnParser time_parser(time_format, path + ": ", ClockZone(rules.time_zone, path + ": "),
+                               rules.dialect.decimal_comma);
+
+  table->values.resize(columns.size());
+  // A rough row count from the file size keeps the vectors from regrowing on a long file.
+  const std::size_t guess = csv.bytes() / 32 + 16;
+  table->t_s.reserve(guess);
+  AdviseHugePages(table->t_s.data(), guess * sizeof(double));
+  for (auto& v : table->values) {
+    v.reserve(guess);
+    AdviseHugePages(v.data(), guess * sizeof(double));
+  }
+
+  // Only the order of time ties rows together when no rule spreads, skips, filters or keeps lines, nor a clock
+  // zone carries one stamp's mapping to the next: such a file can be read in pieces.
+  const bool in_pieces = rules.parallel.threads > 1 && std::lround(rules.rate_hz) == 0 && rules.skip_lines.empty() &&
+                         rules.filters.empty() && !rules.keep_lines && ClockZone(rules.time_zone, path + ": ").is_utc();
+  if (in_pieces) {
+    counts = ReadRowsInPieces(csv, layout, time_parser, rules.parallel, table);
+  } else {
+    ReadRowsOneByOne(csv, layout, time_parser, rules, table, &counts);
+  }
+  if (counts.rows == 0) {
+    throw InputError(At(path, 0, "the file has a header but no data rows; add rows or remove the file from the "
+                                 "description"));
+  }
+  return counts;
+}
+
+// Compaction: drops rows missing a required value and exact duplicates; counts gaps.
+void Compact(const std::vector<ColumnSpec>& columns, const RowRules& rules, Table* table, TableCounts* n) {
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < table->t_s.size(); ++i) {
+    bool complete = true;
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      if (columns[c].required && std::isnan(table->values[c][i])) complete = false;
+    }
+    if (!complete) {
+      ++n->missing_value;
+      continue;
+    }
+    if (kept > 0) {
+      const double step = table->t_s[i] - table->t_s[kept - 1];
+      if (step == 0.0) {
+        ++n->duplicates;
+        continue;
+      }
+      if (rules.gap_s > 0.0 && step > rules.gap_s) {
+        ++n->gaps;
+        n->longest_gap_s = std::max(n->longest_gap_s, step);
+      }
+    }
+    table->t_s[kept] = table->t_s[i];
+    for (auto& v : table->values) v[kept] = v[i];
+    if (!table->line.empty()) table->line[kept] = table->line[i];
+    ++kept;
+  }
+  table->t_s.resize(kept);
+  if (!table->line.empty()) table->line.resize(kept);
+  for (auto& v : table->values) v.resize(kept);
+  n->kept = kept;
+}
+
+// Adds what was counted to the read report, with a note for each kind of row dropped or changed.
+void ReportCounts(const std::string& path, const RowRules& rules, const TableCounts& n, ReadReport* report) {
+  report->rows_read += n.rows;
+  const std::size_t dropped_nan = n.missing_time + n.missing_value;
+  report->nan_rows_dropped += dropped_nan;
+  report->duplicate_rows_dropped += n.duplicates;
+  report->gaps += n.gaps;
+  report->longest_gap_s = std::max(report->longest_gap_s, n.longest_gap_s);
+  const std::string name = path + " (" + rules.stream + ")";
+  if (n.filtered > 0) {
+    report->notes.push_back(path + ": left out " + std::to_string(n.filtered) + " row(s) of other " +
+                            (rules.filters.size() == 1 ? rules.filters[0].what + "s" : std::string("animals or sensors")));
+  }
+  if (n.skipped > 0) {
+    report->notes.push_back(name + ": skipped " + std::to_string(n.skipped) + " line(s) listed in skip_lines");
+  }
+  if (dropped_nan > 0) {
+    report->notes.push_back(name + ": dropped " + std::to_string(dropped_nan) +
+                            " row(s) with a missing time or required value");
+  }
+  if (n.duplicates > 0) {
+    report->notes.push_back(name + ": dropped " + std::to_string(n.duplicates) +
+                            " row(s) repeating the previous row's time");
+  }
+  if (n.gaps > 0) {
+    report->notes.push_back(name + ": " + std::to_string(n.gaps) + " gap(s) longer than " + Fmt("%g", rules.gap_s) +
+                            " s (longest " + Fmt("%.1f", n.longest_gap_s) + " s); data kept, no epoch spans a gap");
+  }
+  if (n.negatives > 0) {
+    report->notes.push_back(name + ": " + std::to_string(n.negatives) +
+                            " negative speed/course/accuracy value(s) read as missing (this format writes -1)");
+  }
+  const int rate = static_cast<int>(std::lround(rules.rate_hz));
+  if (rate > 0) {
+    report->notes.push_back(name + ": whole-second stamps spread at " + std::to_string(rate) + " Hz" +
+                            (n.shifted_seconds > 0 ? "; " + std::to_string(n.shifted_seconds) +
+                                                         " partial first second(s) of a run aligned to end"
+                                                   : ""));
+  }
+}
+
+}  // namespace
+
+Table ReadTable(const std::string& path, const std::vector<std::string>& time_columns,
+                const std::string& time_format, const std::vector<ColumnSpec>& columns, const RowRules& rules,
+                ReadReport* report) {
+  CsvReader csv(path, rules.dialect);
+  Table table;
+  TableCounts counts = ReadRows(csv, time_columns, time_format, columns, rules, &table);
+  Compact(columns, rules, &table, &counts);
+  ReportCounts(path, rules, counts, report);
+  if (counts.kept == 0) {
+    throw InputError(At(path, 0, "no usable rows: every row lacks a time or a required value"));
+  }
+  return table;
+}
+
+}  // namespace reckon::table_reader

@@ -1,0 +1,60 @@
+// The row rules of readers.h applied once for every stream reader (readers.cc): a CSV file's rows into columns of
+// numbers with their times, checked (time order, valid ranges), compacted (missing values, duplicates) and
+// counted. A file whose rows depend on each other only through the order of their times is read in pieces by
+// threads (RowRules::parallel), with the rows and errors of the serial read.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/io/csv.h"
+#include "core/io/ranges.h"
+#include "core/io/readers.h"
+#include "core/io/row_filters.h"
+
+namespace reckon::table_reader {
+
+// One value column of a table, as the stream readers declare it.
+struct ColumnSpec {
+  std::string name;
+  bool required = true;
+  ValueRange range;  // Valid values in the file's own units (core/io/ranges.h).
+  std::string unit;  // For messages.
+  std::string hint = "correct the row, or list its line in the stream's skip_lines";
+  bool negative_means_missing = false;  // phyphox writes -1 for "no value".
+};
+
+// How ReadTable treats rows.
+struct RowRules {
+  std::string stream;                  // For notes.
+  double rate_hz = 0.0;                // Whole-second spreading; 0 = off.
+  double gap_s = 0.0;                  // <= 0: gaps are not counted.
+  bool require_named_columns = true;   // Optional columns that are named must exist.
+  std::vector<std::size_t> skip_lines; // Any order.
+  std::vector<RowFilter> filters;      // A filter whose column the file lacks keeps every row.
+  std::string time_zone;               // The clock's zone for calendar stamps (ClockZone); "" = UTC.
+  CsvDialect dialect;                  // Delimiter and decimal mark.
+  bool keep_lines = false;             // Table::line is filled, so that a later check can name a row's line.
+  ParallelRead parallel;               // Threads for the rows that do not depend on each other (ReadRowsInPieces).
+};
+
+
+// Columns of numbers with their times, after the row rules.
+struct Table {
+  std::vector<double> t_s;
+  std::vector<std::vector<double>> values;  // One vector per ColumnSpec, NaN where an optional value is missing.
+  std::vector<std::size_t> line;            // Each row's file line, when RowRules::keep_lines (GPS: few rows).
+};
+
+/// Every row of `path` (time columns joined by spaces when there are several; time_format "" detects Unix seconds
+/// or ISO 8601) after `rules`, compacted, with what was dropped or changed added to *report. Throws InputError
+/// naming the file and line for a row that cannot be read, time that goes back, a value out of range, and for a
+/// file without usable rows.
+Table ReadTable(const std::string& path, const std::vector<std::string>& time_columns,
+                const std::string& time_format, const std::vector<ColumnSpec>& columns, const RowRules& rules,
+                ReadReport* report);
+
+/// printf of one number, for messages.
+std::string Fmt(const char* format, double v);
+
+}  // namespace reckon::table_reader

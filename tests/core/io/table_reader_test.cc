@@ -1,0 +1,194 @@
+// The read in pieces (threads parsing runs of whole lines apart, joined in file order) against the serial read, its
+// oracle: on-collar epoch files read with pieces of a few bytes, so that a piece boundary falls on every line and
+// inside every field, with a fault on every line in turn. Both must give the same epochs, the same counts and notes,
+// or the same error (message, file and line).
+#include "core/io/table_reader.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/error.h"
+#include "core/io/readers.h"
+#include "tests/test_support.h"
+
+namespace reckon {
+namespace {
+
+const char kHeader[] = "time,vedba_g,acc_x_g,acc_y_g,acc_z_g,mag_x,mag_y,mag_z";
+
+// The data lines of a good file: a duplicate time, a missing VeDBA, a gap, a quoted field, a comment and a blank.
+std::vector<std::string> GoodLines(bool iso) {
+  std::vector<std::string> times = {"1700000000", "1700000002", "1700000004", "1700000004", "1700000006",
+                                    "1700000008", "1700000020", "1700000022", "1700000024", "1700000026"};
+  if (iso) {
+    times = {"2023-11-14T22:13:20Z", "2023-11-14T22:13:22Z", "2023-11-14T22:13:24Z", "2023-11-14T22:13:24Z",
+             "2023-11-14T22:13:26Z", "2023-11-14T22:13:28Z", "2023-11-14T22:13:40Z", "2023-11-14T22:13:42Z",
+             "2023-11-14T22:13:44Z", "2023-11-14T22:13:46Z"};
+  }
+  std::vector<std::string> lines;
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    const std::string vedba = k == 5 ? "NaN" : "0.0" + std::to_string(k + 1);
+    lines.push_back(times[k] + "," + vedba + ",0.01,0.02,-0.99," + std::to_string(20 + k) + ".5,1.25,-40");
+  }
+  lines[7] = times[7] + ",\"0.5\",0.01, \"0.02\" ,-0.99,21,2,-41";
+  lines.insert(lines.begin() + 3, "# a comment between rows");
+  lines.insert(lines.begin() + 6, "   ");
+  return lines;
+}
+
+// The file's text: the header and `lines`, each ended by `eol`, the last one too unless !final_newline.
+std::string Text(const std::vector<std::string>& lines, const std::string& eol, bool final_newline) {
+  std::string text = std::string(kHeader) + eol;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    text += lines[i];
+    if (final_newline || i + 1 < lines.size()) text += eol;
+  }
+  return text;
+}
+
+// The line with field `k` (0-based) replaced by `value`.
+std::string WithField(const std::string& line, std::size_t k, const std::string& value) {
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  for (std::size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1) {
+    fields.push_back(line.substr(start, comma - start));
+  }
+  fields.push_back(line.substr(start));
+  if (k < fields.size()) fields[k] = value;
+  std::string out;
+  for (std::size_t i = 0; i < fields.size(); ++i) out += (i > 0 ? "," : "") + fields[i];
+  return out;
+}
+
+std::string Exact(double v) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%a", v);
+  return buffer;
+}
+
+// Everything a read gives, exactly (hexadecimal floats), or its error.
+std::string Outcome(const std::string& path, const ParallelRead& parallel) {
+  try {
+    ReadReport report;
+    const std::vector<CollarEpoch> epochs = ReadCollarEpochsCsv(path, &report, 5.0, parallel);
+    std::string s;
+    for (const CollarEpoch& e : epochs) {
+      for (double v : {e.t_s, e.vedba_g, e.mean_acc_g.x, e.mean_acc_g.y, e.mean_acc_g.z, e.mean_mag.x, e.mean_mag.y,
+                       e.mean_mag.z}) {
+        s += Exact(v) + " ";
+      }
+      s += "\n";
+    }
+    s += "rows " + std::to_string(report.rows_read) + " nan " + std::to_string(report.nan_rows_dropped) + " dup " +
+         std::to_string(report.duplicate_rows_dropped) + " gaps " + std::to_string(report.gaps) + " longest " +
+         Exact(report.longest_gap_s) + "\n";
+    for (const std::string& note : report.notes) s += note + "\n";
+    return s;
+  } catch (const InputError& e) {
+    return std::string("error: ") + e.what();
+  }
+}
+
+// Pieces of 1 byte up to more than the file: a boundary on every line and inside every field, and runs of
+// several pieces (two per thread) one after the other.
+const std::size_t kPieceBytes[] = {1, 2, 3, 5, 8, 13, 29, 64, 150, std::size_t{2} << 20};
+
+// Expects the read in pieces to give what the serial read gives, for every piece size and 2 or 3 threads.
+// Returns the serial outcome.
+std::string ExpectAsSerial(const std::string& name, const std::string& text) {
+  const std::string path = test::WriteTestFile(std::string(RECKON_TEST_TMP) + "/pieces_" + name + ".csv", text);
+  const std::string serial = Outcome(path, ParallelRead{1});
+  for (unsigned threads : {2u, 3u}) {
+    for (std::size_t piece_bytes : kPieceBytes) {
+      EXPECT_EQ(Outcome(path, ParallelRead{threads, piece_bytes}), serial)
+          << name << ", " << threads << " threads, pieces of " << piece_bytes << " bytes";
+    }
+  }
+  return serial;
+}
+
+TEST(TableReaderTest, GoodFilesReadInPiecesAreTheSerialRead) {
+  for (bool iso : {false, true}) {
+    for (const char* eol : {"\n", "\r\n"}) {
+      for (bool final_newline : {true, false}) {
+        const std::string name = std::string(iso ? "iso" : "unix") + (eol[0] == '\r' ? "_crlf" : "_lf") +
+                                 (final_newline ? "" : "_no_final_newline");
+        const std::string serial = ExpectAsSerial(name, Text(GoodLines(iso), eol, final_newline));
+        EXPECT_EQ(serial.find("error"), std::string::npos) << serial;  // The oracle read them.
+        EXPECT_NE(serial.find("rows 10 nan 1 dup 1 gaps 1"), std::string::npos) << serial;
+      }
+    }
+  }
+}
+
+TEST(TableReaderTest, AFaultOnAnyLineGivesTheSerialReadsError) {
+  // Each fault on each line in turn; where a fault is no error (a missing time), the rows must agree instead.
+  const std::vector<std::pair<std::string, std::function<std::string(const std::string&)>>> faults = {
+      {"bad_time", [](const std::string& l) { return WithField(l, 0, "17000x0000"); }},
+      {"bad_number", [](const std::string& l) { return WithField(l, 1, "0.0.1"); }},
+      {"bad_last_number", [](const std::string& l) { return WithField(l, 7, "abc"); }},
+      {"out_of_range", [](const std::string& l) { return WithField(l, 5, "1e300"); }},
+      {"time_back", [](const std::string& l) { return WithField(l, 0, "1600000000"); }},
+      {"time_back_a_little", [](const std::string& l) { return WithField(l, 0, "1700000003"); }},
+      {"iso_among_unix", [](const std::string& l) { return WithField(l, 0, "2023-11-14T22:13:30Z"); }},
+      {"missing_time", [](const std::string& l) { return WithField(l, 0, ""); }},
+      {"missing_time_and_bad_value", [](const std::string& l) { return WithField(WithField(l, 0, "NA"), 2, "x"); }},
+      {"missing_field", [](const std::string& l) { return l.substr(0, l.rfind(',')); }},
+      {"unclosed_quote", [](const std::string& l) { return "\"" + l; }},
+      {"text_after_quote", [](const std::string& l) { return WithField(l, 3, "\"0.1\"x"); }},
+      {"crlf", [](const std::string& l) { return l + "\r"; }},
+      {"comment", [](const std::string& l) { return "#" + l; }},
+      {"blank", [](const std::string&) { return std::string(); }},
+  };
+  std::size_t errors = 0;
+  for (const auto& [fault, apply] : faults) {
+    const std::vector<std::string> good = GoodLines(false);
+    for (std::size_t i = 0; i < good.size(); ++i) {
+      std::vector<std::string> lines = good;
+      lines[i] = apply(lines[i]);
+      for (bool final_newline : {true, false}) {
+        const std::string name = fault + "_line" + std::to_string(i + 2) + (final_newline ? "" : "_no_newline");
+        const std::string serial = ExpectAsSerial(name, Text(lines, "\n", final_newline));
+        errors += serial.rfind("error: ", 0) == 0 ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_GT(errors, 100u);  // Most faults are errors: the comparison covered error messages, not only values.
+}
+
+TEST(TableReaderTest, TwoFaultsReportTheEarlierLine) {
+  // A fault late in the file is found by a piece that finishes first; the earlier one must still be the error.
+  std::vector<std::string> lines = GoodLines(false);
+  lines[9] = WithField(lines[9], 1, "late");
+  lines[2] = WithField(lines[2], 0, "1600000000");
+  const std::string serial = ExpectAsSerial("two_faults", Text(lines, "\n", true));
+  EXPECT_TRUE(test::Contains(serial, "pieces_two_faults.csv:4: time 1600000000.000000")) << serial;
+}
+
+TEST(TableReaderTest, StampsOfTheOtherKindAfterMissingTimesNameTheFilesFirstStamp) {
+  // The file's first stamp is on line 4 (two missing times before it); a piece that starts with ISO 8601 later
+  // is of the other kind, which the serial read reports naming line 4.
+  std::vector<std::string> lines = GoodLines(false);
+  lines[0] = WithField(lines[0], 0, "");
+  lines[1] = WithField(lines[1], 0, "NaN");
+  lines[8] = WithField(lines[8], 0, "2023-11-14T22:13:40Z");
+  const std::string serial = ExpectAsSerial("kind_after_missing", Text(lines, "\n", true));
+  EXPECT_TRUE(test::Contains(serial, ":10: time '2023-11-14T22:13:40Z' is ISO 8601 but line 4 is Unix seconds"))
+      << serial;
+}
+
+TEST(TableReaderTest, FilesWithoutRowsGiveTheSerialReadsError) {
+  const std::string header_only = ExpectAsSerial("header_only", std::string(kHeader) + "\n");
+  EXPECT_TRUE(test::Contains(header_only, "no data rows")) << header_only;
+  ExpectAsSerial("comments_only", std::string(kHeader) + "\n# one\n\n# two");
+  const std::string no_times = ExpectAsSerial("no_times", std::string(kHeader) + "\n,0.1,0,0,-1,1,1,1\n");
+  EXPECT_TRUE(test::Contains(no_times, "no usable rows")) << no_times;
+}
+
+}  // namespace
+}  // namespace reckon
