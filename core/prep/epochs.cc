@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/pages.h"
+#include "core/parallel.h"
 #include "core/prep/gps_prep.h"
 #include "core/prep/heading.h"
 
@@ -166,36 +167,60 @@ void CheckCollarSpacing(const std::vector<CollarEpoch>& collar, const EpochOptio
   }
 }
 
-// Calibrates every epoch of `collar`; with `release` (the caller owns `collar` and frees it next) the pages of the
-// epochs done are given back a slab at a time, so that the on-collar and the calibrated epochs (64 + 48 bytes per
-// epoch) are not both resident whole.
+// One on-collar epoch calibrated, or false for a row without a finite VeDBA or time (skipped and counted).
+bool CalibrateOne(const CollarEpoch& c, const MagCalibration& cal, const EpochOptions& options, Epoch* epoch) {
+  if (!std::isfinite(c.vedba_g) || !std::isfinite(c.t_s)) return false;
+  epoch->t_s = c.t_s;
+  epoch->dt_s = options.epoch_s;
+  epoch->vedba_g = c.vedba_g;
+  epoch->stationary = c.vedba_g < options.stationary_vedba_g;
+  epoch->heading_rad = TiltCompensatedHeading(Eigen::Vector3d(c.mean_acc_g.x, c.mean_acc_g.y, c.mean_acc_g.z),
+                                              cal.Apply(Eigen::Vector3d(c.mean_mag.x, c.mean_mag.y, c.mean_mag.z)));
+  return true;
+}
+
+// Calibrates every epoch of `collar`, a slab of kSlabEpochs at a time, `threads` slabs at once (each epoch on its
+// own, so the epochs do not depend on the thread count); with `release` (the caller owns `collar` and frees it
+// next) the pages of each slab are given back once it is calibrated, so that the on-collar and the calibrated
+// epochs (64 + 48 bytes per epoch) are not both resident whole.
 std::vector<Epoch> CalibrateCollar(const std::vector<CollarEpoch>& collar, const MagCalibration& cal,
-                                   const EpochOptions& options, EpochSummary* summary, bool release) {
+                                   const EpochOptions& options, EpochSummary* summary, bool release,
+                                   unsigned threads) {
   CheckOptions(options);
   CheckCollarSpacing(collar, options);
   constexpr std::size_t kSlabEpochs = std::size_t{1} << 16;
+  threads = std::max(1u, threads);
+  // Two slabs per thread even out their speeds; the batch's epochs wait in `slabs` for their turn to be appended.
+  const std::size_t batch_slabs = threads == 1 ? 1 : 2 * static_cast<std::size_t>(threads);
+  std::vector<std::vector<Epoch>> slabs(batch_slabs);
+  std::vector<std::size_t> skipped(batch_slabs);
   EpochSummary local;
   std::vector<Epoch> epochs;
   epochs.reserve(collar.size());
-  for (std::size_t i = 0; i < collar.size(); ++i) {
-    if (release && i % kSlabEpochs == 0 && i > 0) {
-      ReleasePages(&collar[i - kSlabEpochs], kSlabEpochs * sizeof(CollarEpoch));
+  const std::size_t slab_count = (collar.size() + kSlabEpochs - 1) / kSlabEpochs;
+  for (std::size_t first_slab = 0; first_slab < slab_count; first_slab += batch_slabs) {
+    const std::size_t count = std::min(batch_slabs, slab_count - first_slab);
+    ParallelFor(count, threads, nullptr, [&](std::size_t j) {
+      const std::size_t lo = (first_slab + j) * kSlabEpochs;
+      const std::size_t hi = std::min(collar.size(), lo + kSlabEpochs);
+      std::vector<Epoch>& out = slabs[j];
+      out.clear();
+      skipped[j] = 0;
+      for (std::size_t i = lo; i < hi; ++i) {
+        Epoch epoch;
+        if (CalibrateOne(collar[i], cal, options, &epoch)) {
+          out.push_back(epoch);
+        } else {
+          ++skipped[j];
+        }
+      }
+      if (release) ReleasePages(&collar[lo], (hi - lo) * sizeof(CollarEpoch));
+    });
+    for (std::size_t j = 0; j < count; ++j) {
+      local.windows_skipped += skipped[j];
+      for (const Epoch& e : slabs[j]) local.heading_undefined += std::isnan(e.heading_rad) ? 1 : 0;
+      epochs.insert(epochs.end(), slabs[j].begin(), slabs[j].end());
     }
-    const CollarEpoch& c = collar[i];
-    if (!std::isfinite(c.vedba_g) || !std::isfinite(c.t_s)) {
-      ++local.windows_skipped;
-      continue;
-    }
-    Epoch epoch;
-    epoch.t_s = c.t_s;
-    epoch.dt_s = options.epoch_s;
-    epoch.vedba_g = c.vedba_g;
-    epoch.stationary = c.vedba_g < options.stationary_vedba_g;
-    epoch.heading_rad =
-        TiltCompensatedHeading(Eigen::Vector3d(c.mean_acc_g.x, c.mean_acc_g.y, c.mean_acc_g.z),
-                               cal.Apply(Eigen::Vector3d(c.mean_mag.x, c.mean_mag.y, c.mean_mag.z)));
-    if (std::isnan(epoch.heading_rad)) ++local.heading_undefined;
-    epochs.push_back(epoch);
   }
   local.epochs = epochs.size();
   if (summary != nullptr) *summary = local;
@@ -206,13 +231,13 @@ std::vector<Epoch> CalibrateCollar(const std::vector<CollarEpoch>& collar, const
 
 std::vector<Epoch> EpochsFromCollar(const std::vector<CollarEpoch>& collar, const MagCalibration& cal,
                                     const EpochOptions& options, EpochSummary* summary) {
-  return CalibrateCollar(collar, cal, options, summary, false);
+  return CalibrateCollar(collar, cal, options, summary, false, 1);
 }
 
 std::vector<Epoch> EpochsFromCollar(std::vector<CollarEpoch>&& collar, const MagCalibration& cal,
-                                    const EpochOptions& options, EpochSummary* summary) {
+                                    const EpochOptions& options, EpochSummary* summary, unsigned threads) {
   std::vector<CollarEpoch> owned = std::move(collar);  // Freed on return, also when a check throws.
-  return CalibrateCollar(owned, cal, options, summary, true);
+  return CalibrateCollar(owned, cal, options, summary, true, threads);
 }
 
 Vec3Series CollarEpochMeansAsSeries(const std::vector<CollarEpoch>& collar) {

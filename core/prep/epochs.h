@@ -57,9 +57,10 @@ std::vector<Epoch> ComputeEpochs(const Vec3Series& accel_g, const Vec3Series& ma
 std::vector<Epoch> EpochsFromCollar(const std::vector<CollarEpoch>& collar, const MagCalibration& cal,
                                     const EpochOptions& options, EpochSummary* summary);
 /// As above, consuming the on-collar epochs: their memory is given back as they are calibrated (a year's 1 GB is
-/// then never resident beside the calibrated epochs). `collar` is left empty.
+/// then never resident beside the calibrated epochs). `collar` is left empty. `threads` calibrate slabs of epochs
+/// at once; the epochs do not depend on their count.
 std::vector<Epoch> EpochsFromCollar(std::vector<CollarEpoch>&& collar, const MagCalibration& cal,
-                                    const EpochOptions& options, EpochSummary* summary);
+                                    const EpochOptions& options, EpochSummary* summary, unsigned threads = 1);
 
 /// The raw mean fields of on-collar epochs as a series (t = window start), so that a deployment can calibrate on
 /// itself (MagCalibrationSource::kDeployment) with FitEllipsoid when only summaries exist.

@@ -127,7 +127,7 @@ namespace {
 
 // Prepare, with `consumed` (the deployment's own collar_epochs, when the caller gives the deployment up) calibrated
 // in place of a copy: their memory goes back as the calibrated epochs fill.
-PreparedDeployment PrepareDeployment(const Deployment& d, std::vector<CollarEpoch>* consumed) {
+PreparedDeployment PrepareDeployment(const Deployment& d, std::vector<CollarEpoch>* consumed, unsigned threads) {
   PreparedDeployment p;
   p.id = d.id;
   p.individual = d.individual;
@@ -177,7 +177,7 @@ PreparedDeployment PrepareDeployment(const Deployment& d, std::vector<CollarEpoc
   } else {
     s.duration_s = d.collar_epochs.back().t_s + d.settings.epoch_s - d.collar_epochs.front().t_s;
     try {
-      p.epochs = consumed != nullptr ? EpochsFromCollar(std::move(*consumed), p.magcal, eo, &s.epochs)
+      p.epochs = consumed != nullptr ? EpochsFromCollar(std::move(*consumed), p.magcal, eo, &s.epochs, threads)
                                      : EpochsFromCollar(d.collar_epochs, p.magcal, eo, &s.epochs);
     } catch (const InputError& e) {
       throw InputError("deployment " + d.id + " (" + d.source + "): " + e.what());  // It does not know the file.
@@ -205,10 +205,10 @@ PreparedDeployment PrepareDeployment(const Deployment& d, std::vector<CollarEpoc
 
 }  // namespace
 
-PreparedDeployment Prepare(const Deployment& deployment) { return PrepareDeployment(deployment, nullptr); }
+PreparedDeployment Prepare(const Deployment& deployment) { return PrepareDeployment(deployment, nullptr, 1); }
 
-PreparedDeployment Prepare(Deployment&& deployment) {
-  return PrepareDeployment(deployment, &deployment.collar_epochs);
+PreparedDeployment Prepare(Deployment&& deployment, unsigned threads) {
+  return PrepareDeployment(deployment, &deployment.collar_epochs, threads);
 }
 
 }  // namespace reckon

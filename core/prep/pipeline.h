@@ -61,7 +61,8 @@ struct PreparedDeployment {
 PreparedDeployment Prepare(const Deployment& deployment);
 /// As above, giving the deployment up: its on-collar epochs are calibrated in place of a copy and left empty, so
 /// that a year's 1 GB of them is not resident beside the calibrated epochs (`reckon run`, `batch`, `compare`).
-PreparedDeployment Prepare(Deployment&& deployment);
+/// `threads` calibrate the on-collar epochs (the same epochs for any count).
+PreparedDeployment Prepare(Deployment&& deployment, unsigned threads = 1);
 
 /// The 1 Hz ground truth as track points (the evaluator's reference in the paper's protocol).
 std::vector<TrackPoint> AsTrackPoints(const std::vector<LocalFix>& fixes);

@@ -3,6 +3,8 @@
 #include "core/prep/epochs.h"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <string>
 #include <utility>
 
@@ -251,6 +253,52 @@ TEST(EpochsTest, ConsumingCollarEpochsGivesTheSameEpochsAndEmptiesThem) {
     ASSERT_EQ(consumed[i].t_s, copied[i].t_s) << i;
     ASSERT_EQ(consumed[i].vedba_g, copied[i].vedba_g) << i;
     ASSERT_EQ(consumed[i].heading_rad, copied[i].heading_rad) << i;
+  }
+}
+
+TEST(EpochsTest, CollarEpochsCalibratedOnThreadsAreTheSameEpochs) {
+  // Five slabs of 65,536 and a partial one, calibrated two or three threads at a time, with skipped epochs at slab
+  // ends and inside slabs, and headings undefined (collar x vertical) in one slab only.
+  std::vector<CollarEpoch> collar(5 * 65536 + 1234);
+  for (std::size_t k = 0; k < collar.size(); ++k) {
+    collar[k].t_s = 2000.0 + 2.0 * static_cast<double>(k);
+    collar[k].vedba_g = 0.001 * static_cast<double>(k % 50);
+    collar[k].mean_acc_g = {0.1 * std::sin(0.01 * k), 0.05, -1.0};
+    collar[k].mean_mag = {20.0 * std::cos(0.001 * k), -20.0 * std::sin(0.001 * k), 40.0};
+  }
+  for (std::size_t k : {std::size_t{0}, std::size_t{65535}, std::size_t{65536}, std::size_t{200001}}) {
+    collar[k].vedba_g = kNaN;
+  }
+  for (std::size_t k = 131072; k < 131080; ++k) collar[k].mean_acc_g = {-1.0, 0.0, 0.0};
+  MagCalibration cal;
+  cal.bias = Eigen::Vector3d(1.0, -2.0, 0.5);
+  cal.matrix << 1.1, 0.01, 0.0, 0.01, 0.9, 0.02, 0.0, 0.02, 1.05;
+  EpochSummary serial_summary;
+  const std::vector<Epoch> serial = EpochsFromCollar(collar, cal, EpochOptions(), &serial_summary);
+  EXPECT_EQ(serial_summary.windows_skipped, 4u);
+  EXPECT_EQ(serial_summary.heading_undefined, 8u);
+  for (unsigned threads : {1u, 2u, 3u}) {
+    std::vector<CollarEpoch> copy = collar;
+    EpochSummary summary;
+    const std::vector<Epoch> epochs = EpochsFromCollar(std::move(copy), cal, EpochOptions(), &summary, threads);
+    ASSERT_EQ(epochs.size(), serial.size()) << threads;
+    EXPECT_EQ(summary.epochs, serial_summary.epochs);
+    EXPECT_EQ(summary.windows_skipped, serial_summary.windows_skipped);
+    EXPECT_EQ(summary.heading_undefined, serial_summary.heading_undefined);
+    // Bit for bit (NaN headings too): an epoch is calibrated alone, whatever thread it falls to.
+    const auto bits = [](double v) {
+      std::uint64_t b;
+      std::memcpy(&b, &v, sizeof b);
+      return b;
+    };
+    for (std::size_t i = 0; i < serial.size(); ++i) {
+      const Epoch& a = epochs[i];
+      const Epoch& b = serial[i];
+      ASSERT_TRUE(bits(a.t_s) == bits(b.t_s) && bits(a.dt_s) == bits(b.dt_s) && bits(a.vedba_g) == bits(b.vedba_g) &&
+                  bits(a.heading_rad) == bits(b.heading_rad) && a.stationary == b.stationary &&
+                  bits(a.gps_speed_mps) == bits(b.gps_speed_mps))
+          << threads << " threads, epoch " << i;
+    }
   }
 }
 
