@@ -43,7 +43,7 @@ void RunEpochs(const EpochsArgs& args) {
   CheckOutputFilePath(args.out);
   CheckOutputFilePath(record_path);
   RunRecord record = StartRunRecord("epochs");
-  const PreparedDeployment prepared = ReadAndPrepare(args.deployment, args.overrides);
+  const PreparedDeployment prepared = ReadAndPrepare(args.deployment, args.overrides, WorkerThreads(args.threads));
   PrintPrepareSummary(std::cout, prepared);
 
   nlohmann::json results = {{"epochs", prepared.epochs.size()},
@@ -106,7 +106,8 @@ void RegisterEpochs(CLI::App& app) {
   cmd->add_option("--format", args->format, "csv, or netcdf (netCDF-4, compressed, with units; name it .nc)")
       ->capture_default_str();
   AddCountOption(cmd, "--threads", &args->threads, 0, 1024,
-                 "worker threads for formatting the CSV (0 = all cores; the file does not change)");
+                 "worker threads for reading the on-collar epochs and formatting the CSV (0 = all cores; the file "
+                 "does not change)");
   AddReadOverrideOptions(cmd, &args->overrides);
   cmd->callback([args]() { RunEpochs(*args); });
 }

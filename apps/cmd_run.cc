@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/io/output_folder.h"
 #include "core/io/run_record.h"
+#include "core/parallel.h"
 #include "core/time.h"
 
 namespace reckon::app {
@@ -39,7 +40,7 @@ void RunOne(RunArgs& a) {
   OutputFolder out(a.out, {a.deployment, a.options.train_on}, std::cout);
   const fs::path dir(out.path());  // Written here, put in place of --out by Commit().
   RunRecord record = StartRunRecord("run");
-  const PreparedDeployment p = ReadAndPrepare(a.deployment, a.options.overrides);
+  const PreparedDeployment p = ReadAndPrepare(a.deployment, a.options.overrides, WorkerThreads(a.options.threads));
   const double read_s = Seconds(record.start);
   PrintPrepareSummary(std::cout, p);
   const GivenModel given = ChooseGivenModel(a.options);
@@ -71,8 +72,8 @@ void RegisterRun(CLI::App& app) {
   AddRunOptions(cmd, &o, &args->choices);
   o.threads = 0;
   AddCountOption(cmd, "--threads", &o.threads, 0, 1024,
-                 "worker threads for the smoother's passes over the epochs and for formatting track.csv (0 = all "
-                 "cores; outputs do not change)");
+                 "worker threads for reading the on-collar epochs, the smoother's passes over the epochs and "
+                 "formatting track.csv (0 = all cores; outputs do not change)");
   cmd->add_flag("--no-figure", args->no_figure,
                 "skip the map (figure/track.png: the 1 Hz GPS where there is one, DR, the track with its 2-sigma band, "
                 "the fixes)");

@@ -21,11 +21,11 @@ RunRecord StartRunRecord(const std::string& command, std::uint64_t seed) {
   return record;
 }
 
-PreparedDeployment ReadAndPrepare(const std::string& path, const ReadOverrides& overrides) {
+PreparedDeployment ReadAndPrepare(const std::string& path, const ReadOverrides& overrides, unsigned threads) {
   Progress progress("reading " + path, 2);
-  Deployment deployment = ReadDeployment(path, overrides);
+  Deployment deployment = ReadDeployment(path, overrides, threads);
   progress.Advance("read; calibrating and making epochs");
-  PreparedDeployment prepared = Prepare(std::move(deployment));
+  PreparedDeployment prepared = Prepare(std::move(deployment), threads);
   progress.Advance("prepared");
   return prepared;
 }

@@ -25,7 +25,8 @@ RunRecord StartRunRecord(const std::string& command, std::uint64_t seed = 0);
 
 /// Reads and prepares one deployment (ReadDeployment, then Prepare), with a progress line on a terminal: a
 /// deployment of months takes tens of seconds to read and calibrate. The line is cleared before returning, so that
-/// the caller's summary prints on a clean line.
-PreparedDeployment ReadAndPrepare(const std::string& path, const ReadOverrides& overrides);
+/// the caller's summary prints on a clean line. `threads` read and calibrate the on-collar epochs (the same
+/// deployment for any count).
+PreparedDeployment ReadAndPrepare(const std::string& path, const ReadOverrides& overrides, unsigned threads);
 
 }  // namespace reckon::app

@@ -292,7 +292,7 @@ GpsReadOptions GpsOptions(const Description& desc) {
 }
 
 // The streams of a "reckon" or "columns" description: accelerometer, magnetometer, GPS and on-collar epochs.
-void ReadCsvStreams(const Description& desc, const ReadOverrides& overrides, Deployment* d) {
+void ReadCsvStreams(const Description& desc, const ReadOverrides& overrides, unsigned threads, Deployment* d) {
   const std::string& path = desc.path;
   const std::optional<std::string> accel_file = StreamFile(desc, desc.accel, "accel");
   if (accel_file && StreamLayout(desc.accel, path, "accel.csv") == "movebank") {
@@ -325,7 +325,8 @@ void ReadCsvStreams(const Description& desc, const ReadOverrides& overrides, Dep
   if (const std::optional<std::string> f = desc.files.String("epochs")) {
     const std::string epochs = Resolve(desc.base, *f);
     d->collar_epochs = IsNetcdfPath(epochs) ? ReadCollarEpochsNetcdf(epochs, &d->report, d->settings.gap_s)
-                                            : ReadCollarEpochsCsv(epochs, &d->report, d->settings.gap_s);
+                                            : ReadCollarEpochsCsv(epochs, &d->report, d->settings.gap_s,
+                                                                  ParallelRead{threads});
   }
 }
 
@@ -407,7 +408,7 @@ std::vector<std::string> DeploymentFiles(const std::string& path) {
   return files;
 }
 
-Deployment ReadDeployment(const std::string& path, const ReadOverrides& overrides) {
+Deployment ReadDeployment(const std::string& path, const ReadOverrides& overrides, unsigned threads) {
   if (fs::is_directory(path)) return ReadPhyphoxDirect(path, overrides);
   if (!fs::exists(path)) {
     throw InputError(At(path, 0, "no such file or folder; give a deployment description (.toml) or a phyphox "
@@ -451,7 +452,7 @@ Deployment ReadDeployment(const std::string& path, const ReadOverrides& override
   if (format == "phyphox") {
     ReadPhyphoxStreams(desc, overrides, &d);
   } else {
-    ReadCsvStreams(desc, overrides, &d);
+    ReadCsvStreams(desc, overrides, threads, &d);
   }
   ApplyAxisMapping(accel_axes, &d.accel_g);
   ApplyAxisMapping(mag_axes, &d.mag);

@@ -41,7 +41,9 @@ std::string ToString(MagCalibrationSource source);
 /// a value of the wrong type (with the TOML line); a missing `id`; invalid settings; an accelerometer without a
 /// magnetometer or the reverse; a deployment with neither accelerometer+magnetometer nor on-collar epochs.
 /// A deployment without GPS is accepted (noted in report): the pipeline decides whether it can run without fixes.
-Deployment ReadDeployment(const std::string& path, const ReadOverrides& overrides = {});
+/// `threads` read a long file of on-collar epochs in pieces (ParallelRead, core/io/readers.h): the same deployment
+/// and the same errors for any count.
+Deployment ReadDeployment(const std::string& path, const ReadOverrides& overrides = {}, unsigned threads = 1);
 
 /// The files a deployment is read from, without reading them: the description itself and every file it names
 /// (the streams, on-collar epochs, the calibration recording, the truth), or a phyphox folder's recordings, as
