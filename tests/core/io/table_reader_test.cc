@@ -19,7 +19,7 @@
 namespace reckon {
 namespace {
 
-const char kHeader[] = "time,vedba_g,acc_x_g,acc_y_g,acc_z_g,mag_x,mag_y,mag_z";
+const char kEpochsHeader[] = "time,vedba_g,acc_x_g,acc_y_g,acc_z_g,mag_x,mag_y,mag_z";
 
 // The data lines of a good file: a duplicate time, a missing VeDBA, a gap, a quoted field, a comment and a blank.
 std::vector<std::string> GoodLines(bool iso) {
@@ -42,8 +42,8 @@ std::vector<std::string> GoodLines(bool iso) {
 }
 
 // The file's text: the header and `lines`, each ended by `eol`, the last one too unless !final_newline.
-std::string Text(const std::vector<std::string>& lines, const std::string& eol, bool final_newline) {
-  std::string text = std::string(kHeader) + eol;
+std::string FileText(const std::vector<std::string>& lines, const std::string& eol, bool final_newline) {
+  std::string text = std::string(kEpochsHeader) + eol;
   for (std::size_t i = 0; i < lines.size(); ++i) {
     text += lines[i];
     if (final_newline || i + 1 < lines.size()) text += eol;
@@ -118,7 +118,7 @@ TEST(TableReaderTest, GoodFilesReadInPiecesAreTheSerialRead) {
       for (bool final_newline : {true, false}) {
         const std::string name = std::string(iso ? "iso" : "unix") + (eol[0] == '\r' ? "_crlf" : "_lf") +
                                  (final_newline ? "" : "_no_final_newline");
-        const std::string serial = ExpectAsSerial(name, Text(GoodLines(iso), eol, final_newline));
+        const std::string serial = ExpectAsSerial(name, FileText(GoodLines(iso), eol, final_newline));
         EXPECT_EQ(serial.find("error"), std::string::npos) << serial;  // The oracle read them.
         EXPECT_NE(serial.find("rows 10 nan 1 dup 1 gaps 1"), std::string::npos) << serial;
       }
@@ -153,7 +153,7 @@ TEST(TableReaderTest, AFaultOnAnyLineGivesTheSerialReadsError) {
       lines[i] = apply(lines[i]);
       for (bool final_newline : {true, false}) {
         const std::string name = fault + "_line" + std::to_string(i + 2) + (final_newline ? "" : "_no_newline");
-        const std::string serial = ExpectAsSerial(name, Text(lines, "\n", final_newline));
+        const std::string serial = ExpectAsSerial(name, FileText(lines, "\n", final_newline));
         errors += serial.rfind("error: ", 0) == 0 ? 1 : 0;
       }
     }
@@ -166,7 +166,7 @@ TEST(TableReaderTest, TwoFaultsReportTheEarlierLine) {
   std::vector<std::string> lines = GoodLines(false);
   lines[9] = WithField(lines[9], 1, "late");
   lines[2] = WithField(lines[2], 0, "1600000000");
-  const std::string serial = ExpectAsSerial("two_faults", Text(lines, "\n", true));
+  const std::string serial = ExpectAsSerial("two_faults", FileText(lines, "\n", true));
   EXPECT_TRUE(test::Contains(serial, "pieces_two_faults.csv:4: time 1600000000.000000")) << serial;
 }
 
@@ -177,16 +177,16 @@ TEST(TableReaderTest, StampsOfTheOtherKindAfterMissingTimesNameTheFilesFirstStam
   lines[0] = WithField(lines[0], 0, "");
   lines[1] = WithField(lines[1], 0, "NaN");
   lines[8] = WithField(lines[8], 0, "2023-11-14T22:13:40Z");
-  const std::string serial = ExpectAsSerial("kind_after_missing", Text(lines, "\n", true));
+  const std::string serial = ExpectAsSerial("kind_after_missing", FileText(lines, "\n", true));
   EXPECT_TRUE(test::Contains(serial, ":10: time '2023-11-14T22:13:40Z' is ISO 8601 but line 4 is Unix seconds"))
       << serial;
 }
 
 TEST(TableReaderTest, FilesWithoutRowsGiveTheSerialReadsError) {
-  const std::string header_only = ExpectAsSerial("header_only", std::string(kHeader) + "\n");
+  const std::string header_only = ExpectAsSerial("header_only", std::string(kEpochsHeader) + "\n");
   EXPECT_TRUE(test::Contains(header_only, "no data rows")) << header_only;
-  ExpectAsSerial("comments_only", std::string(kHeader) + "\n# one\n\n# two");
-  const std::string no_times = ExpectAsSerial("no_times", std::string(kHeader) + "\n,0.1,0,0,-1,1,1,1\n");
+  ExpectAsSerial("comments_only", std::string(kEpochsHeader) + "\n# one\n\n# two");
+  const std::string no_times = ExpectAsSerial("no_times", std::string(kEpochsHeader) + "\n,0.1,0,0,-1,1,1,1\n");
   EXPECT_TRUE(test::Contains(no_times, "no usable rows")) << no_times;
 }
 
