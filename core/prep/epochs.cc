@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "core/error.h"
+#include "core/io/csv.h"
 #include "core/pages.h"
 #include "core/parallel.h"
 #include "core/prep/gps_prep.h"
@@ -197,6 +198,9 @@ std::vector<Epoch> CalibrateCollar(const std::vector<CollarEpoch>& collar, const
   EpochSummary local;
   std::vector<Epoch> epochs;
   epochs.reserve(collar.size());
+  // In 2 MB pages where the kernel allows it: a year's 757 MB of fresh epochs otherwise takes 185,000 page faults
+  // on the thread that appends (docs/performance.md, "Reading and preparing on the cores").
+  AdviseHugePages(epochs.data(), collar.size() * sizeof(Epoch));
   const std::size_t slab_count = (collar.size() + kSlabEpochs - 1) / kSlabEpochs;
   for (std::size_t first_slab = 0; first_slab < slab_count; first_slab += batch_slabs) {
     const std::size_t count = std::min(batch_slabs, slab_count - first_slab);
