@@ -1,6 +1,7 @@
 // Every CSV reader on arbitrary bytes: the first byte picks the reader and its layout, the rest is the file. A
 // reader may refuse the file (InputError); anything else (a crash, a sanitizer report, another exception, a hang)
-// is a bug. What a reader returns is checked against its contract: times sorted and inside the valid range.
+// is a bug. What a reader returns is checked against its contract: times sorted and inside the valid range; the
+// on-collar epochs read in pieces on threads against the serial read.
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -47,6 +48,26 @@ void CheckDepthRates(DepthSeries depth, const Vec3Series& stream, std::uint8_t c
   if (s.epochs_with_rate + s.epochs_without_rate != epochs.size() || s.samples != depth.size()) std::abort();
   for (const Epoch& e : epochs) {
     if (std::isinf(e.depth_rate_mps)) std::abort();
+  }
+}
+
+// Everything ReadCollarEpochsCsv gives, exactly, or its error: what the read in pieces must reproduce.
+std::string CollarEpochsOutcome(const std::string& path, const ParallelRead& parallel) {
+  try {
+    ReadReport report;
+    std::string s;
+    for (const CollarEpoch& e : ReadCollarEpochsCsv(path, &report, 5.0, parallel)) {
+      for (double v : {e.t_s, e.vedba_g, e.mean_acc_g.x, e.mean_acc_g.y, e.mean_acc_g.z, e.mean_mag.x, e.mean_mag.y,
+                       e.mean_mag.z}) {
+        s.append(reinterpret_cast<const char*>(&v), sizeof v);
+      }
+    }
+    s += "|" + std::to_string(report.rows_read) + " " + std::to_string(report.nan_rows_dropped) + " " +
+         std::to_string(report.duplicate_rows_dropped) + " " + std::to_string(report.gaps);
+    for (const std::string& note : report.notes) s += "|" + note;
+    return s;
+  } catch (const InputError& e) {
+    return std::string("error: ") + e.what();
   }
 }
 
@@ -106,9 +127,13 @@ void ReadOne(std::uint8_t choice, const std::string& path) {
       CheckTimes(ReadVec3Csv(path, o, &report).t_s);
       break;
     }
-    case 6:
-      ReadCollarEpochsCsv(path, &report, 5.0);
+    case 6: {
+      // The read in pieces (2 or 3 threads, pieces of 1 to 61 bytes from the selector's high bits) must be the
+      // serial read: the same epochs and counts, or the same error.
+      const ParallelRead pieces{(choice & 8) ? 3u : 2u, 1 + static_cast<std::size_t>(choice >> 4) * 4};
+      if (CollarEpochsOutcome(path, pieces) != CollarEpochsOutcome(path, ParallelRead{})) std::abort();
       break;
+    }
     default:
       ReadTruePath(path, LocalFrame(51.76, -0.24));
       break;
