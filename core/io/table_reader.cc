@@ -166,6 +166,15 @@ TableCounts ReadRowsInPieces(CsvReader& csv, const RowLayout& layout, const Time
   const unsigned threads = std::max(1u, parallel.threads);
   std::vector<CsvLines> lines;
   std::vector<PieceRows> pieces(2 * static_cast<std::size_t>(threads));  // Two per thread even out their speeds.
+  // The pieces' columns are reserved here, on this thread, for rows of 32 bytes or more (as ReadRows guesses): a
+  // worker thread that grew them would leave their memory cached in its own heap arena after it ends, resident
+  // through the rest of the run. Untouched, the reserve costs nothing.
+  const std::size_t rows_guess = parallel.piece_bytes / 32 + 16;
+  for (PieceRows& p : pieces) {
+    p.t_s.reserve(rows_guess);
+    p.values.resize(layout.columns->size());
+    for (std::vector<double>& v : p.values) v.reserve(rows_guess);
+  }
   while (true) {
     csv.TakeLines(pieces.size(), parallel.piece_bytes, &lines);
     if (lines.empty()) break;

@@ -194,6 +194,8 @@ std::vector<Epoch> CalibrateCollar(const std::vector<CollarEpoch>& collar, const
   // Two slabs per thread even out their speeds; the batch's epochs wait in `slabs` for their turn to be appended.
   const std::size_t batch_slabs = threads == 1 ? 1 : 2 * static_cast<std::size_t>(threads);
   std::vector<std::vector<Epoch>> slabs(batch_slabs);
+  // Reserved on this thread: a worker that grew them would keep their memory in its own heap arena after it ends.
+  for (std::vector<Epoch>& slab : slabs) slab.reserve(kSlabEpochs);
   std::vector<std::size_t> skipped(batch_slabs);
   EpochSummary local;
   std::vector<Epoch> epochs;
