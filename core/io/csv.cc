@@ -16,6 +16,7 @@
 
 #include "core/error.h"
 #include "core/io/input_file.h"
+#include "core/pages.h"
 #include "core/types.h"
 
 namespace reckon {
@@ -119,6 +120,12 @@ bool ParseCsvDialect(const std::string& delimiter, const std::string& decimal, C
   if (!d.IsValid(error)) return false;
   *dialect = d;
   return true;
+}
+
+CsvReader::~CsvReader() {
+  // The buffer may stay with the allocator when it goes (a run of pieces makes it several MiB): given back here,
+  // its pages are not resident through the rest of the run.
+  ReleasePages(buffer_.get(), capacity_);
 }
 
 void CsvReader::File::Close() {

@@ -134,6 +134,7 @@ class CsvReader {
   /// empty, or has no header line. `block_bytes` is the read size (tests use a few bytes to put every boundary
   /// inside a row).
   explicit CsvReader(std::string path, CsvDialect dialect = {}, std::size_t block_bytes = kDefaultBlockBytes);
+  ~CsvReader();
   CsvReader(const CsvReader&) = delete;
   CsvReader& operator=(const CsvReader&) = delete;
 

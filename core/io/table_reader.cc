@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/pages.h"
 #include "core/parallel.h"
 #include "core/io/second_spreader.h"
 #include "core/io/time_parse.h"
@@ -208,6 +209,12 @@ TableCounts ReadRowsInPieces(CsvReader& csv, const RowLayout& layout, const Time
         table->values[c].insert(table->values[c].end(), p.values[c].begin(), p.values[c].end());
       }
     }
+  }
+  // The pieces' memory may stay with the allocator when they go (whose threshold for giving large blocks back to
+  // the system rises as large blocks are freed): given back here, it is not resident through the rest of the run.
+  for (PieceRows& p : pieces) {
+    ReleasePages(p.t_s.data(), p.t_s.capacity() * sizeof(double));
+    for (const std::vector<double>& v : p.values) ReleasePages(v.data(), v.capacity() * sizeof(double));
   }
   return counts;
 }

@@ -228,6 +228,8 @@ std::vector<Epoch> CalibrateCollar(const std::vector<CollarEpoch>& collar, const
       epochs.insert(epochs.end(), slabs[j].begin(), slabs[j].end());
     }
   }
+  // The slabs' memory may stay with the allocator when they go: given back here, it is not resident later.
+  for (const std::vector<Epoch>& slab : slabs) ReleasePages(slab.data(), slab.capacity() * sizeof(Epoch));
   local.epochs = epochs.size();
   if (summary != nullptr) *summary = local;
   return epochs;
