@@ -41,7 +41,7 @@ void RunOne(RunArgs& a) {
   OutputFolder out(a.out, {a.deployment, a.options.train_on}, std::cout);
   const fs::path dir(out.path());  // Written here, put in place of --out by Commit().
   RunRecord record = StartRunRecord("run");
-  const PreparedDeployment p = ReadAndPrepare(a.deployment, a.options.overrides);
+  const PreparedDeployment p = ReadAndPrepare(a.deployment, a.options.overrides, WorkerThreads(a.options.threads));
   const double read_s = Seconds(record.start);
   // The run record's checksums of the files as they were read, taken beside the method where a second thread is
   // allowed: a year's epochs are 1 GB, 1.4 s of hashing at the end otherwise, while the smoother's solve leaves a
@@ -79,8 +79,8 @@ void RegisterRun(CLI::App& app) {
   AddRunOptions(cmd, &o, &args->choices);
   o.threads = 0;
   AddCountOption(cmd, "--threads", &o.threads, 0, 1024,
-                 "worker threads for the smoother's passes over the epochs and for formatting track.csv (0 = all "
-                 "cores; outputs do not change)");
+                 "worker threads for reading the on-collar epochs, the smoother's passes over the epochs and "
+                 "formatting track.csv (0 = all cores; outputs do not change)");
   cmd->add_flag("--no-figure", args->no_figure,
                 "skip the map (figure/track.png: the 1 Hz GPS where there is one, DR, the track with its 2-sigma band, "
                 "the fixes)");
