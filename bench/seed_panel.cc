@@ -50,6 +50,7 @@ std::map<std::string, double*> SettableFields(reckon::SmootherOptions* o) {
           {"heading_sigma_rad", &o->heading_sigma_rad},
           {"speed_error_correlation_s", &o->speed_error_correlation_s},
           {"heading_error_correlation_s", &o->heading_error_correlation_s},
+          {"across_track_scale", &o->across_track_scale},
           {"noise_scale_min", &o->noise_scale_min},
           {"outlier_threshold_sigma", &o->outlier_threshold_sigma},
           {"fix_error_correlation_s", &o->fix_error_correlation_s},
@@ -107,7 +108,10 @@ bool ParseArguments(int argc, char** argv, Panel* panel, reckon::CompareOptions*
       panel->seeds = ParseSeeds(argv[++i]);
       panel->name = "chosen";
     } else if (arg == "--set" && i + 1 < argc && std::strcmp(argv[i + 1], "fit_vedba_curve=1") == 0) {
-      o->smoother_options.fit_vedba_curve = true;  // The one switch that is not a number.
+      o->smoother_options.fit_vedba_curve = true;  // The two switches that are not numbers.
+      panel->changed.push_back(argv[++i]);
+    } else if (arg == "--set" && i + 1 < argc && std::strcmp(argv[i + 1], "estimate_across_track_scale=0") == 0) {
+      o->smoother_options.estimate_across_track_scale = false;
       panel->changed.push_back(argv[++i]);
     } else if (arg == "--set" && i + 1 < argc) {
       const std::string kv = argv[++i];

@@ -7,17 +7,37 @@
 
 namespace reckon::compare_stages {
 
+namespace {
+
+// What the smoother made of the injected outliers, where compare injected some (--outlier-fraction).
+void AddOutlierDiagnostics(const Comparison& c, nlohmann::json* summary) {
+  const std::size_t k_outliers = c.MethodIndex("smoother_outliers");
+  if (k_outliers == c.methods.size()) return;
+  std::size_t injected = 0, caught = 0, flagged = 0;
+  for (const Item& it : c.items) {
+    if (it.methods.empty()) continue;
+    injected += it.methods[k_outliers].outliers_injected;
+    caught += it.methods[k_outliers].outliers_caught;
+    flagged += it.methods[k_outliers].outliers_flagged;
+  }
+  const CompareOptions& o = c.o;
+  (*summary)["outliers"] = {{"fraction", o.outlier_fraction}, {"min_m", o.outlier_min_m},
+                            {"max_m", o.outlier_max_m},        {"injected", injected},
+                            {"flagged_by_smoother", flagged},  {"injected_and_flagged", caught}};
+}
+
+}  // namespace
+
 // The smoother's own diagnostics for summary.json: self-calibration against a fit on the 1 Hz GPS, the 2-σ
 // coverage, and what it made of injected outliers.
 void AddSmootherDiagnostics(const Comparison& c, nlohmann::json* summary) {
   const CompareOptions& o = c.o;
   const std::size_t k_trained = c.MethodIndex("smoother"), k_self = c.MethodIndex("smoother_selfcal");
-  const std::size_t k_outliers = c.MethodIndex("smoother_outliers");
   if (k_trained == c.methods.size()) return;
   nlohmann::json selfcal, coverage, noise = nlohmann::json::object();
   for (std::size_t r = 0; r < o.fixes_per_hour.size(); ++r) {
     // The DR noise level each smoother found, and in how many trials it came from the few short closures.
-    std::vector<double> f_trained, f_self;
+    std::vector<double> f_trained, f_self, kappa_trained, kappa_self;
     std::size_t short_trained = 0, short_self = 0;
     // Self-calibration: how far the smoother's own m, c land from a fit on the trial's 1 Hz GPS.
     std::vector<double> dm, dc;
@@ -35,10 +55,12 @@ void AddSmootherDiagnostics(const Comparison& c, nlohmann::json* summary) {
       const MethodOutcome& trained = it.methods[k_trained];
       if (trained.scored && std::isfinite(trained.noise_scale)) {
         f_trained.push_back(trained.noise_scale);
+        kappa_trained.push_back(trained.across_track_scale);
         short_trained += trained.noise_from_short_closures;
       }
       if (self.scored && std::isfinite(self.noise_scale)) {
         f_self.push_back(self.noise_scale);
+        kappa_self.push_back(self.across_track_scale);
         short_self += self.noise_from_short_closures;
       }
       n_gps += trained.coverage_gps.seconds;
@@ -50,11 +72,15 @@ void AddSmootherDiagnostics(const Comparison& c, nlohmann::json* summary) {
     }
     const std::string key = RateKey(o.fixes_per_hour[r]);
     if (!f_trained.empty()) {
-      noise[key]["smoother"] = {{"variance_factor", QuartilesJson(f_trained)}, {"trials", f_trained.size()},
+      noise[key]["smoother"] = {{"variance_factor", QuartilesJson(f_trained)},
+                                {"across_track_factor", QuartilesJson(kappa_trained)},
+                                {"trials", f_trained.size()},
                                 {"from_short_closures", short_trained}};
     }
     if (!f_self.empty()) {
-      noise[key]["smoother_selfcal"] = {{"variance_factor", QuartilesJson(f_self)}, {"trials", f_self.size()},
+      noise[key]["smoother_selfcal"] = {{"variance_factor", QuartilesJson(f_self)},
+                                        {"across_track_factor", QuartilesJson(kappa_self)},
+                                        {"trials", f_self.size()},
                                         {"from_short_closures", short_self}};
     }
     if (!dm.empty()) {
@@ -74,18 +100,7 @@ void AddSmootherDiagnostics(const Comparison& c, nlohmann::json* summary) {
   (*summary)["smoother_selfcal_vs_1hz_fit"] = selfcal;
   (*summary)["smoother_coverage"] = coverage;
   (*summary)["smoother_dr_noise"] = noise;
-  if (k_outliers < c.methods.size()) {
-    std::size_t injected = 0, caught = 0, flagged = 0;
-    for (const Item& it : c.items) {
-      if (it.methods.empty()) continue;
-      injected += it.methods[k_outliers].outliers_injected;
-      caught += it.methods[k_outliers].outliers_caught;
-      flagged += it.methods[k_outliers].outliers_flagged;
-    }
-    (*summary)["outliers"] = {{"fraction", o.outlier_fraction}, {"min_m", o.outlier_min_m},
-                              {"max_m", o.outlier_max_m},        {"injected", injected},
-                              {"flagged_by_smoother", flagged},  {"injected_and_flagged", caught}};
-  }
+  AddOutlierDiagnostics(c, summary);
 }
 
 // The 1 Hz GPS reference against the true path, pooled per individual like every method (simulated studies only).

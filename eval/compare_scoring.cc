@@ -69,6 +69,7 @@ void RunItem(const std::vector<Trial>& trials, const CompareOptions& o, const st
         out.outliers_flagged = r.summary.outliers;
         out.noise_scale = r.summary.noise_scale;
         out.noise_from_short_closures = r.summary.noise_from_short_closures;
+        out.across_track_scale = r.summary.across_track_scale;
         if (spec.outliers) {
           for (std::size_t i = 0; i < r.fixes.size() && i < injected.size(); ++i) {
             out.outliers_caught += (injected[i] && r.fixes[i].outlier) ? 1 : 0;

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -119,16 +118,6 @@ GivenModel ChooseGivenModel(const RunOptions& a) {
 
 namespace {
 
-std::string Printf(const char* format, ...) __attribute__((format(printf, 1, 2)));
-std::string Printf(const char* format, ...) {
-  char buf[512];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(buf, sizeof buf, format, args);
-  va_end(args);
-  return buf;
-}
-
 // The smoother's per-fix residuals (fixes.csv) and heading bias (bias.csv).
 void WriteSmootherCsvs(const std::string& out_dir, const SmootherResult& smoothed) {
   AtomicFile file((fs::path(out_dir) / "fixes.csv").string());
@@ -208,7 +197,7 @@ std::string NoFixInsideMessage(const PreparedDeployment& p, const std::vector<Lo
          FormatIso8601(p.epochs.back().t_s + p.epochs.back().dt_s) + "; fixes from " + FormatIso8601(all.front().t_s) +
          " to " + FormatIso8601(all.back().t_s) + ")";
     if (covered_s < 0.5 * p.summary.duration_s) {
-      return m + ": the epochs cover only " + Printf("%.1f", 100.0 * covered_s / p.summary.duration_s) +
+      return m + ": the epochs cover only " + Formatted("%.1f", 100.0 * covered_s / p.summary.duration_s) +
              " % of the sensor data's span, so most windows were skipped (the summary's epochs line and notes say "
              "why: a stream's irregular stamps, bursts or gaps), and no fix falls in the rest";
     }
@@ -245,6 +234,8 @@ nlohmann::json SmootherNoiseJson(const SmootherTraining& training, const Smoothe
            {{"variance_factor", smoothed.summary.noise_scale},
             {"fallback_variance_factor", o.fallback_noise_scale},
             {"source", smoothed.summary.noise_source},
+            {"across_track_factor", smoothed.summary.across_track_scale},
+            {"across_track_factor_source", smoothed.summary.across_track_source},
             {"median_fix_spacing_s", std::isfinite(median_spacing_s) ? nlohmann::json(median_spacing_s) : nullptr},
             {"training_trial_by_span", NoiseCurveJson(training.noise)}}},
           {"speed_curve", VedbaCurveJson(training.curve)},
@@ -258,21 +249,23 @@ nlohmann::json SmootherNoiseJson(const SmootherTraining& training, const Smoothe
 // What the smoother estimated, how its solve went and where its DR noise level came from, for the printed summary.
 void LogSmootherRun(const SmootherResult& smoothed, const SmootherTraining& training, std::ostream& log) {
   const NoiseScaleCurve& noise = training.noise;
-  log << Printf("  estimated          m = %.4f +- %.4f (m/s)/g, c = %.4f +- %.4f m/s, %zu fixes flagged as outliers\n",
+  log << Formatted("  estimated          m = %.4f +- %.4f (m/s)/g, c = %.4f +- %.4f m/s, %zu fixes flagged as outliers\n",
                 smoothed.speed_model.m_mps_per_g, smoothed.m_sigma_mps_per_g, smoothed.speed_model.c_mps,
                 smoothed.c_sigma_mps, smoothed.summary.outliers);
   log << "  solver             " << smoothed.summary.BriefReport() << "\n";
-  log << Printf("  DR noise level     variance factor %.3f (first estimate from %s)\n", smoothed.summary.noise_scale,
+  log << Formatted("  DR noise level     variance factor %.3f (first estimate from %s)\n", smoothed.summary.noise_scale,
                 smoothed.summary.noise_source.c_str());
+  log << Formatted("  DR error shape     across-track variance x %.3g (%s)\n", smoothed.summary.across_track_scale,
+                smoothed.summary.across_track_source.c_str());
   for (std::size_t i = 0; i < noise.span_s.size(); ++i) {
-    log << Printf("    training trial   factor %.3f over %.0f s spans (%zu windows)\n", noise.factor[i],
+    log << Formatted("    training trial   factor %.3f over %.0f s spans (%zu windows)\n", noise.factor[i],
                   noise.span_s[i], noise.windows[i]);
   }
   const VedbaCurveFit& curve = training.curve;
   if (!curve.candidates.empty()) {
-    log << Printf("  speed curve        %s (split-half cross-validation on %zu windows of the training trial)\n",
+    log << Formatted("  speed curve        %s (split-half cross-validation on %zu windows of the training trial)\n",
                   curve.curve.IsIdentity() ? "the line"
-                                           : Printf("%d bins of gait level", curve.bins).c_str(),
+                                           : Formatted("%d bins of gait level", curve.bins).c_str(),
                   curve.windows);
   }
 }
@@ -338,7 +331,7 @@ RunOutcome RunPrepared(const RunOptions& a, const GivenModel& given, const Prepa
   if (a.method == Method::kSmoother) results.update(SmootherNoiseJson(given.training, smoother_options, smoothed, median_spacing_s));
   if (!p.truth_1hz.empty() && fixes.size() >= 2 && a.fixes_per_hour > 0.0) {
     const TrackScore s = ScoreTrack(track, AsTrackPoints(p.truth_1hz), fixes.front().t_s, fixes.back().t_s);
-    log << Printf("  vs 1 Hz GPS        2D-RMS %.2f m, d_a %.3f km, d_t %.3f km, D_p %.3f\n", s.rms_m, s.d_a_m / 1000,
+    log << Formatted("  vs 1 Hz GPS        2D-RMS %.2f m, d_a %.3f km, d_t %.3f km, D_p %.3f\n", s.rms_m, s.d_a_m / 1000,
                   s.d_t_m / 1000, s.dp);
     results["vs_gps"] = {{"rms_m", s.rms_m}, {"dp", s.dp}};
   }
@@ -346,7 +339,7 @@ RunOutcome RunPrepared(const RunOptions& a, const GivenModel& given, const Prepa
     const CrossValidationScore cv = CrossValidate(fixes, a.cross_validate, [&](const std::vector<LocalFix>& kept) {
       return RunMethod(a.method, p, kept, model, smoother_options, nullptr);
     });
-    log << Printf("  cross-validation   every %zu-th fix held out: %zu scored, RMS %.1f m, median %.1f m, max %.1f m\n",
+    log << Formatted("  cross-validation   every %zu-th fix held out: %zu scored, RMS %.1f m, median %.1f m, max %.1f m\n",
                   cv.k, cv.n_held_out, cv.rms_m, cv.median_m, cv.max_m);
     results["cross_validation"] = {{"k", cv.k},           {"held_out", cv.n_held_out}, {"rms_m", cv.rms_m},
                                    {"median_m", cv.median_m}, {"max_m", cv.max_m}};
@@ -438,7 +431,7 @@ void PrintPrepareSummary(std::ostream& out, const PreparedDeployment& p) {
     out << "\n";
   }
   if (p.settings.declination_deg != 0.0) {
-    out << "  heading            true north: declination " << Printf("%+.2f", p.settings.declination_deg)
+    out << "  heading            true north: declination " << Formatted("%+.2f", p.settings.declination_deg)
         << " deg (east positive) added to the magnetic heading\n";
   } else {
     out << "  heading            magnetic north (no declination_deg given)\n";

@@ -31,6 +31,7 @@ bool SmootherOptions::IsValid(std::string* error) const {
   if (!NonNegative(fix_error_correlation_s, "fix_error_correlation_s", error)) return false;
   if (!NonNegative(speed_error_correlation_s, "speed_error_correlation_s", error)) return false;
   if (!NonNegative(heading_error_correlation_s, "heading_error_correlation_s", error)) return false;
+  if (!Positive(across_track_scale, "across_track_scale", error)) return false;
   if (!Positive(noise_scale_min, "noise_scale_min", error)) return false;
   if (!(std::isfinite(noise_scale_max) && noise_scale_max >= noise_scale_min)) {
     if (error) *error = "noise_scale_max must be finite and >= noise_scale_min";

@@ -33,6 +33,14 @@ struct SmootherOptions {
   double speed_error_correlation_s = 20.0;
   /// The same for the heading error across track, seconds (simulator: correlation 0.23 at 2 s).
   double heading_error_correlation_s = 2.0;
+  /// Multiplies the across-track variance of every epoch: the shape of DR's error, across against along. 1 keeps
+  /// the model above. Set from the deployment's own closures where estimate_across_track_scale is on and they are
+  /// enough (docs/smoother.md, "The error's shape"); the level (estimate_noise_scale) multiplies both directions.
+  double across_track_scale = 1.0;
+  /// Estimate across_track_scale from the closures between fixes (a two-parameter robust fit of the closures'
+  /// covariance, along and across track), where at least 5 closures of short, nearly straight spans allow it. The
+  /// configured value is kept otherwise.
+  bool estimate_across_track_scale = true;
   /// Stationary epochs (Epoch::stationary) contribute zero displacement with this isotropic 1-σ speed, m/s:
   /// the zero-velocity weight. Smaller = stiffer "did not move".
   double stationary_sigma_mps = 0.05;

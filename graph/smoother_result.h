@@ -65,6 +65,10 @@ struct SmootherSummary {
   /// between consecutive fixes, pooled with the fallback level 1" (docs/smoother.md, "Noise levels from the data").
   std::string noise_source;
   bool noise_from_short_closures = false;  ///< Fewer than 5 closures of 120 s: the short ones set it, pooled.
+  /// The across-track variance factor used (SmootherOptions::across_track_scale, estimated or configured) and
+  /// what set it, e.g. "19 closures between consecutive fixes" (docs/smoother.md, "The error's shape").
+  double across_track_scale = 1.0;
+  std::string across_track_source;
   // Wall-clock seconds per stage.
   double time_prepare_s = 0.0;      ///< Input checks, collapsing the segments, initialisation.
   double time_solve_s = 0.0;        ///< Ceres, all passes.

@@ -19,12 +19,6 @@ constexpr ValueRange kSlopeRange_g_per_count{0.0, 0.1, /*min_open=*/true};
 // The converted stream's median |a| must be about 1 g (gravity): outside this a zero point or slope is wrong.
 constexpr double kMinMedian_g = 0.5, kMaxMedian_g = 2.0;
 
-std::string EobsFmt(const char* format, double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, v);
-  return buffer;
-}
-
 // Median |a| over the samples, g.
 double MedianNorm_g(const Vec3Series& s) {
   std::vector<double> norms(s.size());
@@ -80,7 +74,7 @@ Vec3Series ReadEobsAccelerations(const std::string& path, const EobsReadOptions&
   }
   const double median_g = MedianNorm_g(out);
   if (!(median_g > kMinMedian_g && median_g < kMaxMedian_g)) {
-    throw InputError(At(path, 0, "the converted accelerations have a median |a| of " + EobsFmt("%.3f", median_g) +
+    throw InputError(At(path, 0, "the converted accelerations have a median |a| of " + Formatted("%.3f", median_g) +
                                      " g, but a collar at rest or walking reads about 1 g (gravity): check [accel] "
                                      "zero_count and slope_g_per_count against the tag's documentation"));
   }

@@ -20,12 +20,6 @@ namespace {
 // finite and short.
 constexpr ValueRange kBurstFrequencyRange_hz{0.1, 1000.0};
 
-std::string BurstFmt(const char* format, double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, v);
-  return buffer;
-}
-
 // What the read counted, for the report.
 struct BurstCounts {
   std::size_t rows = 0, skipped = 0, filtered = 0, missing = 0, duplicates = 0, bursts = 0, gaps = 0;
@@ -113,7 +107,7 @@ void ReportBursts(const std::string& path, const MovebankBurstKind& kind, const 
   report->longest_gap_s = std::max(report->longest_gap_s, n.longest_gap_s);
   const std::string name = path + " (" + kind.stream + ")";
   const auto range = [](double lo, double hi, const char* format) {
-    return lo == hi ? BurstFmt(format, lo) : BurstFmt(format, lo) + "-" + BurstFmt(format, hi);
+    return lo == hi ? Formatted(format, lo) : Formatted(format, lo) + "-" + Formatted(format, hi);
   };
   report->notes.push_back(name + ": " + std::to_string(n.bursts) + " " + kind.burst_name + "(s) of " +
                           range(n.min_samples, n.max_samples, "%.0f") + " samples per axis at " +
@@ -129,7 +123,7 @@ void ReportBursts(const std::string& path, const MovebankBurstKind& kind, const 
   if (n.gaps > 0) {
     report->notes.push_back(name + ": " + std::to_string(n.gaps) + " gap(s) longer than " +
                             ShownNumber(o.gap_s) + " s between bursts (longest " +
-                            BurstFmt("%.1f", n.longest_gap_s) + " s); data kept, no epoch spans a gap");
+                            Formatted("%.1f", n.longest_gap_s) + " s); data kept, no epoch spans a gap");
   }
 }
 
@@ -247,7 +241,7 @@ Vec3Series ReadMovebankBursts(const std::string& path, const MovebankBurstKind& 
     }
     const double end_s = t0_s + static_cast<double>(burst.samples_per_axis() - 1) / f_hz;
     if (!kTimeRange.Contains(end_s)) {
-      throw InputError(csv.Where("the burst's last sample falls after 2099 (" + BurstFmt("%.0f", end_s) +
+      throw InputError(csv.Where("the burst's last sample falls after 2099 (" + Formatted("%.0f", end_s) +
                                  " s); check " + kind.frequency + ", or " + r.fix));
     }
     if (!BurstInOrder(r, t0_s, out, &order, &n)) continue;

@@ -54,7 +54,4 @@ Table ReadTable(const std::string& path, const std::vector<std::string>& time_co
                 const std::string& time_format, const std::vector<ColumnSpec>& columns, const RowRules& rules,
                 ReadReport* report);
 
-/// printf of one number, for messages.
-std::string Fmt(const char* format, double v);
-
 }  // namespace reckon::table_reader

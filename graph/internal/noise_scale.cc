@@ -4,8 +4,9 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <limits>
 
+#include "core/error.h"
 #include "graph/internal/fix_blocks.h"
 #include "graph/internal/rotation.h"
 
@@ -23,44 +24,145 @@ double DegreesOfFreedomCorrected(double f, std::size_t n) {
   return dof > 4.0 ? f * dof / (dof - 4.0) : f;
 }
 
-// A deployment with fewer than kMinSegmentsForNoiseScale closures of at least fix_error_correlation_s but at least
-// as many between consecutive fixes: those closures, whatever their span, with the fixes' shared error taken out of
-// each closure's fix variance (per axis σa² + σb² − 2ρ·σa·σb, ρ the correlation the problem gives the pair), so
-// that short closures do not understate DR's error. Their factor and the level measured elsewhere (the training
-// trial's curve at this spacing, or 1: options.fallback_noise_scale) are combined in log, the latter counting as
-// kMinSegmentsForNoiseScale closures: a handful of the deployment's own closures moves the level, a single odd one
-// cannot set it.
-double FewClosuresNoiseScale(const SmootherContext& ctx, const std::vector<OdometrySums>& segments_unscaled,
-                             const std::vector<double>& bias_rad, double m, double c) {
+// A deployment's closures against its fixes: e = R(−b)·(F_b − F_a) − (m·A + c·B) (metres, in the magnetic frame of
+// the span's first fix), q its odometry covariance at scale 1 (m²), r2 the two fixes' summed per-axis variances (m²).
+struct Closures {
+  std::vector<Eigen::Vector2d> e;
+  std::vector<Eigen::Matrix2d> q;
+  std::vector<double> r2;
+};
+
+// Closures over spans at least fix_error_correlation_s long, so that the fixes at the two ends err independently
+// (consecutive dense fixes share their error, and their closures would understate DR's). Segments add up exactly.
+Closures LongClosures(const SmootherContext& ctx, const std::vector<OdometrySums>& segments_unscaled,
+                      const std::vector<double>& bias_rad, double m, double c) {
   const Preparation& prep = ctx.prep;
   const SmootherOptions& options = ctx.options;
-  std::vector<Eigen::Vector2d> e;
-  std::vector<double> r2;
-  std::vector<Eigen::Matrix2d> q;
+  Closures out;
+  std::size_t start = 0;
+  OdometrySums span;
+  for (std::size_t k = 0; k < segments_unscaled.size(); ++k) {
+    OdometrySums rotated = segments_unscaled[k];  // Into the start's magnetic frame: the bias differs per segment.
+    const Eigen::Matrix2d turn = Rotation(bias_rad[start]).transpose() * Rotation(bias_rad[k]);
+    rotated.a = turn * rotated.a;
+    rotated.b = turn * rotated.b;
+    rotated.q = turn * rotated.q * turn.transpose();
+    span.Add(rotated);
+    if (prep.fix_times_s[k + 1] - prep.fix_times_s[start] < options.fix_error_correlation_s) continue;
+    const LocalFix& a = ctx.fixes[prep.used[start]];
+    const LocalFix& b = ctx.fixes[prep.used[k + 1]];
+    const Eigen::Vector2d d(b.east_m - a.east_m, b.north_m - a.north_m);
+    out.e.push_back(Rotation(bias_rad[start]).transpose() * d - span.Mean(m, c));
+    out.r2.push_back(std::pow(FixSigma(a, options), 2) + std::pow(FixSigma(b, options), 2));
+    out.q.push_back(span.q);
+    start = k + 1;
+    span = OdometrySums{};
+  }
+  return out;
+}
+
+// Closures between consecutive fixes, whatever their span. With shared_error_out, the fixes' shared error is taken
+// out of each closure's fix variance (per axis σa² + σb² − 2ρ·σa·σb, ρ the correlation the problem gives the
+// pair), so that short closures do not understate DR's error; without, the ends count as independent.
+Closures ConsecutiveClosures(const SmootherContext& ctx, const std::vector<OdometrySums>& segments_unscaled,
+                             const std::vector<double>& bias_rad, double m, double c, bool shared_error_out) {
+  const Preparation& prep = ctx.prep;
+  const SmootherOptions& options = ctx.options;
+  Closures out;
   for (std::size_t k = 0; k < segments_unscaled.size(); ++k) {
     const LocalFix& a = ctx.fixes[prep.used[k]];
     const LocalFix& b = ctx.fixes[prep.used[k + 1]];
     const Eigen::Vector2d d(b.east_m - a.east_m, b.north_m - a.north_m);
-    e.push_back(Rotation(bias_rad[k]).transpose() * d - segments_unscaled[k].Mean(m, c));
+    out.e.push_back(Rotation(bias_rad[k]).transpose() * d - segments_unscaled[k].Mean(m, c));
     const double sa = FixSigma(a, options), sb = FixSigma(b, options);
-    const double rho = FixErrorCorrelation(prep, k + 1, options);
-    r2.push_back(sa * sa + sb * sb - 2.0 * rho * sa * sb);
-    q.push_back(segments_unscaled[k].q);
+    const double rho = shared_error_out ? FixErrorCorrelation(prep, k + 1, options) : 0.0;
+    out.r2.push_back(sa * sa + sb * sb - 2.0 * rho * sa * sb);
+    out.q.push_back(segments_unscaled[k].q);
   }
+  return out;
+}
+
+// A deployment with fewer than kMinSegmentsForNoiseScale closures of at least fix_error_correlation_s but at least
+// as many between consecutive fixes: those closures (ConsecutiveClosures). Their factor and the level measured
+// elsewhere (the training trial's curve at this spacing, or 1: options.fallback_noise_scale) are combined in log,
+// the latter counting as kMinSegmentsForNoiseScale closures: a handful of the deployment's own closures moves the
+// level, a single odd one cannot set it.
+double FewClosuresNoiseScale(const SmootherContext& ctx, const std::vector<OdometrySums>& segments_unscaled,
+                             const std::vector<double>& bias_rad, double m, double c) {
+  const SmootherOptions& options = ctx.options;
+  const Closures closures = ConsecutiveClosures(ctx, segments_unscaled, bias_rad, m, c, true);
   const double fallback = options.fallback_noise_scale;
-  if (e.empty()) return fallback;
-  const double own = DegreesOfFreedomCorrected(MedianChiSquareScale(e, q, r2, options), e.size());
-  const double n_own = static_cast<double>(e.size());
+  if (closures.e.empty()) return fallback;
+  const double own = DegreesOfFreedomCorrected(MedianChiSquareScale(closures.e, closures.q, closures.r2, options),
+                                               closures.e.size());
+  const double n_own = static_cast<double>(closures.e.size());
   const double n_fallback = static_cast<double>(kMinSegmentsForNoiseScale);
   const double log_f = (n_own * std::log(own) + n_fallback * std::log(fallback)) / (n_own + n_fallback);
   return std::clamp(std::exp(log_f), options.noise_scale_min, options.noise_scale_max);
 }
 
-// One number for the summary's noise_source, with a printf format.
-std::string Formatted(const char* format, double value) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, format, value);
-  return buf;
+// At most this many closures enter the shape's fit, evenly spread: it is a grid search, and a few thousand closures
+// pin two parameters as well as a year's hundred thousand.
+constexpr std::size_t kMaxShapeClosures = 4000;
+
+// The across-track factor κ of EstimateAcrossTrackScale: (log f, log κ) maximising the closures' bivariate t
+// likelihood (ν = 4) with scale f·(Q_along + κ·Q_across) + R times the prior on log κ, on a grid of log κ₀ ± 4 in
+// steps of 0.1, f by golden section on log f for each. along holds the closures' along-track covariances, full
+// the whole ones, with the same e and r2.
+double FitAcrossTrackFactor(const Closures& full, const Closures& along, const SmootherOptions& options) {
+  const std::size_t stride = (full.e.size() + kMaxShapeClosures - 1) / kMaxShapeClosures;
+  std::vector<Eigen::Vector2d> e;
+  std::vector<Eigen::Matrix2d> q_along, q_across;
+  std::vector<double> r2;
+  for (std::size_t i = 0; i < full.e.size(); i += stride) {
+    e.push_back(full.e[i]);
+    q_along.push_back(along.q[i]);
+    q_across.push_back(full.q[i] - along.q[i]);
+    r2.push_back(std::max(0.0, full.r2[i]));
+  }
+  // Negative log posterior of (log f, log κ): bivariate t with ν = 4, ½·log|S| + ((ν + 2)/2)·log(1 + eᵀS⁻¹e/ν), S =
+  // f·(Q_along + κ·Q_across) + R·I, plus the prior ½·((log κ − log κ₀)/1)².
+  constexpr double kNu = 4.0, kPriorSdLog = 1.0;
+  const double log_k0 = std::log(options.across_track_scale);
+  const auto cost = [&](double log_f, double log_k) {
+    const double f = std::exp(log_f), kappa = std::exp(log_k);
+    double total = 0.0;
+    for (std::size_t i = 0; i < e.size(); ++i) {
+      const Eigen::Matrix2d s = f * (q_along[i] + kappa * q_across[i]) + r2[i] * Eigen::Matrix2d::Identity();
+      const double det = s.determinant();
+      if (!(det > 0.0)) return std::numeric_limits<double>::infinity();
+      const Eigen::Matrix2d inv = (Eigen::Matrix2d() << s(1, 1), -s(0, 1), -s(1, 0), s(0, 0)).finished() / det;
+      total += 0.5 * std::log(det) + 0.5 * (kNu + 2.0) * std::log1p(e[i].dot(inv * e[i]) / kNu);
+    }
+    return total + 0.5 * std::pow((log_k - log_k0) / kPriorSdLog, 2);
+  };
+  // For each κ on a grid of log κ₀ ± 4 (steps of 0.1), the least cost over f by golden section on log f; then the
+  // best κ.
+  const auto least_cost_at = [&](double log_k) {
+    double lo = std::log(options.noise_scale_min) - 2.0, hi = std::log(options.noise_scale_max);
+    constexpr double kGolden = 0.6180339887498949;
+    double x1 = hi - kGolden * (hi - lo), x2 = lo + kGolden * (hi - lo);
+    double c1 = cost(x1, log_k), c2 = cost(x2, log_k);
+    for (int it = 0; it < 40; ++it) {
+      if (c1 < c2) {
+        hi = x2, x2 = x1, c2 = c1;
+        x1 = hi - kGolden * (hi - lo);
+        c1 = cost(x1, log_k);
+      } else {
+        lo = x1, x1 = x2, c1 = c2;
+        x2 = lo + kGolden * (hi - lo);
+        c2 = cost(x2, log_k);
+      }
+    }
+    return std::min(c1, c2);
+  };
+  double best = std::numeric_limits<double>::infinity(), best_log_k = log_k0;
+  for (int j = -40; j <= 40; ++j) {
+    const double log_k = log_k0 + 0.1 * j;
+    const double value = least_cost_at(log_k);
+    if (value < best) best = value, best_log_k = log_k;
+  }
+  return std::exp(best_log_k);
 }
 
 }  // namespace
@@ -92,38 +194,14 @@ double MedianChiSquareScale(const std::vector<Eigen::Vector2d>& e, const std::ve
 
 NoiseScales EstimateNoiseScale(const SmootherContext& ctx, const std::vector<OdometrySums>& segments_unscaled,
                                const std::vector<double>& bias_rad, double m, double c) {
-  const Preparation& prep = ctx.prep;
   const SmootherOptions& options = ctx.options;
   if (!options.estimate_noise_scale) {
     return NoiseScales{1.0, std::numeric_limits<double>::infinity(), "configured (not estimated)"};
   }
-  // Closures over spans at least fix_error_correlation_s long, so that the fixes at the two ends err independently
-  // (consecutive dense fixes share their error, and their closures would understate DR's). Segments add up exactly.
-  std::vector<Eigen::Vector2d> e;
-  std::vector<double> r2;
-  std::vector<Eigen::Matrix2d> q;
-  std::size_t start = 0;
-  OdometrySums span;
-  for (std::size_t k = 0; k < segments_unscaled.size(); ++k) {
-    OdometrySums rotated = segments_unscaled[k];  // Into the start's magnetic frame: the bias differs per segment.
-    const Eigen::Matrix2d turn = Rotation(bias_rad[start]).transpose() * Rotation(bias_rad[k]);
-    rotated.a = turn * rotated.a;
-    rotated.b = turn * rotated.b;
-    rotated.q = turn * rotated.q * turn.transpose();
-    span.Add(rotated);
-    if (prep.fix_times_s[k + 1] - prep.fix_times_s[start] < options.fix_error_correlation_s) continue;
-    const LocalFix& a = ctx.fixes[prep.used[start]];
-    const LocalFix& b = ctx.fixes[prep.used[k + 1]];
-    const Eigen::Vector2d d(b.east_m - a.east_m, b.north_m - a.north_m);
-    e.push_back(Rotation(bias_rad[start]).transpose() * d - span.Mean(m, c));
-    r2.push_back(std::pow(FixSigma(a, options), 2) + std::pow(FixSigma(b, options), 2));
-    q.push_back(span.q);
-    start = k + 1;
-    span = OdometrySums{};
-  }
-  const std::size_t n = e.size();
+  const Closures long_closures = LongClosures(ctx, segments_unscaled, bias_rad, m, c);
+  const std::size_t n = long_closures.e.size();
   if (n >= kMinSegmentsForNoiseScale) {
-    const double f = MedianChiSquareScale(e, q, r2, options);
+    const double f = MedianChiSquareScale(long_closures.e, long_closures.q, long_closures.r2, options);
     const std::string source =
         std::to_string(n) + " closures of " + Formatted("%.0f s", options.fix_error_correlation_s) + " or more";
     return NoiseScales{std::clamp(DegreesOfFreedomCorrected(f, n), options.noise_scale_min, options.noise_scale_max),
@@ -145,6 +223,39 @@ NoiseScales EstimateNoiseScale(const SmootherContext& ctx, const std::vector<Odo
   out.from_short_closures = true;
   out.source =
       std::to_string(segments_unscaled.size()) + " closures between consecutive fixes, pooled with " + elsewhere;
+  return out;
+}
+
+AcrossTrackShape EstimateAcrossTrackScale(const SmootherContext& ctx, const std::vector<OdometrySums>& full,
+                                          const std::function<std::vector<OdometrySums>()>& collapse_along_only,
+                                          const std::vector<double>& bias_rad, double m, double c) {
+  const SmootherOptions& options = ctx.options;
+  AcrossTrackShape out;
+  out.scale = options.across_track_scale;
+  out.source = "configured";
+  if (!options.estimate_across_track_scale) return out;
+  // Only where the level comes from the short closures (EstimateNoiseScale: fewer than 5 closures of
+  // fix_error_correlation_s, at least 5 between consecutive fixes), and from those: over a short, nearly straight
+  // span along and across track part cleanly. Over long winding spans they do not (both covariances nearly round):
+  // on trials whose error had exactly the model's shape, 71 closures of 5 minutes gave κ = 1.2-3.0, and at 5 s
+  // between dense fixes the fixes' jitter reads as DR's shape (docs/smoother.md, "The error's shape"). The ends
+  // count as independent, not less their shared error as for the level: a closure its fixes can explain then
+  // leaves the shape where it was. Both collapses have the same means, so the closures e are the same and only the
+  // covariances differ.
+  if (LongClosures(ctx, full, bias_rad, m, c).e.size() >= kMinSegmentsForNoiseScale) {
+    out.source = "configured (the level comes from closures of " +
+                 Formatted("%.0f s", options.fix_error_correlation_s) + " or more)";
+    return out;
+  }
+  const Closures closures = ConsecutiveClosures(ctx, full, bias_rad, m, c, false);
+  if (closures.e.size() < kMinSegmentsForNoiseScale) {
+    out.source = "configured (fewer than 5 closures)";
+    return out;
+  }
+  const Closures along = ConsecutiveClosures(ctx, collapse_along_only(), bias_rad, m, c, false);
+  out.scale = FitAcrossTrackFactor(closures, along, options);
+  out.closures = closures.e.size();
+  out.source = std::to_string(out.closures) + " closures between consecutive fixes";
   return out;
 }
 

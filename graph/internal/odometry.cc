@@ -51,7 +51,8 @@ OdometrySums UnscaledPieceSums(const Piece& piece, const std::vector<Epoch>& epo
   // Correlated errors: the long-run variance of an error with correlation time τ is (1 + 2τ/dt) times the white.
   const double along_gain = 1.0 + 2.0 * options.speed_error_correlation_s / e.dt_s;
   const double across_gain = 1.0 + 2.0 * options.heading_error_correlation_s / e.dt_s;
-  s.q = scale_s2 * (along_gain * along * along * u * u.transpose() + across_gain * across2 * n * n.transpose());
+  s.q = scale_s2 * (along_gain * along * along * u * u.transpose() +
+                    options.across_track_scale * across_gain * across2 * n * n.transpose());
   return s;
 }
 

@@ -56,11 +56,34 @@ double TypicalVedba(const std::vector<Epoch>& epochs) {
   return moving[moving.size() / 2];
 }
 
+// The segments collapsed at the initial guess with the error's shape fitted to their closures
+// (EstimateAcrossTrackScale), which *prep records: the level is estimated on these.
+std::vector<OdometrySums> SegmentsWithFittedShape(const SmootherContext& ctx, const WeightingModel& at_init,
+                                                  Preparation* prep) {
+  const SmootherOptions& options = ctx.options;
+  std::vector<OdometrySums> segments =
+      CollapseSegments(ctx.epochs, prep->fix_times_s, at_init, options, ctx.num_threads);
+  if (!options.estimate_across_track_scale) return segments;
+  SmootherOptions along_only = options;
+  along_only.across_track_scale = 0.0;
+  const AcrossTrackShape shape = EstimateAcrossTrackScale(
+      ctx, segments,
+      [&] { return CollapseSegments(ctx.epochs, prep->fix_times_s, at_init, along_only, ctx.num_threads); },
+      std::vector<double>(prep->used.size(), prep->init.bias_rad), prep->init.m_mps_per_g, prep->init.c_mps);
+  prep->across_track_scale = shape.scale;
+  prep->across_track_source = shape.source;
+  if (shape.scale == options.across_track_scale) return segments;
+  SmootherOptions shaped = options;
+  shaped.across_track_scale = shape.scale;
+  return CollapseSegments(ctx.epochs, prep->fix_times_s, at_init, shaped, ctx.num_threads);
+}
+
 // The closed-form initial guess from two fixes on, and the variance factor of the odometry at it; with one fix the
 // prior (or default) speed model and the prior bias.
 void InitialGuessAndNoiseScale(const SmootherContext& ctx, Preparation* prep) {
   const std::size_t k = prep->used.size();
   const SmootherOptions& options = ctx.options;
+  prep->across_track_scale = options.across_track_scale;
   if (k < 2) {
     prep->init.m_mps_per_g = prep->reference.m_mps_per_g;
     prep->init.c_mps = prep->reference.c_mps;
@@ -81,9 +104,10 @@ void InitialGuessAndNoiseScale(const SmootherContext& ctx, Preparation* prep) {
   }
   prep->init = InitialiseFromSegments(segs, disp, var, prep->reference, prep->typical_vedba_g);
   const WeightingModel at_init{prep->init.m_mps_per_g, prep->init.c_mps, 1.0};
-  const NoiseScales scales =
-      EstimateNoiseScale(ctx, CollapseSegments(ctx.epochs, prep->fix_times_s, at_init, options, ctx.num_threads),
-                         std::vector<double>(k, prep->init.bias_rad), prep->init.m_mps_per_g, prep->init.c_mps);
+  // The error's shape first (across against along track), then its level with that shape.
+  const std::vector<OdometrySums> segments = SegmentsWithFittedShape(ctx, at_init, prep);
+  const NoiseScales scales = EstimateNoiseScale(ctx, segments, std::vector<double>(k, prep->init.bias_rad),
+                                                prep->init.m_mps_per_g, prep->init.c_mps);
   prep->noise_scale = scales.odometry;
   prep->redundancy_noise_scale_cap = scales.redundancy_cap;
   prep->noise_source = scales.source;
@@ -199,6 +223,8 @@ void SummarizePreparation(const Preparation& prep, std::size_t epochs, SmootherS
   summary->init_bias_rad = prep.init.bias_rad;
   summary->noise_source = prep.noise_source;
   summary->noise_from_short_closures = prep.noise_from_short_closures;
+  summary->across_track_scale = prep.across_track_scale;
+  summary->across_track_source = prep.across_track_source;
 }
 
 }  // namespace reckon::graph_internal

@@ -37,6 +37,10 @@ struct Preparation {
   double redundancy_noise_scale_cap = std::numeric_limits<double>::infinity();
   std::string noise_source = "no closure: the fallback level";  ///< NoiseScales::source.
   bool noise_from_short_closures = false;                         ///< NoiseScales::from_short_closures.
+  /// The across-track variance factor every stage after the preparation uses (SmootherOptions::
+  /// across_track_scale, estimated from the closures at the initial guess: EstimateAcrossTrackScale).
+  double across_track_scale = 1.0;
+  std::string across_track_source = "configured";  ///< AcrossTrackShape::source.
   double typical_vedba_g = 0.0;  ///< Median VeDBA of the moving epochs (a one-sided prior keeps its speed >= 0).
 };
 

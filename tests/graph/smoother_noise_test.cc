@@ -47,6 +47,10 @@ TEST(Smoother, LearnsTheOdometryNoiseLevel) {
     const SyntheticOptions so = NoisierThanConfigured(10800, seed);
     const SyntheticTrial trial = MakeTrial(so);
     const SmootherResult r = Smooth(trial.epochs, trial.fixes, White(), nullptr);
+    // 71 closures of 5 minutes: the level comes from those, and the shape stays the configured one (winding spans
+    // do not tell along from across track: fitted on them, κ came out 1.2-3.0 on these trials, whose error has
+    // exactly the model's shape).
+    EXPECT_EQ(r.summary.across_track_scale, 1.0) << r.summary.across_track_source;
     EXPECT_GT(r.summary.noise_scale, kTrueFactor / 1.6) << seed;
     EXPECT_LT(r.summary.noise_scale, kTrueFactor * 1.6) << seed;
     CountCoverage(r, trial, &inside, &total);
@@ -302,6 +306,10 @@ TEST(SmootherOptions, DefaultsAreValidAndEachRangeIsChecked) {
   o.fix_sigma_floor_m = std::nan("");
   EXPECT_FALSE(o.IsValid(&error));
   o = SmootherOptions{};
+  o.across_track_scale = 0.0;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("across_track_scale"), std::string::npos);
+  o = SmootherOptions{};
   o.fix_error_correlation_s = -1.0;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("fix_error_correlation_s"), std::string::npos);
@@ -398,6 +406,7 @@ TEST(Smoother, ADenseWalkWithAMagneticDisturbanceStaysOnItsFixes) {
       EXPECT_LT(FarthestFixOffset_m(r), kOnTheFix_m);
       SmootherOptions configured_level;
       configured_level.estimate_noise_scale = false;
+      configured_level.estimate_across_track_scale = false;
       far_at_configured_level += FarthestFixOffset_m(Smooth(w.epochs, w.fixes, configured_level, &prior)) >
                                  kFarFromTheFix_m;
     }

@@ -1,0 +1,179 @@
+// The shape of the smoother's DR error, across against along track (SmootherOptions::across_track_scale): the fit
+// from a deployment's own closures against its closed form, where it is kept and where not, and what it is worth on
+// walks whose compass errs across track.
+#include "graph/smoother.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "baselines/dcdr.h"
+#include "sim/synthetic.h"
+#include "tests/graph/smoother_test_support.h"
+
+namespace reckon {
+namespace {
+
+using namespace smoother_test;
+
+// The across-track variance factor the closures of a trial should show when its heading noise is k times the σ of
+// White(): per epoch the across-track variance is s² + v²·σ_h² (s the speed floor, which the synthetic trial's slip
+// draws too), so the factor is (s² + (v·k·σ_h)²)/(s² + (v·σ_h)²), a closed form of the trial's speed. The trials
+// walk at v = 5·0.2 + 0.2 = 1.2 m/s and trot at 5·0.5 + 0.2 = 2.7 m/s (sim/synthetic.h), so it lies between the
+// factors at those two speeds.
+void AcrossFactorRange(double k, double* low, double* high) {
+  const SmootherOptions o = White();
+  const auto factor = [&](double v) {
+    const double s2 = o.speed_sigma_mps * o.speed_sigma_mps, h = v * o.heading_sigma_rad;
+    return (s2 + k * k * h * h) / (s2 + h * h);
+  };
+  *low = std::min(factor(1.2), factor(2.7));
+  *high = std::max(factor(1.2), factor(2.7));
+}
+
+TEST(Smoother, FindsTheShapeOfTheDeadReckoningErrorFromItsClosures) {
+  // An hour with a fix every 20 s (179 closures of 10 nearly straight epochs), speed noise as configured and heading
+  // noise at 2, 1 and 1/3 times the configured σ. The fitted across-track factor must lie in the closed-form range
+  // (AcrossFactorRange) widened by ×/÷kTolerance: the log of a variance ratio from 180 closures has a sampling SD of
+  // about 0.15, and 1.5 is e^0.41. With the estimate off the configured factor stands.
+  constexpr double kTolerance = 1.5;
+  for (double k : {2.0, 1.0, 1.0 / 3.0}) {
+    double low = 0.0, high = 0.0;
+    AcrossFactorRange(k, &low, &high);
+    for (std::uint64_t seed = 31; seed < 34; ++seed) {
+      SCOPED_TRACE(testing::Message() << "heading noise x " << k << ", seed " << seed);
+      SyntheticOptions so;
+      so.epochs = 1800;
+      so.fix_interval_s = 20.0;
+      so.h_acc_m = 1.0;  // Per axis: at the smoother's floor of 1 m, so that the fixes' variance is what it assumes.
+      so.heading_sigma_rad = k * White().heading_sigma_rad;
+      so.seed = seed;
+      const SyntheticTrial trial = MakeTrial(so);
+      // The trial's fix errors are white, but told they were correlated over longer than the trial, so that no
+      // closure is as long as fix_error_correlation_s: the regime of a short deployment with dense fixes, where the
+      // shape is fitted, with 179 closures (their ends count as independent in the fit whatever the correlation).
+      SmootherOptions told = White();
+      told.fix_error_correlation_s = 4000.0;
+      const SmootherResult r = Smooth(trial.epochs, trial.fixes, told, nullptr);
+      std::printf("heading x %.2f seed %d: factor %.3f (closed form %.3f-%.3f), %s\n", k, static_cast<int>(seed),
+                  r.summary.across_track_scale, low, high, r.summary.across_track_source.c_str());
+      EXPECT_GT(r.summary.across_track_scale, low / kTolerance);
+      EXPECT_LT(r.summary.across_track_scale, high * kTolerance);
+      SmootherOptions configured = told;
+      configured.estimate_across_track_scale = false;
+      EXPECT_EQ(Smooth(trial.epochs, trial.fixes, configured, nullptr).summary.across_track_scale, 1.0);
+    }
+  }
+}
+
+TEST(Smoother, KeepsTheConfiguredShapeWithFewerThanFiveClosures) {
+  // Four closures cannot tell along from across track: the configured factor stands, and the summary says why.
+  SyntheticOptions so;
+  so.epochs = 150;
+  so.fix_interval_s = 60.0;
+  so.seed = 3;
+  const SyntheticTrial trial = MakeTrial(so);
+  ASSERT_LT(trial.fixes.size(), 6u);
+  SmootherOptions o = White();
+  o.across_track_scale = 2.5;
+  const SmootherResult r = Smooth(trial.epochs, trial.fixes, o, nullptr);
+  EXPECT_EQ(r.summary.across_track_scale, 2.5);
+  EXPECT_NE(r.summary.across_track_source.find("fewer than 5"), std::string::npos) << r.summary.across_track_source;
+}
+
+// A hand-held phone walk: 5-10 minutes along streets at a steady 1.2-1.4 m/s, turning by 30-100° every 20-90 s,
+// exact fixes (h_acc 1.5 m, as a phone's GNSS reports it in the open) every fix_interval_s. Its compass errs as a
+// poorly calibrated one does: a deviation that goes once round with the heading (residual hard iron), up to
+// 0.25 rad, the phone held up to 0.2 rad off the walking direction, and the hand's sway, 0.1 rad per epoch. The
+// speed model it is given is off by up to 10 % (trained on other walks). These errors are systematic across track,
+// unlike the white heading noise the smoother is configured with.
+struct CompassWalk {
+  std::vector<Epoch> epochs;
+  std::vector<LocalFix> fixes;
+  std::vector<TrackPoint> truth;
+  SpeedModel given;
+};
+CompassWalk MakeCompassWalk(std::uint64_t seed, double fix_interval_s) {
+  constexpr double kT0 = 1.7e9, kM = 4.0, kC = 0.3;  // The walker's own speed model.
+  sim::SyntheticRng rng(seed);
+  CompassWalk w;
+  const int epochs = static_cast<int>(150 + 150 * rng.Uniform());
+  w.given = SpeedModel{kM * (0.9 + 0.2 * rng.Uniform()), kC, kNaN, 0};
+  const double pace = 1.2 + 0.2 * rng.Uniform(), offset = 0.2 * (2.0 * rng.Uniform() - 1.0);
+  const double deviation = 0.25 * rng.Uniform(), phase = 2.0 * kPi * rng.Uniform();
+  double course = 2.0 * kPi * rng.Uniform(), east = 0.0, north = 0.0, next_turn_s = 20.0 + 70.0 * rng.Uniform();
+  w.truth.push_back({kT0, 0.0, 0.0, 0.0});
+  for (int i = 0; i < epochs; ++i) {
+    const double t = 2.0 * i;
+    if (t >= next_turn_s) {
+      course += (rng.Uniform() < 0.5 ? -1.0 : 1.0) * (0.5 + 1.2 * rng.Uniform());
+      next_turn_s = t + 20.0 + 70.0 * rng.Uniform();
+    }
+    const double v = std::max(0.0, pace + 0.1 * rng.Normal());
+    Epoch e;
+    e.t_s = kT0 + t;
+    e.dt_s = 2.0;
+    e.vedba_g = (v - kC) / kM;
+    e.heading_rad = WrapTwoPi(course + offset + deviation * std::sin(course + phase) + 0.1 * rng.Normal());
+    east += 2.0 * v * std::sin(course);
+    north += 2.0 * v * std::cos(course);
+    w.epochs.push_back(e);
+    w.truth.push_back({kT0 + t + 2.0, east, north, 0.0});
+  }
+  for (double t = 1.0; t < 2.0 * epochs; t += fix_interval_s) {
+    const auto i = static_cast<std::size_t>(t / 2.0);
+    const double f = (t - 2.0 * static_cast<double>(i)) / 2.0;
+    LocalFix fix;
+    fix.t_s = kT0 + t;
+    fix.east_m = w.truth[i].east_m + f * (w.truth[i + 1].east_m - w.truth[i].east_m);
+    fix.north_m = w.truth[i].north_m + f * (w.truth[i + 1].north_m - w.truth[i].north_m);
+    fix.h_acc_m = 1.5;
+    w.fixes.push_back(fix);
+  }
+  return w;
+}
+
+// 2D-RMS of a track against a walk's truth between its first and last fix, the track interpolated in time, metres.
+double WalkRms(const Track& track, const CompassWalk& w) {
+  SyntheticTrial as_trial;
+  as_trial.fixes = w.fixes;
+  as_trial.truth = w.truth;
+  return RmsInterpolated(track, as_trial);
+}
+
+TEST(Smoother, AHandHeldWalkWithACompassThatErrsAcrossTrackStaysWithDcdrOrBetter) {
+  // 12 such walks with a fix every 30 and every 60 s (120 and 60 per hour, the rates of the real walks of issue 9),
+  // the smoother with the speed model it is given as prior. Fitting the error's shape from the walk's own closures
+  // (10-20 of them) must bring the smoother's median 2D-RMS to at most DCDR's, and below the smoother's with the
+  // configured shape. Measured: at 30 s the median ratio to DCDR is 1.36 with the configured shape and 0.79 with
+  // the fitted one, at 60 s 1.30 and 0.93. kNoWorse allows the median of 12 walks its sampling spread.
+  constexpr double kNoWorse = 1.05;
+  for (double interval_s : {30.0, 60.0}) {
+    std::vector<double> fitted, configured;
+    for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+      const CompassWalk w = MakeCompassWalk(seed, interval_s);
+      DcdrSummary dcdr_summary;
+      const double dcdr = WalkRms(Dcdr(w.epochs, w.given, w.fixes, &dcdr_summary), w);
+      SmootherOptions fixed_shape;
+      fixed_shape.estimate_across_track_scale = false;
+      fitted.push_back(WalkRms(Smooth(w.epochs, w.fixes, SmootherOptions{}, &w.given).track, w) / dcdr);
+      configured.push_back(WalkRms(Smooth(w.epochs, w.fixes, fixed_shape, &w.given).track, w) / dcdr);
+    }
+    const auto median = [](std::vector<double> v) {  // Of an even count: the mean of the middle two.
+      std::sort(v.begin(), v.end());
+      return 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+    };
+    const double median_fitted = median(fitted), median_configured = median(configured);
+    std::printf("fix every %.0f s: smoother / DCDR median %.2f with the fitted shape, %.2f with the configured one\n",
+                interval_s, median_fitted, median_configured);
+    EXPECT_LT(median_fitted, kNoWorse) << interval_s;
+    EXPECT_LT(median_fitted, median_configured) << interval_s;
+  }
+}
+
+}  // namespace
+}  // namespace reckon
