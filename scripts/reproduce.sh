@@ -26,7 +26,7 @@ echo "== The real fur seal: DCDR and the smoother at held-out fixes (docs/figure
 scripts/furseal_figure.sh "$O/furseal" | tee "$O/furseal.txt"
 
 echo "== Benchmarks (bench_seed_panel: the reporting panel, docs/protocol.md)"
-for b in parse_csv simulate baselines smoother compare_study seed_panel; do
+for b in parse_csv simulate baselines smoother compare_study hand_held_walks seed_panel; do
   echo "-- bench_$b"
   build/bench/bench_$b | tee "$O/bench_$b.txt"
 done

@@ -8,10 +8,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "baselines/dcdr.h"
+#include "sim/hand_held_walk.h"
 #include "sim/synthetic.h"
 #include "tests/graph/smoother_test_support.h"
 
@@ -85,60 +87,8 @@ TEST(Smoother, KeepsTheConfiguredShapeWithFewerThanFiveClosures) {
   EXPECT_NE(r.summary.across_track_source.find("fewer than 5"), std::string::npos) << r.summary.across_track_source;
 }
 
-// A hand-held phone walk: 5-10 minutes along streets at a steady 1.2-1.4 m/s, turning by 30-100° every 20-90 s,
-// exact fixes (h_acc 1.5 m, as a phone's GNSS reports it in the open) every fix_interval_s. Its compass errs as a
-// poorly calibrated one does: a deviation that goes once round with the heading (residual hard iron), up to
-// 0.25 rad, the phone held up to 0.2 rad off the walking direction, and the hand's sway, 0.1 rad per epoch. The
-// speed model it is given is off by up to 10 % (trained on other walks). These errors are systematic across track,
-// unlike the white heading noise the smoother is configured with.
-struct CompassWalk {
-  std::vector<Epoch> epochs;
-  std::vector<LocalFix> fixes;
-  std::vector<TrackPoint> truth;
-  SpeedModel given;
-};
-CompassWalk MakeCompassWalk(std::uint64_t seed, double fix_interval_s) {
-  constexpr double kT0 = 1.7e9, kM = 4.0, kC = 0.3;  // The walker's own speed model.
-  sim::SyntheticRng rng(seed);
-  CompassWalk w;
-  const int epochs = static_cast<int>(150 + 150 * rng.Uniform());
-  w.given = SpeedModel{kM * (0.9 + 0.2 * rng.Uniform()), kC, kNaN, 0};
-  const double pace = 1.2 + 0.2 * rng.Uniform(), offset = 0.2 * (2.0 * rng.Uniform() - 1.0);
-  const double deviation = 0.25 * rng.Uniform(), phase = 2.0 * kPi * rng.Uniform();
-  double course = 2.0 * kPi * rng.Uniform(), east = 0.0, north = 0.0, next_turn_s = 20.0 + 70.0 * rng.Uniform();
-  w.truth.push_back({kT0, 0.0, 0.0, 0.0});
-  for (int i = 0; i < epochs; ++i) {
-    const double t = 2.0 * i;
-    if (t >= next_turn_s) {
-      course += (rng.Uniform() < 0.5 ? -1.0 : 1.0) * (0.5 + 1.2 * rng.Uniform());
-      next_turn_s = t + 20.0 + 70.0 * rng.Uniform();
-    }
-    const double v = std::max(0.0, pace + 0.1 * rng.Normal());
-    Epoch e;
-    e.t_s = kT0 + t;
-    e.dt_s = 2.0;
-    e.vedba_g = (v - kC) / kM;
-    e.heading_rad = WrapTwoPi(course + offset + deviation * std::sin(course + phase) + 0.1 * rng.Normal());
-    east += 2.0 * v * std::sin(course);
-    north += 2.0 * v * std::cos(course);
-    w.epochs.push_back(e);
-    w.truth.push_back({kT0 + t + 2.0, east, north, 0.0});
-  }
-  for (double t = 1.0; t < 2.0 * epochs; t += fix_interval_s) {
-    const auto i = static_cast<std::size_t>(t / 2.0);
-    const double f = (t - 2.0 * static_cast<double>(i)) / 2.0;
-    LocalFix fix;
-    fix.t_s = kT0 + t;
-    fix.east_m = w.truth[i].east_m + f * (w.truth[i + 1].east_m - w.truth[i].east_m);
-    fix.north_m = w.truth[i].north_m + f * (w.truth[i + 1].north_m - w.truth[i].north_m);
-    fix.h_acc_m = 1.5;
-    w.fixes.push_back(fix);
-  }
-  return w;
-}
-
 // 2D-RMS of a track against a walk's truth between its first and last fix, the track interpolated in time, metres.
-double WalkRms(const Track& track, const CompassWalk& w) {
+double WalkRms(const Track& track, const sim::HandHeldWalk& w) {
   SyntheticTrial as_trial;
   as_trial.fixes = w.fixes;
   as_trial.truth = w.truth;
@@ -146,16 +96,22 @@ double WalkRms(const Track& track, const CompassWalk& w) {
 }
 
 TEST(Smoother, AHandHeldWalkWithACompassThatErrsAcrossTrackStaysWithDcdrOrBetter) {
-  // 12 such walks with a fix every 30 and every 60 s (120 and 60 per hour, the rates of the real walks of issue 9),
-  // the smoother with the speed model it is given as prior. Fitting the error's shape from the walk's own closures
-  // (10-20 of them) must bring the smoother's median 2D-RMS to at most DCDR's, and below the smoother's with the
-  // configured shape. Measured: at 30 s the median ratio to DCDR is 1.36 with the configured shape and 0.79 with
-  // the fitted one, at 60 s 1.30 and 0.93. kNoWorse allows the median of 12 walks its sampling spread.
+  // 12 hand-held walks (sim/hand_held_walk.h: 5-10 minutes, a one-cycle compass deviation up to 0.25 rad, the phone
+  // up to 0.2 rad off the walking direction, the hand's sway, exact fixes) with a fix every 30 and every 60 s (120
+  // and 60 per hour, the rates of the real walks of issue 9), the smoother given the walk's speed model as prior.
+  // These errors are systematic across track, unlike the white heading noise the smoother is configured with.
+  // Fitting the error's shape from the walk's own closures (10-20 of them) must bring the smoother's median 2D-RMS
+  // to at most DCDR's, and below the smoother's with the configured shape. Measured: at 30 s the median ratio to DCDR is
+  // 1.30 with the configured shape and 0.85 with the fitted one, at 60 s 1.09 and 0.83 (bench_hand_held_walks has
+  // 40 walks and more kinds of error). kNoWorse allows the median of 12 walks its sampling spread.
   constexpr double kNoWorse = 1.05;
   for (double interval_s : {30.0, 60.0}) {
     std::vector<double> fitted, configured;
     for (std::uint64_t seed = 1; seed <= 12; ++seed) {
-      const CompassWalk w = MakeCompassWalk(seed, interval_s);
+      sim::HandHeldWalkOptions wo;
+      wo.fix_interval_s = interval_s;
+      wo.seed = seed;
+      const sim::HandHeldWalk w = sim::MakeHandHeldWalk(wo);
       DcdrSummary dcdr_summary;
       const double dcdr = WalkRms(Dcdr(w.epochs, w.given, w.fixes, &dcdr_summary), w);
       SmootherOptions fixed_shape;
@@ -173,6 +129,21 @@ TEST(Smoother, AHandHeldWalkWithACompassThatErrsAcrossTrackStaysWithDcdrOrBetter
     EXPECT_LT(median_fitted, kNoWorse) << interval_s;
     EXPECT_LT(median_fitted, median_configured) << interval_s;
   }
+}
+
+TEST(HandHeldWalk, SameOptionsSameWalkAndBadOptionsAreRefused) {
+  sim::HandHeldWalkOptions o;
+  o.seed = 5;
+  const sim::HandHeldWalk a = sim::MakeHandHeldWalk(o), b = sim::MakeHandHeldWalk(o);
+  ASSERT_EQ(a.epochs.size(), b.epochs.size());
+  ASSERT_EQ(a.truth.size(), a.epochs.size() + 1);
+  for (std::size_t i = 0; i < a.epochs.size(); ++i) EXPECT_EQ(a.epochs[i].heading_rad, b.epochs[i].heading_rad);
+  // The fixes sit on the truth, 30 s apart.
+  for (std::size_t k = 1; k < a.fixes.size(); ++k) EXPECT_NEAR(a.fixes[k].t_s - a.fixes[k - 1].t_s, 30.0, 1e-9);
+  o.fix_interval_s = 0.0;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_THROW(sim::MakeHandHeldWalk(o), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,0 +1,72 @@
+// The smoother beside DCDR and GPS alone on hand-held phone walks (sim/hand_held_walk.h): exact fixes every 30, 60
+// and 120 s, three kinds of compass error, the smoother with its error's shape fitted (the default) and with the
+// configured shape. Prints, per case, the median 2D-RMS of each method against the walk's truth (eval/evaluator.h
+// ScoreTrack, the common evaluator) and the median ratio smoother / DCDR over the walks, with how many walks are
+// worse than 1.05 x DCDR. Seeds 1..N; the same arguments print the same figures.
+// Usage: bench_hand_held_walks [walks=40]
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "baselines/dcdr.h"
+#include "baselines/gps_alone.h"
+#include "eval/evaluator.h"
+#include "graph/smoother.h"
+#include "sim/hand_held_walk.h"
+
+namespace {
+
+struct Case {
+  const char* name;
+  double deviation_rad, disturbances_per_s, sway_rad;
+};
+
+double Median(std::vector<double> v) { return reckon::ComputeQuartiles(v).median; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int walks = argc > 1 ? std::atoi(argv[1]) : 40;
+  if (walks < 1) {
+    std::fprintf(stderr, "usage: bench_hand_held_walks [walks=40]\n");
+    return 2;
+  }
+  const Case cases[] = {{"deviation, offset, sway", 0.25, 0.0, 0.1},
+                        {"+ magnetic disturbances (1 per 2 min)", 0.25, 1.0 / 120.0, 0.1},
+                        {"sway only", 0.0, 0.0, 0.1}};
+  std::printf("hand-held walks (sim/hand_held_walk.h), seeds 1..%d; median 2D-RMS against the truth, metres\n", walks);
+  std::printf("%-38s %6s %8s %8s %10s %10s %12s %12s %9s\n", "compass error", "fix_s", "GPS", "DCDR", "smoother",
+              "configured", "ratio", "ratio conf.", ">1.05x");
+  for (const Case& c : cases) {
+    for (double interval_s : {30.0, 60.0, 120.0}) {
+      std::vector<double> gps, dcdr, fitted, configured, ratio, ratio_configured;
+      for (int seed = 1; seed <= walks; ++seed) {
+        reckon::sim::HandHeldWalkOptions o;
+        o.fix_interval_s = interval_s;
+        o.max_compass_deviation_rad = c.deviation_rad;
+        o.disturbances_per_s = c.disturbances_per_s;
+        o.sway_rad = c.sway_rad;
+        o.seed = static_cast<std::uint64_t>(seed);
+        const reckon::sim::HandHeldWalk w = reckon::sim::MakeHandHeldWalk(o);
+        const double t0 = w.fixes.front().t_s, t1 = w.fixes.back().t_s;
+        const auto rms = [&](const reckon::Track& track) { return reckon::ScoreTrack(track, w.truth, t0, t1).rms_m; };
+        reckon::DcdrSummary summary;
+        reckon::SmootherOptions fixed_shape;
+        fixed_shape.estimate_across_track_scale = false;
+        gps.push_back(rms(reckon::GpsAlone(w.fixes)));
+        dcdr.push_back(rms(reckon::Dcdr(w.epochs, w.given, w.fixes, &summary)));
+        fitted.push_back(rms(reckon::Smooth(w.epochs, w.fixes, reckon::SmootherOptions{}, &w.given).track));
+        configured.push_back(rms(reckon::Smooth(w.epochs, w.fixes, fixed_shape, &w.given).track));
+        ratio.push_back(fitted.back() / dcdr.back());
+        ratio_configured.push_back(configured.back() / dcdr.back());
+      }
+      const auto worse = std::count_if(ratio.begin(), ratio.end(), [](double r) { return r > 1.05; });
+      std::printf("%-38s %6.0f %8.2f %8.2f %10.2f %10.2f %12.2f %12.2f %6ld/%d\n", c.name, interval_s, Median(gps),
+                  Median(dcdr), Median(fitted), Median(configured), Median(ratio), Median(ratio_configured),
+                  static_cast<long>(worse), walks);
+    }
+  }
+  return 0;
+}
