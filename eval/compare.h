@@ -116,7 +116,7 @@ struct MethodOutcome {
   std::size_t outliers_flagged = 0, outliers_injected = 0, outliers_caught = 0;
   double noise_scale = kNaN;               // The smoother's DR variance factor (SmootherSummary::noise_scale).
   bool noise_from_short_closures = false;  // Set from fewer than 5 closures of 120 s (docs/smoother.md).
-  double across_track_scale = kNaN;       // The smoother's across-track variance factor (SmootherSummary).
+  double across_track_scale = kNaN;        // The smoother's across-track variance factor (SmootherSummary).
   Coverage coverage_gps, coverage_true;  // Against the 1 Hz GPS and against the true path.
 };
 

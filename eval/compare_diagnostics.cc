@@ -22,8 +22,8 @@ void AddOutlierDiagnostics(const Comparison& c, nlohmann::json* summary) {
   }
   const CompareOptions& o = c.o;
   (*summary)["outliers"] = {{"fraction", o.outlier_fraction}, {"min_m", o.outlier_min_m},
-                            {"max_m", o.outlier_max_m},        {"injected", injected},
-                            {"flagged_by_smoother", flagged},  {"injected_and_flagged", caught}};
+                            {"max_m", o.outlier_max_m},       {"injected", injected},
+                            {"flagged_by_smoother", flagged}, {"injected_and_flagged", caught}};
 }
 
 }  // namespace

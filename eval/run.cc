@@ -249,24 +249,24 @@ nlohmann::json SmootherNoiseJson(const SmootherTraining& training, const Smoothe
 // What the smoother estimated, how its solve went and where its DR noise level came from, for the printed summary.
 void LogSmootherRun(const SmootherResult& smoothed, const SmootherTraining& training, std::ostream& log) {
   const NoiseScaleCurve& noise = training.noise;
-  log << Formatted("  estimated          m = %.4f +- %.4f (m/s)/g, c = %.4f +- %.4f m/s, %zu fixes flagged as outliers\n",
-                smoothed.speed_model.m_mps_per_g, smoothed.m_sigma_mps_per_g, smoothed.speed_model.c_mps,
-                smoothed.c_sigma_mps, smoothed.summary.outliers);
+  log << Formatted(
+      "  estimated          m = %.4f +- %.4f (m/s)/g, c = %.4f +- %.4f m/s, %zu fixes flagged as outliers\n",
+      smoothed.speed_model.m_mps_per_g, smoothed.m_sigma_mps_per_g, smoothed.speed_model.c_mps, smoothed.c_sigma_mps,
+      smoothed.summary.outliers);
   log << "  solver             " << smoothed.summary.BriefReport() << "\n";
   log << Formatted("  DR noise level     variance factor %.3f (first estimate from %s)\n", smoothed.summary.noise_scale,
-                smoothed.summary.noise_source.c_str());
+                   smoothed.summary.noise_source.c_str());
   log << Formatted("  DR error shape     across-track variance x %.3g (%s)\n", smoothed.summary.across_track_scale,
-                smoothed.summary.across_track_source.c_str());
+                   smoothed.summary.across_track_source.c_str());
   for (std::size_t i = 0; i < noise.span_s.size(); ++i) {
     log << Formatted("    training trial   factor %.3f over %.0f s spans (%zu windows)\n", noise.factor[i],
-                  noise.span_s[i], noise.windows[i]);
+                     noise.span_s[i], noise.windows[i]);
   }
   const VedbaCurveFit& curve = training.curve;
   if (!curve.candidates.empty()) {
     log << Formatted("  speed curve        %s (split-half cross-validation on %zu windows of the training trial)\n",
-                  curve.curve.IsIdentity() ? "the line"
-                                           : Formatted("%d bins of gait level", curve.bins).c_str(),
-                  curve.windows);
+                     curve.curve.IsIdentity() ? "the line" : Formatted("%d bins of gait level", curve.bins).c_str(),
+                     curve.windows);
   }
 }
 
@@ -331,16 +331,17 @@ RunOutcome RunPrepared(const RunOptions& a, const GivenModel& given, const Prepa
   if (a.method == Method::kSmoother) results.update(SmootherNoiseJson(given.training, smoother_options, smoothed, median_spacing_s));
   if (!p.truth_1hz.empty() && fixes.size() >= 2 && a.fixes_per_hour > 0.0) {
     const TrackScore s = ScoreTrack(track, AsTrackPoints(p.truth_1hz), fixes.front().t_s, fixes.back().t_s);
-    log << Formatted("  vs 1 Hz GPS        2D-RMS %.2f m, d_a %.3f km, d_t %.3f km, D_p %.3f\n", s.rms_m, s.d_a_m / 1000,
-                  s.d_t_m / 1000, s.dp);
+    log << Formatted("  vs 1 Hz GPS        2D-RMS %.2f m, d_a %.3f km, d_t %.3f km, D_p %.3f\n", s.rms_m,
+                     s.d_a_m / 1000, s.d_t_m / 1000, s.dp);
     results["vs_gps"] = {{"rms_m", s.rms_m}, {"dp", s.dp}};
   }
   if (a.cross_validate > 0) {
     const CrossValidationScore cv = CrossValidate(fixes, a.cross_validate, [&](const std::vector<LocalFix>& kept) {
       return RunMethod(a.method, p, kept, model, smoother_options, nullptr);
     });
-    log << Formatted("  cross-validation   every %zu-th fix held out: %zu scored, RMS %.1f m, median %.1f m, max %.1f m\n",
-                  cv.k, cv.n_held_out, cv.rms_m, cv.median_m, cv.max_m);
+    log << Formatted(
+        "  cross-validation   every %zu-th fix held out: %zu scored, RMS %.1f m, median %.1f m, max %.1f m\n", cv.k,
+        cv.n_held_out, cv.rms_m, cv.median_m, cv.max_m);
     results["cross_validation"] = {{"k", cv.k},           {"held_out", cv.n_held_out}, {"rms_m", cv.rms_m},
                                    {"median_m", cv.median_m}, {"max_m", cv.max_m}};
   }

@@ -19,8 +19,8 @@ bool HandHeldWalkOptions::IsValid(std::string* error) const {
   }
   if (!(fix_interval_s > 0.0 && fix_interval_s <= 3600.0)) return fail("fix_interval_s must be in (0, 3600]");
   if (!(fix_h_acc_m > 0.0 && std::isfinite(fix_h_acc_m))) return fail("fix_h_acc_m must be finite and > 0");
-  for (double v : {max_compass_deviation_rad, max_holding_offset_rad, sway_rad, disturbances_per_s,
-                   disturbance_sigma_rad}) {
+  for (double v :
+       {max_compass_deviation_rad, max_holding_offset_rad, sway_rad, disturbances_per_s, disturbance_sigma_rad}) {
     if (!(v >= 0.0 && std::isfinite(v))) return fail("compass errors and the disturbance rate must be finite and >= 0");
   }
   if (!(speed_model_error >= 0.0 && speed_model_error < 1.0)) return fail("speed_model_error must be in [0, 1)");

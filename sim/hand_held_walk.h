@@ -39,9 +39,9 @@ struct HandHeldWalkOptions {
 
 struct HandHeldWalk {
   std::vector<Epoch> epochs;
-  std::vector<LocalFix> fixes;     ///< Exact positions of the truth at their times.
-  std::vector<TrackPoint> truth;   ///< At every epoch boundary (epochs.size() + 1 points).
-  SpeedModel given;                ///< The speed model to give DR, DCDR and the smoother.
+  std::vector<LocalFix> fixes;    ///< Exact positions of the truth at their times.
+  std::vector<TrackPoint> truth;  ///< At every epoch boundary (epochs.size() + 1 points).
+  SpeedModel given;               ///< The speed model to give DR, DCDR and the smoother.
 };
 
 /// One walk: 1.2–1.4 m/s with 0.1 m/s of step-to-step variation, turning by 30–100° every 20–90 s along streets that

@@ -74,9 +74,10 @@ Vec3Series ReadEobsAccelerations(const std::string& path, const EobsReadOptions&
   }
   const double median_g = MedianNorm_g(out);
   if (!(median_g > kMinMedian_g && median_g < kMaxMedian_g)) {
-    throw InputError(At(path, 0, "the converted accelerations have a median |a| of " + Formatted("%.3f", median_g) +
-                                     " g, but a collar at rest or walking reads about 1 g (gravity): check [accel] "
-                                     "zero_count and slope_g_per_count against the tag's documentation"));
+    throw InputError(At(path, 0,
+                        "the converted accelerations have a median |a| of " + Formatted("%.3f", median_g) +
+                            " g, but a collar at rest or walking reads about 1 g (gravity): check [accel] "
+                            "zero_count and slope_g_per_count against the tag's documentation"));
   }
   return out;
 }

@@ -121,9 +121,9 @@ void ReportBursts(const std::string& path, const MovebankBurstKind& kind, const 
   note(n.missing, std::string("row(s) without a time or raw ") + kind.value_name + "s dropped");
   note(n.duplicates, "burst(s) repeating the previous burst's timestamp dropped");
   if (n.gaps > 0) {
-    report->notes.push_back(name + ": " + std::to_string(n.gaps) + " gap(s) longer than " +
-                            ShownNumber(o.gap_s) + " s between bursts (longest " +
-                            Formatted("%.1f", n.longest_gap_s) + " s); data kept, no epoch spans a gap");
+    report->notes.push_back(name + ": " + std::to_string(n.gaps) + " gap(s) longer than " + ShownNumber(o.gap_s) +
+                            " s between bursts (longest " + Formatted("%.1f", n.longest_gap_s) +
+                            " s); data kept, no epoch spans a gap");
   }
 }
 

@@ -93,9 +93,9 @@ void TakeDepths(const std::string& path, const Vec3ReadOptions& options, const T
   }
   report->notes.push_back(path + " (" + options.stream + "): " + std::to_string(depth->t_s.size()) +
                           " depth sample(s) from column '" + options.depth_column + "'" +
-                          (options.depth_is_pressure ? " (pressure, dbar, x " + Formatted("%.5f", options.depth_m_per_unit) +
-                                                           " m/dbar)"
-                                                     : " (m)"));
+                          (options.depth_is_pressure
+                               ? " (pressure, dbar, x " + Formatted("%.5f", options.depth_m_per_unit) + " m/dbar)"
+                               : " (m)"));
 }
 
 // Below this median |a| a stream holds no gravity: all zeros, or linear acceleration with gravity removed.
@@ -189,20 +189,21 @@ Vec3Series ReadVec3Csv(const std::string& path, const Vec3ReadOptions& options, 
     const bool looks_like_mps2 = median > 5.0 && median < 20.0;
     const bool looks_like_g = median > 0.5 && median < 2.0;
     if (options.units == "g" && looks_like_mps2) {
-      throw InputError(At(path, 0, "accelerometer declared in g, but the median |a| is " + Formatted("%.2f", median) +
-                                       ", which looks like m/s² (gravity = 9.81); set " + options.units_key +
-                                       " to \"m/s2\""));
+      throw InputError(At(path, 0,
+                          "accelerometer declared in g, but the median |a| is " + Formatted("%.2f", median) +
+                              ", which looks like m/s² (gravity = 9.81); set " + options.units_key + " to \"m/s2\""));
     }
     if (options.units == "m/s2" && looks_like_g) {
-      throw InputError(At(path, 0, "accelerometer declared in m/s², but the median |a| is " + Formatted("%.2f", median) +
-                                       ", which looks like g (gravity = 1); set " + options.units_key +
-                                       " to \"g\""));
+      throw InputError(At(path, 0,
+                          "accelerometer declared in m/s², but the median |a| is " + Formatted("%.2f", median) +
+                              ", which looks like g (gravity = 1); set " + options.units_key + " to \"g\""));
     }
     if (median / scale < kMinGravity_g) {
-      throw InputError(At(path, 0, "the median |a| is " + Formatted("%.3f", median / scale) +
-                                       " g, but an accelerometer on a collar reads about 1 g (gravity): without "
-                                       "gravity there is no tilt; export the raw accelerometer, not linear "
-                                       "acceleration"));
+      throw InputError(At(path, 0,
+                          "the median |a| is " + Formatted("%.3f", median / scale) +
+                              " g, but an accelerometer on a collar reads about 1 g (gravity): without "
+                              "gravity there is no tilt; export the raw accelerometer, not linear "
+                              "acceleration"));
     }
     if (options.units == "m/s2") {
       constexpr double kInvG = 1.0 / kStandardGravity_mps2;

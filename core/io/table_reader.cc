@@ -101,8 +101,8 @@ template <typename Rows>
 void CheckTimeOrder(const Rows& csv, double t, const TimeMark& previous) {
   if (t < previous.t_s) {
     throw InputError(csv.Where("time " + Formatted("%.6f", t) + " (" + FormatIso8601(t) + ") is earlier than " +
-                               Formatted("%.6f", previous.t_s) + " (" + FormatIso8601(previous.t_s) +
-                               ") on line " + std::to_string(previous.line) +
+                               Formatted("%.6f", previous.t_s) + " (" + FormatIso8601(previous.t_s) + ") on line " +
+                               std::to_string(previous.line) +
                                "; sort the file by time (or, for a single corrupt row, list its line in "
                                "skip_lines)"));
   }
@@ -353,8 +353,9 @@ void ReportCounts(const std::string& path, const RowRules& rules, const TableCou
                             " row(s) repeating the previous row's time");
   }
   if (n.gaps > 0) {
-    report->notes.push_back(name + ": " + std::to_string(n.gaps) + " gap(s) longer than " + Formatted("%g", rules.gap_s) +
-                            " s (longest " + Formatted("%.1f", n.longest_gap_s) + " s); data kept, no epoch spans a gap");
+    report->notes.push_back(name + ": " + std::to_string(n.gaps) + " gap(s) longer than " +
+                            Formatted("%g", rules.gap_s) + " s (longest " + Formatted("%.1f", n.longest_gap_s) +
+                            " s); data kept, no epoch spans a gap");
   }
   if (n.negatives > 0) {
     report->notes.push_back(name + ": " + std::to_string(n.negatives) +

@@ -93,8 +93,8 @@ double FewClosuresNoiseScale(const SmootherContext& ctx, const std::vector<Odome
   const Closures closures = ConsecutiveClosures(ctx, segments_unscaled, bias_rad, m, c, true);
   const double fallback = options.fallback_noise_scale;
   if (closures.e.empty()) return fallback;
-  const double own = DegreesOfFreedomCorrected(MedianChiSquareScale(closures.e, closures.q, closures.r2, options),
-                                               closures.e.size());
+  const double own =
+      DegreesOfFreedomCorrected(MedianChiSquareScale(closures.e, closures.q, closures.r2, options), closures.e.size());
   const double n_own = static_cast<double>(closures.e.size());
   const double n_fallback = static_cast<double>(kMinSegmentsForNoiseScale);
   const double log_f = (n_own * std::log(own) + n_fallback * std::log(fallback)) / (n_own + n_fallback);

@@ -49,9 +49,9 @@ NoiseScales EstimateNoiseScale(const SmootherContext& ctx, const std::vector<Odo
 
 /// The shape of DR's error: the factor on the across-track variance (SmootherOptions::across_track_scale).
 struct AcrossTrackShape {
-  double scale = 1.0;         ///< The factor; the configured one where the closures are too few.
-  std::size_t closures = 0;   ///< Closures it was fitted to (0 = not estimated).
-  std::string source;         ///< What set it, for the run's summary (SmootherSummary::across_track_source).
+  double scale = 1.0;        ///< The factor; the configured one where the closures are too few.
+  std::size_t closures = 0;  ///< Closures it was fitted to (0 = not estimated).
+  std::string source;        ///< What set it, for the run's summary (SmootherSummary::across_track_source).
 };
 
 /// The across-track factor κ fitted to the closures between consecutive fixes, where the level comes from them
@@ -61,8 +61,8 @@ struct AcrossTrackShape {
 /// scale f·(Q_along + κ·Q_across) + R, R its fixes' variance, and (log f, log κ) maximise its likelihood times a
 /// weak normal prior on log κ about the configured factor (SD 1). Only κ is kept: the level is then estimated as
 /// before with the new shape. full: the segments collapsed (unscaled); collapse_along_only collapses them with the
-/// across-track term off, called only where the fit runs. estimate_across_track_scale off: the configured factor. Reads ctx.prep's fixes used and their times
-/// only.
+/// across-track term off, called only where the fit runs. estimate_across_track_scale off: the configured factor. Reads
+/// ctx.prep's fixes used and their times only.
 AcrossTrackShape EstimateAcrossTrackScale(const SmootherContext& ctx, const std::vector<OdometrySums>& full,
                                           const std::function<std::vector<OdometrySums>()>& collapse_along_only,
                                           const std::vector<double>& bias_rad, double m, double c);

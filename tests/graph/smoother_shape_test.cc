@@ -1,8 +1,6 @@
 // The shape of the smoother's DR error, across against along track (SmootherOptions::across_track_scale): the fit
 // from a deployment's own closures against its closed form, where it is kept and where not, and what it is worth on
 // walks whose compass errs across track.
-#include "graph/smoother.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +11,7 @@
 #include <vector>
 
 #include "baselines/dcdr.h"
+#include "graph/smoother.h"
 #include "sim/hand_held_walk.h"
 #include "sim/synthetic.h"
 #include "tests/graph/smoother_test_support.h"
@@ -101,9 +100,9 @@ TEST(Smoother, AHandHeldWalkWithACompassThatErrsAcrossTrackStaysWithDcdrOrBetter
   // and 60 per hour, the rates of the real walks of issue 9), the smoother given the walk's speed model as prior.
   // These errors are systematic across track, unlike the white heading noise the smoother is configured with.
   // Fitting the error's shape from the walk's own closures (10-20 of them) must bring the smoother's median 2D-RMS
-  // to at most DCDR's, and below the smoother's with the configured shape. Measured: at 30 s the median ratio to DCDR is
-  // 1.30 with the configured shape and 0.85 with the fitted one, at 60 s 1.09 and 0.83 (bench_hand_held_walks has
-  // 40 walks and more kinds of error). kNoWorse allows the median of 12 walks its sampling spread.
+  // to at most DCDR's, and below the smoother's with the configured shape. Measured: at 30 s the median ratio to DCDR
+  // is 1.30 with the configured shape and 0.85 with the fitted one, at 60 s 1.09 and 0.83 (bench_hand_held_walks has 40
+  // walks and more kinds of error). kNoWorse allows the median of 12 walks its sampling spread.
   constexpr double kNoWorse = 1.05;
   for (double interval_s : {30.0, 60.0}) {
     std::vector<double> fitted, configured;
