@@ -101,6 +101,11 @@ double FewClosuresNoiseScale(const SmootherContext& ctx, const std::vector<Odome
   return std::clamp(std::exp(log_f), options.noise_scale_min, options.noise_scale_max);
 }
 
+// Fewer closures than this leave the shape as configured: the fit has two parameters (f and κ), and the prior on
+// log κ, not a median as for the level, keeps a fit from a few closures moderate. On hand-held walks with 3-4
+// closures (a fix every 2 minutes) it took the smoother from 1.23 to 1.11 × DCDR (bench_hand_held_walks).
+constexpr std::size_t kMinClosuresForShape = 3;
+
 // At most this many closures enter the shape's fit, evenly spread: it is a grid search, and a few thousand closures
 // pin two parameters as well as a year's hundred thousand.
 constexpr std::size_t kMaxShapeClosures = 4000;
@@ -234,13 +239,13 @@ AcrossTrackShape EstimateAcrossTrackScale(const SmootherContext& ctx, const std:
   out.scale = options.across_track_scale;
   out.source = "configured";
   if (!options.estimate_across_track_scale) return out;
-  // Only where the level comes from the short closures (EstimateNoiseScale: fewer than 5 closures of
-  // fix_error_correlation_s, at least 5 between consecutive fixes), and from those: over a short, nearly straight
-  // span along and across track part cleanly. Over long winding spans they do not (both covariances nearly round):
-  // on trials whose error had exactly the model's shape, 71 closures of 5 minutes gave κ = 1.2-3.0, and at 5 s
-  // between dense fixes the fixes' jitter reads as DR's shape (docs/smoother.md, "The error's shape"). The ends
-  // count as independent, not less their shared error as for the level: a closure its fixes can explain then
-  // leaves the shape where it was. Both collapses have the same means, so the closures e are the same and only the
+  // Only in a short deployment with dense fixes (fewer than 5 closures of fix_error_correlation_s, so that the level
+  // does not come from long ones), from the closures between consecutive fixes: over a short, nearly straight span
+  // along and across track part cleanly. Over long winding spans they do not (both covariances nearly round): on
+  // trials whose error had exactly the model's shape, 71 closures of 5 minutes gave κ = 1.2-3.0, and at 5 s between
+  // dense fixes the fixes' jitter reads as DR's shape (docs/smoother.md, "The error's shape"). The ends count as
+  // independent, not less their shared error as for the level: a closure its fixes can explain then leaves the
+  // shape where it was. Both collapses have the same means, so the closures e are the same and only the
   // covariances differ.
   if (LongClosures(ctx, full, bias_rad, m, c).e.size() >= kMinSegmentsForNoiseScale) {
     out.source = "configured (the level comes from closures of " +
@@ -248,8 +253,8 @@ AcrossTrackShape EstimateAcrossTrackScale(const SmootherContext& ctx, const std:
     return out;
   }
   const Closures closures = ConsecutiveClosures(ctx, full, bias_rad, m, c, false);
-  if (closures.e.size() < kMinSegmentsForNoiseScale) {
-    out.source = "configured (fewer than 5 closures)";
+  if (closures.e.size() < kMinClosuresForShape) {
+    out.source = "configured (fewer than " + std::to_string(kMinClosuresForShape) + " closures)";
     return out;
   }
   const Closures along = ConsecutiveClosures(ctx, collapse_along_only(), bias_rad, m, c, false);

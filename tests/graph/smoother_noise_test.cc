@@ -368,8 +368,11 @@ TEST(Smoother, AFixThatDisagreesWithDeadReckoningAtACornerIsKept) {
   // At the configured level (no estimate) the fix before the corner disagrees with DR far beyond the threshold (the
   // leave-one-out test alone would reject it), but its neighbours disagree with each other through DR just as much:
   // DR is at fault, the redundancy rule keeps the fix, and the track still goes through it.
+  // (The error's shape is held at the configured one too: fitted to these four closures it already takes the
+  // fix's innovation below the threshold, 3.4 σ, so the redundancy rule would not be what is tested.)
   SmootherOptions configured_level;
   configured_level.estimate_noise_scale = false;
+  configured_level.estimate_across_track_scale = false;
   const SmootherResult at_one = Smooth(w.epochs, w.fixes, configured_level, &prior);
   ASSERT_EQ(at_one.fixes.size(), 5u);
   EXPECT_GT(at_one.fixes[2].innovation, configured_level.outlier_threshold_sigma);

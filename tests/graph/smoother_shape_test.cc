@@ -71,19 +71,25 @@ TEST(Smoother, FindsTheShapeOfTheDeadReckoningErrorFromItsClosures) {
   }
 }
 
-TEST(Smoother, KeepsTheConfiguredShapeWithFewerThanFiveClosures) {
-  // Four closures cannot tell along from across track: the configured factor stands, and the summary says why.
+TEST(Smoother, KeepsTheConfiguredShapeWithFewerThanThreeClosures) {
+  // Two closures are too few for the fit's two parameters: the configured factor stands, and the summary says why.
   SyntheticOptions so;
   so.epochs = 150;
-  so.fix_interval_s = 60.0;
+  so.fix_interval_s = 120.0;
   so.seed = 3;
   const SyntheticTrial trial = MakeTrial(so);
-  ASSERT_LT(trial.fixes.size(), 6u);
+  ASSERT_EQ(trial.fixes.size(), 3u);
   SmootherOptions o = White();
   o.across_track_scale = 2.5;
   const SmootherResult r = Smooth(trial.epochs, trial.fixes, o, nullptr);
   EXPECT_EQ(r.summary.across_track_scale, 2.5);
-  EXPECT_NE(r.summary.across_track_source.find("fewer than 5"), std::string::npos) << r.summary.across_track_source;
+  EXPECT_NE(r.summary.across_track_source.find("fewer than 3"), std::string::npos) << r.summary.across_track_source;
+  // Three closures are fitted.
+  so.epochs = 200;
+  const SyntheticTrial three = MakeTrial(so);
+  ASSERT_EQ(three.fixes.size(), 4u);
+  EXPECT_NE(Smooth(three.epochs, three.fixes, o, nullptr).summary.across_track_source.find("3 closures"),
+            std::string::npos);
 }
 
 // 2D-RMS of a track against a walk's truth between its first and last fix, the track interpolated in time, metres.
