@@ -239,9 +239,9 @@ AcrossTrackShape EstimateAcrossTrackScale(const SmootherContext& ctx, const std:
   out.scale = options.across_track_scale;
   out.source = "configured";
   if (!options.estimate_across_track_scale) return out;
-  // Only in a short deployment with dense fixes (fewer than 5 closures of fix_error_correlation_s, so that the level
-  // does not come from long ones), from the closures between consecutive fixes: over a short, nearly straight span
-  // along and across track part cleanly. Over long winding spans they do not (both covariances nearly round): on
+  // Only with fewer than 5 closures of fix_error_correlation_s (so that the level does not come from long ones),
+  // from the closures between consecutive fixes: a short deployment with dense fixes, where over a short, nearly
+  // straight span along and across track part cleanly, or one with 4-5 fixes in all. Over long winding spans they do not (both covariances nearly round): on
   // trials whose error had exactly the model's shape, 71 closures of 5 minutes gave κ = 1.2-3.0, and at 5 s between
   // dense fixes the fixes' jitter reads as DR's shape (docs/smoother.md, "The error's shape"). The ends count as
   // independent, not less their shared error as for the level: a closure its fixes can explain then leaves the

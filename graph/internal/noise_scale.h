@@ -54,9 +54,9 @@ struct AcrossTrackShape {
   std::string source;        ///< What set it, for the run's summary (SmootherSummary::across_track_source).
 };
 
-/// The across-track factor κ fitted to the closures between consecutive fixes of a short deployment with dense
-/// fixes (fewer than 5 closures of fix_error_correlation_s, at least 3 between consecutive fixes); elsewhere the
-/// configured factor. Each closure e (its ends counted as independent) is taken as a bivariate Student t (ν = 4: a
+/// The across-track factor κ fitted to the closures between consecutive fixes where there are fewer than 5
+/// closures of fix_error_correlation_s and at least 3 between consecutive fixes (a short deployment with dense
+/// fixes, or one with 4-5 fixes in all); elsewhere the configured factor. Each closure e (its ends counted as independent) is taken as a bivariate Student t (ν = 4: a
 /// disturbed closure or a bad fix weighs little) with scale f·(Q_along + κ·Q_across) + R, R its fixes' variance,
 /// and (log f, log κ) maximise its likelihood times a weak normal prior on log κ about the configured factor
 /// (SD 1). Only κ is kept: the level is then estimated as before with the new shape. full: the segments collapsed
