@@ -106,8 +106,10 @@ double FewClosuresNoiseScale(const SmootherContext& ctx, const std::vector<Odome
 // closures (a fix every 2 minutes) it took the smoother from 1.23 to 1.11 × DCDR (bench_hand_held_walks).
 constexpr std::size_t kMinClosuresForShape = 3;
 
-// At most this many closures enter the shape's fit, evenly spread: it is a grid search, and a few thousand closures
-// pin two parameters as well as a year's hundred thousand.
+// At most this many closures enter the shape's fit, evenly spread: it is a grid search (81 × 42 passes over them),
+// and a few thousand closures pin two parameters as well as more would. With the defaults a deployment with fewer
+// than 5 closures of 120 s has at most a few hundred; more only where fix_error_correlation_s is set longer than
+// the deployment.
 constexpr std::size_t kMaxShapeClosures = 4000;
 
 // The across-track factor κ of EstimateAcrossTrackScale: (log f, log κ) maximising the closures' bivariate t
@@ -259,8 +261,7 @@ AcrossTrackShape EstimateAcrossTrackScale(const SmootherContext& ctx, const std:
   }
   const Closures along = ConsecutiveClosures(ctx, collapse_along_only(), bias_rad, m, c, false);
   out.scale = FitAcrossTrackFactor(closures, along, options);
-  out.closures = closures.e.size();
-  out.source = std::to_string(out.closures) + " closures between consecutive fixes";
+  out.source = std::to_string(closures.e.size()) + " closures between consecutive fixes";
   return out;
 }
 

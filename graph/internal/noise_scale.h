@@ -50,7 +50,6 @@ NoiseScales EstimateNoiseScale(const SmootherContext& ctx, const std::vector<Odo
 /// The shape of DR's error: the factor on the across-track variance (SmootherOptions::across_track_scale).
 struct AcrossTrackShape {
   double scale = 1.0;        ///< The factor; the configured one where the closures are too few.
-  std::size_t closures = 0;  ///< Closures it was fitted to (0 = not estimated).
   std::string source;        ///< What set it, for the run's summary (SmootherSummary::across_track_source).
 };
 
