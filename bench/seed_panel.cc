@@ -11,13 +11,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <unistd.h>
@@ -99,6 +99,10 @@ struct PanelFigures {
 // Parses the arguments into *panel and *o; false (with the reason on standard error) for a bad one.
 bool ParseArguments(int argc, char** argv, Panel* panel, reckon::CompareOptions* o) {
   std::map<std::string, double*> fields = SettableFields(&o->smoother_options);
+  // The switches that are not numbers, each with the one value an experiment sets.
+  std::map<std::string, std::pair<bool*, bool>> switches = {
+      {"fit_vedba_curve=1", {&o->smoother_options.fit_vedba_curve, true}},
+      {"estimate_across_track_scale=0", {&o->smoother_options.estimate_across_track_scale, false}}};
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--tuning") {
@@ -107,11 +111,8 @@ bool ParseArguments(int argc, char** argv, Panel* panel, reckon::CompareOptions*
     } else if (arg == "--seeds" && i + 1 < argc) {
       panel->seeds = ParseSeeds(argv[++i]);
       panel->name = "chosen";
-    } else if (arg == "--set" && i + 1 < argc && std::strcmp(argv[i + 1], "fit_vedba_curve=1") == 0) {
-      o->smoother_options.fit_vedba_curve = true;  // The two switches that are not numbers.
-      panel->changed.push_back(argv[++i]);
-    } else if (arg == "--set" && i + 1 < argc && std::strcmp(argv[i + 1], "estimate_across_track_scale=0") == 0) {
-      o->smoother_options.estimate_across_track_scale = false;
+    } else if (arg == "--set" && i + 1 < argc && switches.count(argv[i + 1]) > 0) {
+      *switches[argv[i + 1]].first = switches[argv[i + 1]].second;
       panel->changed.push_back(argv[++i]);
     } else if (arg == "--set" && i + 1 < argc) {
       const std::string kv = argv[++i];
