@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "baselines/dcdr.h"
+#include "eval/evaluator.h"
 #include "graph/smoother.h"
 #include "sim/hand_held_walk.h"
 #include "sim/synthetic.h"
@@ -92,12 +93,9 @@ TEST(Smoother, KeepsTheConfiguredShapeWithFewerThanThreeClosures) {
             std::string::npos);
 }
 
-// 2D-RMS of a track against a walk's truth between its first and last fix, the track interpolated in time, metres.
+// 2D-RMS of a track against a walk's truth between its first and last fix (the common evaluator), metres.
 double WalkRms(const Track& track, const sim::HandHeldWalk& w) {
-  SyntheticTrial as_trial;
-  as_trial.fixes = w.fixes;
-  as_trial.truth = w.truth;
-  return RmsInterpolated(track, as_trial);
+  return ScoreTrack(track, w.truth, w.fixes.front().t_s, w.fixes.back().t_s).rms_m;
 }
 
 TEST(Smoother, AHandHeldWalkWithACompassThatErrsAcrossTrackStaysWithDcdrOrBetter) {
@@ -124,11 +122,8 @@ TEST(Smoother, AHandHeldWalkWithACompassThatErrsAcrossTrackStaysWithDcdrOrBetter
       fitted.push_back(WalkRms(Smooth(w.epochs, w.fixes, SmootherOptions{}, &w.given).track, w) / dcdr);
       configured.push_back(WalkRms(Smooth(w.epochs, w.fixes, fixed_shape, &w.given).track, w) / dcdr);
     }
-    const auto median = [](std::vector<double> v) {  // Of an even count: the mean of the middle two.
-      std::sort(v.begin(), v.end());
-      return 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-    };
-    const double median_fitted = median(fitted), median_configured = median(configured);
+    const double median_fitted = ComputeQuartiles(fitted).median;
+    const double median_configured = ComputeQuartiles(configured).median;
     std::printf("fix every %.0f s: smoother / DCDR median %.2f with the fitted shape, %.2f with the configured one\n",
                 interval_s, median_fitted, median_configured);
     EXPECT_LT(median_fitted, kNoWorse) << interval_s;
