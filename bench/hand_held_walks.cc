@@ -2,8 +2,10 @@
 // and 120 s, three kinds of compass error, the smoother with its error's shape fitted (the default) and with the
 // configured shape. Prints, per case, the median 2D-RMS of each method against the walk's truth (eval/evaluator.h
 // ScoreTrack, the common evaluator) and the median ratio smoother / DCDR over the walks, with how many walks are
-// worse than 1.05 x DCDR. Seeds 1..N; the same arguments print the same figures.
-// Usage: bench_hand_held_walks [walks=40]
+// worse than 1.05 x DCDR. Walk seeds first..first + N - 1; the same arguments print the same figures. Seeds 1..40
+// were used to choose where the smoother fits its error's shape (docs/smoother.md, "The error's shape"); 101..140
+// were not, and report it (docs/protocol.md).
+// Usage: bench_hand_held_walks [walks=40] [first_seed=101]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -29,20 +31,22 @@ double Median(std::vector<double> v) { return reckon::ComputeQuartiles(v).median
 
 int main(int argc, char** argv) {
   const int walks = argc > 1 ? std::atoi(argv[1]) : 40;
-  if (walks < 1) {
-    std::fprintf(stderr, "usage: bench_hand_held_walks [walks=40]\n");
+  const int first = argc > 2 ? std::atoi(argv[2]) : 101;
+  if (walks < 1 || first < 1) {
+    std::fprintf(stderr, "usage: bench_hand_held_walks [walks=40] [first_seed=101]\n");
     return 2;
   }
   const Case cases[] = {{"deviation, offset, sway", 0.25, 0.0, 0.1},
                         {"+ magnetic disturbances (1 per 2 min)", 0.25, 1.0 / 120.0, 0.1},
                         {"sway only", 0.0, 0.0, 0.1}};
-  std::printf("hand-held walks (sim/hand_held_walk.h), seeds 1..%d; median 2D-RMS against the truth, metres\n", walks);
+  std::printf("hand-held walks (sim/hand_held_walk.h), seeds %d..%d; median 2D-RMS against the truth, metres\n",
+              first, first + walks - 1);
   std::printf("%-38s %6s %8s %8s %10s %10s %12s %12s %9s\n", "compass error", "fix_s", "GPS", "DCDR", "smoother",
               "configured", "ratio", "ratio conf.", ">1.05x");
   for (const Case& c : cases) {
     for (double interval_s : {30.0, 60.0, 120.0}) {
       std::vector<double> gps, dcdr, fitted, configured, ratio, ratio_configured;
-      for (int seed = 1; seed <= walks; ++seed) {
+      for (int seed = first; seed < first + walks; ++seed) {
         reckon::sim::HandHeldWalkOptions o;
         o.fix_interval_s = interval_s;
         o.max_compass_deviation_rad = c.deviation_rad;
