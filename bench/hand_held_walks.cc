@@ -39,8 +39,8 @@ int main(int argc, char** argv) {
   const Case cases[] = {{"deviation, offset, sway", 0.25, 0.0, 0.1},
                         {"+ magnetic disturbances (1 per 2 min)", 0.25, 1.0 / 120.0, 0.1},
                         {"sway only", 0.0, 0.0, 0.1}};
-  std::printf("hand-held walks (sim/hand_held_walk.h), seeds %d..%d; median 2D-RMS against the truth, metres\n",
-              first, first + walks - 1);
+  std::printf("hand-held walks (sim/hand_held_walk.h), seeds %d..%d; median 2D-RMS against the truth, metres\n", first,
+              first + walks - 1);
   std::printf("%-38s %6s %8s %8s %10s %10s %12s %12s %9s\n", "compass error", "fix_s", "GPS", "DCDR", "smoother",
               "configured", "ratio", "ratio conf.", ">1.05x");
   for (const Case& c : cases) {

@@ -8,6 +8,7 @@
 //   build/bench/bench_seed_panel --seeds 5,7     any seeds
 //   ... [--set FIELD=VALUE ...]                  a smoother option changed (a tuning experiment; see --help)
 //   ... [--set fit_vedba_curve=1]                the speed curve on (docs/smoother.md, "The speed curve")
+//   ... [--set estimate_across_track_scale=0]    the error's shape held at the configured one ("The error's shape")
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -24,7 +25,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/time.h"
 #include "core/time.h"
 #include "eval/compare.h"
 #include "eval/evaluator.h"
