@@ -105,7 +105,7 @@ TEST(Smoother, AHandHeldWalkWithACompassThatErrsAcrossTrackStaysWithDcdrOrBetter
   // These errors are systematic across track, unlike the white heading noise the smoother is configured with.
   // Fitting the error's shape from the walk's own closures (10-20 of them) must bring the smoother's median 2D-RMS
   // to at most DCDR's, and below the smoother's with the configured shape. Measured: at 30 s the median ratio to DCDR
-  // is 1.30 with the configured shape and 0.80 with the fitted one, at 60 s 1.09 and 0.65 (bench_hand_held_walks has 40
+  // is 1.30 with the configured shape and 0.85 with the fitted one, at 60 s 1.09 and 0.83 (bench_hand_held_walks has 40
   // walks and more kinds of error). kNoWorse allows the median of 12 walks its sampling spread.
   constexpr double kNoWorse = 1.05;
   for (double interval_s : {30.0, 60.0}) {
