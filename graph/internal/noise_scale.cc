@@ -106,27 +106,14 @@ double FewClosuresNoiseScale(const SmootherContext& ctx, const std::vector<Odome
 // closures (a fix every 2 minutes) it took the smoother from 1.23 to 1.11 × DCDR (bench_hand_held_walks).
 constexpr std::size_t kMinClosuresForShape = 3;
 
-// The prior on log κ and the grid's reach. What sets κ physically is the ratio of the device's across- to its
-// along-track error against the configured model's (0.035 at walking pace): a collar whose heading errs 0.02 rad
-// white and whose speed errs 30 % gives κ near e^-5; a hand-held phone whose compass errs 0.25-0.5 rad
-// systematically over a 2-minute closure, with speed good to 5-10 %, e^6-e^9 (docs/smoother.md, "The error's
-// shape"). The grid reaches e^±8 so that many closures can say so. The prior's SD is the widest of 1, 1.5, 2 and 3
-// at which one 80 m outlier among four closures is still rejected (with 2 and more its two closures read as
-// across-track DR error, κ 7-12, and hide it: Smoother.AnIsolatedOutlierAmongNeighboursThatAgreeIsStillRejected);
-// on the choosing walks (seeds 1-40) at 120 s it gives 0.94 × DCDR, against 1.11 with SD 1 over ±4 and 0.70 with
-// SD 3 (bench_hand_held_walks 40 1).
-constexpr double kShapePriorSdLog = 1.5;
-constexpr int kShapeGridHalfSteps = 80;  // steps of 0.1 in log κ either side of the configured factor
-constexpr double kShapeGridStepLog = 0.1;
-
-// At most this many closures enter the shape's fit, evenly spread: it is a grid search (161 × 42 passes over them),
+// At most this many closures enter the shape's fit, evenly spread: it is a grid search (81 × 42 passes over them),
 // and a few thousand closures pin two parameters as well as more would. With the defaults a deployment with fewer
 // than 5 closures of 120 s has at most a few hundred; more only where fix_error_correlation_s is set longer than
 // the deployment.
 constexpr std::size_t kMaxShapeClosures = 4000;
 
 // The across-track factor κ of EstimateAcrossTrackScale: (log f, log κ) maximising the closures' bivariate t
-// likelihood (ν = 4) with scale f·(Q_along + κ·Q_across) + R times the prior on log κ, on a grid of log κ₀ ± 8 in
+// likelihood (ν = 4) with scale f·(Q_along + κ·Q_across) + R times the prior on log κ, on a grid of log κ₀ ± 4 in
 // steps of 0.1, f by golden section on log f for each. along holds the closures' along-track covariances, full
 // the whole ones, with the same e and r2.
 double FitAcrossTrackFactor(const Closures& full, const Closures& along, const SmootherOptions& options) {
@@ -141,8 +128,8 @@ double FitAcrossTrackFactor(const Closures& full, const Closures& along, const S
     r2.push_back(std::max(0.0, full.r2[i]));
   }
   // Negative log posterior of (log f, log κ): bivariate t with ν = 4, ½·log|S| + ((ν + 2)/2)·log(1 + eᵀS⁻¹e/ν), S =
-  // f·(Q_along + κ·Q_across) + R·I, plus the prior ½·((log κ − log κ₀)/kShapePriorSdLog)².
-  constexpr double kNu = 4.0;
+  // f·(Q_along + κ·Q_across) + R·I, plus the prior ½·((log κ − log κ₀)/1)².
+  constexpr double kNu = 4.0, kPriorSdLog = 1.0;
   const double log_k0 = std::log(options.across_track_scale);
   const auto cost = [&](double log_f, double log_k) {
     const double f = std::exp(log_f), kappa = std::exp(log_k);
@@ -154,9 +141,10 @@ double FitAcrossTrackFactor(const Closures& full, const Closures& along, const S
       const Eigen::Matrix2d inv = (Eigen::Matrix2d() << s(1, 1), -s(0, 1), -s(1, 0), s(0, 0)).finished() / det;
       total += 0.5 * std::log(det) + 0.5 * (kNu + 2.0) * std::log1p(e[i].dot(inv * e[i]) / kNu);
     }
-    return total + 0.5 * std::pow((log_k - log_k0) / kShapePriorSdLog, 2);
+    return total + 0.5 * std::pow((log_k - log_k0) / kPriorSdLog, 2);
   };
-  // For each κ on the grid, the least cost over f by golden section on log f; then the best κ.
+  // For each κ on a grid of log κ₀ ± 4 (steps of 0.1), the least cost over f by golden section on log f; then the
+  // best κ.
   const auto least_cost_at = [&](double log_k) {
     double lo = std::log(options.noise_scale_min) - 2.0, hi = std::log(options.noise_scale_max);
     constexpr double kGolden = 0.6180339887498949;
@@ -176,8 +164,8 @@ double FitAcrossTrackFactor(const Closures& full, const Closures& along, const S
     return std::min(c1, c2);
   };
   double best = std::numeric_limits<double>::infinity(), best_log_k = log_k0;
-  for (int j = -kShapeGridHalfSteps; j <= kShapeGridHalfSteps; ++j) {
-    const double log_k = log_k0 + kShapeGridStepLog * j;
+  for (int j = -40; j <= 40; ++j) {
+    const double log_k = log_k0 + 0.1 * j;
     const double value = least_cost_at(log_k);
     if (value < best) best = value, best_log_k = log_k;
   }
