@@ -54,7 +54,8 @@ std::map<std::string, double*> SettableFields(reckon::SmootherOptions* o) {
           {"noise_scale_min", &o->noise_scale_min},
           {"outlier_threshold_sigma", &o->outlier_threshold_sigma},
           {"fix_error_correlation_s", &o->fix_error_correlation_s},
-          {"bias_random_walk_rad_per_sqrt_s", &o->bias_random_walk_rad_per_sqrt_s}};
+          {"bias_random_walk_rad_per_sqrt_s", &o->bias_random_walk_rad_per_sqrt_s},
+          {"screening_function_tolerance", &o->screening_function_tolerance}};
 }
 
 std::vector<std::uint64_t> ParseSeeds(const std::string& list) {

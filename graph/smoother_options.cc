@@ -69,6 +69,7 @@ bool SmootherOptions::IsValid(std::string* error) const {
     return false;
   }
   if (!Positive(function_tolerance, "function_tolerance", error)) return false;
+  if (!Positive(screening_function_tolerance, "screening_function_tolerance", error)) return false;
   if (num_threads < 1) {
     if (error) *error = "num_threads must be >= 1";
     return false;

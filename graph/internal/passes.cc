@@ -43,7 +43,8 @@ void RunPasses(const SmootherContext& ctx, Formulation* formulation, PassState* 
     pass->spec = ProblemSpec{};
     formulation->AddLinks(pass->weighting, p, &pass->spec);
     AddObservations(ctx, pass->fix_nodes, pass->rejected, &pass->spec);
-    const ceres::Solver::Summary cs = SolveProblem(pass->spec, &pass->state, options);
+    const bool screening = p + 1 < options.weight_passes;
+    const ceres::Solver::Summary cs = SolveProblem(pass->spec, &pass->state, options, screening);
     summary->noise_scale = pass->noise_scale;
     RecordSolverPass(cs, p, summary);
 

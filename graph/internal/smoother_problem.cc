@@ -97,14 +97,15 @@ void BuildCeresProblem(const ProblemSpec& spec, ProblemState* state, ceres::Prob
                             &state->c_mps);
 }
 
-ceres::Solver::Summary SolveProblem(const ProblemSpec& spec, ProblemState* state, const SmootherOptions& options) {
+ceres::Solver::Summary SolveProblem(const ProblemSpec& spec, ProblemState* state, const SmootherOptions& options,
+                                    bool screening) {
   ceres::Problem problem;
   BuildCeresProblem(spec, state, &problem);
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
   so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = options.function_tolerance;
+  so.function_tolerance = screening ? options.screening_function_tolerance : options.function_tolerance;
   so.gradient_tolerance = 1e-14;
   so.parameter_tolerance = 1e-12;
   // Ceres adds per-thread partial costs and gradients in arrival order; one thread keeps the bytes identical.

@@ -82,8 +82,11 @@ Eigen::Matrix2d WhiteningOf(const Eigen::Matrix2d& q);
 /// Adds every residual of spec to problem, on the blocks of *state (which must outlive the problem).
 void BuildCeresProblem(const ProblemSpec& spec, ProblemState* state, ceres::Problem* problem);
 
-/// Solves in place with SPARSE_NORMAL_CHOLESKY on SuiteSparse, one Ceres thread (so that sums are done in one order).
-ceres::Solver::Summary SolveProblem(const ProblemSpec& spec, ProblemState* state, const SmootherOptions& options);
+/// Solves in place with SPARSE_NORMAL_CHOLESKY on SuiteSparse, one Ceres thread (so that sums are done in one order),
+/// to options.function_tolerance, or to options.screening_function_tolerance where screening (a pass before the
+/// last: SmootherOptions).
+ceres::Solver::Summary SolveProblem(const ProblemSpec& spec, ProblemState* state, const SmootherOptions& options,
+                                    bool screening = false);
 
 /// The robust loss's weight ρ'(s) at a whitened squared norm s: 1 inside, falling outside.
 double RobustWeight(RobustLoss loss, double scale, double squared_norm);

@@ -313,6 +313,10 @@ TEST(SmootherOptions, DefaultsAreValidAndEachRangeIsChecked) {
   o.fix_error_correlation_s = -1.0;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("fix_error_correlation_s"), std::string::npos);
+  o = SmootherOptions{};
+  o.screening_function_tolerance = 0.0;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("screening_function_tolerance"), std::string::npos);
 }
 
 }  // namespace

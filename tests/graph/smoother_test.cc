@@ -44,6 +44,7 @@ TEST(Smoother, CollapsedAgreesWithPerEpochOracle) {
   SmootherOptions options = White();
   options.estimate_noise_scale = false;
   options.function_tolerance = 1e-12;
+  options.screening_function_tolerance = 1e-12;
   const SmootherResult a = Smooth(trial.epochs, trial.fixes, options, nullptr);
   const SmootherResult b = SmoothPerEpoch(trial.epochs, trial.fixes, options, nullptr);
   EXPECT_EQ(a.summary.formulation, "collapsed");
