@@ -146,8 +146,8 @@ struct SmootherOptions {
   /// for the outlier test and the level's update, and it is the start of the next pass, which solves to
   /// function_tolerance. At 1e-7 the slowest direction is within sqrt(3·δ·cost) = 0.17 σ of its optimum on a year
   /// (the outlier test's threshold is 4 σ), and the first pass's slow tail goes: on the simulated year 70 → 24
-  /// iterations and the solve 25.9 → 15.5 s, the same 364 fixes flagged and the track within 2 cm (RMS 0.4 mm) of
-  /// the one screened at 1e-9 (docs/performance.md, "The screening passes").
+  /// iterations and the solve 23-31 → 14-16 s, the same 364 fixes flagged and the track within 2.1 cm (RMS 0.44 mm)
+  /// of the one screened at 1e-9 (docs/performance.md, "The screening passes").
   double screening_function_tolerance = 1e-7;
   /// Threads for the per-epoch passes (collapsing, recovery). Work is split by segment and joined in a fixed
   /// order, and Ceres itself runs on one thread, so results are identical for every thread count.

@@ -207,19 +207,32 @@ TEST(Smoother, DisplacementFitOverLongSpansLengthensTheSpeedByTheYawsMeanCosine)
   }
 }
 
-TEST(Smoother, OutliersDoNotPullTheTrackAndAreFlagged) {
+// A 4-hour trial (48 fixes) and the same with 5 of its fixes moved 100-500 m, in different directions.
+struct OutlierTrial {
+  SyntheticTrial clean, dirty;
+  std::vector<std::size_t> bad = {3, 11, 20, 33, 41};
+};
+
+OutlierTrial TrialWithFiveOutliers() {
   SyntheticOptions so;
   so.epochs = 7200;  // 4 h, 48 fixes.
   so.seed = 21;
-  const SyntheticTrial clean = MakeTrial(so);
-  SyntheticTrial dirty = clean;
-  // 100-500 m, in different directions, on 5 of 48 fixes.
-  const std::vector<std::size_t> bad = {3, 11, 20, 33, 41};
+  OutlierTrial t;
+  t.clean = MakeTrial(so);
+  t.dirty = t.clean;
   const std::vector<double> dist = {100.0, 230.0, 500.0, 160.0, 370.0};
-  for (std::size_t j = 0; j < bad.size(); ++j) {
-    dirty.fixes[bad[j]].east_m += dist[j] * std::cos(1.3 * static_cast<double>(j));
-    dirty.fixes[bad[j]].north_m += dist[j] * std::sin(1.3 * static_cast<double>(j));
+  for (std::size_t j = 0; j < t.bad.size(); ++j) {
+    t.dirty.fixes[t.bad[j]].east_m += dist[j] * std::cos(1.3 * static_cast<double>(j));
+    t.dirty.fixes[t.bad[j]].north_m += dist[j] * std::sin(1.3 * static_cast<double>(j));
   }
+  return t;
+}
+
+TEST(Smoother, OutliersDoNotPullTheTrackAndAreFlagged) {
+  const OutlierTrial trial = TrialWithFiveOutliers();
+  const SyntheticTrial& clean = trial.clean;
+  const SyntheticTrial& dirty = trial.dirty;
+  const std::vector<std::size_t>& bad = trial.bad;
   const SmootherResult rc = Smooth(clean.epochs, clean.fixes, White(), nullptr);
   const SmootherResult rd = Smooth(dirty.epochs, dirty.fixes, White(), nullptr);
   const double rms_clean = Rms(rc.track, clean), rms_dirty = Rms(rd.track, clean);
@@ -246,6 +259,36 @@ TEST(Smoother, OutliersDoNotPullTheTrackAndAreFlagged) {
                                                   [](const TrackPoint& p, double x) { return p.t_s < x; });
     EXPECT_LT(std::hypot(fix_est.east_m - truth.east_m, fix_est.north_m - truth.north_m), 30.0) << "fix " << k;
   }
+}
+
+TEST(Smoother, ScreeningPassesStopEarlierAndEndWhereFullySolvedPassesEnd) {
+  // The passes before the last stop at screening_function_tolerance (1e-7), the last at function_tolerance (1e-9).
+  // Against passes that all solve to 1e-9, on the outlier trial above (5 outliers among 48 fixes, 100-500 m): the
+  // same fixes flagged, at most as many iterations, and the same track to within what the last pass's own stopping
+  // rule leaves (the year's tracks differ by at most 2.1 cm: docs/performance.md, "The screening passes").
+  constexpr double kSameTrack_m = 0.05;
+  const OutlierTrial t = TrialWithFiveOutliers();
+  const SyntheticTrial& dirty = t.dirty;
+  const SmootherOptions screened = White();
+  SmootherOptions full = White();
+  full.screening_function_tolerance = full.function_tolerance;
+  ASSERT_GT(screened.screening_function_tolerance, screened.function_tolerance);
+  const SmootherResult a = Smooth(dirty.epochs, dirty.fixes, screened, nullptr);
+  const SmootherResult b = Smooth(dirty.epochs, dirty.fixes, full, nullptr);
+  ASSERT_EQ(a.fixes.size(), b.fixes.size());
+  for (std::size_t k = 0; k < a.fixes.size(); ++k) EXPECT_EQ(a.fixes[k].outlier, b.fixes[k].outlier) << "fix " << k;
+  EXPECT_EQ(a.summary.outliers, t.bad.size());
+  EXPECT_LE(a.summary.iterations, b.summary.iterations);
+  ASSERT_EQ(a.track.points.size(), b.track.points.size());
+  double farthest_m = 0.0;
+  for (std::size_t i = 0; i < a.track.points.size(); ++i) {
+    const TrackPoint& p = a.track.points[i];
+    const TrackPoint& q = b.track.points[i];
+    farthest_m = std::max(farthest_m, std::hypot(p.east_m - q.east_m, p.north_m - q.north_m));
+  }
+  std::printf("iterations %d screened, %d fully solved; tracks at most %.4f m apart\n", a.summary.iterations,
+              b.summary.iterations, farthest_m);
+  EXPECT_LT(farthest_m, kSameTrack_m);
 }
 
 TEST(Smoother, FollowsACollarTurningOnTheNeck) {
