@@ -243,12 +243,12 @@ AcrossTrackShape EstimateAcrossTrackScale(const SmootherContext& ctx, const std:
   if (!options.estimate_across_track_scale) return out;
   // Only with fewer than 5 closures of fix_error_correlation_s (so that the level does not come from long ones),
   // from the closures between consecutive fixes: a short deployment with dense fixes, where over a short, nearly
-  // straight span along and across track part cleanly, or one with 4-5 fixes in all. Over long winding spans they do not (both covariances nearly round): on
-  // trials whose error had exactly the model's shape, 71 closures of 5 minutes gave κ = 1.2-3.0, and at 5 s between
-  // dense fixes the fixes' jitter reads as DR's shape (docs/smoother.md, "The error's shape"). The ends count as
-  // independent, not less their shared error as for the level: a closure its fixes can explain then leaves the
-  // shape where it was. Both collapses have the same means, so the closures e are the same and only the
-  // covariances differ.
+  // straight span along and across track part cleanly, or one with 4-5 fixes in all. Over long winding spans they
+  // do not (both covariances nearly round): on trials whose error had exactly the model's shape, 71 closures of 5
+  // minutes gave κ = 1.2-3.0, and at 5 s between dense fixes the fixes' jitter reads as DR's shape
+  // (docs/smoother.md, "The error's shape"). The ends count as independent, not less their shared error as for the
+  // level: a closure its fixes can explain then leaves the shape where it was. Both collapses have the same means,
+  // so the closures e are the same and only the covariances differ.
   if (LongClosures(ctx, full, bias_rad, m, c).e.size() >= kMinSegmentsForNoiseScale) {
     out.source = "configured (the level comes from closures of " +
                  Formatted("%.0f s", options.fix_error_correlation_s) + " or more)";

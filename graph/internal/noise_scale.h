@@ -55,12 +55,13 @@ struct AcrossTrackShape {
 
 /// The across-track factor κ fitted to the closures between consecutive fixes where there are fewer than 5
 /// closures of fix_error_correlation_s and at least 3 between consecutive fixes (a short deployment with dense
-/// fixes, or one with 4-5 fixes in all); elsewhere the configured factor. Each closure e (its ends counted as independent) is taken as a bivariate Student t (ν = 4: a
-/// disturbed closure or a bad fix weighs little) with scale f·(Q_along + κ·Q_across) + R, R its fixes' variance,
-/// and (log f, log κ) maximise its likelihood times a weak normal prior on log κ about the configured factor
-/// (SD 1). Only κ is kept: the level is then estimated as before with the new shape. full: the segments collapsed
-/// (unscaled); collapse_along_only collapses them with the across-track term off, called only where the fit runs.
-/// estimate_across_track_scale off: the configured factor. Reads ctx.prep's fixes used and their times only.
+/// fixes, or one with 4-5 fixes in all); elsewhere the configured factor. Each closure e (its ends counted as
+/// independent) is taken as a bivariate Student t (ν = 4: a disturbed closure or a bad fix weighs little) with
+/// scale f·(Q_along + κ·Q_across) + R, R its fixes' variance, and (log f, log κ) maximise its likelihood times a
+/// weak normal prior on log κ about the configured factor (SD 1). Only κ is kept: the level is then estimated as
+/// before with the new shape. full: the segments collapsed (unscaled); collapse_along_only collapses them with the
+/// across-track term off, called only where the fit runs. estimate_across_track_scale off: the configured factor.
+/// Reads ctx.prep's fixes used and their times only.
 AcrossTrackShape EstimateAcrossTrackScale(const SmootherContext& ctx, const std::vector<OdometrySums>& full,
                                           const std::function<std::vector<OdometrySums>()>& collapse_along_only,
                                           const std::vector<double>& bias_rad, double m, double c);
