@@ -103,7 +103,8 @@ double FewClosuresNoiseScale(const SmootherContext& ctx, const std::vector<Odome
 
 // Fewer closures than this leave the shape as configured: the fit has two parameters (f and κ), and the prior on
 // log κ, not a median as for the level, keeps a fit from a few closures moderate. On hand-held walks with 3-4
-// closures (a fix every 2 minutes) it took the smoother from 1.23 to 1.11 × DCDR (bench_hand_held_walks).
+// closures (a fix every 2 minutes) it took the smoother from 1.23 to 1.11 × DCDR on the choosing walks
+// (`bench_hand_held_walks 40 1`; 1.02 to 1.00 on the reporting walks, `bench_hand_held_walks`).
 constexpr std::size_t kMinClosuresForShape = 3;
 
 // At most this many closures enter the shape's fit, evenly spread: it is a grid search (81 × 42 passes over them),
