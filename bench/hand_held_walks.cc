@@ -1,10 +1,12 @@
 // The smoother beside DCDR and GPS alone on hand-held phone walks (sim/hand_held_walk.h): exact fixes every 30, 60
-// and 120 s, three kinds of compass error, the smoother with its error's shape fitted (the default) and with the
-// configured shape. Prints, per case, the median 2D-RMS of each method against the walk's truth (eval/evaluator.h
-// ScoreTrack, the common evaluator) and the median ratio smoother / DCDR over the walks, with how many walks are
-// worse than 1.05 x DCDR. Walk seeds first..first + N - 1; the same arguments print the same figures. Seeds 1..40
-// were used to choose where the smoother fits its error's shape (docs/smoother.md, "The error's shape"); 101..140
-// were not, and report it (docs/protocol.md).
+// and 120 s, three kinds of compass error, the smoother with its error's shape fitted and refitted between passes
+// (the default), with the first fit only (refit_across_track_scale off) and with the configured shape. Prints, per
+// case, the median 2D-RMS of each method against the walk's truth (eval/evaluator.h ScoreTrack, the common
+// evaluator), the median ratio smoother / DCDR over the walks, how many walks are worse than 1.05 x DCDR, and the
+// median share of the truth's seconds inside the smoother's 95 % circle (CountCoverage). Walk seeds first..first +
+// N - 1; the same arguments print the same figures. Seeds 1..40 were used to choose where the smoother fits its
+// error's shape and how it refits it (docs/smoother.md, "The error's shape"); 101..140 were not, and report it
+// (docs/protocol.md).
 // Usage: bench_hand_held_walks [walks=40] [first_seed=101]
 #include <algorithm>
 #include <cstdio>
@@ -41,11 +43,11 @@ int main(int argc, char** argv) {
                         {"sway only", 0.0, 0.0, 0.1}};
   std::printf("hand-held walks (sim/hand_held_walk.h), seeds %d..%d; median 2D-RMS against the truth, metres\n", first,
               first + walks - 1);
-  std::printf("%-38s %6s %8s %8s %10s %10s %12s %12s %9s\n", "compass error", "fix_s", "GPS", "DCDR", "smoother",
-              "configured", "ratio", "ratio conf.", ">1.05x");
+  std::printf("%-38s %5s %6s %6s %8s %9s %10s %6s %11s %11s %7s %8s\n", "compass error", "fix_s", "GPS", "DCDR",
+              "smoother", "first fit", "configured", "ratio", "ratio first", "ratio conf.", ">1.05x", "95% cov.");
   for (const Case& c : cases) {
     for (double interval_s : {30.0, 60.0, 120.0}) {
-      std::vector<double> gps, dcdr, fitted, configured, ratio, ratio_configured;
+      std::vector<double> gps, dcdr, fitted, first_fit, configured, ratio, ratio_first, ratio_configured, coverage;
       for (int seed = first; seed < first + walks; ++seed) {
         reckon::sim::HandHeldWalkOptions o;
         o.fix_interval_s = interval_s;
@@ -57,19 +59,27 @@ int main(int argc, char** argv) {
         const double t0 = w.fixes.front().t_s, t1 = w.fixes.back().t_s;
         const auto rms = [&](const reckon::Track& track) { return reckon::ScoreTrack(track, w.truth, t0, t1).rms_m; };
         reckon::DcdrSummary summary;
-        reckon::SmootherOptions fixed_shape;
+        reckon::SmootherOptions fixed_shape, no_refit;
         fixed_shape.estimate_across_track_scale = false;
+        no_refit.refit_across_track_scale = false;
         gps.push_back(rms(reckon::GpsAlone(w.fixes)));
         dcdr.push_back(rms(reckon::Dcdr(w.epochs, w.given, w.fixes, &summary)));
-        fitted.push_back(rms(reckon::Smooth(w.epochs, w.fixes, reckon::SmootherOptions{}, &w.given).track));
+        const reckon::Track smoothed = reckon::Smooth(w.epochs, w.fixes, reckon::SmootherOptions{}, &w.given).track;
+        fitted.push_back(rms(smoothed));
+        first_fit.push_back(rms(reckon::Smooth(w.epochs, w.fixes, no_refit, &w.given).track));
         configured.push_back(rms(reckon::Smooth(w.epochs, w.fixes, fixed_shape, &w.given).track));
         ratio.push_back(fitted.back() / dcdr.back());
+        ratio_first.push_back(first_fit.back() / dcdr.back());
         ratio_configured.push_back(configured.back() / dcdr.back());
+        reckon::Coverage cover;
+        reckon::CountCoverage(smoothed, w.truth, t0, t1, &cover);
+        coverage.push_back(static_cast<double>(cover.in_95) / static_cast<double>(cover.seconds));
       }
       const auto worse = std::count_if(ratio.begin(), ratio.end(), [](double r) { return r > 1.05; });
-      std::printf("%-38s %6.0f %8.2f %8.2f %10.2f %10.2f %12.2f %12.2f %6ld/%d\n", c.name, interval_s, Median(gps),
-                  Median(dcdr), Median(fitted), Median(configured), Median(ratio), Median(ratio_configured),
-                  static_cast<long>(worse), walks);
+      std::printf("%-38s %5.0f %6.2f %6.2f %8.2f %9.2f %10.2f %6.2f %11.2f %11.2f %4ld/%d %8.3f\n", c.name,
+                  interval_s, Median(gps), Median(dcdr), Median(fitted), Median(first_fit), Median(configured),
+                  Median(ratio), Median(ratio_first), Median(ratio_configured), static_cast<long>(worse), walks,
+                  Median(coverage));
     }
   }
   return 0;

@@ -9,6 +9,7 @@
 //   ... [--set FIELD=VALUE ...]                  a smoother option changed (a tuning experiment; see --help)
 //   ... [--set fit_vedba_curve=1]                the speed curve on (docs/smoother.md, "The speed curve")
 //   ... [--set estimate_across_track_scale=0]    the error's shape held at the configured one ("The error's shape")
+//   ... [--set refit_across_track_scale=0]       the shape's first fit kept through the passes (the same section)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -103,7 +104,8 @@ bool ParseArguments(int argc, char** argv, Panel* panel, reckon::CompareOptions*
   // The switches that are not numbers, each with the one value an experiment sets.
   std::map<std::string, std::pair<bool*, bool>> switches = {
       {"fit_vedba_curve=1", {&o->smoother_options.fit_vedba_curve, true}},
-      {"estimate_across_track_scale=0", {&o->smoother_options.estimate_across_track_scale, false}}};
+      {"estimate_across_track_scale=0", {&o->smoother_options.estimate_across_track_scale, false}},
+      {"refit_across_track_scale=0", {&o->smoother_options.refit_across_track_scale, false}}};
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--tuning") {

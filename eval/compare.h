@@ -102,12 +102,6 @@ struct Failure {
   std::string reason;
 };
 
-/// Reference seconds scored, and those inside a track's 2DRMS circle (radius 2·sigma_m, sigma_m being the DRMS)
-/// and inside its 95 % circle (radius k95·sigma_m).
-struct Coverage {
-  std::size_t seconds = 0, in_2drms = 0, in_95 = 0;
-};
-
 struct MethodOutcome {
   bool scored = false;
   TrackScore vs_gps, vs_true;

@@ -13,24 +13,6 @@
 namespace reckon::compare_stages {
 namespace {
 
-// The 95 % circle of a round 2-D Gaussian in units of its DRMS: radius² / (2 s²) = −ln 0.05 with DRMS = s·√2, so
-// radius = sqrt(−ln 0.05)·DRMS. (The 2DRMS circle holds 98.2 % of a round Gaussian, 95.4 % of a flat one.)
-const double kCircle95PerDrms = std::sqrt(-std::log(0.05));
-
-// Counts the reference seconds in [t0, t1] inside the track's 2DRMS and 95 % circles (interpolated in time).
-void CountCoverage(const Track& track, const std::vector<TrackPoint>& reference, double t0, double t1,
-                   Coverage* coverage) {
-  for (const TrackPoint& r : reference) {
-    if (r.t_s < t0 || r.t_s > t1) continue;
-    const TrackPoint p = InterpolateTrack(track.points, r.t_s);
-    if (!std::isfinite(p.sigma_m)) continue;
-    ++coverage->seconds;
-    const double error_m = std::hypot(p.east_m - r.east_m, p.north_m - r.north_m);
-    coverage->in_2drms += error_m <= 2.0 * p.sigma_m ? 1 : 0;
-    coverage->in_95 += error_m <= kCircle95PerDrms * p.sigma_m ? 1 : 0;
-  }
-}
-
 void RunItem(const std::vector<Trial>& trials, const CompareOptions& o, const std::vector<MethodSpec>& methods,
              bool keep_tracks, Item* item) {
   const Trial& t = trials[item->trial];

@@ -95,6 +95,21 @@ TrackScore ScoreTrack(const Track& estimate, const std::vector<TrackPoint>& trut
   return s;
 }
 
+const double kCircle95PerDrms = std::sqrt(-std::log(0.05));
+
+void CountCoverage(const Track& track, const std::vector<TrackPoint>& reference, double t0_s, double t1_s,
+                   Coverage* coverage) {
+  for (const TrackPoint& r : reference) {
+    if (r.t_s < t0_s || r.t_s > t1_s) continue;
+    const TrackPoint p = InterpolateTrack(track.points, r.t_s);
+    if (!std::isfinite(p.sigma_m)) continue;
+    ++coverage->seconds;
+    const double error_m = std::hypot(p.east_m - r.east_m, p.north_m - r.north_m);
+    coverage->in_2drms += error_m <= 2.0 * p.sigma_m ? 1 : 0;
+    coverage->in_95 += error_m <= kCircle95PerDrms * p.sigma_m ? 1 : 0;
+  }
+}
+
 TrackScore Pool(const std::vector<TrackScore>& scores) {
   TrackScore pooled;
   for (const TrackScore& s : scores) {

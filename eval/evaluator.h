@@ -42,6 +42,22 @@ TrackScore ScoreTrack(const Track& estimate, const std::vector<TrackPoint>& trut
 /// (sqrt(Σ sum_sq / Σ n)), distances summed, D_p = Σ d_a / Σ d_t. An empty list gives the default (NaN) score.
 TrackScore Pool(const std::vector<TrackScore>& scores);
 
+/// Reference seconds scored against a track's own uncertainty, and those inside its 2DRMS circle (radius
+/// 2·sigma_m, sigma_m being the DRMS) and inside its 95 % circle (radius kCircle95PerDrms·sigma_m).
+struct Coverage {
+  std::size_t seconds = 0, in_2drms = 0, in_95 = 0;
+};
+
+/// The 95 % circle of a round 2-D Gaussian in units of its DRMS: radius² / (2 s²) = −ln 0.05 with DRMS = s·√2, so
+/// radius = sqrt(−ln 0.05)·DRMS = 1.7308·DRMS. (The 2DRMS circle holds 98.2 % of a round Gaussian, 95.4 % of a flat
+/// one.)
+extern const double kCircle95PerDrms;
+
+/// Adds to *coverage the reference seconds in [t0_s, t1_s] where the track (interpolated in time) has a finite
+/// sigma_m, and those of them inside its 2DRMS and 95 % circles.
+void CountCoverage(const Track& track, const std::vector<TrackPoint>& reference, double t0_s, double t1_s,
+                   Coverage* coverage);
+
 /// The p-th percentile (0 ≤ p ≤ 100) as MATLAB's prctile computes it (the paper used MATLAB 2015a): the sorted
 /// values x_1..x_n sit at percentages 100·(i − 0.5)/n, linear interpolation between them, x_1 below the first and
 /// x_n above the last. NaNs are ignored (as prctile does); no finite value gives NaN. Throws InputError for p

@@ -54,7 +54,7 @@ NoiseScaleCurve MeasureNoiseScale(const std::vector<Epoch>& epochs, const std::v
                      "the heading bias estimated on them");
   }
   // The noise model at the measured speed model, unscaled: the factor is what multiplies it.
-  const WeightingModel weighting{model.m_mps_per_g, model.c_mps, 1.0};
+  const WeightingModel weighting{model.m_mps_per_g, model.c_mps, 1.0, options.across_track_scale};
   const double t_begin = std::max(SpanStart(epochs), dense.front().t_s);
   const double t_end = std::min(SpanEnd(epochs), dense.back().t_s);
   std::vector<double> times(dense.size());

@@ -164,12 +164,10 @@ SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<Lo
 
   const Preparation prep = graph_internal::PrepareProblem(epochs, fixes, options, prior, options.num_threads);
   graph_internal::SummarizePreparation(prep, epochs.size(), &sum);
-  // Every stage from here on sees the error's shape the preparation found.
-  SmootherOptions shaped = options;
-  shaped.across_track_scale = prep.across_track_scale;
-  const SmootherContext ctx{epochs, fixes, shaped, prep, options.num_threads};
+  const SmootherContext ctx{epochs, fixes, options, prep, options.num_threads};
+  // The passes start from the error's shape the preparation found (PassState::across_track_scale).
   PassState pass = graph_internal::StartPasses(prep);
-  Collapsed collapsed(ctx, CollapseSegments(epochs, prep.fix_times_s, pass.weighting, shaped, options.num_threads),
+  Collapsed collapsed(ctx, CollapseSegments(epochs, prep.fix_times_s, pass.weighting, options, options.num_threads),
                       &sum);
   InitialState(ctx, collapsed.segments(), &pass);
   sum.time_prepare_s = Seconds(t_start);

@@ -37,10 +37,15 @@ struct SmootherOptions {
   /// the model above. Set from the deployment's own closures where estimate_across_track_scale is on and they are
   /// enough (docs/smoother.md, "The error's shape"); the level (estimate_noise_scale) multiplies both directions.
   double across_track_scale = 1.0;
-  /// Estimate across_track_scale from the closures between fixes (a two-parameter robust fit of the closures'
-  /// covariance, along and across track), where at least 5 closures of short, nearly straight spans allow it. The
-  /// configured value is kept otherwise.
+  /// Estimate across_track_scale from the closures between consecutive fixes (a two-parameter robust fit of the
+  /// closures' covariance, along and across track), where there are at least 3 of them and fewer than 5 closures of
+  /// fix_error_correlation_s or more (a short deployment, or one with few fixes). The configured value is kept
+  /// otherwise.
   bool estimate_across_track_scale = true;
+  /// Where the shape was estimated, fit it again between passes on the closures between the fixes the pass kept,
+  /// with a prior as wide as the shape can physically be (docs/smoother.md, "The error's shape": the first fit's
+  /// narrow prior is what keeps an unjudged bad fix from reading as DR's error). Off: the first fit stands.
+  bool refit_across_track_scale = true;
   /// Stationary epochs (Epoch::stationary) contribute zero displacement with this isotropic 1-σ speed, m/s:
   /// the zero-velocity weight. Smaller = stiffer "did not move".
   double stationary_sigma_mps = 0.05;

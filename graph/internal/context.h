@@ -43,6 +43,7 @@ struct PassState {
   std::vector<double> innovations;     ///< Leave-one-out innovations at the last solution, σ units.
   std::vector<double> weights;         ///< The robust loss's weight on each fix's block at the last solution.
   double noise_scale = 1.0;            ///< The odometry's variance factor for the next pass.
+  AcrossTrackShape shape;              ///< The error's shape for the next pass (WeightingModel::across_track_scale).
   WeightingModel weighting;            ///< The noise model of the last pass (the initial guess's before any).
 };
 

@@ -32,23 +32,34 @@ struct Closures {
   std::vector<double> r2;
 };
 
-// Closures over spans at least fix_error_correlation_s long, so that the fixes at the two ends err independently
-// (consecutive dense fixes share their error, and their closures would understate DR's). Segments add up exactly.
-Closures LongClosures(const SmootherContext& ctx, const std::vector<OdometrySums>& segments_unscaled,
-                      const std::vector<double>& bias_rad, double m, double c) {
+// Closures over runs of whole segments, each from a fix to the first fix after it where end_here(from, to) holds,
+// the next run starting there (the first at fix `first`; a remainder at the end where it never holds is left out).
+// The segments are added up in the magnetic frame of the run's first fix (the bias differs per segment); the two
+// fixes' errors count as independent.
+// The heading bias of every segment and the speed model (m, c) that closures are evaluated at.
+struct ClosureModel {
+  const std::vector<double>& bias_rad;
+  double m, c;
+};
+
+template <class EndHere>
+Closures RunClosures(const SmootherContext& ctx, const std::vector<OdometrySums>& segments_unscaled,
+                     const ClosureModel& model, std::size_t first, EndHere end_here) {
+  const std::vector<double>& bias_rad = model.bias_rad;
+  const double m = model.m, c = model.c;
   const Preparation& prep = ctx.prep;
   const SmootherOptions& options = ctx.options;
   Closures out;
-  std::size_t start = 0;
+  std::size_t start = first;
   OdometrySums span;
-  for (std::size_t k = 0; k < segments_unscaled.size(); ++k) {
-    OdometrySums rotated = segments_unscaled[k];  // Into the start's magnetic frame: the bias differs per segment.
+  for (std::size_t k = first; k < segments_unscaled.size(); ++k) {
+    OdometrySums rotated = segments_unscaled[k];
     const Eigen::Matrix2d turn = Rotation(bias_rad[start]).transpose() * Rotation(bias_rad[k]);
     rotated.a = turn * rotated.a;
     rotated.b = turn * rotated.b;
     rotated.q = turn * rotated.q * turn.transpose();
     span.Add(rotated);
-    if (prep.fix_times_s[k + 1] - prep.fix_times_s[start] < options.fix_error_correlation_s) continue;
+    if (!end_here(start, k + 1)) continue;
     const LocalFix& a = ctx.fixes[prep.used[start]];
     const LocalFix& b = ctx.fixes[prep.used[k + 1]];
     const Eigen::Vector2d d(b.east_m - a.east_m, b.north_m - a.north_m);
@@ -59,6 +70,16 @@ Closures LongClosures(const SmootherContext& ctx, const std::vector<OdometrySums
     span = OdometrySums{};
   }
   return out;
+}
+
+// Closures over spans at least fix_error_correlation_s long, so that the fixes at the two ends err independently
+// (consecutive dense fixes share their error, and their closures would understate DR's). Segments add up exactly.
+Closures LongClosures(const SmootherContext& ctx, const std::vector<OdometrySums>& segments_unscaled,
+                      const std::vector<double>& bias_rad, double m, double c) {
+  const std::vector<double>& t = ctx.prep.fix_times_s;
+  const double min_span_s = ctx.options.fix_error_correlation_s;
+  return RunClosures(ctx, segments_unscaled, ClosureModel{bias_rad, m, c}, 0,
+                     [&](std::size_t from, std::size_t to) { return t[to] - t[from] >= min_span_s; });
 }
 
 // Closures between consecutive fixes, whatever their span. With shared_error_out, the fixes' shared error is taken
@@ -80,6 +101,15 @@ Closures ConsecutiveClosures(const SmootherContext& ctx, const std::vector<Odome
     out.q.push_back(segments_unscaled[k].q);
   }
   return out;
+}
+
+// Closures between consecutive fixes that are not `left_out`, the segments across a left-out fix added up.
+Closures ClosuresBetweenKeptFixes(const SmootherContext& ctx, const std::vector<OdometrySums>& segments_unscaled,
+                                  const std::vector<double>& bias_rad, double m, double c,
+                                  const std::vector<bool>& left_out) {
+  const auto first = static_cast<std::size_t>(std::find(left_out.begin(), left_out.end(), false) - left_out.begin());
+  return RunClosures(ctx, segments_unscaled, ClosureModel{bias_rad, m, c}, first,
+                     [&](std::size_t, std::size_t to) { return !left_out[to]; });
 }
 
 // A deployment with fewer than kMinSegmentsForNoiseScale closures of at least fix_error_correlation_s but at least
@@ -107,17 +137,35 @@ double FewClosuresNoiseScale(const SmootherContext& ctx, const std::vector<Odome
 // (`bench_hand_held_walks 40 1`; 1.02 to 1.00 on the reporting walks, `bench_hand_held_walks`).
 constexpr std::size_t kMinClosuresForShape = 3;
 
-// At most this many closures enter the shape's fit, evenly spread: it is a grid search (81 × 42 passes over them),
-// and a few thousand closures pin two parameters as well as more would. With the defaults a deployment with fewer
-// than 5 closures of 120 s has at most a few hundred; more only where fix_error_correlation_s is set longer than
-// the deployment.
+// At most this many closures enter the shape's fit, evenly spread: it is a grid search (81 × 42 passes over them,
+// 161 × 42 in the refit), and a few thousand closures pin two parameters as well as more would. With the defaults
+// a deployment with fewer than 5 closures of 120 s has at most a few hundred; more only where
+// fix_error_correlation_s is set longer than the deployment.
 constexpr std::size_t kMaxShapeClosures = 4000;
 
+// The normal prior on log κ of a shape fit: its SD, and the grid searched, log κ₀ ± half_width_log.
+struct ShapePrior {
+  double sd_log = 1.0;
+  double half_width_log = 4.0;
+};
+
+// The prior of the fit before any fix is judged (EstimateAcrossTrackScale): a factor e either way. With a handful of
+// closures it is also what keeps a bad fix from reading as across-track DR error (docs/smoother.md, "The error's
+// shape").
+constexpr ShapePrior kShapePriorUnjudged{1.0, 4.0};
+
+// The prior of the refit between passes (RefitAcrossTrackScale), on closures whose fixes the pass has judged: as wide
+// as κ can physically be, about e^-5 (a collar heading good to 0.02 rad, its speed to 30 %) to e^9 (a phone compass
+// 0.5 rad off, systematically, its speed good to 5 %) about the configured 1.
+constexpr ShapePrior kShapePriorJudged{3.0, 8.0};
+
 // The across-track factor κ of EstimateAcrossTrackScale: (log f, log κ) maximising the closures' bivariate t
-// likelihood (ν = 4) with scale f·(Q_along + κ·Q_across) + R times the prior on log κ, on a grid of log κ₀ ± 4 in
-// steps of 0.1, f by golden section on log f for each. along holds the closures' along-track covariances, full
-// the whole ones, with the same e and r2.
-double FitAcrossTrackFactor(const Closures& full, const Closures& along, const SmootherOptions& options) {
+// likelihood (ν = 4) with scale f·(Q_along + κ·Q_across) + R times the prior on log κ about the configured factor
+// κ₀, on a grid of log κ₀ ± prior.half_width_log in steps of 0.1, f by golden section on log f for each. along
+// holds the closures' along-track covariances, full the whole ones collapsed at the factor full_scale, with the
+// same e and r2.
+double FitAcrossTrackFactor(const Closures& full, const Closures& along, double full_scale, const ShapePrior& prior,
+                            const SmootherOptions& options) {
   const std::size_t stride = (full.e.size() + kMaxShapeClosures - 1) / kMaxShapeClosures;
   std::vector<Eigen::Vector2d> e;
   std::vector<Eigen::Matrix2d> q_along, q_across;
@@ -125,12 +173,12 @@ double FitAcrossTrackFactor(const Closures& full, const Closures& along, const S
   for (std::size_t i = 0; i < full.e.size(); i += stride) {
     e.push_back(full.e[i]);
     q_along.push_back(along.q[i]);
-    q_across.push_back(full.q[i] - along.q[i]);
+    q_across.push_back((full.q[i] - along.q[i]) / full_scale);  // At κ = 1.
     r2.push_back(std::max(0.0, full.r2[i]));
   }
   // Negative log posterior of (log f, log κ): bivariate t with ν = 4, ½·log|S| + ((ν + 2)/2)·log(1 + eᵀS⁻¹e/ν), S =
-  // f·(Q_along + κ·Q_across) + R·I, plus the prior ½·((log κ − log κ₀)/1)².
-  constexpr double kNu = 4.0, kPriorSdLog = 1.0;
+  // f·(Q_along + κ·Q_across) + R·I, plus the prior ½·((log κ − log κ₀)/SD)².
+  constexpr double kNu = 4.0;
   const double log_k0 = std::log(options.across_track_scale);
   const auto cost = [&](double log_f, double log_k) {
     const double f = std::exp(log_f), kappa = std::exp(log_k);
@@ -142,10 +190,9 @@ double FitAcrossTrackFactor(const Closures& full, const Closures& along, const S
       const Eigen::Matrix2d inv = (Eigen::Matrix2d() << s(1, 1), -s(0, 1), -s(1, 0), s(0, 0)).finished() / det;
       total += 0.5 * std::log(det) + 0.5 * (kNu + 2.0) * std::log1p(e[i].dot(inv * e[i]) / kNu);
     }
-    return total + 0.5 * std::pow((log_k - log_k0) / kPriorSdLog, 2);
+    return total + 0.5 * std::pow((log_k - log_k0) / prior.sd_log, 2);
   };
-  // For each κ on a grid of log κ₀ ± 4 (steps of 0.1), the least cost over f by golden section on log f; then the
-  // best κ.
+  // For each κ on the grid (steps of 0.1), the least cost over f by golden section on log f; then the best κ.
   const auto least_cost_at = [&](double log_k) {
     double lo = std::log(options.noise_scale_min) - 2.0, hi = std::log(options.noise_scale_max);
     constexpr double kGolden = 0.6180339887498949;
@@ -165,7 +212,8 @@ double FitAcrossTrackFactor(const Closures& full, const Closures& along, const S
     return std::min(c1, c2);
   };
   double best = std::numeric_limits<double>::infinity(), best_log_k = log_k0;
-  for (int j = -40; j <= 40; ++j) {
+  const int steps = static_cast<int>(std::lround(prior.half_width_log / 0.1));
+  for (int j = -steps; j <= steps; ++j) {
     const double log_k = log_k0 + 0.1 * j;
     const double value = least_cost_at(log_k);
     if (value < best) best = value, best_log_k = log_k;
@@ -261,8 +309,33 @@ AcrossTrackShape EstimateAcrossTrackScale(const SmootherContext& ctx, const std:
     return out;
   }
   const Closures along = ConsecutiveClosures(ctx, collapse_along_only(), bias_rad, m, c, false);
-  out.scale = FitAcrossTrackFactor(closures, along, options);
+  out.scale = FitAcrossTrackFactor(closures, along, options.across_track_scale, kShapePriorUnjudged, options);
   out.source = std::to_string(closures.e.size()) + " closures between consecutive fixes";
+  out.fitted = true;
+  return out;
+}
+
+AcrossTrackShape RefitAcrossTrackScale(const SmootherContext& ctx, const std::vector<bool>& rejected,
+                                       const AcrossTrackShape& current) {
+  if (!current.fitted || !ctx.options.refit_across_track_scale) return current;
+  const std::size_t kept = static_cast<std::size_t>(std::count(rejected.begin(), rejected.end(), false));
+  if (kept < kMinClosuresForShape + 1) return current;
+  // At the initial guess, as the first fit: a solution's per-fix biases would absorb part of each closure.
+  const InitialGuess& init = ctx.prep.init;
+  WeightingModel at_init{init.m_mps_per_g, init.c_mps, 1.0, 1.0};
+  const std::vector<OdometrySums> full =
+      CollapseSegments(ctx.epochs, ctx.prep.fix_times_s, at_init, ctx.options, ctx.num_threads);
+  at_init.across_track_scale = 0.0;
+  const std::vector<OdometrySums> along_only =
+      CollapseSegments(ctx.epochs, ctx.prep.fix_times_s, at_init, ctx.options, ctx.num_threads);
+  const std::vector<double> bias(rejected.size(), init.bias_rad);
+  const Closures closures = ClosuresBetweenKeptFixes(ctx, full, bias, init.m_mps_per_g, init.c_mps, rejected);
+  const Closures along = ClosuresBetweenKeptFixes(ctx, along_only, bias, init.m_mps_per_g, init.c_mps, rejected);
+  AcrossTrackShape out;
+  out.scale = FitAcrossTrackFactor(closures, along, 1.0, kShapePriorJudged, ctx.options);
+  out.source = std::to_string(closures.e.size()) +
+               " closures between consecutive fixes kept by the outlier test (refitted between passes)";
+  out.fitted = true;
   return out;
 }
 

@@ -47,12 +47,6 @@ struct NoiseScales {
 NoiseScales EstimateNoiseScale(const SmootherContext& ctx, const std::vector<OdometrySums>& segments_unscaled,
                                const std::vector<double>& bias_rad, double m, double c);
 
-/// The shape of DR's error: the factor on the across-track variance (SmootherOptions::across_track_scale).
-struct AcrossTrackShape {
-  double scale = 1.0;        ///< The factor; the configured one where the closures are too few.
-  std::string source;        ///< What set it, for the run's summary (SmootherSummary::across_track_source).
-};
-
 /// The across-track factor κ fitted to the closures between consecutive fixes where there are fewer than 5
 /// closures of fix_error_correlation_s and at least 3 between consecutive fixes (a short deployment with dense
 /// fixes, or one with 4-5 fixes in all); elsewhere the configured factor. Each closure e (its ends counted as
@@ -65,6 +59,17 @@ struct AcrossTrackShape {
 AcrossTrackShape EstimateAcrossTrackScale(const SmootherContext& ctx, const std::vector<OdometrySums>& full,
                                           const std::function<std::vector<OdometrySums>()>& collapse_along_only,
                                           const std::vector<double>& bias_rad, double m, double c);
+
+/// The shape refitted between passes where the preparation fitted it (current.fitted; else current as it is, and
+/// also with options.refit_across_track_scale off): the same fit at the same initial guess (one bias and speed
+/// model: a solution's per-fix biases would absorb part of each closure), on the closures between consecutive
+/// fixes not `rejected` (the segments across a rejected fix added up), with a prior on log κ as wide as κ can
+/// physically be (SD 3 about the configured factor, grid ± 8). The first fit's narrow prior is what keeps a bad fix
+/// from reading as across-track DR error while no fix is judged; once a pass has judged them, the closures of the
+/// fixes it kept set the shape. current with fewer than 3 such closures. Reads ctx.prep's fixes, times and
+/// initial guess.
+AcrossTrackShape RefitAcrossTrackScale(const SmootherContext& ctx, const std::vector<bool>& rejected,
+                                       const AcrossTrackShape& current);
 
 /// The variance factor refined from a solution: f·median(z²)/(2·ln 2) over the fixes not rejected, z their
 /// leave-one-out innovations (which, unlike raw closures, account for the bias walk and every parameter's

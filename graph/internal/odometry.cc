@@ -52,7 +52,7 @@ OdometrySums UnscaledPieceSums(const Piece& piece, const std::vector<Epoch>& epo
   const double along_gain = 1.0 + 2.0 * options.speed_error_correlation_s / e.dt_s;
   const double across_gain = 1.0 + 2.0 * options.heading_error_correlation_s / e.dt_s;
   s.q = scale_s2 * (along_gain * along * along * u * u.transpose() +
-                    options.across_track_scale * across_gain * across2 * n * n.transpose());
+                    weighting.across_track_scale * across_gain * across2 * n * n.transpose());
   return s;
 }
 

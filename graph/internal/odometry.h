@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstddef>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "core/types.h"
@@ -55,6 +56,17 @@ struct WeightingModel {
   /// A-posteriori variance factor of the odometry (SmootherOptions::estimate_noise_scale): multiplies every
   /// piece's covariance. 1 = the noise model as configured.
   double noise_scale = 1.0;
+  /// The factor on every moving piece's across-track variance: SmootherOptions::across_track_scale as configured,
+  /// or as the deployment's closures estimated it (graph/internal/noise_scale.h). 0 leaves only the along-track term.
+  double across_track_scale = 1.0;
+};
+
+/// The shape of DR's error: the factor on the across-track variance (SmootherOptions::across_track_scale, and
+/// WeightingModel::across_track_scale of the passes), and where it came from (graph/internal/noise_scale.h).
+struct AcrossTrackShape {
+  double scale = 1.0;   ///< The factor; the configured one where the closures are too few.
+  std::string source;   ///< What set it, for the run's summary (SmootherSummary::across_track_source).
+  bool fitted = false;  ///< Fitted to the closures (not the configured factor): the passes refit it.
 };
 
 /// Sums of one piece. Noise is white in time: a piece of length τ of an epoch of length dt carries τ/dt of the

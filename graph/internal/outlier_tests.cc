@@ -211,13 +211,13 @@ std::vector<bool> OutlierFlags(const Preparation& prep, const std::vector<double
   return out;
 }
 
-std::vector<double> BridgeClosures(const SmootherContext& ctx, const ProblemState& state, double noise_scale,
+std::vector<double> BridgeClosures(const SmootherContext& ctx, const ProblemState& state,
+                                   const WeightingModel& weighting,
                                    const std::vector<bool>& rejected, const std::vector<bool>& candidates) {
   const Preparation& prep = ctx.prep;
   const SmootherOptions& options = ctx.options;
   const std::size_t n = prep.used.size();
   std::vector<double> z(n, kNaN);
-  const WeightingModel weighting{state.m(), state.c_mps, noise_scale};
   for (std::size_t i = 1; i + 1 < n; ++i) {
     if (!candidates[i]) continue;  // Each bridge walks two segments' epochs: only where a rejection is in question.
     std::size_t a = i, c = i;

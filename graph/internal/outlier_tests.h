@@ -42,10 +42,11 @@ std::vector<bool> OutlierFlags(const Preparation& prep, const std::vector<double
 /// The redundancy behind a rejection: for every used fix with a fix in the problem on each side (the nearest not
 /// `rejected`), the closure of dead reckoning between those two neighbours, skipping the fix, against their own
 /// positions, σ units (eᵀ(Q + R)⁻¹e with e = R(−b_a)·(F_c − F_a) − (m·A + c·B) over [t_a, t_c], Q the odometry
-/// covariance at noise_scale, R the two fixes' variances); NaN for the first and last fix, or where no neighbour
+/// covariance at `weighting`, R the two fixes' variances); NaN for the first and last fix, or where no neighbour
 /// is left on a side, and for every fix that is not one of `candidates` (the work is two segments' epochs a fix).
 /// Small: the neighbours agree through DR, so a fix that disagrees with both is the fault.
-std::vector<double> BridgeClosures(const SmootherContext& ctx, const ProblemState& state, double noise_scale,
+std::vector<double> BridgeClosures(const SmootherContext& ctx, const ProblemState& state,
+                                   const WeightingModel& weighting,
                                    const std::vector<bool>& rejected, const std::vector<bool>& candidates);
 
 /// The outliers to leave out of the next pass: those `flags` (OutlierFlags) whose OwnBlockInnovations also exceeds the

@@ -17,7 +17,8 @@ PassState StartPasses(const Preparation& prep) {
   pass.innovations.assign(k, 0.0);
   pass.weights.assign(k, 0.0);
   pass.noise_scale = prep.noise_scale;
-  pass.weighting = WeightingModel{prep.init.m_mps_per_g, prep.init.c_mps, pass.noise_scale};
+  pass.shape = AcrossTrackShape{prep.across_track_scale, prep.across_track_source, prep.across_track_fitted};
+  pass.weighting = WeightingModel{prep.init.m_mps_per_g, prep.init.c_mps, pass.noise_scale, pass.shape.scale};
   return pass;
 }
 
@@ -26,10 +27,14 @@ void PrepareNextPass(const SmootherContext& ctx, const FixNodeView& view, PassSt
   if (options.reject_outliers) {
     const std::vector<bool> flags = OutlierFlags(ctx.prep, pass->innovations, pass->rejected, options);
     const std::vector<double> own = OwnBlockInnovations(ctx, view, pass->weights);
-    const double bridge_scale = std::min(pass->noise_scale, ctx.prep.redundancy_noise_scale_cap);
-    const std::vector<double> bridge = BridgeClosures(ctx, pass->state, bridge_scale, pass->rejected, flags);
+    const WeightingModel bridge_model{pass->state.m(), pass->state.c_mps,
+                                      std::min(pass->noise_scale, ctx.prep.redundancy_noise_scale_cap),
+                                      pass->shape.scale};
+    const std::vector<double> bridge = BridgeClosures(ctx, pass->state, bridge_model, pass->rejected, flags);
     pass->rejected = RejectOutliers(flags, own, bridge, options);
   }
+  // The error's shape, where the closures set it, from the fixes this pass kept (graph/internal/noise_scale.h).
+  pass->shape = RefitAcrossTrackScale(ctx, pass->rejected, pass->shape);
   pass->noise_scale =
       UpdateNoiseScale(pass->noise_scale, pass->innovations, pass->rejected, ctx.prep.fix_times_s, options);
 }
@@ -39,13 +44,16 @@ void RunPasses(const SmootherContext& ctx, Formulation* formulation, PassState* 
   const std::size_t k = ctx.prep.used.size();
   for (int p = 0; p < options.weight_passes; ++p) {
     // The noise model at the latest speed model, with the variance factor found at the start or refined since.
-    pass->weighting = WeightingModel{pass->state.m(), pass->state.c_mps, pass->noise_scale};
+    pass->weighting =
+        WeightingModel{pass->state.m(), pass->state.c_mps, pass->noise_scale, pass->shape.scale};
     pass->spec = ProblemSpec{};
     formulation->AddLinks(pass->weighting, p, &pass->spec);
     AddObservations(ctx, pass->fix_nodes, pass->rejected, &pass->spec);
     const bool screening = p + 1 < options.weight_passes;
     const ceres::Solver::Summary cs = SolveProblem(pass->spec, &pass->state, options, screening);
     summary->noise_scale = pass->noise_scale;
+    summary->across_track_scale = pass->shape.scale;
+    summary->across_track_source = pass->shape.source;
     RecordSolverPass(cs, p, summary);
 
     FixNodeView view;

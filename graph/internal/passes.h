@@ -1,7 +1,8 @@
-// The weighting passes, one loop for both formulations: each pass lays out the odometry at the latest speed model
-// and variance factor, adds the fix blocks, solves, reads the fix nodes' posterior, computes every fix's
-// leave-one-out innovation and, before the next pass, rejects outliers and refines the variance factor. A
-// formulation (Formulation) says only how it lays out its nodes and links and how it gets the fix nodes' covariances.
+// The weighting passes, one loop for both formulations: each pass lays out the odometry at the latest speed model,
+// variance factor and error shape, adds the fix blocks, solves, reads the fix nodes' posterior, computes every fix's
+// leave-one-out innovation and, before the next pass, rejects outliers, refits the error's shape on the fixes kept
+// and refines the variance factor. A formulation (Formulation) says only how it lays out its nodes and links and how
+// it gets the fix nodes' covariances.
 #pragma once
 
 #include "graph/internal/context.h"
@@ -29,8 +30,9 @@ PassState StartPasses(const Preparation& prep);
 /// Runs options.weight_passes passes on *pass, recording each solve and the variance factor in *summary.
 void RunPasses(const SmootherContext& ctx, Formulation* formulation, PassState* pass, SmootherSummary* summary);
 
-/// Between passes: the fixes to leave out of the next one (RejectOutliers, when options.reject_outliers) and the
-/// refined variance factor (UpdateNoiseScale), from this pass's solution and innovations.
+/// Between passes: the fixes to leave out of the next one (RejectOutliers, when options.reject_outliers), the error's
+/// shape on the fixes kept (RefitAcrossTrackScale) and the refined variance factor (UpdateNoiseScale), from this
+/// pass's solution and innovations.
 void PrepareNextPass(const SmootherContext& ctx, const FixNodeView& view, PassState* pass);
 
 }  // namespace reckon::graph_internal

@@ -64,18 +64,19 @@ std::vector<OdometrySums> SegmentsWithFittedShape(const SmootherContext& ctx, co
   std::vector<OdometrySums> segments =
       CollapseSegments(ctx.epochs, prep->fix_times_s, at_init, options, ctx.num_threads);
   if (!options.estimate_across_track_scale) return segments;
-  SmootherOptions along_only = options;
+  WeightingModel along_only = at_init;
   along_only.across_track_scale = 0.0;
   const AcrossTrackShape shape = EstimateAcrossTrackScale(
       ctx, segments,
-      [&] { return CollapseSegments(ctx.epochs, prep->fix_times_s, at_init, along_only, ctx.num_threads); },
+      [&] { return CollapseSegments(ctx.epochs, prep->fix_times_s, along_only, options, ctx.num_threads); },
       std::vector<double>(prep->used.size(), prep->init.bias_rad), prep->init.m_mps_per_g, prep->init.c_mps);
   prep->across_track_scale = shape.scale;
   prep->across_track_source = shape.source;
+  prep->across_track_fitted = shape.fitted;
   if (shape.scale == options.across_track_scale) return segments;
-  SmootherOptions shaped = options;
+  WeightingModel shaped = at_init;
   shaped.across_track_scale = shape.scale;
-  return CollapseSegments(ctx.epochs, prep->fix_times_s, at_init, shaped, ctx.num_threads);
+  return CollapseSegments(ctx.epochs, prep->fix_times_s, shaped, options, ctx.num_threads);
 }
 
 // The closed-form initial guess from two fixes on, and the variance factor of the odometry at it; with one fix the
@@ -91,7 +92,7 @@ void InitialGuessAndNoiseScale(const SmootherContext& ctx, Preparation* prep) {
     prep->init.note = "one fix: prior speed model and prior bias";
     return;
   }
-  const WeightingModel w{prep->reference.m_mps_per_g, prep->reference.c_mps};
+  const WeightingModel w{prep->reference.m_mps_per_g, prep->reference.c_mps, 1.0, options.across_track_scale};
   const std::vector<OdometrySums> segs =
       CollapseSegments(ctx.epochs, prep->fix_times_s, w, options, ctx.num_threads);
   std::vector<Eigen::Vector2d> disp(k - 1);
@@ -103,7 +104,7 @@ void InitialGuessAndNoiseScale(const SmootherContext& ctx, Preparation* prep) {
     var[i] = std::pow(FixSigma(a, options), 2) + std::pow(FixSigma(b, options), 2);
   }
   prep->init = InitialiseFromSegments(segs, disp, var, prep->reference, prep->typical_vedba_g);
-  const WeightingModel at_init{prep->init.m_mps_per_g, prep->init.c_mps, 1.0};
+  const WeightingModel at_init{prep->init.m_mps_per_g, prep->init.c_mps, 1.0, options.across_track_scale};
   // The error's shape first (across against along track), then its level with that shape.
   const std::vector<OdometrySums> segments = SegmentsWithFittedShape(ctx, at_init, prep);
   const NoiseScales scales = EstimateNoiseScale(ctx, segments, std::vector<double>(k, prep->init.bias_rad),

@@ -41,6 +41,7 @@ struct Preparation {
   /// across_track_scale, estimated from the closures at the initial guess: EstimateAcrossTrackScale).
   double across_track_scale = 1.0;
   std::string across_track_source = "configured";  ///< AcrossTrackShape::source.
+  bool across_track_fitted = false;                 ///< AcrossTrackShape::fitted.
   double typical_vedba_g = 0.0;  ///< Median VeDBA of the moving epochs (a one-sided prior keeps its speed >= 0).
 };
 

@@ -121,6 +121,31 @@ TEST(ScoreTrack, NoTruthInTheIntervalGivesAnEmptyScore) {
   EXPECT_TRUE(std::isnan(s.rms_m));
 }
 
+TEST(CountCoverage, CountsTheSecondsInsideEachCircleByHand) {
+  // A track 0.1·i m east of the truth at second i with sigma_m (its DRMS) 1 m: inside the 2DRMS circle while
+  // 0.1·i <= 2, inside the 95 % circle while 0.1·i <= sqrt(-ln 0.05) = 1.7308. Seconds 0-40 scored.
+  std::vector<TrackPoint> truth;
+  Track est;
+  for (int i = 0; i <= 50; ++i) {
+    truth.push_back(Pt(i, 0.0, 0.0));
+    est.points.push_back(TrackPoint{static_cast<double>(i), 0.1 * i, 0.0, 1.0});
+  }
+  Coverage c;
+  CountCoverage(est, truth, 0.0, 40.0, &c);
+  EXPECT_EQ(c.seconds, 41u);
+  EXPECT_EQ(c.in_2drms, 21u);  // 0-20.
+  EXPECT_EQ(c.in_95, 18u);     // 0-17.
+  EXPECT_NEAR(kCircle95PerDrms * kCircle95PerDrms, -std::log(0.05), 1e-12);
+  CountCoverage(est, truth, 41.0, 50.0, &c);  // Adds: 10 more seconds, all outside.
+  EXPECT_EQ(c.seconds, 51u);
+  EXPECT_EQ(c.in_95, 18u);
+  // A track without sigma_m (DCDR's, GPS alone) has nothing to cover with: no second counts.
+  for (TrackPoint& p : est.points) p.sigma_m = kNaN;
+  Coverage none;
+  CountCoverage(est, truth, 0.0, 50.0, &none);
+  EXPECT_EQ(none.seconds, 0u);
+}
+
 TEST(Pool, RmsOverAllSecondsAndSummedDistances) {
   TrackScore a;
   a.n_seconds = 100;

@@ -190,10 +190,7 @@ SmootherResult SmoothPerEpoch(const std::vector<Epoch>& epochs, const std::vecto
   sum.formulation = "per-epoch";
   const Preparation prep = PrepareProblem(epochs, fixes, options, prior, 1);
   SummarizePreparation(prep, epochs.size(), &sum);
-  // The error's shape the preparation found, as Smooth passes it on (the shared preparation is not what is checked).
-  SmootherOptions shaped = options;
-  shaped.across_track_scale = prep.across_track_scale;
-  const SmootherContext ctx{epochs, fixes, shaped, prep, 1};
+  const SmootherContext ctx{epochs, fixes, options, prep, 1};
   const NodeLayout layout = LayOutNodes(epochs, prep);
   PassState pass = StartPasses(prep);
   pass.fix_nodes = layout.fix_nodes;

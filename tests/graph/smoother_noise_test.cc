@@ -423,7 +423,10 @@ TEST(Smoother, ADenseWalkWithAMagneticDisturbanceStaysOnItsFixes) {
 
 TEST(Smoother, AnIsolatedOutlierAmongNeighboursThatAgreeIsStillRejected) {
   // The same walk without the disturbance, and the fix before the corner displaced 80 m: its neighbours agree
-  // through DR, so the redundancy is there and the fix is left out.
+  // through DR, so the redundancy is there and the fix is left out. The error's shape is refitted between passes
+  // with a prior as wide as it can physically be, on the closures of the fixes kept: 3, the two beside the outlier
+  // joined. Fitted with that prior to all four closures before any fix was judged, the shape took up the outlier as
+  // across-track DR error (κ 7-12) and it was kept (docs/smoother.md, "The error's shape").
   CornerWalk w = MakeCornerWalk();
   for (Epoch& e : w.epochs) e.heading_rad = e.t_s - w.epochs.front().t_s < 270.0 ? kPi / 2 : 0.0;
   w.fixes[2].north_m += 80.0;
@@ -432,6 +435,8 @@ TEST(Smoother, AnIsolatedOutlierAmongNeighboursThatAgreeIsStillRejected) {
   ASSERT_EQ(r.fixes.size(), 5u);
   EXPECT_TRUE(r.fixes[2].rejected);
   for (std::size_t i : {0u, 1u, 3u, 4u}) EXPECT_FALSE(r.fixes[i].rejected) << i;
+  EXPECT_NE(r.summary.across_track_source.find("3 closures between consecutive fixes kept"), std::string::npos)
+      << r.summary.across_track_source;
 }
 
 }  // namespace

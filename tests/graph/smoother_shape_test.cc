@@ -98,6 +98,23 @@ double WalkRms(const Track& track, const sim::HandHeldWalk& w) {
   return ScoreTrack(track, w.truth, w.fixes.front().t_s, w.fixes.back().t_s).rms_m;
 }
 
+// Hand-held walk `seed` (sim/hand_held_walk.h, its default errors) with a fix every interval_s, and DCDR's 2D-RMS on
+// it given the walk's speed model, metres.
+struct ScoredWalk {
+  sim::HandHeldWalk walk;
+  double dcdr_rms_m = 0.0;
+};
+ScoredWalk MakeScoredWalk(std::uint64_t seed, double interval_s) {
+  sim::HandHeldWalkOptions wo;
+  wo.fix_interval_s = interval_s;
+  wo.seed = seed;
+  ScoredWalk out{sim::MakeHandHeldWalk(wo)};
+  const sim::HandHeldWalk& w = out.walk;
+  DcdrSummary dcdr_summary;
+  out.dcdr_rms_m = WalkRms(Dcdr(w.epochs, w.given, w.fixes, &dcdr_summary), w);
+  return out;
+}
+
 TEST(Smoother, AHandHeldWalkWithACompassThatErrsAcrossTrackStaysWithDcdrOrBetter) {
   // 12 hand-held walks (sim/hand_held_walk.h: 5-10 minutes, a one-cycle compass deviation up to 0.25 rad, the phone
   // up to 0.2 rad off the walking direction, the hand's sway, exact fixes) with a fix every 30 and every 60 s (120
@@ -105,18 +122,16 @@ TEST(Smoother, AHandHeldWalkWithACompassThatErrsAcrossTrackStaysWithDcdrOrBetter
   // These errors are systematic across track, unlike the white heading noise the smoother is configured with.
   // Fitting the error's shape from the walk's own closures (10-20 of them) must bring the smoother's median 2D-RMS
   // to at most DCDR's, and below the smoother's with the configured shape. Measured: at 30 s the median ratio to DCDR
-  // is 1.30 with the configured shape and 0.85 with the fitted one, at 60 s 1.09 and 0.83 (bench_hand_held_walks has 40
-  // walks and more kinds of error). kNoWorse allows the median of 12 walks its sampling spread.
+  // is 1.30 with the configured shape and 0.79 with the fitted one (refitted between passes; 0.85 with the first fit
+  // alone), at 60 s 1.09 and 0.67 (0.83) (bench_hand_held_walks has 40 walks and more kinds of error). kNoWorse
+  // allows the median of 12 walks its sampling spread.
   constexpr double kNoWorse = 1.05;
   for (double interval_s : {30.0, 60.0}) {
     std::vector<double> fitted, configured;
     for (std::uint64_t seed = 1; seed <= 12; ++seed) {
-      sim::HandHeldWalkOptions wo;
-      wo.fix_interval_s = interval_s;
-      wo.seed = seed;
-      const sim::HandHeldWalk w = sim::MakeHandHeldWalk(wo);
-      DcdrSummary dcdr_summary;
-      const double dcdr = WalkRms(Dcdr(w.epochs, w.given, w.fixes, &dcdr_summary), w);
+      const ScoredWalk scored = MakeScoredWalk(seed, interval_s);
+      const sim::HandHeldWalk& w = scored.walk;
+      const double dcdr = scored.dcdr_rms_m;
       SmootherOptions fixed_shape;
       fixed_shape.estimate_across_track_scale = false;
       fitted.push_back(WalkRms(Smooth(w.epochs, w.fixes, SmootherOptions{}, &w.given).track, w) / dcdr);
@@ -129,6 +144,39 @@ TEST(Smoother, AHandHeldWalkWithACompassThatErrsAcrossTrackStaysWithDcdrOrBetter
     EXPECT_LT(median_fitted, kNoWorse) << interval_s;
     EXPECT_LT(median_fitted, median_configured) << interval_s;
   }
+}
+
+TEST(Smoother, WithAFixEveryTwoMinutesTheShapeRefittedOnJudgedFixesBeatsTheFirstFit) {
+  // The same walks with a fix every 2 minutes (30 per hour): 3-4 closures, where the first fit's prior (SD 1 on
+  // log κ) holds the shape near the configured one and the smoother stayed above DCDR. Refitted between passes on
+  // the fixes the pass kept, with the prior as wide as the shape can physically be, the walks' own closures set it.
+  // The refit must bring the median ratio to DCDR below the first fit's and to at most DCDR's. Measured on these 12
+  // walks: 0.72 against 1.04 (bench_hand_held_walks: 0.70 against 1.11 on walks 1-40, 0.88 against 1.00 on 101-140).
+  constexpr double kNoWorse = 1.0;
+  std::vector<double> refitted, first_fit;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const ScoredWalk scored = MakeScoredWalk(seed, 120.0);
+    const sim::HandHeldWalk& w = scored.walk;
+    const double dcdr = scored.dcdr_rms_m;
+    SmootherOptions no_refit;
+    no_refit.refit_across_track_scale = false;
+    const SmootherResult r = Smooth(w.epochs, w.fixes, SmootherOptions{}, &w.given);
+    const SmootherResult first = Smooth(w.epochs, w.fixes, no_refit, &w.given);
+    refitted.push_back(WalkRms(r.track, w) / dcdr);
+    first_fit.push_back(WalkRms(first.track, w) / dcdr);
+    // Where the first fit ran, the passes refitted it (and say so); with the refit off, the first fit is what the
+    // last pass used.
+    if (first.summary.across_track_source.find("closures between consecutive fixes") != std::string::npos) {
+      EXPECT_NE(r.summary.across_track_source.find("kept"), std::string::npos) << r.summary.across_track_source;
+      EXPECT_EQ(first.summary.across_track_source.find("kept"), std::string::npos);
+    }
+  }
+  const double median_refitted = ComputeQuartiles(refitted).median;
+  const double median_first = ComputeQuartiles(first_fit).median;
+  std::printf("fix every 120 s: smoother / DCDR median %.2f refitted, %.2f with the first fit only\n", median_refitted,
+              median_first);
+  EXPECT_LT(median_refitted, median_first);
+  EXPECT_LT(median_refitted, kNoWorse);
 }
 
 TEST(HandHeldWalk, SameOptionsSameWalkAndBadOptionsAreRefused) {
