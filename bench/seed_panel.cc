@@ -212,7 +212,7 @@ void PrintPanel(const PanelFigures& figures, const std::vector<std::string>& rat
     for (double v : ratio["true"][r]) no_worse = no_worse && !(v > 1.0);
   }
   std::printf("  smoother no worse than DCDR vs true at every rate on every seed: %s\n", no_worse ? "yes" : "NO");
-  std::printf("  median ratio at 12/h <= 0.6: %.2f (%s)\n", MedianOf(ratio["true"]["12"]),
+  std::printf("  median ratio at 12/h <= 0.6: %.3f (%s)\n", MedianOf(ratio["true"]["12"]),
               MedianOf(ratio["true"]["12"]) <= 0.6 ? "yes" : "NO");
   const double dp12 = MedianOf(dp_true["12"]);
   std::printf("  median D_p vs true at 12/h in [0.97, 1.03]: %.3f (%s)\n", dp12,

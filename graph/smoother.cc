@@ -165,7 +165,7 @@ SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<Lo
   const Preparation prep = graph_internal::PrepareProblem(epochs, fixes, options, prior, options.num_threads);
   graph_internal::SummarizePreparation(prep, epochs.size(), &sum);
   const SmootherContext ctx{epochs, fixes, options, prep, options.num_threads};
-  // The passes start from the error's shape the preparation found (PassState::across_track_scale).
+  // The passes start from the error's shape the preparation found (PassState::shape).
   PassState pass = graph_internal::StartPasses(prep);
   Collapsed collapsed(ctx, CollapseSegments(epochs, prep.fix_times_s, pass.weighting, options, options.num_threads),
                       &sum);

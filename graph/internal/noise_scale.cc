@@ -32,16 +32,16 @@ struct Closures {
   std::vector<double> r2;
 };
 
-// Closures over runs of whole segments, each from a fix to the first fix after it where end_here(from, to) holds,
-// the next run starting there (the first at fix `first`; a remainder at the end where it never holds is left out).
-// The segments are added up in the magnetic frame of the run's first fix (the bias differs per segment); the two
-// fixes' errors count as independent.
 // The heading bias of every segment and the speed model (m, c) that closures are evaluated at.
 struct ClosureModel {
   const std::vector<double>& bias_rad;
   double m, c;
 };
 
+// Closures over runs of whole segments, each from a fix to the first fix after it where end_here(from, to) holds,
+// the next run starting there (the first at fix `first`; a remainder at the end where it never holds is left out).
+// The segments are added up in the magnetic frame of the run's first fix (the bias differs per segment); the two
+// fixes' errors count as independent.
 template <class EndHere>
 Closures RunClosures(const SmootherContext& ctx, const std::vector<OdometrySums>& segments_unscaled,
                      const ClosureModel& model, std::size_t first, EndHere end_here) {
