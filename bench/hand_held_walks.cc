@@ -3,7 +3,8 @@
 // (the default), with the first fit only (refit_across_track_scale off) and with the configured shape. Prints, per
 // case, the median 2D-RMS of each method against the walk's truth (eval/evaluator.h ScoreTrack, the common
 // evaluator), the median ratio smoother / DCDR over the walks, how many walks are worse than 1.05 x DCDR, and the
-// median share of the truth's seconds inside the smoother's 95 % circle (CountCoverage). Walk seeds first..first +
+// median share of the truth's seconds inside the smoother's 95 % circle (CountCoverage); then, on the walks with one
+// fix displaced, how often the smoother rejects it and what it costs each method. Walk seeds first..first +
 // N - 1; the same arguments print the same figures. Seeds 1..40 were used to choose where the smoother fits its
 // error's shape and how it refits it (docs/smoother.md, "The error's shape"); 101..140 were not, and report it
 // (docs/protocol.md).
@@ -29,45 +30,46 @@ struct Case {
 
 double Median(std::vector<double> v) { return reckon::ComputeQuartiles(v).median; }
 
-}  // namespace
+reckon::sim::HandHeldWalk MakeWalk(const Case& c, double interval_s, int seed) {
+  reckon::sim::HandHeldWalkOptions o;
+  o.fix_interval_s = interval_s;
+  o.max_compass_deviation_rad = c.deviation_rad;
+  o.disturbances_per_s = c.disturbances_per_s;
+  o.sway_rad = c.sway_rad;
+  o.seed = static_cast<std::uint64_t>(seed);
+  return reckon::sim::MakeHandHeldWalk(o);
+}
 
-int main(int argc, char** argv) {
-  const int walks = argc > 1 ? std::atoi(argv[1]) : 40;
-  const int first = argc > 2 ? std::atoi(argv[2]) : 101;
-  if (walks < 1 || first < 1) {
-    std::fprintf(stderr, "usage: bench_hand_held_walks [walks=40] [first_seed=101]\n");
-    return 2;
-  }
-  const Case cases[] = {{"deviation, offset, sway", 0.25, 0.0, 0.1},
-                        {"+ magnetic disturbances (1 per 2 min)", 0.25, 1.0 / 120.0, 0.1},
-                        {"sway only", 0.0, 0.0, 0.1}};
-  std::printf("hand-held walks (sim/hand_held_walk.h), seeds %d..%d; median 2D-RMS against the truth, metres\n", first,
-              first + walks - 1);
+// The smoother with the refit off (the shape's first fit through every pass) and with the shape as configured.
+reckon::SmootherOptions FirstFitOnly() {
+  reckon::SmootherOptions o;
+  o.refit_across_track_scale = false;
+  return o;
+}
+reckon::SmootherOptions ConfiguredShape() {
+  reckon::SmootherOptions o;
+  o.estimate_across_track_scale = false;
+  return o;
+}
+
+// One row per case and fix interval: every method on the walks as simulated.
+void PrintShapeTable(const Case (&cases)[3], int walks, int first) {
   std::printf("%-38s %5s %6s %6s %8s %9s %10s %6s %11s %11s %7s %8s\n", "compass error", "fix_s", "GPS", "DCDR",
               "smoother", "first fit", "configured", "ratio", "ratio first", "ratio conf.", ">1.05x", "95% cov.");
   for (const Case& c : cases) {
     for (double interval_s : {30.0, 60.0, 120.0}) {
       std::vector<double> gps, dcdr, fitted, first_fit, configured, ratio, ratio_first, ratio_configured, coverage;
       for (int seed = first; seed < first + walks; ++seed) {
-        reckon::sim::HandHeldWalkOptions o;
-        o.fix_interval_s = interval_s;
-        o.max_compass_deviation_rad = c.deviation_rad;
-        o.disturbances_per_s = c.disturbances_per_s;
-        o.sway_rad = c.sway_rad;
-        o.seed = static_cast<std::uint64_t>(seed);
-        const reckon::sim::HandHeldWalk w = reckon::sim::MakeHandHeldWalk(o);
+        const reckon::sim::HandHeldWalk w = MakeWalk(c, interval_s, seed);
         const double t0 = w.fixes.front().t_s, t1 = w.fixes.back().t_s;
         const auto rms = [&](const reckon::Track& track) { return reckon::ScoreTrack(track, w.truth, t0, t1).rms_m; };
         reckon::DcdrSummary summary;
-        reckon::SmootherOptions fixed_shape, no_refit;
-        fixed_shape.estimate_across_track_scale = false;
-        no_refit.refit_across_track_scale = false;
         gps.push_back(rms(reckon::GpsAlone(w.fixes)));
         dcdr.push_back(rms(reckon::Dcdr(w.epochs, w.given, w.fixes, &summary)));
         const reckon::Track smoothed = reckon::Smooth(w.epochs, w.fixes, reckon::SmootherOptions{}, &w.given).track;
         fitted.push_back(rms(smoothed));
-        first_fit.push_back(rms(reckon::Smooth(w.epochs, w.fixes, no_refit, &w.given).track));
-        configured.push_back(rms(reckon::Smooth(w.epochs, w.fixes, fixed_shape, &w.given).track));
+        first_fit.push_back(rms(reckon::Smooth(w.epochs, w.fixes, FirstFitOnly(), &w.given).track));
+        configured.push_back(rms(reckon::Smooth(w.epochs, w.fixes, ConfiguredShape(), &w.given).track));
         ratio.push_back(fitted.back() / dcdr.back());
         ratio_first.push_back(first_fit.back() / dcdr.back());
         ratio_configured.push_back(configured.back() / dcdr.back());
@@ -82,5 +84,59 @@ int main(int argc, char** argv) {
                   Median(coverage));
     }
   }
+}
+
+// The first case's walks (of at least 5 fixes, the fewest the outlier test judges) with the middle fix displaced
+// by 20 or 100 m in a direction that turns with the seed: how often the smoother rejects it (refitted shape and
+// first fit only) and the median 2D-RMS of the smoother, its first fit and DCDR, against the truth.
+void PrintOutlierTable(const Case& c, int walks, int first) {
+  std::printf("\none fix in the middle displaced (%s)\n%5s %8s %6s %10s %15s %8s %9s %6s\n", c.name, "fix_s",
+              "offset_m", "walks", "rejected", "rejected first", "smoother", "first fit", "DCDR");
+  for (double interval_s : {30.0, 60.0, 120.0}) {
+    for (double offset_m : {20.0, 100.0}) {
+      std::vector<double> smoothed, first_fit, dcdr;
+      int rejected = 0, rejected_first = 0;
+      for (int seed = first; seed < first + walks; ++seed) {
+        const reckon::sim::HandHeldWalk w = MakeWalk(c, interval_s, seed);
+        if (w.fixes.size() < 5) continue;
+        std::vector<reckon::LocalFix> fixes = w.fixes;
+        const std::size_t k = fixes.size() / 2;
+        const double direction_rad = 2.399 * seed;  // The golden angle: directions spread evenly over the seeds.
+        fixes[k].east_m += offset_m * std::sin(direction_rad);
+        fixes[k].north_m += offset_m * std::cos(direction_rad);
+        const double t0 = w.fixes.front().t_s, t1 = w.fixes.back().t_s;
+        const auto rms = [&](const reckon::Track& track) { return reckon::ScoreTrack(track, w.truth, t0, t1).rms_m; };
+        const reckon::SmootherResult r = reckon::Smooth(w.epochs, fixes, reckon::SmootherOptions{}, &w.given);
+        const reckon::SmootherResult r1 = reckon::Smooth(w.epochs, fixes, FirstFitOnly(), &w.given);
+        reckon::DcdrSummary summary;
+        smoothed.push_back(rms(r.track));
+        first_fit.push_back(rms(r1.track));
+        dcdr.push_back(rms(reckon::Dcdr(w.epochs, w.given, fixes, &summary)));
+        rejected += r.fixes[k].rejected ? 1 : 0;
+        rejected_first += r1.fixes[k].rejected ? 1 : 0;
+      }
+      if (smoothed.empty()) continue;
+      std::printf("%5.0f %8.0f %6zu %10d %15d %8.2f %9.2f %6.2f\n", interval_s, offset_m, smoothed.size(), rejected,
+                  rejected_first, Median(smoothed), Median(first_fit), Median(dcdr));
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int walks = argc > 1 ? std::atoi(argv[1]) : 40;
+  const int first = argc > 2 ? std::atoi(argv[2]) : 101;
+  if (walks < 1 || first < 1) {
+    std::fprintf(stderr, "usage: bench_hand_held_walks [walks=40] [first_seed=101]\n");
+    return 2;
+  }
+  const Case cases[] = {{"deviation, offset, sway", 0.25, 0.0, 0.1},
+                        {"+ magnetic disturbances (1 per 2 min)", 0.25, 1.0 / 120.0, 0.1},
+                        {"sway only", 0.0, 0.0, 0.1}};
+  std::printf("hand-held walks (sim/hand_held_walk.h), seeds %d..%d; median 2D-RMS against the truth, metres\n", first,
+              first + walks - 1);
+  PrintShapeTable(cases, walks, first);
+  PrintOutlierTable(cases[0], walks, first);
   return 0;
 }

@@ -30,9 +30,9 @@ PassState StartPasses(const Preparation& prep);
 /// Runs options.weight_passes passes on *pass, recording each solve and the variance factor in *summary.
 void RunPasses(const SmootherContext& ctx, Formulation* formulation, PassState* pass, SmootherSummary* summary);
 
-/// Between passes: the fixes to leave out of the next one (RejectOutliers, when options.reject_outliers), the error's
-/// shape on the fixes kept (RefitAcrossTrackScale) and the refined variance factor (UpdateNoiseScale), from this
-/// pass's solution and innovations.
+/// Between passes: the fixes to leave out of the next one (RejectOutliers, when options.reject_outliers; where the
+/// shape is refitted, those left out before stay out), the error's shape on the fixes kept (RefitAcrossTrackScale)
+/// and the refined variance factor (UpdateNoiseScale), from this pass's solution and innovations.
 void PrepareNextPass(const SmootherContext& ctx, const FixNodeView& view, PassState* pass);
 
 }  // namespace reckon::graph_internal

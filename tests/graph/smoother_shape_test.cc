@@ -179,6 +179,40 @@ TEST(Smoother, WithAFixEveryTwoMinutesTheShapeRefittedOnJudgedFixesBeatsTheFirst
   EXPECT_LT(median_refitted, kNoWorse);
 }
 
+TEST(Smoother, AFixLeftOutBeforeTheShapeIsRefittedStaysOut) {
+  // The walks with a fix every 2 minutes and at least 5 fixes (the fewest the outlier test judges), the middle fix
+  // displaced 100 m (in a direction that turns with the seed). The first pass rejects it in most walks (at the first
+  // fit's shape); the shape is then refitted without it. Judged again under that wider shape, the outlier was
+  // readmitted in some walks and the track followed it: median 2D-RMS 19.9 m against 4.7 m with the first fit alone
+  // (walks 1-40). Kept out, the refit must do no worse than the first fit, and far better than DCDR, which goes
+  // through every fix. Measured: 4.0 m, first fit 4.7 m, DCDR 40.9 m (bench_hand_held_walks's second table).
+  constexpr double kOffset_m = 100.0, kFarBetterThanDcdr = 0.25;
+  std::vector<double> refitted, first_fit, dcdr;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    const ScoredWalk scored = MakeScoredWalk(seed, 120.0);
+    const sim::HandHeldWalk& w = scored.walk;
+    if (w.fixes.size() < 5) continue;
+    std::vector<LocalFix> fixes = w.fixes;
+    const std::size_t k = fixes.size() / 2;
+    fixes[k].east_m += kOffset_m * std::sin(2.399 * static_cast<double>(seed));
+    fixes[k].north_m += kOffset_m * std::cos(2.399 * static_cast<double>(seed));
+    SmootherOptions no_refit;
+    no_refit.refit_across_track_scale = false;
+    refitted.push_back(WalkRms(Smooth(w.epochs, fixes, SmootherOptions{}, &w.given).track, w));
+    first_fit.push_back(WalkRms(Smooth(w.epochs, fixes, no_refit, &w.given).track, w));
+    DcdrSummary dcdr_summary;
+    dcdr.push_back(WalkRms(Dcdr(w.epochs, w.given, fixes, &dcdr_summary), w));
+  }
+  ASSERT_GE(refitted.size(), 10u);
+  const double median = ComputeQuartiles(refitted).median;
+  const double median_first = ComputeQuartiles(first_fit).median;
+  const double median_dcdr = ComputeQuartiles(dcdr).median;
+  std::printf("%zu walks, one fix 100 m off: median 2D-RMS %.2f m refitted, %.2f m first fit, %.2f m DCDR\n",
+              refitted.size(), median, median_first, median_dcdr);
+  EXPECT_LE(median, median_first);
+  EXPECT_LT(median, kFarBetterThanDcdr * median_dcdr);
+}
+
 TEST(HandHeldWalk, SameOptionsSameWalkAndBadOptionsAreRefused) {
   sim::HandHeldWalkOptions o;
   o.seed = 5;
