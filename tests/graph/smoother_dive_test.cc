@@ -14,7 +14,7 @@
 namespace reckon {
 namespace {
 
-using smoother_test::RmsInterpolated;
+using smoother_test::Rms;
 
 constexpr double kM_mps_per_g = 5.0;
 constexpr double kC_mps = 0.2;
@@ -62,7 +62,7 @@ TEST(SmootherDive, TheProjectionRecoversTheSpeedThroughTheWaterAndThePath) {
   EXPECT_TRUE(r.summary.converged) << r.summary.termination;
   EXPECT_NEAR(r.speed_model.m_mps_per_g, kM_mps_per_g, 0.03 * kM_mps_per_g);
   EXPECT_NEAR(r.speed_model.c_mps, kC_mps, 0.05);
-  const double rms_m = RmsInterpolated(r.track, trial);
+  const double rms_m = Rms(r.track, trial);
   EXPECT_LT(rms_m, 1.0);
 
   // The same epochs taken as level: one line cannot be both the level and the diving speed, so the fit and the
@@ -70,7 +70,7 @@ TEST(SmootherDive, TheProjectionRecoversTheSpeedThroughTheWaterAndThePath) {
   sim::SyntheticTrial level = trial;
   for (Epoch& e : level.epochs) e.depth_rate_mps = kNaN;
   const SmootherResult l = Smooth(level.epochs, level.fixes, smoother_test::White(), nullptr);
-  const double rms_level_m = RmsInterpolated(l.track, trial);
+  const double rms_level_m = Rms(l.track, trial);
   EXPECT_LT(l.speed_model.m_mps_per_g, 0.95 * kM_mps_per_g);
   EXPECT_LT(3.0 * rms_m, rms_level_m) << "with depth " << rms_m << " m, level " << rms_level_m << " m";
 }

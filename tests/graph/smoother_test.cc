@@ -405,10 +405,10 @@ TEST(Smoother, BeatsDcdrWithANoisyFix) {
   trial.fixes[10].east_m += 60.0;
   const SpeedModel truth_model{so.m_mps_per_g, so.c_mps, kNaN, 0};
   DcdrSummary dcdr_summary;
-  const double rms_dcdr = RmsInterpolated(Dcdr(trial.epochs, truth_model, trial.fixes, &dcdr_summary), trial);
+  const double rms_dcdr = Rms(Dcdr(trial.epochs, truth_model, trial.fixes, &dcdr_summary), trial);
   const SmootherResult selfcal = Smooth(trial.epochs, trial.fixes, White(), nullptr);
-  const double rms_selfcal = RmsInterpolated(selfcal.track, trial);
-  const double rms_prior = RmsInterpolated(Smooth(trial.epochs, trial.fixes, White(), &truth_model).track, trial);
+  const double rms_selfcal = Rms(selfcal.track, trial);
+  const double rms_prior = Rms(Smooth(trial.epochs, trial.fixes, White(), &truth_model).track, trial);
   std::printf("2D-RMS: DCDR %.2f m, smoother self-calibrated %.2f m, with prior %.2f m\n", rms_dcdr, rms_selfcal,
               rms_prior);
   EXPECT_TRUE(selfcal.fixes[10].outlier);
@@ -427,8 +427,8 @@ TEST(Smoother, NoWorseThanDcdrOnWhiteNoise) {
   const SyntheticTrial trial = MakeTrial(so);
   const SpeedModel truth_model{so.m_mps_per_g, so.c_mps, kNaN, 0};
   DcdrSummary dcdr_summary;
-  const double rms_dcdr = RmsInterpolated(Dcdr(trial.epochs, truth_model, trial.fixes, &dcdr_summary), trial);
-  const double rms_smoother = RmsInterpolated(Smooth(trial.epochs, trial.fixes, White(), nullptr).track, trial);
+  const double rms_dcdr = Rms(Dcdr(trial.epochs, truth_model, trial.fixes, &dcdr_summary), trial);
+  const double rms_smoother = Rms(Smooth(trial.epochs, trial.fixes, White(), nullptr).track, trial);
   std::printf("2D-RMS, white noise only: DCDR %.2f m, smoother %.2f m\n", rms_dcdr, rms_smoother);
   EXPECT_LT(rms_smoother, kAllowedRatio * rms_dcdr);
 }
