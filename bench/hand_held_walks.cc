@@ -3,19 +3,22 @@
 // (the default), with the first fit only (refit_across_track_scale off) and with the configured shape. Prints, per
 // case, the median 2D-RMS of each method against the walk's truth (eval/evaluator.h ScoreTrack, the common
 // evaluator), the median ratio smoother / DCDR over the walks, how many walks are worse than 1.05 x DCDR, and the
-// median share of the truth's seconds inside the smoother's 95 % circle (CountCoverage); then, on the walks with one
+// median share of the truth's seconds inside the smoother's 95 % circle (CountCoverage) and of the error over its
+// sigma_m (0.83 for a calibrated round Gaussian: its median radius over its DRMS); then, on the walks with one
 // fix displaced, how often the smoother rejects it and what it costs each method. Walk seeds first..first +
 // N - 1; the same arguments print the same figures. Seeds 1..40 were used to choose where the smoother fits its
 // error's shape and how it refits it (docs/smoother.md, "The error's shape"); 101..140 were not, and report it
 // (docs/protocol.md).
 // Usage: bench_hand_held_walks [walks=40] [first_seed=101]
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
 #include "baselines/dcdr.h"
+#include "core/track.h"
 #include "baselines/gps_alone.h"
 #include "eval/evaluator.h"
 #include "graph/smoother.h"
@@ -54,11 +57,13 @@ reckon::SmootherOptions ConfiguredShape() {
 
 // One row per case and fix interval: every method on the walks as simulated.
 void PrintShapeTable(const Case (&cases)[3], int walks, int first) {
-  std::printf("%-38s %5s %6s %6s %8s %9s %10s %6s %11s %11s %7s %8s\n", "compass error", "fix_s", "GPS", "DCDR",
-              "smoother", "first fit", "configured", "ratio", "ratio first", "ratio conf.", ">1.05x", "95% cov.");
+  std::printf("%-38s %5s %6s %6s %8s %9s %10s %6s %11s %11s %7s %8s %8s\n", "compass error", "fix_s", "GPS", "DCDR",
+              "smoother", "first fit", "configured", "ratio", "ratio first", "ratio conf.", ">1.05x", "95% cov.",
+              "err/DRMS");
   for (const Case& c : cases) {
     for (double interval_s : {30.0, 60.0, 120.0}) {
       std::vector<double> gps, dcdr, fitted, first_fit, configured, ratio, ratio_first, ratio_configured, coverage;
+      std::vector<double> error_per_drms;  // Per walk, the median over its seconds of the error over sigma_m.
       for (int seed = first; seed < first + walks; ++seed) {
         const reckon::sim::HandHeldWalk w = MakeWalk(c, interval_s, seed);
         const double t0 = w.fixes.front().t_s, t1 = w.fixes.back().t_s;
@@ -76,12 +81,19 @@ void PrintShapeTable(const Case (&cases)[3], int walks, int first) {
         reckon::Coverage cover;
         reckon::CountCoverage(smoothed, w.truth, t0, t1, &cover);
         coverage.push_back(static_cast<double>(cover.in_95) / static_cast<double>(cover.seconds));
+        std::vector<double> z;
+        for (const reckon::TrackPoint& q : w.truth) {
+          if (q.t_s < t0 || q.t_s > t1) continue;
+          const reckon::TrackPoint p = reckon::InterpolateTrack(smoothed.points, q.t_s);
+          z.push_back(std::hypot(p.east_m - q.east_m, p.north_m - q.north_m) / p.sigma_m);
+        }
+        error_per_drms.push_back(Median(z));
       }
       const auto worse = std::count_if(ratio.begin(), ratio.end(), [](double r) { return r > 1.05; });
-      std::printf("%-38s %5.0f %6.2f %6.2f %8.2f %9.2f %10.2f %6.2f %11.2f %11.2f %4ld/%d %8.3f\n", c.name,
+      std::printf("%-38s %5.0f %6.2f %6.2f %8.2f %9.2f %10.2f %6.2f %11.2f %11.2f %4ld/%d %8.3f %8.2f\n", c.name,
                   interval_s, Median(gps), Median(dcdr), Median(fitted), Median(first_fit), Median(configured),
                   Median(ratio), Median(ratio_first), Median(ratio_configured), static_cast<long>(worse), walks,
-                  Median(coverage));
+                  Median(coverage), Median(error_per_drms));
     }
   }
 }
