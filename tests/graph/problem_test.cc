@@ -412,12 +412,12 @@ TEST(Problem, FixErrorCorrelationUsesTheGapBeforeTheFix) {
 TEST(ChainMarginals, RandomChainWithBorderAgainstDenseInverse) {
   // A random symmetric positive definite block-tridiagonal matrix (3×3 blocks) with a 2-column border.
   sim::SyntheticRng rng(5);
-  const std::size_t n = 9;
+  constexpr std::size_t n = 9;
   const int dim = static_cast<int>(3 * n + 2);
   Eigen::MatrixXd j = Eigen::MatrixXd::Zero(4 * dim, dim);
   int row = 0;
   // Each "residual" touches two neighbouring blocks and the border, like a segment.
-  const auto col = [n](std::size_t b, int s) { return static_cast<int>(s < 2 ? 2 * b + s : 2 * n + b); };
+  const auto col = [](std::size_t b, int s) { return static_cast<int>(s < 2 ? 2 * b + s : 2 * n + b); };
   for (std::size_t b = 0; b < n; ++b) {
     for (int rep = 0; rep < 3; ++rep, ++row) {
       for (int s = 0; s < 3; ++s) {
