@@ -240,7 +240,8 @@ std::vector<double> BridgeClosures(const SmootherContext& ctx, const ProblemStat
 }
 
 std::vector<bool> RejectOutliers(const std::vector<bool>& flags, const std::vector<double>& own_block,
-                                 const std::vector<double>& bridge, const SmootherOptions& options) {
+                                 const std::vector<double>& bridge, const std::vector<bool>& kept_out,
+                                 const SmootherOptions& options) {
   std::vector<bool> out = flags;
   std::size_t count = 0;
   for (std::size_t i = 0; i < out.size(); ++i) {
@@ -248,10 +249,10 @@ std::vector<bool> RejectOutliers(const std::vector<bool>& flags, const std::vect
     // closure inside the threshold) while this fix disagrees with them. Where they do not, dead reckoning erred
     // between them, and the fix that disagrees with it is the evidence, not the fault.
     const bool neighbours_agree = std::isfinite(bridge[i]) && bridge[i] <= options.outlier_threshold_sigma;
-    out[i] = out[i] && own_block[i] > options.outlier_threshold_sigma && neighbours_agree;
+    out[i] = (out[i] && own_block[i] > options.outlier_threshold_sigma && neighbours_agree) || kept_out[i];
     count += out[i];
   }
-  if (2 * count > out.size() || out.size() < kMinFixesForRejection) out.assign(out.size(), false);
+  if (2 * count > out.size() || out.size() < kMinFixesForRejection) return kept_out;
   return out;
 }
 

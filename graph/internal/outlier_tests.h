@@ -55,9 +55,11 @@ std::vector<double> BridgeClosures(const SmootherContext& ctx, const ProblemStat
 /// loss on its whitened block already down-weights: docs/smoother.md, "Outliers among correlated fixes") and whose
 /// neighbours agree with each other (BridgeClosures within the threshold: with few fixes and dead reckoning tens of
 /// metres off, a fix that disagrees with DR is usually DR's fault, and a fix at the ends has only one side to be
-/// judged by); none when that would be more than half of them (then the odometry, not the fixes, is what is wrong)
-/// or with fewer than 5.
+/// judged by); and every fix of `kept_out` (left out before and to stay out: the passes' refit of the error's
+/// shape, docs/smoother.md, "Refitted between passes"). Only kept_out when all that would be more than half of them
+/// (then the odometry, not the fixes, is what is wrong) or with fewer than 5 fixes.
 std::vector<bool> RejectOutliers(const std::vector<bool>& flags, const std::vector<double>& own_block,
-                                 const std::vector<double>& bridge, const SmootherOptions& options);
+                                 const std::vector<double>& bridge, const std::vector<bool>& kept_out,
+                                 const SmootherOptions& options);
 
 }  // namespace reckon::graph_internal

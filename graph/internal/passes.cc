@@ -31,17 +31,11 @@ void PrepareNextPass(const SmootherContext& ctx, const FixNodeView& view, PassSt
                                       std::min(pass->noise_scale, ctx.prep.redundancy_noise_scale_cap),
                                       pass->shape.scale};
     const std::vector<double> bridge = BridgeClosures(ctx, pass->state, bridge_model, pass->rejected, flags);
-    std::vector<bool> verdicts = RejectOutliers(flags, own, bridge, options);
-    if (pass->shape.fitted && options.refit_across_track_scale) {
-      // The shape is refitted on the fixes kept: those left out stay out (docs/smoother.md, "Refitted between
-      // passes"). Judged again under a shape fitted without them, an outlier was readmitted and followed. Never more
-      // than half of the fixes, as RejectOutliers allows.
-      std::vector<bool> both = verdicts;
-      for (std::size_t i = 0; i < both.size(); ++i) both[i] = both[i] || pass->rejected[i];
-      const auto count = static_cast<std::size_t>(std::count(both.begin(), both.end(), true));
-      verdicts = 2 * count > both.size() ? pass->rejected : both;
-    }
-    pass->rejected = verdicts;
+    // Where the shape is refitted on the fixes kept, those left out stay out (docs/smoother.md, "Refitted between
+    // passes"): judged again under a shape fitted without them, an outlier was readmitted and followed.
+    const bool refitted = pass->shape.fitted && options.refit_across_track_scale;
+    const std::vector<bool> kept_out = refitted ? pass->rejected : std::vector<bool>(pass->rejected.size(), false);
+    pass->rejected = RejectOutliers(flags, own, bridge, kept_out, options);
   }
   // The error's shape, where the closures set it, from the fixes this pass kept (graph/internal/noise_scale.h).
   pass->shape = RefitAcrossTrackScale(ctx, pass->rejected, pass->shape);
