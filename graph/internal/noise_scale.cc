@@ -320,19 +320,16 @@ AcrossTrackShape RefitAcrossTrackScale(const SmootherContext& ctx, const std::ve
   if (!current.fitted || !ctx.options.refit_across_track_scale) return current;
   const std::size_t kept = static_cast<std::size_t>(std::count(rejected.begin(), rejected.end(), false));
   if (kept < kMinClosuresForShape + 1) return current;
-  // At the initial guess, as the first fit: a solution's per-fix biases would absorb part of each closure.
-  const InitialGuess& init = ctx.prep.init;
-  WeightingModel at_init{init.m_mps_per_g, init.c_mps, 1.0, 1.0};
-  const std::vector<OdometrySums> full =
-      CollapseSegments(ctx.epochs, ctx.prep.fix_times_s, at_init, ctx.options, ctx.num_threads);
-  at_init.across_track_scale = 0.0;
-  const std::vector<OdometrySums> along_only =
-      CollapseSegments(ctx.epochs, ctx.prep.fix_times_s, at_init, ctx.options, ctx.num_threads);
+  // The first fit's segments, at the initial guess: a solution's per-fix biases would absorb part of each closure.
+  const Preparation& prep = ctx.prep;
+  const InitialGuess& init = prep.init;
   const std::vector<double> bias(rejected.size(), init.bias_rad);
-  const Closures closures = ClosuresBetweenKeptFixes(ctx, full, bias, init.m_mps_per_g, init.c_mps, rejected);
-  const Closures along = ClosuresBetweenKeptFixes(ctx, along_only, bias, init.m_mps_per_g, init.c_mps, rejected);
+  const Closures closures =
+      ClosuresBetweenKeptFixes(ctx, prep.shape_full_segments, bias, init.m_mps_per_g, init.c_mps, rejected);
+  const Closures along =
+      ClosuresBetweenKeptFixes(ctx, prep.shape_along_segments, bias, init.m_mps_per_g, init.c_mps, rejected);
   AcrossTrackShape out;
-  out.scale = FitAcrossTrackFactor(closures, along, 1.0, kShapePriorJudged, ctx.options);
+  out.scale = FitAcrossTrackFactor(closures, along, ctx.options.across_track_scale, kShapePriorJudged, ctx.options);
   out.source = std::to_string(closures.e.size()) +
                " closures between consecutive fixes kept by the outlier test (refitted between passes)";
   out.fitted = true;

@@ -66,8 +66,9 @@ AcrossTrackShape EstimateAcrossTrackScale(const SmootherContext& ctx, const std:
 /// fixes not `rejected` (the segments across a rejected fix added up), with a prior on log κ as wide as κ can
 /// physically be (SD 3 about the configured factor, grid ± 8). The first fit's narrow prior is what keeps a bad fix
 /// from reading as across-track DR error while no fix is judged; once a pass has judged them, the closures of the
-/// fixes it kept set the shape. current with fewer than 3 such closures. Reads ctx.prep's fixes, times and
-/// initial guess.
+/// fixes it kept set the shape. current with fewer than 3 such closures. Reads ctx.prep's fixes, initial guess
+/// and the segments the first fit was made on (Preparation::shape_full_segments, shape_along_segments): no
+/// epoch is walked again.
 AcrossTrackShape RefitAcrossTrackScale(const SmootherContext& ctx, const std::vector<bool>& rejected,
                                        const AcrossTrackShape& current);
 

@@ -68,11 +68,21 @@ std::vector<OdometrySums> SegmentsWithFittedShape(const SmootherContext& ctx, co
   along_only.across_track_scale = 0.0;
   const AcrossTrackShape shape = EstimateAcrossTrackScale(
       ctx, segments,
-      [&] { return CollapseSegments(ctx.epochs, prep->fix_times_s, along_only, options, ctx.num_threads); },
+      [&] {
+        prep->shape_along_segments =
+            CollapseSegments(ctx.epochs, prep->fix_times_s, along_only, options, ctx.num_threads);
+        return prep->shape_along_segments;
+      },
       std::vector<double>(prep->used.size(), prep->init.bias_rad), prep->init.m_mps_per_g, prep->init.c_mps);
   prep->across_track_scale = shape.scale;
   prep->across_track_source = shape.source;
   prep->across_track_fitted = shape.fitted;
+  // The passes refit the shape on these same closures (RefitAcrossTrackScale); elsewhere they are not kept.
+  if (shape.fitted) {
+    prep->shape_full_segments = segments;
+  } else {
+    prep->shape_along_segments.clear();
+  }
   if (shape.scale == options.across_track_scale) return segments;
   WeightingModel shaped = at_init;
   shaped.across_track_scale = shape.scale;

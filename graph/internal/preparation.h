@@ -10,6 +10,7 @@
 
 #include "core/types.h"
 #include "graph/internal/initialiser.h"
+#include "graph/internal/odometry.h"
 #include "graph/smoother_options.h"
 #include "graph/smoother_result.h"
 
@@ -42,6 +43,10 @@ struct Preparation {
   double across_track_scale = 1.0;
   std::string across_track_source = "configured";  ///< AcrossTrackShape::source.
   bool across_track_fitted = false;                 ///< AcrossTrackShape::fitted.
+  /// Where the shape was fitted (across_track_fitted), the segments it was fitted to, for its refits between passes:
+  /// collapsed at the initial guess, unscaled, with the across-track term at the configured factor and off. Empty
+  /// elsewhere.
+  std::vector<OdometrySums> shape_full_segments, shape_along_segments;
   double typical_vedba_g = 0.0;  ///< Median VeDBA of the moving epochs (a one-sided prior keeps its speed >= 0).
 };
 
