@@ -1,5 +1,6 @@
 // The smoother beside DCDR and GPS alone on hand-held phone walks (sim/hand_held_walk.h): exact fixes every 30, 60
-// and 120 s, three kinds of compass error, the smoother with its error's shape fitted and refitted between passes
+// and 120 s, three kinds of compass error and one with speed errors as well (VeDBA wandering with the hand, stops:
+// sim/hand_held_walk.h), the smoother with its error's shape fitted and refitted between passes
 // (the default), with the first fit only (refit_across_track_scale off) and with the configured shape. Prints, per
 // case, the median 2D-RMS of each method against the walk's truth (eval/evaluator.h ScoreTrack, the common
 // evaluator), the median ratio smoother / DCDR over the walks, how many walks are worse than 1.05 x DCDR, and the
@@ -8,7 +9,8 @@
 // fix displaced, how often the smoother rejects it and what it costs each method. Walk seeds first..first +
 // N - 1; the same arguments print the same figures. Seeds 1..40 were used to choose where the smoother fits its
 // error's shape and how it refits it (docs/smoother.md, "The error's shape"); 101..140 were not, and report it
-// (docs/protocol.md).
+// (docs/protocol.md). The fourth case was added after those choices, to measure what they do where the speed errs
+// too; nothing was chosen on it.
 // Usage: bench_hand_held_walks [walks=40] [first_seed=101]
 #include <algorithm>
 #include <cmath>
@@ -29,6 +31,7 @@ namespace {
 struct Case {
   const char* name;
   double deviation_rad, disturbances_per_s, sway_rad;
+  double speed_noise_sd = 0.0, stops_per_s = 0.0;  // VeDBA's wander with the hand, and stops (none by default).
 };
 
 double Median(std::vector<double> v) { return reckon::ComputeQuartiles(v).median; }
@@ -39,6 +42,8 @@ reckon::sim::HandHeldWalk MakeWalk(const Case& c, double interval_s, int seed) {
   o.max_compass_deviation_rad = c.deviation_rad;
   o.disturbances_per_s = c.disturbances_per_s;
   o.sway_rad = c.sway_rad;
+  o.speed_noise_sd = c.speed_noise_sd;
+  o.stops_per_s = c.stops_per_s;
   o.seed = static_cast<std::uint64_t>(seed);
   return reckon::sim::MakeHandHeldWalk(o);
 }
@@ -56,7 +61,7 @@ reckon::SmootherOptions ConfiguredShape() {
 }
 
 // One row per case and fix interval: every method on the walks as simulated.
-void PrintShapeTable(const Case (&cases)[3], int walks, int first) {
+void PrintShapeTable(const std::vector<Case>& cases, int walks, int first) {
   std::printf("%-38s %5s %6s %6s %8s %9s %10s %6s %11s %11s %7s %8s %8s\n", "compass error", "fix_s", "GPS", "DCDR",
               "smoother", "first fit", "configured", "ratio", "ratio first", "ratio conf.", ">1.05x", "95% cov.",
               "err/DRMS");
@@ -143,9 +148,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: bench_hand_held_walks [walks=40] [first_seed=101]\n");
     return 2;
   }
-  const Case cases[] = {{"deviation, offset, sway", 0.25, 0.0, 0.1},
-                        {"+ magnetic disturbances (1 per 2 min)", 0.25, 1.0 / 120.0, 0.1},
-                        {"sway only", 0.0, 0.0, 0.1}};
+  const std::vector<Case> cases = {{"deviation, offset, sway", 0.25, 0.0, 0.1},
+                                   {"+ magnetic disturbances (1 per 2 min)", 0.25, 1.0 / 120.0, 0.1},
+                                   {"sway only", 0.0, 0.0, 0.1},
+                                   {"deviation etc. + VeDBA wander, stops", 0.25, 0.0, 0.1, 0.2, 1.0 / 180.0}};
   std::printf("hand-held walks (sim/hand_held_walk.h), seeds %d..%d; median 2D-RMS against the truth, metres\n", first,
               first + walks - 1);
   PrintShapeTable(cases, walks, first);

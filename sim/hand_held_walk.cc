@@ -24,6 +24,10 @@ bool HandHeldWalkOptions::IsValid(std::string* error) const {
     if (!(v >= 0.0 && std::isfinite(v))) return fail("compass errors and the disturbance rate must be finite and >= 0");
   }
   if (!(speed_model_error >= 0.0 && speed_model_error < 1.0)) return fail("speed_model_error must be in [0, 1)");
+  if (!(speed_noise_sd >= 0.0 && speed_noise_sd < 1.0)) return fail("speed_noise_sd must be in [0, 1)");
+  if (!(speed_noise_tau_s > 0.0 && std::isfinite(speed_noise_tau_s))) return fail("speed_noise_tau_s must be > 0");
+  if (!(stops_per_s >= 0.0 && stops_per_s <= 0.1)) return fail("stops_per_s must be in [0, 0.1]");
+  if (!(stop_vedba_g >= 0.0 && stop_vedba_g <= 1.0)) return fail("stop_vedba_g must be in [0, 1] g");
   return true;
 }
 
@@ -41,6 +45,12 @@ HandHeldWalk MakeHandHeldWalk(const HandHeldWalkOptions& o) {
   const double deviation = o.max_compass_deviation_rad * rng.Uniform(), phase = 2.0 * kPi * rng.Uniform();
   double course = 2.0 * kPi * rng.Uniform(), east = 0.0, north = 0.0, next_turn_s = 20.0 + 70.0 * rng.Uniform();
   double disturbance = 0.0, disturbance_left_s = 0.0;
+  // The speed mechanisms draw from their own stream, so that walks without them are the walks they always were.
+  SyntheticRng speed_rng(o.seed ^ 0x9e3779b97f4a7c15ULL);
+  const double speed_rho = std::exp(-kDt / o.speed_noise_tau_s);
+  double speed_noise = o.speed_noise_sd * speed_rng.Normal(), stop_left_s = 0.0, stop_vedba_g = 0.0;
+  // Flagged as a deployment's epochs are flagged by default.
+  const double stationary_vedba_g = DeploymentSettings{}.stationary_vedba_g;
   w.truth.push_back({kT0, 0.0, 0.0, 0.0});
   for (int i = 0; i < epochs; ++i) {
     const double t = kDt * i;
@@ -55,11 +65,23 @@ HandHeldWalk MakeHandHeldWalk(const HandHeldWalkOptions& o) {
     }
     const double magnetic = disturbance_left_s > 0.0 ? disturbance : 0.0;
     disturbance_left_s -= kDt;
-    const double v = std::max(0.0, pace + 0.1 * rng.Normal());
+    double v = std::max(0.0, pace + 0.1 * rng.Normal());
+    if (o.speed_noise_sd > 0.0) {
+      const double innovation_sd = o.speed_noise_sd * std::sqrt(1.0 - speed_rho * speed_rho);
+      speed_noise = speed_rho * speed_noise + innovation_sd * speed_rng.Normal();
+    }
+    if (stop_left_s <= 0.0 && o.stops_per_s > 0.0 && speed_rng.Uniform() < o.stops_per_s * kDt) {
+      stop_left_s = 10.0 + 30.0 * speed_rng.Uniform();
+      stop_vedba_g = 2.0 * o.stop_vedba_g * speed_rng.Uniform();
+    }
+    const bool stopped = stop_left_s > 0.0;
+    stop_left_s -= kDt;
+    if (stopped) v = 0.0;
     Epoch e;
     e.t_s = kT0 + t;
     e.dt_s = kDt;
-    e.vedba_g = std::max(0.0, (v - kC) / kM);
+    e.vedba_g = stopped ? stop_vedba_g : std::max(0.0, (v - kC) / kM * (1.0 + speed_noise));
+    e.stationary = e.vedba_g < stationary_vedba_g;
     e.heading_rad =
         WrapTwoPi(course + offset + deviation * std::sin(course + phase) + magnetic + o.sway_rad * rng.Normal());
     east += kDt * v * std::sin(course);

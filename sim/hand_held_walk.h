@@ -32,6 +32,17 @@ struct HandHeldWalkOptions {
   /// The speed model the walk is given (as if trained on other walks) has its slope off by a factor uniform in
   /// 1 ± this.
   double speed_model_error = 0.1;
+  /// The hand's part in VeDBA: how the phone is carried and how much the arm swings change as one walks, so the
+  /// VeDBA of a given pace wanders. A relative error of VeDBA, AR(1) with this SD (0 = none) and correlation time
+  /// speed_noise_tau_s. 0.2 / 30 s is plausible for a phone in the hand, not measured.
+  double speed_noise_sd = 0.0;
+  double speed_noise_tau_s = 30.0;
+  /// Stops (a crossing, a look round): expected number per second, each 10–40 s standing still while the hand
+  /// still moves the phone: a VeDBA uniform in [0, 2·stop_vedba_g] for the stop, so that some stops fall below
+  /// reckon's stationary threshold (DeploymentSettings::stationary_vedba_g, 0.02 g: DR stands still) and the others do
+  /// not (DR, with its intercept, creeps on at about c). 0 = none.
+  double stops_per_s = 0.0;
+  double stop_vedba_g = 0.02;
   std::uint64_t seed = 1;
 
   bool IsValid(std::string* error) const;

@@ -228,5 +228,75 @@ TEST(HandHeldWalk, SameOptionsSameWalkAndBadOptionsAreRefused) {
   EXPECT_THROW(sim::MakeHandHeldWalk(o), std::invalid_argument);
 }
 
+// The speed mechanisms (sim/hand_held_walk.h), against what they are said to be: VeDBA's relative error an AR(1)
+// of the stated SD and correlation time, measured against the walker's own speed model v = 4·VeDBA + 0.3 and the
+// truth's own steps; stops standing still, their VeDBA within [0, 2·stop_vedba_g] and flagged stationary exactly
+// where it falls below the deployment's threshold. Without them no epoch stands still.
+TEST(HandHeldWalk, VedbaWandersAndStopsStandStillAsStated) {
+  constexpr double kWalkerM = 4.0, kWalkerC = 0.3;  // sim/hand_held_walk.h, MakeHandHeldWalk.
+  sim::HandHeldWalkOptions o;
+  o.min_minutes = o.max_minutes = 120.0;  // 3600 epochs: the SD to about 10 %, the lag-1 correlation to 0.03.
+  o.speed_noise_sd = 0.2;
+  o.speed_noise_tau_s = 30.0;
+  o.stops_per_s = 1.0 / 120.0;
+  o.seed = 3;
+  const sim::HandHeldWalk w = sim::MakeHandHeldWalk(o);
+  const double threshold_g = DeploymentSettings{}.stationary_vedba_g;
+  const auto true_speed_mps = [&](std::size_t i) {
+    return std::hypot(w.truth[i + 1].east_m - w.truth[i].east_m, w.truth[i + 1].north_m - w.truth[i].north_m) /
+           w.epochs[i].dt_s;
+  };
+  std::vector<double> error;  // VeDBA's relative error at the moving epochs, in order (a stop breaks the run).
+  double sum_xy = 0.0, sum_xx = 0.0;
+  std::size_t still = 0, flagged = 0;
+  for (std::size_t i = 0; i < w.epochs.size(); ++i) {
+    const Epoch& e = w.epochs[i];
+    const double v = true_speed_mps(i);
+    EXPECT_EQ(e.stationary, e.vedba_g < threshold_g) << "epoch " << i;
+    flagged += e.stationary ? 1 : 0;
+    if (v == 0.0) {
+      ++still;
+      EXPECT_LE(e.vedba_g, 2.0 * o.stop_vedba_g) << "epoch " << i;
+      error.clear();  // The AR(1) runs on through a stop; only consecutive moving epochs are paired.
+      continue;
+    }
+    error.push_back(e.vedba_g * kWalkerM / (v - kWalkerC) - 1.0);
+    if (error.size() >= 2) {
+      sum_xy += error[error.size() - 1] * error[error.size() - 2];
+      sum_xx += error[error.size() - 2] * error[error.size() - 2];
+    }
+  }
+  // About one stop of 10-40 s every 2 minutes: a fifth of the time or so; some stops below the threshold, not all.
+  EXPECT_GT(still, w.epochs.size() / 20);
+  EXPECT_LT(still, w.epochs.size() / 2);
+  EXPECT_GT(flagged, 0u);
+  EXPECT_LT(flagged, still);
+  const double lag1 = sum_xy / sum_xx, expected_lag1 = std::exp(-2.0 / o.speed_noise_tau_s);
+  EXPECT_NEAR(lag1, expected_lag1, 0.03);
+  // The SD over all moving epochs, from the pairs' denominator (mean 0 by construction).
+  double sum2 = 0.0, n = 0.0;
+  for (std::size_t i = 0; i < w.epochs.size(); ++i) {
+    const double v = true_speed_mps(i);
+    if (v == 0.0) continue;
+    const double x = w.epochs[i].vedba_g * kWalkerM / (v - kWalkerC) - 1.0;
+    sum2 += x * x, n += 1.0;
+  }
+  std::printf("VeDBA's relative error: SD %.3f (stated %.2f), lag-1 correlation %.3f (stated %.3f); %zu of %zu epochs "
+              "standing, %zu of them flagged stationary\n",
+              std::sqrt(sum2 / n), o.speed_noise_sd, lag1, expected_lag1, still, w.epochs.size(), flagged);
+  EXPECT_NEAR(std::sqrt(sum2 / n), o.speed_noise_sd, 0.1 * o.speed_noise_sd);
+
+  // Without them: the walk as before, never still.
+  sim::HandHeldWalkOptions plain;
+  plain.seed = 3;
+  for (const Epoch& e : sim::MakeHandHeldWalk(plain).epochs) EXPECT_FALSE(e.stationary);
+  std::string why;
+  o.speed_noise_sd = 1.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  o.speed_noise_sd = 0.2;
+  o.stops_per_s = -1.0;
+  EXPECT_FALSE(o.IsValid(&why));
+}
+
 }  // namespace
 }  // namespace reckon
