@@ -1,7 +1,8 @@
 // The smoother beside DCDR and GPS alone on hand-held phone walks (sim/hand_held_walk.h): exact fixes every 30, 60
 // and 120 s, three kinds of compass error and one with speed errors as well (VeDBA wandering with the hand, stops:
 // sim/hand_held_walk.h), the smoother with its error's shape fitted and refitted between passes
-// (the default), with the first fit only (refit_across_track_scale off) and with the configured shape. Prints, per
+// and chosen by held-out fixes (the default), without that choice, with the first fit only
+// (refit_across_track_scale off) and with the configured shape. Prints, per
 // case, the median 2D-RMS of each method against the walk's truth (eval/evaluator.h ScoreTrack, the common
 // evaluator), the median ratio smoother / DCDR over the walks, how many walks are worse than 1.05 x DCDR, and the
 // median share of the truth's seconds inside the smoother's 95 % circle (CountCoverage) and of the error over its
@@ -48,26 +49,33 @@ reckon::sim::HandHeldWalk MakeWalk(const Case& c, double interval_s, int seed) {
   return reckon::sim::MakeHandHeldWalk(o);
 }
 
-// The smoother with the refit off (the shape's first fit through every pass) and with the shape as configured.
-reckon::SmootherOptions FirstFitOnly() {
+// The smoother without the shape's choice by held-out fixes (the refitted shape), with the refit off too (the
+// shape's first fit through every pass) and with the shape as configured.
+reckon::SmootherOptions NoChoice() {
   reckon::SmootherOptions o;
+  o.choose_shape_by_held_out_fixes = false;
+  return o;
+}
+reckon::SmootherOptions FirstFitOnly() {
+  reckon::SmootherOptions o = NoChoice();
   o.refit_across_track_scale = false;
   return o;
 }
 reckon::SmootherOptions ConfiguredShape() {
-  reckon::SmootherOptions o;
+  reckon::SmootherOptions o = NoChoice();
   o.estimate_across_track_scale = false;
   return o;
 }
 
 // One row per case and fix interval: every method on the walks as simulated.
 void PrintShapeTable(const std::vector<Case>& cases, int walks, int first) {
-  std::printf("%-38s %5s %6s %6s %8s %9s %10s %6s %11s %11s %7s %8s %8s\n", "compass error", "fix_s", "GPS", "DCDR",
-              "smoother", "first fit", "configured", "ratio", "ratio first", "ratio conf.", ">1.05x", "95% cov.",
-              "err/DRMS");
+  std::printf("%-38s %5s %6s %6s %8s %9s %9s %10s %6s %9s %11s %11s %7s %9s %8s %8s\n", "compass error", "fix_s", "GPS",
+              "DCDR", "smoother", "no choice", "first fit", "configured", "ratio", "ratio n.c.", "ratio first",
+              "ratio conf.", ">1.05x", "n.c.>1.05", "95% cov.", "err/DRMS");
   for (const Case& c : cases) {
     for (double interval_s : {30.0, 60.0, 120.0}) {
-      std::vector<double> gps, dcdr, fitted, first_fit, configured, ratio, ratio_first, ratio_configured, coverage;
+      std::vector<double> gps, dcdr, fitted, no_choice, first_fit, configured, coverage;
+      std::vector<double> ratio, ratio_no_choice, ratio_first, ratio_configured;
       std::vector<double> error_per_drms;  // Per walk, the median over its seconds of the error over sigma_m.
       for (int seed = first; seed < first + walks; ++seed) {
         const reckon::sim::HandHeldWalk w = MakeWalk(c, interval_s, seed);
@@ -78,9 +86,11 @@ void PrintShapeTable(const std::vector<Case>& cases, int walks, int first) {
         dcdr.push_back(rms(reckon::Dcdr(w.epochs, w.given, w.fixes, &summary)));
         const reckon::Track smoothed = reckon::Smooth(w.epochs, w.fixes, reckon::SmootherOptions{}, &w.given).track;
         fitted.push_back(rms(smoothed));
+        no_choice.push_back(rms(reckon::Smooth(w.epochs, w.fixes, NoChoice(), &w.given).track));
         first_fit.push_back(rms(reckon::Smooth(w.epochs, w.fixes, FirstFitOnly(), &w.given).track));
         configured.push_back(rms(reckon::Smooth(w.epochs, w.fixes, ConfiguredShape(), &w.given).track));
         ratio.push_back(fitted.back() / dcdr.back());
+        ratio_no_choice.push_back(no_choice.back() / dcdr.back());
         ratio_first.push_back(first_fit.back() / dcdr.back());
         ratio_configured.push_back(configured.back() / dcdr.back());
         reckon::Coverage cover;
@@ -94,10 +104,14 @@ void PrintShapeTable(const std::vector<Case>& cases, int walks, int first) {
         }
         error_per_drms.push_back(Median(z));
       }
-      const auto worse = std::count_if(ratio.begin(), ratio.end(), [](double r) { return r > 1.05; });
-      std::printf("%-38s %5.0f %6.2f %6.2f %8.2f %9.2f %10.2f %6.2f %11.2f %11.2f %4ld/%d %8.3f %8.2f\n", c.name,
-                  interval_s, Median(gps), Median(dcdr), Median(fitted), Median(first_fit), Median(configured),
-                  Median(ratio), Median(ratio_first), Median(ratio_configured), static_cast<long>(worse), walks,
+      const auto worse_than_dcdr = [](const std::vector<double>& r) {
+        return static_cast<long>(std::count_if(r.begin(), r.end(), [](double x) { return x > 1.05; }));
+      };
+      std::printf("%-38s %5.0f %6.2f %6.2f %8.2f %9.2f %9.2f %10.2f %6.2f %10.2f %11.2f %11.2f %4ld/%d %6ld/%d "
+                  "%8.3f %8.2f\n",
+                  c.name, interval_s, Median(gps), Median(dcdr), Median(fitted), Median(no_choice), Median(first_fit),
+                  Median(configured), Median(ratio), Median(ratio_no_choice), Median(ratio_first),
+                  Median(ratio_configured), worse_than_dcdr(ratio), walks, worse_than_dcdr(ratio_no_choice), walks,
                   Median(coverage), Median(error_per_drms));
     }
   }

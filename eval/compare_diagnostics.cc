@@ -1,5 +1,6 @@
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "core/prep/gps_prep.h"
 #include "eval/compare_stages.h"
@@ -39,6 +40,7 @@ void AddSmootherDiagnostics(const Comparison& c, nlohmann::json* summary) {
     // The DR noise level each smoother found, and in how many trials it came from the few short closures.
     std::vector<double> f_trained, f_self, kappa_trained, kappa_self;
     std::size_t short_trained = 0, short_self = 0;
+    std::map<std::string, std::size_t> chosen_trained, chosen_self;  // Trials per shape chosen by held-out fixes.
     // Self-calibration: how far the smoother's own m, c land from a fit on the trial's 1 Hz GPS.
     std::vector<double> dm, dc;
     // Calibration of the 1-σ: the share of reference seconds inside the 95 % circle (95 % if it is right) and inside
@@ -57,11 +59,13 @@ void AddSmootherDiagnostics(const Comparison& c, nlohmann::json* summary) {
         f_trained.push_back(trained.noise_scale);
         kappa_trained.push_back(trained.across_track_scale);
         short_trained += trained.noise_from_short_closures;
+        if (!trained.shape_choice.empty()) ++chosen_trained[trained.shape_choice];
       }
       if (self.scored && std::isfinite(self.noise_scale)) {
         f_self.push_back(self.noise_scale);
         kappa_self.push_back(self.across_track_scale);
         short_self += self.noise_from_short_closures;
+        if (!self.shape_choice.empty()) ++chosen_self[self.shape_choice];
       }
       n_gps += trained.coverage_gps.seconds;
       n_true += trained.coverage_true.seconds;
@@ -75,13 +79,15 @@ void AddSmootherDiagnostics(const Comparison& c, nlohmann::json* summary) {
       noise[key]["smoother"] = {{"variance_factor", QuartilesJson(f_trained)},
                                 {"across_track_factor", QuartilesJson(kappa_trained)},
                                 {"trials", f_trained.size()},
-                                {"from_short_closures", short_trained}};
+                                {"from_short_closures", short_trained},
+                                {"shape_chosen_by_held_out_fixes", chosen_trained}};
     }
     if (!f_self.empty()) {
       noise[key]["smoother_selfcal"] = {{"variance_factor", QuartilesJson(f_self)},
                                         {"across_track_factor", QuartilesJson(kappa_self)},
                                         {"trials", f_self.size()},
-                                        {"from_short_closures", short_self}};
+                                        {"from_short_closures", short_self},
+                                        {"shape_chosen_by_held_out_fixes", chosen_self}};
     }
     if (!dm.empty()) {
       selfcal[key] = {{"m_minus_fit", QuartilesJson(dm)}, {"c_minus_fit", QuartilesJson(dc)}, {"trials", dm.size()}};

@@ -227,6 +227,19 @@ double MedianSpacing(const std::vector<LocalFix>& fixes) {
   return gaps[gaps.size() / 2];
 }
 
+// The shape's choice by held-out fixes (SmootherOptions::choose_shape_by_held_out_fixes): what ran and each
+// candidate's RMS error at the held-out fixes (null where it was not run).
+nlohmann::json ShapeChoiceJson(const SmootherSummary& s) {
+  nlohmann::json rms = nlohmann::json::array();
+  for (double v : s.shape_held_out_rms_m) {
+    rms.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr));
+  }
+  return {{"chosen", s.shape_choice},
+          {"held_out_fixes", s.shape_folds},
+          {"candidates", kShapeCandidateNames},
+          {"held_out_rms_m", rms}};
+}
+
 // What the smoother was given and found of the DR noise and its priors, for run.json.
 nlohmann::json SmootherNoiseJson(const SmootherTraining& training, const SmootherOptions& o,
                                  const SmootherResult& smoothed, double median_spacing_s) {
@@ -236,6 +249,7 @@ nlohmann::json SmootherNoiseJson(const SmootherTraining& training, const Smoothe
             {"source", smoothed.summary.noise_source},
             {"across_track_factor", smoothed.summary.across_track_scale},
             {"across_track_factor_source", smoothed.summary.across_track_source},
+            {"shape_choice", ShapeChoiceJson(smoothed.summary)},
             {"median_fix_spacing_s", std::isfinite(median_spacing_s) ? nlohmann::json(median_spacing_s) : nullptr},
             {"training_trial_by_span", NoiseCurveJson(training.noise)}}},
           {"speed_curve", VedbaCurveJson(training.curve)},
@@ -258,6 +272,7 @@ void LogSmootherRun(const SmootherResult& smoothed, const SmootherTraining& trai
                    smoothed.summary.noise_source.c_str());
   log << Formatted("  DR error shape     across-track variance x %.3g (%s)\n", smoothed.summary.across_track_scale,
                    smoothed.summary.across_track_source.c_str());
+  log << "  shape chosen       " << smoothed.summary.ShapeChoiceLine() << "\n";
   for (std::size_t i = 0; i < noise.span_s.size(); ++i) {
     log << Formatted("    training trial   factor %.3f over %.0f s spans (%zu windows)\n", noise.factor[i],
                      noise.span_s[i], noise.windows[i]);

@@ -16,6 +16,7 @@
 #include "graph/internal/passes.h"
 #include "graph/internal/preparation.h"
 #include "graph/internal/recovery.h"
+#include "graph/internal/shape_choice.h"
 #include "graph/internal/smoother_problem.h"
 #include "graph/internal/solution.h"
 
@@ -146,10 +147,9 @@ void Finish(const SmootherContext& ctx, const PassState& pass, const Collapsed& 
   result->speed_model.n = ctx.epochs.size();
 }
 
-}  // namespace
-
-SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<LocalFix>& fixes,
-                      const SmootherOptions& options, const SpeedModel* prior) {
+// One run: the preparation, the passes and the track, with the shape as the options say.
+SmootherResult SmoothOnce(const std::vector<Epoch>& all_epochs, const std::vector<LocalFix>& fixes,
+                          const SmootherOptions& options, const SpeedModel* prior) {
   const auto t_start = std::chrono::steady_clock::now();
   std::vector<Epoch> kept, on_scale;
   // A trained speed curve bends the VeDBA before anything reads it (graph/vedba_curve.h).
@@ -185,6 +185,21 @@ SmootherResult Smooth(const std::vector<Epoch>& all_epochs, const std::vector<Lo
   sum.time_recover_s = Seconds(t_rec);
   sum.time_total_s = Seconds(t_start);
   return result;
+}
+
+}  // namespace
+
+SmootherResult Smooth(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
+                      const SmootherOptions& options, const SpeedModel* prior) {
+  const auto t_start = std::chrono::steady_clock::now();
+  SmootherResult run = SmoothOnce(epochs, fixes, options, prior);
+  if (!options.choose_shape_by_held_out_fixes) return run;
+  const graph_internal::ShapeSolver solve = [&](const std::vector<LocalFix>& f, const SmootherOptions& o) {
+    return SmoothOnce(epochs, f, o, prior);
+  };
+  SmootherResult out = graph_internal::ChooseShapeByHeldOutFixes(fixes, options, std::move(run), solve);
+  out.summary.time_total_s = Seconds(t_start);
+  return out;
 }
 
 namespace {

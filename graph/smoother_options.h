@@ -2,6 +2,7 @@
 // priors, the robust loss and the solver settings. Every default is explained in docs/smoother.md.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "graph/vedba_curve.h"
@@ -14,6 +15,13 @@ enum class RobustLoss {
   kHuber,   ///< Quadratic inside the scale, linear outside: bounded influence, convex.
   kCauchy,  ///< log(1 + s/scale²): influence falls off for far outliers, so a 300 m fix is all but ignored.
 };
+
+/// The shape's choice by held-out fixes (SmootherOptions::choose_shape_by_held_out_fixes) runs only where at least
+/// this many interior fixes were kept: with the 1-3 of a walk with a fix every 2 minutes the choice went by chance
+/// (on the choosing walks 0.71 → 0.82 × DCDR there; docs/smoother.md, "The shape chosen by held-out fixes").
+inline constexpr std::size_t kMinShapeFolds = 8;
+/// ... and holds out at most this many of them, evenly spread: each costs one solve per candidate.
+inline constexpr std::size_t kMaxShapeFolds = 20;
 
 /// The smoother's settings. Units are in the names; σ are 1-σ standard deviations.
 struct SmootherOptions {
@@ -46,6 +54,12 @@ struct SmootherOptions {
   /// with a prior as wide as the shape can physically be (docs/smoother.md, "The error's shape": the first fit's
   /// narrow prior is what keeps an unjudged bad fix from reading as DR's error). Off: the first fit stands.
   bool refit_across_track_scale = true;
+  /// Where the shape was fitted and at least kMinShapeFolds interior fixes were kept, choose among the shape
+  /// refitted between passes, its first fit alone and the configured shape by the deployment's own fixes: each of
+  /// up to kMaxShapeFolds of them (evenly spread) left out in turn, the track of the rest predicts it, and the
+  /// candidate with the least RMS error at them is the one run (docs/smoother.md, "The shape chosen by held-out
+  /// fixes"). Off: the shape as refit_across_track_scale says.
+  bool choose_shape_by_held_out_fixes = true;
   /// Stationary epochs (Epoch::stationary) contribute zero displacement with this isotropic 1-σ speed, m/s:
   /// the zero-velocity weight. Smaller = stiffer "did not move".
   double stationary_sigma_mps = 0.05;

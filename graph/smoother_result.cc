@@ -1,6 +1,7 @@
-// SmootherSummary::BriefReport (graph/smoother_result.h).
+// SmootherSummary::BriefReport and ShapeChoiceLine (graph/smoother_result.h).
 #include "graph/smoother_result.h"
 
+#include <cmath>
 #include <cstdio>
 
 namespace reckon {
@@ -16,6 +17,20 @@ std::string SmootherSummary::BriefReport() const {
                 converged ? "converged" : "NOT converged", time_total_s, time_prepare_s, time_solve_s,
                 time_uncertainty_s, time_recover_s);
   return buf;
+}
+
+std::string SmootherSummary::ShapeChoiceLine() const {
+  if (shape_folds == 0) return shape_choice;
+  std::string line = shape_choice + " (" + std::to_string(shape_folds) + " held-out fixes:";
+  const char* sep = " ";
+  for (int c = 0; c < 3; ++c) {
+    if (!std::isfinite(shape_held_out_rms_m[c])) continue;
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "%s%s %.2f m", sep, kShapeCandidateNames[c], shape_held_out_rms_m[c]);
+    line += buf;
+    sep = ", ";
+  }
+  return line + " RMS)";
 }
 
 }  // namespace reckon

@@ -36,6 +36,10 @@ struct BiasSample {
   double sigma_rad = kNaN;  ///< 1-σ, NaN without uncertainty.
 };
 
+/// The error's shapes the choice by held-out fixes judges (SmootherOptions::choose_shape_by_held_out_fixes), in the
+/// order of SmootherSummary::shape_held_out_rms_m; SmootherSummary::shape_choice is one of them when one was chosen.
+inline constexpr const char* kShapeCandidateNames[3] = {"refitted", "first fit", "configured"};
+
 /// How the run went.
 struct SmootherSummary {
   int passes = 0;              ///< Solves run (SmootherOptions::weight_passes).
@@ -69,15 +73,26 @@ struct SmootherSummary {
   /// what set it, e.g. "19 closures between consecutive fixes" (docs/smoother.md, "The error's shape").
   double across_track_scale = 1.0;
   std::string across_track_source;
+  bool across_track_fitted = false;  ///< The shape was fitted to the closures (not the configured factor).
+  /// The shape's choice by held-out fixes (SmootherOptions::choose_shape_by_held_out_fixes): which candidate ran
+  /// (kShapeCandidateNames), or why none was chosen; each candidate's RMS error at the held-out fixes, metres, in
+  /// that order (NaN where not run); how many fixes were held out.
+  std::string shape_choice = "not chosen (off)";
+  double shape_held_out_rms_m[3] = {kNaN, kNaN, kNaN};
+  std::size_t shape_folds = 0;
   // Wall-clock seconds per stage.
   double time_prepare_s = 0.0;      ///< Input checks, collapsing the segments, initialisation.
   double time_solve_s = 0.0;        ///< Ceres, all passes.
   double time_uncertainty_s = 0.0;  ///< Marginal covariances of the fix blocks.
   double time_recover_s = 0.0;      ///< Per-epoch positions and 1-σ.
+  double time_shape_choice_s = 0.0;  ///< The held-out runs of the shape's choice (0 where none ran).
   double time_total_s = 0.0;
 
   /// One line: formulation, sizes, cost, iterations, termination, timings.
   std::string BriefReport() const;
+  /// The shape's choice in one line: "first fit (18 held-out fixes: refitted 1.02 m, first fit 0.91 m, configured
+  /// 1.30 m RMS)", or why none was chosen.
+  std::string ShapeChoiceLine() const;
 };
 
 /// Everything a run returns.

@@ -236,6 +236,7 @@ void SummarizePreparation(const Preparation& prep, std::size_t epochs, SmootherS
   summary->noise_from_short_closures = prep.noise_from_short_closures;
   summary->across_track_scale = prep.across_track_scale;
   summary->across_track_source = prep.across_track_source;
+  summary->across_track_fitted = prep.across_track_fitted;
 }
 
 }  // namespace reckon::graph_internal

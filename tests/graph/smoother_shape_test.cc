@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "baselines/dcdr.h"
+#include "core/track.h"
 #include "eval/evaluator.h"
 #include "graph/smoother.h"
 #include "sim/hand_held_walk.h"
@@ -60,6 +61,8 @@ TEST(Smoother, FindsTheShapeOfTheDeadReckoningErrorFromItsClosures) {
       // shape is fitted, with 179 closures (their ends count as independent in the fit whatever the correlation).
       SmootherOptions told = White();
       told.fix_error_correlation_s = 4000.0;
+      // The fit is under test, not the choice among shapes that follows it (and may keep the configured one).
+      told.choose_shape_by_held_out_fixes = false;
       const SmootherResult r = Smooth(trial.epochs, trial.fixes, told, nullptr);
       std::printf("heading x %.2f seed %d: factor %.3f (closed form %.3f-%.3f), %s\n", k, static_cast<int>(seed),
                   r.summary.across_track_scale, low, high, r.summary.across_track_source.c_str());
@@ -98,14 +101,13 @@ double WalkRms(const Track& track, const sim::HandHeldWalk& w) {
   return ScoreTrack(track, w.truth, w.fixes.front().t_s, w.fixes.back().t_s).rms_m;
 }
 
-// Hand-held walk `seed` (sim/hand_held_walk.h, its default errors) with a fix every interval_s, and DCDR's 2D-RMS on
-// it given the walk's speed model, metres.
+// Hand-held walk `seed` (sim/hand_held_walk.h, the errors of `wo`: by default the walk's own) with a fix every
+// interval_s, and DCDR's 2D-RMS on it given the walk's speed model, metres.
 struct ScoredWalk {
   sim::HandHeldWalk walk;
   double dcdr_rms_m = 0.0;
 };
-ScoredWalk MakeScoredWalk(std::uint64_t seed, double interval_s) {
-  sim::HandHeldWalkOptions wo;
+ScoredWalk MakeScoredWalk(std::uint64_t seed, double interval_s, sim::HandHeldWalkOptions wo = {}) {
   wo.fix_interval_s = interval_s;
   wo.seed = seed;
   ScoredWalk out{sim::MakeHandHeldWalk(wo)};
@@ -211,6 +213,92 @@ TEST(Smoother, AFixLeftOutBeforeTheShapeIsRefittedStaysOut) {
               refitted.size(), median, median_first, median_dcdr);
   EXPECT_LE(median, median_first);
   EXPECT_LT(median, kFarBetterThanDcdr * median_dcdr);
+}
+
+// The walks of bench_hand_held_walks' fourth case: the compass errs as above and the speed too (VeDBA wandering with
+// the hand, SD 0.2 over 30 s, and a stop every 3 minutes), where the refitted shape lost its lead over DCDR.
+sim::HandHeldWalkOptions WalkWithSpeedErrors() {
+  sim::HandHeldWalkOptions wo;
+  wo.speed_noise_sd = 0.2;
+  wo.stops_per_s = 1.0 / 180.0;
+  return wo;
+}
+
+TEST(Smoother, WhereItsFixesCanJudgeItTheShapeIsChosenByHeldOutFixes) {
+  // 12 such walks with a fix every 30 s (10-20 fixes). Without the choice the refitted shape is the one run; with
+  // it, the candidate whose track best predicts the walk's own held-out fixes. The choice must lower the median
+  // ratio to DCDR and bring it below DCDR, and on every walk run the candidate with the least held-out RMS.
+  // Measured on these walks: 0.88 with the choice against 1.08 without (bench_hand_held_walks, 40 walks: 0.86
+  // against 1.01 on walks 1-40, 0.86 against 0.96 on 101-140). kBelowDcdr allows 12 walks' sampling spread.
+  constexpr double kBelowDcdr = 0.95;
+  std::vector<double> chosen, refitted;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const ScoredWalk scored = MakeScoredWalk(seed, 30.0, WalkWithSpeedErrors());
+    const sim::HandHeldWalk& w = scored.walk;
+    SmootherOptions no_choice;
+    no_choice.choose_shape_by_held_out_fixes = false;
+    const SmootherResult r = Smooth(w.epochs, w.fixes, SmootherOptions{}, &w.given);
+    chosen.push_back(WalkRms(r.track, w) / scored.dcdr_rms_m);
+    refitted.push_back(WalkRms(Smooth(w.epochs, w.fixes, no_choice, &w.given).track, w) / scored.dcdr_rms_m);
+    const SmootherSummary& s = r.summary;
+    EXPECT_GE(s.shape_folds, kMinShapeFolds) << seed;
+    EXPECT_LE(s.shape_folds, kMaxShapeFolds) << seed;
+    int least = 0;
+    for (int c = 1; c < 3; ++c) least = s.shape_held_out_rms_m[c] < s.shape_held_out_rms_m[least] ? c : least;
+    EXPECT_EQ(s.shape_choice, kShapeCandidateNames[least]) << seed;
+  }
+  const double median_chosen = ComputeQuartiles(chosen).median, median_refitted = ComputeQuartiles(refitted).median;
+  std::printf("VeDBA wandering, stops, a fix every 30 s: smoother / DCDR median %.2f chosen by held-out fixes, %.2f "
+              "refitted\n",
+              median_chosen, median_refitted);
+  EXPECT_LT(median_chosen, median_refitted);
+  EXPECT_LT(median_chosen, kBelowDcdr);
+}
+
+TEST(Smoother, AShapesHeldOutRmsIsTheTrackOfTheOtherFixesAtEachHeldOutFix) {
+  // The score of the shape's first fit recomputed by hand on one walk of 10-20 fixes (every interior fix held
+  // out): each interior fix left out, the smoother run on the rest with the first fit alone, its track interpolated
+  // at the fix's time. It must equal what the choice reports for that candidate (the same runs: to rounding).
+  constexpr double kSameRuns_m = 1e-9;
+  const ScoredWalk scored = MakeScoredWalk(4, 30.0, WalkWithSpeedErrors());
+  const sim::HandHeldWalk& w = scored.walk;
+  ASSERT_LE(w.fixes.size() - 2, kMaxShapeFolds);
+  const SmootherResult r = Smooth(w.epochs, w.fixes, SmootherOptions{}, &w.given);
+  ASSERT_EQ(r.summary.shape_folds, w.fixes.size() - 2);
+  SmootherOptions first_fit;
+  first_fit.choose_shape_by_held_out_fixes = false;
+  first_fit.refit_across_track_scale = false;
+  first_fit.compute_uncertainty = false;
+  double sum2 = 0.0;
+  for (std::size_t k = 1; k + 1 < w.fixes.size(); ++k) {
+    std::vector<LocalFix> rest = w.fixes;
+    rest.erase(rest.begin() + static_cast<long>(k));
+    const TrackPoint p = InterpolateTrack(Smooth(w.epochs, rest, first_fit, &w.given).track.points, w.fixes[k].t_s);
+    sum2 += std::pow(p.east_m - w.fixes[k].east_m, 2) + std::pow(p.north_m - w.fixes[k].north_m, 2);
+  }
+  const double by_hand = std::sqrt(sum2 / static_cast<double>(w.fixes.size() - 2));
+  std::printf("first fit's held-out RMS %.4f m by hand, %.4f m reported (%s chosen)\n", by_hand,
+              r.summary.shape_held_out_rms_m[1], r.summary.shape_choice.c_str());
+  EXPECT_NEAR(r.summary.shape_held_out_rms_m[1], by_hand, kSameRuns_m);
+}
+
+TEST(Smoother, WithFewerInteriorFixesThanTheChoiceNeedsTheRefittedShapeRuns) {
+  // A walk with a fix every 2 minutes (3-4 interior fixes): too few held-out fixes to judge a shape by, so no
+  // candidate is run and the track is the refitted shape's, the same to the bit.
+  const ScoredWalk scored = MakeScoredWalk(2, 120.0);
+  const sim::HandHeldWalk& w = scored.walk;
+  ASSERT_LT(w.fixes.size() - 2, kMinShapeFolds);
+  SmootherOptions no_choice;
+  no_choice.choose_shape_by_held_out_fixes = false;
+  const SmootherResult with = Smooth(w.epochs, w.fixes, SmootherOptions{}, &w.given);
+  const SmootherResult without = Smooth(w.epochs, w.fixes, no_choice, &w.given);
+  EXPECT_EQ(with.summary.shape_folds, 0u);
+  EXPECT_EQ(with.summary.shape_choice.rfind("not chosen (", 0), 0u) << with.summary.shape_choice;
+  ASSERT_EQ(with.track.points.size(), without.track.points.size());
+  for (std::size_t i = 0; i < with.track.points.size(); ++i) {
+    EXPECT_EQ(with.track.points[i].east_m, without.track.points[i].east_m) << i;
+    EXPECT_EQ(with.track.points[i].north_m, without.track.points[i].north_m) << i;
+  }
 }
 
 TEST(HandHeldWalk, SameOptionsSameWalkAndBadOptionsAreRefused) {
