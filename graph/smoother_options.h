@@ -18,7 +18,8 @@ enum class RobustLoss {
 
 /// The shape's choice by held-out fixes (SmootherOptions::choose_shape_by_held_out_fixes) runs only where at least
 /// this many interior fixes were kept: with the 1-3 of a walk with a fix every 2 minutes the choice went by chance
-/// (on the choosing walks 0.71 → 0.82 × DCDR there; docs/smoother.md, "The shape chosen by held-out fixes").
+/// (on the choosing walks 0.71 → 0.82 × DCDR there). 6 reached more walks with a fix a minute and traded one case
+/// against another (docs/smoother.md, "The shape chosen by held-out fixes").
 inline constexpr std::size_t kMinShapeFolds = 8;
 /// ... and holds out at most this many of them, evenly spread: each costs one solve per candidate.
 inline constexpr std::size_t kMaxShapeFolds = 20;
