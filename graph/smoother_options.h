@@ -169,8 +169,9 @@ struct SmootherOptions {
   /// iterations and the solve 23-31 → 14-16 s, the same 364 fixes flagged and the track within 2.1 cm (RMS 0.44 mm)
   /// of the one screened at 1e-9 (docs/performance.md, "The screening passes").
   double screening_function_tolerance = 1e-7;
-  /// Threads for the per-epoch passes (collapsing, recovery). Work is split by segment and joined in a fixed
-  /// order, and Ceres itself runs on one thread, so results are identical for every thread count.
+  /// Threads for the per-epoch passes (collapsing, recovery) and the shape's held-out runs (one run a thread). Work
+  /// is split by segment or run and joined in a fixed order, and Ceres itself runs on one thread, so results are
+  /// identical for every thread count.
   int num_threads = 1;
   /// Give every position its 1-σ; false leaves sigma_m NaN (the fix marginals are still computed: the outlier
   /// test needs them).

@@ -1,12 +1,14 @@
 // The error's shape chosen by held-out fixes (graph/internal/shape_choice.h).
 #include "graph/internal/shape_choice.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
 #include <utility>
 
 #include "core/error.h"
+#include "core/parallel.h"
 #include "core/track.h"
 
 namespace reckon::graph_internal {
@@ -34,16 +36,22 @@ std::vector<std::size_t> Folds(const std::vector<std::size_t>& kept) {
 }
 
 // The candidate's RMS error at the held-out fixes, metres: each left out, the rest's track interpolated at its time.
+// The folds share candidate.num_threads workers, each solve on one thread; each fold's error goes to its own slot
+// and the slots are summed in order, so the result does not depend on the thread count.
 double HeldOutRms(const std::vector<LocalFix>& fixes, const std::vector<std::size_t>& folds,
                   const SmootherOptions& candidate, const ShapeSolver& solve) {
-  double sum2 = 0.0;
-  for (std::size_t k : folds) {
+  SmootherOptions one_thread = candidate;
+  one_thread.num_threads = 1;
+  std::vector<double> error2(folds.size());
+  ParallelFor(folds.size(), static_cast<unsigned>(std::max(1, candidate.num_threads)), nullptr, [&](std::size_t i) {
+    const std::size_t k = folds[i];
     std::vector<LocalFix> rest = fixes;
     rest.erase(rest.begin() + static_cast<long>(k));
-    const SmootherResult r = solve(rest, candidate);
-    const TrackPoint p = InterpolateTrack(r.track.points, fixes[k].t_s);
-    sum2 += std::pow(p.east_m - fixes[k].east_m, 2) + std::pow(p.north_m - fixes[k].north_m, 2);
-  }
+    const TrackPoint p = InterpolateTrack(solve(rest, one_thread).track.points, fixes[k].t_s);
+    error2[i] = std::pow(p.east_m - fixes[k].east_m, 2) + std::pow(p.north_m - fixes[k].north_m, 2);
+  });
+  double sum2 = 0.0;
+  for (double e2 : error2) sum2 += e2;
   return std::sqrt(sum2 / static_cast<double>(folds.size()));
 }
 

@@ -27,6 +27,7 @@ SmootherOptions CandidateOptions(const SmootherOptions& options, ShapeCandidate 
 /// fixes, for every candidate (the refitted shape only where options.refit_across_track_scale is on). The
 /// candidate with the least RMS error at the held-out fixes is returned, run on every fix (`run` itself where it
 /// is the one; a tie keeps it), with its summary's shape_choice, shape_held_out_rms_m and shape_folds filled in.
+/// The held-out runs share options.num_threads threads, one run a thread, with the same choice for every count.
 /// Elsewhere `run`, its shape_choice saying why. A held-out run's InputError stops the choice (run is returned,
 /// with the error in shape_choice): it is a check, not the result.
 SmootherResult ChooseShapeByHeldOutFixes(const std::vector<LocalFix>& fixes, const SmootherOptions& options,

@@ -280,6 +280,16 @@ TEST(Smoother, AShapesHeldOutRmsIsTheTrackOfTheOtherFixesAtEachHeldOutFix) {
   std::printf("first fit's held-out RMS %.4f m by hand, %.4f m reported (%s chosen)\n", by_hand,
               r.summary.shape_held_out_rms_m[1], r.summary.shape_choice.c_str());
   EXPECT_NEAR(r.summary.shape_held_out_rms_m[1], by_hand, kSameRuns_m);
+  // The held-out runs shared among two threads: the same scores and the same track, to the bit.
+  SmootherOptions two_threads;
+  two_threads.num_threads = 2;
+  const SmootherResult r2 = Smooth(w.epochs, w.fixes, two_threads, &w.given);
+  for (int c = 0; c < 3; ++c) EXPECT_EQ(r2.summary.shape_held_out_rms_m[c], r.summary.shape_held_out_rms_m[c]) << c;
+  ASSERT_EQ(r2.track.points.size(), r.track.points.size());
+  for (std::size_t i = 0; i < r.track.points.size(); ++i) {
+    EXPECT_EQ(r2.track.points[i].east_m, r.track.points[i].east_m) << i;
+    EXPECT_EQ(r2.track.points[i].sigma_m, r.track.points[i].sigma_m) << i;
+  }
 }
 
 TEST(Smoother, WithFewerInteriorFixesThanTheChoiceNeedsTheRefittedShapeRuns) {
