@@ -237,7 +237,8 @@ nlohmann::json ShapeChoiceJson(const SmootherSummary& s) {
   return {{"chosen", s.shape_choice},
           {"held_out_fixes", s.shape_folds},
           {"candidates", kShapeCandidateNames},
-          {"held_out_rms_m", rms}};
+          {"held_out_rms_m", rms},
+          {"sigma_scale", s.sigma_scale}};
 }
 
 // What the smoother was given and found of the DR noise and its priors, for run.json.

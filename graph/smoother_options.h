@@ -61,6 +61,12 @@ struct SmootherOptions {
   /// candidate with the least RMS error at them is the one run (docs/smoother.md, "The shape chosen by held-out
   /// fixes"). Off: the shape as refit_across_track_scale says.
   bool choose_shape_by_held_out_fixes = true;
+  /// Where that choice ran (and compute_uncertainty is on), scale the track's 1-σ so that it matches the errors
+  /// at the held-out fixes: every sigma_m (and ellipse axis) times sqrt(median(e²/sigma_m²)/ln 2) over the chosen
+  /// candidate's held-out fixes, e its error there and sigma_m its 1-σ at that time (for a round Gaussian e²/DRMS²
+  /// is exponential with median ln 2). The positions do not change (docs/smoother.md, "The 1-σ from held-out
+  /// fixes"). Off: the model's 1-σ as it is.
+  bool calibrate_sigma_by_held_out_fixes = true;
   /// Stationary epochs (Epoch::stationary) contribute zero displacement with this isotropic 1-σ speed, m/s:
   /// the zero-velocity weight. Smaller = stiffer "did not move".
   double stationary_sigma_mps = 0.05;

@@ -30,7 +30,13 @@ std::string SmootherSummary::ShapeChoiceLine() const {
     line += buf;
     sep = ", ";
   }
-  return line + " RMS)";
+  line += " RMS)";
+  if (sigma_scale != 1.0) {
+    char buf[96];
+    std::snprintf(buf, sizeof(buf), "; the track's 1-sigma x %.3g to match their errors", sigma_scale);
+    line += buf;
+  }
+  return line;
 }
 
 }  // namespace reckon

@@ -80,6 +80,9 @@ struct SmootherSummary {
   std::string shape_choice = "not chosen (off)";
   double shape_held_out_rms_m[3] = {kNaN, kNaN, kNaN};
   std::size_t shape_folds = 0;
+  /// What the track's 1-σ was multiplied by to match the held-out fixes' errors
+  /// (SmootherOptions::calibrate_sigma_by_held_out_fixes); 1 where it was not.
+  double sigma_scale = 1.0;
   // Wall-clock seconds per stage.
   double time_prepare_s = 0.0;      ///< Input checks, collapsing the segments, initialisation.
   double time_solve_s = 0.0;        ///< Ceres, all passes.
@@ -91,7 +94,7 @@ struct SmootherSummary {
   /// One line: formulation, sizes, cost, iterations, termination, timings.
   std::string BriefReport() const;
   /// The shape's choice in one line: "first fit (18 held-out fixes: refitted 1.02 m, first fit 0.91 m, configured
-  /// 1.30 m RMS)", or why none was chosen.
+  /// 1.30 m RMS); the track's 1-sigma x 0.21 to match their errors", or why none was chosen.
   std::string ShapeChoiceLine() const;
 };
 

@@ -26,7 +26,9 @@ SmootherOptions CandidateOptions(const SmootherOptions& options, ShapeCandidate 
 /// spread, are each left out in turn and predicted by the track (interpolated at its time) of a run on the other
 /// fixes, for every candidate (the refitted shape only where options.refit_across_track_scale is on). The
 /// candidate with the least RMS error at the held-out fixes is returned, run on every fix (`run` itself where it
-/// is the one; a tie keeps it), with its summary's shape_choice, shape_held_out_rms_m and shape_folds filled in.
+/// is the one; a tie keeps it), with its summary's shape_choice, shape_held_out_rms_m and shape_folds filled in,
+/// and, with options.calibrate_sigma_by_held_out_fixes and compute_uncertainty, its track's 1-σ scaled to the
+/// chosen candidate's errors at the held-out fixes (SmootherSummary::sigma_scale).
 /// The held-out runs share options.num_threads threads, one run a thread, with the same choice for every count.
 /// Elsewhere `run`, its shape_choice saying why. A held-out run's InputError stops the choice (run is returned,
 /// with the error in shape_choice): it is a check, not the result.

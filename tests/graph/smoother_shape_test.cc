@@ -268,18 +268,37 @@ TEST(Smoother, AShapesHeldOutRmsIsTheTrackOfTheOtherFixesAtEachHeldOutFix) {
   SmootherOptions first_fit;
   first_fit.choose_shape_by_held_out_fixes = false;
   first_fit.refit_across_track_scale = false;
-  first_fit.compute_uncertainty = false;
   double sum2 = 0.0;
+  std::vector<double> error2_per_sigma2;
   for (std::size_t k = 1; k + 1 < w.fixes.size(); ++k) {
     std::vector<LocalFix> rest = w.fixes;
     rest.erase(rest.begin() + static_cast<long>(k));
     const TrackPoint p = InterpolateTrack(Smooth(w.epochs, rest, first_fit, &w.given).track.points, w.fixes[k].t_s);
-    sum2 += std::pow(p.east_m - w.fixes[k].east_m, 2) + std::pow(p.north_m - w.fixes[k].north_m, 2);
+    const double e2 = std::pow(p.east_m - w.fixes[k].east_m, 2) + std::pow(p.north_m - w.fixes[k].north_m, 2);
+    sum2 += e2;
+    error2_per_sigma2.push_back(e2 / (p.sigma_m * p.sigma_m));
   }
   const double by_hand = std::sqrt(sum2 / static_cast<double>(w.fixes.size() - 2));
   std::printf("first fit's held-out RMS %.4f m by hand, %.4f m reported (%s chosen)\n", by_hand,
               r.summary.shape_held_out_rms_m[1], r.summary.shape_choice.c_str());
   EXPECT_NEAR(r.summary.shape_held_out_rms_m[1], by_hand, kSameRuns_m);
+  // The chosen candidate's 1-σ scaled so that the median e²/sigma_m² at the held-out fixes is ln 2 (a round
+  // Gaussian's): recomputed from the same runs, and every point's 1-σ that factor times the uncalibrated one.
+  ASSERT_EQ(r.summary.shape_choice, "first fit");
+  const double scale_by_hand = std::sqrt(ComputeQuartiles(error2_per_sigma2).median / std::log(2.0));
+  std::printf("1-sigma scale %.4f by hand, %.4f reported\n", scale_by_hand, r.summary.sigma_scale);
+  EXPECT_NEAR(r.summary.sigma_scale, scale_by_hand, 1e-12 * scale_by_hand);
+  SmootherOptions uncalibrated;
+  uncalibrated.calibrate_sigma_by_held_out_fixes = false;
+  const SmootherResult u = Smooth(w.epochs, w.fixes, uncalibrated, &w.given);
+  ASSERT_EQ(u.track.points.size(), r.track.points.size());
+  EXPECT_EQ(u.summary.sigma_scale, 1.0);
+  for (std::size_t i = 0; i < r.track.points.size(); ++i) {
+    EXPECT_EQ(u.track.points[i].east_m, r.track.points[i].east_m) << i;
+    EXPECT_NEAR(r.track.points[i].sigma_m, r.summary.sigma_scale * u.track.points[i].sigma_m,
+                1e-12 * u.track.points[i].sigma_m)
+        << i;
+  }
   // The held-out runs shared among two threads: the same scores and the same track, to the bit.
   SmootherOptions two_threads;
   two_threads.num_threads = 2;
@@ -290,6 +309,35 @@ TEST(Smoother, AShapesHeldOutRmsIsTheTrackOfTheOtherFixesAtEachHeldOutFix) {
     EXPECT_EQ(r2.track.points[i].east_m, r.track.points[i].east_m) << i;
     EXPECT_EQ(r2.track.points[i].sigma_m, r.track.points[i].sigma_m) << i;
   }
+}
+
+TEST(Smoother, HeldOutFixesBringTheCircleOfAWalkWithExactFixesToItsNominalShare) {
+  // 12 walks (the default errors) with a fix every 30 s. The fixes are exact but report 1.5 m, so the model's 95 %
+  // circle holds every second of the truth; scaled to the errors at the held-out fixes, the median share must
+  // fall into the 85-99 % that issue 9 asks of a calibrated 1-σ (the positions do not change: checked above).
+  // Measured: 1.000 without the scale, 0.95 with it (bench_hand_held_walks, 40 walks: 0.945 on walks 1-40).
+  constexpr double kLow = 0.85, kHigh = 0.99;
+  std::vector<double> calibrated, model;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const ScoredWalk scored = MakeScoredWalk(seed, 30.0);
+    const sim::HandHeldWalk& w = scored.walk;
+    const SmootherResult r = Smooth(w.epochs, w.fixes, SmootherOptions{}, &w.given);
+    const auto share_in_circle = [&](const Track& track) {
+      Coverage cover;
+      CountCoverage(track, w.truth, w.fixes.front().t_s, w.fixes.back().t_s, &cover);
+      return static_cast<double>(cover.in_95) / static_cast<double>(cover.seconds);
+    };
+    calibrated.push_back(share_in_circle(r.track));
+    // The model's own 1-σ is the scaled one over the scale (AShapesHeldOutRms... checks that point by point).
+    Track as_modelled = r.track;
+    for (TrackPoint& p : as_modelled.points) p.sigma_m /= r.summary.sigma_scale;
+    model.push_back(share_in_circle(as_modelled));
+  }
+  const double median = ComputeQuartiles(calibrated).median;
+  std::printf("a fix every 30 s: median share of the truth inside the 95 %% circle %.3f scaled, %.3f as modelled\n",
+              median, ComputeQuartiles(model).median);
+  EXPECT_GE(median, kLow);
+  EXPECT_LE(median, kHigh);
 }
 
 TEST(Smoother, WithFewerInteriorFixesThanTheChoiceNeedsTheRefittedShapeRuns) {
