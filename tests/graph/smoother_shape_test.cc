@@ -11,8 +11,10 @@
 #include <vector>
 
 #include "baselines/dcdr.h"
+#include "core/error.h"
 #include "core/track.h"
 #include "eval/evaluator.h"
+#include "graph/internal/shape_choice.h"
 #include "graph/smoother.h"
 #include "sim/hand_held_walk.h"
 #include "sim/synthetic.h"
@@ -340,6 +342,32 @@ TEST(Smoother, HeldOutFixesBringTheCircleOfAWalkWithExactFixesToItsNominalShare)
   EXPECT_LE(median, kHigh);
 }
 
+TEST(Smoother, AHeldOutRunThatFailsLeavesTheRunAsItWasAndSaysWhy) {
+  // The choice is a check on the run, not the result: where a held-out run stops with an InputError, the run on
+  // every fix is returned untouched (its track, its 1-σ) and the summary names the failure.
+  const ScoredWalk scored = MakeScoredWalk(4, 30.0);
+  const sim::HandHeldWalk& w = scored.walk;
+  SmootherOptions no_choice;
+  no_choice.choose_shape_by_held_out_fixes = false;
+  const SmootherResult run = Smooth(w.epochs, w.fixes, no_choice, &w.given);
+  ASSERT_TRUE(run.summary.across_track_fitted);
+  ASSERT_GE(w.fixes.size() - 2, kMinShapeFolds);
+  const graph_internal::ShapeSolver failing = [](const std::vector<LocalFix>&,
+                                                  const SmootherOptions&) -> SmootherResult {
+    throw InputError("smoother: fix 3: time or position is not finite");
+  };
+  const SmootherResult out = graph_internal::ChooseShapeByHeldOutFixes(w.fixes, SmootherOptions{}, run, failing);
+  EXPECT_EQ(out.summary.shape_choice.rfind("not chosen (a held-out run failed: smoother: fix 3", 0), 0u)
+      << out.summary.shape_choice;
+  EXPECT_EQ(out.summary.shape_folds, 0u);
+  EXPECT_EQ(out.summary.sigma_scale, 1.0);
+  ASSERT_EQ(out.track.points.size(), run.track.points.size());
+  for (std::size_t i = 0; i < run.track.points.size(); ++i) {
+    EXPECT_EQ(out.track.points[i].east_m, run.track.points[i].east_m) << i;
+    EXPECT_EQ(out.track.points[i].sigma_m, run.track.points[i].sigma_m) << i;
+  }
+}
+
 TEST(Smoother, WithFewerInteriorFixesThanTheChoiceNeedsTheRefittedShapeRuns) {
   // A walk with a fix every 2 minutes (3-4 interior fixes): too few held-out fixes to judge a shape by, so no
   // candidate is run and the track is the refitted shape's, the same to the bit.
@@ -442,6 +470,15 @@ TEST(HandHeldWalk, VedbaWandersAndStopsStandStillAsStated) {
   o.speed_noise_sd = 0.2;
   o.stops_per_s = -1.0;
   EXPECT_FALSE(o.IsValid(&why));
+  o.stops_per_s = 1.0 / 120.0;
+  o.speed_noise_tau_s = 0.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  o.speed_noise_tau_s = 30.0;
+  o.stop_vedba_g = -0.01;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("stop_vedba_g"), std::string::npos) << why;
+  o.stop_vedba_g = 0.02;
+  EXPECT_TRUE(o.IsValid(&why)) << why;
 }
 
 }  // namespace
