@@ -26,7 +26,10 @@ if(RECKON_FUZZ)
   # x86-64 without FMA never does; the tests that compare results bit for bit, or to 1e-9 m at arguments of 2e7
   # rad, need the release build's arithmetic (DeadReckon.ReproducesAPathWhoseEpochsWereMadeFromIt and
   # cli.sample_regenerates failed without it).
-  add_compile_options(-fsanitize=${RECKON_SANITIZE},fuzzer-no-link -fno-sanitize-recover=all -fno-omit-frame-pointer
+  # The fuzzers' coverage instrumentation (fuzzer-no-link: a counter per edge and a hook on every comparison) goes
+  # only where the fuzz targets reach, core/ and core/io/ (reckon_fuzz_coverage below): everywhere else it only
+  # slowed the instrumented tests, the smoother's by 20-40 times against the release build (docs/fuzzing.md).
+  add_compile_options(-fsanitize=${RECKON_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer
                       -gline-tables-only -O1 -ffp-contract=off)
   add_link_options(-fsanitize=${RECKON_SANITIZE})
   # One object per 8 sources (CMake's unity build): CI builds this tree from scratch beside the release one, and the
@@ -124,6 +127,15 @@ file(GLOB reckon_graph_internal_srcs CONFIGURE_DEPENDS graph/internal/*.cc)
 target_sources(reckon_graph PRIVATE ${reckon_graph_internal_srcs})
 # The study evaluation above the methods: scoring, the method dispatch, the comparison, reports.
 reckon_library(reckon_eval eval reckon_graph reckon_baselines reckon_prep reckon_io reckon_core)
+# reckon_fuzz_coverage(TARGET...): the libFuzzer coverage instrumentation, on the code the fuzz targets run.
+function(reckon_fuzz_coverage)
+  if(RECKON_FUZZ)
+    foreach(target ${ARGN})
+      target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+    endforeach()
+  endif()
+endfunction()
+reckon_fuzz_coverage(reckon_core reckon_io)
 if(RECKON_UNITY_RELEASE)
   set_target_properties(reckon_core reckon_io reckon_sim reckon_baselines reckon_eval
                         PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
