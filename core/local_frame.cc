@@ -32,6 +32,13 @@ LocalFrame::LocalFrame(double lat0_deg, double lon0_deg)
   edu_ = dot(east, up);
   ndu_ = dot(north, up);
   udu_ = dot(up, up);
+  for (int i = 0; i < 3; ++i) {
+    o_[i] = o[i];
+    e_[i] = east[i];
+    n_[i] = north[i];
+    u_[i] = up[i];
+  }
+  b2_over_a2_ = (b / a) * (b / a);
 }
 
 void LocalFrame::Forward(double lat_deg, double lon_deg, double* east_m, double* north_m) const {
@@ -49,8 +56,18 @@ void LocalFrame::Reverse(double east_m, double north_m, double* lat_deg, double*
   const double b = 2.0 * (odu_ + e * edu_ + n * ndu_);
   const double c = 2.0 * (e * ode_ + n * odn_) + e * e * ede_ + 2.0 * e * n * edn_ + n * n * ndn_;
   const double up_m = -2.0 * c / (b + std::sqrt(b * b - 4.0 * a * c));
-  double h_m = 0.0;
-  cartesian_.Reverse(east_m, north_m, up_m, *lat_deg, *lon_deg, h_m);
+  // The point X = O + eE + nN + uU is on the ellipsoid (to rounding), so its geodetic latitude is that of
+  // the ellipsoid's normal there, ∝ (x/a², y/a², z/b²): tan(lat) = z / (p·b²/a²), p = sqrt(x² + y²). A
+  // general geocentric-to-geodetic conversion (GeographicLib's, for any height) costs several times more: on a
+  // year's track of 15.8 M points it was a fifth of a DCDR run's CPU (docs/performance.md, "The track's
+  // latitude and longitude in closed form"). Rounding puts X within nanometres of the surface, and a height h
+  // along the normal moves this latitude by about h·e²/N rad (1e-18 rad here); tests/core/prep/geodesy_test.cc
+  // checks it against the general conversion.
+  double x[3];
+  for (int i = 0; i < 3; ++i) x[i] = o_[i] + e * e_[i] + n * n_[i] + up_m * u_[i];
+  const double p = std::sqrt(x[0] * x[0] + x[1] * x[1]);
+  *lat_deg = std::atan2(x[2], p * b2_over_a2_) * (180.0 / kPi);
+  *lon_deg = std::atan2(x[1], x[0]) * (180.0 / kPi);
 }
 
 }  // namespace reckon

@@ -32,6 +32,9 @@ class LocalFrame {
   double ode_ = 0.0, odn_ = 0.0, odu_ = 0.0;             // OᵀDE, OᵀDN, OᵀDU
   double ede_ = 0.0, edn_ = 0.0, ndn_ = 0.0;             // EᵀDE, EᵀDN, NᵀDN
   double edu_ = 0.0, ndu_ = 0.0, udu_ = 0.0;             // EᵀDU, NᵀDU, UᵀDU
+  // O, E, N, U themselves (geocentric metres and unit vectors), for the point's geocentric coordinates.
+  double o_[3] = {0.0, 0.0, 0.0}, e_[3] = {0.0, 0.0, 0.0}, n_[3] = {0.0, 0.0, 0.0}, u_[3] = {0.0, 0.0, 0.0};
+  double b2_over_a2_ = 1.0;  // (b/a)², b the semi-minor axis
 };
 
 }  // namespace reckon

@@ -5,6 +5,7 @@
 #include <string>
 
 #include <GeographicLib/Geodesic.hpp>
+#include <GeographicLib/LocalCartesian.hpp>
 #include <gtest/gtest.h>
 
 #include "core/error.h"
@@ -63,6 +64,41 @@ TEST(LocalFrameTest, RoundTripWithinAMicrometreOver200Km) {
         frame.Forward(lat, lon, &e2, &n2);
         EXPECT_NEAR(e2, east, 1e-6) << lat0 << " " << east << " " << north;
         EXPECT_NEAR(n2, north, 1e-6) << lat0 << " " << east << " " << north;
+      }
+    }
+  }
+}
+
+// Reverse's latitude is the ellipsoid normal's at the point it solves for; the oracle is GeographicLib's general
+// conversion of the frame's (east, north, up), with up found by its own fixed-point iteration (up -= height, 20
+// times: the height then stays within 10 nm, geocentric rounding at 6,400 km being about 1 nm). 1e-11 degrees is
+// about a micrometre on the ground; the track files print 1e-8.
+TEST(LocalFrameTest, ReverseAgreesWithTheGeneralGeodeticConversion) {
+  constexpr double kAngleTolerance_deg = 1e-11;
+  for (double lat0 : {-90.0, -60.5, -1e-3, 0.0, 33.3, 51.76, 89.99, 90.0}) {
+    for (double lon0 : {-180.0, -0.24, 120.0, 179.99}) {
+      const LocalFrame frame(lat0, lon0);
+      const GeographicLib::LocalCartesian general(lat0, lon0, 0.0);
+      for (double east : {-200000.0, -1234.5, 0.0, 0.3, 50000.0}) {
+        for (double north : {-150000.0, -7.0, 0.0, 2500.0, 200000.0}) {
+          double lat = 0.0, lon = 0.0;
+          frame.Reverse(east, north, &lat, &lon);
+          double up = 0.0, lat_g = 0.0, lon_g = 0.0, h = 1.0;
+          for (int i = 0; i < 20; ++i) {
+            general.Reverse(east, north, up, lat_g, lon_g, h);
+            up -= h;
+          }
+          ASSERT_LT(std::fabs(h), 1e-8) << "the oracle's iteration did not converge";
+          EXPECT_NEAR(lat, lat_g, kAngleTolerance_deg) << lat0 << " " << lon0 << " " << east << " " << north;
+          // Longitude is undefined at a pole; elsewhere compare modulo 360°.
+          if (std::fabs(lat_g) < 90.0 - 1e-9) {
+            const double dlon = std::remainder(lon - lon_g, 360.0);
+            EXPECT_NEAR(dlon * std::cos(lat_g * M_PI / 180.0), 0.0, kAngleTolerance_deg)
+                << lat0 << " " << lon0 << " " << east << " " << north;
+            EXPECT_GE(lon, -180.0);
+            EXPECT_LE(lon, 180.0);
+          }
+        }
       }
     }
   }
