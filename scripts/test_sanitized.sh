@@ -21,8 +21,18 @@ mkdir -p "$reports"
 # Left out unless RECKON_SANITIZE_LONG=1 (docs/fuzzing.md has each one's time under the sanitizers): the tests over
 # 10 s in the release build, 7-19 times longer instrumented: the paper's whole study (PaperStudyTest,
 # PaperCredibilityTest), the seed panel and the simulated study (cli.reporting_seeds, cli.compare_simulated), and
-# the kill tests, which rerun `compare` tens of times (cli.faults, cli.kills).
+# the kill tests, which rerun `compare` tens of times (cli.faults, cli.kills). And the smoother's statistical tests
+# over many simulated walks (25-60 s each instrumented), whose code lighter tests run under the sanitizers too: the
+# held-out shape choice and its 1-sigma (Smoother.AShapesHeldOutRmsIsTheTrackOfTheOtherFixesAtEachHeldOutFix), the
+# training (cli.run_trained), the speed curve (cli.speed_curve), the noise level and the shape's fit (the rest of
+# tests/graph).
 long_tests='^(PaperStudyTest|PaperCredibilityTest)[.]|^cli[.](faults|kills|reporting_seeds|compare_simulated)$'
+long_tests+='|^Smoother[.](TrainingMeasuresTheSpeedModelsSpreadAndTheNoiseLevel'
+long_tests+='|AShortWalkSetsItsOwnNoiseLevelFromItsFewClosures'
+long_tests+='|WhereItsFixesCanJudgeItTheShapeIsChosenByHeldOutFixes'
+long_tests+='|AHandHeldWalkWithACompassThatErrsAcrossTrackStaysWithDcdrOrBetter'
+long_tests+='|HeldOutFixesBringTheCircleOfAWalkWithExactFixesToItsNominalShare)$'
+long_tests+='|^VedbaCurve[.]MakesTheTrainedSmootherBetterWhereTheSpeedBends$'
 exclude=(-E "$long_tests")
 [[ "${RECKON_SANITIZE_LONG:-0}" == 1 ]] && exclude=()
 status=0
