@@ -105,6 +105,7 @@ Track Dcdr(const std::vector<Epoch>& epochs, const SpeedModel& model, const std:
   Track out;
   out.method = "dcdr";
   out.points.reserve(pt.size() + fixes.size());
+  AdviseHugePages(out.points.data(), out.points.capacity() * sizeof(TrackPoint));
   std::size_t j = 0;  // next DR point to consider
   double sum_c = 0.0;
   double sum_dt = 0.0;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/pages.h"
 #include "core/track.h"
 
 namespace reckon {
@@ -91,6 +92,7 @@ Track DeadReckon(const std::vector<Epoch>& epochs, const SpeedModel& model, cons
     gaps += epochs[i].t_s > epochs[i - 1].t_s + epochs[i - 1].dt_s + kGapThreshold_s ? 1 : 0;
   }
   track.points.reserve(epochs.size() + 2 + gaps);
+  AdviseHugePages(track.points.data(), track.points.capacity() * sizeof(TrackPoint));
   DeadReckonEach(epochs, model, start, [&](const TrackPoint& p) { track.points.push_back(p); }, summary);
   return track;
 }

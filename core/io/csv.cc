@@ -78,18 +78,6 @@ bool ParseCsvNumber(std::string_view field, double* value) {
   return false;
 }
 
-void AdviseHugePages(const void* p, std::size_t bytes) {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  constexpr std::uintptr_t kHugePage = std::uintptr_t{1} << 21;
-  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(p) + kHugePage - 1) & ~(kHugePage - 1);
-  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHugePage - 1);
-  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // Advice only: ignore errors.
-#else
-  (void)p;
-  (void)bytes;
-#endif
-}
-
 bool CsvDialect::IsValid(std::string* error) const {
   if (delimiter != ',' && delimiter != ';' && delimiter != '\t') {
     *error = "delimiter must be \",\", \";\" or \"\\t\" (tab)";

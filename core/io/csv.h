@@ -21,11 +21,6 @@ bool ParseCsvNumber(std::string_view field, double* value);
 /// True if the field is empty, `NaN` or `NA` (the spellings of "missing" in reckon's formats and phyphox/R exports).
 bool IsMissingField(std::string_view field);
 
-/// Asks the kernel to back [p, p + bytes) with huge pages where it can (Linux transparent huge pages in "madvise"
-/// mode); a no-op elsewhere. Filling a fresh 160 MB buffer otherwise costs ~40,000 page faults, which on a
-/// virtual machine take longer than parsing the data.
-void AdviseHugePages(const void* p, std::size_t bytes);
-
 /// How a vendor's CSV separates fields and writes decimals (docs/formats.md, "format = \"columns\""): Excel in a
 /// German or French locale writes `;` between fields and `1,5` for one and a half; some loggers write tabs.
 struct CsvDialect {

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/ellipse.h"
+#include "core/pages.h"
 
 namespace reckon::graph_internal {
 
@@ -26,7 +27,11 @@ class Recovery {
       : ctx_(ctx), sol_(solution), points_(points), ellipses_(solution.marginals ? ellipses : nullptr),
         m_(solution.state.m()), c_(solution.state.c_mps), kgen_(RotationGenerator()) {
     if (ellipses) ellipses->clear();
-    if (ellipses_) ellipses_->resize(points->size());
+    if (ellipses_) {
+      ellipses_->reserve(points->size());
+      AdviseHugePages(ellipses_->data(), points->size() * sizeof(EllipseShape));
+      ellipses_->resize(points->size());
+    }
   }
 
   void Head();
@@ -193,6 +198,7 @@ std::vector<TrackPoint> PointsAtEpochBoundaries(const std::vector<Epoch>& epochs
   for (std::size_t i = 0; i < epochs.size(); ++i) n += ends_alone(i) ? 1 : 0;
   std::vector<TrackPoint> points;
   points.reserve(n);
+  AdviseHugePages(points.data(), n * sizeof(TrackPoint));
   for (std::size_t i = 0; i < epochs.size(); ++i) {
     points.emplace_back().t_s = epochs[i].t_s;
     if (ends_alone(i)) points.emplace_back().t_s = epochs[i].t_s + epochs[i].dt_s;

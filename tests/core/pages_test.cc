@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <unistd.h>
@@ -48,6 +49,57 @@ TEST(Pages, ReleasePagesDropsTouchedPagesFromTheResidentSet) {
   EXPECT_GT(before - after, static_cast<long long>(kReturnedShare * kBlockBytes)) << before << " -> " << after;
   // Released pages read back as zeros (the documented contract: only for values already consumed).
   EXPECT_EQ(block[block.size() / 2], 0);
+}
+
+// The kernel's transparent huge page mode ("always", "madvise" or "never"); empty where it has none.
+std::string HugePageMode() {
+  std::FILE* f = std::fopen("/sys/kernel/mm/transparent_hugepage/enabled", "r");
+  if (f == nullptr) return "";
+  char line[128] = {0};
+  const bool read = std::fgets(line, sizeof line, f) != nullptr;
+  std::fclose(f);
+  if (!read) return "";
+  const char* open = std::strchr(line, '[');
+  const char* close = open ? std::strchr(open, ']') : nullptr;
+  return close ? std::string(open + 1, close) : "";
+}
+
+// The kB of huge pages backing the mapping that holds address p (/proc/self/smaps, AnonHugePages); -1 where it
+// cannot be read.
+long long HugePagesKbAt(const void* p) {
+  std::FILE* f = std::fopen("/proc/self/smaps", "r");
+  if (f == nullptr) return -1;
+  const auto at = reinterpret_cast<unsigned long long>(p);
+  char line[512];
+  bool inside = false;
+  long long kb = -1;
+  while (std::fgets(line, sizeof line, f) != nullptr) {
+    unsigned long long begin = 0, end = 0;
+    // A mapping's first line starts "begin-end " in hex; its fields ("Size:", "AnonHugePages:", ...) cannot.
+    if (std::sscanf(line, "%llx-%llx ", &begin, &end) == 2) {
+      inside = begin <= at && at < end;
+    } else if (inside && std::sscanf(line, "AnonHugePages: %lld kB", &kb) == 1) {
+      break;
+    }
+  }
+  std::fclose(f);
+  return kb;
+}
+
+TEST(Pages, AdviseHugePagesBacksAFreshBlockWithHugePages) {
+  const std::string mode = HugePageMode();
+  if (mode != "madvise" && mode != "always") {
+    GTEST_SKIP() << "the kernel's transparent huge pages are \"" << mode << "\" (need madvise or always)";
+  }
+  std::unique_ptr<char[]> block(new char[static_cast<std::size_t>(kBlockBytes)]);
+  AdviseHugePages(block.get(), static_cast<std::size_t>(kBlockBytes));
+  std::memset(block.get(), 1, static_cast<std::size_t>(kBlockBytes));  // First touch, after the advice.
+  const long long kb = HugePagesKbAt(block.get() + kBlockBytes / 2);
+  if (kb < 0) GTEST_SKIP() << "no AnonHugePages in /proc/self/smaps here";
+  // At least one 2 MB page: the kernel may fall back to small pages for some of the range (fragmentation), never
+  // for all of it unless the advice was not given. Without the call, in "madvise" mode, this reads 0.
+  EXPECT_GE(kb, 2048) << "mode " << mode;
+  EXPECT_EQ(block[static_cast<std::size_t>(kBlockBytes) - 1], 1);
 }
 
 TEST(Pages, ReturnFreedHeapGivesBackSmallBlocksThatWereFreed) {
