@@ -229,7 +229,8 @@ std::vector<CollarEpoch> ReadCollarEpochsCsv(const std::string& path, ReadReport
   Table table = ReadTable(path, {"time"}, "", columns, rules, report);
   // The columns are given back a slab at a time as the epochs fill (reserved, so touched only as they fill): a
   // year's 64 bytes per epoch are then resident once, not twice. The epochs are advised into 2 MB pages, as the
-  // columns are: 1 GB of them in 4 KB pages cost the year's DCDR run 2 s (docs/performance.md, "Huge pages").
+  // columns are: 1 GB of them in 4 KB pages cost the year's DCDR run about 3 s (docs/performance.md, "Huge pages
+  // for the tracks and the on-collar epochs").
   constexpr std::size_t kSlabRows = std::size_t{1} << 16;
   const std::size_t n = table.t_s.size();
   std::vector<CollarEpoch> epochs;
