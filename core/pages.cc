@@ -14,13 +14,24 @@
 
 namespace reckon {
 
+namespace {
+
+#if defined(__linux__)
+// madvise on the whole pages of `page` bytes (a power of two) inside [p, p + bytes): inward, so that a page shared
+// with a neighbouring allocation (or malloc's own bookkeeping) is left alone. Advice only: errors are harmless.
+void AdviseInside(const void* p, std::size_t bytes, std::uintptr_t page, int advice) {
+  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(p) + page - 1) & ~(page - 1);
+  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(page - 1);
+  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, advice);
+}
+#endif
+
+}  // namespace
+
 void ReleasePages(const void* p, std::size_t bytes) {
 #if defined(__linux__) && defined(MADV_DONTNEED)
   static const std::uintptr_t page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
-  // Inward to whole pages: a page shared with a neighbouring allocation (or malloc's own bookkeeping) is kept.
-  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(p) + page - 1) & ~(page - 1);
-  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(page - 1);
-  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_DONTNEED);  // Advice: errors harmless.
+  AdviseInside(p, bytes, page, MADV_DONTNEED);
 #else
   (void)p;
   (void)bytes;
@@ -29,10 +40,7 @@ void ReleasePages(const void* p, std::size_t bytes) {
 
 void AdviseHugePages(const void* p, std::size_t bytes) {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-  constexpr std::uintptr_t kHugePage = std::uintptr_t{1} << 21;
-  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(p) + kHugePage - 1) & ~(kHugePage - 1);
-  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHugePage - 1);
-  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // Advice: errors harmless.
+  AdviseInside(p, bytes, std::uintptr_t{1} << 21, MADV_HUGEPAGE);  // The 2 MB pages of x86-64 and arm64 (4 KB base).
 #else
   (void)p;
   (void)bytes;
