@@ -241,6 +241,15 @@ nlohmann::json ShapeChoiceJson(const SmootherSummary& s) {
           {"sigma_scale", s.sigma_scale}};
 }
 
+// The speed model's choice by the same held-out fixes (SmootherOptions::choose_speed_by_held_out_fixes).
+nlohmann::json SpeedChoiceJson(const SmootherSummary& s) {
+  nlohmann::json rms = nlohmann::json::array();
+  for (double v : s.speed_held_out_rms_m) {
+    rms.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr));
+  }
+  return {{"chosen", s.speed_choice}, {"candidates", kSpeedCandidateNames}, {"held_out_rms_m", rms}};
+}
+
 // What the smoother was given and found of the DR noise and its priors, for run.json.
 nlohmann::json SmootherNoiseJson(const SmootherTraining& training, const SmootherOptions& o,
                                  const SmootherResult& smoothed, double median_spacing_s) {
@@ -251,6 +260,7 @@ nlohmann::json SmootherNoiseJson(const SmootherTraining& training, const Smoothe
             {"across_track_factor", smoothed.summary.across_track_scale},
             {"across_track_factor_source", smoothed.summary.across_track_source},
             {"shape_choice", ShapeChoiceJson(smoothed.summary)},
+            {"speed_model_choice", SpeedChoiceJson(smoothed.summary)},
             {"median_fix_spacing_s", std::isfinite(median_spacing_s) ? nlohmann::json(median_spacing_s) : nullptr},
             {"training_trial_by_span", NoiseCurveJson(training.noise)}}},
           {"speed_curve", VedbaCurveJson(training.curve)},
@@ -274,6 +284,7 @@ void LogSmootherRun(const SmootherResult& smoothed, const SmootherTraining& trai
   log << Formatted("  DR error shape     across-track variance x %.3g (%s)\n", smoothed.summary.across_track_scale,
                    smoothed.summary.across_track_source.c_str());
   log << "  shape chosen       " << smoothed.summary.ShapeChoiceLine() << "\n";
+  log << "  speed model chosen " << smoothed.summary.SpeedChoiceLine() << "\n";
   for (std::size_t i = 0; i < noise.span_s.size(); ++i) {
     log << Formatted("    training trial   factor %.3f over %.0f s spans (%zu windows)\n", noise.factor[i],
                      noise.span_s[i], noise.windows[i]);

@@ -193,11 +193,15 @@ SmootherResult Smooth(const std::vector<Epoch>& epochs, const std::vector<LocalF
                       const SmootherOptions& options, const SpeedModel* prior) {
   const auto t_start = std::chrono::steady_clock::now();
   SmootherResult run = SmoothOnce(epochs, fixes, options, prior);
-  if (!options.choose_shape_by_held_out_fixes) return run;
+  if (!options.choose_shape_by_held_out_fixes) {
+    run.summary.speed_choice = "not chosen (the shape's choice is off)";
+    return run;
+  }
   const graph_internal::ShapeSolver solve = [&](const std::vector<LocalFix>& f, const SmootherOptions& o) {
     return SmoothOnce(epochs, f, o, prior);
   };
-  SmootherResult out = graph_internal::ChooseShapeByHeldOutFixes(fixes, options, std::move(run), solve);
+  SmootherResult out =
+      graph_internal::ChooseShapeByHeldOutFixes(fixes, options, std::move(run), solve, prior != nullptr);
   out.summary.time_total_s = Seconds(t_start);
   return out;
 }

@@ -23,6 +23,10 @@ enum class RobustLoss {
 inline constexpr std::size_t kMinShapeFolds = 8;
 /// ... and holds out at most this many of them, evenly spread: each costs one solve per candidate.
 inline constexpr std::size_t kMaxShapeFolds = 20;
+/// The width of the prior on log m and on c, m/s, with which the speed model's candidate "as given" holds a given
+/// model (SmootherOptions::choose_speed_by_held_out_fixes): small enough that m and c stay where they were given,
+/// as DR and DCDR take them, and not zero, which the prior's residual cannot divide by.
+inline constexpr double kHeldSpeedModelSigma = 1e-3;
 
 /// The smoother's settings. Units are in the names; σ are 1-σ standard deviations.
 struct SmootherOptions {
@@ -61,6 +65,12 @@ struct SmootherOptions {
   /// candidate with the least RMS error at them is the one run (docs/smoother.md, "The shape chosen by held-out
   /// fixes"). Off: the shape as refit_across_track_scale says.
   bool choose_shape_by_held_out_fixes = true;
+  /// Where that choice ran and a speed model was given (the prior of Smooth), judge by the same held-out fixes the
+  /// chosen shape with m and c held where they were given (kHeldSpeedModelSigma) against m and c fitted to the
+  /// fixes within the prior's widths, and run the better (docs/smoother.md, "The speed model chosen by held-out
+  /// fixes"). A displacement fit over spans of many epochs lengthens m by 1/E[cos] of the headings' jitter, which
+  /// a model trained on GPS speed does not have; with few fixes nothing else tells which is right. Off: fitted.
+  bool choose_speed_by_held_out_fixes = true;
   /// Where that choice ran (and compute_uncertainty is on), scale the track's 1-σ so that it matches the errors
   /// at the held-out fixes: every sigma_m (and ellipse axis) times sqrt(median(e²/sigma_m²)/ln 2) over the chosen
   /// candidate's held-out fixes, e its error there and sigma_m its 1-σ at that time (for a round Gaussian e²/DRMS²

@@ -39,4 +39,12 @@ std::string SmootherSummary::ShapeChoiceLine() const {
   return line;
 }
 
+std::string SmootherSummary::SpeedChoiceLine() const {
+  if (!std::isfinite(speed_held_out_rms_m[0]) || !std::isfinite(speed_held_out_rms_m[1])) return speed_choice;
+  char buf[128];
+  std::snprintf(buf, sizeof(buf), " (held-out RMS: %s %.2f m, %s %.2f m)", kSpeedCandidateNames[0],
+                speed_held_out_rms_m[0], kSpeedCandidateNames[1], speed_held_out_rms_m[1]);
+  return speed_choice + buf;
+}
+
 }  // namespace reckon

@@ -39,6 +39,9 @@ struct BiasSample {
 /// The error's shapes the choice by held-out fixes judges (SmootherOptions::choose_shape_by_held_out_fixes), in the
 /// order of SmootherSummary::shape_held_out_rms_m; SmootherSummary::shape_choice is one of them when one was chosen.
 inline constexpr const char* kShapeCandidateNames[3] = {"refitted", "first fit", "configured"};
+/// The speed models the same choice judges (SmootherOptions::choose_speed_by_held_out_fixes), in the order of
+/// SmootherSummary::speed_held_out_rms_m: m and c fitted to the fixes within the prior's widths, or held as given.
+inline constexpr const char* kSpeedCandidateNames[2] = {"fitted", "as given"};
 
 /// How the run went.
 struct SmootherSummary {
@@ -80,6 +83,11 @@ struct SmootherSummary {
   std::string shape_choice = "not chosen (off)";
   double shape_held_out_rms_m[3] = {kNaN, kNaN, kNaN};
   std::size_t shape_folds = 0;
+  /// The speed model's choice by the same held-out fixes (SmootherOptions::choose_speed_by_held_out_fixes): which
+  /// ran (kSpeedCandidateNames), or why none was chosen; each one's RMS error at the held-out fixes, metres, with
+  /// the chosen shape (NaN where not run).
+  std::string speed_choice = "not chosen (off)";
+  double speed_held_out_rms_m[2] = {kNaN, kNaN};
   /// What the track's 1-σ was multiplied by to match the held-out fixes' errors
   /// (SmootherOptions::calibrate_sigma_by_held_out_fixes); 1 where it was not.
   double sigma_scale = 1.0;
@@ -96,6 +104,9 @@ struct SmootherSummary {
   /// The shape's choice in one line: "first fit (18 held-out fixes: refitted 1.02 m, first fit 0.91 m, configured
   /// 1.30 m RMS); the track's 1-sigma x 0.21 to match their errors", or why none was chosen.
   std::string ShapeChoiceLine() const;
+  /// The speed model's choice in one line: "as given (held-out RMS: fitted 1.20 m, as given 0.95 m)", or why none
+  /// was chosen.
+  std::string SpeedChoiceLine() const;
 };
 
 /// Everything a run returns.

@@ -24,6 +24,7 @@ mkdir -p "$reports"
 # the kill tests, which rerun `compare` tens of times (cli.faults, cli.kills). And the smoother's statistical tests
 # over many simulated walks (25-60 s each instrumented), whose code lighter tests run under the sanitizers too: the
 # held-out shape choice and its 1-sigma (Smoother.AShapesHeldOutRmsIsTheTrackOfTheOtherFixesAtEachHeldOutFix), the
+# speed model's choice (Smoother.TheGivenSpeedModelIsHeldOnlyWhereTheHeldOutFixesPreferIt), the
 # training (cli.run_trained), the speed curve (cli.speed_curve), the noise level and the shape's fit (the rest of
 # tests/graph).
 long_tests='^(PaperStudyTest|PaperCredibilityTest)[.]|^cli[.](faults|kills|reporting_seeds|compare_simulated)$'
@@ -31,7 +32,8 @@ long_tests+='|^Smoother[.](TrainingMeasuresTheSpeedModelsSpreadAndTheNoiseLevel'
 long_tests+='|AShortWalkSetsItsOwnNoiseLevelFromItsFewClosures'
 long_tests+='|WhereItsFixesCanJudgeItTheShapeIsChosenByHeldOutFixes'
 long_tests+='|AHandHeldWalkWithACompassThatErrsAcrossTrackStaysWithDcdrOrBetter'
-long_tests+='|HeldOutFixesBringTheCircleOfAWalkWithExactFixesToItsNominalShare)$'
+long_tests+='|HeldOutFixesBringTheCircleOfAWalkWithExactFixesToItsNominalShare'
+long_tests+='|WhereTheHandsSwayIsLargeTheHeldOutFixesKeepTheSpeedModelThatDcdrUses)$'
 long_tests+='|^VedbaCurve[.]MakesTheTrainedSmootherBetterWhereTheSpeedBends$'
 exclude=(-E "$long_tests")
 [[ "${RECKON_SANITIZE_LONG:-0}" == 1 ]] && exclude=()

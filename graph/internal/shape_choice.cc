@@ -98,26 +98,37 @@ SmootherOptions CandidateOptions(const SmootherOptions& options, ShapeCandidate 
   return o;
 }
 
+SmootherOptions HeldSpeedOptions(const SmootherOptions& options) {
+  SmootherOptions o = options;
+  o.m_prior_sigma_log = kHeldSpeedModelSigma;
+  o.c_prior_sigma_mps = kHeldSpeedModelSigma;
+  return o;
+}
+
 SmootherResult ChooseShapeByHeldOutFixes(const std::vector<LocalFix>& fixes, const SmootherOptions& options,
-                                         SmootherResult run, const ShapeSolver& solve) {
+                                         SmootherResult run, const ShapeSolver& solve, bool speed_model_given) {
   SmootherSummary& sum = run.summary;
   if (!sum.across_track_fitted) {
     sum.shape_choice = "not chosen (the shape is not fitted)";
+    sum.speed_choice = "not chosen (the shape is not chosen)";
     return run;
   }
   const std::vector<std::size_t> kept = KeptInteriorFixes(run);
   if (kept.size() < kMinShapeFolds) {
     sum.shape_choice = "not chosen (" + std::to_string(kept.size()) + " interior fixes kept, fewer than " +
                        std::to_string(kMinShapeFolds) + ")";
+    sum.speed_choice = "not chosen (the shape is not chosen)";
     return run;
   }
   const auto t_start = std::chrono::steady_clock::now();
   const std::vector<std::size_t> folds = Folds(kept);
   const ShapeCandidate ran = options.refit_across_track_scale ? kRefitted : kFirstFit;
   const bool calibrate = options.calibrate_sigma_by_held_out_fixes && options.compute_uncertainty;
-  HeldOut held_out[3];
+  HeldOut held_out[3], held_speed;
   double rms[3] = {kNaN, kNaN, kNaN};
   ShapeCandidate best = ran;
+  const bool judge_speed = options.choose_speed_by_held_out_fixes && speed_model_given;
+  bool hold_speed = false;
   try {
     for (ShapeCandidate c : {ran, kRefitted, kFirstFit, kConfigured}) {
       if (!std::isnan(rms[c]) || (c == kRefitted && ran != kRefitted)) continue;
@@ -127,16 +138,33 @@ SmootherResult ChooseShapeByHeldOutFixes(const std::vector<LocalFix>& fixes, con
       rms[c] = held_out[c].rms_m;
       if (rms[c] < rms[best]) best = c;  // Strictly: a tie keeps the run already made.
     }
+    if (judge_speed) {
+      SmootherOptions candidate = HeldSpeedOptions(CandidateOptions(options, best));
+      candidate.compute_uncertainty = calibrate;
+      held_speed = AtHeldOutFixes(fixes, folds, candidate, solve);
+      hold_speed = held_speed.rms_m < rms[best];  // Strictly, as above: a tie keeps the fitted model.
+    }
   } catch (const InputError& e) {
     sum.shape_choice = std::string("not chosen (a held-out run failed: ") + e.what() + ")";
+    sum.speed_choice = "not chosen (the shape is not chosen)";
     return run;
   }
-  SmootherResult out = best == ran ? std::move(run) : solve(fixes, CandidateOptions(options, best));
+  const SmootherOptions chosen =
+      hold_speed ? HeldSpeedOptions(CandidateOptions(options, best)) : CandidateOptions(options, best);
+  SmootherResult out = best == ran && !hold_speed ? std::move(run) : solve(fixes, chosen);
   out.summary.shape_choice = kShapeCandidateNames[best];
   for (int c = 0; c < 3; ++c) out.summary.shape_held_out_rms_m[c] = rms[c];
   out.summary.shape_folds = folds.size();
+  if (judge_speed) {
+    out.summary.speed_choice = kSpeedCandidateNames[hold_speed ? 1 : 0];
+    out.summary.speed_held_out_rms_m[0] = rms[best];
+    out.summary.speed_held_out_rms_m[1] = held_speed.rms_m;
+  } else {
+    out.summary.speed_choice = speed_model_given ? "not chosen (off)" : "not chosen (no speed model given)";
+  }
   if (calibrate) {
-    out.summary.sigma_scale = SigmaScale(held_out[best].error2_per_sigma2);
+    const HeldOut& ran_held_out = hold_speed ? held_speed : held_out[best];
+    out.summary.sigma_scale = SigmaScale(ran_held_out.error2_per_sigma2);
     ScaleSigma(out.summary.sigma_scale, &out.track);
   }
   out.summary.time_shape_choice_s =

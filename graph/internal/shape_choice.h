@@ -30,9 +30,15 @@ SmootherOptions CandidateOptions(const SmootherOptions& options, ShapeCandidate 
 /// and, with options.calibrate_sigma_by_held_out_fixes and compute_uncertainty, its track's 1-σ scaled to the
 /// chosen candidate's errors at the held-out fixes (SmootherSummary::sigma_scale).
 /// The held-out runs share options.num_threads threads, one run a thread, with the same choice for every count.
+/// Where speed_model_given (solve runs with a prior) and options.choose_speed_by_held_out_fixes, the chosen shape
+/// with the prior held (HeldSpeedOptions) is judged by the same folds, and run instead where its RMS is lower
+/// (speed_choice, speed_held_out_rms_m; the 1-σ then scaled to its errors).
 /// Elsewhere `run`, its shape_choice saying why. A held-out run's InputError stops the choice (run is returned,
 /// with the error in shape_choice): it is a check, not the result.
 SmootherResult ChooseShapeByHeldOutFixes(const std::vector<LocalFix>& fixes, const SmootherOptions& options,
-                                         SmootherResult run, const ShapeSolver& solve);
+                                         SmootherResult run, const ShapeSolver& solve, bool speed_model_given);
+
+/// options with the prior on m and c held where it is given: both widths kHeldSpeedModelSigma.
+SmootherOptions HeldSpeedOptions(const SmootherOptions& options);
 
 }  // namespace reckon::graph_internal

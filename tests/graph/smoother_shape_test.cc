@@ -98,27 +98,6 @@ TEST(Smoother, KeepsTheConfiguredShapeWithFewerThanThreeClosures) {
             std::string::npos);
 }
 
-// 2D-RMS of a track against a walk's truth between its first and last fix (the common evaluator), metres.
-double WalkRms(const Track& track, const sim::HandHeldWalk& w) {
-  return ScoreTrack(track, w.truth, w.fixes.front().t_s, w.fixes.back().t_s).rms_m;
-}
-
-// Hand-held walk `seed` (sim/hand_held_walk.h, the errors of `wo`: by default the walk's own) with a fix every
-// interval_s, and DCDR's 2D-RMS on it given the walk's speed model, metres.
-struct ScoredWalk {
-  sim::HandHeldWalk walk;
-  double dcdr_rms_m = 0.0;
-};
-ScoredWalk MakeScoredWalk(std::uint64_t seed, double interval_s, sim::HandHeldWalkOptions wo = {}) {
-  wo.fix_interval_s = interval_s;
-  wo.seed = seed;
-  ScoredWalk out{sim::MakeHandHeldWalk(wo)};
-  const sim::HandHeldWalk& w = out.walk;
-  DcdrSummary dcdr_summary;
-  out.dcdr_rms_m = WalkRms(Dcdr(w.epochs, w.given, w.fixes, &dcdr_summary), w);
-  return out;
-}
-
 TEST(Smoother, AHandHeldWalkWithACompassThatErrsAcrossTrackStaysWithDcdrOrBetter) {
   // 12 hand-held walks (sim/hand_held_walk.h: 5-10 minutes, a one-cycle compass deviation up to 0.25 rad, the phone
   // up to 0.2 rad off the walking direction, the hand's sway, exact fixes) with a fix every 30 and every 60 s (120
@@ -356,7 +335,8 @@ TEST(Smoother, AHeldOutRunThatFailsLeavesTheRunAsItWasAndSaysWhy) {
                                                   const SmootherOptions&) -> SmootherResult {
     throw InputError("smoother: fix 3: time or position is not finite");
   };
-  const SmootherResult out = graph_internal::ChooseShapeByHeldOutFixes(w.fixes, SmootherOptions{}, run, failing);
+  const SmootherResult out =
+      graph_internal::ChooseShapeByHeldOutFixes(w.fixes, SmootherOptions{}, run, failing, /*speed_model_given=*/true);
   EXPECT_EQ(out.summary.shape_choice.rfind("not chosen (a held-out run failed: smoother: fix 3", 0), 0u)
       << out.summary.shape_choice;
   EXPECT_EQ(out.summary.shape_folds, 0u);
