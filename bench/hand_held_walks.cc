@@ -1,7 +1,8 @@
 // The smoother beside DCDR and GPS alone on hand-held phone walks (sim/hand_held_walk.h): exact fixes every 30, 60
-// and 120 s, three kinds of compass error and one with speed errors as well (VeDBA wandering with the hand, stops:
-// sim/hand_held_walk.h), the smoother with its error's shape fitted and refitted between passes
-// and chosen by held-out fixes (the default), without that choice, with the first fit only
+// and 120 s, three kinds of compass error, one with speed errors as well (VeDBA wandering with the hand, stops:
+// sim/hand_held_walk.h) and one with the hand's sway five times the default, the smoother with its error's shape
+// fitted and refitted between passes and the shape and the speed model chosen by held-out fixes (the default),
+// without the speed model's choice ("n.s."), without either choice ("n.c."), with the first fit only
 // (refit_across_track_scale off) and with the configured shape. Prints, per
 // case, the median 2D-RMS of each method against the walk's truth (eval/evaluator.h ScoreTrack, the common
 // evaluator), the median ratio smoother / DCDR over the walks, how many walks are worse than 1.05 x DCDR, and the
@@ -11,7 +12,8 @@
 // N - 1; the same arguments print the same figures. Seeds 1..40 were used to choose where the smoother fits its
 // error's shape and how it refits it (docs/smoother.md, "The error's shape"); 101..140 were not, and report it
 // (docs/protocol.md). The fourth case was added after those choices, to measure what they do where the speed errs
-// too; nothing was chosen on it.
+// too; nothing was chosen on it. The fifth was added with the speed model's choice, whose need showed on it (walk
+// seeds 1-10); the choice has no constant to tune (docs/smoother.md, "The speed model chosen by held-out fixes").
 // Usage: bench_hand_held_walks [walks=40] [first_seed=101]
 #include <algorithm>
 #include <cmath>
@@ -56,6 +58,12 @@ reckon::SmootherOptions NoChoice() {
   o.choose_shape_by_held_out_fixes = false;
   return o;
 }
+// The default, but for the speed model's choice by held-out fixes (m and c always fitted, as before it).
+reckon::SmootherOptions NoSpeedChoice() {
+  reckon::SmootherOptions o;
+  o.choose_speed_by_held_out_fixes = false;
+  return o;
+}
 reckon::SmootherOptions FirstFitOnly() {
   reckon::SmootherOptions o = NoChoice();
   o.refit_across_track_scale = false;
@@ -69,13 +77,13 @@ reckon::SmootherOptions ConfiguredShape() {
 
 // One row per case and fix interval: every method on the walks as simulated.
 void PrintShapeTable(const std::vector<Case>& cases, int walks, int first) {
-  std::printf("%-38s %5s %6s %6s %8s %9s %9s %10s %6s %9s %11s %11s %7s %9s %8s %8s\n", "compass error", "fix_s", "GPS",
-              "DCDR", "smoother", "no choice", "first fit", "configured", "ratio", "ratio n.c.", "ratio first",
-              "ratio conf.", ">1.05x", "n.c.>1.05", "95% cov.", "err/DRMS");
+  std::printf("%-38s %5s %6s %6s %8s %9s %9s %10s %6s %10s %9s %11s %11s %7s %9s %9s %8s %8s\n", "compass error",
+              "fix_s", "GPS", "DCDR", "smoother", "no choice", "first fit", "configured", "ratio", "ratio n.s.",
+              "ratio n.c.", "ratio first", "ratio conf.", ">1.05x", "n.s.>1.05", "n.c.>1.05", "95% cov.", "err/DRMS");
   for (const Case& c : cases) {
     for (double interval_s : {30.0, 60.0, 120.0}) {
       std::vector<double> gps, dcdr, fitted, no_choice, first_fit, configured, coverage;
-      std::vector<double> ratio, ratio_no_choice, ratio_first, ratio_configured;
+      std::vector<double> ratio, ratio_no_speed, ratio_no_choice, ratio_first, ratio_configured;
       std::vector<double> error_per_drms;  // Per walk, the median over its seconds of the error over sigma_m.
       for (int seed = first; seed < first + walks; ++seed) {
         const reckon::sim::HandHeldWalk w = MakeWalk(c, interval_s, seed);
@@ -86,6 +94,8 @@ void PrintShapeTable(const std::vector<Case>& cases, int walks, int first) {
         dcdr.push_back(rms(reckon::Dcdr(w.epochs, w.given, w.fixes, &summary)));
         const reckon::Track smoothed = reckon::Smooth(w.epochs, w.fixes, reckon::SmootherOptions{}, &w.given).track;
         fitted.push_back(rms(smoothed));
+        ratio_no_speed.push_back(rms(reckon::Smooth(w.epochs, w.fixes, NoSpeedChoice(), &w.given).track) /
+                                 dcdr.back());
         no_choice.push_back(rms(reckon::Smooth(w.epochs, w.fixes, NoChoice(), &w.given).track));
         first_fit.push_back(rms(reckon::Smooth(w.epochs, w.fixes, FirstFitOnly(), &w.given).track));
         configured.push_back(rms(reckon::Smooth(w.epochs, w.fixes, ConfiguredShape(), &w.given).track));
@@ -107,12 +117,13 @@ void PrintShapeTable(const std::vector<Case>& cases, int walks, int first) {
       const auto worse_than_dcdr = [](const std::vector<double>& r) {
         return static_cast<long>(std::count_if(r.begin(), r.end(), [](double x) { return x > 1.05; }));
       };
-      std::printf("%-38s %5.0f %6.2f %6.2f %8.2f %9.2f %9.2f %10.2f %6.2f %10.2f %11.2f %11.2f %4ld/%d %6ld/%d "
-                  "%8.3f %8.2f\n",
+      std::printf("%-38s %5.0f %6.2f %6.2f %8.2f %9.2f %9.2f %10.2f %6.2f %10.2f %10.2f %11.2f %11.2f %4ld/%d "
+                  "%6ld/%d %6ld/%d %8.3f %8.2f\n",
                   c.name, interval_s, Median(gps), Median(dcdr), Median(fitted), Median(no_choice), Median(first_fit),
-                  Median(configured), Median(ratio), Median(ratio_no_choice), Median(ratio_first),
-                  Median(ratio_configured), worse_than_dcdr(ratio), walks, worse_than_dcdr(ratio_no_choice), walks,
-                  Median(coverage), Median(error_per_drms));
+                  Median(configured), Median(ratio), Median(ratio_no_speed), Median(ratio_no_choice),
+                  Median(ratio_first), Median(ratio_configured), worse_than_dcdr(ratio), walks,
+                  worse_than_dcdr(ratio_no_speed), walks, worse_than_dcdr(ratio_no_choice), walks, Median(coverage),
+                  Median(error_per_drms));
     }
   }
 }
@@ -165,7 +176,8 @@ int main(int argc, char** argv) {
   const std::vector<Case> cases = {{"deviation, offset, sway", 0.25, 0.0, 0.1},
                                    {"+ magnetic disturbances (1 per 2 min)", 0.25, 1.0 / 120.0, 0.1},
                                    {"sway only", 0.0, 0.0, 0.1},
-                                   {"deviation etc. + VeDBA wander, stops", 0.25, 0.0, 0.1, 0.2, 1.0 / 180.0}};
+                                   {"deviation etc. + VeDBA wander, stops", 0.25, 0.0, 0.1, 0.2, 1.0 / 180.0},
+                                   {"deviation, offset, sway 0.5 rad", 0.25, 0.0, 0.5}};
   std::printf("hand-held walks (sim/hand_held_walk.h), seeds %d..%d; median 2D-RMS against the truth, metres\n", first,
               first + walks - 1);
   PrintShapeTable(cases, walks, first);
