@@ -13,6 +13,13 @@ foreach(prior displacement regression)
     message(FATAL_ERROR "run.json records smoother_prior '${recorded}', expected '${prior}'")
   endif()
   string(JSON m_${prior} GET "${record}" results speed_model_given m_mps_per_g)
+  # The speed model's choice by held-out fixes is printed and recorded: here, with a fix every 5 minutes over
+  # half an hour, too few interior fixes for it, and the record says why.
+  string(JSON speed_chosen GET "${record}" results dr_noise speed_model_choice chosen)
+  if(NOT speed_chosen MATCHES "^(fitted|as given|not chosen \\(.+\\))$")
+    message(FATAL_ERROR "run.json's speed_model_choice.chosen is '${speed_chosen}'")
+  endif()
+  reckon_expect_contains("${out_${prior}}" "speed model chosen ${speed_chosen}" "run prints the speed model's choice")
 endforeach()
 reckon_expect_contains("${out_displacement}" "by the smoother on its 1 Hz GPS" "the displacement prior is named")
 if(out_regression MATCHES "by the smoother on its 1 Hz GPS")
