@@ -112,6 +112,7 @@ struct MethodOutcome {
   bool noise_from_short_closures = false;  // Set from fewer than 5 closures of 120 s (docs/smoother.md).
   double across_track_scale = kNaN;        // The smoother's across-track variance factor (SmootherSummary).
   std::string shape_choice;  // The shape chosen by held-out fixes (SmootherSummary::shape_choice); "" where none was.
+  std::string speed_choice;  // The speed model chosen by them (SmootherSummary::speed_choice); "" where none was.
   Coverage coverage_gps, coverage_true;  // Against the 1 Hz GPS and against the true path.
 };
 

@@ -41,6 +41,7 @@ void AddSmootherDiagnostics(const Comparison& c, nlohmann::json* summary) {
     std::vector<double> f_trained, f_self, kappa_trained, kappa_self;
     std::size_t short_trained = 0, short_self = 0;
     std::map<std::string, std::size_t> chosen_trained, chosen_self;  // Trials per shape chosen by held-out fixes.
+    std::map<std::string, std::size_t> speed_trained;  // ... and per speed model (the trained smoother only).
     // Self-calibration: how far the smoother's own m, c land from a fit on the trial's 1 Hz GPS.
     std::vector<double> dm, dc;
     // Calibration of the 1-σ: the share of reference seconds inside the 95 % circle (95 % if it is right) and inside
@@ -60,6 +61,7 @@ void AddSmootherDiagnostics(const Comparison& c, nlohmann::json* summary) {
         kappa_trained.push_back(trained.across_track_scale);
         short_trained += trained.noise_from_short_closures;
         if (!trained.shape_choice.empty()) ++chosen_trained[trained.shape_choice];
+        if (!trained.speed_choice.empty()) ++speed_trained[trained.speed_choice];
       }
       if (self.scored && std::isfinite(self.noise_scale)) {
         f_self.push_back(self.noise_scale);
@@ -80,7 +82,8 @@ void AddSmootherDiagnostics(const Comparison& c, nlohmann::json* summary) {
                                 {"across_track_factor", QuartilesJson(kappa_trained)},
                                 {"trials", f_trained.size()},
                                 {"from_short_closures", short_trained},
-                                {"shape_chosen_by_held_out_fixes", chosen_trained}};
+                                {"shape_chosen_by_held_out_fixes", chosen_trained},
+                                {"speed_model_chosen_by_held_out_fixes", speed_trained}};
     }
     if (!f_self.empty()) {
       noise[key]["smoother_selfcal"] = {{"variance_factor", QuartilesJson(f_self)},

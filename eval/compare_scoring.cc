@@ -53,6 +53,7 @@ void RunItem(const std::vector<Trial>& trials, const CompareOptions& o, const st
         out.noise_from_short_closures = r.summary.noise_from_short_closures;
         out.across_track_scale = r.summary.across_track_scale;
         if (r.summary.shape_folds > 0) out.shape_choice = r.summary.shape_choice;
+        if (std::isfinite(r.summary.speed_held_out_rms_m[1])) out.speed_choice = r.summary.speed_choice;
         if (spec.outliers) {
           for (std::size_t i = 0; i < r.fixes.size() && i < injected.size(); ++i) {
             out.outliers_caught += (injected[i] && r.fixes[i].outlier) ? 1 : 0;
