@@ -15,7 +15,8 @@ void ReleasePages(const void* p, std::size_t bytes);
 /// Asks the kernel to back the whole 2 MB pages inside [p, p + bytes) with huge pages where it can (Linux
 /// transparent huge pages in "madvise" mode); a no-op elsewhere. For a large vector just reserved, before it is
 /// filled: a fresh 0.5 GB track otherwise costs 120,000 page faults of 4 KB on the filling thread, which on a
-/// virtual machine take longer than computing the points (docs/performance.md, "Huge pages for the tracks").
+/// virtual machine take longer than computing the points (docs/performance.md, "Huge pages for the tracks and the
+/// on-collar epochs").
 void AdviseHugePages(const void* p, std::size_t bytes);
 
 /// Gives the heap's free pages back to the system (glibc's malloc_trim; a no-op elsewhere). A stage that made
