@@ -56,82 +56,17 @@ class OdometryResidual {
     return true;
   }
 
-  /// The cost function the smoother solves with: the residual above, its Jacobian in closed form
-  /// (OdometryCostFunction). AutoDiffCostFunction<OdometryResidual, 2, 2, 2, 1, 1, 1> is the same function
-  /// differentiated by Ceres' jets, which the tests hold it against.
   static ceres::CostFunction* Create(const Eigen::Vector2d& vedba_sum, const Eigen::Vector2d& time_sum,
-                                     const Eigen::Matrix2d& whitening);
-
-  const Eigen::Vector2d& vedba_sum() const { return vedba_sum_; }
-  const Eigen::Vector2d& time_sum() const { return time_sum_; }
-  const Eigen::Matrix2d& whitening() const { return whitening_; }
+                                     const Eigen::Matrix2d& whitening) {
+    return new ceres::AutoDiffCostFunction<OdometryResidual, 2, 2, 2, 1, 1, 1>(
+        new OdometryResidual(vedba_sum, time_sum, whitening));
+  }
 
  private:
   const Eigen::Vector2d vedba_sum_;
   const Eigen::Vector2d time_sum_;
   const Eigen::Matrix2d whitening_;
 };
-
-/// OdometryResidual with its Jacobian in closed form: the residual is the functor's own (the same operations on
-/// doubles, so the same bits), and with y = R(b)ᵀ·(p1 − p0), e = y − (m·A + c·B), r = W·e:
-/// ∂r/∂p0 = −W·R(b)ᵀ, ∂r/∂p1 = W·R(b)ᵀ, ∂r/∂b = W·(dR(b)ᵀ/db)·(p1 − p0), ∂r/∂log m = −W·m·A, ∂r/∂c = −W·B.
-/// The odometry links are most of a year's residual blocks, and the jets of 7 parameters cost the solve about a
-/// third of its time (docs/performance.md, "The odometry's Jacobian in closed form").
-class OdometryCostFunction : public ceres::SizedCostFunction<2, 2, 2, 1, 1, 1> {
- public:
-  explicit OdometryCostFunction(const OdometryResidual& residual) : residual_(residual) {}
-
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    const double* p0 = parameters[0];
-    const double* p1 = parameters[1];
-    const double b = parameters[2][0];
-    const double log_m = parameters[3][0];
-    if (!residual_(p0, p1, parameters[2], parameters[3], parameters[4], residuals)) return false;
-    if (jacobians == nullptr) return true;
-    const Eigen::Matrix2d& w = residual_.whitening();
-    const Eigen::Matrix2d wback = w * Rotation(b).transpose();
-    const double cb = std::cos(b), sb = std::sin(b);
-    const double dx = p1[0] - p0[0], dy = p1[1] - p0[1];
-    const Eigen::Vector2d dy_db(-sb * dx - cb * dy, cb * dx - sb * dy);  // d(R(b)ᵀ·(dx, dy))/db.
-    // Row-major blocks of 2 rows: jacobians[k][row * size_k + column].
-    if (jacobians[0] != nullptr) {
-      for (int i = 0; i < 2; ++i) {
-        jacobians[0][2 * i] = -wback(i, 0);
-        jacobians[0][2 * i + 1] = -wback(i, 1);
-      }
-    }
-    if (jacobians[1] != nullptr) {
-      for (int i = 0; i < 2; ++i) {
-        jacobians[1][2 * i] = wback(i, 0);
-        jacobians[1][2 * i + 1] = wback(i, 1);
-      }
-    }
-    if (jacobians[2] != nullptr) {
-      const Eigen::Vector2d j = w * dy_db;
-      jacobians[2][0] = j.x();
-      jacobians[2][1] = j.y();
-    }
-    if (jacobians[3] != nullptr) {
-      const Eigen::Vector2d j = -std::exp(log_m) * (w * residual_.vedba_sum());
-      jacobians[3][0] = j.x();
-      jacobians[3][1] = j.y();
-    }
-    if (jacobians[4] != nullptr) {
-      const Eigen::Vector2d j = -(w * residual_.time_sum());
-      jacobians[4][0] = j.x();
-      jacobians[4][1] = j.y();
-    }
-    return true;
-  }
-
- private:
-  const OdometryResidual residual_;
-};
-
-inline ceres::CostFunction* OdometryResidual::Create(const Eigen::Vector2d& vedba_sum, const Eigen::Vector2d& time_sum,
-                                                     const Eigen::Matrix2d& whitening) {
-  return new OdometryCostFunction(OdometryResidual(vedba_sum, time_sum, whitening));
-}
 
 /// A GPS fix: position east, north (metres) and the per-axis 1-σ it is weighted with (metres).
 struct FixPoint {

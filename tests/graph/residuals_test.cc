@@ -90,46 +90,6 @@ TEST(OdometryResidual, ZeroAtTrueStateAndJacobian) {
                        off);
 }
 
-TEST(OdometryResidual, ClosedFormJacobianIsTheJetsOne) {
-  // The cost function the smoother solves with (OdometryCostFunction, Jacobian in closed form) against Ceres'
-  // automatic differentiation of the same functor, a second method: the residuals the same bits (the same
-  // operations on doubles), the Jacobians within kClosedFormTolerance relative (they differ only in rounding), at
-  // states spread over every bias quadrant and a range of m.
-  constexpr double kClosedFormTolerance = 1e-13;
-  const Eigen::Vector2d a(31.0, -12.5), b(118.0, -40.0);
-  Eigen::Matrix2d q;
-  q << 3.0, -0.8, -0.8, 0.7;
-  const Eigen::Matrix2d w = WhiteningOf(q);
-  std::unique_ptr<ceres::CostFunction> closed(OdometryResidual::Create(a, b, w));
-  std::unique_ptr<ceres::CostFunction> jets(
-      new ceres::AutoDiffCostFunction<OdometryResidual, 2, 2, 2, 1, 1, 1>(new OdometryResidual(a, b, w)));
-  for (int k = 0; k < 16; ++k) {
-    double p0[2] = {-3.0 + k, 7.0 - 0.5 * k}, p1[2] = {140.0 - 9.0 * k, -60.0 + 11.0 * k};
-    double bias = -3.0 + 0.4 * k, log_m = std::log(2.0 + 0.3 * k), c = -0.2 + 0.05 * k;
-    const double* params[] = {p0, p1, &bias, &log_m, &c};
-    double r_closed[2], r_jets[2];
-    double j_closed[5][4], j_jets[5][4];
-    double* jc[] = {j_closed[0], j_closed[1], j_closed[2], j_closed[3], j_closed[4]};
-    double* jj[] = {j_jets[0], j_jets[1], j_jets[2], j_jets[3], j_jets[4]};
-    ASSERT_TRUE(closed->Evaluate(params, r_closed, jc));
-    ASSERT_TRUE(jets->Evaluate(params, r_jets, jj));
-    for (int i = 0; i < 2; ++i) EXPECT_EQ(r_closed[i], r_jets[i]) << "state " << k;
-    const int sizes[] = {2, 2, 1, 1, 1};
-    for (int block = 0; block < 5; ++block) {
-      for (int e = 0; e < 2 * sizes[block]; ++e) {
-        EXPECT_NEAR(j_closed[block][e], j_jets[block][e], kClosedFormTolerance * (1.0 + std::abs(j_jets[block][e])))
-            << "state " << k << ", block " << block << ", entry " << e;
-      }
-    }
-    // Asked for some blocks only (Ceres passes nullptr for constant ones), the others are left alone.
-    double only_bias[2] = {0.0, 0.0};
-    double* some[] = {nullptr, nullptr, only_bias, nullptr, nullptr};
-    ASSERT_TRUE(closed->Evaluate(params, r_closed, some));
-    EXPECT_EQ(only_bias[0], j_closed[2][0]);
-    EXPECT_EQ(only_bias[1], j_closed[2][1]);
-  }
-}
-
 TEST(OdometryResidual, WhiteningGivesInverseCovariance) {
   Eigen::Matrix2d q;
   q << 3.0, -0.8, -0.8, 0.7;
