@@ -105,7 +105,8 @@ bool ParseArguments(int argc, char** argv, Panel* panel, reckon::CompareOptions*
   std::map<std::string, std::pair<bool*, bool>> switches = {
       {"fit_vedba_curve=1", {&o->smoother_options.fit_vedba_curve, true}},
       {"estimate_across_track_scale=0", {&o->smoother_options.estimate_across_track_scale, false}},
-      {"refit_across_track_scale=0", {&o->smoother_options.refit_across_track_scale, false}}};
+      {"refit_across_track_scale=0", {&o->smoother_options.refit_across_track_scale, false}},
+      {"choose_speed_by_held_out_fixes=0", {&o->smoother_options.choose_speed_by_held_out_fixes, false}}};
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--tuning") {

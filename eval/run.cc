@@ -227,13 +227,21 @@ double MedianSpacing(const std::vector<LocalFix>& fixes) {
   return gaps[gaps.size() / 2];
 }
 
+// A number for run.json, null where it is not finite (not measured, not run).
+nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+// Held-out RMS errors per candidate, metres, null where a candidate was not run.
+template <std::size_t N>
+nlohmann::json RmsPerCandidate(const double (&rms_m)[N]) {
+  nlohmann::json out = nlohmann::json::array();
+  for (double v : rms_m) out.push_back(NumberOrNull(v));
+  return out;
+}
+
 // The shape's choice by held-out fixes (SmootherOptions::choose_shape_by_held_out_fixes): what ran and each
 // candidate's RMS error at the held-out fixes (null where it was not run).
 nlohmann::json ShapeChoiceJson(const SmootherSummary& s) {
-  nlohmann::json rms = nlohmann::json::array();
-  for (double v : s.shape_held_out_rms_m) {
-    rms.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr));
-  }
+  const nlohmann::json rms = RmsPerCandidate(s.shape_held_out_rms_m);
   return {{"chosen", s.shape_choice},
           {"held_out_fixes", s.shape_folds},
           {"candidates", kShapeCandidateNames},
@@ -243,11 +251,9 @@ nlohmann::json ShapeChoiceJson(const SmootherSummary& s) {
 
 // The speed model's choice by the same held-out fixes (SmootherOptions::choose_speed_by_held_out_fixes).
 nlohmann::json SpeedChoiceJson(const SmootherSummary& s) {
-  nlohmann::json rms = nlohmann::json::array();
-  for (double v : s.speed_held_out_rms_m) {
-    rms.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr));
-  }
-  return {{"chosen", s.speed_choice}, {"candidates", kSpeedCandidateNames}, {"held_out_rms_m", rms}};
+  return {{"chosen", s.speed_choice},
+          {"candidates", kSpeedCandidateNames},
+          {"held_out_rms_m", RmsPerCandidate(s.speed_held_out_rms_m)}};
 }
 
 // What the smoother was given and found of the DR noise and its priors, for run.json.
@@ -261,7 +267,7 @@ nlohmann::json SmootherNoiseJson(const SmootherTraining& training, const Smoothe
             {"across_track_factor_source", smoothed.summary.across_track_source},
             {"shape_choice", ShapeChoiceJson(smoothed.summary)},
             {"speed_model_choice", SpeedChoiceJson(smoothed.summary)},
-            {"median_fix_spacing_s", std::isfinite(median_spacing_s) ? nlohmann::json(median_spacing_s) : nullptr},
+            {"median_fix_spacing_s", NumberOrNull(median_spacing_s)},
             {"training_trial_by_span", NoiseCurveJson(training.noise)}}},
           {"speed_curve", VedbaCurveJson(training.curve)},
           {"prior_widths",
@@ -410,16 +416,15 @@ namespace {
 // A diving animal's depth rates in the run record (only where a depth column is declared, so that the records of
 // other deployments stay as they were).
 nlohmann::json DepthJson(const DepthRateSummary& d) {
-  const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   return {{"column", d.column},
           {"samples", d.samples},
-          {"min_depth_m", number(d.min_depth_m)},
-          {"max_depth_m", number(d.max_depth_m)},
+          {"min_depth_m", NumberOrNull(d.min_depth_m)},
+          {"max_depth_m", NumberOrNull(d.max_depth_m)},
           {"rate_window_s", d.window_s},
           {"epochs_with_rate", d.epochs_with_rate},
           {"epochs_without_rate", d.epochs_without_rate},
-          {"median_abs_rate_mps", number(d.median_abs_rate_mps)},
-          {"max_abs_rate_mps", number(d.max_abs_rate_mps)},
+          {"median_abs_rate_mps", NumberOrNull(d.median_abs_rate_mps)},
+          {"max_abs_rate_mps", NumberOrNull(d.max_abs_rate_mps)},
           {"speed", "horizontal: sign(v) sqrt(max(0, v^2 - depth_rate^2))"}};
 }
 }  // namespace

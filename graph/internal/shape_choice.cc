@@ -98,6 +98,9 @@ SmootherOptions CandidateOptions(const SmootherOptions& options, ShapeCandidate 
   return o;
 }
 
+// Why the speed model was not judged where the shape's choice did not run.
+constexpr const char* kSpeedNotJudged = "not chosen (the shape is not chosen)";
+
 SmootherOptions HeldSpeedOptions(const SmootherOptions& options) {
   SmootherOptions o = options;
   o.m_prior_sigma_log = kHeldSpeedModelSigma;
@@ -110,14 +113,14 @@ SmootherResult ChooseShapeByHeldOutFixes(const std::vector<LocalFix>& fixes, con
   SmootherSummary& sum = run.summary;
   if (!sum.across_track_fitted) {
     sum.shape_choice = "not chosen (the shape is not fitted)";
-    sum.speed_choice = "not chosen (the shape is not chosen)";
+    sum.speed_choice = kSpeedNotJudged;
     return run;
   }
   const std::vector<std::size_t> kept = KeptInteriorFixes(run);
   if (kept.size() < kMinShapeFolds) {
     sum.shape_choice = "not chosen (" + std::to_string(kept.size()) + " interior fixes kept, fewer than " +
                        std::to_string(kMinShapeFolds) + ")";
-    sum.speed_choice = "not chosen (the shape is not chosen)";
+    sum.speed_choice = kSpeedNotJudged;
     return run;
   }
   const auto t_start = std::chrono::steady_clock::now();
@@ -146,11 +149,11 @@ SmootherResult ChooseShapeByHeldOutFixes(const std::vector<LocalFix>& fixes, con
     }
   } catch (const InputError& e) {
     sum.shape_choice = std::string("not chosen (a held-out run failed: ") + e.what() + ")";
-    sum.speed_choice = "not chosen (the shape is not chosen)";
+    sum.speed_choice = kSpeedNotJudged;
     return run;
   }
-  const SmootherOptions chosen =
-      hold_speed ? HeldSpeedOptions(CandidateOptions(options, best)) : CandidateOptions(options, best);
+  SmootherOptions chosen = CandidateOptions(options, best);
+  if (hold_speed) chosen = HeldSpeedOptions(chosen);
   SmootherResult out = best == ran && !hold_speed ? std::move(run) : solve(fixes, chosen);
   out.summary.shape_choice = kShapeCandidateNames[best];
   for (int c = 0; c < 3; ++c) out.summary.shape_held_out_rms_m[c] = rms[c];

@@ -340,6 +340,8 @@ TEST(Smoother, AHeldOutRunThatFailsLeavesTheRunAsItWasAndSaysWhy) {
   EXPECT_EQ(out.summary.shape_choice.rfind("not chosen (a held-out run failed: smoother: fix 3", 0), 0u)
       << out.summary.shape_choice;
   EXPECT_EQ(out.summary.shape_folds, 0u);
+  EXPECT_EQ(out.summary.speed_choice.rfind("not chosen (", 0), 0u) << out.summary.speed_choice;
+  EXPECT_TRUE(std::isnan(out.summary.speed_held_out_rms_m[1]));
   EXPECT_EQ(out.summary.sigma_scale, 1.0);
   ASSERT_EQ(out.track.points.size(), run.track.points.size());
   for (std::size_t i = 0; i < run.track.points.size(); ++i) {
