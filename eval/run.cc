@@ -227,10 +227,9 @@ double MedianSpacing(const std::vector<LocalFix>& fixes) {
   return gaps[gaps.size() / 2];
 }
 
-// A number for run.json, null where it is not finite (not measured, not run).
+// A number for run.json, null where it is not finite (not measured, not run); and an array of them (the held-out
+// RMS errors per candidate, metres).
 nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-// Held-out RMS errors per candidate, metres, null where a candidate was not run.
 template <std::size_t N>
 nlohmann::json RmsPerCandidate(const double (&rms_m)[N]) {
   nlohmann::json out = nlohmann::json::array();
@@ -241,19 +240,11 @@ nlohmann::json RmsPerCandidate(const double (&rms_m)[N]) {
 // The shape's choice by held-out fixes (SmootherOptions::choose_shape_by_held_out_fixes): what ran and each
 // candidate's RMS error at the held-out fixes (null where it was not run).
 nlohmann::json ShapeChoiceJson(const SmootherSummary& s) {
-  const nlohmann::json rms = RmsPerCandidate(s.shape_held_out_rms_m);
   return {{"chosen", s.shape_choice},
           {"held_out_fixes", s.shape_folds},
           {"candidates", kShapeCandidateNames},
-          {"held_out_rms_m", rms},
+          {"held_out_rms_m", RmsPerCandidate(s.shape_held_out_rms_m)},
           {"sigma_scale", s.sigma_scale}};
-}
-
-// The speed model's choice by the same held-out fixes (SmootherOptions::choose_speed_by_held_out_fixes).
-nlohmann::json SpeedChoiceJson(const SmootherSummary& s) {
-  return {{"chosen", s.speed_choice},
-          {"candidates", kSpeedCandidateNames},
-          {"held_out_rms_m", RmsPerCandidate(s.speed_held_out_rms_m)}};
 }
 
 // What the smoother was given and found of the DR noise and its priors, for run.json.
@@ -266,7 +257,9 @@ nlohmann::json SmootherNoiseJson(const SmootherTraining& training, const Smoothe
             {"across_track_factor", smoothed.summary.across_track_scale},
             {"across_track_factor_source", smoothed.summary.across_track_source},
             {"shape_choice", ShapeChoiceJson(smoothed.summary)},
-            {"speed_model_choice", SpeedChoiceJson(smoothed.summary)},
+            {"speed_model_choice",  // SmootherOptions::choose_speed_by_held_out_fixes, by the same fixes.
+             {{"chosen", smoothed.summary.speed_choice}, {"candidates", kSpeedCandidateNames},
+              {"held_out_rms_m", RmsPerCandidate(smoothed.summary.speed_held_out_rms_m)}}},
             {"median_fix_spacing_s", NumberOrNull(median_spacing_s)},
             {"training_trial_by_span", NoiseCurveJson(training.noise)}}},
           {"speed_curve", VedbaCurveJson(training.curve)},
