@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <system_error>
 #include <utility>
 
 #include "core/error.h"
@@ -22,6 +24,8 @@ namespace {
 
 using table_reader::ColumnSpec;
 using table_reader::ReadTable;
+using table_reader::ReadTableInRuns;
+using table_reader::RowsView;
 using table_reader::RowRules;
 using table_reader::Table;
 
@@ -226,28 +230,26 @@ std::vector<CollarEpoch> ReadCollarEpochsCsv(const std::string& path, ReadReport
   rules.stream = "epochs";
   rules.gap_s = gap_s;
   rules.parallel = parallel;
-  Table table = ReadTable(path, {"time"}, "", columns, rules, report);
-  // The columns are given back a slab at a time as the epochs fill (reserved, so touched only as they fill): a
-  // year's 64 bytes per epoch are then resident once, not twice. The epochs are advised into 2 MB pages, as the
-  // columns are: 1 GB of them in 4 KB pages cost the year's DCDR run about 3 s (docs/performance.md, "Huge pages
-  // for the tracks and the on-collar epochs").
-  constexpr std::size_t kSlabRows = std::size_t{1} << 16;
-  const std::size_t n = table.t_s.size();
+  // The rows go straight into the epochs, a run at a time: the file's columns are never held whole beside them
+  // (docs/performance.md, "The epochs read in runs"). The epochs are reserved from the file's size (rows of 32
+  // bytes or more, as the table reader guesses; untouched, the reserve costs nothing) and advised into 2 MB pages:
+  // 1 GB of them in 4 KB pages cost the year's DCDR run about 3 s ("Huge pages for the tracks and the on-collar
+  // epochs").
   std::vector<CollarEpoch> epochs;
-  epochs.reserve(n);
-  AdviseHugePages(epochs.data(), n * sizeof(CollarEpoch));
-  for (std::size_t lo = 0; lo < n; lo += kSlabRows) {
-    const std::size_t hi = std::min(n, lo + kSlabRows);
-    for (std::size_t i = lo; i < hi; ++i) {
+  std::error_code size_error;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, size_error);
+  const std::size_t guess = size_error ? 0 : static_cast<std::size_t>(bytes / 32 + 16);
+  epochs.reserve(guess);
+  AdviseHugePages(epochs.data(), guess * sizeof(CollarEpoch));
+  ReadTableInRuns(path, {"time"}, "", columns, rules, report, [&epochs](const RowsView& rows) {
+    for (std::size_t i = 0; i < rows.size; ++i) {
       CollarEpoch& e = epochs.emplace_back();
-      e.t_s = table.t_s[i];
-      e.vedba_g = table.values[0][i];
-      e.mean_acc_g = {table.values[1][i], table.values[2][i], table.values[3][i]};
-      e.mean_mag = {table.values[4][i], table.values[5][i], table.values[6][i]};
+      e.t_s = rows.t_s[i];
+      e.vedba_g = rows.values[0][i];
+      e.mean_acc_g = {rows.values[1][i], rows.values[2][i], rows.values[3][i]};
+      e.mean_mag = {rows.values[4][i], rows.values[5][i], rows.values[6][i]};
     }
-    ReleasePages(table.t_s.data() + lo, (hi - lo) * sizeof(double));
-    for (const std::vector<double>& v : table.values) ReleasePages(v.data() + lo, (hi - lo) * sizeof(double));
-  }
+  });
   return epochs;
 }
 

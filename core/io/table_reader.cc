@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <functional>
 #include <optional>
 #include <utility>
 
@@ -112,8 +113,7 @@ void CheckTimeOrder(const Rows& csv, double t, const TimeMark& previous) {
 // needs to check them against the pieces before.
 struct PieceRows {
   std::optional<TimeColumnParser> parser;  // The piece's own (its kind is that of its first stamp).
-  std::vector<double> t_s;
-  std::vector<std::vector<double>> values;
+  Table table;                              // Its rows with a time; no lines (a piece is read without keep_lines).
   std::size_t rows = 0, missing_time = 0, negatives = 0;
   TimeMark first;            // The first row with a time (line 0: none).
   TimeMark last;             // The last row with a time (or the one given before the piece, if none).
@@ -126,9 +126,9 @@ struct PieceRows {
 void ReadPiece(const CsvRow& prototype, const CsvLines& lines, const RowLayout& layout, TimeColumnParser& parser,
                TimeMark previous, PieceRows* out) {
   CsvLineRows csv(prototype, lines);
-  out->t_s.clear();
-  out->values.resize(layout.columns->size());
-  for (std::vector<double>& v : out->values) v.clear();
+  out->table.t_s.clear();
+  out->table.values.resize(layout.columns->size());
+  for (std::vector<double>& v : out->table.values) v.clear();
   out->rows = out->missing_time = out->negatives = 0;
   out->first = TimeMark{kNaN, 0};
   std::string joined;
@@ -142,20 +142,23 @@ void ReadPiece(const CsvRow& prototype, const CsvLines& lines, const RowLayout& 
     CheckTimeOrder(csv, t, previous);
     previous = TimeMark{t, csv.line()};
     if (out->first.line == 0) out->first = previous;
-    out->t_s.push_back(t);
-    PushValues(csv, layout, &out->negatives, &out->values);
+    out->table.t_s.push_back(t);
+    PushValues(csv, layout, &out->negatives, &out->table.values);
   }
   out->last = previous;
 }
 
+// Receives a file's rows with a time, in file order, in runs: a piece read by a thread (`owned` false: the reader
+// reuses its vectors) or the whole file read row by row (`owned` true: the receiver may take the vectors).
+using DeliverRows = std::function<void(Table& rows, bool owned)>;
+
 // ReadRows for rules whose rows depend on each other only through the order of time: runs of whole lines are cut
-// into pieces that threads read apart (ReadPiece), and the pieces are joined in file order. At the join a piece
+// into pieces that threads read apart (ReadPiece), and the pieces are delivered in file order. At the join a piece
 // that failed, whose first stamp is of another kind than the file's (Unix seconds or ISO 8601), or whose first
 // time is earlier than the last before it is read again from the state the pieces before it left, as the serial
 // read meets it: the error is then the serial read's, at the earliest line.
-TableCounts ReadRowsInPieces(CsvReader& csv, const RowLayout& layout, const TimeColumnParser& fresh_parser,
-                             const ParallelRead& parallel, Table* table) {
-  TableCounts counts;
+void ReadRowsInPieces(CsvReader& csv, const RowLayout& layout, const TimeColumnParser& fresh_parser,
+                      const ParallelRead& parallel, const DeliverRows& deliver, TableCounts* counts) {
   TimeColumnParser file_parser = fresh_parser;  // The serial read's: its kind is set by the file's first stamp.
   TimeMark previous;
   const unsigned threads = std::max(1u, parallel.threads);
@@ -166,9 +169,9 @@ TableCounts ReadRowsInPieces(CsvReader& csv, const RowLayout& layout, const Time
   // through the rest of the run. Untouched, the reserve costs nothing.
   const std::size_t rows_guess = parallel.piece_bytes / 32 + 16;
   for (PieceRows& p : pieces) {
-    p.t_s.reserve(rows_guess);
-    p.values.resize(layout.columns->size());
-    for (std::vector<double>& v : p.values) v.reserve(rows_guess);
+    p.table.t_s.reserve(rows_guess);
+    p.table.values.resize(layout.columns->size());
+    for (std::vector<double>& v : p.table.values) v.reserve(rows_guess);
   }
   while (true) {
     csv.TakeLines(pieces.size(), parallel.piece_bytes, &lines);
@@ -195,22 +198,18 @@ TableCounts ReadRowsInPieces(CsvReader& csv, const RowLayout& layout, const Time
         file_parser = *p.parser;  // The file's first stamp was in this piece.
       }
       if (p.first.line != 0) previous = p.last;
-      counts.rows += p.rows;
-      counts.missing_time += p.missing_time;
-      counts.negatives += p.negatives;
-      table->t_s.insert(table->t_s.end(), p.t_s.begin(), p.t_s.end());
-      for (std::size_t c = 0; c < p.values.size(); ++c) {
-        table->values[c].insert(table->values[c].end(), p.values[c].begin(), p.values[c].end());
-      }
+      counts->rows += p.rows;
+      counts->missing_time += p.missing_time;
+      counts->negatives += p.negatives;
+      deliver(p.table, false);
     }
   }
   // The pieces' memory may stay with the allocator when they go (whose threshold for giving large blocks back to
   // the system rises as large blocks are freed): given back here, it is not resident through the rest of the run.
   for (PieceRows& p : pieces) {
-    ReleasePages(p.t_s.data(), p.t_s.capacity() * sizeof(double));
-    for (const std::vector<double>& v : p.values) ReleasePages(v.data(), v.capacity() * sizeof(double));
+    ReleasePages(p.table.t_s.data(), p.table.t_s.capacity() * sizeof(double));
+    for (const std::vector<double>& v : p.table.values) ReleasePages(v.data(), v.capacity() * sizeof(double));
   }
-  return counts;
 }
 
 // The rows of `csv` one by one, as ReadRows describes, into *table and *n.
@@ -254,12 +253,27 @@ void ReadRowsOneByOne(CsvReader& csv, const RowLayout& layout, TimeColumnParser&
   if (n->rows == 0 && n->filtered > 0) filters.ThrowNothingKept(path, n->filtered);
 }
 
-// Every row of `csv` with a time into *table (times in file order, spread when rules.rate_hz is set), the rows of
-// rules.skip_lines left out; returns what it counted. Throws InputError for time that goes back, for bad
+// A table's vectors reserved for `rows` rows and advised into 2 MB pages: a long file's vectors then neither regrow
+// nor fault in 4 KB pages. Untouched, the reserve costs nothing.
+void ReserveRows(std::size_t columns, std::size_t rows, Table* table) {
+  table->values.resize(columns);
+  table->t_s.reserve(rows);
+  AdviseHugePages(table->t_s.data(), rows * sizeof(double));
+  for (auto& v : table->values) {
+    v.reserve(rows);
+    AdviseHugePages(v.data(), rows * sizeof(double));
+  }
+}
+
+// A rough row count from the file size, for ReserveRows.
+std::size_t RowsGuess(const CsvReader& csv) { return csv.bytes() / 32 + 16; }
+
+// Every row of `csv` with a time to `deliver` (times in file order, spread when rules.rate_hz is set), the rows of
+// rules.skip_lines left out; adds what it counted to *counts. Throws InputError for time that goes back, for bad
 // whole-second stamps, for a value out of range, and for a file without data rows.
-TableCounts ReadRows(CsvReader& csv, const std::vector<std::string>& time_columns, const std::string& time_format,
-                     const std::vector<ColumnSpec>& columns, const RowRules& rules, Table* table) {
-  TableCounts counts;
+void ReadRows(CsvReader& csv, const std::vector<std::string>& time_columns, const std::string& time_format,
+              const std::vector<ColumnSpec>& columns, const RowRules& rules, const DeliverRows& deliver,
+              TableCounts* counts) {
   const std::string& path = csv.path();
   RowLayout layout;
   for (const std::string& c : time_columns) layout.time_index.push_back(csv.RequireColumn(c));
@@ -268,46 +282,46 @@ TableCounts ReadRows(CsvReader& csv, const std::vector<std::string>& time_column
   TimeColumnParser time_parser(time_format, path + ": ", ClockZone(rules.time_zone, path + ": "),
                                rules.dialect.decimal_comma);
 
-  table->values.resize(columns.size());
-  // A rough row count from the file size keeps the vectors from regrowing on a long file.
-  const std::size_t guess = csv.bytes() / 32 + 16;
-  table->t_s.reserve(guess);
-  AdviseHugePages(table->t_s.data(), guess * sizeof(double));
-  for (auto& v : table->values) {
-    v.reserve(guess);
-    AdviseHugePages(v.data(), guess * sizeof(double));
-  }
-
   // Only the order of time ties rows together when no rule spreads, skips, filters or keeps lines, nor a clock
   // zone carries one stamp's mapping to the next: such a file can be read in pieces.
   const bool in_pieces = rules.parallel.threads > 1 && std::lround(rules.rate_hz) == 0 && rules.skip_lines.empty() &&
                          rules.filters.empty() && !rules.keep_lines && ClockZone(rules.time_zone, path + ": ").is_utc();
   if (in_pieces) {
-    counts = ReadRowsInPieces(csv, layout, time_parser, rules.parallel, table);
+    ReadRowsInPieces(csv, layout, time_parser, rules.parallel, deliver, counts);
   } else {
-    ReadRowsOneByOne(csv, layout, time_parser, rules, table, &counts);
+    Table whole;
+    ReserveRows(columns.size(), RowsGuess(csv), &whole);
+    ReadRowsOneByOne(csv, layout, time_parser, rules, &whole, counts);
+    deliver(whole, true);
   }
-  if (counts.rows == 0) {
+  if (counts->rows == 0) {
     throw InputError(At(path, 0, "the file has a header but no data rows; add rows or remove the file from the "
                                  "description"));
   }
-  return counts;
 }
 
-// Compaction: drops rows missing a required value and exact duplicates; counts gaps.
-void Compact(const std::vector<ColumnSpec>& columns, const RowRules& rules, Table* table, TableCounts* n) {
+// What compaction carries from one run of rows to the next.
+struct CompactState {
+  std::size_t kept = 0;      // Rows kept so far, over every run.
+  double last_t_s = kNaN;    // The time of the last row kept.
+};
+
+// Compaction of one run of rows, in place: drops rows missing a required value and exact duplicates of the previous
+// kept row's time (in this run or the one before); counts gaps.
+void CompactRows(const std::vector<ColumnSpec>& columns, const RowRules& rules, Table* rows, CompactState* state,
+                 TableCounts* n) {
   std::size_t kept = 0;
-  for (std::size_t i = 0; i < table->t_s.size(); ++i) {
+  for (std::size_t i = 0; i < rows->t_s.size(); ++i) {
     bool complete = true;
     for (std::size_t c = 0; c < columns.size(); ++c) {
-      if (columns[c].required && std::isnan(table->values[c][i])) complete = false;
+      if (columns[c].required && std::isnan(rows->values[c][i])) complete = false;
     }
     if (!complete) {
       ++n->missing_value;
       continue;
     }
-    if (kept > 0) {
-      const double step = table->t_s[i] - table->t_s[kept - 1];
+    if (state->kept > 0) {
+      const double step = rows->t_s[i] - state->last_t_s;
       if (step == 0.0) {
         ++n->duplicates;
         continue;
@@ -317,15 +331,17 @@ void Compact(const std::vector<ColumnSpec>& columns, const RowRules& rules, Tabl
         n->longest_gap_s = std::max(n->longest_gap_s, step);
       }
     }
-    table->t_s[kept] = table->t_s[i];
-    for (auto& v : table->values) v[kept] = v[i];
-    if (!table->line.empty()) table->line[kept] = table->line[i];
+    state->last_t_s = rows->t_s[i];
+    ++state->kept;
+    rows->t_s[kept] = rows->t_s[i];
+    for (auto& v : rows->values) v[kept] = v[i];
+    if (!rows->line.empty()) rows->line[kept] = rows->line[i];
     ++kept;
   }
-  table->t_s.resize(kept);
-  if (!table->line.empty()) table->line.resize(kept);
-  for (auto& v : table->values) v.resize(kept);
-  n->kept = kept;
+  rows->t_s.resize(kept);
+  if (!rows->line.empty()) rows->line.resize(kept);
+  for (auto& v : rows->values) v.resize(kept);
+  n->kept = state->kept;
 }
 
 // Adds what was counted to the read report, with a note for each kind of row dropped or changed.
@@ -370,20 +386,68 @@ void ReportCounts(const std::string& path, const RowRules& rules, const TableCou
   }
 }
 
+// Reads `path` after the rules and hands each run of compacted rows to `take`, then reports what was counted.
+void ReadCompacted(const std::string& path, const std::vector<std::string>& time_columns,
+                   const std::string& time_format, const std::vector<ColumnSpec>& columns, const RowRules& rules,
+                   ReadReport* report, const std::function<void(CsvReader&)>& before,
+                   const DeliverRows& take) {
+  CsvReader csv(path, rules.dialect);
+  if (before) before(csv);
+  TableCounts counts;
+  CompactState state;
+  ReadRows(csv, time_columns, time_format, columns, rules,
+           [&](Table& rows, bool owned) {
+             CompactRows(columns, rules, &rows, &state, &counts);
+             take(rows, owned);
+           },
+           &counts);
+  ReportCounts(path, rules, counts, report);
+  if (counts.kept == 0) {
+    throw InputError(At(path, 0, "no usable rows: every row lacks a time or a required value"));
+  }
+}
+
 }  // namespace
 
 Table ReadTable(const std::string& path, const std::vector<std::string>& time_columns,
                 const std::string& time_format, const std::vector<ColumnSpec>& columns, const RowRules& rules,
                 ReadReport* report) {
-  CsvReader csv(path, rules.dialect);
   Table table;
-  TableCounts counts = ReadRows(csv, time_columns, time_format, columns, rules, &table);
-  Compact(columns, rules, &table, &counts);
-  ReportCounts(path, rules, counts, report);
-  if (counts.kept == 0) {
-    throw InputError(At(path, 0, "no usable rows: every row lacks a time or a required value"));
-  }
+  const auto reserve = [&](CsvReader& csv) { ReserveRows(columns.size(), RowsGuess(csv), &table); };
+  ReadCompacted(path, time_columns, time_format, columns, rules, report, reserve, [&](Table& rows, bool owned) {
+    if (owned) {
+      table = std::move(rows);  // The whole file, read row by row: nothing to join.
+      return;
+    }
+    table.t_s.insert(table.t_s.end(), rows.t_s.begin(), rows.t_s.end());
+    for (std::size_t c = 0; c < rows.values.size(); ++c) {
+      table.values[c].insert(table.values[c].end(), rows.values[c].begin(), rows.values[c].end());
+    }
+  });
   return table;
+}
+
+void ReadTableInRuns(const std::string& path, const std::vector<std::string>& time_columns,
+                     const std::string& time_format, const std::vector<ColumnSpec>& columns, const RowRules& rules,
+                     ReadReport* report, const std::function<void(const RowsView&)>& sink) {
+  ReadCompacted(path, time_columns, time_format, columns, rules, report, nullptr, [&](Table& rows, bool owned) {
+    // The whole file read row by row is handed on a slab at a time, each slab given back as soon as the sink has
+    // it, so that the rows and what the sink makes of them are not resident together.
+    const std::size_t n = rows.t_s.size();
+    const std::size_t step = owned ? kRunRows : std::max<std::size_t>(n, 1);
+    for (std::size_t lo = 0; lo < n; lo += step) {
+      const std::size_t hi = std::min(n, lo + step);
+      RowsView view;
+      view.t_s = rows.t_s.data() + lo;
+      view.size = hi - lo;
+      for (const std::vector<double>& v : rows.values) view.values.push_back(v.data() + lo);
+      sink(view);
+      if (owned) {
+        ReleasePages(rows.t_s.data() + lo, view.size * sizeof(double));
+        for (const std::vector<double>& v : rows.values) ReleasePages(v.data() + lo, view.size * sizeof(double));
+      }
+    }
+  });
 }
 
 }  // namespace reckon::table_reader

@@ -4,6 +4,8 @@
 // threads (RowRules::parallel), with the rows and errors of the serial read.
 #pragma once
 
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -53,5 +55,25 @@ struct Table {
 Table ReadTable(const std::string& path, const std::vector<std::string>& time_columns,
                 const std::string& time_format, const std::vector<ColumnSpec>& columns, const RowRules& rules,
                 ReadReport* report);
+
+// A run of consecutive rows of a table after the row rules, in file order: pointers into the reader's own
+// vectors, valid only during the sink's call.
+struct RowsView {
+  const double* t_s = nullptr;
+  std::vector<const double*> values;  // One per ColumnSpec.
+  std::size_t size = 0;
+};
+
+// Rows per run where a file read row by row is handed on (ReadTableInRuns): 512 KiB of each column.
+constexpr std::size_t kRunRows = std::size_t{1} << 16;
+
+/// ReadTable without the whole table: the same rows, checks, notes and errors, handed to `sink` a run at a time (a
+/// piece read by a thread, or kRunRows of a file read row by row). A reader that turns rows into its own records
+/// then never holds the file's columns beside them: for a year of on-collar epochs that is 1 GB of columns not
+/// filled, copied and given back (docs/performance.md, "The epochs read in runs"). The sink may be called before
+/// a later row's error is thrown.
+void ReadTableInRuns(const std::string& path, const std::vector<std::string>& time_columns,
+                     const std::string& time_format, const std::vector<ColumnSpec>& columns, const RowRules& rules,
+                     ReadReport* report, const std::function<void(const RowsView&)>& sink);
 
 }  // namespace reckon::table_reader

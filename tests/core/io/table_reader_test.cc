@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <string>
@@ -188,6 +190,77 @@ TEST(TableReaderTest, FilesWithoutRowsGiveTheSerialReadsError) {
   ExpectAsSerial("comments_only", std::string(kEpochsHeader) + "\n# one\n\n# two");
   const std::string no_times = ExpectAsSerial("no_times", std::string(kEpochsHeader) + "\n,0.1,0,0,-1,1,1,1\n");
   EXPECT_TRUE(test::Contains(no_times, "no usable rows")) << no_times;
+}
+
+// A file of more rows than kRunRows, with missing required values, gaps, and about half the rows repeating the
+// time before them in a pattern of period 15: pieces' boundaries fall between a row and its duplicate, so that
+// compaction must carry from one run to the next.
+std::string LongFileText(std::size_t rows) {
+  std::string text = "time,a,b\n";
+  double t = 1.7e9;
+  for (std::size_t i = 0; i < rows; ++i) {
+    const bool missing = i % 9973 == 5;
+    const bool repeat = i % 3 == 1 || i % 5 == 2;
+    if (!repeat) t += i % 30011 == 3 ? 60.0 : 2.0;
+    text += Formatted("%.1f", t) + "," + (missing ? std::string("NaN") : Formatted("%.3f", 0.001 * (i % 1000))) +
+            "," + (i % 3 == 0 ? std::string("") : std::to_string(i % 17)) + "\n";
+  }
+  return text;
+}
+
+// The table that ReadTableInRuns' runs make, joined, and the size of each run.
+table_reader::Table JoinedRuns(const std::string& path, const std::vector<table_reader::ColumnSpec>& columns,
+                               const table_reader::RowRules& rules, ReadReport* report,
+                               std::vector<std::size_t>* run_sizes) {
+  table_reader::Table joined;
+  joined.values.resize(columns.size());
+  table_reader::ReadTableInRuns(path, {"time"}, "", columns, rules, report, [&](const table_reader::RowsView& rows) {
+    run_sizes->push_back(rows.size);
+    joined.t_s.insert(joined.t_s.end(), rows.t_s, rows.t_s + rows.size);
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      joined.values[c].insert(joined.values[c].end(), rows.values[c], rows.values[c] + rows.size);
+    }
+  });
+  return joined;
+}
+
+TEST(TableReaderTest, RowsHandedOnInRunsAreReadTablesRows) {
+  // The oracle is ReadTable's serial read, the whole table at once; the runs are read serially and in pieces of
+  // 64 KiB.
+  const std::string path = test::WriteTestFile(std::string(RECKON_TEST_TMP) + "/runs_long.csv", LongFileText(150000));
+  const std::vector<table_reader::ColumnSpec> columns = {{"a", true, ValueRange{0.0, 1.0}, ""},
+                                                         {"b", false, ValueRange{0.0, 100.0}, ""}};
+  for (unsigned threads : {1u, 2u}) {
+    table_reader::RowRules rules;
+    rules.stream = "test";
+    rules.gap_s = 5.0;
+    rules.parallel = ParallelRead{threads, std::size_t{64} << 10};
+    table_reader::RowRules serial = rules;
+    serial.parallel = ParallelRead{1};
+    ReadReport whole_report, runs_report;
+    const table_reader::Table whole = table_reader::ReadTable(path, {"time"}, "", columns, serial, &whole_report);
+    std::vector<std::size_t> run_sizes;
+    const table_reader::Table joined = JoinedRuns(path, columns, rules, &runs_report, &run_sizes);
+    ASSERT_EQ(joined.t_s.size(), whole.t_s.size()) << threads << " thread(s)";
+    EXPECT_LT(whole.t_s.size(), 150000u);  // Rows were dropped: compaction ran.
+    EXPECT_TRUE(joined.t_s == whole.t_s) << threads << " thread(s)";
+    EXPECT_TRUE(std::equal(joined.values[0].begin(), joined.values[0].end(), whole.values[0].begin()));
+    for (std::size_t i = 0; i < whole.t_s.size(); ++i) {  // NaN where b is missing: compared as bits.
+      ASSERT_EQ(std::isnan(joined.values[1][i]), std::isnan(whole.values[1][i])) << i;
+      if (!std::isnan(whole.values[1][i])) {
+        ASSERT_EQ(joined.values[1][i], whole.values[1][i]) << i;
+      }
+    }
+    EXPECT_EQ(runs_report.notes, whole_report.notes);
+    EXPECT_EQ(runs_report.duplicate_rows_dropped, whole_report.duplicate_rows_dropped);
+    EXPECT_EQ(runs_report.gaps, whole_report.gaps);
+    // Never the whole table at once: the serial read in runs of kRunRows, the read in pieces a piece at a time.
+    EXPECT_GT(run_sizes.size(), 1u) << threads << " thread(s)";
+    for (std::size_t n : run_sizes) EXPECT_LE(n, table_reader::kRunRows);
+    if (threads == 1) {
+      EXPECT_EQ(run_sizes.front(), table_reader::kRunRows);
+    }
+  }
 }
 
 }  // namespace
