@@ -143,7 +143,7 @@ std::vector<GpsFix> ReadGpsCsv(const std::string& path, const GpsReadOptions& op
                              "individual = \"...\" in the description (one description per animal)",
                              options.individual_fallback_column});
   }
-  Table table = ReadTable(path, options.time_columns, options.time_format, columns, rules, report);
+  Table table = ReadTable(path, {options.time_columns, options.time_format, columns}, rules, report);
 
   return FixesFromTable(path, options, table, report);
 }
@@ -173,7 +173,7 @@ Vec3Series ReadVec3Csv(const std::string& path, const Vec3ReadOptions& options, 
   rules.gap_s = options.gap_s;
   rules.skip_lines = options.skip_lines;
   rules.filters = options.filters;
-  Table table = ReadTable(path, options.time_columns, options.time_format, columns, rules, report);
+  Table table = ReadTable(path, {options.time_columns, options.time_format, columns}, rules, report);
 
   if (!options.depth_column.empty() && depth != nullptr) TakeDepths(path, options, table, depth, report);
   Vec3Series series;
@@ -241,7 +241,7 @@ std::vector<CollarEpoch> ReadCollarEpochsCsv(const std::string& path, ReadReport
   const std::size_t guess = size_error ? 0 : static_cast<std::size_t>(bytes / 32 + 16);
   epochs.reserve(guess);
   AdviseHugePages(epochs.data(), guess * sizeof(CollarEpoch));
-  ReadTableInRuns(path, {"time"}, "", columns, rules, report, [&epochs](const RowsView& rows) {
+  ReadTableInRuns(path, {{"time"}, "", columns}, rules, report, [&epochs](const RowsView& rows) {
     for (std::size_t i = 0; i < rows.size; ++i) {
       CollarEpoch& e = epochs.emplace_back();
       e.t_s = rows.t_s[i];

@@ -268,18 +268,18 @@ void ReserveRows(std::size_t columns, std::size_t rows, Table* table) {
 // A rough row count from the file size, for ReserveRows.
 std::size_t RowsGuess(const CsvReader& csv) { return csv.bytes() / 32 + 16; }
 
-// Every row of `csv` with a time to `deliver` (times in file order, spread when rules.rate_hz is set), the rows of
+// Every row of `csv` with a time, `wanted`'s columns, to `deliver` (times in file order, spread when rules.rate_hz is set), the rows of
 // rules.skip_lines left out; adds what it counted to *counts. Throws InputError for time that goes back, for bad
 // whole-second stamps, for a value out of range, and for a file without data rows.
-void ReadRows(CsvReader& csv, const std::vector<std::string>& time_columns, const std::string& time_format,
-              const std::vector<ColumnSpec>& columns, const RowRules& rules, const DeliverRows& deliver,
+void ReadRows(CsvReader& csv, const TableColumns& wanted, const RowRules& rules, const DeliverRows& deliver,
               TableCounts* counts) {
   const std::string& path = csv.path();
+  const std::vector<ColumnSpec>& columns = wanted.values;
   RowLayout layout;
-  for (const std::string& c : time_columns) layout.time_index.push_back(csv.RequireColumn(c));
+  for (const std::string& c : wanted.time) layout.time_index.push_back(csv.RequireColumn(c));
   layout.columns = &columns;
   layout.index = ColumnIndices(csv, columns, rules);
-  TimeColumnParser time_parser(time_format, path + ": ", ClockZone(rules.time_zone, path + ": "),
+  TimeColumnParser time_parser(wanted.time_format, path + ": ", ClockZone(rules.time_zone, path + ": "),
                                rules.dialect.decimal_comma);
 
   // Only the order of time ties rows together when no rule spreads, skips, filters or keeps lines, nor a clock
@@ -387,17 +387,15 @@ void ReportCounts(const std::string& path, const RowRules& rules, const TableCou
 }
 
 // Reads `path` after the rules and hands each run of compacted rows to `take`, then reports what was counted.
-void ReadCompacted(const std::string& path, const std::vector<std::string>& time_columns,
-                   const std::string& time_format, const std::vector<ColumnSpec>& columns, const RowRules& rules,
-                   ReadReport* report, const std::function<void(CsvReader&)>& before,
-                   const DeliverRows& take) {
+void ReadCompacted(const std::string& path, const TableColumns& wanted, const RowRules& rules, ReadReport* report,
+                   const std::function<void(CsvReader&)>& before, const DeliverRows& take) {
   CsvReader csv(path, rules.dialect);
   if (before) before(csv);
   TableCounts counts;
   CompactState state;
-  ReadRows(csv, time_columns, time_format, columns, rules,
+  ReadRows(csv, wanted, rules,
            [&](Table& rows, bool owned) {
-             CompactRows(columns, rules, &rows, &state, &counts);
+             CompactRows(wanted.values, rules, &rows, &state, &counts);
              take(rows, owned);
            },
            &counts);
@@ -409,12 +407,10 @@ void ReadCompacted(const std::string& path, const std::vector<std::string>& time
 
 }  // namespace
 
-Table ReadTable(const std::string& path, const std::vector<std::string>& time_columns,
-                const std::string& time_format, const std::vector<ColumnSpec>& columns, const RowRules& rules,
-                ReadReport* report) {
+Table ReadTable(const std::string& path, const TableColumns& wanted, const RowRules& rules, ReadReport* report) {
   Table table;
-  const auto reserve = [&](CsvReader& csv) { ReserveRows(columns.size(), RowsGuess(csv), &table); };
-  ReadCompacted(path, time_columns, time_format, columns, rules, report, reserve, [&](Table& rows, bool owned) {
+  const auto reserve = [&](CsvReader& csv) { ReserveRows(wanted.values.size(), RowsGuess(csv), &table); };
+  ReadCompacted(path, wanted, rules, report, reserve, [&](Table& rows, bool owned) {
     if (owned) {
       table = std::move(rows);  // The whole file, read row by row: nothing to join.
       return;
@@ -427,10 +423,9 @@ Table ReadTable(const std::string& path, const std::vector<std::string>& time_co
   return table;
 }
 
-void ReadTableInRuns(const std::string& path, const std::vector<std::string>& time_columns,
-                     const std::string& time_format, const std::vector<ColumnSpec>& columns, const RowRules& rules,
-                     ReadReport* report, const std::function<void(const RowsView&)>& sink) {
-  ReadCompacted(path, time_columns, time_format, columns, rules, report, nullptr, [&](Table& rows, bool owned) {
+void ReadTableInRuns(const std::string& path, const TableColumns& wanted, const RowRules& rules, ReadReport* report,
+                     const std::function<void(const RowsView&)>& sink) {
+  ReadCompacted(path, wanted, rules, report, nullptr, [&](Table& rows, bool owned) {
     // The whole file read row by row is handed on a slab at a time, each slab given back as soon as the sink has
     // it, so that the rows and what the sink makes of them are not resident together.
     const std::size_t n = rows.t_s.size();

@@ -48,13 +48,17 @@ struct Table {
   std::vector<std::size_t> line;            // Each row's file line, when RowRules::keep_lines (GPS: few rows).
 };
 
-/// Every row of `path` (time columns joined by spaces when there are several; time_format "" detects Unix seconds
-/// or ISO 8601) after `rules`, compacted, with what was dropped or changed added to *report. Throws InputError
-/// naming the file and line for a row that cannot be read, time that goes back, a value out of range, and for a
-/// file without usable rows.
-Table ReadTable(const std::string& path, const std::vector<std::string>& time_columns,
-                const std::string& time_format, const std::vector<ColumnSpec>& columns, const RowRules& rules,
-                ReadReport* report);
+// The columns a reader asks of a file.
+struct TableColumns {
+  std::vector<std::string> time;   // The time column(s), joined by spaces when there are several.
+  std::string time_format;         // "" detects Unix seconds or ISO 8601.
+  std::vector<ColumnSpec> values;  // The value columns, in the order of Table::values.
+};
+
+/// Every row of `path`, the `wanted` columns, after `rules`, compacted, with what was dropped or changed added to
+/// *report. Throws InputError naming the file and line for a row that cannot be read, time that goes back, a value
+/// out of range, and for a file without usable rows.
+Table ReadTable(const std::string& path, const TableColumns& wanted, const RowRules& rules, ReadReport* report);
 
 // A run of consecutive rows of a table after the row rules, in file order: pointers into the reader's own
 // vectors, valid only during the sink's call.
@@ -72,8 +76,7 @@ constexpr std::size_t kRunRows = std::size_t{1} << 16;
 /// then never holds the file's columns beside them: for a year of on-collar epochs that is 1 GB of columns not
 /// filled, copied and given back (docs/performance.md, "The epochs read in runs"). The sink may be called before
 /// a later row's error is thrown.
-void ReadTableInRuns(const std::string& path, const std::vector<std::string>& time_columns,
-                     const std::string& time_format, const std::vector<ColumnSpec>& columns, const RowRules& rules,
-                     ReadReport* report, const std::function<void(const RowsView&)>& sink);
+void ReadTableInRuns(const std::string& path, const TableColumns& wanted, const RowRules& rules, ReadReport* report,
+                     const std::function<void(const RowsView&)>& sink);
 
 }  // namespace reckon::table_reader

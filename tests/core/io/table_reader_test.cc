@@ -214,7 +214,7 @@ table_reader::Table JoinedRuns(const std::string& path, const std::vector<table_
                                std::vector<std::size_t>* run_sizes) {
   table_reader::Table joined;
   joined.values.resize(columns.size());
-  table_reader::ReadTableInRuns(path, {"time"}, "", columns, rules, report, [&](const table_reader::RowsView& rows) {
+  table_reader::ReadTableInRuns(path, {{"time"}, "", columns}, rules, report, [&](const table_reader::RowsView& rows) {
     run_sizes->push_back(rows.size);
     joined.t_s.insert(joined.t_s.end(), rows.t_s, rows.t_s + rows.size);
     for (std::size_t c = 0; c < columns.size(); ++c) {
@@ -238,7 +238,7 @@ TEST(TableReaderTest, RowsHandedOnInRunsAreReadTablesRows) {
     table_reader::RowRules serial = rules;
     serial.parallel = ParallelRead{1};
     ReadReport whole_report, runs_report;
-    const table_reader::Table whole = table_reader::ReadTable(path, {"time"}, "", columns, serial, &whole_report);
+    const table_reader::Table whole = table_reader::ReadTable(path, {{"time"}, "", columns}, serial, &whole_report);
     std::vector<std::size_t> run_sizes;
     const table_reader::Table joined = JoinedRuns(path, columns, rules, &runs_report, &run_sizes);
     ASSERT_EQ(joined.t_s.size(), whole.t_s.size()) << threads << " thread(s)";
