@@ -86,7 +86,7 @@ void AddNotes(const std::vector<LocalFix>& fixes, double last_dr_t_s, DcdrSummar
 }  // namespace
 
 Track Dcdr(const std::vector<Epoch>& epochs, const SpeedModel& model, const std::vector<LocalFix>& fixes,
-           DcdrSummary* summary, const std::string& deployment_id) {
+           DcdrSummary* summary, const std::string& deployment_id, unsigned threads) {
   const auto started = std::chrono::steady_clock::now();
   const std::string who = deployment_id.empty() ? std::string("deployment") : "deployment " + deployment_id;
   if (fixes.empty()) {
@@ -97,7 +97,7 @@ Track Dcdr(const std::vector<Epoch>& epochs, const SpeedModel& model, const std:
   CheckFixes(fixes, who);
   DcdrSummary s;
   s.fixes = fixes.size();
-  const Track dr = DeadReckon(epochs, model, fixes.front(), &s.dead_reckoning);
+  const Track dr = DeadReckon(epochs, model, fixes.front(), &s.dead_reckoning, threads);
   const std::vector<TrackPoint>& pt = dr.points;
   const double last_dr_t_s = pt.back().t_s;
   ConsumedPoints consumed(pt);
@@ -106,6 +106,7 @@ Track Dcdr(const std::vector<Epoch>& epochs, const SpeedModel& model, const std:
   out.method = "dcdr";
   out.points.reserve(pt.size() + fixes.size());
   AdviseHugePages(out.points.data(), out.points.capacity() * sizeof(TrackPoint));
+  PagesAhead ahead(out.points.data(), out.points.capacity() * sizeof(TrackPoint), threads > 1);
   std::size_t j = 0;  // next DR point to consider
   double sum_c = 0.0;
   double sum_dt = 0.0;
@@ -133,6 +134,7 @@ Track Dcdr(const std::vector<Epoch>& epochs, const SpeedModel& model, const std:
       const double f = (pt[j].t_s - a.t_s) / span;
       out.points.push_back(TrackPoint{pt[j].t_s, pt[j].east_m + vx + f * cx, pt[j].north_m + vy + f * cy, kNaN});
     }
+    ahead.FilledTo(out.points.data() + out.points.size());
   }
   s.segments = fixes.size() - 1;
   s.corrected = s.segments > 0;
@@ -153,6 +155,7 @@ Track Dcdr(const std::vector<Epoch>& epochs, const SpeedModel& model, const std:
   while (j < pt.size() && pt[j].t_s <= last.t_s + kMergeSlack_s) ++j;
   for (; j < pt.size(); ++j) {
     out.points.push_back(TrackPoint{pt[j].t_s, pt[j].east_m + vx, pt[j].north_m + vy, kNaN});
+    ahead.FilledTo(out.points.data() + out.points.size());
     consumed.Before(j);
   }
   AddNotes(fixes, last_dr_t_s, &s);

@@ -82,7 +82,7 @@ void DeadReckonEach(const std::vector<Epoch>& epochs, const SpeedModel& model, c
 }
 
 Track DeadReckon(const std::vector<Epoch>& epochs, const SpeedModel& model, const LocalFix& start,
-                 DeadReckonSummary* summary) {
+                 DeadReckonSummary* summary, unsigned threads) {
   Track track;
   track.method = "dr";
   // A point per epoch, the start, and one more at each gap: reserved at that bound, so that a year's track (32 bytes
@@ -93,7 +93,14 @@ Track DeadReckon(const std::vector<Epoch>& epochs, const SpeedModel& model, cons
   }
   track.points.reserve(epochs.size() + 2 + gaps);
   AdviseHugePages(track.points.data(), track.points.capacity() * sizeof(TrackPoint));
-  DeadReckonEach(epochs, model, start, [&](const TrackPoint& p) { track.points.push_back(p); }, summary);
+  PagesAhead ahead(track.points.data(), track.points.capacity() * sizeof(TrackPoint), threads > 1);
+  DeadReckonEach(
+      epochs, model, start,
+      [&](const TrackPoint& p) {
+        track.points.push_back(p);
+        ahead.FilledTo(track.points.data() + track.points.size());
+      },
+      summary);
   return track;
 }
 

@@ -36,8 +36,11 @@ struct DeadReckonSummary {
 ///
 /// Throws InputError when the start fix is not finite, or an epoch has a non-finite start or a non-positive length,
 /// or starts before the previous epoch ends (beyond kEpochOverlapTolerance_s); the message names the epoch index.
+///
+/// `threads` above 1 let a second thread fault the track's pages in ahead of the filling (PagesAhead,
+/// core/pages.h); the points are the same.
 Track DeadReckon(const std::vector<Epoch>& epochs, const SpeedModel& model, const LocalFix& start,
-                 DeadReckonSummary* summary = nullptr);
+                 DeadReckonSummary* summary = nullptr, unsigned threads = 1);
 
 /// DeadReckon's points handed one by one to `emit`, in time order, instead of kept: for a caller that keeps only
 /// some of them (the map of `reckon run` draws a few thousand of a year's 15.8 M), without the whole track's

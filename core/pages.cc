@@ -2,6 +2,7 @@
 // madvise(MADV_HUGEPAGE) on the 2 MB pages wholly inside it; ReturnFreedHeap: malloc_trim.
 #include "core/pages.h"
 
+#include <algorithm>
 #include <cstdint>
 
 #if defined(__GLIBC__)
@@ -44,6 +45,67 @@ void AdviseHugePages(const void* p, std::size_t bytes) {
 #else
   (void)p;
   (void)bytes;
+#endif
+}
+
+PagesAhead::PagesAhead(const void* block, std::size_t bytes, bool enabled, std::size_t lookahead_bytes)
+    : block_(static_cast<const char*>(block)), bytes_(bytes), lookahead_(lookahead_bytes) {
+#if defined(__linux__) && defined(MADV_POPULATE_WRITE)
+  if (enabled && block != nullptr && bytes > lookahead_bytes) {
+    requested_ = target_ = lookahead_bytes;  // The first lookahead at once, before the filler reports.
+    thread_ = std::thread(&PagesAhead::Run, this);
+  }
+#else
+  (void)enabled;
+#endif
+}
+
+PagesAhead::~PagesAhead() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_one();
+  if (thread_.joinable()) thread_.join();
+}
+
+void PagesAhead::FilledTo(const void* fill_point) {
+  if (!thread_.joinable()) return;
+  const char* p = static_cast<const char*>(fill_point);
+  if (p < block_ || p > block_ + bytes_) return;
+  const std::size_t target = std::min(bytes_, static_cast<std::size_t>(p - block_) + lookahead_);
+  // The filler's own record of what it asked for: a call per element costs a comparison, and the lock is taken
+  // only when the target has moved by a whole step.
+  if (target < requested_ + kStepBytes && target < bytes_) return;
+  if (target <= requested_) return;
+  requested_ = target;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    target_ = target;
+  }
+  wake_.notify_one();
+}
+
+std::size_t PagesAhead::faulted_bytes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return done_;
+}
+
+void PagesAhead::Run() {
+#if defined(__linux__) && defined(MADV_POPULATE_WRITE)
+  // A step at a time, so that a stop or a new target is seen soon; pages split between steps are left to the
+  // filler (AdviseInside works inward).
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (true) {
+    wake_.wait(lock, [this] { return stop_ || target_ > done_; });
+    if (stop_) return;
+    const std::size_t from = done_, to = std::min(target_, done_ + kStepBytes);
+    lock.unlock();
+    static const std::uintptr_t page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+    AdviseInside(block_ + from, to - from, page, MADV_POPULATE_WRITE);
+    lock.lock();
+    done_ = to;
+  }
 #endif
 }
 

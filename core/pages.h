@@ -3,7 +3,10 @@
 // about 1 GB, would be resident together until the copy ends.
 #pragma once
 
+#include <condition_variable>
 #include <cstddef>
+#include <mutex>
+#include <thread>
 
 namespace reckon {
 
@@ -24,5 +27,48 @@ void AdviseHugePages(const void* p, std::size_t bytes);
 /// year of 12 fixes/h) leaves them in malloc's free lists, resident, where the next stage's large vectors cannot
 /// reuse them; without this they count in the peak a second time when the next stage allocates.
 void ReturnFreedHeap();
+
+/// Faults in the pages of a large block on a second thread, a little ahead of one thread that fills the block in
+/// order. The kernel zeroes every fresh page on first touch; on this project's virtual machine that costs about
+/// 1.3 s per GB on the thread that touches it (docs/performance.md, "Pages faulted in ahead of the filling"), and
+/// where the filling is serial (the on-collar epochs as the read's pieces are joined, DCDR's track) the second
+/// core is otherwise idle. Only the kernel's page tables change (madvise MADV_POPULATE_WRITE): no byte of the
+/// block is written, so what the filler writes, and the output, are the same with it or without it.
+class PagesAhead {
+ public:
+  /// How far ahead of the filling the pages are faulted in.
+  static constexpr std::size_t kDefaultLookaheadBytes = std::size_t{32} << 20;
+
+  /// For the block [block, block + bytes). Starts no thread where `enabled` is false (a run held to one thread),
+  /// the block is smaller than the lookahead, or the system cannot fault pages in ahead.
+  PagesAhead(const void* block, std::size_t bytes, bool enabled,
+             std::size_t lookahead_bytes = kDefaultLookaheadBytes);
+  ~PagesAhead();  // Stops and joins the thread.
+  PagesAhead(const PagesAhead&) = delete;
+  PagesAhead& operator=(const PagesAhead&) = delete;
+
+  /// The filler has written up to `fill_point` (one past its last byte): pages up to fill_point + the lookahead
+  /// are faulted in (the target moves in steps of 2 MB; the first lookahead is faulted in from the start). A point outside the block (the vector was reallocated) is ignored. Cheap enough to call for
+  /// every element; only the filling thread may call it.
+  void FilledTo(const void* fill_point);
+
+  /// Bytes of the block faulted in so far by the thread (for tests).
+  std::size_t faulted_bytes() const;
+
+ private:
+  void Run();
+
+  static constexpr std::size_t kStepBytes = std::size_t{2} << 20;  // A huge page.
+  const char* block_;
+  std::size_t bytes_;
+  std::size_t lookahead_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::size_t target_ = 0;  // Bytes from block_ the thread is to reach.
+  std::size_t done_ = 0;    // Bytes from block_ it has reached.
+  bool stop_ = false;
+  std::size_t requested_ = 0;  // The last target the filler set (the filler's own; not shared).
+  std::thread thread_;
+};
 
 }  // namespace reckon

@@ -1,5 +1,7 @@
 #include "eval/method.h"
 
+#include <algorithm>
+
 #include <utility>
 
 #include "baselines/dcdr.h"
@@ -38,12 +40,14 @@ bool ParseSmootherPriorFit(const std::string& text, SmootherPriorFit* fit) {
 
 Track RunMethod(Method method, const PreparedDeployment& p, const std::vector<LocalFix>& fixes,
                 const SpeedModel* model, const SmootherOptions& smoother_options, SmootherResult* smoother_out) {
+  // The run's thread count: above 1 a second thread faults the tracks' pages in ahead (core/pages.h).
+  const unsigned threads = static_cast<unsigned>(std::max(1, smoother_options.num_threads));
   switch (method) {
     case Method::kGps: return GpsAlone(fixes);
-    case Method::kDr: return DeadReckon(p.epochs, *model, fixes.front());
+    case Method::kDr: return DeadReckon(p.epochs, *model, fixes.front(), nullptr, threads);
     case Method::kDcdr: {
       DcdrSummary summary;
-      return Dcdr(p.epochs, *model, fixes, &summary, p.id);
+      return Dcdr(p.epochs, *model, fixes, &summary, p.id, threads);
     }
     case Method::kSmoother: break;
   }

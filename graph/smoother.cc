@@ -136,7 +136,7 @@ void Finish(const SmootherContext& ctx, const PassState& pass, const Collapsed& 
   const ChainMarginals* marginals = collapsed.marginals();
   const CollapsedSolution solution{pass.state, collapsed.segments(), pass.weighting,
                                    ctx.options.compute_uncertainty ? marginals : nullptr};
-  result->track.points = graph_internal::PointsAtEpochBoundaries(ctx.epochs);
+  result->track.points = graph_internal::PointsAtEpochBoundaries(ctx.epochs, static_cast<unsigned>(ctx.num_threads));
   graph_internal::RecoverPositions(ctx, solution, &result->track.points, &result->track.ellipses);
   graph_internal::Uncertainty uncertainty;
   if (marginals) {

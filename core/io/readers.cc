@@ -241,7 +241,8 @@ std::vector<CollarEpoch> ReadCollarEpochsCsv(const std::string& path, ReadReport
   const std::size_t guess = size_error ? 0 : static_cast<std::size_t>(bytes / 32 + 16);
   epochs.reserve(guess);
   AdviseHugePages(epochs.data(), guess * sizeof(CollarEpoch));
-  ReadTableInRuns(path, {{"time"}, "", columns}, rules, report, [&epochs](const RowsView& rows) {
+  PagesAhead ahead(epochs.data(), guess * sizeof(CollarEpoch), parallel.threads > 1);
+  ReadTableInRuns(path, {{"time"}, "", columns}, rules, report, [&epochs, &ahead](const RowsView& rows) {
     for (std::size_t i = 0; i < rows.size; ++i) {
       CollarEpoch& e = epochs.emplace_back();
       e.t_s = rows.t_s[i];
@@ -249,6 +250,7 @@ std::vector<CollarEpoch> ReadCollarEpochsCsv(const std::string& path, ReadReport
       e.mean_acc_g = {rows.values[1][i], rows.values[2][i], rows.values[3][i]};
       e.mean_mag = {rows.values[4][i], rows.values[5][i], rows.values[6][i]};
     }
+    ahead.FilledTo(epochs.data() + epochs.size());
   });
   return epochs;
 }

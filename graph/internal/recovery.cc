@@ -187,7 +187,7 @@ void Recovery::Segment(std::size_t s) {
 
 }  // namespace
 
-std::vector<TrackPoint> PointsAtEpochBoundaries(const std::vector<Epoch>& epochs) {
+std::vector<TrackPoint> PointsAtEpochBoundaries(const std::vector<Epoch>& epochs, unsigned threads) {
   // An epoch's end is a point of its own where no epoch starts there: at a gap, and after the last.
   const auto ends_alone = [&](std::size_t i) {
     return i + 1 == epochs.size() || epochs[i + 1].t_s > epochs[i].t_s + epochs[i].dt_s;
@@ -199,9 +199,11 @@ std::vector<TrackPoint> PointsAtEpochBoundaries(const std::vector<Epoch>& epochs
   std::vector<TrackPoint> points;
   points.reserve(n);
   AdviseHugePages(points.data(), n * sizeof(TrackPoint));
+  PagesAhead ahead(points.data(), n * sizeof(TrackPoint), threads > 1);
   for (std::size_t i = 0; i < epochs.size(); ++i) {
     points.emplace_back().t_s = epochs[i].t_s;
     if (ends_alone(i)) points.emplace_back().t_s = epochs[i].t_s + epochs[i].dt_s;
+    ahead.FilledTo(points.data() + points.size());
   }
   return points;
 }

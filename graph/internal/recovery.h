@@ -15,7 +15,8 @@ namespace reckon::graph_internal {
 /// The track's points at its output times, every epoch boundary (starts, and the end of an epoch that no epoch
 /// follows at once), with only t_s set, for RecoverPositions to fill. The times live in the points themselves: a
 /// separate vector of them would be 8 bytes more per epoch (126 MB on a year of 2 s epochs) while the track is made.
-std::vector<TrackPoint> PointsAtEpochBoundaries(const std::vector<Epoch>& epochs);
+/// `threads` above 1 let a second thread fault the points' pages in ahead of the filling (PagesAhead, core/pages.h).
+std::vector<TrackPoint> PointsAtEpochBoundaries(const std::vector<Epoch>& epochs, unsigned threads = 1);
 
 /// What the positions are recovered from. The references must outlive it.
 struct CollapsedSolution {

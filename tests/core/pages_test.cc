@@ -4,12 +4,15 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include <sys/mman.h>
 #include <unistd.h>
 
 namespace reckon {
@@ -124,6 +127,82 @@ TEST(Pages, ReturnFreedHeapGivesBackSmallBlocksThatWereFreed) {
   const long long after = ResidentBytes();
   EXPECT_GT(freed - after, static_cast<long long>(kReturnedShare * kBlockBytes)) << freed << " -> " << after;
   EXPECT_EQ(last[0], 1);  // Live memory is untouched.
+}
+
+// A fresh anonymous mapping of `bytes`: no page of it resident until touched. Unmapped when it goes.
+struct FreshMapping {
+  explicit FreshMapping(std::size_t n) : bytes(n) {
+    void* p = ::mmap(nullptr, n, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    data = p == MAP_FAILED ? nullptr : static_cast<char*>(p);
+  }
+  ~FreshMapping() {
+    if (data != nullptr) ::munmap(data, bytes);
+  }
+  char* data = nullptr;
+  std::size_t bytes = 0;
+};
+
+// How many of the pages of [p, p + bytes) (page-aligned) the kernel has resident (mincore); -1 where it cannot say.
+long long ResidentPages(const char* p, std::size_t bytes) {
+  const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  std::vector<unsigned char> in_core((bytes + page - 1) / page);
+  if (::mincore(const_cast<char*>(p), bytes, in_core.data()) != 0) return -1;
+  long long n = 0;
+  for (unsigned char c : in_core) n += c & 1;
+  return n;
+}
+
+// Waits up to 10 s for the thread to reach `bytes` (it runs beside the test, at the scheduler's pace).
+bool WaitForFaulted(const PagesAhead& ahead, std::size_t bytes) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (ahead.faulted_bytes() < bytes) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return true;
+}
+
+TEST(Pages, PagesAheadFaultsInTheLookaheadAndNoFurtherWithoutWritingTheBlock) {
+  constexpr std::size_t kMiB = std::size_t{1} << 20;
+  constexpr std::size_t kLookahead = 8 * kMiB;
+  const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  FreshMapping block(static_cast<std::size_t>(kBlockBytes));
+  ASSERT_NE(block.data, nullptr);
+#if defined(MADV_POPULATE_WRITE)
+  if (::madvise(block.data + block.bytes - page, page, MADV_POPULATE_WRITE) != 0) {
+    GTEST_SKIP() << "the kernel cannot fault pages in ahead (MADV_POPULATE_WRITE, Linux 5.14)";
+  }
+#else
+  GTEST_SKIP() << "no MADV_POPULATE_WRITE on this system";
+#endif
+  if (ResidentPages(block.data, block.bytes) < 0) GTEST_SKIP() << "no mincore here";
+  const long long probe = ResidentPages(block.data, block.bytes);  // The probe's page (and any huge page around it).
+  std::memset(block.data, 7, page);  // The filler has written the first page.
+  {
+    PagesAhead ahead(block.data, block.bytes, true, kLookahead);
+    ahead.FilledTo(block.data + page);  // Within a step of the first lookahead: it stays the target.
+    ASSERT_TRUE(WaitForFaulted(ahead, kLookahead)) << ahead.faulted_bytes();
+    // Every page up to the lookahead is resident; past it and a huge page more (where the kernel backs the range
+    // with 2 MB pages, one touch brings its neighbours), none but the probe's.
+    EXPECT_EQ(ResidentPages(block.data, kLookahead), static_cast<long long>(kLookahead / page));
+    const std::size_t beyond = kLookahead + 4 * kMiB;
+    EXPECT_LE(ResidentPages(block.data + beyond, block.bytes - beyond), probe);
+    ahead.FilledTo(block.data + 40 * kMiB);
+    ASSERT_TRUE(WaitForFaulted(ahead, 40 * kMiB + kLookahead)) << ahead.faulted_bytes();
+    EXPECT_EQ(ResidentPages(block.data, 48 * kMiB), static_cast<long long>(48 * kMiB / page));
+  }
+  // Only page tables changed: what the filler wrote is there, and the pages faulted in read as zeros.
+  EXPECT_EQ(block.data[page - 1], 7);
+  EXPECT_EQ(block.data[page], 0);
+  EXPECT_EQ(block.data[30 * kMiB], 0);
+
+  // Held to one thread, nothing is faulted in ahead.
+  FreshMapping other(static_cast<std::size_t>(kBlockBytes));
+  ASSERT_NE(other.data, nullptr);
+  PagesAhead off(other.data, other.bytes, false, kLookahead);
+  off.FilledTo(other.data + page);
+  EXPECT_EQ(off.faulted_bytes(), 0u);
+  EXPECT_EQ(ResidentPages(other.data, other.bytes), 0);
 }
 
 }  // namespace
