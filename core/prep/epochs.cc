@@ -203,6 +203,8 @@ std::vector<Epoch> CalibrateCollar(const std::vector<CollarEpoch>& collar, const
   // In 2 MB pages where the kernel allows it: a year's 757 MB of fresh epochs otherwise takes 185,000 page faults
   // on the thread that appends (docs/performance.md, "Reading and preparing on the cores").
   AdviseHugePages(epochs.data(), collar.size() * sizeof(Epoch));
+  // Appended on this thread: the pages are faulted in ahead on another (core/pages.h).
+  PagesAhead ahead(epochs.data(), collar.size() * sizeof(Epoch), threads > 1);
   const std::size_t slab_count = (collar.size() + kSlabEpochs - 1) / kSlabEpochs;
   for (std::size_t first_slab = 0; first_slab < slab_count; first_slab += batch_slabs) {
     const std::size_t count = std::min(batch_slabs, slab_count - first_slab);
@@ -227,6 +229,7 @@ std::vector<Epoch> CalibrateCollar(const std::vector<CollarEpoch>& collar, const
       for (const Epoch& e : slabs[j]) local.heading_undefined += std::isnan(e.heading_rad) ? 1 : 0;
       epochs.insert(epochs.end(), slabs[j].begin(), slabs[j].end());
     }
+    ahead.FilledTo(epochs.data() + epochs.size());
   }
   // The slabs' memory may stay with the allocator when they go: given back here, it is not resident later.
   for (const std::vector<Epoch>& slab : slabs) ReleasePages(slab.data(), slab.capacity() * sizeof(Epoch));
