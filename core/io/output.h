@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <future>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -98,7 +99,10 @@ class CsvWriter {
 /// workers and written in block order: the bytes are those of one loop over the rows, whatever the thread count.
 /// Anything before the rows (the header) goes through `csv`, which is flushed first. A year's track is 15.8 M rows;
 /// formatting them (the local frame's reverse projection, the digits) is most of its writing time and needs no
-/// order, the file does. At most 4 blocks per thread are held in memory at once (about 3 MB each).
+/// order, the file does. A batch of blocks is written to the file on a thread of its own while the workers format
+/// the next, so that the kernel's copy of 1.3–1.6 GB into the page cache is not added to the formatting's time
+/// (docs/performance.md, "The track written beside its formatting"). At most two batches of 2 blocks per thread are
+/// held in memory at once (about 3 MB a block).
 template <typename Row>
 void WriteRowsInParallel(CsvWriter* csv, AtomicFile* file, std::size_t n, unsigned threads, Row row) {
   constexpr std::size_t kBlockRows = std::size_t{1} << 15;
@@ -109,19 +113,28 @@ void WriteRowsInParallel(CsvWriter* csv, AtomicFile* file, std::size_t n, unsign
   }
   csv->Flush();
   const std::size_t blocks = (n + kBlockRows - 1) / kBlockRows;
-  const std::size_t per_batch = 4 * static_cast<std::size_t>(threads);
-  std::vector<std::vector<char>> text(per_batch);
-  for (std::size_t first = 0; first < blocks; first += per_batch) {
+  const std::size_t per_batch = 2 * static_cast<std::size_t>(threads);
+  // Two sets of blocks: one being written while the other is formatted. `text` outlives `writing`, whose
+  // destructor waits for a write still running when a row throws.
+  std::vector<std::vector<char>> text[2] = {std::vector<std::vector<char>>(per_batch),
+                                            std::vector<std::vector<char>>(per_batch)};
+  std::future<void> writing;
+  for (std::size_t first = 0, batch = 0; first < blocks; first += per_batch, ++batch) {
+    std::vector<std::vector<char>>& formatted = text[batch % 2];
     const std::size_t count = std::min(per_batch, blocks - first);
     ParallelFor(count, threads, nullptr, [&](std::size_t k) {
-      text[k].clear();
-      CsvWriter block(&text[k]);
+      formatted[k].clear();
+      CsvWriter block(&formatted[k]);
       const std::size_t lo = (first + k) * kBlockRows, hi = std::min(n, lo + kBlockRows);
       for (std::size_t i = lo; i < hi; ++i) row(i, block);
       block.Flush();
     });
-    for (std::size_t k = 0; k < count; ++k) file->Write(std::string_view(text[k].data(), text[k].size()));
+    if (writing.valid()) writing.get();  // The batch before is in the file (its error, if any, thrown here).
+    writing = std::async(std::launch::async, [file, &formatted, count] {
+      for (std::size_t k = 0; k < count; ++k) file->Write(std::string_view(formatted[k].data(), formatted[k].size()));
+    });
   }
+  if (writing.valid()) writing.get();
 }
 
 /// The most characters FormatFixed writes (the largest double printed in full with 9 decimals).

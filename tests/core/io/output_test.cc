@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -160,7 +161,7 @@ TEST(CsvWriterTest, RowsSurviveManyBufferFlushes) {
 }
 
 // The parallel writer's oracle is the plain loop: for row counts below, at and across the block (32,768 rows) and
-// batch (4 blocks per thread) boundaries, 1 to 3 threads must give the loop's bytes, and rows of very different
+// batch (2 blocks per thread, one batch written while the next is formatted) boundaries, 1 to 3 threads must give the loop's bytes, and rows of very different
 // lengths (a long text field now and then, which takes the writer's unbuffered path) must stay in order.
 TEST(CsvWriterTest, RowsFormattedInParallelAreTheBytesOfOneLoop) {
   auto row = [](std::size_t i, CsvWriter& csv) {
@@ -194,6 +195,29 @@ TEST(CsvWriterTest, RowsFormattedInParallelAreTheBytesOfOneLoop) {
       EXPECT_TRUE(got == expected) << n << " rows, " << threads << " threads";
     }
   }
+}
+
+// A row that throws while the batch before it is still being written: the error reaches the caller once that write
+// has ended (no thread is left writing into a freed block), and the abandoned file leaves nothing behind.
+TEST(CsvWriterTest, ARowThatThrowsWhileABatchIsWrittenLeavesNoFile) {
+  constexpr std::size_t kThrowAt = 5 * 32768 + 3;  // In the second batch of 2 threads (blocks 4–7).
+  auto row = [](std::size_t i, CsvWriter& csv) {
+    if (i == kThrowAt) throw InputError("row " + std::to_string(i) + " cannot be written");
+    csv.Int(static_cast<std::int64_t>(i)).EndRow();
+  };
+  const std::string path = OutputTmpPath("throws.csv");
+  std::filesystem::remove(path);
+  try {
+    AtomicFile file(path);
+    CsvWriter csv(&file);
+    csv.Header({"i"});
+    WriteRowsInParallel(&csv, &file, 10 * 32768, 2, row);
+    file.Commit();
+    ADD_FAILURE() << "the row's error was lost";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("row 163843 cannot be written"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
 }
 
 }  // namespace
