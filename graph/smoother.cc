@@ -75,11 +75,12 @@ class Collapsed : public Formulation {
     }
   }
 
-  bool FixCovariances(const ProblemSpec& spec, const ProblemState& state, FixNodeView* view) override {
+  bool FixCovariances(const ProblemSpec& spec, ProblemState* state, ceres::Problem* problem,
+                      FixNodeView* view) override {
     const std::size_t k = ctx_.prep.used.size();
     const auto t_unc = std::chrono::steady_clock::now();
-    have_marginals_ =
-        graph_internal::ComputeChainMarginals(graph_internal::InformationMatrix(spec, state), k, &marginals_);
+    have_marginals_ = graph_internal::ComputeChainMarginals(graph_internal::InformationMatrix(spec, state, problem),
+                                                            k, &marginals_);
     summary_->time_uncertainty_s += Seconds(t_unc);
     if (!have_marginals_) return false;
     for (std::size_t i = 0; i < k; ++i) {

@@ -54,7 +54,10 @@ void RunPasses(const SmootherContext& ctx, Formulation* formulation, PassState* 
     formulation->AddLinks(pass->weighting, p, &pass->spec);
     AddObservations(ctx, pass->fix_nodes, pass->rejected, &pass->spec);
     const bool screening = p + 1 < options.weight_passes;
-    const ceres::Solver::Summary cs = SolveProblem(pass->spec, &pass->state, options, screening);
+    // Built once: solved, then evaluated at the solution for the fixes' covariances.
+    ceres::Problem problem;
+    BuildCeresProblem(pass->spec, &pass->state, &problem);
+    const ceres::Solver::Summary cs = SolveBuiltProblem(&problem, options, screening);
     summary->noise_scale = pass->noise_scale;
     summary->across_track_scale = pass->shape.scale;
     summary->across_track_source = pass->shape.source;
@@ -65,7 +68,7 @@ void RunPasses(const SmootherContext& ctx, Formulation* formulation, PassState* 
       const double* node = &pass->state.positions[2 * pass->fix_nodes[i]];
       view.position.emplace_back(node[0], node[1]);
     }
-    const bool have_covariances = formulation->FixCovariances(pass->spec, pass->state, &view);
+    const bool have_covariances = formulation->FixCovariances(pass->spec, &pass->state, &problem, &view);
     pass->weights = FixBlockWeights(ctx.prep, pass->spec, view.position);
     if (!have_covariances) continue;
     pass->innovations = FixInnovations(ctx, pass->spec, view, pass->weights);

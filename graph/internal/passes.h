@@ -18,9 +18,11 @@ class Formulation {
   virtual ~Formulation() = default;
   /// The odometry links (and spec->num_nodes) of pass `pass` (0, 1, ...) at the noise model `weighting`.
   virtual void AddLinks(const WeightingModel& weighting, int pass, ProblemSpec* spec) = 0;
-  /// The fix nodes' posterior covariances at the solution `state` of `spec` into view (covariance, cross_next,
-  /// cross_next2); false when they cannot be had, and then no fix is tested.
-  virtual bool FixCovariances(const ProblemSpec& spec, const ProblemState& state, FixNodeView* view) = 0;
+  /// The fix nodes' posterior covariances at the solution *state of `spec` into view (covariance, cross_next,
+  /// cross_next2); false when they cannot be had, and then no fix is tested. `problem` is the pass's Ceres problem,
+  /// built on *state and solved, for a formulation that evaluates it rather than build it again.
+  virtual bool FixCovariances(const ProblemSpec& spec, ProblemState* state, ceres::Problem* problem,
+                              FixNodeView* view) = 0;
 };
 
 /// The pass state before the first pass: every fix in, the preparation's variance factor, the noise model at the

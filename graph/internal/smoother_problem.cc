@@ -101,6 +101,10 @@ ceres::Solver::Summary SolveProblem(const ProblemSpec& spec, ProblemState* state
                                     bool screening) {
   ceres::Problem problem;
   BuildCeresProblem(spec, state, &problem);
+  return SolveBuiltProblem(&problem, options, screening);
+}
+
+ceres::Solver::Summary SolveBuiltProblem(ceres::Problem* problem, const SmootherOptions& options, bool screening) {
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   so.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
@@ -113,7 +117,7 @@ ceres::Solver::Summary SolveProblem(const ProblemSpec& spec, ProblemState* state
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
   ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
+  ceres::Solve(so, problem, &summary);
   return summary;
 }
 
@@ -121,16 +125,20 @@ Eigen::SparseMatrix<double> InformationMatrix(const ProblemSpec& spec, const Pro
   ProblemState copy = state;
   ceres::Problem problem;
   BuildCeresProblem(spec, &copy, &problem);
+  return InformationMatrix(spec, &copy, &problem);
+}
+
+Eigen::SparseMatrix<double> InformationMatrix(const ProblemSpec& spec, ProblemState* state, ceres::Problem* problem) {
   ceres::Problem::EvaluateOptions eo;
-  for (std::size_t i = 0; i < spec.num_nodes; ++i) eo.parameter_blocks.push_back(copy.positions.data() + 2 * i);
-  for (std::size_t i = 0; i < spec.num_biases; ++i) eo.parameter_blocks.push_back(copy.bias.data() + i);
-  eo.parameter_blocks.push_back(&copy.log_m);
-  eo.parameter_blocks.push_back(&copy.c_mps);
+  for (std::size_t i = 0; i < spec.num_nodes; ++i) eo.parameter_blocks.push_back(state->positions.data() + 2 * i);
+  for (std::size_t i = 0; i < spec.num_biases; ++i) eo.parameter_blocks.push_back(state->bias.data() + i);
+  eo.parameter_blocks.push_back(&state->log_m);
+  eo.parameter_blocks.push_back(&state->c_mps);
   eo.apply_loss_function = true;
   eo.num_threads = 1;
   ceres::CRSMatrix crs;
   double cost = 0.0;
-  problem.Evaluate(eo, &cost, nullptr, nullptr, &crs);
+  problem->Evaluate(eo, &cost, nullptr, nullptr, &crs);
   Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor, int>> j(
       crs.num_rows, crs.num_cols, static_cast<int>(crs.values.size()), crs.rows.data(), crs.cols.data(),
       crs.values.data());

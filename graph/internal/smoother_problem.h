@@ -87,6 +87,10 @@ void BuildCeresProblem(const ProblemSpec& spec, ProblemState* state, ceres::Prob
 /// last: SmootherOptions).
 ceres::Solver::Summary SolveProblem(const ProblemSpec& spec, ProblemState* state, const SmootherOptions& options,
                                     bool screening = false);
+/// SolveProblem on a problem already built (BuildCeresProblem), which stays for InformationMatrix at the solution:
+/// the passes build each pass's problem once (a year's 97,000 fixes take about 0.3 s to build and free).
+ceres::Solver::Summary SolveBuiltProblem(ceres::Problem* problem, const SmootherOptions& options,
+                                         bool screening = false);
 
 /// The robust loss's weight ρ'(s) at a whitened squared norm s: 1 inside, falling outside.
 double RobustWeight(RobustLoss loss, double scale, double squared_norm);
@@ -94,5 +98,8 @@ double RobustWeight(RobustLoss loss, double scale, double squared_norm);
 /// Gauss-Newton information H = JᵀJ at state, the robust loss applied as Ceres applies it. Columns: node 0 east,
 /// north, node 1, ..., then the biases, then log m, c.
 Eigen::SparseMatrix<double> InformationMatrix(const ProblemSpec& spec, const ProblemState& state);
+/// The same of `problem`, built on *state by BuildCeresProblem from `spec`, at the state's present values: the
+/// same bits as the form above, without building the problem again.
+Eigen::SparseMatrix<double> InformationMatrix(const ProblemSpec& spec, ProblemState* state, ceres::Problem* problem);
 
 }  // namespace reckon::graph_internal

@@ -101,9 +101,10 @@ class PerEpoch : public Formulation {
     }
   }
 
-  bool FixCovariances(const ProblemSpec& spec, const ProblemState& state, FixNodeView* view) override {
+  bool FixCovariances(const ProblemSpec& spec, ProblemState* state, ceres::Problem* /*problem*/,
+                      FixNodeView* view) override {
     const std::size_t k = ctx_.prep.used.size();
-    ProblemState copy = state;
+    ProblemState copy = *state;  // A problem of its own: the oracle shares nothing with the pass's.
     ceres::Problem problem;
     BuildCeresProblem(spec, &copy, &problem);
     ceres::Covariance::Options co;

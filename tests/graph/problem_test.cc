@@ -196,6 +196,32 @@ TEST(Problem, FixErrorCorrelationFollowsTheGapAndARejectedFixEndsTheRun) {
   for (const FixObservation& f : independent.fixes) EXPECT_EQ(f.rho, 0.0);
 }
 
+// The passes build each pass's problem once, solve it and evaluate it at the solution: the solution and the
+// information matrix must be the bits of a problem built afresh for each (SolveProblem, then InformationMatrix on
+// a copy), the form the oracle tests above check against dense Gauss-Newton.
+TEST(Problem, AProblemBuiltOnceSolvesAndEvaluatesAsProblemsBuiltAfresh) {
+  TinyProblem t = MakeTiny();
+  SmootherOptions options;
+  ProblemState afresh = t.state;
+  const ceres::Solver::Summary s1 = SolveProblem(t.spec, &afresh, options);
+  const Eigen::MatrixXd h_afresh = Eigen::MatrixXd(InformationMatrix(t.spec, afresh));
+
+  ProblemState once = t.state;
+  ceres::Problem problem;
+  BuildCeresProblem(t.spec, &once, &problem);
+  const ceres::Solver::Summary s2 = SolveBuiltProblem(&problem, options);
+  const Eigen::MatrixXd h_once = Eigen::MatrixXd(InformationMatrix(t.spec, &once, &problem));
+
+  EXPECT_EQ(s1.iterations.size(), s2.iterations.size());
+  const Eigen::VectorXd x1 = Pack(afresh), x2 = Pack(once);
+  ASSERT_EQ(x1.size(), x2.size());
+  for (Eigen::Index i = 0; i < x1.size(); ++i) EXPECT_EQ(x1(i), x2(i)) << i;
+  ASSERT_EQ(h_once.rows(), h_afresh.rows());
+  ASSERT_EQ(h_once.cols(), h_afresh.cols());
+  EXPECT_TRUE(h_once == h_afresh);
+  EXPECT_GT(h_once.norm(), 0.0);
+}
+
 // The chain's node, next and next-but-one 3×3 blocks against a dense inverse; col(block, slot) is the dense column.
 template <typename Col>
 void ExpectChainBlocksMatch(const ChainMarginals& m, const Eigen::MatrixXd& cov, std::size_t n, Col col) {
