@@ -409,11 +409,17 @@ void ReadCompacted(const std::string& path, const TableColumns& wanted, const Ro
 
 Table ReadTable(const std::string& path, const TableColumns& wanted, const RowRules& rules, ReadReport* report) {
   Table table;
-  const auto reserve = [&](CsvReader& csv) { ReserveRows(wanted.values.size(), RowsGuess(csv), &table); };
-  ReadCompacted(path, wanted, rules, report, reserve, [&](Table& rows, bool owned) {
+  std::size_t guess = 0;
+  bool reserved = false;
+  const auto size_up = [&](CsvReader& csv) { guess = RowsGuess(csv); };
+  ReadCompacted(path, wanted, rules, report, size_up, [&](Table& rows, bool owned) {
     if (owned) {
-      table = std::move(rows);  // The whole file, read row by row: nothing to join.
+      table = std::move(rows);  // The whole file, read row by row (and reserved as it was read): nothing to join.
       return;
+    }
+    if (!reserved) {  // The first piece.
+      ReserveRows(wanted.values.size(), guess, &table);
+      reserved = true;
     }
     table.t_s.insert(table.t_s.end(), rows.t_s.begin(), rows.t_s.end());
     for (std::size_t c = 0; c < rows.values.size(); ++c) {
