@@ -49,8 +49,9 @@ struct DcdrSummary {
 /// - a single fix: DR from it, no correction, summary.corrected = false with a note.
 ///
 /// `deployment_id` names the deployment in error messages. `threads` above 1 let a second thread fault the DR and
-/// corrected tracks' pages in ahead of their filling (PagesAhead, core/pages.h); the track is the same. Throws InputError when there are no fixes ("deployment
-/// X: no GPS fix ..."), and for the checks of GpsAlone's CheckFixes and DeadReckon.
+/// corrected tracks' pages in ahead of their filling (PagesAhead, core/pages.h); the track is the same. Throws
+/// InputError when there are no fixes ("deployment X: no GPS fix ..."), and for the checks of GpsAlone's CheckFixes
+/// and DeadReckon.
 Track Dcdr(const std::vector<Epoch>& epochs, const SpeedModel& model, const std::vector<LocalFix>& fixes,
            DcdrSummary* summary, const std::string& deployment_id = "", unsigned threads = 1);
 

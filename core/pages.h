@@ -48,8 +48,9 @@ class PagesAhead {
   PagesAhead& operator=(const PagesAhead&) = delete;
 
   /// The filler has written up to `fill_point` (one past its last byte): pages up to fill_point + the lookahead
-  /// are faulted in (the target moves in steps of 2 MB; the first lookahead is faulted in from the start). A point outside the block (the vector was reallocated) is ignored. Cheap enough to call for
-  /// every element; only the filling thread may call it.
+  /// are faulted in (the target moves in steps of 2 MB; the first lookahead is faulted in from the start). A point
+  /// outside the block (the vector was reallocated) is ignored. Cheap enough to call for every element; only the
+  /// filling thread may call it.
   void FilledTo(const void* fill_point);
 
   /// Bytes of the block faulted in so far by the thread (for tests).

@@ -1,7 +1,6 @@
 #include "eval/method.h"
 
 #include <algorithm>
-
 #include <utility>
 
 #include "baselines/dcdr.h"

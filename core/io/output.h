@@ -131,7 +131,9 @@ void WriteRowsInParallel(CsvWriter* csv, AtomicFile* file, std::size_t n, unsign
     });
     if (writing.valid()) writing.get();  // The batch before is in the file (its error, if any, thrown here).
     writing = std::async(std::launch::async, [file, &formatted, count] {
-      for (std::size_t k = 0; k < count; ++k) file->Write(std::string_view(formatted[k].data(), formatted[k].size()));
+      for (std::size_t k = 0; k < count; ++k) {
+        file->Write(std::string_view(formatted[k].data(), formatted[k].size()));
+      }
     });
   }
   if (writing.valid()) writing.get();

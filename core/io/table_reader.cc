@@ -268,9 +268,9 @@ void ReserveRows(std::size_t columns, std::size_t rows, Table* table) {
 // A rough row count from the file size, for ReserveRows.
 std::size_t RowsGuess(const CsvReader& csv) { return csv.bytes() / 32 + 16; }
 
-// Every row of `csv` with a time, `wanted`'s columns, to `deliver` (times in file order, spread when rules.rate_hz is set), the rows of
-// rules.skip_lines left out; adds what it counted to *counts. Throws InputError for time that goes back, for bad
-// whole-second stamps, for a value out of range, and for a file without data rows.
+// Every row of `csv` with a time, with `wanted`'s columns, to `deliver` (times in file order, spread when
+// rules.rate_hz is set), the rows of rules.skip_lines left out; adds what it counted to *counts. Throws InputError
+// for time that goes back, for bad whole-second stamps, for a value out of range, and for a file without data rows.
 void ReadRows(CsvReader& csv, const TableColumns& wanted, const RowRules& rules, const DeliverRows& deliver,
               TableCounts* counts) {
   const std::string& path = csv.path();

@@ -161,8 +161,9 @@ TEST(CsvWriterTest, RowsSurviveManyBufferFlushes) {
 }
 
 // The parallel writer's oracle is the plain loop: for row counts below, at and across the block (32,768 rows) and
-// batch (2 blocks per thread, one batch written while the next is formatted) boundaries, 1 to 3 threads must give the loop's bytes, and rows of very different
-// lengths (a long text field now and then, which takes the writer's unbuffered path) must stay in order.
+// batch (2 blocks per thread, one batch written while the next is formatted) boundaries, 1 to 3 threads must give
+// the loop's bytes, and rows of very different lengths (a long text field now and then, which takes the writer's
+// unbuffered path) must stay in order.
 TEST(CsvWriterTest, RowsFormattedInParallelAreTheBytesOfOneLoop) {
   auto row = [](std::size_t i, CsvWriter& csv) {
     csv.Int(static_cast<std::int64_t>(i)).Fixed(std::sin(0.001 * static_cast<double>(i)) * 1e4, 6);
