@@ -98,9 +98,6 @@ SmootherOptions CandidateOptions(const SmootherOptions& options, ShapeCandidate 
   return o;
 }
 
-// Why the speed model was not judged where the shape's choice did not run.
-constexpr const char* kSpeedNotJudged = "not chosen (the shape is not chosen)";
-
 SmootherOptions HeldSpeedOptions(const SmootherOptions& options) {
   SmootherOptions o = options;
   o.m_prior_sigma_log = kHeldSpeedModelSigma;
@@ -111,16 +108,16 @@ SmootherOptions HeldSpeedOptions(const SmootherOptions& options) {
 SmootherResult ChooseShapeByHeldOutFixes(const std::vector<LocalFix>& fixes, const SmootherOptions& options,
                                          SmootherResult run, const ShapeSolver& solve, bool speed_model_given) {
   SmootherSummary& sum = run.summary;
+  // What every return without a choice says of the speed model; a choice made below says what it chose.
+  sum.speed_choice = "not chosen (the shape is not chosen)";
   if (!sum.across_track_fitted) {
     sum.shape_choice = "not chosen (the shape is not fitted)";
-    sum.speed_choice = kSpeedNotJudged;
     return run;
   }
   const std::vector<std::size_t> kept = KeptInteriorFixes(run);
   if (kept.size() < kMinShapeFolds) {
     sum.shape_choice = "not chosen (" + std::to_string(kept.size()) + " interior fixes kept, fewer than " +
                        std::to_string(kMinShapeFolds) + ")";
-    sum.speed_choice = kSpeedNotJudged;
     return run;
   }
   const auto t_start = std::chrono::steady_clock::now();
@@ -149,7 +146,6 @@ SmootherResult ChooseShapeByHeldOutFixes(const std::vector<LocalFix>& fixes, con
     }
   } catch (const InputError& e) {
     sum.shape_choice = std::string("not chosen (a held-out run failed: ") + e.what() + ")";
-    sum.speed_choice = kSpeedNotJudged;
     return run;
   }
   SmootherOptions chosen = CandidateOptions(options, best);
