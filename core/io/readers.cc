@@ -4,10 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <cstdio>
 #include <filesystem>
-#include <system_error>
 #include <utility>
 
 #include "core/error.h"
@@ -231,14 +229,11 @@ std::vector<CollarEpoch> ReadCollarEpochsCsv(const std::string& path, ReadReport
   rules.gap_s = gap_s;
   rules.parallel = parallel;
   // The rows go straight into the epochs, a run at a time: the file's columns are never held whole beside them
-  // (docs/performance.md, "The epochs read in runs"). The epochs are reserved from the file's size (rows of 32
-  // bytes or more, as the table reader guesses; untouched, the reserve costs nothing) and advised into 2 MB pages:
-  // 1 GB of them in 4 KB pages cost the year's DCDR run about 3 s ("Huge pages for the tracks and the on-collar
-  // epochs").
+  // (docs/performance.md, "The epochs read in runs"). The epochs are reserved from the file's size (RowsGuess)
+  // and advised into 2 MB pages: 1 GB of them in 4 KB pages cost the year's DCDR run about 3 s ("Huge pages for the
+  // tracks and the on-collar epochs").
   std::vector<CollarEpoch> epochs;
-  std::error_code size_error;
-  const std::uintmax_t bytes = std::filesystem::file_size(path, size_error);
-  const std::size_t guess = size_error ? 0 : static_cast<std::size_t>(bytes / 32 + 16);
+  const std::size_t guess = table_reader::RowsGuess(path);
   epochs.reserve(guess);
   AdviseHugePages(epochs.data(), guess * sizeof(CollarEpoch));
   PagesAhead ahead(epochs.data(), guess * sizeof(CollarEpoch), parallel.threads > 1);

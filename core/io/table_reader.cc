@@ -5,9 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <exception>
+#include <filesystem>
 #include <functional>
 #include <optional>
+#include <system_error>
 #include <utility>
 
 #include "core/error.h"
@@ -265,8 +268,6 @@ void ReserveRows(std::size_t columns, std::size_t rows, Table* table) {
   }
 }
 
-// A rough row count from the file size, for ReserveRows.
-std::size_t RowsGuess(const CsvReader& csv) { return csv.bytes() / 32 + 16; }
 
 // Every row of `csv` with a time, with `wanted`'s columns, to `deliver` (times in file order, spread when
 // rules.rate_hz is set), the rows of rules.skip_lines left out; adds what it counted to *counts. Throws InputError
@@ -290,7 +291,7 @@ void ReadRows(CsvReader& csv, const TableColumns& wanted, const RowRules& rules,
     ReadRowsInPieces(csv, layout, time_parser, rules.parallel, deliver, counts);
   } else {
     Table whole;
-    ReserveRows(columns.size(), RowsGuess(csv), &whole);
+    ReserveRows(columns.size(), RowsGuess(path), &whole);
     ReadRowsOneByOne(csv, layout, time_parser, rules, &whole, counts);
     deliver(whole, true);
   }
@@ -388,9 +389,8 @@ void ReportCounts(const std::string& path, const RowRules& rules, const TableCou
 
 // Reads `path` after the rules and hands each run of compacted rows to `take`, then reports what was counted.
 void ReadCompacted(const std::string& path, const TableColumns& wanted, const RowRules& rules, ReadReport* report,
-                   const std::function<void(CsvReader&)>& before, const DeliverRows& take) {
+                   const DeliverRows& take) {
   CsvReader csv(path, rules.dialect);
-  if (before) before(csv);
   TableCounts counts;
   CompactState state;
   ReadRows(csv, wanted, rules,
@@ -407,18 +407,22 @@ void ReadCompacted(const std::string& path, const TableColumns& wanted, const Ro
 
 }  // namespace
 
+std::size_t RowsGuess(const std::string& path) {
+  std::error_code error;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, error);
+  return static_cast<std::size_t>((error ? 0 : bytes) / 32 + 16);
+}
+
 Table ReadTable(const std::string& path, const TableColumns& wanted, const RowRules& rules, ReadReport* report) {
   Table table;
-  std::size_t guess = 0;
   bool reserved = false;
-  const auto size_up = [&](CsvReader& csv) { guess = RowsGuess(csv); };
-  ReadCompacted(path, wanted, rules, report, size_up, [&](Table& rows, bool owned) {
+  ReadCompacted(path, wanted, rules, report, [&](Table& rows, bool owned) {
     if (owned) {
       table = std::move(rows);  // The whole file, read row by row (and reserved as it was read): nothing to join.
       return;
     }
     if (!reserved) {  // The first piece.
-      ReserveRows(wanted.values.size(), guess, &table);
+      ReserveRows(wanted.values.size(), RowsGuess(path), &table);
       reserved = true;
     }
     table.t_s.insert(table.t_s.end(), rows.t_s.begin(), rows.t_s.end());
@@ -431,7 +435,7 @@ Table ReadTable(const std::string& path, const TableColumns& wanted, const RowRu
 
 void ReadTableInRuns(const std::string& path, const TableColumns& wanted, const RowRules& rules, ReadReport* report,
                      const std::function<void(const RowsView&)>& sink) {
-  ReadCompacted(path, wanted, rules, report, nullptr, [&](Table& rows, bool owned) {
+  ReadCompacted(path, wanted, rules, report, [&](Table& rows, bool owned) {
     // The whole file read row by row is handed on a slab at a time, each slab given back as soon as the sink has
     // it, so that the rows and what the sink makes of them are not resident together.
     const std::size_t n = rows.t_s.size();

@@ -55,6 +55,11 @@ struct TableColumns {
   std::vector<ColumnSpec> values;  // The value columns, in the order of Table::values.
 };
 
+/// A rough upper bound of the rows of the file at `path` from its size (rows of 32 bytes or more; 16 where the size
+/// cannot be had), for a vector reserved before a read fills it: untouched, the reserve costs nothing, and a file of
+/// shorter rows makes the vector regrow.
+std::size_t RowsGuess(const std::string& path);
+
 /// Every row of `path`, the `wanted` columns, after `rules`, compacted, with what was dropped or changed added to
 /// *report. Throws InputError naming the file and line for a row that cannot be read, time that goes back, a value
 /// out of range, and for a file without usable rows.
