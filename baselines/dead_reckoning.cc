@@ -68,8 +68,9 @@ void DeadReckonEach(const std::vector<Epoch>& epochs, const SpeedModel& model, c
     // unchanged where the epoch has no depth rate.
     const double v = HorizontalSpeed(model.Speed(e.vedba_g), e.depth_rate_mps);
     if (std::isfinite(v) && std::isfinite(e.heading_rad)) {
-      x += v * std::sin(e.heading_rad) * dt;
-      y += v * std::cos(e.heading_rad) * dt;
+      const double heading_rad = e.heading_rad;  // Widened: std::sin of a float would be a float's sine.
+      x += v * std::sin(heading_rad) * dt;
+      y += v * std::cos(heading_rad) * dt;
       s.distance_m += std::fabs(v) * dt;
       ++s.epochs_integrated;
     } else {

@@ -16,6 +16,7 @@
 namespace reckon {
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+inline constexpr float kNaNf = std::numeric_limits<float>::quiet_NaN();
 inline constexpr double kStandardGravity_mps2 = 9.80665;
 inline constexpr double kPi = 3.14159265358979323846;
 
@@ -72,13 +73,25 @@ struct DepthSeries {
   std::size_t size() const { return t_s.size(); }
 };
 
-/// One on-collar epoch summary: what a long deployment stores instead of the raw 50 Hz / 15 Hz streams.
-struct CollarEpoch {
-  double t_s = kNaN;      ///< Start of the epoch window, Unix seconds.
-  double vedba_g = kNaN;  ///< VeDBA over the window, g (docs/conventions.md).
-  Vec3 mean_acc_g;        ///< Mean acceleration over the window, collar frame, g.
-  Vec3 mean_mag;          ///< Mean raw (uncalibrated) magnetic field over the window, collar frame, sensor units.
+/// Three floats: a vector stored where 7 significant digits are more than it was measured to (CollarEpoch).
+struct Vec3f {
+  float x = 0.0F, y = 0.0F, z = 0.0F;
 };
+/// The floats nearest x, y and z.
+inline Vec3f StoredVec3(double x, double y, double z) {
+  return {static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)};
+}
+
+/// One on-collar epoch summary: what a long deployment stores instead of the raw 50 Hz / 15 Hz streams. The values
+/// are floats, as an Epoch's are (below), so that a year of them is 601 MiB rather than 962 (40 bytes, not 64): a
+/// collar's file gives them to 4–5 significant digits.
+struct CollarEpoch {
+  double t_s = kNaN;       ///< Start of the epoch window, Unix seconds.
+  float vedba_g = kNaNf;   ///< VeDBA over the window, g (docs/conventions.md).
+  Vec3f mean_acc_g;        ///< Mean acceleration over the window, collar frame, g.
+  Vec3f mean_mag;          ///< Mean raw (uncalibrated) magnetic field over the window, collar frame, sensor units.
+};
+static_assert(sizeof(double) != 8 || sizeof(CollarEpoch) == 40, "a CollarEpoch is 40 bytes (docs/performance.md)");
 
 /// Where the magnetometer calibration comes from.
 enum class MagCalibrationSource {
@@ -147,21 +160,32 @@ struct LocalFix {
 inline constexpr double kEpochOverlapTolerance_s = 1e-6;
 
 /// One 2 s epoch, the unit every method reads. An epoch covers [t_s, t_s + dt_s).
+///
+/// Everything but the start time is a float, so that an epoch is 32 bytes (a year of 2 s epochs is 15.8 M of them:
+/// 481 MiB, against 722 MiB with doubles; docs/performance.md, "What an epoch costs"). Seven significant digits are
+/// far below what each measures to: a 12-bit accelerometer's VeDBA to about 3 digits, a compass heading to a degree
+/// or so (a float's step at 2π is 5e-7 rad), a GPS speed to 0.1 m/s. The start time stays a double: a float of Unix
+/// seconds would be 128 s coarse. Arithmetic on the fields is done in double (each is widened where it is read).
 struct Epoch {
   double t_s = kNaN;              ///< Window start, Unix seconds.
-  double dt_s = 2.0;              ///< Window length, seconds.
-  double vedba_g = kNaN;          ///< VeDBA over the window, g.
-  double heading_rad = kNaN;      ///< Tilt-compensated magnetic heading, radians clockwise from north, [0, 2π).
+  float dt_s = 2.0F;              ///< Window length, seconds.
+  float vedba_g = kNaNf;          ///< VeDBA over the window, g.
+  float heading_rad = kNaNf;      ///< Tilt-compensated magnetic heading, radians clockwise from north, [0, 2π).
   bool stationary = false;        ///< VeDBA below the stationary threshold.
   /// Rate of change of depth over the window, m/s, positive descending (core/prep/depth_rate.h); NaN where no depth
-  /// is declared or none covers the window: the speed is then taken as horizontal. A float beside `stationary`, so
-  /// that the two share 8 bytes and an epoch of a deployment without depth costs what it did before depth existed
-  /// (48 bytes, docs/performance.md; a double here cost 126 MB more on a year of 2 s epochs). Its 7 significant
-  /// digits are far below the resolution of a depth gauge's rate (0.5 m steps over a 6 s window, 0.08 m/s).
-  float depth_rate_mps = std::numeric_limits<float>::quiet_NaN();
-  double gps_speed_mps = kNaN;    ///< Mean GPS speed over the window where GPS covers it (training target).
+  /// is declared or none covers the window: the speed is then taken as horizontal. Its 7 significant digits are far
+  /// below the resolution of a depth gauge's rate (0.5 m steps over a 6 s window, 0.08 m/s).
+  float depth_rate_mps = kNaNf;
+  float gps_speed_mps = kNaNf;    ///< Mean GPS speed over the window where GPS covers it (training target).
 };
-static_assert(sizeof(double) != 8 || sizeof(Epoch) == 48, "an Epoch is 48 bytes (docs/performance.md)");
+static_assert(sizeof(double) != 8 || sizeof(Epoch) == 32, "an Epoch is 32 bytes (docs/performance.md)");
+
+/// A heading as an Epoch stores it: the float nearest `heading_rad`, kept inside [0, 2π) (the float nearest a
+/// heading within 2.5e-7 rad below 2π is above 2π, and is stored as 0, the same direction).
+inline float StoredHeading(double heading_rad) {
+  const float f = static_cast<float>(heading_rad);
+  return static_cast<double>(f) >= 2.0 * kPi ? 0.0F : f;
+}
 
 /// A reconstructed (or true) path: positions at increasing times. sigma_m is the 1-σ horizontal uncertainty where
 /// the method knows it, NaN otherwise.

@@ -87,7 +87,8 @@ Windows MakeWindows(const std::vector<Epoch>& epochs, const std::vector<LocalFix
         if (!e.stationary) {
           t.vedba_g = e.vedba_g;
           t.level_g = levels[k];
-          t.tau_u = e.dt_s * Eigen::Vector2d(std::sin(e.heading_rad), std::cos(e.heading_rad));
+          const double heading_rad = e.heading_rad;  // Widened: std::sin of a float would be a float's sine.
+          t.tau_u = e.dt_s * Eigen::Vector2d(std::sin(heading_rad), std::cos(heading_rad));
         }
         w.terms.push_back(t);
       }

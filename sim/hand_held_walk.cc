@@ -82,8 +82,8 @@ HandHeldWalk MakeHandHeldWalk(const HandHeldWalkOptions& o) {
     e.dt_s = kDt;
     e.vedba_g = stopped ? stop_vedba_g : std::max(0.0, (v - kC) / kM * (1.0 + speed_noise));
     e.stationary = e.vedba_g < stationary_vedba_g;
-    e.heading_rad =
-        WrapTwoPi(course + offset + deviation * std::sin(course + phase) + magnetic + o.sway_rad * rng.Normal());
+    e.heading_rad = StoredHeading(
+        WrapTwoPi(course + offset + deviation * std::sin(course + phase) + magnetic + o.sway_rad * rng.Normal()));
     east += kDt * v * std::sin(course);
     north += kDt * v * std::cos(course);
     w.epochs.push_back(e);

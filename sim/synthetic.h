@@ -103,7 +103,7 @@ inline SyntheticTrial MakeTrial(const SyntheticOptions& o) {
       course = WrapTwoPi(course + 0.12 * rng.Normal());
     }
     // The magnetometer sees course − bias, with noise.
-    ep.heading_rad = WrapTwoPi(course - bias + o.heading_sigma_rad * rng.Normal());
+    ep.heading_rad = StoredHeading(WrapTwoPi(course - bias + o.heading_sigma_rad * rng.Normal()));
     ep.gps_speed_mps = v;
     true_speed[i] = v;
     true_course[i] = course;

@@ -1,6 +1,7 @@
 // Small helpers the test folders share: capturing an InputError's message, and writing scratch input files.
 #pragma once
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -20,6 +21,10 @@ std::string ErrorOf(F f) {
   }
   return "";
 }
+
+/// How far a value stored in one of an Epoch's or a CollarEpoch's floats (core/types.h) can be from the double it
+/// was computed as: half a float's step, 2^-24 of the value (a float has a 24-bit significand).
+inline double FloatStorage(double value) { return std::fabs(value) * 0x1p-24; }
 
 inline bool Contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 

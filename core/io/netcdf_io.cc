@@ -326,7 +326,8 @@ std::vector<CollarEpoch> ReadCollarEpochsNetcdf(const std::string& path, ReadRep
           longest_gap = std::max(longest_gap, step);
         }
       }
-      epochs.push_back({t, v[1][i], {v[2][i], v[3][i], v[4][i]}, {v[5][i], v[6][i], v[7][i]}});
+      epochs.push_back({t, static_cast<float>(v[1][i]), StoredVec3(v[2][i], v[3][i], v[4][i]),
+                        StoredVec3(v[5][i], v[6][i], v[7][i])});
     }
   }
   report->rows_read += n;

@@ -106,8 +106,8 @@ NetcdfTable CollarEpochsTable(const std::vector<CollarEpoch>& e, const std::stri
       if (acc) attributes.push_back({"units", "9.80665 m s-2"});
       t.columns.push_back({std::string(acc ? "acc_" : "mag_") + axes[k] + (acc ? "_g" : ""), false, attributes,
                            [&e, acc, k](std::size_t i) {
-                             const Vec3& v = acc ? e[i].mean_acc_g : e[i].mean_mag;
-                             return k == 0 ? v.x : k == 1 ? v.y : v.z;
+                             const Vec3f& v = acc ? e[i].mean_acc_g : e[i].mean_mag;
+                             return static_cast<double>(k == 0 ? v.x : k == 1 ? v.y : v.z);
                            }});
     }
   }

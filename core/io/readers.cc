@@ -241,9 +241,9 @@ std::vector<CollarEpoch> ReadCollarEpochsCsv(const std::string& path, ReadReport
     for (std::size_t i = 0; i < rows.size; ++i) {
       CollarEpoch& e = epochs.emplace_back();
       e.t_s = rows.t_s[i];
-      e.vedba_g = rows.values[0][i];
-      e.mean_acc_g = {rows.values[1][i], rows.values[2][i], rows.values[3][i]};
-      e.mean_mag = {rows.values[4][i], rows.values[5][i], rows.values[6][i]};
+      e.vedba_g = static_cast<float>(rows.values[0][i]);
+      e.mean_acc_g = StoredVec3(rows.values[1][i], rows.values[2][i], rows.values[3][i]);
+      e.mean_mag = StoredVec3(rows.values[4][i], rows.values[5][i], rows.values[6][i]);
     }
     ahead.FilledTo(epochs.data() + epochs.size());
   });

@@ -58,7 +58,7 @@ DepthRateSummary AttachDepthRates(const DepthSeries& depth, std::vector<Epoch>* 
   rates.reserve(epochs->size());
   std::size_t lo = 0, hi = 0;  // Samples [lo, hi) lie inside the current window; both only move forward.
   for (Epoch& e : *epochs) {
-    const double window_s = std::max(depth.rate_window_s, e.dt_s);
+    const double window_s = std::max(depth.rate_window_s, static_cast<double>(e.dt_s));
     s.window_s = std::max(s.window_s, window_s);
     const double mid_s = e.t_s + 0.5 * e.dt_s;
     const double begin_s = mid_s - 0.5 * window_s, end_s = mid_s + 0.5 * window_s;

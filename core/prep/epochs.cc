@@ -141,7 +141,7 @@ std::vector<Epoch> ComputeEpochs(const Vec3Series& accel_g, const Vec3Series& ma
     const Eigen::Vector3d mean_acc = Mean(accel_g, ca);
     epoch.vedba_g = Vedba(accel_g, ca, mean_acc);
     epoch.stationary = epoch.vedba_g < options.stationary_vedba_g;
-    epoch.heading_rad = have_mag ? TiltCompensatedHeading(mean_acc, cal.Apply(Mean(mag_raw, cm))) : kNaN;
+    epoch.heading_rad = have_mag ? StoredHeading(TiltCompensatedHeading(mean_acc, cal.Apply(Mean(mag_raw, cm)))) : kNaNf;
     if (std::isnan(epoch.heading_rad)) ++local.heading_undefined;
     epochs.push_back(epoch);
     ++k;
@@ -175,8 +175,9 @@ bool CalibrateOne(const CollarEpoch& c, const MagCalibration& cal, const EpochOp
   epoch->dt_s = options.epoch_s;
   epoch->vedba_g = c.vedba_g;
   epoch->stationary = c.vedba_g < options.stationary_vedba_g;
-  epoch->heading_rad = TiltCompensatedHeading(Eigen::Vector3d(c.mean_acc_g.x, c.mean_acc_g.y, c.mean_acc_g.z),
-                                              cal.Apply(Eigen::Vector3d(c.mean_mag.x, c.mean_mag.y, c.mean_mag.z)));
+  epoch->heading_rad = StoredHeading(
+      TiltCompensatedHeading(Eigen::Vector3d(c.mean_acc_g.x, c.mean_acc_g.y, c.mean_acc_g.z),
+                             cal.Apply(Eigen::Vector3d(c.mean_mag.x, c.mean_mag.y, c.mean_mag.z))));
   return true;
 }
 

@@ -110,7 +110,7 @@ void ApplyDeclination(double declination_deg, std::vector<Epoch>* epochs) {
   if (declination_deg == 0.0) return;
   const double declination_rad = declination_deg * kPi / 180.0;
   for (Epoch& e : *epochs) {
-    if (std::isfinite(e.heading_rad)) e.heading_rad = WrapTwoPi(e.heading_rad + declination_rad);
+    if (std::isfinite(e.heading_rad)) e.heading_rad = StoredHeading(WrapTwoPi(e.heading_rad + declination_rad));
   }
 }
 

@@ -33,7 +33,7 @@ SpeedModel FitSpeedModelPooled(const std::vector<const std::vector<Epoch>*>& tri
       ++n;
       sum_x += e.vedba_g;
       sum_y += e.gps_speed_mps;
-      sum_xx += e.vedba_g * e.vedba_g;
+      sum_xx += static_cast<double>(e.vedba_g) * e.vedba_g;
     }
   }
   if (n < kMinEpochs) {

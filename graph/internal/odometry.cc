@@ -31,7 +31,8 @@ OdometrySums UnscaledPieceSums(const Piece& piece, const std::vector<Epoch>& epo
     s.q = options.stationary_sigma_mps * options.stationary_sigma_mps * scale_s2 * Eigen::Matrix2d::Identity();
     return s;
   }
-  const Eigen::Vector2d u(std::sin(e.heading_rad), std::cos(e.heading_rad));
+  const double heading_rad = e.heading_rad;  // Widened: std::sin of a float would be a float's sine.
+  const Eigen::Vector2d u(std::sin(heading_rad), std::cos(heading_rad));
   const Eigen::Vector2d n(u.y(), -u.x());  // Across track (to the right).
   s.a = e.vedba_g * tau_s * u;
   s.b = tau_s * u;

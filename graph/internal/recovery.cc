@@ -188,9 +188,11 @@ void Recovery::Segment(std::size_t s) {
 }  // namespace
 
 std::vector<TrackPoint> PointsAtEpochBoundaries(const std::vector<Epoch>& epochs, unsigned threads) {
-  // An epoch's end is a point of its own where no epoch starts there: at a gap, and after the last.
+  // An epoch's end is a point of its own where no epoch starts there: at a gap, and after the last. Within the
+  // overlap tolerance an epoch starts where the last ended: a float length (core/types.h) of an epoch_s that no
+  // float holds exactly ends the window up to 1e-7 of it early.
   const auto ends_alone = [&](std::size_t i) {
-    return i + 1 == epochs.size() || epochs[i + 1].t_s > epochs[i].t_s + epochs[i].dt_s;
+    return i + 1 == epochs.size() || epochs[i + 1].t_s > epochs[i].t_s + epochs[i].dt_s + kEpochOverlapTolerance_s;
   };
   // Counted first, so that the track (32 bytes a point) is allocated once at its size: a vector that grew past a
   // reserve would hold the old and the new copy at once.

@@ -79,14 +79,16 @@ TEST(Dcdr, EqualsDeadReckoningWhenDeadReckoningHasNoDrift) {
   model.c_mps = 0.1;
   const double t0 = 0.0;
   const auto epochs = testing::ExactEpochs(t0, 2.0, 600, model);
-  // Fixes on the chord path (which exact DR follows), some inside epochs.
+  // Fixes on DR's own track, some inside epochs: DR that has no drift.
+  LocalFix start;
+  testing::ReferencePath(t0, &start.east_m, &start.north_m);
+  start.t_s = t0;
+  const Track dr = DeadReckon(epochs, model, start);
   std::vector<LocalFix> fixes;
   for (double t : {0.0, 137.0, 300.0, 555.5, 901.0, 1199.0}) {
-    double x, y;
-    testing::ChordPath(t0, 2.0, t, &x, &y);
-    fixes.push_back(FixAt(t, x, y));
+    const TrackPoint q = DeadReckonAt(dr, t);
+    fixes.push_back(FixAt(t, q.east_m, q.north_m));
   }
-  const Track dr = DeadReckon(epochs, model, fixes.front());
   const Track dcdr = Dcdr(epochs, model, fixes, nullptr);
   for (const TrackPoint& p : dcdr.points) {
     const TrackPoint q = DeadReckonAt(dr, p.t_s);
@@ -98,7 +100,9 @@ TEST(Dcdr, EqualsDeadReckoningWhenDeadReckoningHasNoDrift) {
 }
 
 TEST(Dcdr, HandComputedThreeFixCase) {
-  // DR: 1 m/s due east (m = 1, c = 0, VeDBA = 1) over four 2 s epochs from t = 0, so P̃(t) = (t, 0).
+  // Positions below are (along, across) = (north, east): DR runs due north, a heading that an epoch's float holds
+  // exactly (π/2 it does not).
+  // DR: 1 m/s due north (m = 1, c = 0, VeDBA = 1) over four 2 s epochs from t = 0, so P̃(t) = (t, 0).
   // Fixes: X(0) = (0, 0), X(3) = (2, 1), X(8) = (6, 0).
   // Segment [0, 3]: v = X(0) − P̃(0) = (0, 0); c = X(3) − (P̃(3) + v) = (2, 1) − (3, 0) = (−1, 1).
   //   P(2) = (2, 0) + (0, 0) + (2/3)·(−1, 1) = (4/3, 2/3);  P(3) = (3, 0) + (−1, 1) = (2, 1) = X(3).
@@ -109,8 +113,8 @@ TEST(Dcdr, HandComputedThreeFixCase) {
   SpeedModel model;
   model.m_mps_per_g = 1.0;
   std::vector<Epoch> epochs;
-  for (int k = 0; k < 4; ++k) epochs.push_back(MakeEpoch(2.0 * k, 1.0, kPi / 2.0));
-  const std::vector<LocalFix> fixes = {FixAt(0.0, 0.0, 0.0), FixAt(3.0, 2.0, 1.0), FixAt(8.0, 6.0, 0.0)};
+  for (int k = 0; k < 4; ++k) epochs.push_back(MakeEpoch(2.0 * k, 1.0, 0.0));
+  const std::vector<LocalFix> fixes = {FixAt(0.0, 0.0, 0.0), FixAt(3.0, 1.0, 2.0), FixAt(8.0, 0.0, 6.0)};
   DcdrSummary summary;
   const Track t = Dcdr(epochs, model, fixes, &summary);
   const double expected[][3] = {{0.0, 0.0, 0.0}, {2.0, 4.0 / 3.0, 2.0 / 3.0}, {3.0, 2.0, 1.0},
@@ -118,8 +122,8 @@ TEST(Dcdr, HandComputedThreeFixCase) {
   ASSERT_EQ(t.points.size(), 6u);
   for (std::size_t i = 0; i < 6; ++i) {
     EXPECT_NEAR(t.points[i].t_s, expected[i][0], 1e-12);
-    EXPECT_NEAR(t.points[i].east_m, expected[i][1], kTol) << i;
-    EXPECT_NEAR(t.points[i].north_m, expected[i][2], kTol) << i;
+    EXPECT_NEAR(t.points[i].north_m, expected[i][1], kTol) << i;
+    EXPECT_NEAR(t.points[i].east_m, expected[i][2], kTol) << i;
   }
   EXPECT_NEAR(summary.max_correction_m, std::sqrt(2.0), kTol);
   EXPECT_NEAR(summary.mean_correction_m, std::sqrt(2.0), kTol);

@@ -35,7 +35,7 @@ double DiveDepth(double t_s) {
 struct Dive {
   std::vector<Epoch> epochs;
   SpeedModel model;
-  double heading_rad = kPi / 2.0;  // Due east: the distance is the east coordinate.
+  double heading_rad = 0.0;  // Due north (a float exactly, as π/2 is not): the distance is the north coordinate.
 };
 
 // 2 s epochs over the four phases, with depth rates from 1 Hz samples; window = the epoch, so that no epoch's
@@ -66,25 +66,25 @@ TEST(DeadReckonDive, CoversTheClosedFormHorizontalDistance) {
   ASSERT_DOUBLE_EQ(horizontal_m, 180.0);
   DeadReckonSummary summary;
   const Track t = DeadReckon(d.epochs, d.model, FixAt(kT0_s, 0.0, 0.0), &summary);
-  EXPECT_NEAR(t.points.back().east_m, horizontal_m, 1e-9);
-  EXPECT_NEAR(t.points.back().north_m, 0.0, 1e-9);
+  EXPECT_NEAR(t.points.back().north_m, horizontal_m, 1e-9);
+  EXPECT_NEAR(t.points.back().east_m, 0.0, 1e-9);
   EXPECT_NEAR(summary.distance_m, horizontal_m, 1e-9);
   // Mid-descent (t = 30 s): 50 m level, then 10 s at 2 m/s.
-  EXPECT_NEAR(DeadReckonAt(t, kT0_s + 30.0).east_m, 50.0 + 20.0, 1e-9);
+  EXPECT_NEAR(DeadReckonAt(t, kT0_s + 30.0).north_m, 50.0 + 20.0, 1e-9);
 }
 
 TEST(DeadReckonDive, WithoutDepthTheWholeSpeedIsHorizontal) {
   Dive d = MakeDive();
   for (Epoch& e : d.epochs) e.depth_rate_mps = kNaN;
   const Track t = DeadReckon(d.epochs, d.model, FixAt(kT0_s, 0.0, 0.0));
-  EXPECT_NEAR(t.points.back().east_m, 80.0 * kSpeed_mps, 1e-9);
+  EXPECT_NEAR(t.points.back().north_m, 80.0 * kSpeed_mps, 1e-9);
 }
 
 TEST(DeadReckonDive, DcdrBetweenTrueFixesNeedsNoCorrection) {
   // Fixes at the start and at the end of the dive's true horizontal track: DR with the projection meets the second
   // one, so DCDR's correction is zero; without the projection it is the 20 m the dive did not go.
   const Dive d = MakeDive();
-  const std::vector<LocalFix> fixes = {FixAt(kT0_s, 0.0, 0.0), FixAt(kT0_s + 80.0, 180.0, 0.0)};
+  const std::vector<LocalFix> fixes = {FixAt(kT0_s, 0.0, 0.0), FixAt(kT0_s + 80.0, 0.0, 180.0)};
   DcdrSummary with_depth;
   Dcdr(d.epochs, d.model, fixes, &with_depth);
   EXPECT_NEAR(with_depth.max_correction_m, 0.0, 1e-9);

@@ -36,16 +36,21 @@ inline std::vector<Epoch> ExactEpochs(double t0_s, double dt_s, std::size_t n, c
   return epochs;
 }
 
-/// The piecewise-linear chord path through ReferencePath's epoch boundaries, at any time inside [t0, t0 + n·dt].
-inline void ChordPath(double t0_s, double dt_s, double t_s, double* east_m, double* north_m) {
-  const double k = std::floor((t_s - t0_s) / dt_s);
-  const double ta = t0_s + k * dt_s;
-  double xa, ya, xb, yb;
-  ReferencePath(ta, &xa, &ya);
-  ReferencePath(ta + dt_s, &xb, &yb);
-  const double f = (t_s - ta) / dt_s;
-  *east_m = xa + f * (xb - xa);
-  *north_m = ya + f * (yb - ya);
+/// How far DR through ExactEpochs can be from ReferencePath at time t_s, metres: an epoch stores its heading and
+/// VeDBA as floats (core/types.h), so its chord is the path's to about 1e-7 of its length, not exactly. The bound is
+/// the sum over the epochs that start before t_s of |stored chord − path's chord| (the triangle inequality; an
+/// epoch that t_s cuts counts whole), plus 1e-9 m for the double arithmetic.
+inline double StoredChordsDrift_m(const std::vector<Epoch>& epochs, const SpeedModel& model, double t_s) {
+  double drift_m = 1e-9;
+  for (const Epoch& e : epochs) {
+    if (!(e.t_s < t_s)) break;
+    double xa, ya, xb, yb;
+    ReferencePath(e.t_s, &xa, &ya);
+    ReferencePath(e.t_s + e.dt_s, &xb, &yb);
+    const double heading_rad = e.heading_rad, length_m = model.Speed(e.vedba_g) * e.dt_s;
+    drift_m += std::hypot(length_m * std::sin(heading_rad) - (xb - xa), length_m * std::cos(heading_rad) - (yb - ya));
+  }
+  return drift_m;
 }
 
 inline LocalFix FixAt(double t_s, double east_m, double north_m) {

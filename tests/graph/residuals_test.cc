@@ -224,9 +224,10 @@ TEST(Odometry, SplittingAnEpochKeepsTheTotals) {
   Eigen::Vector2d a = Eigen::Vector2d::Zero(), b = Eigen::Vector2d::Zero();
   for (const Epoch& e : trial.epochs) {
     if (e.stationary) continue;
-    const Eigen::Vector2d u(std::sin(e.heading_rad), std::cos(e.heading_rad));
-    a += e.vedba_g * e.dt_s * u;
-    b += e.dt_s * u;
+    const double heading_rad = e.heading_rad, vedba_g = e.vedba_g, dt_s = e.dt_s;  // In double, as the sums are.
+    const Eigen::Vector2d u(std::sin(heading_rad), std::cos(heading_rad));
+    a += vedba_g * dt_s * u;
+    b += dt_s * u;
   }
   EXPECT_NEAR((a - whole[0].a).norm(), 0.0, kSumTolerance);
   EXPECT_NEAR((b - whole[0].b).norm(), 0.0, kSumTolerance);
@@ -234,11 +235,12 @@ TEST(Odometry, SplittingAnEpochKeepsTheTotals) {
 
 TEST(Odometry, EpochVarianceFollowsTheNoiseModel) {
   std::vector<Epoch> epochs(1);
-  epochs[0] = Epoch{100.0, 2.0, 0.4, 0.0, false};  // Heading north: along = north, across = east.
+  // Heading north: along = north, across = east. 0.375 g is a float exactly (core/types.h).
+  epochs[0] = Epoch{100.0, 2.0F, 0.375F, 0.0F, false};
   SmootherOptions options;
   const WeightingModel w{5.0, 0.2};
   const OdometrySums s = PieceSums(Piece{100.0, 102.0, 0, false}, epochs, w, options);
-  const double v = 5.0 * 0.4 + 0.2;
+  const double v = 5.0 * 0.375 + 0.2;
   // White part times the long-run gain 1 + 2τ/dt of a correlated error.
   const double along = (options.speed_sigma_mps + options.speed_sigma_fraction * v) * 2.0 *
                        std::sqrt(1.0 + options.speed_error_correlation_s);

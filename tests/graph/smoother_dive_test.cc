@@ -77,22 +77,24 @@ TEST(SmootherDive, TheProjectionRecoversTheSpeedThroughTheWaterAndThePath) {
 
 TEST(SmootherDive, OdometryScalesADivingEpochByItsHorizontalFraction) {
   // At the weighting model (m, c) an epoch with depth rate 0.6·v moves 0.8 of a level one's m·A + c·B. v = 1.25 m/s
-  // and ż = 0.75 m/s (a 3-4-5 triangle) are exact in the float an epoch keeps its depth rate in (core/types.h).
-  const double v = 1.25;
+  // and ż = 0.75 m/s (a 3-4-5 triangle), and the VeDBA of 0.25 g that gives v at m = 4, c = 0.25, are exact in an
+  // epoch's floats (core/types.h).
+  const double v = 1.25, m_mps_per_g = 4.0, c_mps = 0.25;
   std::vector<Epoch> epochs(1);
   epochs[0].t_s = 0.0;
   epochs[0].dt_s = 2.0;
-  epochs[0].vedba_g = (v - kC_mps) / kM_mps_per_g;
+  epochs[0].vedba_g = 0.25F;
+  ASSERT_EQ(m_mps_per_g * epochs[0].vedba_g + c_mps, v);
   epochs[0].heading_rad = 1.0;
-  const graph_internal::WeightingModel weighting{kM_mps_per_g, kC_mps, 1.0};
+  const graph_internal::WeightingModel weighting{m_mps_per_g, c_mps, 1.0};
   const graph_internal::Piece piece{0.0, 2.0, 0, false};
   const graph_internal::OdometrySums level =
       graph_internal::PieceSums(piece, epochs, weighting, smoother_test::White());
   epochs[0].depth_rate_mps = -0.6 * v;
   const graph_internal::OdometrySums dive =
       graph_internal::PieceSums(piece, epochs, weighting, smoother_test::White());
-  EXPECT_NEAR((dive.Mean(kM_mps_per_g, kC_mps) - 0.8 * level.Mean(kM_mps_per_g, kC_mps)).norm(), 0.0, 1e-12);
-  EXPECT_NEAR(dive.Mean(kM_mps_per_g, kC_mps).norm(), 0.8 * v * 2.0, 1e-12);
+  EXPECT_NEAR((dive.Mean(m_mps_per_g, c_mps) - 0.8 * level.Mean(m_mps_per_g, c_mps)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(dive.Mean(m_mps_per_g, c_mps).norm(), 0.8 * v * 2.0, 1e-12);
   EXPECT_EQ(dive.q, level.q);  // The noise model stays at the speed through the water (docs/smoother.md).
 }
 

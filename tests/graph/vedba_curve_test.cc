@@ -147,19 +147,20 @@ TEST(VedbaCurve, WhatEverItChoosesOnALineIsThatLine) {
 
 TEST(VedbaCurve, BendsTheGaitLevelNotEachEpoch) {
   // Two moving epochs of one stretch: both move by the same h(x̄) − x̄, so their difference keeps the line's slope.
+  // Every VeDBA here, and every bent one, is a binary fraction that an epoch's float holds exactly (core/types.h).
   std::vector<Epoch> epochs;
-  for (int i = 0; i < 5; ++i) epochs.push_back({1000.0 + 2.0 * i, 2.0, 0.2 + 0.02 * i, 0.0, false});
-  epochs.push_back({1010.0, 2.0, 0.004, 0.0, true});    // Stationary: left as it is, not in the level.
-  epochs.push_back({1100.0, 2.0, 0.5, 0.0, false});     // After a gap: its own level.
+  for (int i = 0; i < 5; ++i) epochs.push_back({1000.0 + 2.0 * i, 2.0F, 0.25F + 0.015625F * i, 0.0F, false});
+  epochs.push_back({1010.0, 2.0F, 0.00390625F, 0.0F, true});  // Stationary: left as it is, not in the level.
+  epochs.push_back({1100.0, 2.0F, 0.5F, 0.0F, false});        // After a gap: its own level.
   const std::vector<double> levels = GaitLevels(epochs);
-  EXPECT_NEAR(levels[0], 0.24, 1e-12);  // The mean of 0.20 ... 0.28.
-  EXPECT_NEAR(levels[5], 0.24, 1e-12);
+  EXPECT_NEAR(levels[0], 0.28125, 1e-12);  // The mean of 0.25 ... 0.3125.
+  EXPECT_NEAR(levels[5], 0.28125, 1e-12);
   EXPECT_NEAR(levels[6], 0.5, 1e-12);
-  const VedbaCurve c{{0.1, 0.3, 0.6}, {0.0, 0.4, 0.7}};  // h(0.24) = 0.28, h(0.5) = 0.6.
+  const VedbaCurve c{{0.0, 0.5, 1.0}, {0.0, 0.75, 1.0}};  // h(0.28125) = 0.421875, h(0.5) = 0.75.
   const std::vector<Epoch> bent = OnCurveScale(epochs, c);
-  for (int i = 0; i < 5; ++i) EXPECT_NEAR(bent[i].vedba_g, epochs[i].vedba_g + 0.04, 1e-12) << i;
-  EXPECT_EQ(bent[5].vedba_g, 0.004);
-  EXPECT_NEAR(bent[6].vedba_g, 0.6, 1e-12);
+  for (int i = 0; i < 5; ++i) EXPECT_NEAR(bent[i].vedba_g, epochs[i].vedba_g + 0.140625, 1e-12) << i;
+  EXPECT_EQ(bent[5].vedba_g, 0.00390625F);
+  EXPECT_NEAR(bent[6].vedba_g, 0.75, 1e-12);
   EXPECT_EQ(OnCurveScale(epochs, VedbaCurve{})[3].vedba_g, epochs[3].vedba_g);
 }
 

@@ -211,7 +211,8 @@ TEST(NetcdfIoTest, CollarEpochsOutsideTheValidRangesAreRefused) {
 TEST(NetcdfTablesTest, CollarEpochsTableIsWhatTheReaderReads) {
   std::vector<CollarEpoch> epochs;
   for (int i = 0; i < 100; ++i) {
-    epochs.push_back({1.7e9 + 2.0 * i, 0.01 * i, {0.1 * i, -0.2 * i, -1.0 + 0.001 * i}, {300.0 - i, 20.0 + i, -1.0 * i}});
+    epochs.push_back({1.7e9 + 2.0 * i, static_cast<float>(0.01 * i), StoredVec3(0.1 * i, -0.2 * i, -1.0 + 0.001 * i),
+                      StoredVec3(300.0 - i, 20.0 + i, -1.0 * i)});
   }
   const std::string path = TmpPath("collar_table.nc");
   WriteNetcdf(path, CollarEpochsTable(epochs, "dog-2"));

@@ -222,8 +222,9 @@ TEST(ReadersTest, CollarEpochs) {
   ReadReport report;
   const std::vector<CollarEpoch> e = ReadCollarEpochsCsv(path, &report, 5.0);
   ASSERT_EQ(e.size(), 3u);
-  EXPECT_EQ(e[1].vedba_g, 0.2);
-  EXPECT_EQ(e[1].mean_acc_g.y, 0.04);
+  // Stored as floats (core/types.h): the float nearest the double read.
+  EXPECT_EQ(e[1].vedba_g, static_cast<float>(0.2));
+  EXPECT_EQ(e[1].mean_acc_g.y, static_cast<float>(0.04));
   EXPECT_EQ(e[2].mean_mag.z, -42.0);
   EXPECT_EQ(report.nan_rows_dropped, 1u);
   EXPECT_EQ(report.gaps, 1u);

@@ -80,8 +80,9 @@ std::string Outcome(const std::string& path, const ParallelRead& parallel) {
     const std::vector<CollarEpoch> epochs = ReadCollarEpochsCsv(path, &report, 5.0, parallel);
     std::string s;
     for (const CollarEpoch& e : epochs) {
-      for (double v : {e.t_s, e.vedba_g, e.mean_acc_g.x, e.mean_acc_g.y, e.mean_acc_g.z, e.mean_mag.x, e.mean_mag.y,
-                       e.mean_mag.z}) {
+      s += Exact(e.t_s) + " ";
+      for (float v : {e.vedba_g, e.mean_acc_g.x, e.mean_acc_g.y, e.mean_acc_g.z, e.mean_mag.x, e.mean_mag.y,
+                      e.mean_mag.z}) {
         s += Exact(v) + " ";
       }
       s += "\n";

@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "core/prep/heading.h"
+#include "tests/test_support.h"
 
 namespace reckon {
 namespace {
@@ -58,7 +59,7 @@ TEST(EpochsTest, VedbaOfSinusoidsMatchesClosedForm) {
   for (std::size_t k = 0; k < epochs.size(); ++k) {
     EXPECT_DOUBLE_EQ(epochs[k].t_s, 1000.0 + 2.0 * k);
     EXPECT_DOUBLE_EQ(epochs[k].dt_s, 2.0);
-    EXPECT_NEAR(epochs[k].vedba_g, expected, kVedbaTolerance_g);
+    EXPECT_NEAR(epochs[k].vedba_g, expected, kVedbaTolerance_g + test::FloatStorage(expected));
     EXPECT_FALSE(epochs[k].stationary);
   }
 }
@@ -72,7 +73,7 @@ TEST(EpochsTest, ConstantAccelerationIsStationaryWithZeroVedba) {
   for (const Epoch& e : epochs) {
     EXPECT_NEAR(e.vedba_g, 0.0, kVedbaTolerance_g);
     EXPECT_TRUE(e.stationary);
-    EXPECT_NEAR(e.heading_rad, heading, 1e-12);
+    EXPECT_NEAR(e.heading_rad, heading, 1e-12 + test::FloatStorage(heading));
   }
 }
 
@@ -85,7 +86,7 @@ TEST(EpochsTest, StationaryThresholdIsStrict) {
   });
   const std::vector<Epoch> epochs = ComputeEpochs(acc, ConstantField(0.0, 4.0), MagCalibration(), options, nullptr);
   ASSERT_EQ(epochs.size(), 2u);
-  EXPECT_NEAR(epochs[0].vedba_g, 0.02, kVedbaTolerance_g);
+  EXPECT_NEAR(epochs[0].vedba_g, 0.02, kVedbaTolerance_g + test::FloatStorage(0.02));
   options.stationary_vedba_g = 0.0201;
   EXPECT_TRUE(ComputeEpochs(acc, ConstantField(0.0, 4.0), MagCalibration(), options, nullptr)[0].stationary);
   options.stationary_vedba_g = 0.0199;
@@ -200,7 +201,7 @@ TEST(EpochsTest, EpochsFromCollarSummaries) {
     collar[k].t_s = 2000.0 + 2.0 * k;
     collar[k].vedba_g = 0.01 * k;
     collar[k].mean_acc_g = {0.0, 0.0, -1.0};
-    collar[k].mean_mag = {5.0 + 20.0 * std::cos(k), 3.0 - 20.0 * std::sin(k), 40.0};
+    collar[k].mean_mag = StoredVec3(5.0 + 20.0 * std::cos(k), 3.0 - 20.0 * std::sin(k), 40.0);
   }
   collar[2].vedba_g = kNaN;
   MagCalibration cal;
@@ -238,7 +239,7 @@ TEST(EpochsTest, ConsumingCollarEpochsGivesTheSameEpochsAndEmptiesThem) {
     collar[k].t_s = 2000.0 + 2.0 * static_cast<double>(k);
     collar[k].vedba_g = 0.001 * static_cast<double>(k % 50);
     collar[k].mean_acc_g = {0.1, 0.0, -1.0};
-    collar[k].mean_mag = {20.0 * std::cos(0.001 * k), -20.0 * std::sin(0.001 * k), 40.0};
+    collar[k].mean_mag = StoredVec3(20.0 * std::cos(0.001 * k), -20.0 * std::sin(0.001 * k), 40.0);
   }
   collar[65535].vedba_g = kNaN;
   collar[65536].vedba_g = kNaN;
@@ -263,8 +264,8 @@ TEST(EpochsTest, CollarEpochsCalibratedOnThreadsAreTheSameEpochs) {
   for (std::size_t k = 0; k < collar.size(); ++k) {
     collar[k].t_s = 2000.0 + 2.0 * static_cast<double>(k);
     collar[k].vedba_g = 0.001 * static_cast<double>(k % 50);
-    collar[k].mean_acc_g = {0.1 * std::sin(0.01 * k), 0.05, -1.0};
-    collar[k].mean_mag = {20.0 * std::cos(0.001 * k), -20.0 * std::sin(0.001 * k), 40.0};
+    collar[k].mean_acc_g = StoredVec3(0.1 * std::sin(0.01 * k), 0.05, -1.0);
+    collar[k].mean_mag = StoredVec3(20.0 * std::cos(0.001 * k), -20.0 * std::sin(0.001 * k), 40.0);
   }
   for (std::size_t k : {std::size_t{0}, std::size_t{65535}, std::size_t{65536}, std::size_t{200001}}) {
     collar[k].vedba_g = kNaN;

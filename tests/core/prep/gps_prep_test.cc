@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "tests/test_support.h"
 
 namespace reckon {
 namespace {
@@ -212,7 +213,8 @@ TEST(GpsSpeedTest, MeanOfModuleSpeedInsideEachWindow) {
       EXPECT_TRUE(std::isnan(e.gps_speed_mps)) << e.t_s;
     } else {
       // Fixes at t and t + 1 inside [t, t + 2): mean 0.1·(t − 100 + 0.5).
-      EXPECT_NEAR(e.gps_speed_mps, 0.1 * (e.t_s - 100.0 + 0.5), kSpeedTolerance_mps) << e.t_s;
+      const double mean_mps = 0.1 * (e.t_s - 100.0 + 0.5);
+      EXPECT_NEAR(e.gps_speed_mps, mean_mps, kSpeedTolerance_mps + test::FloatStorage(mean_mps)) << e.t_s;
     }
   }
 }
@@ -244,7 +246,7 @@ TEST(GpsSpeedTest, PathLengthWhenFixesCarryNoSpeed) {
       const auto p = pos(ts[i]), q = pos(ts[i + 1]);
       length += std::hypot(q.first - p.first, q.second - p.second);
     }
-    EXPECT_NEAR(e.gps_speed_mps, length / 2.0, kSpeedTolerance_mps) << e.t_s;
+    EXPECT_NEAR(e.gps_speed_mps, length / 2.0, kSpeedTolerance_mps + test::FloatStorage(length / 2.0)) << e.t_s;
     EXPECT_NEAR(e.gps_speed_mps, r * w, 0.001 * r * w);  // ≈ the true speed: chords of a gentle arc
   }
 }

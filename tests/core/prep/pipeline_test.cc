@@ -126,9 +126,11 @@ TEST(PipelineTest, DeclinationTurnsEveryHeadingByItsAngle) {
   ASSERT_EQ(magnetic.epochs.size(), east.epochs.size());
   ASSERT_EQ(magnetic.epochs.size(), west.epochs.size());
   constexpr double kRad = kPi / 180.0;
+  // The turned heading is stored as a float again (core/types.h): within half a float's step at 2π.
+  const double tolerance_rad = 1e-12 + test::FloatStorage(2.0 * kPi);
   for (std::size_t k = 0; k < magnetic.epochs.size(); ++k) {
-    EXPECT_NEAR(WrapPi(east.epochs[k].heading_rad - magnetic.epochs[k].heading_rad), 12.5 * kRad, 1e-12);
-    EXPECT_NEAR(WrapPi(west.epochs[k].heading_rad - magnetic.epochs[k].heading_rad), -170.0 * kRad, 1e-12);
+    EXPECT_NEAR(WrapPi(east.epochs[k].heading_rad - magnetic.epochs[k].heading_rad), 12.5 * kRad, tolerance_rad);
+    EXPECT_NEAR(WrapPi(west.epochs[k].heading_rad - magnetic.epochs[k].heading_rad), -170.0 * kRad, tolerance_rad);
     EXPECT_GE(west.epochs[k].heading_rad, 0.0);
     EXPECT_LT(west.epochs[k].heading_rad, 2.0 * kPi);
     EXPECT_EQ(east.epochs[k].vedba_g, magnetic.epochs[k].vedba_g);  // Speed is untouched.

@@ -23,30 +23,32 @@ std::vector<Epoch> Epochs(const std::vector<double>& vedba, const std::vector<do
   return epochs;
 }
 
+// The values below are binary fractions, which an epoch's floats (core/types.h) hold exactly, so that the fit is
+// checked against the hand's arithmetic to the double's precision.
 TEST(SpeedModelTest, MatchesNormalEquationsByHand) {
-  // x = (0.1, 0.2, 0.4), y = (0.5, 1.1, 1.9): n = 3, Σx = 0.7, Σy = 3.5, Σx² = 0.21, Σxy = 1.03, so
-  // m = (3·1.03 − 0.7·3.5) / (3·0.21 − 0.49) = 0.64 / 0.14 = 32/7 and c = (3.5 − m·0.7) / 3 = 0.1.
-  // Residuals −2/35, 3/35, −1/35: SS_res = 14/1225; SS_tot = Σy² − (Σy)²/n = 5.07 − 12.25/3.
-  const SpeedModel model = FitSpeedModel(Epochs({0.1, 0.2, 0.4}, {0.5, 1.1, 1.9}), "dog1-t1");
-  EXPECT_NEAR(model.m_mps_per_g, 32.0 / 7.0, kFitTolerance);
-  EXPECT_NEAR(model.c_mps, 0.1, kFitTolerance);
-  EXPECT_NEAR(model.r2, 1.0 - (14.0 / 1225.0) / (5.07 - 12.25 / 3.0), kFitTolerance);
+  // x = (1/8, 1/4, 1/2), y = (1/2, 9/8, 15/8): n = 3, Σx = 7/8, Σy = 7/2, Σx² = 21/64, Σxy = 41/32, so
+  // m = (3·41/32 − 7/8·7/2) / (3·21/64 − 49/64) = (25/32) / (14/64) = 25/7 and c = (7/2 − m·7/8) / 3 = 1/8.
+  // Residuals −1/14, 3/28, −1/28: SS_res = 14/784; SS_tot = Σy² − (Σy)²/n = 161/32 − 49/12.
+  const SpeedModel model = FitSpeedModel(Epochs({0.125, 0.25, 0.5}, {0.5, 1.125, 1.875}), "dog1-t1");
+  EXPECT_NEAR(model.m_mps_per_g, 25.0 / 7.0, kFitTolerance);
+  EXPECT_NEAR(model.c_mps, 0.125, kFitTolerance);
+  EXPECT_NEAR(model.r2, 1.0 - (14.0 / 784.0) / (161.0 / 32.0 - 49.0 / 12.0), kFitTolerance);
   EXPECT_EQ(model.n, 3u);
-  EXPECT_NEAR(model.Speed(0.3), 0.1 + 0.3 * 32.0 / 7.0, kFitTolerance);
+  EXPECT_NEAR(model.Speed(0.3), 0.125 + 0.3 * 25.0 / 7.0, kFitTolerance);
 }
 
 TEST(SpeedModelTest, PerfectDataHaveRSquaredOneAndSkipNonFinite) {
   std::vector<double> vedba, speed;
   for (int i = 0; i < 50; ++i) {
-    vedba.push_back(0.02 * i);
-    speed.push_back(0.35 + 7.5 * 0.02 * i);
+    vedba.push_back(i / 64.0);
+    speed.push_back(0.375 + 7.5 * i / 64.0);
   }
   vedba[3] = kNaN;
   speed[10] = kNaN;
   const SpeedModel model = FitSpeedModel(Epochs(vedba, speed), "x");
   EXPECT_EQ(model.n, 48u);
   EXPECT_NEAR(model.m_mps_per_g, 7.5, kFitTolerance);
-  EXPECT_NEAR(model.c_mps, 0.35, kFitTolerance);
+  EXPECT_NEAR(model.c_mps, 0.375, kFitTolerance);
   EXPECT_NEAR(model.r2, 1.0, kFitTolerance);
 }
 
@@ -85,9 +87,9 @@ TEST(SpeedModelTest, TooFewOrConstantVedbaIsAnError) {
 }
 
 TEST(SpeedModelTest, ConstantSpeedHasUndefinedRSquared) {
-  const SpeedModel model = FitSpeedModel(Epochs({0.1, 0.2, 0.3}, {1.2, 1.2, 1.2}), "x");
+  const SpeedModel model = FitSpeedModel(Epochs({0.125, 0.25, 0.375}, {1.25, 1.25, 1.25}), "x");
   EXPECT_NEAR(model.m_mps_per_g, 0.0, kFitTolerance);
-  EXPECT_NEAR(model.c_mps, 1.2, kFitTolerance);
+  EXPECT_NEAR(model.c_mps, 1.25, kFitTolerance);
   EXPECT_TRUE(std::isnan(model.r2));
 }
 
