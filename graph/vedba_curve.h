@@ -41,7 +41,7 @@ std::vector<double> GaitLevels(const std::vector<Epoch>& epochs);
 
 /// The epochs with every moving epoch's VeDBA replaced by w = max(0, x − x̄ + h(x̄)) (above); stationary epochs and
 /// epochs without a gait level keep theirs. The smoother's input where a curve is set (SmootherOptions::
-/// vedba_curve): a copy of the epochs, 48 bytes each, made only then.
+/// vedba_curve): a copy of the epochs, 32 bytes each, made only then.
 std::vector<Epoch> OnCurveScale(const std::vector<Epoch>& epochs, const VedbaCurve& curve);
 
 /// What the cross-validation saw for one candidate.

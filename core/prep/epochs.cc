@@ -184,7 +184,7 @@ bool CalibrateOne(const CollarEpoch& c, const MagCalibration& cal, const EpochOp
 // Calibrates every epoch of `collar`, a slab of kSlabEpochs at a time, `threads` slabs at once (each epoch on its
 // own, so the epochs do not depend on the thread count); with `release` (the caller owns `collar` and frees it
 // next) the pages of each slab are given back once it is calibrated, so that the on-collar and the calibrated
-// epochs (64 + 48 bytes per epoch) are not both resident whole.
+// epochs (40 + 32 bytes per epoch) are not both resident whole.
 std::vector<Epoch> CalibrateCollar(const std::vector<CollarEpoch>& collar, const MagCalibration& cal,
                                    const EpochOptions& options, EpochSummary* summary, bool release,
                                    unsigned threads) {
