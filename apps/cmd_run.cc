@@ -41,7 +41,7 @@ void RunOne(RunArgs& a) {
   OutputFolder out(a.out, {a.deployment, a.options.train_on}, std::cout);
   const fs::path dir(out.path());  // Written here, put in place of --out by Commit().
   RunRecord record = StartRunRecord("run");
-  const PreparedDeployment p = ReadAndPrepare(a.deployment, a.options.overrides, WorkerThreads(a.options.threads));
+  PreparedDeployment p = ReadAndPrepare(a.deployment, a.options.overrides, WorkerThreads(a.options.threads));
   const double read_s = Seconds(record.start);
   // The run record's checksums of the files as they were read, taken beside the method where a second thread is
   // allowed: a year's epochs are 1 GB, 1.4 s of hashing at the end otherwise, while the smoother's solve leaves a
@@ -51,7 +51,8 @@ void RunOne(RunArgs& a) {
   if (WorkerThreads(a.options.threads) > 1) hashes = std::async(std::launch::async, Sha256OfFiles, record.inputs);
   PrintPrepareSummary(std::cout, p);
   const GivenModel given = ChooseGivenModel(a.options);
-  const RunOutcome outcome = RunPrepared(a.options, given, p, dir.string(), std::cout, /*progress=*/true);
+  // Given up: nothing reads the deployment after the run, so the method may hand the epochs' pages back.
+  const RunOutcome outcome = RunPrepared(a.options, given, std::move(p), dir.string(), std::cout, /*progress=*/true);
   record.options = a.options.ToJson(a.deployment);
   record.options["speed_model_source"] = outcome.model_source;
   if (hashes.valid()) record.input_sha256 = hashes.get();

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include "baselines/gps_alone.h"
 #include "core/error.h"
@@ -83,10 +84,11 @@ void AddNotes(const std::vector<LocalFix>& fixes, double last_dr_t_s, DcdrSummar
   }
 }
 
-}  // namespace
-
-Track Dcdr(const std::vector<Epoch>& epochs, const SpeedModel& model, const std::vector<LocalFix>& fixes,
-           DcdrSummary* summary, const std::string& deployment_id, unsigned threads) {
+// Dcdr for epochs kept (const&) or given up (&&): DeadReckon's overload, chosen by the forwarding, decides whether
+// their pages go back as DR passes them.
+template <typename Epochs>
+Track DcdrOf(Epochs&& epochs, const SpeedModel& model, const std::vector<LocalFix>& fixes, DcdrSummary* summary,
+             const std::string& deployment_id, unsigned threads) {
   const auto started = std::chrono::steady_clock::now();
   const std::string who = deployment_id.empty() ? std::string("deployment") : "deployment " + deployment_id;
   if (fixes.empty()) {
@@ -97,7 +99,7 @@ Track Dcdr(const std::vector<Epoch>& epochs, const SpeedModel& model, const std:
   CheckFixes(fixes, who);
   DcdrSummary s;
   s.fixes = fixes.size();
-  const Track dr = DeadReckon(epochs, model, fixes.front(), &s.dead_reckoning, threads);
+  const Track dr = DeadReckon(std::forward<Epochs>(epochs), model, fixes.front(), &s.dead_reckoning, threads);
   const std::vector<TrackPoint>& pt = dr.points;
   const double last_dr_t_s = pt.back().t_s;
   ConsumedPoints consumed(pt);
@@ -163,6 +165,18 @@ Track Dcdr(const std::vector<Epoch>& epochs, const SpeedModel& model, const std:
   s.wall_s = Seconds(started);
   if (summary != nullptr) *summary = s;
   return out;
+}
+
+}  // namespace
+
+Track Dcdr(const std::vector<Epoch>& epochs, const SpeedModel& model, const std::vector<LocalFix>& fixes,
+           DcdrSummary* summary, const std::string& deployment_id, unsigned threads) {
+  return DcdrOf(epochs, model, fixes, summary, deployment_id, threads);
+}
+
+Track Dcdr(std::vector<Epoch>&& epochs, const SpeedModel& model, const std::vector<LocalFix>& fixes,
+           DcdrSummary* summary, const std::string& deployment_id, unsigned threads) {
+  return DcdrOf(std::move(epochs), model, fixes, summary, deployment_id, threads);
 }
 
 }  // namespace reckon

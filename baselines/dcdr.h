@@ -54,5 +54,9 @@ struct DcdrSummary {
 /// and DeadReckon.
 Track Dcdr(const std::vector<Epoch>& epochs, const SpeedModel& model, const std::vector<LocalFix>& fixes,
            DcdrSummary* summary, const std::string& deployment_id = "", unsigned threads = 1);
+/// As above, giving the epochs up (`reckon run`, where nothing reads them after the method): DR gives their pages
+/// back as it passes them, and `epochs` is left empty. The same track, bit for bit.
+Track Dcdr(std::vector<Epoch>&& epochs, const SpeedModel& model, const std::vector<LocalFix>& fixes,
+           DcdrSummary* summary, const std::string& deployment_id = "", unsigned threads = 1);
 
 }  // namespace reckon

@@ -40,8 +40,16 @@ void CheckEpochs(const std::vector<Epoch>& epochs, const std::string& context) {
   }
 }
 
-void DeadReckonEach(const std::vector<Epoch>& epochs, const SpeedModel& model, const LocalFix& start,
-                    const std::function<void(const TrackPoint&)>& emit, DeadReckonSummary* summary) {
+namespace {
+
+// Epochs given back to the system at a time, where the caller gave them up: about 2 MB.
+constexpr std::size_t kReleaseEpochs = std::size_t{1} << 16;
+
+// DeadReckonEach's walk. With `release` (the caller owns the epochs and frees them next) the pages of the epochs
+// passed are given back a slab at a time, so that a year's epochs (481 MiB) are not resident whole beside the
+// track that replaces them.
+void Walk(const std::vector<Epoch>& epochs, const SpeedModel& model, const LocalFix& start,
+          const std::function<void(const TrackPoint&)>& emit, DeadReckonSummary* summary, bool release) {
   if (!std::isfinite(start.t_s) || !std::isfinite(start.east_m) || !std::isfinite(start.north_m)) {
     throw InputError("dead reckoning: the start fix has a non-finite time or position; start from a valid fix");
   }
@@ -51,7 +59,13 @@ void DeadReckonEach(const std::vector<Epoch>& epochs, const SpeedModel& model, c
   double y = start.north_m;
   double t = start.t_s;  // time of the last point emitted
   emit(TrackPoint{t, x, y, kNaN});
-  for (const Epoch& e : epochs) {
+  std::size_t released = 0;  // Epochs before this one have been given back.
+  for (std::size_t k = 0; k < epochs.size(); ++k) {
+    if (release && k - released >= kReleaseEpochs) {
+      ReleasePages(&epochs[released], (k - released) * sizeof(Epoch));
+      released = k;
+    }
+    const Epoch& e = epochs[k];
     const double end = e.t_s + e.dt_s;
     if (end <= t + kGapThreshold_s) {
       ++s.epochs_before_start;
@@ -82,8 +96,8 @@ void DeadReckonEach(const std::vector<Epoch>& epochs, const SpeedModel& model, c
   if (summary != nullptr) *summary = s;
 }
 
-Track DeadReckon(const std::vector<Epoch>& epochs, const SpeedModel& model, const LocalFix& start,
-                 DeadReckonSummary* summary, unsigned threads) {
+Track TrackOf(const std::vector<Epoch>& epochs, const SpeedModel& model, const LocalFix& start,
+              DeadReckonSummary* summary, unsigned threads, bool release) {
   Track track;
   track.method = "dr";
   // A point per epoch, the start, and one more at each gap: reserved at that bound, so that a year's track (32 bytes
@@ -95,14 +109,32 @@ Track DeadReckon(const std::vector<Epoch>& epochs, const SpeedModel& model, cons
   track.points.reserve(epochs.size() + 2 + gaps);
   AdviseHugePages(track.points.data(), track.points.capacity() * sizeof(TrackPoint));
   PagesAhead ahead(track.points.data(), track.points.capacity() * sizeof(TrackPoint), threads > 1);
-  DeadReckonEach(
+  Walk(
       epochs, model, start,
       [&](const TrackPoint& p) {
         track.points.push_back(p);
         ahead.FilledTo(track.points.data() + track.points.size());
       },
-      summary);
+      summary, release);
   return track;
+}
+
+}  // namespace
+
+void DeadReckonEach(const std::vector<Epoch>& epochs, const SpeedModel& model, const LocalFix& start,
+                    const std::function<void(const TrackPoint&)>& emit, DeadReckonSummary* summary) {
+  Walk(epochs, model, start, emit, summary, /*release=*/false);
+}
+
+Track DeadReckon(const std::vector<Epoch>& epochs, const SpeedModel& model, const LocalFix& start,
+                 DeadReckonSummary* summary, unsigned threads) {
+  return TrackOf(epochs, model, start, summary, threads, /*release=*/false);
+}
+
+Track DeadReckon(std::vector<Epoch>&& epochs, const SpeedModel& model, const LocalFix& start,
+                 DeadReckonSummary* summary, unsigned threads) {
+  const std::vector<Epoch> owned = std::move(epochs);  // Freed on return, also when a check throws.
+  return TrackOf(owned, model, start, summary, threads, /*release=*/true);
 }
 
 TrackPoint DeadReckonAt(const Track& dr_track, double t_s) { return InterpolateTrack(dr_track.points, t_s); }

@@ -41,6 +41,10 @@ struct DeadReckonSummary {
 /// core/pages.h); the points are the same.
 Track DeadReckon(const std::vector<Epoch>& epochs, const SpeedModel& model, const LocalFix& start,
                  DeadReckonSummary* summary = nullptr, unsigned threads = 1);
+/// As above, giving the epochs up (`reckon run`, where nothing reads them after the method): the pages of the
+/// epochs passed are given back as the track fills, and `epochs` is left empty. The same track, bit for bit.
+Track DeadReckon(std::vector<Epoch>&& epochs, const SpeedModel& model, const LocalFix& start,
+                 DeadReckonSummary* summary = nullptr, unsigned threads = 1);
 
 /// DeadReckon's points handed one by one to `emit`, in time order, instead of kept: for a caller that keeps only
 /// some of them (the map of `reckon run` draws a few thousand of a year's 15.8 M), without the whole track's

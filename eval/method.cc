@@ -57,4 +57,19 @@ Track RunMethod(Method method, const PreparedDeployment& p, const std::vector<Lo
   return t;
 }
 
+Track RunMethod(Method method, PreparedDeployment&& p, const std::vector<LocalFix>& fixes, const SpeedModel* model,
+                const SmootherOptions& smoother_options, SmootherResult* smoother_out) {
+  const unsigned threads = static_cast<unsigned>(std::max(1, smoother_options.num_threads));
+  switch (method) {
+    case Method::kDr: return DeadReckon(std::move(p.epochs), *model, fixes.front(), nullptr, threads);
+    case Method::kDcdr: {
+      DcdrSummary summary;
+      return Dcdr(std::move(p.epochs), *model, fixes, &summary, p.id, threads);
+    }
+    case Method::kGps:
+    case Method::kSmoother: break;
+  }
+  return RunMethod(method, static_cast<const PreparedDeployment&>(p), fixes, model, smoother_options, smoother_out);
+}
+
 }  // namespace reckon

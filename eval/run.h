@@ -82,6 +82,12 @@ struct RunOutcome {
 /// Throws InputError when no fix lies inside the sensor data or the method cannot run.
 RunOutcome RunPrepared(const RunOptions& options, const GivenModel& given, const PreparedDeployment& p,
                        const std::string& out_dir, std::ostream& log, bool progress);
+/// As above, giving the deployment up (`reckon run`): where nothing reads the epochs after the method (no
+/// cross-validation), DR and DCDR are given them and hand their pages back as they pass them, so that the epochs are
+/// not resident whole beside the track (docs/performance.md, "The epochs given up"). The same outputs; p.epochs may
+/// be left empty.
+RunOutcome RunPrepared(const RunOptions& options, const GivenModel& given, PreparedDeployment&& p,
+                       const std::string& out_dir, std::ostream& log, bool progress);
 
 /// Prints what Prepare() found: duration, rates, fixes kept and dropped, calibration, epochs, read handling (what
 /// `run` shows, and `batch` keeps in each run record).

@@ -60,7 +60,8 @@ std::vector<std::string> WriteRunFigure(const RunFigureInput& in, const std::str
   if (has_sigma) series.push_back({in.track->method + " 2-sigma region", track, PathStyle::kSigmaBand});  // Under all.
   if (!p.truth_1hz.empty()) series.push_back({"GPS (1 Hz)", AsTrackPoints(Thinned(p.truth_1hz)), PathStyle::kLine});
   if (in.method != Method::kGps && in.method != Method::kDr && in.dr_model) {
-    series.push_back({"DR", ThinnedDeadReckoning(p.epochs, *in.dr_model, in.fixes->front()), PathStyle::kLine});
+    series.push_back({"DR", in.dr_line ? *in.dr_line : ThinnedDeadReckoning(p.epochs, *in.dr_model, in.fixes->front()),
+                      PathStyle::kLine});
   }
   series.push_back({in.track->method + " (" + rate + ")", track, PathStyle::kLine});
   series.push_back({"Fixes used", AsTrackPoints(Thinned(*in.fixes)), PathStyle::kMarkers});

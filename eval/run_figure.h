@@ -21,6 +21,9 @@ struct RunFigureInput {
   const std::vector<LocalFix>* fixes = nullptr;
   Method method = Method::kSmoother;
   const SpeedModel* dr_model = nullptr;
+  /// The DR line made before the method (ThinnedDeadReckoning), where the method was given the epochs; nullptr:
+  /// made here from the deployment's epochs.
+  const std::vector<TrackPoint>* dr_line = nullptr;
 };
 
 /// At most this many points of a series are drawn (every k-th beyond it): a year of 2 s epochs is 15.8 M points,

@@ -33,6 +33,16 @@ foreach(f track.csv fixes.csv bias.csv)
     message(FATAL_ERROR "batch's d02-t2/smoother/${f} differs from run's")
   endif()
 endforeach()
+# And DCDR's: `run` gives the deployment's epochs up to it (eval/run.h), `batch` keeps them for the next method.
+# With the map, whose DR line `run` then draws before the method.
+reckon_run(EXPECT_RC 0 ARGS run ${s}/d02/t2/deployment.toml --method dcdr --fixes-per-hour 12 --out ${TMP}/single_dcdr)
+file(SHA256 ${TMP}/single_dcdr/track.csv h_run)
+file(SHA256 ${TMP}/one/d02-t2/dcdr/track.csv h_batch)
+if(NOT h_run STREQUAL h_batch)
+  message(FATAL_ERROR "batch's d02-t2/dcdr/track.csv differs from run's")
+endif()
+file(READ ${TMP}/single_dcdr/figure/track.gp script)
+reckon_expect_contains("${script}" "title 'DR'" "run's map draws the DR line made before the method")
 
 # netCDF tracks too: HDF5 writes no time stamps into them (netCDF-4 turns object time tracking off).
 set(nc ${TMP}/study.toml --method dcdr --fixes-per-hour 12 --format netcdf)

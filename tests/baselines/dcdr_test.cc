@@ -99,6 +99,34 @@ TEST(Dcdr, EqualsDeadReckoningWhenDeadReckoningHasNoDrift) {
   EXPECT_EQ(dcdr.points.size(), dr.points.size() + 4);  // 4 fixes fall inside epochs; 0 and 300 are boundaries
 }
 
+TEST(Dcdr, EpochsGivenUpGiveTheSameTrackBitForBit) {
+  // 200,000 drifting epochs (three slabs given back as DR passes them), a fix every 10 minutes.
+  SpeedModel model;
+  model.m_mps_per_g = 2.5;
+  model.c_mps = 0.4;
+  const double t0 = 5000.0;
+  const std::vector<Epoch> epochs = DriftingEpochs(t0, 200000, model);
+  std::vector<LocalFix> fixes;
+  for (double t = t0; t <= t0 + 399000.0; t += 600.0) {
+    double x, y;
+    testing::ReferencePath(t, &x, &y);
+    fixes.push_back(FixAt(t, x, y));
+  }
+  DcdrSummary kept_summary, given_summary;
+  const Track kept = Dcdr(epochs, model, fixes, &kept_summary, "dog1-t1", 2);
+  std::vector<Epoch> given_up = epochs;
+  const Track given = Dcdr(std::move(given_up), model, fixes, &given_summary, "dog1-t1", 2);
+  EXPECT_TRUE(given_up.empty());
+  ASSERT_EQ(given.points.size(), kept.points.size());
+  for (std::size_t i = 0; i < kept.points.size(); ++i) {
+    ASSERT_EQ(given.points[i].t_s, kept.points[i].t_s) << i;
+    ASSERT_EQ(given.points[i].east_m, kept.points[i].east_m) << i;
+    ASSERT_EQ(given.points[i].north_m, kept.points[i].north_m) << i;
+  }
+  EXPECT_EQ(given_summary.max_correction_m, kept_summary.max_correction_m);
+  EXPECT_GT(kept_summary.max_correction_m, 1.0);
+}
+
 TEST(Dcdr, HandComputedThreeFixCase) {
   // Positions below are (along, across) = (north, east): DR runs due north, a heading that an epoch's float holds
   // exactly (π/2 it does not).

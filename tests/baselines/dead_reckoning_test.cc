@@ -63,6 +63,30 @@ TEST(DeadReckon, ReproducesAPathWhoseEpochsWereMadeFromIt) {
   EXPECT_EQ(summary.gaps, 0u);
 }
 
+TEST(DeadReckon, EpochsGivenUpGiveTheSameTrackBitForBit) {
+  // 200,000 epochs: three slabs of pages given back while the walk goes on, and a gap inside one of them.
+  SpeedModel model;
+  model.m_mps_per_g = 3.1;
+  model.c_mps = 0.2;
+  std::vector<Epoch> epochs = testing::ExactEpochs(1.7e9, 2.0, 200000, model);
+  epochs.erase(epochs.begin() + 70000, epochs.begin() + 70010);
+  const LocalFix start = FixAt(1.7e9 + 1.0, 3.0, -4.0);
+  DeadReckonSummary kept_summary, given_summary;
+  const Track kept = DeadReckon(epochs, model, start, &kept_summary, 2);
+  std::vector<Epoch> given_up = epochs;
+  const Track given = DeadReckon(std::move(given_up), model, start, &given_summary, 2);
+  EXPECT_TRUE(given_up.empty());
+  ASSERT_EQ(given.points.size(), kept.points.size());
+  for (std::size_t i = 0; i < kept.points.size(); ++i) {
+    ASSERT_EQ(given.points[i].t_s, kept.points[i].t_s) << i;
+    ASSERT_EQ(given.points[i].east_m, kept.points[i].east_m) << i;
+    ASSERT_EQ(given.points[i].north_m, kept.points[i].north_m) << i;
+  }
+  EXPECT_EQ(given_summary.gaps, 1u);
+  EXPECT_EQ(given_summary.epochs_integrated, kept_summary.epochs_integrated);
+  EXPECT_EQ(given_summary.distance_m, kept_summary.distance_m);
+}
+
 TEST(DeadReckon, StartInsideAnEpochUsesTheRemainingFraction) {
   SpeedModel model;
   model.m_mps_per_g = 1.0;
