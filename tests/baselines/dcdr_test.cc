@@ -117,12 +117,7 @@ TEST(Dcdr, EpochsGivenUpGiveTheSameTrackBitForBit) {
   std::vector<Epoch> given_up = epochs;
   const Track given = Dcdr(std::move(given_up), model, fixes, &given_summary, "dog1-t1", 2);
   EXPECT_TRUE(given_up.empty());
-  ASSERT_EQ(given.points.size(), kept.points.size());
-  for (std::size_t i = 0; i < kept.points.size(); ++i) {
-    ASSERT_EQ(given.points[i].t_s, kept.points[i].t_s) << i;
-    ASSERT_EQ(given.points[i].east_m, kept.points[i].east_m) << i;
-    ASSERT_EQ(given.points[i].north_m, kept.points[i].north_m) << i;
-  }
+  testing::ExpectSamePoints(given, kept);
   EXPECT_EQ(given_summary.max_correction_m, kept_summary.max_correction_m);
   EXPECT_GT(kept_summary.max_correction_m, 1.0);
 }

@@ -76,12 +76,7 @@ TEST(DeadReckon, EpochsGivenUpGiveTheSameTrackBitForBit) {
   std::vector<Epoch> given_up = epochs;
   const Track given = DeadReckon(std::move(given_up), model, start, &given_summary, 2);
   EXPECT_TRUE(given_up.empty());
-  ASSERT_EQ(given.points.size(), kept.points.size());
-  for (std::size_t i = 0; i < kept.points.size(); ++i) {
-    ASSERT_EQ(given.points[i].t_s, kept.points[i].t_s) << i;
-    ASSERT_EQ(given.points[i].east_m, kept.points[i].east_m) << i;
-    ASSERT_EQ(given.points[i].north_m, kept.points[i].north_m) << i;
-  }
+  testing::ExpectSamePoints(given, kept);
   EXPECT_EQ(given_summary.gaps, 1u);
   EXPECT_EQ(given_summary.epochs_integrated, kept_summary.epochs_integrated);
   EXPECT_EQ(given_summary.distance_m, kept_summary.distance_m);

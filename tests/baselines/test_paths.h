@@ -5,6 +5,8 @@
 #include <cmath>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "core/types.h"
 
 namespace reckon::testing {
@@ -59,6 +61,16 @@ inline LocalFix FixAt(double t_s, double east_m, double north_m) {
   f.east_m = east_m;
   f.north_m = north_m;
   return f;
+}
+
+/// Expects the two tracks' points equal bit for bit (time, east, north), stopping at the first that differs.
+inline void ExpectSamePoints(const Track& actual, const Track& expected) {
+  ASSERT_EQ(actual.points.size(), expected.points.size());
+  for (std::size_t i = 0; i < expected.points.size(); ++i) {
+    ASSERT_EQ(actual.points[i].t_s, expected.points[i].t_s) << i;
+    ASSERT_EQ(actual.points[i].east_m, expected.points[i].east_m) << i;
+    ASSERT_EQ(actual.points[i].north_m, expected.points[i].north_m) << i;
+  }
 }
 
 /// One epoch of `dt_s` seconds starting at t_s with the given VeDBA (g) and heading (rad clockwise from north).
