@@ -133,7 +133,7 @@ Track DeadReckon(const std::vector<Epoch>& epochs, const SpeedModel& model, cons
 
 Track DeadReckon(std::vector<Epoch>&& epochs, const SpeedModel& model, const LocalFix& start,
                  DeadReckonSummary* summary, unsigned threads) {
-  const std::vector<Epoch> owned = std::move(epochs);  // Freed on return, also when a check throws.
+  std::vector<Epoch> owned = std::move(epochs);  // Freed on return, also when a check throws.
   return TrackOf(owned, model, start, summary, threads, /*release=*/true);
 }
 

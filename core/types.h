@@ -162,7 +162,7 @@ inline constexpr double kEpochOverlapTolerance_s = 1e-6;
 /// One 2 s epoch, the unit every method reads. An epoch covers [t_s, t_s + dt_s).
 ///
 /// Everything but the start time is a float, so that an epoch is 32 bytes (a year of 2 s epochs is 15.8 M of them:
-/// 481 MiB, against 722 MiB with doubles; docs/performance.md, "What an epoch costs"). Seven significant digits are
+/// 481 MiB, against 722 MiB with doubles; docs/performance.md, "Epochs in floats"). Seven significant digits are
 /// far below what each measures to: a 12-bit accelerometer's VeDBA to about 3 digits, a compass heading to a degree
 /// or so (a float's step at 2π is 5e-7 rad), a GPS speed to 0.1 m/s. The start time stays a double: a float of Unix
 /// seconds would be 128 s coarse. Arithmetic on the fields is done in double (each is widened where it is read).

@@ -10,10 +10,9 @@
 namespace reckon {
 
 namespace {
-nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-}  // namespace
 
-namespace {
+nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
 std::string Num(double v, int decimals) {
   if (!std::isfinite(v)) return "n/a";
   char buf[64];
@@ -31,9 +30,7 @@ std::string CoverageText(const StreamCoverage& c) {
   }
   return text;
 }
-}  // namespace
 
-namespace {
 // A diving animal's depth rates in the run record (only where a depth column is declared, so that the records of
 // other deployments stay as they were).
 nlohmann::json DepthJson(const DepthRateSummary& d) {
@@ -48,6 +45,7 @@ nlohmann::json DepthJson(const DepthRateSummary& d) {
           {"max_abs_rate_mps", NumberOrNull(d.max_abs_rate_mps)},
           {"speed", "horizontal: sign(v) sqrt(max(0, v^2 - depth_rate^2))"}};
 }
+
 }  // namespace
 
 void PrintPrepareSummary(std::ostream& out, const PreparedDeployment& p) {
@@ -121,6 +119,5 @@ nlohmann::json PrepareSummaryJson(const PreparedDeployment& p) {
   if (s.epochs.mag_coverage.rows > 0) out["mag_recording"] = coverage(s.epochs.mag_coverage);
   return out;
 }
-
 
 }  // namespace reckon

@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <sstream>
+#include <utility>
 
 #include "core/choice.h"
 #include "core/error.h"

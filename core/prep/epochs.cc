@@ -141,7 +141,8 @@ std::vector<Epoch> ComputeEpochs(const Vec3Series& accel_g, const Vec3Series& ma
     const Eigen::Vector3d mean_acc = Mean(accel_g, ca);
     epoch.vedba_g = Vedba(accel_g, ca, mean_acc);
     epoch.stationary = epoch.vedba_g < options.stationary_vedba_g;
-    epoch.heading_rad = have_mag ? StoredHeading(TiltCompensatedHeading(mean_acc, cal.Apply(Mean(mag_raw, cm)))) : kNaNf;
+    epoch.heading_rad =
+        have_mag ? StoredHeading(TiltCompensatedHeading(mean_acc, cal.Apply(Mean(mag_raw, cm)))) : kNaNf;
     if (std::isnan(epoch.heading_rad)) ++local.heading_undefined;
     epochs.push_back(epoch);
     ++k;
