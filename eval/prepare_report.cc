@@ -5,13 +5,12 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/io/run_record.h"
 #include "eval/run.h"
 
 namespace reckon {
 
 namespace {
-
-nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::string Num(double v, int decimals) {
   if (!std::isfinite(v)) return "n/a";

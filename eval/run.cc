@@ -227,9 +227,7 @@ double MedianSpacing(const std::vector<LocalFix>& fixes) {
   return gaps[gaps.size() / 2];
 }
 
-// A number for run.json, null where it is not finite (not measured, not run); and an array of them (the held-out
-// RMS errors per candidate, metres).
-nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+// The held-out RMS errors per candidate, metres, for run.json: null for a candidate not run (NumberOrNull).
 template <std::size_t N>
 nlohmann::json RmsPerCandidate(const double (&rms_m)[N]) {
   nlohmann::json out = nlohmann::json::array();

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -38,5 +39,10 @@ struct RunRecord {
 void WriteRunRecord(const RunRecord& record, const std::string& path);
 /// The JSON WriteRunRecord writes (inputs hashed now), for a caller that commits it together with other outputs.
 std::string RunRecordText(const RunRecord& record);
+
+/// `v` as a run record's number, or null where it is not finite (JSON has no NaN or infinity).
+inline nlohmann::json NumberOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 }  // namespace reckon
