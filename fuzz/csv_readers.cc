@@ -57,8 +57,9 @@ std::string CollarEpochsOutcome(const std::string& path, const ParallelRead& par
     ReadReport report;
     std::string s;
     for (const CollarEpoch& e : ReadCollarEpochsCsv(path, &report, 5.0, parallel)) {
-      for (double v : {e.t_s, e.vedba_g, e.mean_acc_g.x, e.mean_acc_g.y, e.mean_acc_g.z, e.mean_mag.x, e.mean_mag.y,
-                       e.mean_mag.z}) {
+      s.append(reinterpret_cast<const char*>(&e.t_s), sizeof e.t_s);
+      for (float v : {e.vedba_g, e.mean_acc_g.x, e.mean_acc_g.y, e.mean_acc_g.z, e.mean_mag.x, e.mean_mag.y,
+                      e.mean_mag.z}) {
         s.append(reinterpret_cast<const char*>(&v), sizeof v);
       }
     }
