@@ -37,16 +37,21 @@ bool ParseSmootherPriorFit(const std::string& text, SmootherPriorFit* fit) {
   return ParseChoice(text, {SmootherPriorFit::kDisplacement, SmootherPriorFit::kRegression}, fit);
 }
 
-Track RunMethod(Method method, const PreparedDeployment& p, const std::vector<LocalFix>& fixes,
-                const SpeedModel* model, const SmootherOptions& smoother_options, SmootherResult* smoother_out) {
+namespace {
+
+// RunMethod on a deployment kept (const&) or given up (&&): the forwarding hands DR and DCDR the epochs' overload
+// that matches, so that only a deployment given up has its epochs' pages given back.
+template <typename Deployment>
+Track RunMethodOn(Method method, Deployment&& p, const std::vector<LocalFix>& fixes, const SpeedModel* model,
+                  const SmootherOptions& smoother_options, SmootherResult* smoother_out) {
   // The run's thread count: above 1 a second thread faults the tracks' pages in ahead (core/pages.h).
   const unsigned threads = static_cast<unsigned>(std::max(1, smoother_options.num_threads));
   switch (method) {
     case Method::kGps: return GpsAlone(fixes);
-    case Method::kDr: return DeadReckon(p.epochs, *model, fixes.front(), nullptr, threads);
+    case Method::kDr: return DeadReckon(std::forward<Deployment>(p).epochs, *model, fixes.front(), nullptr, threads);
     case Method::kDcdr: {
       DcdrSummary summary;
-      return Dcdr(p.epochs, *model, fixes, &summary, p.id, threads);
+      return Dcdr(std::forward<Deployment>(p).epochs, *model, fixes, &summary, p.id, threads);
     }
     case Method::kSmoother: break;
   }
@@ -57,19 +62,16 @@ Track RunMethod(Method method, const PreparedDeployment& p, const std::vector<Lo
   return t;
 }
 
+}  // namespace
+
+Track RunMethod(Method method, const PreparedDeployment& p, const std::vector<LocalFix>& fixes,
+                const SpeedModel* model, const SmootherOptions& smoother_options, SmootherResult* smoother_out) {
+  return RunMethodOn(method, p, fixes, model, smoother_options, smoother_out);
+}
+
 Track RunMethod(Method method, PreparedDeployment&& p, const std::vector<LocalFix>& fixes, const SpeedModel* model,
                 const SmootherOptions& smoother_options, SmootherResult* smoother_out) {
-  const unsigned threads = static_cast<unsigned>(std::max(1, smoother_options.num_threads));
-  switch (method) {
-    case Method::kDr: return DeadReckon(std::move(p.epochs), *model, fixes.front(), nullptr, threads);
-    case Method::kDcdr: {
-      DcdrSummary summary;
-      return Dcdr(std::move(p.epochs), *model, fixes, &summary, p.id, threads);
-    }
-    case Method::kGps:
-    case Method::kSmoother: break;
-  }
-  return RunMethod(method, static_cast<const PreparedDeployment&>(p), fixes, model, smoother_options, smoother_out);
+  return RunMethodOn(method, std::move(p), fixes, model, smoother_options, smoother_out);
 }
 
 }  // namespace reckon
