@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "graph/internal/odometry.h"
+#include "graph/internal/recovery.h"
 #include "graph/internal/smoother_problem.h"
 #include "sim/synthetic.h"
 
@@ -254,6 +255,25 @@ TEST(Odometry, EpochVarianceFollowsTheNoiseModel) {
   const OdometrySums st = PieceSums(Piece{100.0, 101.0, 0, false}, epochs, w, options);
   EXPECT_EQ(st.a.norm() + st.b.norm(), 0.0);
   EXPECT_NEAR(st.q(0, 0), std::pow(options.stationary_sigma_mps, 2) * 2.0 * 1.0, 1e-15);
+}
+
+TEST(Recovery, AnEpochLengthNoFloatHoldsEndsNoWindowAlone) {
+  // 0.7 s epochs: the float an epoch keeps its length in (core/types.h) is 1.2e-8 s short of the 0.7 s between
+  // the starts. Within kEpochOverlapTolerance_s the next epoch starts where one ends, so the track has a point at
+  // each start and one more only at the real gap (epoch 50 left out) and after the last.
+  std::vector<Epoch> epochs;
+  for (int k = 0; k < 100; ++k) {
+    if (k == 50) continue;
+    Epoch e;
+    e.t_s = 1000.0 + 0.7 * k;
+    e.dt_s = 0.7F;
+    epochs.push_back(e);
+  }
+  ASSERT_LT(static_cast<double>(epochs[0].dt_s), 0.7);
+  const std::vector<TrackPoint> points = PointsAtEpochBoundaries(epochs);
+  ASSERT_EQ(points.size(), epochs.size() + 2);
+  EXPECT_EQ(points[50].t_s, epochs[49].t_s + epochs[49].dt_s);  // The end before the gap.
+  EXPECT_EQ(points.back().t_s, epochs.back().t_s + epochs.back().dt_s);
 }
 
 TEST(Odometry, GapsBetweenEpochsBecomeGapPieces) {
