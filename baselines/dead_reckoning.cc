@@ -42,9 +42,6 @@ void CheckEpochs(const std::vector<Epoch>& epochs, const std::string& context) {
 
 namespace {
 
-// Epochs given back to the system at a time, where the caller gave them up: about 2 MB.
-constexpr std::size_t kReleaseEpochs = std::size_t{1} << 16;
-
 // DeadReckonEach's walk. With `release` (the caller owns the epochs and frees them next) the pages of the epochs
 // passed are given back a slab at a time, so that a year's epochs (481 MiB) are not resident whole beside the
 // track that replaces them.
@@ -59,12 +56,9 @@ void Walk(const std::vector<Epoch>& epochs, const SpeedModel& model, const Local
   double y = start.north_m;
   double t = start.t_s;  // time of the last point emitted
   emit(TrackPoint{t, x, y, kNaN});
-  std::size_t released = 0;  // Epochs before this one have been given back.
+  ReleaseBehind<Epoch> behind(epochs.data(), 0, epochs.size(), release);
   for (std::size_t k = 0; k < epochs.size(); ++k) {
-    if (release && k - released >= kReleaseEpochs) {
-      ReleasePages(&epochs[released], (k - released) * sizeof(Epoch));
-      released = k;
-    }
+    behind.Passed(k);
     const Epoch& e = epochs[k];
     const double end = e.t_s + e.dt_s;
     if (end <= t + kGapThreshold_s) {

@@ -15,6 +15,37 @@ namespace reckon {
 /// vector is freed or overwritten afterwards). A no-op where the system has no such advice.
 void ReleasePages(const void* p, std::size_t bytes);
 
+/// Gives an array's pages back behind a forward walk over the elements [begin, end) of it (ReleasePages), a slab at
+/// a time: for elements the walker owns and will not read again (a year's epochs, 481 MiB, walked once by DR or the
+/// smoother's recovery while the track that replaces them is made). Releases nothing where `enabled` is false, so
+/// that one walk serves the elements kept and the elements given up alike.
+template <typename T>
+class ReleaseBehind {
+ public:
+  /// About 2 MB of 32-byte epochs: few enough calls that their cost is nothing beside the walk, small enough that
+  /// the memory not yet given back is nothing beside the array.
+  static constexpr std::size_t kDefaultSlab = std::size_t{1} << 16;
+
+  ReleaseBehind(const T* data, std::size_t begin, std::size_t end, bool enabled, std::size_t slab = kDefaultSlab)
+      : data_(data), released_(begin), end_(end), slab_(slab), enabled_(enabled && data != nullptr) {}
+
+  /// The walker will read no element before i again: those of [begin, min(i, end)) are given back once a slab of
+  /// them has gathered. Cheap enough to call for every element.
+  void Passed(std::size_t i) {
+    const std::size_t to = i < end_ ? i : end_;
+    if (!enabled_ || to < released_ + slab_) return;
+    ReleasePages(data_ + released_, (to - released_) * sizeof(T));
+    released_ = to;
+  }
+
+ private:
+  const T* data_;
+  std::size_t released_;  // Elements before this one have been given back (or lie before begin).
+  std::size_t end_;
+  std::size_t slab_;
+  bool enabled_;
+};
+
 /// Asks the kernel to back the whole 2 MB pages inside [p, p + bytes) with huge pages where it can (Linux
 /// transparent huge pages in "madvise" mode); a no-op elsewhere. For a large vector just reserved, before it is
 /// filled: a fresh 0.5 GB track otherwise costs 120,000 page faults of 4 KB on the filling thread, which on a

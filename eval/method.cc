@@ -39,8 +39,8 @@ bool ParseSmootherPriorFit(const std::string& text, SmootherPriorFit* fit) {
 
 namespace {
 
-// RunMethod on a deployment kept (const&) or given up (&&): the forwarding hands DR and DCDR the epochs' overload
-// that matches, so that only a deployment given up has its epochs' pages given back.
+// RunMethod on a deployment kept (const&) or given up (&&): the forwarding hands DR, DCDR and the smoother the
+// epochs' overload that matches, so that only a deployment given up has its epochs' pages given back.
 template <typename Deployment>
 Track RunMethodOn(Method method, Deployment&& p, const std::vector<LocalFix>& fixes, const SpeedModel* model,
                   const SmootherOptions& smoother_options, SmootherResult* smoother_out) {
@@ -55,7 +55,7 @@ Track RunMethodOn(Method method, Deployment&& p, const std::vector<LocalFix>& fi
     }
     case Method::kSmoother: break;
   }
-  SmootherResult r = Smooth(p.epochs, fixes, smoother_options, model);
+  SmootherResult r = Smooth(std::forward<Deployment>(p).epochs, fixes, smoother_options, model);
   Track t = std::move(r.track);  // Moved, not copied: a year's track is 0.5 GB.
   r.track.points.clear();
   if (smoother_out) *smoother_out = std::move(r);

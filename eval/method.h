@@ -34,8 +34,9 @@ bool ParseSmootherPriorFit(const std::string& text, SmootherPriorFit* fit);
 /// year's track is never held twice). The returned track's `method` is left to the caller.
 Track RunMethod(Method method, const PreparedDeployment& p, const std::vector<LocalFix>& fixes,
                 const SpeedModel* model, const SmootherOptions& smoother_options, SmootherResult* smoother_out);
-/// As above, giving p's epochs up to DR and DCDR, which hand their pages back as they pass them and leave p.epochs
-/// empty (the rest of p is untouched). GPS alone and the smoother run as above and leave p whole.
+/// As above, giving p's epochs up to DR, DCDR and the smoother, which hand their pages back as they pass them (the
+/// smoother in its recovery) and leave p.epochs empty (the rest of p is untouched). GPS alone runs as above and
+/// leaves p whole.
 Track RunMethod(Method method, PreparedDeployment&& p, const std::vector<LocalFix>& fixes, const SpeedModel* model,
                 const SmootherOptions& smoother_options, SmootherResult* smoother_out);
 

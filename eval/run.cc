@@ -323,9 +323,10 @@ const SpeedModel* ChooseModel(const RunOptions& a, const GivenModel& given, cons
   return own;
 }
 
-// RunPrepared on `p`. `owned` is p itself where the caller gave it up, else nullptr: DR and DCDR are then given its
-// epochs where nothing reads them after the method (no cross-validation; the map's DR line made first), and give
-// their pages back as they pass them (docs/performance.md, "The epochs given up").
+// RunPrepared on `p`. `owned` is p itself where the caller gave it up, else nullptr: DR, DCDR and the smoother are
+// then given its epochs where nothing reads them after the method (no cross-validation; the map's DR line made
+// first), and give their pages back as they pass them (docs/performance.md, "The epochs given up", "The smoother's
+// epochs given up").
 RunOutcome RunPreparedOn(const RunOptions& a, const GivenModel& given, const PreparedDeployment& p,
                          PreparedDeployment* owned, const RunSink& sink) {
   const std::string& out_dir = sink.out_dir;
@@ -343,13 +344,15 @@ RunOutcome RunPreparedOn(const RunOptions& a, const GivenModel& given, const Pre
   SmootherResult smoothed;
   Track track;
   const std::size_t epochs = p.epochs.size();
-  const bool give_up =
-      owned != nullptr && a.cross_validate == 0 && (a.method == Method::kDr || a.method == Method::kDcdr);
+  // The self-calibrated smoother's map draws DR at the smoother's own speed model, known only after the epochs
+  // are gone: that run keeps them.
+  const bool give_up = owned != nullptr && a.cross_validate == 0 && a.method != Method::kGps &&
+                       (a.method != Method::kSmoother || model != nullptr || !a.figure);
   std::vector<TrackPoint> dr_line;  // The map's, where the method is given the epochs.
   const auto start = std::chrono::steady_clock::now();
   {
     Progress line("running " + ToString(a.method), sink.progress ? 1 : 0);
-    if (give_up && a.figure && a.method == Method::kDcdr) {
+    if (give_up && a.figure && a.method != Method::kDr) {
       dr_line = ThinnedDeadReckoning(p.epochs, *model, fixes.front());
     }
     track = give_up ? RunMethod(a.method, std::move(*owned), fixes, model, smoother_options, &smoothed)

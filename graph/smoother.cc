@@ -132,13 +132,14 @@ void InitialState(const SmootherContext& ctx, const std::vector<OdometrySums>& s
   }
 }
 
-// The track, the verdicts on the fixes and the speed model from the last pass.
-void Finish(const SmootherContext& ctx, const PassState& pass, const Collapsed& collapsed, SmootherResult* result) {
+// The track, the verdicts on the fixes and the speed model from the last pass. With give_back_epochs the recovery
+// gives ctx.epochs' pages back as it passes them: nothing reads them afterwards.
+void Finish(const SmootherContext& ctx, const PassState& pass, const Collapsed& collapsed, bool give_back_epochs,
+            SmootherResult* result) {
   const ChainMarginals* marginals = collapsed.marginals();
   const CollapsedSolution solution{pass.state, collapsed.segments(), pass.weighting,
                                    ctx.options.compute_uncertainty ? marginals : nullptr};
-  result->track.points = graph_internal::PointsAtEpochBoundaries(ctx.epochs, static_cast<unsigned>(ctx.num_threads));
-  graph_internal::RecoverPositions(ctx, solution, &result->track.points, &result->track.ellipses);
+  graph_internal::RecoverTrack(ctx, solution, give_back_epochs, &result->track);
   graph_internal::Uncertainty uncertainty;
   if (marginals) {
     for (const auto& n : marginals->node) uncertainty.bias_sigma_rad.push_back(std::sqrt(std::max(0.0, n(2, 2))));
@@ -148,9 +149,10 @@ void Finish(const SmootherContext& ctx, const PassState& pass, const Collapsed& 
   result->speed_model.n = ctx.epochs.size();
 }
 
-// One run: the preparation, the passes and the track, with the shape as the options say.
+// One run: the preparation, the passes and the track, with the shape as the options say. epochs_given_up: the
+// caller frees all_epochs once Smooth returns.
 SmootherResult SmoothOnce(const std::vector<Epoch>& all_epochs, const std::vector<LocalFix>& fixes,
-                          const SmootherOptions& options, const SpeedModel* prior) {
+                          const SmootherOptions& options, const SpeedModel* prior, bool epochs_given_up) {
   const auto t_start = std::chrono::steady_clock::now();
   std::vector<Epoch> kept, on_scale;
   // A trained speed curve bends the VeDBA before anything reads it (graph/vedba_curve.h).
@@ -182,29 +184,46 @@ SmootherResult SmoothOnce(const std::vector<Epoch>& all_epochs, const std::vecto
   const auto t_rec = std::chrono::steady_clock::now();
   // The solve's small allocations are freed by now; the track about to be allocated is the run's largest vector.
   ReturnFreedHeap();
-  Finish(ctx, pass, collapsed, &result);
+  // The epochs walked can be given back where nothing reads them after this run: a copy of this run's own, or the
+  // caller's given up where the shape's choice will not run the smoother on them again (it runs only where the
+  // shape was fitted: ChooseShapeByHeldOutFixes).
+  const bool own_copy = &epochs != &all_epochs;
+  const bool last_run = !options.choose_shape_by_held_out_fixes || !prep.across_track_fitted;
+  Finish(ctx, pass, collapsed, own_copy || (epochs_given_up && last_run), &result);
   sum.time_recover_s = Seconds(t_rec);
   sum.time_total_s = Seconds(t_start);
   return result;
+}
+
+// Smooth on epochs kept or given up.
+SmootherResult SmoothOn(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
+                        const SmootherOptions& options, const SpeedModel* prior, bool epochs_given_up) {
+  const auto t_start = std::chrono::steady_clock::now();
+  SmootherResult run = SmoothOnce(epochs, fixes, options, prior, epochs_given_up);
+  if (!options.choose_shape_by_held_out_fixes) {
+    run.summary.speed_choice = "not chosen (the shape's choice is off)";
+    return run;
+  }
+  const graph_internal::ShapeSolver solve = [&](const std::vector<LocalFix>& f, const SmootherOptions& o) {
+    return SmoothOnce(epochs, f, o, prior, false);
+  };
+  SmootherResult out =
+      graph_internal::ChooseShapeByHeldOutFixes(fixes, options, std::move(run), solve, prior != nullptr);
+  out.summary.time_total_s = Seconds(t_start);
+  return out;
 }
 
 }  // namespace
 
 SmootherResult Smooth(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
                       const SmootherOptions& options, const SpeedModel* prior) {
-  const auto t_start = std::chrono::steady_clock::now();
-  SmootherResult run = SmoothOnce(epochs, fixes, options, prior);
-  if (!options.choose_shape_by_held_out_fixes) {
-    run.summary.speed_choice = "not chosen (the shape's choice is off)";
-    return run;
-  }
-  const graph_internal::ShapeSolver solve = [&](const std::vector<LocalFix>& f, const SmootherOptions& o) {
-    return SmoothOnce(epochs, f, o, prior);
-  };
-  SmootherResult out =
-      graph_internal::ChooseShapeByHeldOutFixes(fixes, options, std::move(run), solve, prior != nullptr);
-  out.summary.time_total_s = Seconds(t_start);
-  return out;
+  return SmoothOn(epochs, fixes, options, prior, false);
+}
+
+SmootherResult Smooth(std::vector<Epoch>&& epochs, const std::vector<LocalFix>& fixes, const SmootherOptions& options,
+                      const SpeedModel* prior) {
+  const std::vector<Epoch> given_up = std::move(epochs);  // Freed on return, whatever happens.
+  return SmoothOn(given_up, fixes, options, prior, true);
 }
 
 namespace {

@@ -27,6 +27,12 @@ namespace reckon {
 /// options.num_threads.
 SmootherResult Smooth(const std::vector<Epoch>& epochs, const std::vector<LocalFix>& fixes,
                       const SmootherOptions& options, const SpeedModel* prior /* nullptr = self-calibrate */);
+/// As above, with the epochs given up: where nothing in the smoother reads them after its recovery (the shape's
+/// choice does not run again on them), the recovery gives their pages back as it passes them, so that a year's
+/// epochs and its track are never resident whole together (docs/performance.md, "The smoother's epochs given up").
+/// The result is the same, bit for bit; epochs is left empty.
+SmootherResult Smooth(std::vector<Epoch>&& epochs, const std::vector<LocalFix>& fixes, const SmootherOptions& options,
+                      const SpeedModel* prior);
 
 /// The smoother's training fit: its speed model self-calibrated on a training deployment with dense fixes (its
 /// whole 1 Hz GPS), i.e. m and c fitted to the displacement between fixes, as the smoother uses them. The paper's

@@ -76,17 +76,25 @@ OdometrySums PieceWalker::SumTo(double t_end_s, const WeightingModel& weighting,
   return total;
 }
 
+Chunking ChunksOf(std::size_t n, int num_threads) {
+  // A thread only for every 64 items: fewer are not worth starting one for.
+  const std::size_t threads = std::max<std::size_t>(1, std::min<std::size_t>(std::max(1, num_threads), n / 64 + 1));
+  Chunking c;
+  c.size = (n + threads - 1) / threads;
+  c.count = c.size == 0 ? 1 : (n + c.size - 1) / c.size;  // Rounding up can leave fewer non-empty chunks.
+  return c;
+}
+
 void ParallelChunks(std::size_t n, int num_threads, const std::function<void(std::size_t, std::size_t)>& f) {
-  const std::size_t threads = std::max<std::size_t>(1, std::min<std::size_t>(num_threads, n / 64 + 1));
-  if (threads == 1) {
+  const Chunking chunks = ChunksOf(n, num_threads);
+  if (chunks.count == 1) {
     f(0, n);
     return;
   }
   std::vector<std::thread> pool;
-  const std::size_t chunk = (n + threads - 1) / threads;
-  for (std::size_t t = 0; t < threads; ++t) {
-    const std::size_t begin = t * chunk, end = std::min(n, begin + chunk);
-    if (begin < end) pool.emplace_back(f, begin, end);
+  for (std::size_t t = 0; t < chunks.count; ++t) {
+    const std::size_t begin = t * chunks.size, end = std::min(n, begin + chunks.size);
+    pool.emplace_back(f, begin, end);
   }
   for (auto& th : pool) th.join();
 }

@@ -110,6 +110,8 @@ class PieceWalker {
   OdometrySums SumTo(double t_end_s, const WeightingModel& weighting, const SmootherOptions& options);
 
   double time_s() const { return t_; }
+  /// The epoch the walker reads next: it reads none before it again.
+  std::size_t epoch() const { return i_; }
 
  private:
   const std::vector<Epoch>* epochs_;
@@ -127,6 +129,13 @@ double SpanEnd(const std::vector<Epoch>& epochs);
 std::vector<OdometrySums> CollapseSegments(const std::vector<Epoch>& epochs, const std::vector<double>& node_times_s,
                                            const WeightingModel& weighting, const SmootherOptions& options,
                                            int num_threads);
+
+/// How ParallelChunks splits [0, n): `count` chunks, chunk c = [c·size, min(n, (c + 1)·size)), none empty.
+struct Chunking {
+  std::size_t count = 1;
+  std::size_t size = 0;
+};
+Chunking ChunksOf(std::size_t n, int num_threads);
 
 /// Runs f(begin, end) over [0, n) split into contiguous chunks on up to num_threads threads (f must only write to
 /// its own indices).

@@ -33,6 +33,16 @@ foreach(f track.csv fixes.csv bias.csv)
     message(FATAL_ERROR "batch's d02-t2/smoother/${f} differs from run's")
   endif()
 endforeach()
+# Without the map `run` gives the self-calibrated smoother its epochs too (its map draws DR at the smoother's own
+# speed model, so with the map it keeps them).
+reckon_run(EXPECT_RC 0 ARGS run ${s}/d02/t2/deployment.toml --method smoother --fixes-per-hour 12 --no-figure
+           --out ${TMP}/single_given_up)
+file(SHA256 ${TMP}/single_given_up/track.csv h_run)
+file(SHA256 ${TMP}/one/d02-t2/smoother/track.csv h_batch)
+if(NOT h_run STREQUAL h_batch)
+  message(FATAL_ERROR "batch's d02-t2/smoother/track.csv differs from run's with the epochs given up")
+endif()
+
 # And DCDR's: `run` gives the deployment's epochs up to it (eval/run.h), `batch` keeps them for the next method.
 # With the map, whose DR line `run` then draws before the method.
 reckon_run(EXPECT_RC 0 ARGS run ${s}/d02/t2/deployment.toml --method dcdr --fixes-per-hour 12 --out ${TMP}/single_dcdr)
