@@ -70,6 +70,7 @@ class Collapsed : public Formulation {
     }
     const std::size_t k = ctx_.prep.used.size();
     spec->num_nodes = k;
+    spec->links.reserve(k);  // At its size: grown by doubling it would hold two copies at once.
     for (std::size_t s = 0; s + 1 < k; ++s) {
       spec->links.push_back({s, s + 1, s, segments_[s], graph_internal::WhiteningOf(segments_[s].q)});
     }

@@ -40,6 +40,11 @@ void AddObservations(const SmootherContext& ctx, const std::vector<std::size_t>&
   const SmootherOptions& options = ctx.options;
   const std::size_t k = prep.used.size();
   spec->num_biases = k;
+  // Reserved at their largest: a year's vectors grown by doubling would hold two copies at once, in the solve's peak.
+  spec->walks.reserve(k);
+  spec->fixes.reserve(k);
+  spec->speeds.reserve(k);
+  spec->courses.reserve(k);
   for (std::size_t i = 0; i < k; ++i) {
     const LocalFix& f = ctx.fixes[prep.used[i]];
     if (i + 1 < k) {
