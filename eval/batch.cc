@@ -10,6 +10,7 @@
 #include <ostream>
 #include <map>
 #include <sstream>
+#include <utility>
 
 #include <unistd.h>
 
@@ -251,13 +252,24 @@ void FillFromResults(const nlohmann::json& results, BatchRow* row) {
   row->cv_rms_m = number(results.value("cross_validation", none), "rms_m");
 }
 
+// The deployment a method runs on: its manifest entry's path and the prepared data, which the last method to run on
+// it may take (nothing reads the data afterwards): the run then gives the epochs' pages back as it passes them
+// (eval/run.h), so that a worker's peak on a year-long collar is what `run`'s is.
+struct StagedDeployment {
+  const std::string& path;
+  PreparedDeployment& prepared;
+  bool last = false;
+};
+
 // One method on a prepared deployment, its outputs and its run record (with the log in it) written into `staging`.
-nlohmann::json RunStaged(const RunOptions& run, const GivenModel& given, const PreparedDeployment& p,
-                         const std::string& deployment, const fs::path& staging, RunRecord* record) {
+nlohmann::json RunStaged(const RunOptions& run, const GivenModel& given, const StagedDeployment& d,
+                         const fs::path& staging, RunRecord* record) {
   std::ostringstream log;
-  PrintPrepareSummary(log, p);
-  const RunOutcome outcome = RunPrepared(run, given, p, staging.string(), log, /*progress=*/false);
-  record->options = run.ToJson(deployment);
+  PrintPrepareSummary(log, d.prepared);
+  const RunOutcome outcome =
+      d.last ? RunPrepared(run, given, std::move(d.prepared), staging.string(), log, /*progress=*/false)
+             : RunPrepared(run, given, std::as_const(d.prepared), staging.string(), log, /*progress=*/false);
+  record->options = run.ToJson(d.path);
   record->options["speed_model_source"] = outcome.model_source;
   record->results = outcome.results;
   record->results["stage_s"] = outcome.stage_s;
@@ -277,12 +289,10 @@ nlohmann::json RunStaged(const RunOptions& run, const GivenModel& given, const P
 
 // Runs one method on a prepared deployment and writes its run record, with the log in it, into the method folder
 // as a whole (WriteMethodFolder). Returns the run's results.
-nlohmann::json RunMethodInto(const RunOptions& run, const GivenModel& given, const PreparedDeployment& p,
-                             const std::string& deployment, const fs::path& dir, RunRecord* record) {
+nlohmann::json RunMethodInto(const RunOptions& run, const GivenModel& given, const StagedDeployment& d,
+                             const fs::path& dir, RunRecord* record) {
   nlohmann::json results;
-  WriteMethodFolder(dir, [&](const fs::path& staging) {
-    results = RunStaged(run, given, p, deployment, staging, record);
-  });
+  WriteMethodFolder(dir, [&](const fs::path& staging) { results = RunStaged(run, given, d, staging, record); });
   return results;
 }
 
@@ -341,7 +351,8 @@ std::vector<BatchRow> RunDeployment(const Plan& plan, std::size_t i, const Batch
     if (k != todo.front()) record.start = std::chrono::steady_clock::now();
     try {
       const fs::path dir = out_dir / plan.ids[i] / ToString(o.methods[k]);
-      FillFromResults(RunMethodInto(runs[k], given[k], p, entry.path, dir, &record), &rows[k]);
+      const StagedDeployment staged{entry.path, p, k == todo.back()};
+      FillFromResults(RunMethodInto(runs[k], given[k], staged, dir, &record), &rows[k]);
       rows[k].status = "ok";
     } catch (const std::exception& e) {
       rows[k].reason = OneLine(e.what());
