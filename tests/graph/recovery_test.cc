@@ -105,8 +105,8 @@ class RecoverTrackTest : public ::testing::Test {
   }
 
   const std::vector<Epoch> epochs_ = WindingEpochs();
-  const std::vector<LocalFix> fixes_;  // The recovery reads only the fixes' times, from the preparation.
-  const SmootherOptions options_;
+  const std::vector<LocalFix> fixes_{};  // The recovery reads only the fixes' times, from the preparation.
+  const SmootherOptions options_{};
   Preparation prep_;
   Solution solution_;
   std::vector<TrackPoint> oracle_points_;
