@@ -215,10 +215,30 @@ void ReadRowsInPieces(CsvReader& csv, const RowLayout& layout, const TimeColumnP
   }
 }
 
-// The rows of `csv` one by one, as ReadRows describes, into *table and *n.
+// A table's vectors reserved for `rows` rows and advised into 2 MB pages: a long file's vectors then neither regrow
+// nor fault in 4 KB pages. Untouched, the reserve costs nothing.
+void ReserveRows(std::size_t columns, std::size_t rows, Table* table) {
+  table->values.resize(columns);
+  table->t_s.reserve(rows);
+  AdviseHugePages(table->t_s.data(), rows * sizeof(double));
+  for (auto& v : table->values) {
+    v.reserve(rows);
+    AdviseHugePages(v.data(), rows * sizeof(double));
+  }
+}
+
+// The rows of `csv` one by one, as ReadRows describes, to `deliver`, counted in *n. Where no rule ties a row to those
+// after it (no spreading of whole seconds, no line numbers kept), a long file goes in runs of kRunRows, so that its
+// whole table of doubles (64 bytes a row of a year's epochs.csv, 1 GB) is never resident at once, as the read in
+// pieces does; otherwise, and for a file of one run, the whole table, which the receiver may take.
 void ReadRowsOneByOne(CsvReader& csv, const RowLayout& layout, TimeColumnParser& time_parser, const RowRules& rules,
-                      Table* table, TableCounts* n) {
+                      const DeliverRows& deliver, TableCounts* n) {
   const std::string& path = csv.path();
+  const bool in_runs = std::lround(rules.rate_hz) == 0 && !rules.keep_lines;
+  Table whole;
+  Table* table = &whole;
+  ReserveRows(layout.columns->size(), in_runs ? std::min(kRunRows, RowsGuess(path)) : RowsGuess(path), table);
+  bool delivered = false;
   std::vector<std::size_t> skip = rules.skip_lines;
   std::sort(skip.begin(), skip.end());
   std::size_t next_skip = 0;
@@ -250,23 +270,19 @@ void ReadRowsOneByOne(CsvReader& csv, const RowLayout& layout, TimeColumnParser&
     table->t_s.push_back(t);
     if (rules.keep_lines) table->line.push_back(csv.line());
     PushValues(csv, layout, &n->negatives, &table->values);
+    if (in_runs && table->t_s.size() == kRunRows) {
+      deliver(*table, false);
+      table->t_s.clear();
+      for (std::vector<double>& v : table->values) v.clear();
+      delivered = true;
+    }
   }
   spreader.Finish(&table->t_s);
   n->shifted_seconds = spreader.shifted_seconds();
   if (n->rows == 0 && n->filtered > 0) filters.ThrowNothingKept(path, n->filtered);
+  if (!delivered || !table->t_s.empty()) deliver(*table, !delivered);
 }
 
-// A table's vectors reserved for `rows` rows and advised into 2 MB pages: a long file's vectors then neither regrow
-// nor fault in 4 KB pages. Untouched, the reserve costs nothing.
-void ReserveRows(std::size_t columns, std::size_t rows, Table* table) {
-  table->values.resize(columns);
-  table->t_s.reserve(rows);
-  AdviseHugePages(table->t_s.data(), rows * sizeof(double));
-  for (auto& v : table->values) {
-    v.reserve(rows);
-    AdviseHugePages(v.data(), rows * sizeof(double));
-  }
-}
 
 
 // Every row of `csv` with a time, with `wanted`'s columns, to `deliver` (times in file order, spread when
@@ -290,10 +306,7 @@ void ReadRows(CsvReader& csv, const TableColumns& wanted, const RowRules& rules,
   if (in_pieces) {
     ReadRowsInPieces(csv, layout, time_parser, rules.parallel, deliver, counts);
   } else {
-    Table whole;
-    ReserveRows(columns.size(), RowsGuess(path), &whole);
-    ReadRowsOneByOne(csv, layout, time_parser, rules, &whole, counts);
-    deliver(whole, true);
+    ReadRowsOneByOne(csv, layout, time_parser, rules, deliver, counts);
   }
   if (counts->rows == 0) {
     throw InputError(At(path, 0, "the file has a header but no data rows; add rows or remove the file from the "

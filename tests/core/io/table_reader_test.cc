@@ -255,11 +255,12 @@ TEST(TableReaderTest, RowsHandedOnInRunsAreReadTablesRows) {
     EXPECT_EQ(runs_report.notes, whole_report.notes);
     EXPECT_EQ(runs_report.duplicate_rows_dropped, whole_report.duplicate_rows_dropped);
     EXPECT_EQ(runs_report.gaps, whole_report.gaps);
-    // Never the whole table at once: the serial read in runs of kRunRows, the read in pieces a piece at a time.
+    // Never the whole table at once: the serial read in runs of kRunRows rows read (fewer once compacted: 150,000
+    // rows make three), the read in pieces a piece at a time.
     EXPECT_GT(run_sizes.size(), 1u) << threads << " thread(s)";
     for (std::size_t n : run_sizes) EXPECT_LE(n, table_reader::kRunRows);
     if (threads == 1) {
-      EXPECT_EQ(run_sizes.front(), table_reader::kRunRows);
+      EXPECT_EQ(run_sizes.size(), (150000 + table_reader::kRunRows - 1) / table_reader::kRunRows);
     }
   }
 }
