@@ -235,9 +235,8 @@ void ReadRowsOneByOne(CsvReader& csv, const RowLayout& layout, TimeColumnParser&
                       const DeliverRows& deliver, TableCounts* n) {
   const std::string& path = csv.path();
   const bool in_runs = std::lround(rules.rate_hz) == 0 && !rules.keep_lines;
-  Table whole;
-  Table* table = &whole;
-  ReserveRows(layout.columns->size(), in_runs ? std::min(kRunRows, RowsGuess(path)) : RowsGuess(path), table);
+  Table table;
+  ReserveRows(layout.columns->size(), in_runs ? std::min(kRunRows, RowsGuess(path)) : RowsGuess(path), &table);
   bool delivered = false;
   std::vector<std::size_t> skip = rules.skip_lines;
   std::sort(skip.begin(), skip.end());
@@ -266,24 +265,22 @@ void ReadRowsOneByOne(CsvReader& csv, const RowLayout& layout, TimeColumnParser&
     }
     CheckTimeOrder(csv, t, previous);
     previous = TimeMark{t, csv.line()};
-    if (spreader.on()) t = spreader.Place(t, csv, &table->t_s);
-    table->t_s.push_back(t);
-    if (rules.keep_lines) table->line.push_back(csv.line());
-    PushValues(csv, layout, &n->negatives, &table->values);
-    if (in_runs && table->t_s.size() == kRunRows) {
-      deliver(*table, false);
-      table->t_s.clear();
-      for (std::vector<double>& v : table->values) v.clear();
+    if (spreader.on()) t = spreader.Place(t, csv, &table.t_s);
+    table.t_s.push_back(t);
+    if (rules.keep_lines) table.line.push_back(csv.line());
+    PushValues(csv, layout, &n->negatives, &table.values);
+    if (in_runs && table.t_s.size() == kRunRows) {
+      deliver(table, false);
+      table.t_s.clear();
+      for (std::vector<double>& v : table.values) v.clear();
       delivered = true;
     }
   }
-  spreader.Finish(&table->t_s);
+  spreader.Finish(&table.t_s);
   n->shifted_seconds = spreader.shifted_seconds();
   if (n->rows == 0 && n->filtered > 0) filters.ThrowNothingKept(path, n->filtered);
-  if (!delivered || !table->t_s.empty()) deliver(*table, !delivered);
+  if (!delivered || !table.t_s.empty()) deliver(table, !delivered);
 }
-
-
 
 // Every row of `csv` with a time, with `wanted`'s columns, to `deliver` (times in file order, spread when
 // rules.rate_hz is set), the rows of rules.skip_lines left out; adds what it counted to *counts. Throws InputError
