@@ -147,6 +147,24 @@ TEST_F(RecoverTrackTest, EpochsGivenUpGiveTheSameTrackAndTheirPagesBack) {
   }
 }
 
+TEST_F(RecoverTrackTest, OneFixGivesAHeadAndATailOnly) {
+  // No segment: the first thread's stretch is DR backwards from the fix and forwards from it.
+  Preparation one;
+  one.fix_times_s = {kT0_s + 2.0 * 123456 + 0.7};
+  const Solution solution = MakeSolution(epochs_, one.fix_times_s, options_);
+  const CollapsedSolution collapsed{solution.state, solution.segments, solution.weighting, &solution.marginals};
+  std::vector<TrackPoint> points = PointsAtEpochBoundaries(epochs_);
+  std::vector<EllipseShape> ellipses;
+  RecoverPositions(SmootherContext{epochs_, fixes_, options_, one, 1}, collapsed, &points, &ellipses);
+  for (bool give_back : {false, true}) {
+    std::vector<Epoch> epochs = epochs_;
+    Track track;
+    RecoverTrack(SmootherContext{epochs, fixes_, options_, one, 2}, collapsed, give_back, &track);
+    ExpectSameBytes(track.points, points, "point");
+    ExpectSameBytes(track.ellipses, ellipses, "ellipse");
+  }
+}
+
 TEST_F(RecoverTrackTest, WithoutMarginalsHasNoSigmaAndNoEllipses) {
   const SmootherContext ctx{epochs_, fixes_, options_, prep_, 2};
   Track track;
