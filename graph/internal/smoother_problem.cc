@@ -49,6 +49,14 @@ double RobustWeight(RobustLoss loss, double scale, double squared_norm) {
 }
 
 void BuildCeresProblem(const ProblemSpec& spec, ProblemState* state, ceres::Problem* problem) {
+  // One robust loss for every residual that has one: Ceres deletes a shared loss once (ceres/problem.h), and one
+  // object a residual, with Ceres' count of its uses, cost about 80 bytes each, 23 MB on a year of fixes. Made at
+  // its first use, so that a problem without such residuals does not leak it.
+  ceres::LossFunction* shared_loss = nullptr;
+  const auto loss = [&]() {
+    if (!shared_loss) shared_loss = MakeLoss(spec.loss, spec.loss_scale);
+    return shared_loss;
+  };
   double* pos = state->positions.data();
   double* bias = state->bias.data();
   for (std::size_t i = 0; i < spec.num_nodes; ++i) problem->AddParameterBlock(pos + 2 * i, 2);
@@ -67,20 +75,20 @@ void BuildCeresProblem(const ProblemSpec& spec, ProblemState* state, ceres::Prob
     if (f.rho > 0.0 && i > 0) {
       const FixObservation& g = spec.fixes[i - 1];
       const FixPoint previous{g.east_m, g.north_m, g.sigma_m}, fix{f.east_m, f.north_m, f.sigma_m};
-      problem->AddResidualBlock(CorrelatedFixResidual::Create(previous, fix, f.rho), MakeLoss(spec.loss, spec.loss_scale),
-                                pos + 2 * g.node, pos + 2 * f.node);
+      problem->AddResidualBlock(CorrelatedFixResidual::Create(previous, fix, f.rho), loss(), pos + 2 * g.node,
+                                pos + 2 * f.node);
     } else {
-      problem->AddResidualBlock(FixPositionResidual::Create(f.east_m, f.north_m, f.sigma_m),
-                                MakeLoss(spec.loss, spec.loss_scale), pos + 2 * f.node);
+      problem->AddResidualBlock(FixPositionResidual::Create(f.east_m, f.north_m, f.sigma_m), loss(),
+                                pos + 2 * f.node);
     }
   }
   for (const SpeedObservation& s : spec.speeds) {
-    problem->AddResidualBlock(FixSpeedResidual::Create(s.vedba_g, s.speed_mps, s.sigma_mps),
-                              MakeLoss(spec.loss, spec.loss_scale), &state->log_m, &state->c_mps);
+    problem->AddResidualBlock(FixSpeedResidual::Create(s.vedba_g, s.speed_mps, s.sigma_mps), loss(), &state->log_m,
+                              &state->c_mps);
   }
   for (const CourseObservation& c : spec.courses) {
-    problem->AddResidualBlock(FixCourseResidual::Create(c.heading_rad, c.course_rad, c.sigma_rad),
-                              MakeLoss(spec.loss, spec.loss_scale), bias + c.bias);
+    problem->AddResidualBlock(FixCourseResidual::Create(c.heading_rad, c.course_rad, c.sigma_rad), loss(),
+                              bias + c.bias);
   }
   for (const BiasWalk& w : spec.walks) {
     problem->AddResidualBlock(BiasWalkResidual::Create(w.sigma_rad), nullptr, bias + w.from, bias + w.to);
