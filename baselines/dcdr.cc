@@ -19,26 +19,6 @@ namespace {
 // DR boundaries this close to a fix time are the fix's own point (avoids near-duplicate times in the track).
 constexpr double kMergeSlack_s = 1e-9;
 
-// The DR points the correction has passed, given back to the system a slab at a time (core/pages.h), so that a
-// year's DR track (32 bytes per epoch, 0.5 GB) is not resident beside the corrected one. Everything after the
-// newest point read stays: the next fix's interpolation starts there (InterpolateTrack with `first`).
-class ConsumedPoints {
- public:
-  explicit ConsumedPoints(const std::vector<TrackPoint>& points) : points_(points) {}
-  // Points before `index` will not be read again.
-  void Before(std::size_t index) {
-    while (released_ + kSlabPoints <= index) {
-      ReleasePages(points_.data() + released_, kSlabPoints * sizeof(TrackPoint));
-      released_ += kSlabPoints;
-    }
-  }
-
- private:
-  static constexpr std::size_t kSlabPoints = std::size_t{1} << 16;
-  const std::vector<TrackPoint>& points_;
-  std::size_t released_ = 0;
-};
-
 }  // namespace
 
 std::string DcdrSummary::BriefReport() const {
@@ -102,7 +82,10 @@ Track DcdrOf(Epochs&& epochs, const SpeedModel& model, const std::vector<LocalFi
   const Track dr = DeadReckon(std::forward<Epochs>(epochs), model, fixes.front(), &s.dead_reckoning, threads);
   const std::vector<TrackPoint>& pt = dr.points;
   const double last_dr_t_s = pt.back().t_s;
-  ConsumedPoints consumed(pt);
+  // The DR points the correction has passed are given back a slab at a time, so that a year's DR track (32 bytes
+  // per epoch, 0.5 GB) is not resident beside the corrected one. Everything after the newest point read stays: the
+  // next fix's interpolation starts there (InterpolateTrack with `first`).
+  ReleaseBehind<TrackPoint> consumed(pt.data(), 0, pt.size(), true);
 
   Track out;
   out.method = "dcdr";
@@ -117,7 +100,7 @@ Track DcdrOf(Epochs&& epochs, const SpeedModel& model, const std::vector<LocalFi
     const LocalFix& b = fixes[i + 1];
     // pt[j - 1] is before a (the previous segment stopped short of it), so the search from there is the whole one.
     const std::size_t from = j > 0 ? j - 1 : 0;
-    consumed.Before(from);
+    consumed.Passed(from);
     const TrackPoint pa = InterpolateTrack(pt, a.t_s, from);
     const TrackPoint pb = InterpolateTrack(pt, b.t_s, from);
     const double vx = a.east_m - pa.east_m;
@@ -158,7 +141,7 @@ Track DcdrOf(Epochs&& epochs, const SpeedModel& model, const std::vector<LocalFi
   for (; j < pt.size(); ++j) {
     out.points.push_back(TrackPoint{pt[j].t_s, pt[j].east_m + vx, pt[j].north_m + vy, kNaN});
     ahead.FilledTo(out.points.data() + out.points.size());
-    consumed.Before(j);
+    consumed.Passed(j);
   }
   AddNotes(fixes, last_dr_t_s, &s);
   s.points = out.points.size();

@@ -294,10 +294,6 @@ void LogSmootherRun(const SmootherResult& smoothed, const SmootherTraining& trai
   }
 }
 
-}  // namespace
-
-namespace {
-
 // Where a run writes and what it prints.
 struct RunSink {
   const std::string& out_dir;
