@@ -65,7 +65,9 @@ void AddNotes(const std::vector<LocalFix>& fixes, double last_dr_t_s, DcdrSummar
 }
 
 // Dcdr for epochs kept (const&) or given up (&&): DeadReckon's overload, chosen by the forwarding, decides whether
-// their pages go back as DR passes them.
+// their pages go back as DR passes them. The DR points the correction has passed are given back a slab at a time,
+// so that a year's DR track (32 bytes per epoch, 0.5 GB) is not resident beside the corrected one; everything after
+// the newest point read stays, as the next fix's interpolation starts there (InterpolateTrack with `first`).
 template <typename Epochs>
 Track DcdrOf(Epochs&& epochs, const SpeedModel& model, const std::vector<LocalFix>& fixes, DcdrSummary* summary,
              const std::string& deployment_id, unsigned threads) {
@@ -82,10 +84,7 @@ Track DcdrOf(Epochs&& epochs, const SpeedModel& model, const std::vector<LocalFi
   const Track dr = DeadReckon(std::forward<Epochs>(epochs), model, fixes.front(), &s.dead_reckoning, threads);
   const std::vector<TrackPoint>& pt = dr.points;
   const double last_dr_t_s = pt.back().t_s;
-  // The DR points the correction has passed are given back a slab at a time, so that a year's DR track (32 bytes
-  // per epoch, 0.5 GB) is not resident beside the corrected one. Everything after the newest point read stays: the
-  // next fix's interpolation starts there (InterpolateTrack with `first`).
-  ReleaseBehind<TrackPoint> consumed(pt.data(), 0, pt.size(), true);
+  ReleaseBehind<TrackPoint> consumed(pt.data(), 0, pt.size(), true);  // DR's points passed, given back.
 
   Track out;
   out.method = "dcdr";

@@ -265,5 +265,32 @@ TEST(TableReaderTest, RowsHandedOnInRunsAreReadTablesRows) {
   }
 }
 
+TEST(TableReaderTest, TimeGoingBackAfterTheFirstRunsNamesItsLine) {
+  // The serial read hands its rows on kRunRows at a time: a fault two runs in still stops the read, naming the file
+  // and the line, and the line before it.
+  std::string text = LongFileText(150000);
+  const std::size_t row = 140000;  // Line row + 2, past two runs of 65,536 rows.
+  std::size_t at = 0;
+  for (std::size_t line = 0; line < row + 1; ++line) at = text.find('\n', at) + 1;
+  text.replace(at, text.find(',', at) - at, "1600000000.0");
+  const std::string path = test::WriteTestFile(std::string(RECKON_TEST_TMP) + "/runs_back.csv", text);
+  const std::vector<table_reader::ColumnSpec> columns = {{"a", true, ValueRange{0.0, 1.0}, ""}};
+  table_reader::RowRules rules;
+  rules.stream = "test";
+  rules.parallel = ParallelRead{1};
+  ReadReport report;
+  std::vector<std::size_t> run_sizes;
+  try {
+    JoinedRuns(path, columns, rules, &report, &run_sizes);
+    FAIL() << "a time going back was read";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path + ":" + std::to_string(row + 2) + ":"), std::string::npos) << what;
+    EXPECT_NE(what.find("on line " + std::to_string(row + 1)), std::string::npos) << what;
+    EXPECT_NE(what.find("sort the file by time"), std::string::npos) << what;
+  }
+  EXPECT_EQ(run_sizes.size(), 2u);  // Two runs went on before the fault: the read stopped at it.
+}
+
 }  // namespace
 }  // namespace reckon
