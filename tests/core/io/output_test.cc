@@ -104,6 +104,34 @@ TEST(FormatFixedTest, AgreesWithPrintf) {
   }
 }
 
+TEST(FormatFixedTest, EveryDigitCountAndTiesHalfAwayFromZero) {
+  // Oracle: printf again, at each power of ten and its neighbours (where the digit count changes) for every
+  // decimal count whose scaled value stays on the integer path; none of these is a tie.
+  char ours[kMaxFixedChars];
+  char theirs[512];
+  for (int decimals = 0; decimals <= 9; ++decimals) {
+    for (int k = -decimals; k + decimals <= 15; ++k) {
+      const double power = std::pow(10.0, k);
+      for (const double v : {power, std::nextafter(power, 0.0), std::nextafter(power, 2.0 * power), 0.999 * power,
+                             -power, -0.999 * power}) {
+        std::snprintf(theirs, sizeof(theirs), "%.*f", decimals, v);
+        std::string expected(theirs);
+        if (expected.find_first_not_of("-0.") == std::string::npos && expected[0] == '-') expected.erase(0, 1);
+        ASSERT_EQ(std::string(ours, FormatFixed(v, decimals, ours)), expected)
+            << "value " << v << " decimals " << decimals;
+      }
+    }
+  }
+  // Exact ties (binary fractions) go away from zero, where printf rounds them to even.
+  EXPECT_EQ(std::string(ours, FormatFixed(0.125, 2, ours)), "0.13");
+  EXPECT_EQ(std::string(ours, FormatFixed(-0.125, 2, ours)), "-0.13");
+  EXPECT_EQ(std::string(ours, FormatFixed(2.5, 0, ours)), "3");
+  EXPECT_EQ(std::string(ours, FormatFixed(-2.5, 0, ours)), "-3");
+  EXPECT_EQ(std::string(ours, FormatFixed(0.5, 0, ours)), "1");
+  EXPECT_EQ(std::string(ours, FormatFixed(1700038800.0, 3, ours)), "1700038800.000");
+  EXPECT_EQ(std::string(ours, FormatFixed(8.5e15, 0, ours)), "8500000000000000");
+}
+
 TEST(FormatFixedTest, HugeValuesUseTheGeneralPathAndNanIsEmpty) {
   char ours[kMaxFixedChars];
   char theirs[512];
