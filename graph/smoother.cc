@@ -80,8 +80,9 @@ class Collapsed : public Formulation {
                       FixNodeView* view) override {
     const std::size_t k = ctx_.prep.used.size();
     const auto t_unc = std::chrono::steady_clock::now();
-    have_marginals_ = graph_internal::ComputeChainMarginals(graph_internal::InformationMatrix(spec, state, problem),
-                                                            k, &marginals_);
+    graph_internal::ChainBlocks information;
+    have_marginals_ = graph_internal::ChainInformation(spec, *state, *problem, &information) &&
+                      graph_internal::ComputeChainMarginals(information, k, &marginals_);
     summary_->time_uncertainty_s += Seconds(t_unc);
     if (!have_marginals_) return false;
     for (std::size_t i = 0; i < k; ++i) {

@@ -11,19 +11,17 @@ namespace {
 using Mat3 = Eigen::Matrix3d;
 using Mat32 = Eigen::Matrix<double, 3, 2>;
 
-// h cut into the chain's blocks: T (diag, upper: T_kk and T_k,k+1), the border B (block k against (log m, c)) and
-// the corner D ((log m, c) against itself).
-struct ChainBlocks {
-  std::vector<Mat3> diag, upper;
-  std::vector<Mat32> border;
-  Eigen::Matrix2d corner = Eigen::Matrix2d::Zero();
-};
+}  // namespace
 
-// False when h has an entry outside the chain + arrow pattern.
-bool ReadBlocks(const Eigen::SparseMatrix<double>& h, std::size_t n, ChainBlocks* b) {
-  b->diag.assign(n, Mat3::Zero());
-  b->upper.assign(n > 1 ? n - 1 : 0, Mat3::Zero());
-  b->border.assign(n, Mat32::Zero());
+void ChainBlocks::Clear(std::size_t num_nodes) {
+  diag.assign(num_nodes, Mat3::Zero());
+  upper.assign(num_nodes > 1 ? num_nodes - 1 : 0, Mat3::Zero());
+  border.assign(num_nodes, Mat32::Zero());
+  corner.setZero();
+}
+
+bool ReadChainBlocks(const Eigen::SparseMatrix<double>& h, std::size_t n, ChainBlocks* b) {
+  b->Clear(n);
   // Column index -> (block, slot): positions 2k, 2k+1 -> (k, 0/1); bias 2n + k -> (k, 2); globals 3n + g.
   const auto locate = [n](long col, long* block, int* slot) {
     const long nn = static_cast<long>(n);
@@ -63,6 +61,8 @@ bool ReadBlocks(const Eigen::SparseMatrix<double>& h, std::size_t n, ChainBlocks
   }
   return true;
 }
+
+namespace {
 
 // The selected blocks of T⁻¹ (diagonal, first and second off-diagonal) and X = T⁻¹·B.
 struct ChainInverse {
@@ -112,10 +112,13 @@ bool InvertChain(const ChainBlocks& b, std::size_t n, ChainInverse* out) {
 }  // namespace
 
 bool ComputeChainMarginals(const Eigen::SparseMatrix<double>& h, std::size_t num_nodes, ChainMarginals* out) {
+  ChainBlocks b;
+  return num_nodes > 0 && ReadChainBlocks(h, num_nodes, &b) && ComputeChainMarginals(b, num_nodes, out);
+}
+
+bool ComputeChainMarginals(const ChainBlocks& b, std::size_t num_nodes, ChainMarginals* out) {
   const std::size_t n = num_nodes;
   if (n == 0) return false;
-  ChainBlocks b;
-  if (!ReadBlocks(h, n, &b)) return false;
   ChainInverse inv;
   if (!InvertChain(b, n, &inv)) return false;
   const std::vector<Mat32>& x = inv.x;

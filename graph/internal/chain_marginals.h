@@ -18,9 +18,27 @@ struct ChainMarginals {
   Eigen::Matrix2d speed_model = Eigen::Matrix2d::Zero();  ///< Cov of (log m, c).
 };
 
+/// The information matrix cut into the chain's blocks: T (diag: T_kk, upper: T_k,k+1, rows of block k against the
+/// columns of block k + 1), the border B (block k against (log m, c)) and the corner D ((log m, c) against itself).
+/// Block k is (east_k, north_k, bias_k).
+struct ChainBlocks {
+  std::vector<Eigen::Matrix3d> diag, upper;
+  std::vector<Eigen::Matrix<double, 3, 2>> border;
+  Eigen::Matrix2d corner = Eigen::Matrix2d::Zero();
+
+  /// Every block zero, for num_nodes nodes.
+  void Clear(std::size_t num_nodes);
+};
+
 /// h: the information matrix with columns as InformationMatrix() orders them (2 per node, then one bias per node,
-/// then log m, c), num_nodes nodes each owning one bias. Returns false when h has an entry outside the chain + arrow
-/// pattern or a pivot is not positive definite.
+/// then log m, c), num_nodes nodes each owning one bias, cut into its blocks. Returns false when h has a non-zero
+/// entry outside the chain + arrow pattern.
+bool ReadChainBlocks(const Eigen::SparseMatrix<double>& h, std::size_t num_nodes, ChainBlocks* blocks);
+
+/// The marginals from the blocks (ChainInformation, graph/internal/smoother_problem.h, or ReadChainBlocks). Returns
+/// false when a pivot is not positive definite.
+bool ComputeChainMarginals(const ChainBlocks& blocks, std::size_t num_nodes, ChainMarginals* out);
+/// ReadChainBlocks, then the marginals: false when either fails.
 bool ComputeChainMarginals(const Eigen::SparseMatrix<double>& h, std::size_t num_nodes, ChainMarginals* out);
 
 }  // namespace reckon::graph_internal

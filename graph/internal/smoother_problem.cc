@@ -3,6 +3,8 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -156,6 +158,106 @@ Eigen::SparseMatrix<double> InformationMatrix(const ProblemSpec& spec, ProblemSt
   }  // Ceres' copy of the Jacobian goes before the product is formed: on a year both are 30 MB or more.
   Eigen::SparseMatrix<double> h = jc.transpose() * jc;
   return h;
+}
+
+namespace {
+
+// Where one column of a residual's Jacobian falls in H: its node's block (east, north, bias: slots 0-2), or the
+// speed model's (block -1, slots log m, c).
+struct Column {
+  long block = -1;
+  int slot = 0;
+};
+
+// The columns of a parameter block of the problem BuildCeresProblem makes: 2 for a node, 1 for a bias or log m, c.
+int ColumnsOf(const ProblemSpec& spec, const ProblemState& state, const double* values, Column* out) {
+  const std::less<const double*> before;  // A total order over pointers into different arrays.
+  const double* pos = state.positions.data();
+  const double* bias = state.bias.data();
+  const long n = static_cast<long>(spec.num_nodes);
+  if (!before(values, pos) && before(values, pos + 2 * n)) {
+    const long node = (values - pos) / 2;
+    out[0] = {node, 0};
+    out[1] = {node, 1};
+    return 2;
+  }
+  if (!before(values, bias) && before(values, bias + n)) {
+    out[0] = {values - bias, 2};
+    return 1;
+  }
+  out[0] = {-1, values == &state.log_m ? 0 : 1};
+  return 1;
+}
+
+// Adds one residual's products J(r, a)·J(r, b), rows in order, to the blocks they fall in (the upper triangle of the
+// chain, both of each diagonal block's, the border's rows). False where two columns' nodes are more than one apart.
+bool AddProducts(const Column* col, int num_columns, const double* jac, int num_residuals, ChainBlocks* h) {
+  for (int a = 0; a < num_columns; ++a) {
+    for (int b = 0; b < num_columns; ++b) {
+      const Column ca = col[a], cb = col[b];
+      double* entry = nullptr;
+      if (ca.block >= 0 && cb.block == ca.block) {
+        entry = &h->diag[ca.block](ca.slot, cb.slot);
+      } else if (ca.block >= 0 && cb.block == ca.block + 1) {
+        entry = &h->upper[ca.block](ca.slot, cb.slot);
+      } else if (ca.block >= 0 && cb.block < 0) {
+        entry = &h->border[ca.block](ca.slot, cb.slot);
+      } else if (ca.block < 0 && cb.block < 0) {
+        entry = &h->corner(ca.slot, cb.slot);
+      } else if (ca.block >= 0 && cb.block >= 0 && ca.block != cb.block + 1) {
+        for (int r = 0; r < num_residuals; ++r) {
+          if (jac[r * num_columns + a] * jac[r * num_columns + b] != 0.0) return false;
+        }
+      }
+      // Otherwise the lower triangle or the border's transpose: the blocks hold the other half.
+      if (!entry) continue;
+      for (int r = 0; r < num_residuals; ++r) *entry += jac[r * num_columns + a] * jac[r * num_columns + b];
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+bool ChainInformation(const ProblemSpec& spec, const ProblemState& state, const ceres::Problem& problem,
+                      ChainBlocks* blocks) {
+  // The largest residual BuildCeresProblem adds: 2 rows, 5 blocks of at most 2 (the odometry's nodes, bias, log m, c).
+  constexpr int kMaxRows = 2, kMaxBlocks = 5, kMaxColumns = 2 * kMaxBlocks;
+  const std::size_t n = spec.num_nodes;
+  if (n == 0 || spec.num_biases != n) return false;
+  blocks->Clear(n);
+  std::vector<ceres::ResidualBlockId> ids;
+  problem.GetResidualBlocks(&ids);
+  std::vector<double*> parameters;
+  double residuals[kMaxRows];
+  double block_jacobians[kMaxBlocks][kMaxRows * 2];
+  double jac[kMaxRows * kMaxColumns];
+  Column columns[kMaxColumns];
+  for (const ceres::ResidualBlockId id : ids) {
+    problem.GetParameterBlocksForResidualBlock(id, &parameters);
+    const ceres::CostFunction* cost = problem.GetCostFunctionForResidualBlock(id);
+    const int rows = cost->num_residuals();
+    const std::vector<int32_t>& sizes = cost->parameter_block_sizes();
+    if (rows > kMaxRows || parameters.size() > static_cast<std::size_t>(kMaxBlocks)) return false;
+    double* jacobians[kMaxBlocks];
+    int num_columns = 0;
+    for (std::size_t p = 0; p < parameters.size(); ++p) {
+      if (sizes[p] > 2) return false;
+      jacobians[p] = block_jacobians[p];
+      num_columns += ColumnsOf(spec, state, parameters[p], columns + num_columns);
+    }
+    double cost_value = 0.0;
+    if (!problem.EvaluateResidualBlock(id, true, &cost_value, residuals, jacobians)) return false;
+    // One row-major Jacobian over the residual's columns, in its parameter blocks' order.
+    for (int r = 0, c0 = 0; r < rows; ++r, c0 = 0) {
+      for (std::size_t p = 0; p < parameters.size(); ++p) {
+        for (int c = 0; c < sizes[p]; ++c) jac[r * num_columns + c0 + c] = block_jacobians[p][r * sizes[p] + c];
+        c0 += sizes[p];
+      }
+    }
+    if (!AddProducts(columns, num_columns, jac, rows, blocks)) return false;
+  }
+  return true;
 }
 
 }  // namespace reckon::graph_internal

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "graph/internal/chain_marginals.h"
 #include "graph/internal/odometry.h"
 #include "graph/smoother_options.h"
 
@@ -99,7 +100,16 @@ double RobustWeight(RobustLoss loss, double scale, double squared_norm);
 /// north, node 1, ..., then the biases, then log m, c.
 Eigen::SparseMatrix<double> InformationMatrix(const ProblemSpec& spec, const ProblemState& state);
 /// The same of `problem`, built on *state by BuildCeresProblem from `spec`, at the state's present values: the
-/// same bits as the form above, without building the problem again.
+/// same bits as the form above, without building the problem again. The tests' oracle for ChainInformation.
 Eigen::SparseMatrix<double> InformationMatrix(const ProblemSpec& spec, ProblemState* state, ceres::Problem* problem);
+
+/// The same H of `problem` (built on *state from `spec`) summed straight into the chain's blocks, as the passes use
+/// it: each residual's Jacobian from Ceres with the loss applied (Problem::EvaluateResidualBlock), its products added
+/// in the residuals' order, the order JᵀJ's sparse product adds them in, so the blocks are ReadChainBlocks' of
+/// InformationMatrix bit for bit. Ceres' evaluation of the whole problem into a sparse matrix, and that product, took
+/// 0.3 s a pass on a year of fixes, most of it setting the evaluation up. False where spec's biases are not one per
+/// node, a residual couples nodes more than one apart, or a residual cannot be evaluated.
+bool ChainInformation(const ProblemSpec& spec, const ProblemState& state, const ceres::Problem& problem,
+                      ChainBlocks* blocks);
 
 }  // namespace reckon::graph_internal

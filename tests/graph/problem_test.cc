@@ -15,6 +15,7 @@
 #include "graph/internal/preparation.h"
 #include "graph/internal/smoother_problem.h"
 #include "sim/synthetic.h"
+#include "tests/graph/problem_test_support.h"
 
 namespace reckon {
 namespace {
@@ -99,14 +100,6 @@ Eigen::MatrixXd NumericJacobian(const ProblemSpec& spec, const Eigen::VectorXd& 
   return j;
 }
 
-struct TinyProblem {
-  ProblemSpec spec;
-  ProblemState state;
-  sim::SyntheticTrial trial;  // What it was built from, with the smoother's preparation of it and its options.
-  Preparation prep;
-  SmootherOptions options;
-};
-
 // Four fixes over 10 minutes, built with the smoother's own stages, plain least squares (no robust loss, no module
 // speed or course), so that the normal equations are exactly Gauss-Newton's.
 TinyProblem MakeTiny() {
@@ -114,30 +107,9 @@ TinyProblem MakeTiny() {
   so.epochs = 300;
   so.fix_interval_s = 170.0;
   so.seed = 3;
-  TinyProblem t;
-  t.trial = sim::MakeTrial(so);
-  t.options.robust_loss = RobustLoss::kNone;
-  t.prep = PrepareProblem(t.trial.epochs, t.trial.fixes, t.options, nullptr, 1);
-  const sim::SyntheticTrial& trial = t.trial;
-  const SmootherOptions& options = t.options;
-  const Preparation& prep = t.prep;
-  const std::size_t k = prep.used.size();
-  const WeightingModel w{prep.init.m_mps_per_g, prep.init.c_mps};
-  const std::vector<OdometrySums> segs = CollapseSegments(trial.epochs, prep.fix_times_s, w, options, 1);
-  t.spec.num_nodes = k;
-  for (std::size_t s = 0; s + 1 < k; ++s) t.spec.links.push_back({s, s + 1, s, segs[s], WhiteningOf(segs[s].q)});
-  std::vector<std::size_t> nodes(k);
-  for (std::size_t i = 0; i < k; ++i) nodes[i] = i;
-  AddObservations(SmootherContext{trial.epochs, trial.fixes, options, prep}, nodes, std::vector<bool>(k, false),
-                  &t.spec);
-  for (std::size_t i = 0; i < k; ++i) {
-    t.state.positions.push_back(trial.fixes[prep.used[i]].east_m);
-    t.state.positions.push_back(trial.fixes[prep.used[i]].north_m);
-  }
-  t.state.bias.assign(k, prep.init.bias_rad);
-  t.state.log_m = std::log(prep.init.m_mps_per_g);
-  t.state.c_mps = prep.init.c_mps;
-  return t;
+  SmootherOptions options;
+  options.robust_loss = RobustLoss::kNone;
+  return MakeProblemOf(sim::MakeTrial(so), options);
 }
 
 TEST(Problem, CeresSolutionMatchesDenseGaussNewton) {
