@@ -65,6 +65,10 @@ class Collapsed : public Formulation {
       : ctx_(ctx), segments_(std::move(segments)), summary_(summary) {}
 
   void AddLinks(const WeightingModel& weighting, int pass, ProblemSpec* spec) override {
+    // The pass before's marginals are not read once a pass begins (its view holds what the tests use): given back
+    // now, their 260 bytes a fix are not held through this pass's solve, which sets the run's peak on a year.
+    marginals_ = ChainMarginals{};
+    have_marginals_ = false;
     if (pass > 0) {
       segments_ = CollapseSegments(ctx_.epochs, ctx_.prep.fix_times_s, weighting, ctx_.options, ctx_.num_threads);
     }
