@@ -103,7 +103,7 @@ Eigen::SparseMatrix<double> InformationMatrix(const ProblemSpec& spec, const Pro
 /// same bits as the form above, without building the problem again. The tests' oracle for ChainInformation.
 Eigen::SparseMatrix<double> InformationMatrix(const ProblemSpec& spec, ProblemState* state, ceres::Problem* problem);
 
-/// The same H of `problem` (built on *state from `spec`) summed straight into the chain's blocks, as the passes use
+/// The same H of `problem` (built on `state` from `spec`) summed straight into the chain's blocks, as the passes use
 /// it: each residual's Jacobian from Ceres with the loss applied (Problem::EvaluateResidualBlock), its products added
 /// in the residuals' order, the order JᵀJ's sparse product adds them in, so the blocks are ReadChainBlocks' of
 /// InformationMatrix bit for bit. Ceres' evaluation of the whole problem into a sparse matrix, and that product, took
