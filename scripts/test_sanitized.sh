@@ -26,7 +26,8 @@ mkdir -p "$reports"
 # held-out shape choice and its 1-sigma (Smoother.AShapesHeldOutRmsIsTheTrackOfTheOtherFixesAtEachHeldOutFix), the
 # speed model's choice (Smoother.TheGivenSpeedModelIsHeldOnlyWhereTheHeldOutFixesPreferIt), the
 # training (cli.run_trained), the speed curve (cli.speed_curve), the noise level and the shape's fit (the rest of
-# tests/graph).
+# tests/graph), and the recovery's sweep of a page of boundary offsets (128 recoveries of 144,000 epochs; the same
+# layouts at a page's ends run instrumented in RecoverTrackBoundary.EachAwkwardLayoutAtEitherEndOfAPage).
 long_tests='^(PaperStudyTest|PaperCredibilityTest)[.]|^cli[.](faults|kills|reporting_seeds|compare_simulated)$'
 long_tests+='|^Smoother[.](TrainingMeasuresTheSpeedModelsSpreadAndTheNoiseLevel'
 long_tests+='|AShortWalkSetsItsOwnNoiseLevelFromItsFewClosures'
@@ -35,6 +36,7 @@ long_tests+='|AHandHeldWalkWithACompassThatErrsAcrossTrackStaysWithDcdrOrBetter'
 long_tests+='|HeldOutFixesBringTheCircleOfAWalkWithExactFixesToItsNominalShare'
 long_tests+='|WhereTheHandsSwayIsLargeTheHeldOutFixesKeepTheSpeedModelThatDcdrUses)$'
 long_tests+='|^VedbaCurve[.]MakesTheTrainedSmootherBetterWhereTheSpeedBends$'
+long_tests+='|^RecoverTrackBoundary[.]TheBoundaryFixAtEveryOffsetInAPage$'
 exclude=(-E "$long_tests")
 [[ "${RECKON_SANITIZE_LONG:-0}" == 1 ]] && exclude=()
 status=0
