@@ -2,6 +2,8 @@
 #include "graph/internal/odometry.h"
 
 #include <cmath>
+#include <exception>
+#include <system_error>
 #include <thread>
 
 namespace reckon::graph_internal {
@@ -91,12 +93,31 @@ void ParallelChunks(std::size_t n, int num_threads, const std::function<void(std
     f(0, n);
     return;
   }
+  // An exception escaping a std::thread ends the process: in a batch, every deployment. Each chunk's is kept and the
+  // lowest chunk's rethrown here, after every thread has joined, so the caller sees the same error on any thread
+  // count.
+  std::vector<std::exception_ptr> errors(chunks.count);
+  const auto run = [&](std::size_t c) {
+    const std::size_t begin = c * chunks.size, end = std::min(n, begin + chunks.size);
+    try {
+      f(begin, end);
+    } catch (...) {
+      errors[c] = std::current_exception();
+    }
+  };
   std::vector<std::thread> pool;
-  for (std::size_t t = 0; t < chunks.count; ++t) {
-    const std::size_t begin = t * chunks.size, end = std::min(n, begin + chunks.size);
-    pool.emplace_back(f, begin, end);
+  pool.reserve(chunks.count - 1);
+  try {
+    for (std::size_t c = 1; c < chunks.count; ++c) pool.emplace_back(run, c);
+  } catch (const std::system_error&) {
+    // No thread for the chunks left: they run on this one, after the first.
   }
+  run(0);
+  for (std::size_t c = pool.size() + 1; c < chunks.count; ++c) run(c);
   for (auto& th : pool) th.join();
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
 }
 
 std::vector<OdometrySums> CollapseSegments(const std::vector<Epoch>& epochs, const std::vector<double>& node_times_s,

@@ -137,8 +137,9 @@ struct Chunking {
 };
 Chunking ChunksOf(std::size_t n, int num_threads);
 
-/// Runs f(begin, end) over [0, n) split into contiguous chunks on up to num_threads threads (f must only write to
-/// its own indices).
+/// Runs f(begin, end) over [0, n) split into contiguous chunks on up to num_threads threads, the first chunk on the
+/// calling thread (f must only write to its own indices). Where f throws, every chunk still runs to its end or its
+/// own throw, and the lowest chunk's exception is rethrown once all are done.
 void ParallelChunks(std::size_t n, int num_threads, const std::function<void(std::size_t, std::size_t)>& f);
 
 }  // namespace reckon::graph_internal
