@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <system_error>
 
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -53,7 +54,11 @@ PagesAhead::PagesAhead(const void* block, std::size_t bytes, bool enabled, std::
 #if defined(__linux__) && defined(MADV_POPULATE_WRITE)
   if (enabled && block != nullptr && bytes > lookahead_bytes) {
     requested_ = target_ = lookahead_bytes;  // The first lookahead at once, before the filler reports.
-    thread_ = std::thread(&PagesAhead::Run, this);
+    try {
+      thread_ = std::thread(&PagesAhead::Run, this);
+    } catch (const std::system_error&) {
+      // No thread to be had: the filler faults its own pages in, as with the option off (FilledTo sees no thread).
+    }
   }
 #else
   (void)enabled;

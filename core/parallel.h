@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <exception>
 #include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -51,7 +52,11 @@ void ParallelFor(std::size_t n, unsigned threads, Progress* progress, Fn fn) {
   };
   std::vector<std::thread> pool;
   const unsigned count = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(n)));
-  for (unsigned k = 1; k < count; ++k) pool.emplace_back(worker);
+  try {
+    for (unsigned k = 1; k < count; ++k) pool.emplace_back(worker);
+  } catch (const std::system_error&) {
+    // No more threads to be had: the workers started, and this one, claim every index left.
+  }
   worker();
   for (std::thread& th : pool) th.join();
   if (error) std::rethrow_exception(error);
