@@ -88,8 +88,7 @@ Track DcdrOf(Epochs&& epochs, const SpeedModel& model, const std::vector<LocalFi
 
   Track out;
   out.method = "dcdr";
-  out.points.reserve(pt.size() + fixes.size());
-  AdviseHugePages(out.points.data(), out.points.capacity() * sizeof(TrackPoint));
+  ReserveInHugePages(&out.points, pt.size() + fixes.size());
   PagesAhead ahead(out.points.data(), out.points.capacity() * sizeof(TrackPoint), threads > 1);
   std::size_t j = 0;  // next DR point to consider
   double sum_c = 0.0;

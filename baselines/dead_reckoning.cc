@@ -100,8 +100,7 @@ Track TrackOf(const std::vector<Epoch>& epochs, const SpeedModel& model, const L
   for (std::size_t i = 1; i < epochs.size(); ++i) {
     gaps += epochs[i].t_s > epochs[i - 1].t_s + epochs[i - 1].dt_s + kGapThreshold_s ? 1 : 0;
   }
-  track.points.reserve(epochs.size() + 2 + gaps);
-  AdviseHugePages(track.points.data(), track.points.capacity() * sizeof(TrackPoint));
+  ReserveInHugePages(&track.points, epochs.size() + 2 + gaps);
   PagesAhead ahead(track.points.data(), track.points.capacity() * sizeof(TrackPoint), threads > 1);
   Walk(
       epochs, model, start,

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 namespace reckon {
 
@@ -52,6 +53,14 @@ class ReleaseBehind {
 /// virtual machine take longer than computing the points (docs/performance.md, "Huge pages for the tracks and the
 /// on-collar epochs").
 void AdviseHugePages(const void* p, std::size_t bytes);
+
+/// A fresh vector reserved at its whole size at once (a vector that grew past a reserve would hold the old and the
+/// new copy together) and advised into huge pages (AdviseHugePages) before anything is written to it.
+template <typename T>
+void ReserveInHugePages(std::vector<T>* v, std::size_t n) {
+  v->reserve(n);
+  AdviseHugePages(v->data(), n * sizeof(T));
+}
 
 /// Gives the heap's free pages back to the system (glibc's malloc_trim; a no-op elsewhere). A stage that made
 /// millions of small allocations and freed them (the smoother's Ceres problem: about 4 KB per fix, 400 MB for a

@@ -234,8 +234,7 @@ std::vector<CollarEpoch> ReadCollarEpochsCsv(const std::string& path, ReadReport
   // tracks and the on-collar epochs").
   std::vector<CollarEpoch> epochs;
   const std::size_t guess = table_reader::RowsGuess(path);
-  epochs.reserve(guess);
-  AdviseHugePages(epochs.data(), guess * sizeof(CollarEpoch));
+  ReserveInHugePages(&epochs, guess);
   PagesAhead ahead(epochs.data(), guess * sizeof(CollarEpoch), parallel.threads > 1);
   ReadTableInRuns(path, {{"time"}, "", columns}, rules, report, [&epochs, &ahead](const RowsView& rows) {
     for (std::size_t i = 0; i < rows.size; ++i) {

@@ -219,12 +219,8 @@ void ReadRowsInPieces(CsvReader& csv, const RowLayout& layout, const TimeColumnP
 // nor fault in 4 KB pages. Untouched, the reserve costs nothing.
 void ReserveRows(std::size_t columns, std::size_t rows, Table* table) {
   table->values.resize(columns);
-  table->t_s.reserve(rows);
-  AdviseHugePages(table->t_s.data(), rows * sizeof(double));
-  for (auto& v : table->values) {
-    v.reserve(rows);
-    AdviseHugePages(v.data(), rows * sizeof(double));
-  }
+  ReserveInHugePages(&table->t_s, rows);
+  for (auto& v : table->values) ReserveInHugePages(&v, rows);
 }
 
 // The rows of `csv` one by one, as ReadRows describes, to `deliver`, counted in *n. Where no rule ties a row to those

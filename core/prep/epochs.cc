@@ -201,10 +201,9 @@ std::vector<Epoch> CalibrateCollar(const std::vector<CollarEpoch>& collar, const
   std::vector<std::size_t> skipped(batch_slabs);
   EpochSummary local;
   std::vector<Epoch> epochs;
-  epochs.reserve(collar.size());
   // In 2 MB pages where the kernel allows it: a year's 757 MB of fresh epochs otherwise takes 185,000 page faults
   // on the thread that appends (docs/performance.md, "Reading and preparing on the cores").
-  AdviseHugePages(epochs.data(), collar.size() * sizeof(Epoch));
+  ReserveInHugePages(&epochs, collar.size());
   // Appended on this thread: the pages are faulted in ahead on another (core/pages.h).
   PagesAhead ahead(epochs.data(), collar.size() * sizeof(Epoch), threads > 1);
   const std::size_t slab_count = (collar.size() + kSlabEpochs - 1) / kSlabEpochs;

@@ -276,14 +276,6 @@ class MakePoints : public Stretch {
   ReleaseBehind<Epoch> behind_;
 };
 
-// Reserved at its whole size at once (a vector that grew past a reserve would hold the old and the new copy at
-// once), in huge pages where the system has them.
-template <typename T>
-void ReserveWhole(std::vector<T>* v, std::size_t n) {
-  v->reserve(n);
-  AdviseHugePages(v->data(), n * sizeof(T));
-}
-
 // Moves `from` onto the end of `to` (reserved for it) a slab at a time, giving from's pages back behind the copy,
 // so that the two are never resident whole together.
 template <typename T>
@@ -314,7 +306,7 @@ constexpr std::size_t kRangeMargin = 2;
 
 std::vector<TrackPoint> PointsAtEpochBoundaries(const std::vector<Epoch>& epochs) {
   std::vector<TrackPoint> points;
-  ReserveWhole(&points, LayOut(epochs, {}).points);
+  ReserveInHugePages(&points, LayOut(epochs, {}).points);
   for (BoundaryCursor c; c.epoch < epochs.size(); c = After(epochs, c)) points.emplace_back().t_s = TimeAt(epochs, c);
   return points;
 }
@@ -325,7 +317,7 @@ void RecoverPositions(const SmootherContext& ctx, const CollapsedSolution& solut
   if (ellipses) ellipses->clear();
   std::vector<EllipseShape>* shapes = recovery.ellipses() ? ellipses : nullptr;
   if (shapes) {
-    ReserveWhole(shapes, points->size());
+    ReserveInHugePages(shapes, points->size());
     shapes->resize(points->size());
   }
   const std::vector<double>& fix_times_s = ctx.prep.fix_times_s;
@@ -379,8 +371,8 @@ void RecoverTrack(const SmootherContext& ctx, const CollapsedSolution& solution,
     // The first part is the track itself, reserved for the whole: the others are appended to it.
     std::vector<TrackPoint>* points = first ? &track->points : &parts[c].points;
     std::vector<EllipseShape>* ellipses = first ? &track->ellipses : &parts[c].ellipses;
-    ReserveWhole(points, first ? layout.points : j_end - j_begin);
-    if (recovery.ellipses()) ReserveWhole(ellipses, first ? layout.points : j_end - j_begin);
+    ReserveInHugePages(points, first ? layout.points : j_end - j_begin);
+    if (recovery.ellipses()) ReserveInHugePages(ellipses, first ? layout.points : j_end - j_begin);
     MakePoints out(epochs, first ? BoundaryCursor{} : layout.cursor[s_begin], points,
                    recovery.ellipses() ? ellipses : nullptr,
                    ReleaseBehind<Epoch>(epochs.data(), lo, hi > kRangeMargin ? hi - kRangeMargin : 0,
