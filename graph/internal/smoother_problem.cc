@@ -146,18 +146,14 @@ Eigen::SparseMatrix<double> InformationMatrix(const ProblemSpec& spec, ProblemSt
   eo.parameter_blocks.push_back(&state->c_mps);
   eo.apply_loss_function = true;
   eo.num_threads = 1;
-  Eigen::SparseMatrix<double> jc;
-  {
-    ceres::CRSMatrix crs;
-    double cost = 0.0;
-    problem->Evaluate(eo, &cost, nullptr, nullptr, &crs);
-    Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor, int>> j(
-        crs.num_rows, crs.num_cols, static_cast<int>(crs.values.size()), crs.rows.data(), crs.cols.data(),
-        crs.values.data());
-    jc = j;
-  }  // Ceres' copy of the Jacobian goes before the product is formed: on a year both are 30 MB or more.
-  Eigen::SparseMatrix<double> h = jc.transpose() * jc;
-  return h;
+  ceres::CRSMatrix crs;
+  double cost = 0.0;
+  problem->Evaluate(eo, &cost, nullptr, nullptr, &crs);
+  Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor, int>> j(
+      crs.num_rows, crs.num_cols, static_cast<int>(crs.values.size()), crs.rows.data(), crs.cols.data(),
+      crs.values.data());
+  const Eigen::SparseMatrix<double> jc = j;
+  return jc.transpose() * jc;
 }
 
 namespace {
