@@ -55,8 +55,9 @@ void RunPasses(const SmootherContext& ctx, Formulation* formulation, PassState* 
     AddObservations(ctx, pass->fix_nodes, pass->rejected, &pass->spec);
     const bool screening = p + 1 < options.weight_passes;
     // Built once: solved, then evaluated at the solution for the fixes' covariances.
-    ceres::Problem problem;
-    BuildCeresProblem(pass->spec, &pass->state, &problem);
+    CeresProblem built;
+    ceres::Problem& problem = built.problem;
+    BuildCeresProblem(pass->spec, &pass->state, &built);
     const ceres::Solver::Summary cs = SolveBuiltProblem(&problem, options, screening);
     summary->noise_scale = pass->noise_scale;
     summary->across_track_scale = pass->shape.scale;

@@ -1,7 +1,8 @@
 // The smoother's residuals as Ceres cost functors. Each is whitened (divided by its 1-σ, or multiplied by the square
 // root of its information matrix) so that the cost is ½·Σ r². Positions are metres east/north, the bias radians
 // (true course = magnetic heading + bias), the speed gradient enters as log m so that m = exp(log m) > 0 and the
-// mirror solution (m < 0 with the heading turned by π) is outside the parameter space.
+// mirror solution (m < 0 with the heading turned by π) is outside the parameter space. Each functor's Cost is its
+// cost function: Create makes one on its own, CostArena::Make one of a problem's many.
 #pragma once
 
 #include <ceres/ceres.h>
@@ -10,6 +11,7 @@
 #include <cmath>
 
 #include "core/types.h"
+#include "graph/internal/cost_arena.h"
 #include "graph/internal/rotation.h"
 
 namespace reckon::graph_internal {
@@ -36,6 +38,7 @@ T AngleDiff(const T& a, double b) {
 /// rotation.h).
 class OdometryResidual {
  public:
+  using Cost = InlineAutoDiffCost<OdometryResidual, 2, 2, 2, 1, 1, 1>;
   /// vedba_sum: A = Σ VeDBA·τ·u(φ) (g·s); time_sum: B = Σ τ·u(φ) (s); whitening: W with Wᵀ·W = Q⁻¹ (1/m).
   OdometryResidual(const Eigen::Vector2d& vedba_sum, const Eigen::Vector2d& time_sum, const Eigen::Matrix2d& whitening)
       : vedba_sum_(vedba_sum), time_sum_(time_sum), whitening_(whitening) {}
@@ -58,8 +61,7 @@ class OdometryResidual {
 
   static ceres::CostFunction* Create(const Eigen::Vector2d& vedba_sum, const Eigen::Vector2d& time_sum,
                                      const Eigen::Matrix2d& whitening) {
-    return new ceres::AutoDiffCostFunction<OdometryResidual, 2, 2, 2, 1, 1, 1>(
-        new OdometryResidual(vedba_sum, time_sum, whitening));
+    return new Cost(OdometryResidual(vedba_sum, time_sum, whitening));
   }
 
  private:
@@ -78,6 +80,7 @@ struct FixPoint {
 /// A GPS fix on its node: r = (p − f)/σ per axis (σ = h_acc, floored).
 class FixPositionResidual {
  public:
+  using Cost = InlineAutoDiffCost<FixPositionResidual, 2, 2>;
   FixPositionResidual(double east_m, double north_m, double sigma_m)
       : east_m_(east_m), north_m_(north_m), sigma_m_(sigma_m) {}
   template <typename T>
@@ -87,8 +90,7 @@ class FixPositionResidual {
     return true;
   }
   static ceres::CostFunction* Create(double east_m, double north_m, double sigma_m) {
-    return new ceres::AutoDiffCostFunction<FixPositionResidual, 2, 2>(
-        new FixPositionResidual(east_m, north_m, sigma_m));
+    return new Cost(FixPositionResidual(east_m, north_m, sigma_m));
   }
 
  private:
@@ -101,6 +103,7 @@ class FixPositionResidual {
 /// FixPositionResidual, so that the whole run has the likelihood of a stationary AR(1) error with per-fix σ.
 class CorrelatedFixResidual {
  public:
+  using Cost = InlineAutoDiffCost<CorrelatedFixResidual, 2, 2, 2>;
   CorrelatedFixResidual(const FixPoint& previous, const FixPoint& fix, double rho)
       : previous_(previous), fix_(fix), rho_(rho), pair_scale_(1.0 / std::sqrt(1.0 - rho * rho)) {}
   template <typename T>
@@ -111,8 +114,7 @@ class CorrelatedFixResidual {
     return true;
   }
   static ceres::CostFunction* Create(const FixPoint& previous, const FixPoint& fix, double rho) {
-    return new ceres::AutoDiffCostFunction<CorrelatedFixResidual, 2, 2, 2>(
-        new CorrelatedFixResidual(previous, fix, rho));
+    return new Cost(CorrelatedFixResidual(previous, fix, rho));
   }
 
  private:
@@ -125,6 +127,7 @@ class CorrelatedFixResidual {
 /// Random walk of the heading bias between consecutive fixes: r = (b1 − b0)/(σ_rw·sqrt(Δt)).
 class BiasWalkResidual {
  public:
+  using Cost = InlineAutoDiffCost<BiasWalkResidual, 1, 1, 1>;
   /// sigma_rad: the 1-σ of the bias change over the gap, σ_rw·sqrt(Δt).
   explicit BiasWalkResidual(double sigma_rad) : sigma_rad_(sigma_rad) {}
   template <typename T>
@@ -133,7 +136,7 @@ class BiasWalkResidual {
     return true;
   }
   static ceres::CostFunction* Create(double sigma_rad) {
-    return new ceres::AutoDiffCostFunction<BiasWalkResidual, 1, 1, 1>(new BiasWalkResidual(sigma_rad));
+    return new Cost(BiasWalkResidual(sigma_rad));
   }
 
  private:
@@ -143,6 +146,7 @@ class BiasWalkResidual {
 /// A Gaussian prior on one scalar: r = (x − μ)/σ, the difference wrapped to (−π, π] when the scalar is an angle.
 class ScalarPriorResidual {
  public:
+  using Cost = InlineAutoDiffCost<ScalarPriorResidual, 1, 1>;
   ScalarPriorResidual(double mean, double sigma, bool angle) : mean_(mean), sigma_(sigma), is_angle_(angle) {}
   template <typename T>
   bool operator()(const T* x, T* r) const {
@@ -150,7 +154,7 @@ class ScalarPriorResidual {
     return true;
   }
   static ceres::CostFunction* Create(double mean, double sigma, bool angle) {
-    return new ceres::AutoDiffCostFunction<ScalarPriorResidual, 1, 1>(new ScalarPriorResidual(mean, sigma, angle));
+    return new Cost(ScalarPriorResidual(mean, sigma, angle));
   }
 
  private:
@@ -163,6 +167,7 @@ class ScalarPriorResidual {
 /// (−c, b + π). The cost r² is continuously differentiable.
 class PositiveSpeedResidual {
  public:
+  using Cost = InlineAutoDiffCost<PositiveSpeedResidual, 1, 1, 1>;
   PositiveSpeedResidual(double vedba_g, double sigma_mps) : vedba_g_(vedba_g), sigma_mps_(sigma_mps) {}
   template <typename T>
   bool operator()(const T* log_m, const T* c, T* r) const {
@@ -172,8 +177,7 @@ class PositiveSpeedResidual {
     return true;
   }
   static ceres::CostFunction* Create(double vedba_g, double sigma_mps) {
-    return new ceres::AutoDiffCostFunction<PositiveSpeedResidual, 1, 1, 1>(
-        new PositiveSpeedResidual(vedba_g, sigma_mps));
+    return new Cost(PositiveSpeedResidual(vedba_g, sigma_mps));
   }
 
  private:
@@ -184,6 +188,7 @@ class PositiveSpeedResidual {
 /// r = (m·VeDBA + c − s_gps)/σ.
 class FixSpeedResidual {
  public:
+  using Cost = InlineAutoDiffCost<FixSpeedResidual, 1, 1, 1>;
   FixSpeedResidual(double vedba_g, double speed_mps, double sigma_mps)
       : vedba_g_(vedba_g), speed_mps_(speed_mps), sigma_mps_(sigma_mps) {}
   template <typename T>
@@ -193,8 +198,7 @@ class FixSpeedResidual {
     return true;
   }
   static ceres::CostFunction* Create(double vedba_g, double speed_mps, double sigma_mps) {
-    return new ceres::AutoDiffCostFunction<FixSpeedResidual, 1, 1, 1>(
-        new FixSpeedResidual(vedba_g, speed_mps, sigma_mps));
+    return new Cost(FixSpeedResidual(vedba_g, speed_mps, sigma_mps));
   }
 
  private:
@@ -204,6 +208,7 @@ class FixSpeedResidual {
 /// The module's course at a fix against the epoch's magnetic heading plus the bias: r = wrap(φ + b − course)/σ.
 class FixCourseResidual {
  public:
+  using Cost = InlineAutoDiffCost<FixCourseResidual, 1, 1>;
   FixCourseResidual(double heading_rad, double course_rad, double sigma_rad)
       : heading_rad_(heading_rad), course_rad_(course_rad), sigma_rad_(sigma_rad) {}
   template <typename T>
@@ -212,8 +217,7 @@ class FixCourseResidual {
     return true;
   }
   static ceres::CostFunction* Create(double heading_rad, double course_rad, double sigma_rad) {
-    return new ceres::AutoDiffCostFunction<FixCourseResidual, 1, 1>(
-        new FixCourseResidual(heading_rad, course_rad, sigma_rad));
+    return new Cost(FixCourseResidual(heading_rad, course_rad, sigma_rad));
   }
 
  private:

@@ -23,12 +23,12 @@ Eigen::Matrix2d WhiteningOf(const Eigen::Matrix2d& q) {
 
 namespace {
 
-ceres::LossFunction* MakeLoss(RobustLoss loss, double scale) {
+std::unique_ptr<ceres::LossFunction> MakeLoss(RobustLoss loss, double scale) {
   switch (loss) {
     case RobustLoss::kHuber:
-      return new ceres::HuberLoss(scale);
+      return std::make_unique<ceres::HuberLoss>(scale);
     case RobustLoss::kCauchy:
-      return new ceres::CauchyLoss(scale);
+      return std::make_unique<ceres::CauchyLoss>(scale);
     case RobustLoss::kNone:
       break;
   }
@@ -50,13 +50,14 @@ double RobustWeight(RobustLoss loss, double scale, double squared_norm) {
   return 1.0;
 }
 
-void BuildCeresProblem(const ProblemSpec& spec, ProblemState* state, ceres::Problem* problem) {
-  // One robust loss for every residual that has one: Ceres deletes a shared loss once (ceres/problem.h), and one
-  // object a residual, with Ceres' count of its uses, cost about 80 bytes each, 23 MB on a year of fixes. Made at
-  // its first use, so that a problem without such residuals does not leak it.
+void BuildCeresProblem(const ProblemSpec& spec, ProblemState* state, CeresProblem* out) {
+  ceres::Problem* problem = &out->problem;
+  CostArena& costs = out->costs;
+  // One robust loss for every residual that has one: one object a residual would cost about 80 bytes each, 23 MB on
+  // a year of fixes. Made at its first use.
   ceres::LossFunction* shared_loss = nullptr;
   const auto loss = [&]() {
-    if (!shared_loss) shared_loss = MakeLoss(spec.loss, spec.loss_scale);
+    if (!shared_loss) shared_loss = costs.Keep(MakeLoss(spec.loss, spec.loss_scale));
     return shared_loss;
   };
   double* pos = state->positions.data();
@@ -65,53 +66,62 @@ void BuildCeresProblem(const ProblemSpec& spec, ProblemState* state, ceres::Prob
   for (std::size_t i = 0; i < spec.num_biases; ++i) problem->AddParameterBlock(bias + i, 1);
   problem->AddParameterBlock(&state->log_m, 1);
   problem->AddParameterBlock(&state->c_mps, 1);
+  costs.Reserve(spec.links.size() + spec.fixes.size() + spec.speeds.size() + spec.courses.size() + spec.walks.size() +
+                4);
 
   for (const OdometryLink& l : spec.links) {
     // Five parameter blocks: Ceres' list form (its variadic form builds the same list).
     const std::vector<double*> blocks = {pos + 2 * l.from, pos + 2 * l.to, bias + l.bias, &state->log_m,
                                          &state->c_mps};
-    problem->AddResidualBlock(OdometryResidual::Create(l.sums.a, l.sums.b, l.whitening), nullptr, blocks);
+    problem->AddResidualBlock(
+        costs.Make<OdometryResidual::Cost>(OdometryResidual(l.sums.a, l.sums.b, l.whitening)), nullptr, blocks);
   }
   for (std::size_t i = 0; i < spec.fixes.size(); ++i) {
     const FixObservation& f = spec.fixes[i];
     if (f.rho > 0.0 && i > 0) {
       const FixObservation& g = spec.fixes[i - 1];
       const FixPoint previous{g.east_m, g.north_m, g.sigma_m}, fix{f.east_m, f.north_m, f.sigma_m};
-      problem->AddResidualBlock(CorrelatedFixResidual::Create(previous, fix, f.rho), loss(), pos + 2 * g.node,
-                                pos + 2 * f.node);
+      problem->AddResidualBlock(costs.Make<CorrelatedFixResidual::Cost>(CorrelatedFixResidual(previous, fix, f.rho)),
+                                loss(), pos + 2 * g.node, pos + 2 * f.node);
     } else {
-      problem->AddResidualBlock(FixPositionResidual::Create(f.east_m, f.north_m, f.sigma_m), loss(),
-                                pos + 2 * f.node);
+      problem->AddResidualBlock(
+          costs.Make<FixPositionResidual::Cost>(FixPositionResidual(f.east_m, f.north_m, f.sigma_m)), loss(),
+          pos + 2 * f.node);
     }
   }
   for (const SpeedObservation& s : spec.speeds) {
-    problem->AddResidualBlock(FixSpeedResidual::Create(s.vedba_g, s.speed_mps, s.sigma_mps), loss(), &state->log_m,
-                              &state->c_mps);
+    problem->AddResidualBlock(
+        costs.Make<FixSpeedResidual::Cost>(FixSpeedResidual(s.vedba_g, s.speed_mps, s.sigma_mps)), loss(),
+        &state->log_m, &state->c_mps);
   }
   for (const CourseObservation& c : spec.courses) {
-    problem->AddResidualBlock(FixCourseResidual::Create(c.heading_rad, c.course_rad, c.sigma_rad), loss(),
-                              bias + c.bias);
+    problem->AddResidualBlock(
+        costs.Make<FixCourseResidual::Cost>(FixCourseResidual(c.heading_rad, c.course_rad, c.sigma_rad)), loss(),
+        bias + c.bias);
   }
   for (const BiasWalk& w : spec.walks) {
-    problem->AddResidualBlock(BiasWalkResidual::Create(w.sigma_rad), nullptr, bias + w.from, bias + w.to);
+    problem->AddResidualBlock(costs.Make<BiasWalkResidual::Cost>(BiasWalkResidual(w.sigma_rad)), nullptr,
+                              bias + w.from, bias + w.to);
   }
+  using Prior = ScalarPriorResidual;
   if (spec.num_biases > 0) {
-    problem->AddResidualBlock(ScalarPriorResidual::Create(spec.bias_prior_mean_rad, spec.bias_prior_sigma_rad, true),
-                              nullptr, bias);
+    problem->AddResidualBlock(
+        costs.Make<Prior::Cost>(Prior(spec.bias_prior_mean_rad, spec.bias_prior_sigma_rad, true)), nullptr, bias);
   }
-  problem->AddResidualBlock(PositiveSpeedResidual::Create(spec.typical_vedba_g, spec.positive_speed_sigma_mps), nullptr,
-                            &state->log_m, &state->c_mps);
-  problem->AddResidualBlock(ScalarPriorResidual::Create(spec.log_m_mean, spec.log_m_sigma, false), nullptr,
+  problem->AddResidualBlock(costs.Make<PositiveSpeedResidual::Cost>(
+                                PositiveSpeedResidual(spec.typical_vedba_g, spec.positive_speed_sigma_mps)),
+                            nullptr, &state->log_m, &state->c_mps);
+  problem->AddResidualBlock(costs.Make<Prior::Cost>(Prior(spec.log_m_mean, spec.log_m_sigma, false)), nullptr,
                             &state->log_m);
-  problem->AddResidualBlock(ScalarPriorResidual::Create(spec.c_mean_mps, spec.c_sigma_mps, false), nullptr,
+  problem->AddResidualBlock(costs.Make<Prior::Cost>(Prior(spec.c_mean_mps, spec.c_sigma_mps, false)), nullptr,
                             &state->c_mps);
 }
 
 ceres::Solver::Summary SolveProblem(const ProblemSpec& spec, ProblemState* state, const SmootherOptions& options,
                                     bool screening) {
-  ceres::Problem problem;
-  BuildCeresProblem(spec, state, &problem);
-  return SolveBuiltProblem(&problem, options, screening);
+  CeresProblem built;
+  BuildCeresProblem(spec, state, &built);
+  return SolveBuiltProblem(&built.problem, options, screening);
 }
 
 ceres::Solver::Summary SolveBuiltProblem(ceres::Problem* problem, const SmootherOptions& options, bool screening) {
@@ -133,9 +143,9 @@ ceres::Solver::Summary SolveBuiltProblem(ceres::Problem* problem, const Smoother
 
 Eigen::SparseMatrix<double> InformationMatrix(const ProblemSpec& spec, const ProblemState& state) {
   ProblemState copy = state;
-  ceres::Problem problem;
-  BuildCeresProblem(spec, &copy, &problem);
-  return InformationMatrix(spec, &copy, &problem);
+  CeresProblem built;
+  BuildCeresProblem(spec, &copy, &built);
+  return InformationMatrix(spec, &copy, &built.problem);
 }
 
 Eigen::SparseMatrix<double> InformationMatrix(const ProblemSpec& spec, ProblemState* state, ceres::Problem* problem) {

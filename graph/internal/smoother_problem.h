@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "graph/internal/chain_marginals.h"
+#include "graph/internal/cost_arena.h"
 #include "graph/internal/odometry.h"
 #include "graph/smoother_options.h"
 
@@ -80,8 +81,16 @@ struct ProblemState {
 /// W such that Wᵀ·W = q⁻¹ (q symmetric positive definite), for whitening a 2-vector.
 Eigen::Matrix2d WhiteningOf(const Eigen::Matrix2d& q);
 
-/// Adds every residual of spec to problem, on the blocks of *state (which must outlive the problem).
-void BuildCeresProblem(const ProblemSpec& spec, ProblemState* state, ceres::Problem* problem);
+/// A Ceres problem and the cost functions it is made of, which it does not own (CostArena). Members are destroyed in
+/// reverse order, the problem before the costs it refers to.
+struct CeresProblem {
+  CostArena costs;
+  ceres::Problem problem{CostArena::ProblemOptions()};
+};
+
+/// Adds every residual of spec to out->problem, its cost functions to out->costs, on the blocks of *state (which
+/// must outlive the problem). `out` is empty.
+void BuildCeresProblem(const ProblemSpec& spec, ProblemState* state, CeresProblem* out);
 
 /// Solves in place with SPARSE_NORMAL_CHOLESKY on SuiteSparse, one Ceres thread (so that sums are done in one order),
 /// to options.function_tolerance, or to options.screening_function_tolerance where screening (a pass before the

@@ -54,8 +54,9 @@ TEST(ChainInformation, IsTheSparseProductsBlocksBitForBit) {
   for (double w : weights) bent += w < 0.5 ? 1 : 0;
   ASSERT_GE(bent, 4u);
 
-  ceres::Problem problem;
-  BuildCeresProblem(t.spec, &t.state, &problem);
+  CeresProblem built;
+  ceres::Problem& problem = built.problem;
+  BuildCeresProblem(t.spec, &t.state, &built);
   ChainBlocks direct;
   ASSERT_TRUE(ChainInformation(t.spec, t.state, problem, &direct));
   ChainBlocks oracle;
@@ -83,8 +84,9 @@ TEST(ChainInformation, RefusesWhatIsNotAChain) {
     skip.links.push_back(skip.links.front());
     skip.links.back().to = 2;
     ProblemState state = t.state;
-    ceres::Problem problem;
-    BuildCeresProblem(skip, &state, &problem);
+    CeresProblem built;
+    ceres::Problem& problem = built.problem;
+    BuildCeresProblem(skip, &state, &built);
     EXPECT_FALSE(ChainInformation(skip, state, problem, &blocks));
     ChainBlocks oracle;
     EXPECT_FALSE(ReadChainBlocks(InformationMatrix(skip, &state, &problem), skip.num_nodes, &oracle));
@@ -98,8 +100,9 @@ TEST(ChainInformation, RefusesWhatIsNotAChain) {
     shared.walks.clear();
     ProblemState state = t.state;
     state.bias.resize(shared.num_biases);
-    ceres::Problem problem;
-    BuildCeresProblem(shared, &state, &problem);
+    CeresProblem built;
+    ceres::Problem& problem = built.problem;
+    BuildCeresProblem(shared, &state, &built);
     EXPECT_FALSE(ChainInformation(shared, state, problem, &blocks));
   }
 }

@@ -105,8 +105,9 @@ class PerEpoch : public Formulation {
                       FixNodeView* view) override {
     const std::size_t k = ctx_.prep.used.size();
     ProblemState copy = *state;  // A problem of its own: the oracle shares nothing with the pass's.
-    ceres::Problem problem;
-    BuildCeresProblem(spec, &copy, &problem);
+    CeresProblem built;
+    ceres::Problem& problem = built.problem;
+    BuildCeresProblem(spec, &copy, &built);
     ceres::Covariance::Options co;
     co.algorithm_type = ceres::SPARSE_QR;
     ceres::Covariance covariance(co);
@@ -148,8 +149,9 @@ FinalCovariance ComputeFinalCovariance(const PassState& pass, const NodeLayout& 
   out.sigma_m.assign(layout.out_times.size(), kNaN);
   const std::size_t n = layout.node_times.size(), k = layout.fix_nodes.size();
   ProblemState copy = pass.state;
-  ceres::Problem problem;
-  BuildCeresProblem(pass.spec, &copy, &problem);
+  CeresProblem built;
+  ceres::Problem& problem = built.problem;
+  BuildCeresProblem(pass.spec, &copy, &built);
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::SPARSE_QR;
   ceres::Covariance covariance(co);

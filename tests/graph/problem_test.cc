@@ -179,8 +179,9 @@ TEST(Problem, AProblemBuiltOnceSolvesAndEvaluatesAsProblemsBuiltAfresh) {
   const Eigen::MatrixXd h_afresh = Eigen::MatrixXd(InformationMatrix(t.spec, afresh));
 
   ProblemState once = t.state;
-  ceres::Problem problem;
-  BuildCeresProblem(t.spec, &once, &problem);
+  CeresProblem built;
+  ceres::Problem& problem = built.problem;
+  BuildCeresProblem(t.spec, &once, &built);
   const ceres::Solver::Summary s2 = SolveBuiltProblem(&problem, options);
   const Eigen::MatrixXd h_once = Eigen::MatrixXd(InformationMatrix(t.spec, &once, &problem));
 
