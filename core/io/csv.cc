@@ -38,6 +38,36 @@ bool EqualsIgnoreCase(std::string_view a, std::string_view b) {
   return true;
 }
 
+// 10^k, k = 0..22: each exactly a double (5^22 < 2^53).
+constexpr double kExactPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                  1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+// A field of the form [-]digits[.digits] with at most 15 digits in all, as sensor logs write their readings: its
+// digits m and decimals k make m/10^k, both exact doubles (m < 10^15 < 2^53), so one IEEE division gives the
+// correctly rounded value, the one std::from_chars must give too (Clinger's fast path). False for anything else (an
+// exponent, a blank, more digits, "1." or ".5"), which from_chars then reads. A year's epochs are 126 M numbers, and
+// from_chars' general path was a third of reading them (docs/performance.md, "Plain decimals read directly").
+bool ParsePlainDecimal(const char* first, const char* last, double* value) {
+  const bool negative = first != last && *first == '-';
+  if (negative) ++first;
+  std::uint64_t m = 0;
+  int digits = 0, decimals = 0;
+  const char* p = first;
+  for (; p != last && *p >= '0' && *p <= '9'; ++p, ++digits) m = m * 10 + static_cast<std::uint64_t>(*p - '0');
+  if (p == first) return false;  // No digit before the point.
+  if (p != last) {
+    if (*p != '.') return false;
+    const char* fraction = ++p;
+    for (; p != last && *p >= '0' && *p <= '9'; ++p, ++digits) m = m * 10 + static_cast<std::uint64_t>(*p - '0');
+    decimals = static_cast<int>(p - fraction);
+    if (p != last || decimals == 0) return false;
+  }
+  if (digits > 15) return false;  // m might not be exact; 15 digits always are, and decimals ≤ 15 < 22.
+  const double v = static_cast<double>(m) / kExactPow10[decimals];
+  *value = negative ? -v : v;
+  return true;
+}
+
 }  // namespace
 
 bool IsMissingField(std::string_view field) {
@@ -54,6 +84,10 @@ bool ParseCsvNumber(std::string_view field, double* value) {
     if (first != last && *first == '-') return false;
   }
   double v = 0.0;
+  if (ParsePlainDecimal(first, last, &v)) {
+    *value = v;
+    return true;
+  }
   auto [ptr, ec] = std::from_chars(first, last, v);
   if (ec == std::errc() && ptr == last && first != last) {
     if (std::isfinite(v)) {

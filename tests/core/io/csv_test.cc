@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -82,6 +85,42 @@ TEST(CsvTest, NumbersAgreeWithTheirDecimalMeaning) {
   EXPECT_FALSE(ParseCsvNumber("inf", &v));
   EXPECT_FALSE(ParseCsvNumber("1e999", &v));
   EXPECT_FALSE(ParseCsvNumber("+-1", &v));
+}
+
+// The plain decimals read without std::from_chars (ParsePlainDecimal in csv.cc) against from_chars itself, bit for
+// bit: every digit count from 1 to 17 (past the 15 the direct path takes), every split into integer and fraction,
+// both signs, leading and trailing zeros, and the shapes it hands back ("1.", ".5", an exponent, blanks).
+TEST(CsvTest, PlainDecimalsAreTheBitsOfFromChars) {
+  const auto expect_from_chars_bits = [](const std::string& text) {
+    double expected = 0.0, got = 0.0;
+    const char* last = text.data() + text.size();
+    const char* first = text.data() + (text[0] == '+' ? 1 : 0);
+    const auto [ptr, ec] = std::from_chars(first, last, expected);
+    ASSERT_TRUE(ec == std::errc() && ptr == last) << text;
+    ASSERT_TRUE(ParseCsvNumber(text, &got)) << text;
+    EXPECT_EQ(0, std::memcmp(&expected, &got, sizeof got)) << text << ": " << expected << " vs " << got;
+  };
+  std::uint64_t state = 2026;
+  const auto next_digit = [&state] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<char>('0' + (state >> 33) % 10);
+  };
+  for (int digits = 1; digits <= 17; ++digits) {
+    for (int decimals = 0; decimals < digits; ++decimals) {
+      for (int trial = 0; trial < 200; ++trial) {
+        std::string number;
+        for (int d = 0; d < digits; ++d) number += next_digit();
+        if (decimals > 0) number.insert(number.size() - static_cast<std::size_t>(decimals), ".");
+        expect_from_chars_bits(number);
+        expect_from_chars_bits("-" + number);
+      }
+    }
+  }
+  for (const char* text : {"0", "-0", "-0.0", "0.000000000000001", "999999999999999", "-99999999999999.9",
+                           "9999999999999999", "0000000000000000.5", "1.", ".5", "-.5", "1e3", "1.5E-7", "+2.25",
+                           "1700038800.0", "-686.32", "0.1", "0.3", "2.675"}) {
+    expect_from_chars_bits(text);
+  }
 }
 
 TEST(CsvTest, UnparsableNumberNamesFileLineColumnAndValue) {
