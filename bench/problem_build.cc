@@ -50,10 +50,7 @@ ProblemState StateOf(const ProblemSpec& spec) {
 void BuildOneByOne(const ProblemSpec& spec, ProblemState* state, ceres::Problem* problem) {
   double* pos = state->positions.data();
   double* bias = state->bias.data();
-  for (std::size_t i = 0; i < spec.num_nodes; ++i) problem->AddParameterBlock(pos + 2 * i, 2);
-  for (std::size_t i = 0; i < spec.num_biases; ++i) problem->AddParameterBlock(bias + i, 1);
-  problem->AddParameterBlock(&state->log_m, 1);
-  problem->AddParameterBlock(&state->c_mps, 1);
+  AddParameterBlocks(spec, state, problem);
   ceres::LossFunction* loss = new ceres::CauchyLoss(spec.loss_scale);
   for (const OdometryLink& l : spec.links) {
     const std::vector<double*> blocks = {pos + 2 * l.from, pos + 2 * l.to, bias + l.bias, &state->log_m,

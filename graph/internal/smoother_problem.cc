@@ -50,6 +50,15 @@ double RobustWeight(RobustLoss loss, double scale, double squared_norm) {
   return 1.0;
 }
 
+void AddParameterBlocks(const ProblemSpec& spec, ProblemState* state, ceres::Problem* problem) {
+  double* pos = state->positions.data();
+  double* bias = state->bias.data();
+  for (std::size_t i = 0; i < spec.num_nodes; ++i) problem->AddParameterBlock(pos + 2 * i, 2);
+  for (std::size_t i = 0; i < spec.num_biases; ++i) problem->AddParameterBlock(bias + i, 1);
+  problem->AddParameterBlock(&state->log_m, 1);
+  problem->AddParameterBlock(&state->c_mps, 1);
+}
+
 void BuildCeresProblem(const ProblemSpec& spec, ProblemState* state, CeresProblem* out) {
   ceres::Problem* problem = &out->problem;
   CostArena& costs = out->costs;
@@ -62,10 +71,7 @@ void BuildCeresProblem(const ProblemSpec& spec, ProblemState* state, CeresProble
   };
   double* pos = state->positions.data();
   double* bias = state->bias.data();
-  for (std::size_t i = 0; i < spec.num_nodes; ++i) problem->AddParameterBlock(pos + 2 * i, 2);
-  for (std::size_t i = 0; i < spec.num_biases; ++i) problem->AddParameterBlock(bias + i, 1);
-  problem->AddParameterBlock(&state->log_m, 1);
-  problem->AddParameterBlock(&state->c_mps, 1);
+  AddParameterBlocks(spec, state, problem);
   costs.Reserve(spec.links.size() + spec.fixes.size() + spec.speeds.size() + spec.courses.size() + spec.walks.size() +
                 4);
 

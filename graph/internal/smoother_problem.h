@@ -88,6 +88,10 @@ struct CeresProblem {
   ceres::Problem problem{CostArena::ProblemOptions()};
 };
 
+/// Adds the parameter blocks of *state to problem, in the order the columns are numbered (InformationMatrix): the
+/// nodes, the biases, log m, c.
+void AddParameterBlocks(const ProblemSpec& spec, ProblemState* state, ceres::Problem* problem);
+
 /// Adds every residual of spec to out->problem, its cost functions to out->costs, on the blocks of *state (which
 /// must outlive the problem). `out` is empty.
 void BuildCeresProblem(const ProblemSpec& spec, ProblemState* state, CeresProblem* out);
