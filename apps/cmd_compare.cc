@@ -41,7 +41,7 @@ void RunCompareCommand(CompareArgs& args) {
   }
   std::string why;
   if (!o.IsValid(&why)) throw InputError("reckon compare: " + why);  // Before the output folder is touched.
-  OutputFolder out(args.out, {args.study, o.train_on}, std::cout);
+  OutputFolder out(args.out, "compare", {args.study, o.train_on}, std::cout);
   const CompareOutcome outcome = RunCompare(args.study, out.path(), o);
   out.Commit();
   std::cout << "moved the outputs into " << args.out << " (replacing the previous run's as a whole)\n";

@@ -38,7 +38,7 @@ void RunOne(RunArgs& a) {
   std::string why;
   if (!a.options.IsValid(&why)) throw InputError(why);
   if (!a.options.speed_model.empty()) ParseSpeedModelOption(a.options.speed_model);  // Refused before any work.
-  OutputFolder out(a.out, {a.deployment, a.options.train_on}, std::cout);
+  OutputFolder out(a.out, "run", {a.deployment, a.options.train_on}, std::cout);
   const fs::path dir(out.path());  // Written here, put in place of --out by Commit().
   RunRecord record = StartRunRecord("run");
   PreparedDeployment p = ReadAndPrepare(a.deployment, a.options.overrides, WorkerThreads(a.options.threads));
@@ -60,6 +60,7 @@ void RunOne(RunArgs& a) {
   // Where the time went, for the scaling benchmark (bench/scaling.cc) and the reader of a slow run.
   record.results["stage_s"] = outcome.stage_s;
   record.results["stage_s"]["read_prepare"] = read_s;
+  record.results["outputs"] = ListOutputs(dir.string());  // What a rerun into --out may replace.
   WriteRunRecord(record, (dir / "run.json").string());
   out.Commit();
   std::cout << "wrote " << a.out << "/{";

@@ -83,7 +83,7 @@ void RunSimulate(SimulateArgs args) {
   std::string error;
   if (!o.IsValid(&error)) throw InputError("simulate: " + error);
 
-  OutputFolder out(args.out, {}, std::cout);
+  OutputFolder out(args.out, "simulate", {}, std::cout);
   RunRecord record = StartRunRecord("simulate", o.seed);
   record.options = OptionsJson(o, args.study);
   std::printf("reckon simulate: seed %llu\n", static_cast<unsigned long long>(o.seed));
@@ -113,7 +113,7 @@ void RunSimulate(SimulateArgs args) {
                            {"accel_rows", d.accel_rows},
                            {"epoch_rows", d.epoch_rows}});
   }
-  record.results = {{"deployments", deployments}, {"manifest", summary.manifest_path}};
+  record.results = {{"deployments", deployments}, {"manifest", summary.manifest_path}, {"outputs", ListOutputs(out.path())}};
   WriteRunRecord(record, out.path() + "/run.json");
   out.Commit();
   std::cout << "wrote " << args.out << "/run.json\n" << NextStep(args, summary);

@@ -9,10 +9,15 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <set>
 #include <system_error>
+
+#include <nlohmann/json.hpp>
 
 #include "core/error.h"
 #include "core/io/input_file.h"
+#include "core/io/run_record.h"
 
 namespace reckon {
 namespace {
@@ -156,7 +161,38 @@ std::vector<std::string> CleanUpKilledRuns(const std::string& path) {
   return actions;
 }
 
-OutputFolder::OutputFolder(std::string final_path, const std::vector<std::string>& inputs, std::ostream& log)
+std::string WhyFolderIsNotReplaceable(const std::string& folder, const std::string& command) {
+  std::ifstream in(fs::path(folder) / "run.json");
+  if (!in) return "holds files that reckon did not write (no run.json)";
+  const nlohmann::json record = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (record.is_discarded() || !record.is_object() || !record.contains("reckon_version") ||
+      !record.contains("command") || !record["command"].is_string()) {
+    return "holds a run.json that is not a reckon run record";
+  }
+  const std::string previous = record["command"].get<std::string>();
+  if (previous != command) {
+    return "holds the outputs of a `reckon " + previous + "` (its run.json), not of an earlier `reckon " + command +
+           "`";
+  }
+  std::set<std::string> listed = {"run.json"};
+  const nlohmann::json& results = record.contains("results") ? record["results"] : nlohmann::json();
+  const bool lists = results.is_object() && results.contains("outputs") && results["outputs"].is_array();
+  if (lists) {
+    for (const nlohmann::json& o : results["outputs"]) {
+      if (o.is_object() && o.contains("file") && o["file"].is_string()) listed.insert(o["file"].get<std::string>());
+    }
+  }
+  for (const std::string& f : FilesUnder(folder)) {
+    const std::string name = fs::path(f).lexically_relative(folder).generic_string();
+    if (listed.count(name) > 0) continue;
+    return "holds " + name + ", which its run.json does not list as an output of that run" +
+           (lists ? "" : " (records written before 22 December 2026 list none)");
+  }
+  return "";
+}
+
+OutputFolder::OutputFolder(std::string final_path, const std::string& command, const std::vector<std::string>& inputs,
+                           std::ostream& log)
     : final_(FolderName(final_path)),
       staging_(final_ + ".tmp." + std::to_string(static_cast<long>(::getpid()))),
       lock_(WithParentFolder(final_)) {
@@ -169,9 +205,10 @@ OutputFolder::OutputFolder(std::string final_path, const std::vector<std::string
       throw InputError(At(final_, 0, "exists and is not a folder (a file or a symbolic link); give a new folder, "
                                      "or the folder a link points to, as --out"));
     }
-    if (!fs::exists(fs::path(final_) / "run.json") && !fs::is_empty(final_, ec)) {
-      throw InputError(At(final_, 0, "holds files that reckon did not write (no run.json), and a run replaces its "
-                                     "output folder as a whole; choose a new or empty folder as --out"));
+    const std::string why = fs::is_empty(final_, ec) ? "" : WhyFolderIsNotReplaceable(final_, command);
+    if (!why.empty()) {
+      throw InputError(At(final_, 0, why + ", and a run replaces its output folder as a whole, which would delete "
+                                           "them; move them away, or choose a new or empty folder as --out"));
     }
   }
   fs::remove_all(staging_, ec);

@@ -49,12 +49,20 @@ void ReplaceFolder(const std::string& staging, const std::string& final_path);
 /// and creates the staging folder `FINAL.tmp.PID` that every output is written into (path()). Commit() puts it in
 /// place of FINAL in one step; without Commit() (an error, an exception) the staging folder is removed and FINAL
 /// keeps the previous run's complete outputs.
+/// Why `folder` (which exists and is not empty) may not be replaced by the outputs of a `reckon COMMAND` run, or ""
+/// when it may: it must hold a reckon run record (run.json) of the same command, and nothing that record does not
+/// list in results.outputs (ListOutputs). So --out on a folder of other files, on a study `simulate` wrote (whose
+/// README a user added), or on one with a file of the user's beside the outputs, never deletes them.
+std::string WhyFolderIsNotReplaceable(const std::string& folder, const std::string& command);
+
 class OutputFolder {
  public:
-  /// `inputs`: what the run reads (positional arguments). FINAL may not be one of them nor hold one, because
-  /// replacing it would delete them; an existing FINAL must be a folder of reckon's outputs (it has a run.json) or
-  /// empty, so that --out on a folder of other files never deletes them. Throws InputError otherwise.
-  OutputFolder(std::string final_path, const std::vector<std::string>& inputs, std::ostream& log);
+  /// `command`: the subcommand writing the folder, as its run record names it. `inputs`: what the run reads
+  /// (positional arguments). FINAL may not be one of them nor hold one, because replacing it would delete them; an
+  /// existing FINAL must be empty or an earlier run's outputs (WhyFolderIsNotReplaceable). Throws InputError
+  /// otherwise.
+  OutputFolder(std::string final_path, const std::string& command, const std::vector<std::string>& inputs,
+               std::ostream& log);
   ~OutputFolder();
   OutputFolder(const OutputFolder&) = delete;
   OutputFolder& operator=(const OutputFolder&) = delete;

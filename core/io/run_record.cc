@@ -75,6 +75,16 @@ std::vector<std::string> FilesUnder(const std::string& path) {
   return files;
 }
 
+nlohmann::json ListOutputs(const std::string& folder) {
+  namespace fs = std::filesystem;
+  nlohmann::json outputs = nlohmann::json::array();
+  for (const std::string& f : FilesUnder(folder)) {
+    const std::string name = fs::path(f).lexically_relative(folder).generic_string();
+    if (name != "run.json") outputs.push_back({{"file", name}});
+  }
+  return outputs;
+}
+
 std::string RunRecordText(const RunRecord& record) {
   nlohmann::json j;
   j["reckon_version"] = kVersion;

@@ -22,6 +22,11 @@ std::vector<std::string> Sha256OfFiles(const std::vector<std::string>& paths);
 /// Every regular file under `path` (or `path` itself if it is a file), sorted, for checksumming.
 std::vector<std::string> FilesUnder(const std::string& path);
 
+/// The files under `folder` but its run.json, as a run record's results.outputs: [{"file": path relative to the
+/// folder}], sorted. What a later run into the same --out may replace (core/io/output_folder.h); `compare` and
+/// `batch` add each file's "sha256".
+nlohmann::json ListOutputs(const std::string& folder);
+
 struct RunRecord {
   std::string command;                 ///< The subcommand ("compare", "epochs", ...).
   std::vector<std::string> argv;       ///< The whole command line as given.

@@ -28,13 +28,19 @@ std::string Fresh(const std::string& name) {
   return dir.string();
 }
 
+// A run record of command "test" whose outputs are `file` (none where empty), on one line.
+std::string RecordListing(const std::string& file) {
+  const std::string outputs = file.empty() ? "[]" : "[{\"file\": \"" + file + "\"}]";
+  return "{\"reckon_version\": \"0\", \"command\": \"test\", \"results\": {\"outputs\": " + outputs + "}}";
+}
+
 TEST(OutputFolderTest, CommitReplacesThePreviousSetAsAWhole) {
   const std::string out = Fresh("replace") + "/out";
-  WriteTestFile(out + "/run.json", "{}");
+  WriteTestFile(out + "/run.json", RecordListing("tracks/old/track.csv"));
   WriteTestFile(out + "/tracks/old/track.csv", "stale");
   std::ostringstream log;
   {
-    OutputFolder folder(out, {}, log);
+    OutputFolder folder(out, "test", {}, log);
     EXPECT_NE(folder.path(), out);
     WriteFileAtomically(folder.path() + "/run.json", "{\"new\": 1}");
     EXPECT_TRUE(fs::exists(out + "/tracks/old/track.csv"));  // Nothing of FINAL changes before Commit().
@@ -49,11 +55,12 @@ TEST(OutputFolderTest, CommitReplacesThePreviousSetAsAWhole) {
 
 TEST(OutputFolderTest, WithoutCommitThePreviousSetStays) {
   const std::string out = Fresh("abandon") + "/out";
-  WriteTestFile(out + "/run.json", "previous");
+  const std::string previous = RecordListing("");
+  WriteTestFile(out + "/run.json", previous);
   std::ostringstream log;
   std::string staging;
   {
-    OutputFolder folder(out, {}, log);
+    OutputFolder folder(out, "test", {}, log);
     staging = folder.path();
     WriteFileAtomically(staging + "/run.json", "half of a new set");
   }
@@ -61,14 +68,14 @@ TEST(OutputFolderTest, WithoutCommitThePreviousSetStays) {
   std::ifstream in(out + "/run.json");
   std::string text;
   std::getline(in, text);
-  EXPECT_EQ(text, "previous");
+  EXPECT_EQ(text, previous);
 }
 
 TEST(OutputFolderTest, ASecondOwnerIsRefusedWhileTheFirstHoldsTheLock) {
   const std::string out = Fresh("lock") + "/out";
   std::ostringstream log;
-  OutputFolder first(out, {}, log);
-  EXPECT_TRUE(Contains(ErrorOf([&] { OutputFolder second(out, {}, log); }), "another reckon run"));
+  OutputFolder first(out, "test", {}, log);
+  EXPECT_TRUE(Contains(ErrorOf([&] { OutputFolder second(out, "test", {}, log); }), "another reckon run"));
   EXPECT_TRUE(Contains(ErrorOf([&] { OutputLock lock(out); }), "another reckon run"));
 }
 
@@ -76,13 +83,39 @@ TEST(OutputFolderTest, RefusesFoldersOfOtherFilesAndFoldersHoldingInputs) {
   const std::string dir = Fresh("refuse");
   WriteTestFile(dir + "/thesis/chapter1.tex", "years of work");
   std::ostringstream log;
-  EXPECT_TRUE(Contains(ErrorOf([&] { OutputFolder f(dir + "/thesis", {}, log); }), "did not write"));
+  EXPECT_TRUE(Contains(ErrorOf([&] { OutputFolder f(dir + "/thesis", "test", {}, log); }), "did not write"));
   WriteTestFile(dir + "/study/d1/deployment.toml", "id = \"x\"");
-  EXPECT_TRUE(Contains(ErrorOf([&] { OutputFolder f(dir + "/study", {dir + "/study/d1/deployment.toml"}, log); }),
+  EXPECT_TRUE(Contains(ErrorOf([&] { OutputFolder f(dir + "/study", "test", {dir + "/study/d1/deployment.toml"}, log); }),
                        "an input of this run"));
-  EXPECT_TRUE(Contains(ErrorOf([&] { OutputFolder f(dir + "/study", {dir + "/study"}, log); }), "an input"));
-  EXPECT_TRUE(Contains(ErrorOf([&] { OutputFolder f(".", {}, log); }), "a name of its own"));
+  EXPECT_TRUE(Contains(ErrorOf([&] { OutputFolder f(dir + "/study", "test", {dir + "/study"}, log); }), "an input"));
+  EXPECT_TRUE(Contains(ErrorOf([&] { OutputFolder f(".", "test", {}, log); }), "a name of its own"));
   EXPECT_TRUE(fs::exists(dir + "/thesis/chapter1.tex"));
+}
+
+// A folder of an earlier run is replaced only when it holds that run's outputs alone, and the run was of the same
+// command: a file of the user's beside them, another command's folder (a study `simulate` wrote) or a run.json that
+// is not a record keeps the folder as it is.
+TEST(OutputFolderTest, ReplacesOnlyAnEarlierRunsOwnOutputs) {
+  const std::string dir = Fresh("earlier");
+  std::ostringstream log;
+  WriteTestFile(dir + "/a/run.json", RecordListing("track.csv"));
+  WriteTestFile(dir + "/a/track.csv", "the earlier run's");
+  EXPECT_EQ(WhyFolderIsNotReplaceable(dir + "/a", "test"), "");
+  WriteTestFile(dir + "/a/notes/thesis.docx", "the user's");
+  EXPECT_TRUE(Contains(ErrorOf([&] { OutputFolder f(dir + "/a", "test", {}, log); }),
+                       "holds notes/thesis.docx, which its run.json does not list"));
+  EXPECT_TRUE(Contains(ErrorOf([&] { OutputFolder f(dir + "/a", "run", {}, log); }),
+                       "holds the outputs of a `reckon test`"));
+  WriteTestFile(dir + "/b/run.json", "{}");
+  WriteTestFile(dir + "/b/track.csv", "x");
+  EXPECT_TRUE(Contains(ErrorOf([&] { OutputFolder f(dir + "/b", "test", {}, log); }), "not a reckon run record"));
+  // A record that lists no outputs (written before records listed them) replaces nothing but itself.
+  WriteTestFile(dir + "/c/run.json", "{\"reckon_version\": \"0\", \"command\": \"test\", \"results\": {}}");
+  EXPECT_EQ(WhyFolderIsNotReplaceable(dir + "/c", "test"), "");
+  WriteTestFile(dir + "/c/track.csv", "x");
+  EXPECT_TRUE(Contains(WhyFolderIsNotReplaceable(dir + "/c", "test"), "holds track.csv"));
+  EXPECT_TRUE(fs::exists(dir + "/a/notes/thesis.docx"));
+  EXPECT_TRUE(fs::exists(dir + "/b/track.csv"));
 }
 
 TEST(OutputFolderTest, AKilledRunsTemporariesAreRemovedAndListed) {
@@ -91,7 +124,7 @@ TEST(OutputFolderTest, AKilledRunsTemporariesAreRemovedAndListed) {
   WriteTestFile(dir + "/out.csv.tmp.123", "another output's temporary: left alone");
   WriteTestFile(dir + "/outx.tmp.5", "another name: left alone");
   std::ostringstream log;
-  OutputFolder folder(dir + "/out", {}, log);
+  OutputFolder folder(dir + "/out", "test", {}, log);
   EXPECT_FALSE(fs::exists(dir + "/out.tmp.999999"));
   EXPECT_TRUE(Contains(log.str(), "removed " + dir + "/out.tmp.999999, left by a killed run"));
   EXPECT_TRUE(fs::exists(dir + "/outx.tmp.5"));
