@@ -93,3 +93,15 @@ endif()
 reckon_run(EXPECT_RC 2 ARGS run ${TMP}/escape/deployment.toml --method dcdr --speed-model 5,0.2 --out ${TMP}/run_escape
            OUT_VAR out)
 reckon_expect_contains("${out}" "is not a plain name" "run refuses the id too")
+
+# An id shaped like a file the batch writes beside the deployments' folders (summary.csv) would take its place and
+# stop the batch: refused as that deployment's failure, the batch's summary and record written for the others.
+string(REGEX REPLACE "id = \"[^\"]*\"" "id = \"summary.csv\"" clash "${escape}")
+file(WRITE ${TMP}/escape/deployment.toml "${clash}")
+reckon_run(EXPECT_RC 3 ARGS batch ${TMP}/study_escape.toml --method dcdr --out ${TMP}/out_clash OUT_VAR out)
+reckon_expect_contains("${out}" "looks like a file reckon writes" "the id is refused")
+reckon_expect_file(${TMP}/out_clash/summary.csv)
+reckon_expect_file(${TMP}/out_clash/batch.run.json)
+if(IS_DIRECTORY ${TMP}/out_clash/summary.csv)
+  message(FATAL_ERROR "the deployment's folder took the summary's name")
+endif()
