@@ -215,6 +215,24 @@ HashedInputs HashInputs(const std::vector<std::string>& files) {
   return HashedInputs{files, Sha256OfFiles(files)};
 }
 
+// Why `dir` does not hold every output its run `record` lists, each with its recorded SHA-256, or "".
+std::string OutputsMismatch(const fs::path& dir, const nlohmann::json& record) {
+  const nlohmann::json& results = record.contains("results") ? record["results"] : nlohmann::json();
+  const nlohmann::json outputs =
+      results.is_object() ? results.value("outputs", nlohmann::json::array()) : nlohmann::json::array();
+  if (!outputs.is_array() || outputs.empty()) return "its run.json lists no outputs";
+  for (const nlohmann::json& out : outputs) {
+    if (!out.is_object()) return "its run.json's outputs are not a list of files";
+    const std::string name = out.value("file", std::string());
+    const fs::path file = dir / name;
+    if (!fs::is_regular_file(file)) return name + " is missing";
+    if (Sha256OfFile(file.string()) != out.value("sha256", std::string())) {
+      return name + " is not the file its run.json lists (another SHA-256)";
+    }
+  }
+  return "";
+}
+
 // The results of an earlier run of the same work in `dir`, or null when it must be redone: no record, another
 // reckon version (an upgrade may change any output), other options or inputs, or an output missing or changed since.
 nlohmann::json UpToDate(const fs::path& dir, const nlohmann::json& options, const nlohmann::json& inputs) {
@@ -226,18 +244,24 @@ nlohmann::json UpToDate(const fs::path& dir, const nlohmann::json& options, cons
   nlohmann::json recorded_options = record["options"];
   recorded_options.erase("speed_model_source");
   if (recorded_options != options || record.value("inputs", nlohmann::json()) != inputs) return nullptr;
-  const nlohmann::json outputs = record["results"].value("outputs", nlohmann::json::array());
-  if (outputs.empty()) return nullptr;
-  for (const nlohmann::json& out : outputs) {
-    const fs::path file = dir / out.value("file", std::string());
-    if (!fs::is_regular_file(file) || Sha256OfFile(file.string()) != out.value("sha256", std::string())) {
-      return nullptr;
-    }
-  }
+  if (!OutputsMismatch(dir, record).empty()) return nullptr;
   nlohmann::json results = record["results"];
   results["wall_time_s"] = record.value("wall_time_s", kNaN);
   return results;
 }
+
+}  // namespace
+
+std::string WhyMethodFolderIsIncomplete(const std::string& dir) {
+  std::ifstream in(fs::path(dir) / "run.json");
+  if (!in) return dir + ": no run.json (the folder is missing or was not completed)";
+  const nlohmann::json record = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (record.is_discarded() || !record.is_object()) return dir + "/run.json: not a run record";
+  const std::string why = OutputsMismatch(dir, record);
+  return why.empty() ? "" : dir + ": " + why;
+}
+
+namespace {
 
 void FillFromResults(const nlohmann::json& results, BatchRow* row) {
   row->epochs = results.value("epochs", std::size_t{0});

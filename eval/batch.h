@@ -86,6 +86,10 @@ struct BatchRow {
 std::vector<BatchRow> RunBatch(const std::string& study_path, const std::string& out_dir,
                                const BatchOptions& options, std::ostream& out);
 
+/// Why the method folder `dir` (OUT/ID/METHOD) does not hold the complete outputs its run.json lists, each with the
+/// SHA-256 recorded there, or "" when it does. What a resumed batch and a merge check before they trust a folder.
+std::string WhyMethodFolderIsIncomplete(const std::string& dir);
+
 /// Joins the shard summaries found in `shard_dirs` (every summary.shard-K-of-N.csv, K = 0..N-1, each exactly once)
 /// into `out_dir`/summary.csv, copying each shard's method folders into `out_dir` when it is elsewhere (each staged
 /// and put in place whole, WriteMethodFolder), and prints the table to `out`; `argv` is recorded in the merged run

@@ -113,7 +113,15 @@ std::vector<BatchRow> MergeBatches(const std::vector<std::string>& shard_dirs, c
     const fs::path from = fs::path(shard_of_index[r.index]->dir) / r.id / r.method;
     const fs::path to = fs::path(out_dir) / r.id / r.method;
     const bool elsewhere = !fs::exists(to) || !fs::equivalent(from, to);
-    if (r.status == "ok" && fs::is_directory(from) && elsewhere) {
+    // A row the shard reported ok is trusted only with its complete outputs: a folder removed or changed since would
+    // be listed as done with no track, or with another one.
+    const std::string incomplete = r.status == "ok" ? WhyMethodFolderIsIncomplete(from.string()) : "";
+    if (!incomplete.empty()) {
+      r.status = "failed";
+      r.reason = "merge: " + incomplete + "; rerun that shard (batch resumes what is complete)";
+      r.rms_m = r.dp = r.cv_rms_m = kNaN;
+    }
+    if (r.status == "ok" && elsewhere) {
       // Staged and swapped in whole, as batch writes it: a merge killed or failed midway leaves each method folder
       // with its previous complete set (tests/apps/batch_merge_faults.cmake).
       RemoveKilledRuns(to);
