@@ -185,8 +185,9 @@ void CheckSmootherInput(const std::vector<Epoch>& epochs, const std::vector<Loca
     if (!std::isfinite(f.t_s) || !std::isfinite(f.east_m) || !std::isfinite(f.north_m)) {
       throw InputError(at() + ": time or position is not finite; drop the fix");
     }
-    if (!(std::isnan(f.h_acc_m) || f.h_acc_m > 0.0)) {
-      throw InputError(at() + ": h_acc_m must be > 0 or missing (NaN); fix or drop the accuracy column");
+    // 0 is a module's report (the readers take [0, 10000] m): FixSigma floors it at fix_sigma_floor_m.
+    if (!(std::isnan(f.h_acc_m) || f.h_acc_m >= 0.0)) {
+      throw InputError(at() + ": h_acc_m must be >= 0 or missing (NaN); fix or drop the accuracy column");
     }
     if (i > 0 && !(f.t_s > fixes[i - 1].t_s)) {
       throw InputError(at() + ": fixes must be strictly increasing in time (fix " + std::to_string(i - 1) + " is at " +

@@ -276,6 +276,19 @@ TEST(Smoother, BadInputIsAnInputErrorThatSaysWhatToDo) {
   nan_fix[1].north_m = kNaN;
   EXPECT_TRUE(contains(ErrorOf(trial.epochs, nan_fix), "fix 1"));
 
+  // An accuracy of 0 m is a module's report (the readers take [0, 10000] m): floored at fix_sigma_floor_m like any
+  // below it, so the track is the one with the fix at the floor's accuracy. A negative one is refused.
+  std::vector<LocalFix> zero_acc = trial.fixes, floor_acc = trial.fixes, negative_acc = trial.fixes;
+  zero_acc[1].h_acc_m = 0.0;
+  floor_acc[1].h_acc_m = SmootherOptions{}.fix_sigma_floor_m;  // Per axis h/√2, below the floor too.
+  const SmootherResult at_zero = Smooth(trial.epochs, zero_acc, White(), nullptr);
+  const SmootherResult at_floor = Smooth(trial.epochs, floor_acc, White(), nullptr);
+  ASSERT_EQ(at_zero.track.points.size(), at_floor.track.points.size());
+  EXPECT_EQ(0, std::memcmp(at_zero.track.points.data(), at_floor.track.points.data(),
+                           at_zero.track.points.size() * sizeof(TrackPoint)));
+  negative_acc[1].h_acc_m = -1.0;
+  EXPECT_TRUE(contains(ErrorOf(trial.epochs, negative_acc), "h_acc_m must be >= 0"));
+
   std::vector<LocalFix> far_fixes = trial.fixes;
   for (LocalFix& f : far_fixes) f.t_s += 1e6;
   EXPECT_TRUE(contains(ErrorOf(trial.epochs, far_fixes), "one clock"));
