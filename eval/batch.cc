@@ -181,6 +181,7 @@ Plan MakePlan(const std::string& study_path, const BatchOptions& o) {
   // Every entry, not only this shard's: shards must agree on the names whichever of them runs.
   for (std::size_t i = 0; i < n; ++i) {
     try {
+      if (!plan.study.entries[i].problem.empty()) throw InputError(plan.study.entries[i].problem);
       plan.ids[i] = OneLine(PeekId(plan.study.entries[i].path));
     } catch (const InputError& e) {
       plan.errors[i] = OneLine(e.what());

@@ -95,6 +95,7 @@ void ReadTrials(const Study& study, unsigned threads, Comparison* c) {
     Trial& t = c->trials[i];
     t.path = e.path;
     try {
+      if (!e.problem.empty()) throw InputError(e.problem);
       t.data = Prepare(ReadDeployment(e.path, c->o.overrides));
     } catch (const std::exception& error) {
       t.failure = ReasonOf(error);

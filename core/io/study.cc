@@ -47,7 +47,7 @@ Study FromManifest(const std::string& source, const std::string& manifest_path, 
     e.individual = entry.String("individual").value_or(std::string());
     e.trial = entry.String("trial").value_or(std::string());
     if (!fs::exists(e.path)) {
-      throw InputError(At(manifest_path, entry.Line("path"), "deployment '" + e.path + "' does not exist; fix its path"));
+      e.problem = At(manifest_path, entry.Line("path"), "deployment '" + e.path + "' does not exist; fix its path");
     }
     study.entries.push_back(e);
   }
@@ -71,7 +71,7 @@ Study LoadStudy(const std::string& path) {
                                    "description (no id); add [[deployment]] tables with a path each"));
     }
     study.name = fs::path(path).stem().string();
-    study.entries.push_back({path, "", ""});
+    study.entries.push_back({path, "", "", ""});
     return study;
   }
   const fs::path dir(path);
@@ -80,11 +80,11 @@ Study LoadStudy(const std::string& path) {
     return FromManifest(path, manifest, ParseTomlFile(manifest, kManifest));
   }
   if (IsPhyphoxFolder(path)) {
-    study.entries.push_back({path, "", ""});
+    study.entries.push_back({path, "", "", ""});
     return study;
   }
   if (fs::exists(dir / "deployment.toml")) {
-    study.entries.push_back({(dir / "deployment.toml").string(), "", ""});
+    study.entries.push_back({(dir / "deployment.toml").string(), "", "", ""});
     return study;
   }
   std::vector<std::string> found;
@@ -101,7 +101,7 @@ Study LoadStudy(const std::string& path) {
     throw InputError(path + ": no deployments found (no study.toml, no *.toml, no subfolder with deployment.toml or a "
                             "phyphox export)");
   }
-  for (const std::string& f : found) study.entries.push_back({f, "", ""});
+  for (const std::string& f : found) study.entries.push_back({f, "", "", ""});
   return study;
 }
 

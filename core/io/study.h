@@ -12,6 +12,9 @@ struct StudyEntry {
   std::string path;        ///< Deployment description (TOML) or phyphox folder, resolved against the manifest.
   std::string individual;  ///< From the manifest; overrides the description's `individual` when set.
   std::string trial;       ///< From the manifest; overrides the description's `trial` when set.
+  /// Why this entry cannot be read (its path does not exist), naming the manifest's line; "" when it can. A study or
+  /// batch reports it as that deployment's failure and runs the others.
+  std::string problem;
 };
 
 struct Study {
@@ -27,8 +30,8 @@ struct Study {
 ///   `deployment.toml`;
 /// - a folder of deployments: every `*.toml` in it and every subfolder holding a `deployment.toml` or a phyphox
 ///   export, sorted by path.
-/// Throws InputError naming the path when it does not exist, the manifest is malformed, a listed deployment does not
-/// exist, or nothing is found.
+/// Throws InputError naming the path when it does not exist, the manifest is malformed, or nothing is found. A
+/// listed deployment that does not exist is kept, with its `problem`.
 Study LoadStudy(const std::string& path);
 
 /// True if `folder` looks like a phyphox export (it has Accelerometer.csv or Location.csv).

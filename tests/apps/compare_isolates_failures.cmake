@@ -41,3 +41,17 @@ file(WRITE ${TMP}/bad/only/gps.csv "not,a,gps,file\n")
 reckon_run(EXPECT_RC 2 ARGS compare ${TMP}/bad/only/deployment.toml --out ${TMP}/out_bad --no-figures OUT_VAR out)
 reckon_expect_contains("${out}" "no deployment could be read" "an empty study is an error")
 reckon_expect_contains("${out}" "gps.csv" "and gives the reason")
+
+# A deployment the manifest lists but whose description is gone: that deployment fails (its manifest line named),
+# the study and a batch over it go on.
+file(COPY ${DATA}/sample/ DESTINATION ${TMP}/gone)
+file(REMOVE ${TMP}/gone/d02/t1/deployment.toml)
+reckon_run(EXPECT_RC 3 ARGS compare ${TMP}/gone/study.toml --out ${TMP}/out_gone --fixes-per-hour 12 --no-figures
+           --no-smoother OUT_VAR out)
+reckon_expect_contains("${out}" "study.toml:" "the manifest's line is named")
+reckon_expect_contains("${out}" "does not exist" "the reason is given")
+reckon_expect_contains("${out}" "Table 1" "the rest are still scored")
+reckon_run(EXPECT_RC 3 ARGS batch ${TMP}/gone/study.toml --method dcdr --fixes-per-hour 12 --out ${TMP}/batch_gone
+           OUT_VAR out)
+reckon_expect_contains("${out}" "does not exist" "the batch reports it")
+reckon_expect_file(${TMP}/batch_gone/d01-t1/dcdr/track.csv)

@@ -52,8 +52,12 @@ TEST(StudyTest, BadStudiesAreErrorsNamingThePath) {
   EXPECT_TRUE(Contains(ErrorOf([] { LoadStudy(kStudyTmp + "/nothing"); }), "/nothing"));
   std::filesystem::create_directories(kStudyTmp + "/empty");
   EXPECT_TRUE(Contains(ErrorOf([] { LoadStudy(kStudyTmp + "/empty"); }), "no deployments found"));
+  // A listed deployment that is gone is that deployment's problem, with the manifest's line, not the study's.
   const std::string missing = WriteTestFile(kStudyTmp + "/bad/study.toml", "[[deployment]]\npath = \"gone.toml\"\n");
-  EXPECT_TRUE(Contains(ErrorOf([&] { LoadStudy(missing); }), "does not exist"));
+  const Study with_gone = LoadStudy(missing);
+  ASSERT_EQ(with_gone.entries.size(), 1u);
+  EXPECT_TRUE(Contains(with_gone.entries[0].problem, "study.toml:2")) << with_gone.entries[0].problem;
+  EXPECT_TRUE(Contains(with_gone.entries[0].problem, "does not exist"));
   const std::string no_path = WriteTestFile(kStudyTmp + "/bad2/study.toml", "[[deployment]]\ntrial = \"t\"\n");
   EXPECT_TRUE(Contains(ErrorOf([&] { LoadStudy(no_path); }), "without `path`"));
   const std::string broken = WriteTestFile(kStudyTmp + "/bad3/study.toml", "[[deployment]\n");
