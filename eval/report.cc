@@ -63,6 +63,8 @@ Columns Collect(const MethodRateResult& r, Reference reference) {
     c.dp.push_back(t->dp);
     c.d_a_km.push_back(t->d_a_m / 1000.0);
     ++c.n;
+    // One whose 2D-RMS is NaN (no second of the reference in its scored span) is not one of the n reported.
+    if (std::isfinite(t->rms_m)) ++c.n_scored;
   }
   return c;
 }
@@ -350,7 +352,7 @@ nlohmann::json SummaryJson(const std::vector<MethodRateResult>& results, std::ui
       nlohmann::json entry{{"rms_m", QuartilesJson(c.rms_m)},
                            {"dp", QuartilesJson(c.dp)},
                            {"distance_km", QuartilesJson(c.d_a_km)},
-                           {"n_individuals", c.n},
+                           {"n_individuals", c.n_scored},
                            {"battery_life_days", BatteryLifeDays(battery, r.fixes_per_hour, imu)},
                            {"mean_current_ma", AverageCurrentMa(battery, r.fixes_per_hour, imu)}};
       methods[r.method][RateKey(r.fixes_per_hour)] = entry;
@@ -385,7 +387,7 @@ std::string SweepCsv(const std::vector<MethodRateResult>& results, const Battery
       if (c.n == 0) continue;
       const Quartiles rms = ComputeQuartiles(c.rms_m);
       const Quartiles dp = ComputeQuartiles(c.dp);
-      os << ReferenceName(reference) << "," << r.method << "," << RateKey(r.fixes_per_hour) << "," << c.n << ","
+      os << ReferenceName(reference) << "," << r.method << "," << RateKey(r.fixes_per_hour) << "," << c.n_scored << ","
          << Fixed(rms.p25, 4) << "," << Fixed(rms.median, 4) << "," << Fixed(rms.p75, 4) << "," << Fixed(dp.p25, 4)
          << "," << Fixed(dp.median, 4) << "," << Fixed(dp.p75, 4) << ","
          << Fixed(Percentile(c.d_a_km, 50.0), 4) << ","

@@ -23,7 +23,8 @@ std::vector<std::string> MethodsInOrder(const std::vector<MethodRateResult>& res
 // Per-individual values of one score set: pooled RMS, D_p, d_a (km).
 struct Columns {
   std::vector<double> rms_m, dp, d_a_km;
-  std::size_t n = 0;
+  std::size_t n = 0;         ///< Individuals with a score against the reference (the percentiles' values).
+  std::size_t n_scored = 0;  ///< Of those, with a finite 2D-RMS: the n the tables report (the percentiles skip NaN).
 };
 
 /// The per-individual values of `r` against `reference`.

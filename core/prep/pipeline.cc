@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/io/time_parse.h"
 #include "core/io/truth.h"
 #include "core/prep/gps_prep.h"
 
@@ -125,6 +126,19 @@ std::vector<TrackPoint> AsTrackPoints(const std::vector<LocalFix>& fixes) {
 
 namespace {
 
+// A true path that shares no time with the epochs would score every method against nothing (NaN, or clamped to one
+// end): an error naming the file, with both spans.
+void CheckTruthOverlapsEpochs(const std::string& path, const std::vector<TrackPoint>& truth,
+                              const std::vector<Epoch>& epochs) {
+  if (truth.empty() || epochs.empty()) return;
+  const double start_s = epochs.front().t_s, end_s = epochs.back().t_s + epochs.back().dt_s;
+  if (truth.back().t_s >= start_s && truth.front().t_s <= end_s) return;
+  throw InputError(path + ": the true path (" + FormatIso8601(truth.front().t_s) + " to " +
+                   FormatIso8601(truth.back().t_s) + ") shares no time with the sensor data's epochs (" +
+                   FormatIso8601(start_s) + " to " + FormatIso8601(end_s) +
+                   "); check that it belongs to this deployment and that both clocks are UTC");
+}
+
 // Prepare, with `consumed` (the deployment's own collar_epochs, when the caller gives the deployment up) calibrated
 // in place of a copy: their memory goes back as the calibrated epochs fill.
 PreparedDeployment PrepareDeployment(const Deployment& d, std::vector<CollarEpoch>* consumed, unsigned threads) {
@@ -199,6 +213,7 @@ PreparedDeployment PrepareDeployment(const Deployment& d, std::vector<CollarEpoc
   if (!d.truth_file.empty()) {
     p.true_path = ReadTruePath(d.truth_file, *p.frame);
     s.true_path_seconds = p.true_path.size();
+    CheckTruthOverlapsEpochs(d.truth_file, p.true_path, p.epochs);
   }
   return p;
 }

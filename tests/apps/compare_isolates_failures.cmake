@@ -55,3 +55,14 @@ reckon_run(EXPECT_RC 3 ARGS batch ${TMP}/gone/study.toml --method dcdr --fixes-p
            OUT_VAR out)
 reckon_expect_contains("${out}" "does not exist" "the batch reports it")
 reckon_expect_file(${TMP}/batch_gone/d01-t1/dcdr/track.csv)
+
+# A true path that shares no time with its deployment's sensor data (here a day later) scored every method against
+# nothing while the tables still counted that individual: it is that deployment's reading failure, naming the file.
+file(COPY ${DATA}/sample/ DESTINATION ${TMP}/late)
+file(WRITE ${TMP}/late/d02/t2/truth.csv "time,lat_deg,lon_deg\n1800000000.0,51.5,-0.1\n1800000001.0,51.5,-0.1\n")
+reckon_run(EXPECT_RC 3 ARGS compare ${TMP}/late/study.toml --out ${TMP}/out_late --fixes-per-hour 12 --no-figures
+           --no-smoother OUT_VAR out)
+reckon_expect_contains("${out}" "truth.csv: the true path" "the truth file is named")
+reckon_expect_contains("${out}" "shares no time with the sensor data" "and why")
+reckon_run(EXPECT_RC 2 ARGS run ${TMP}/late/d02/t2/deployment.toml --method gps --out ${TMP}/run_late OUT_VAR out)
+reckon_expect_contains("${out}" "shares no time" "run refuses it too")

@@ -217,6 +217,23 @@ TEST(SweepCsv, OneRowPerMethodRateAndReference) {
   EXPECT_NE(text.find("months"), std::string::npos);
 }
 
+// An individual whose score is NaN (no second of the reference in its span) is left out of n, as the percentiles
+// leave it out of their values: n and the quartiles describe the same individuals.
+TEST(SweepCsv, AnIndividualWithoutAScoreIsNotCounted) {
+  std::vector<MethodRateResult> results = PaperResults(true);
+  results[0].individuals[4].vs_true.rms_m = kNaN;
+  results[0].individuals[4].vs_true.dp = kNaN;
+  const auto rows = ParseCsv(SweepCsv(results, BatteryModel{}));
+  ASSERT_EQ(rows.size(), 5u);
+  const auto& header = rows[0];
+  const std::size_t n_col =
+      static_cast<std::size_t>(std::find(header.begin(), header.end(), "n_individuals") - header.begin());
+  ASSERT_LT(n_col, header.size());
+  EXPECT_EQ(rows[1][n_col], "9");  // Against the 1 Hz GPS every one has a score.
+  EXPECT_EQ(rows[4][0], "true_path");
+  EXPECT_EQ(rows[4][n_col], "8");
+}
+
 bool IsPng(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   char magic[8] = {};
