@@ -1,5 +1,6 @@
 // reckon epochs: one deployment's calibrated 2 s epochs (VeDBA, heading, stationary flag, GPS mean speed) to CSV,
 // with a summary of what was read and fitted.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -36,12 +37,27 @@ void RunEpochs(const EpochsArgs& args) {
   if (args.format != "csv" && args.format != "netcdf") {
     throw InputError("--format '" + args.format + "': choose csv or netcdf");
   }
+  if (args.out.empty() || args.out.back() == '/') {
+    throw InputError("epochs --out '" + args.out + "': give a file name, e.g. --out out/epochs.csv");
+  }
   // The run owns FILE and FILE.run.json until it ends: a second run into the same file stops here.
   const OutputLock lock(args.out);
   for (const std::string& action : CleanUpKilledRuns(args.out)) std::cout << "note: " << action << "\n";
   const std::string record_path = args.out + ".run.json";
   CheckOutputFilePath(args.out);
   CheckOutputFilePath(record_path);
+  // An input named as --out is refused as one (AtomicFile, once the inputs are read); any other file of the user's
+  // here, before the work.
+  const std::vector<std::string> inputs = DeploymentFiles(args.deployment);
+  const bool is_input = std::any_of(inputs.begin(), inputs.end(), [&](const std::string& f) {
+    std::error_code ec;
+    return std::filesystem::equivalent(f, args.out, ec);
+  });
+  const std::string why = is_input ? "" : WhyFileIsNotReplaceable(args.out, "epochs");
+  if (!why.empty()) {
+    throw InputError(At(args.out, 0, why + "; reckon replaces only its own outputs: remove it or choose another "
+                                          "--out"));
+  }
   RunRecord record = StartRunRecord("epochs");
   const PreparedDeployment prepared = ReadAndPrepare(args.deployment, args.overrides, WorkerThreads(args.threads));
   PrintPrepareSummary(std::cout, prepared);

@@ -191,6 +191,19 @@ std::string WhyFolderIsNotReplaceable(const std::string& folder, const std::stri
   return "";
 }
 
+std::string WhyFileIsNotReplaceable(const std::string& path, const std::string& command) {
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(path, ec))) return "";
+  std::ifstream in(path + ".run.json");
+  if (!in) return "exists, and no " + fs::path(path).filename().string() + ".run.json beside it says reckon wrote it";
+  const nlohmann::json record = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (record.is_discarded() || !record.is_object() || !record.contains("reckon_version") ||
+      record.value("command", std::string()) != command) {
+    return "exists, and the run.json beside it is not the record of an earlier `reckon " + command + "`";
+  }
+  return "";
+}
+
 OutputFolder::OutputFolder(std::string final_path, const std::string& command, const std::vector<std::string>& inputs,
                            std::ostream& log)
     : final_(FolderName(final_path)),

@@ -55,6 +55,11 @@ void ReplaceFolder(const std::string& staging, const std::string& final_path);
 /// README a user added), or on one with a file of the user's beside the outputs, never deletes them.
 std::string WhyFolderIsNotReplaceable(const std::string& folder, const std::string& command);
 
+/// Why the single-file output `path` may not be replaced by a `reckon COMMAND` run, or "" when it may: it is absent,
+/// or PATH.run.json beside it is the record of an earlier run of that command. So `epochs --out` onto a study's
+/// manifest, or any file of the user's, never overwrites it.
+std::string WhyFileIsNotReplaceable(const std::string& path, const std::string& command);
+
 class OutputFolder {
  public:
   /// `command`: the subcommand writing the folder, as its run record names it. `inputs`: what the run reads

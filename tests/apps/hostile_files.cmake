@@ -99,3 +99,16 @@ reckon_expect_contains("${out}" "holds notes/thesis.docx, which its run.json doe
 reckon_expect_file(${TMP}/earlier/notes/thesis.docx)
 file(REMOVE_RECURSE ${TMP}/earlier/notes)
 reckon_run(EXPECT_RC 0 ARGS run ${toml} --method gps --out ${TMP}/earlier)
+# epochs --out onto a file of the user's (here the sample study's manifest): refused before any work, the file kept;
+# an earlier epochs output (with its .run.json beside it) is replaced; a folder's name (FOLDER/) is refused.
+file(SHA256 ${TMP}/S/study.toml manifest_before)
+reckon_run(EXPECT_RC 2 ARGS epochs ${toml} --out ${TMP}/S/study.toml OUT_VAR out)
+reckon_expect_contains("${out}" "no study.toml.run.json beside it" "epochs onto a manifest")
+file(SHA256 ${TMP}/S/study.toml manifest_after)
+if(NOT manifest_before STREQUAL manifest_after)
+  message(FATAL_ERROR "epochs --out overwrote the study's manifest")
+endif()
+reckon_run(EXPECT_RC 0 ARGS epochs ${toml} --out ${TMP}/again.csv)
+reckon_run(EXPECT_RC 0 ARGS epochs ${toml} --out ${TMP}/again.csv)
+reckon_run(EXPECT_RC 2 ARGS epochs ${toml} --out ${TMP}/folder/ OUT_VAR out)
+reckon_expect_contains("${out}" "give a file name" "a folder's name as --out")

@@ -26,12 +26,14 @@ foreach(layout "rows;eobs-mag;export_mag.csv" "bursts;eobs-magbursts;export_magb
   file(WRITE ${d}/export.toml "id = \"anna\"\nindividual = \"Anna\"\n${accel}[mag]\nfile = \"${csv}\"\n"
                               "layout = \"movebank\"\ncalibration = \"none\"\n${gps}")
   reckon_run(EXPECT_RC 0 ARGS epochs ${d}/own_file.toml --out ${d}/own_file.csv)
-  reckon_run(EXPECT_RC 0 ARGS epochs ${d}/export.toml --out ${d}/export.csv OUT_VAR out_${dir})
-  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${d}/own_file.csv ${d}/export.csv RESULT_VARIABLE differ)
+  # (Not --out export.csv: that is the generator's export, which reckon will not overwrite.)
+  reckon_run(EXPECT_RC 0 ARGS epochs ${d}/export.toml --out ${d}/export_epochs.csv OUT_VAR out_${dir})
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${d}/own_file.csv ${d}/export_epochs.csv
+                  RESULT_VARIABLE differ)
   if(NOT differ EQUAL 0)
     message(FATAL_ERROR "the export's magnetometer ${dir} gave other epochs than the same field in its own file")
   endif()
-  file(READ ${d}/export.csv.run.json record)
+  file(READ ${d}/export_epochs.csv.run.json record)
   string(JSON epochs GET "${record}" results prepare epochs)
   if(NOT epochs EQUAL 120)
     message(FATAL_ERROR "${dir}: run record: ${epochs} epochs, expected 120 (30 bursts of 4 complete 2 s windows)")
