@@ -277,14 +277,24 @@ void FillFromResults(const nlohmann::json& results, BatchRow* row) {
   row->cv_rms_m = number(results.value("cross_validation", none), "rms_m");
 }
 
-// The deployment a method runs on: its manifest entry's path and the prepared data, which the last method to run on
+// The deployment a method runs on: its manifest entry and the prepared data, which the last method to run on
 // it may take (nothing reads the data afterwards): the run then gives the epochs' pages back as it passes them
 // (eval/run.h), so that a worker's peak on a year-long collar is what `run`'s is.
 struct StagedDeployment {
-  const std::string& path;
+  const StudyEntry& entry;
   PreparedDeployment& prepared;
   bool last = false;
 };
+
+// The options a method runs a manifest entry with, as its run record keeps them: the run's, and the manifest's
+// individual and trial where it names them (they label the outputs), so that a resumed batch redoes a deployment
+// whose labels the manifest changed.
+nlohmann::json EntryRunOptions(const RunOptions& run, const StudyEntry& entry) {
+  nlohmann::json options = run.ToJson(entry.path);
+  if (!entry.individual.empty()) options["manifest_individual"] = entry.individual;
+  if (!entry.trial.empty()) options["manifest_trial"] = entry.trial;
+  return options;
+}
 
 // One method on a prepared deployment, its outputs and its run record (with the log in it) written into `staging`.
 nlohmann::json RunStaged(const RunOptions& run, const GivenModel& given, const StagedDeployment& d,
@@ -294,7 +304,7 @@ nlohmann::json RunStaged(const RunOptions& run, const GivenModel& given, const S
   const RunOutcome outcome =
       d.last ? RunPrepared(run, given, std::move(d.prepared), staging.string(), log, /*progress=*/false)
              : RunPrepared(run, given, std::as_const(d.prepared), staging.string(), log, /*progress=*/false);
-  record->options = run.ToJson(d.path);
+  record->options = EntryRunOptions(run, d.entry);
   record->options["speed_model_source"] = outcome.model_source;
   record->results = outcome.results;
   record->results["stage_s"] = outcome.stage_s;
@@ -346,7 +356,8 @@ std::vector<BatchRow> RunDeployment(const Plan& plan, std::size_t i, const Batch
       runs[k].method = o.methods[k];
       RemoveKilledRuns(out_dir / plan.ids[i] / ToString(o.methods[k]));
       const nlohmann::json results =
-          o.resume ? UpToDate(out_dir / plan.ids[i] / ToString(o.methods[k]), runs[k].ToJson(entry.path), inputs) : nullptr;
+          o.resume ? UpToDate(out_dir / plan.ids[i] / ToString(o.methods[k]), EntryRunOptions(runs[k], entry), inputs)
+                   : nullptr;
       if (results.is_null()) {
         todo.push_back(k);
         continue;
@@ -367,6 +378,9 @@ std::vector<BatchRow> RunDeployment(const Plan& plan, std::size_t i, const Batch
   PreparedDeployment p;
   try {
     p = Prepare(ReadDeployment(entry.path, o.run.overrides));
+    // The manifest's labels, as compare takes them (the description's own still choose its Movebank rows).
+    if (!entry.individual.empty()) p.individual = entry.individual;
+    if (!entry.trial.empty()) p.trial = entry.trial;
   } catch (const std::exception& e) {
     for (std::size_t k : todo) rows[k].reason = OneLine(e.what());
     return rows;
@@ -376,7 +390,7 @@ std::vector<BatchRow> RunDeployment(const Plan& plan, std::size_t i, const Batch
     if (k != todo.front()) record.start = std::chrono::steady_clock::now();
     try {
       const fs::path dir = out_dir / plan.ids[i] / ToString(o.methods[k]);
-      const StagedDeployment staged{entry.path, p, k == todo.back()};
+      const StagedDeployment staged{entry, p, k == todo.back()};
       FillFromResults(RunMethodInto(runs[k], given[k], staged, dir, &record), &rows[k]);
       rows[k].status = "ok";
     } catch (const std::exception& e) {

@@ -66,3 +66,21 @@ string(JSON redone GET "${record}" reckon_version)
 if(NOT redone STREQUAL version)
   message(FATAL_ERROR "the redone run records version ${redone}, expected ${version}")
 endif()
+
+# The manifest names an individual for a deployment: its outputs carry that label (as compare takes it), and a rerun
+# after the manifest changed it redoes that deployment alone.
+file(READ ${TMP}/study.toml manifest)
+string(REPLACE "path = \"${TMP}/data/d01/t1/deployment.toml\""
+               "path = \"${TMP}/data/d01/t1/deployment.toml\"\nindividual = \"renamed\"" renamed "${manifest}")
+file(WRITE ${TMP}/study.toml "${renamed}")
+set(labelled ${TMP}/study.toml --method dcdr --fixes-per-hour 6 --format csv,movebank --out ${TMP}/labels)
+reckon_run(EXPECT_RC 0 ARGS batch ${labelled})
+file(READ ${TMP}/labels/d01-t1/dcdr/track_movebank.csv movebank)
+if(NOT movebank MATCHES ",renamed,")
+  message(FATAL_ERROR "the manifest's individual is not the track's label:\n${movebank}")
+endif()
+string(REPLACE "individual = \"renamed\"" "individual = \"again\"" again "${renamed}")
+file(WRITE ${TMP}/study.toml "${again}")
+reckon_run(EXPECT_RC 0 ARGS batch ${labelled} OUT_VAR relabelled)
+reckon_expect_contains("${relabelled}" "3 ok (2 up to date" "a changed label redoes that deployment")
+file(WRITE ${TMP}/study.toml "${manifest}")
