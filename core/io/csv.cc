@@ -276,7 +276,21 @@ bool CsvRow::Split(std::string_view text, std::size_t line) {
       i = stop + 1;
     }
   }
+  // (The header itself is split before header_ is filled.)
+  if (header_ != nullptr && !header_->empty() && fields_.size() > header_->size()) CheckExtraFieldsEmpty();
   return true;
+}
+
+void CsvRow::CheckExtraFieldsEmpty() const {
+  // Empty fields past the header's columns are trailing separators, which some loggers write on every row. A value
+  // there has no column: most likely a separator too many earlier in the row, which shifts every value after it.
+  for (std::size_t k = header_->size(); k < fields_.size(); ++k) {
+    if (Trim(fields_[k]).empty()) continue;
+    throw InputError(Where("the row has " + std::to_string(fields_.size()) + " fields, the header " +
+                           std::to_string(header_->size()) + " columns, and field " + std::to_string(k + 1) + " ('" +
+                           ShownText(fields_[k]) +
+                           "') has no column: a separator too many would shift the values after it; fix the row"));
+  }
 }
 
 std::string_view CsvRow::Field(std::size_t column) const {
@@ -394,10 +408,18 @@ void CsvReader::TakeLines(std::size_t pieces, std::size_t piece_bytes, std::vect
 }
 
 int CsvReader::FindColumn(std::string_view name) const {
+  int found = -1;
   for (std::size_t i = 0; i < header_.size(); ++i) {
-    if (header_[i] == name) return static_cast<int>(i);
+    if (header_[i] != name) continue;
+    // A column reckon reads, named twice: either could be meant, and taking the first would be a silent guess.
+    if (found >= 0) {
+      throw InputError(At(path_, 1, "column '" + ShownText(name) + "' appears twice in the header (fields " +
+                                        std::to_string(found + 1) + " and " + std::to_string(i + 1) +
+                                        "); rename or remove one"));
+    }
+    found = static_cast<int>(i);
   }
-  return -1;
+  return found;
 }
 
 int CsvReader::FindAnyColumn(const std::vector<std::string>& candidates) const {

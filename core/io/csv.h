@@ -49,6 +49,8 @@ class CsvRow {
   /// blank or comment line. Throws InputError "FILE:LINE: ..." for a quoted field without its closing quote or
   /// with text after it. The fields are views into `text` (or into the row, for a quoted field with "" inside),
   /// valid until the next Split.
+  /// A data row with more fields than the header's columns is refused unless the extra fields are empty (trailing
+  /// separators).
   bool Split(std::string_view text, std::size_t line);
   /// Leaves the row without fields (the end of the file).
   void Clear() { fields_.clear(); }
@@ -71,6 +73,7 @@ class CsvRow {
   std::string Where(const std::string& what) const;
 
  private:
+  void CheckExtraFieldsEmpty() const;
   std::string path_;
   CsvDialect dialect_;
   const std::vector<std::string>* header_;

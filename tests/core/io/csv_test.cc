@@ -123,6 +123,29 @@ TEST(CsvTest, PlainDecimalsAreTheBitsOfFromChars) {
   }
 }
 
+// Empty fields past the header are trailing separators and pass; a value there (a separator too many earlier in
+// the row, shifting the values after it) stops at its line.
+TEST(CsvTest, AValuePastTheHeadersColumnsIsRefusedAtItsLine) {
+  const std::string path = WriteFile("extra.csv", "time,x\n1,2,\n2,3, ,\n3,4,5\n");
+  CsvReader csv(path);
+  ASSERT_TRUE(csv.NextRow());
+  EXPECT_EQ(csv.Number(1), 2.0);
+  ASSERT_TRUE(csv.NextRow());
+  EXPECT_EQ(csv.Number(1), 3.0);
+  const std::string message = ErrorOf([&] { csv.NextRow(); });
+  EXPECT_NE(message.find(path + ":4: the row has 3 fields, the header 2 columns, and field 3 ('5') has no column"),
+            std::string::npos)
+      << message;
+}
+
+TEST(CsvTest, AColumnNamedTwiceIsRefusedWhenItIsLookedUp) {
+  const std::string path = WriteFile("twice.csv", "time,x,y,x,note,note\n1,2,3,4,a,b\n");
+  CsvReader csv(path);
+  EXPECT_EQ(csv.FindColumn("y"), 2);  // The columns named twice but not read are no concern.
+  const std::string message = ErrorOf([&] { csv.FindColumn("x"); });
+  EXPECT_NE(message.find("column 'x' appears twice in the header (fields 2 and 4)"), std::string::npos) << message;
+}
+
 TEST(CsvTest, UnparsableNumberNamesFileLineColumnAndValue) {
   const std::string path = WriteFile("bad_number.csv", "time,x\n1,2\n2,abc\n");
   CsvReader csv(path);
