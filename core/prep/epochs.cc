@@ -4,12 +4,14 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 #include <utility>
 
 #include <Eigen/Core>
 
 #include "core/error.h"
+#include "core/io/time_parse.h"
 #include "core/io/csv.h"
 #include "core/pages.h"
 #include "core/parallel.h"
@@ -165,6 +167,19 @@ void CheckCollarSpacing(const std::vector<CollarEpoch>& collar, const EpochOptio
     std::ostringstream message;
     message << "on-collar epochs are " << spacing_s << " s apart (median) but epoch_s is " << options.epoch_s
             << " s: set epoch_s = " << spacing_s << " in the deployment description";
+    throw InputError(message.str());
+  }
+  // Each epoch spans epoch_s from its time, so the next may not start inside it (the reader has dropped repeated
+  // times already). Found here, with the row's time, rather than as an overlap deep in a method.
+  for (std::size_t i = 1; i < collar.size(); ++i) {
+    const double step_s = collar[i].t_s - collar[i - 1].t_s;
+    if (step_s >= (1.0 - kCollarSpacingRelTolerance) * options.epoch_s) continue;
+    std::ostringstream message;
+    message << "on-collar epochs: the epoch at " << FormatIso8601(collar[i].t_s) << " (t = " << std::fixed
+            << std::setprecision(3) << collar[i].t_s << " s, data row " << i + 1 << ") starts " << step_s
+            << " s after the one before, inside its " << options.epoch_s
+            << " s window: on-collar epochs may not overlap; fix or drop that row or the one before it in the "
+               "epochs file";
     throw InputError(message.str());
   }
 }

@@ -230,6 +230,17 @@ TEST(EpochsTest, EpochsFromCollarSummaries) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("set epoch_s = 4"), std::string::npos) << e.what();
   }
+  // One epoch 1 s after the one before, inside its 2 s window (the rest 2 s apart): refused with its time and row.
+  std::vector<CollarEpoch> overlapping(40, collar[0]);
+  for (std::size_t k = 0; k < overlapping.size(); ++k) overlapping[k].t_s = 2000.0 + 2.0 * static_cast<double>(k);
+  overlapping[20].t_s -= 1.0;
+  try {
+    EpochsFromCollar(overlapping, cal, EpochOptions(), nullptr);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("(t = 2039.000 s, data row 21) starts 1.000 s after"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(EpochsTest, ConsumingCollarEpochsGivesTheSameEpochsAndEmptiesThem) {
