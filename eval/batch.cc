@@ -174,6 +174,13 @@ struct Plan {
 Plan MakePlan(const std::string& study_path, const BatchOptions& o) {
   Plan plan;
   plan.study = LoadStudy(study_path);
+  // Each deployment by its absolute path: the run records keep the paths, and a resume started from another folder
+  // (a cluster job's) must find them the same.
+  for (StudyEntry& e : plan.study.entries) {
+    std::error_code ec;
+    const fs::path absolute = fs::weakly_canonical(e.path, ec);
+    if (!ec) e.path = absolute.string();
+  }
   const std::size_t n = plan.study.entries.size();
   plan.ids.resize(n);
   plan.errors.resize(n);

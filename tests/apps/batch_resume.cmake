@@ -84,3 +84,13 @@ file(WRITE ${TMP}/study.toml "${again}")
 reckon_run(EXPECT_RC 0 ARGS batch ${labelled} OUT_VAR relabelled)
 reckon_expect_contains("${relabelled}" "3 ok (2 up to date" "a changed label redoes that deployment")
 file(WRITE ${TMP}/study.toml "${manifest}")
+
+# A rerun started from another folder (a cluster job's) finds every deployment up to date: the records keep
+# absolute paths.
+file(MAKE_DIRECTORY ${TMP}/elsewhere)
+execute_process(COMMAND ${RECKON} batch ../study.toml --method dcdr --fixes-per-hour 6 --out ../out
+                WORKING_DIRECTORY ${TMP}/elsewhere RESULT_VARIABLE rc OUTPUT_VARIABLE moved ERROR_VARIABLE moved_err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "batch from another folder: exit status ${rc}\n${moved}${moved_err}")
+endif()
+reckon_expect_contains("${moved}" "3 ok (3 up to date" "a rerun from another folder skips everything")
