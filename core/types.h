@@ -109,6 +109,8 @@ struct ReadReport {
   std::size_t gaps = 0;                    ///< Gaps longer than the gap threshold (data kept; epochs skip them).
   double longest_gap_s = 0.0;
   std::vector<std::string> notes;  ///< Human-readable lines, one per handling ("gps.csv: dropped 12 duplicate rows").
+  /// Handlings that most likely lost data the user meant to keep, with what to do (printed as warnings).
+  std::vector<std::string> warnings;
 };
 
 /// Per-deployment settings that the description file (or the command line) declares.

@@ -372,8 +372,17 @@ void ReportCounts(const std::string& path, const RowRules& rules, const TableCou
                             " row(s) with a missing time or required value");
   }
   if (n.duplicates > 0) {
-    report->notes.push_back(name + ": dropped " + std::to_string(n.duplicates) +
-                            " row(s) repeating the previous row's time");
+    std::string note = name + ": dropped " + std::to_string(n.duplicates) + " row(s) repeating the previous row's time";
+    // Most rows sharing a stamp is a logger that stamps whole seconds, not a few repeated rows: dropping them leaves
+    // one sample a second of a faster stream.
+    if (rules.rate_hz <= 0.0 && 2 * n.duplicates > n.rows) {
+      note += " (" + Formatted("%.0f", 100.0 * static_cast<double>(n.duplicates) / static_cast<double>(n.rows)) +
+              " % of its rows: a logger that stamps whole seconds writes that; give its rate_hz in the stream's "
+              "section, docs/formats.md, so that each second's rows are spread across it)";
+      report->warnings.push_back(note);
+    } else {
+      report->notes.push_back(note);
+    }
   }
   if (n.gaps > 0) {
     report->notes.push_back(name + ": " + std::to_string(n.gaps) + " gap(s) longer than " +

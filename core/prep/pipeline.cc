@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <utility>
 
 #include "core/error.h"
@@ -126,6 +127,57 @@ std::vector<TrackPoint> AsTrackPoints(const std::vector<LocalFix>& fixes) {
 
 namespace {
 
+// The median of every k-th value of `values` (at most about 100,000 of them): enough for a plausibility check.
+double SampledMedian(std::size_t n, const std::function<double(std::size_t)>& value) {
+  std::vector<double> sample;
+  const std::size_t step = std::max<std::size_t>(1, n / 100000);
+  for (std::size_t i = 0; i < n; i += step) {
+    const double v = value(i);
+    if (std::isfinite(v)) sample.push_back(v);
+  }
+  if (sample.empty()) return kNaN;
+  std::nth_element(sample.begin(), sample.begin() + static_cast<long>(sample.size() / 2), sample.end());
+  return sample[sample.size() / 2];
+}
+
+// Sensor data that passes every check of its own but does not read as a collar on an animal (each a silent wrong
+// answer before a review on 22 December 2026): warnings that say what to check.
+// The collar frame is z down: at rest the accelerometer reads (0, 0, -1) g (docs/conventions.md).
+void WarnIfUpsideDown(const Deployment& d, std::vector<std::string>* warnings) {
+  const double z_g =
+      !d.accel_g.empty()
+          ? SampledMedian(d.accel_g.size(), [&](std::size_t i) { return d.accel_g.z[i]; })
+          : SampledMedian(d.collar_epochs.size(), [&](std::size_t i) { return d.collar_epochs[i].mean_acc_g.z; });
+  if (!(z_g > 0.5)) return;
+  warnings->push_back("the accelerometer's collar z reads " + Formatted("%+.2f", z_g) +
+                      " g (median), where a collar at rest reads -1 g (z down): the axes are most likely upside down, "
+                      "which turns every heading; check [accel] axes (docs/formats.md)");
+}
+
+// A magnetometer stuck at one reading gives about one heading throughout (the tilt compensation still moves it by a
+// few degrees: 7.6° on the sample's trial with its magnetometer held at one reading, against 116° as recorded). An
+// animal that moves for 20 minutes or more turns further than 10° of circular SD, which a straight swim's or walk's
+// yaw and course alone exceed; a false warning says what to check, nothing more.
+void WarnIfHeadingStuck(const std::vector<Epoch>& epochs, std::vector<std::string>* warnings) {
+  constexpr std::size_t kMinMovingEpochs = 600;
+  constexpr double kStuckCircularSdDeg = 10.0;
+  double c = 0.0, sn = 0.0;
+  std::size_t moving = 0;
+  for (const Epoch& e : epochs) {
+    if (e.stationary || !std::isfinite(e.heading_rad)) continue;
+    c += std::cos(e.heading_rad);
+    sn += std::sin(e.heading_rad);
+    ++moving;
+  }
+  if (moving < kMinMovingEpochs) return;
+  const double resultant = std::hypot(c, sn) / static_cast<double>(moving);
+  const double sd_deg = std::sqrt(-2.0 * std::log(std::max(resultant, 1e-300))) * 180.0 / kPi;
+  if (!(sd_deg < kStuckCircularSdDeg)) return;
+  warnings->push_back("the heading hardly changes over " + std::to_string(moving) + " moving epochs (circular SD " +
+                      Formatted("%.1f", sd_deg) + "°): a magnetometer stuck at one reading reads so; check the "
+                      "magnetometer file");
+}
+
 // A true path that shares no time with the epochs would score every method against nothing (NaN, or clamped to one
 // end): an error naming the file, with both spans.
 void CheckTruthOverlapsEpochs(const std::string& path, const std::vector<TrackPoint>& truth,
@@ -150,6 +202,7 @@ PreparedDeployment PrepareDeployment(const Deployment& d, std::vector<CollarEpoc
   p.settings = d.settings;
   p.read_report = d.report;
   PrepareSummary& s = p.summary;
+  s.warnings.insert(s.warnings.end(), d.report.warnings.begin(), d.report.warnings.end());
 
   if (d.gps.empty()) {
     throw InputError("deployment " + d.id + " (" + d.source +
@@ -181,6 +234,7 @@ PreparedDeployment PrepareDeployment(const Deployment& d, std::vector<CollarEpoc
   eo.gap_s = d.settings.gap_s;
   std::string why;
   if (!eo.IsValid(&why)) throw InputError("deployment " + d.id + ": " + why);
+  WarnIfUpsideDown(d, &s.warnings);  // Before the on-collar epochs are consumed.
   if (!d.accel_g.empty()) {
     if (d.mag.empty()) {
       throw InputError("deployment " + d.id + " (" + d.source +
@@ -200,6 +254,7 @@ PreparedDeployment PrepareDeployment(const Deployment& d, std::vector<CollarEpoc
   s.accel_rate_hz = s.epochs.accel_rate_hz;
   s.mag_rate_hz = s.epochs.mag_rate_hz;
   if (p.epochs.empty()) throw InputError(NoEpochsMessage(d, s.epochs));
+  WarnIfHeadingStuck(p.epochs, &s.warnings);
   WarnIfMostlyGaps("accelerometer", s.epochs.accel_coverage, s.epochs, &s.warnings);
   WarnIfMostlyGaps("magnetometer", s.epochs.mag_coverage, s.epochs, &s.warnings);
   ApplyDeclination(d.settings.declination_deg, &p.epochs);
