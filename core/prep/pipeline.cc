@@ -161,19 +161,23 @@ void WarnIfUpsideDown(const Deployment& d, std::vector<std::string>* warnings) {
 void WarnIfHeadingStuck(const std::vector<Epoch>& epochs, std::vector<std::string>* warnings) {
   constexpr std::size_t kMinMovingEpochs = 600;
   constexpr double kStuckCircularSdDeg = 10.0;
+  // Every k-th epoch, at most about 200,000: a year's 15.8 M cosines and sines would cost half a second.
+  const std::size_t step = std::max<std::size_t>(1, epochs.size() / 200000);
   double c = 0.0, sn = 0.0;
   std::size_t moving = 0;
-  for (const Epoch& e : epochs) {
+  for (std::size_t i = 0; i < epochs.size(); i += step) {
+    const Epoch& e = epochs[i];
     if (e.stationary || !std::isfinite(e.heading_rad)) continue;
     c += std::cos(e.heading_rad);
     sn += std::sin(e.heading_rad);
     ++moving;
   }
-  if (moving < kMinMovingEpochs) return;
+  if (moving * step < kMinMovingEpochs || moving == 0) return;
   const double resultant = std::hypot(c, sn) / static_cast<double>(moving);
   const double sd_deg = std::sqrt(-2.0 * std::log(std::max(resultant, 1e-300))) * 180.0 / kPi;
   if (!(sd_deg < kStuckCircularSdDeg)) return;
-  warnings->push_back("the heading hardly changes over " + std::to_string(moving) + " moving epochs (circular SD " +
+  warnings->push_back("the heading hardly changes over " + std::to_string(moving * step) +
+                      " moving epochs (circular SD " +
                       Formatted("%.1f", sd_deg) + "°): a magnetometer stuck at one reading reads so; check the "
                       "magnetometer file");
 }
