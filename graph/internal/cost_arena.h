@@ -29,8 +29,6 @@ class InlineAutoDiffCost final : public ceres::SizedCostFunction<kResiduals, kBl
                                                                 jacobians);
   }
 
-  const Functor& functor() const { return functor_; }
-
  private:
   Functor functor_;
 };
