@@ -124,11 +124,7 @@ CompareOutcome RunCompare(const std::string& study_path, const std::string& out_
                     // What the training trials taught the trained smoother (per individual in summary.json).
                     {"smoother_prior_spread", c.prior_spread}};
   // Every output with its checksum, so that a reader (or a test) can tell a complete set from a mixed one.
-  nlohmann::json outputs = nlohmann::json::array();
-  for (const std::string& f : FilesUnder(out_dir)) {
-    outputs.push_back({{"file", fs::relative(f, out_dir).generic_string()}, {"sha256", Sha256OfFile(f)}});
-  }
-  record.results["outputs"] = outputs;
+  record.results["outputs"] = ListOutputs(out_dir, /*with_sha256=*/true);
   WriteRunRecord(record, (fs::path(out_dir) / "run.json").string());
   CompareOutcome outcome;
   outcome.trials_scored = r.scored;

@@ -5,10 +5,10 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <ostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <utility>
 
@@ -244,10 +244,10 @@ std::string OutputsMismatch(const fs::path& dir, const nlohmann::json& record) {
 // The results of an earlier run of the same work in `dir`, or null when it must be redone: no record, another
 // reckon version (an upgrade may change any output), other options or inputs, or an output missing or changed since.
 nlohmann::json UpToDate(const fs::path& dir, const nlohmann::json& options, const nlohmann::json& inputs) {
-  std::ifstream in(dir / "run.json");
-  if (!in) return nullptr;
-  const nlohmann::json record = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (record.is_discarded() || !record.contains("options") || !record.contains("results")) return nullptr;
+  const std::optional<nlohmann::json> read = ReadRunRecordJson((dir / "run.json").string());
+  if (!read) return nullptr;
+  const nlohmann::json& record = *read;
+  if (!record.is_object() || !record.contains("options") || !record.contains("results")) return nullptr;
   if (!record.contains("reckon_version") || record["reckon_version"] != kVersion) return nullptr;
   nlohmann::json recorded_options = record["options"];
   recorded_options.erase("speed_model_source");
@@ -261,11 +261,10 @@ nlohmann::json UpToDate(const fs::path& dir, const nlohmann::json& options, cons
 }  // namespace
 
 std::string WhyMethodFolderIsIncomplete(const std::string& dir) {
-  std::ifstream in(fs::path(dir) / "run.json");
-  if (!in) return dir + ": no run.json (the folder is missing or was not completed)";
-  const nlohmann::json record = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (record.is_discarded() || !record.is_object()) return dir + "/run.json: not a run record";
-  const std::string why = OutputsMismatch(dir, record);
+  const std::optional<nlohmann::json> record = ReadRunRecordJson((fs::path(dir) / "run.json").string());
+  if (!record) return dir + ": no run.json (the folder is missing or was not completed)";
+  if (!record->is_object()) return dir + "/run.json: not a run record";
+  const std::string why = OutputsMismatch(dir, *record);
   return why.empty() ? "" : dir + ": " + why;
 }
 

@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <ostream>
 #include <map>
 
@@ -72,10 +71,10 @@ void CheckShardSet(const std::vector<ShardFile>& shards) {
 }
 
 double RecordedWallTime(const fs::path& record_path) {
-  std::ifstream in(record_path);
-  if (!in) return kNaN;
-  const nlohmann::json record = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  return record.is_object() && record.contains("wall_time_s") ? record["wall_time_s"].get<double>() : kNaN;
+  const std::optional<nlohmann::json> record = ReadRunRecordJson(record_path.string());
+  return record && record->is_object() && record->contains("wall_time_s") && (*record)["wall_time_s"].is_number()
+             ? (*record)["wall_time_s"].get<double>()
+             : kNaN;
 }
 
 }  // namespace

@@ -9,7 +9,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <optional>
 #include <set>
 #include <system_error>
 
@@ -161,21 +161,28 @@ std::vector<std::string> CleanUpKilledRuns(const std::string& path) {
   return actions;
 }
 
-std::string WhyFolderIsNotReplaceable(const std::string& folder, const std::string& command) {
-  std::ifstream in(fs::path(folder) / "run.json");
-  if (!in) return "holds files that reckon did not write (no run.json)";
-  const nlohmann::json record = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (record.is_discarded() || !record.is_object() || !record.contains("reckon_version") ||
-      !record.contains("command") || !record["command"].is_string()) {
-    return "holds a run.json that is not a reckon run record";
+namespace {
+
+// Why `record` (a run.json beside or inside an output) is not the record of an earlier `reckon COMMAND`, or "".
+std::string NotARecordOf(const nlohmann::json& record, const std::string& command) {
+  if (!record.is_object() || !record.contains("reckon_version") || !record.contains("command") ||
+      !record["command"].is_string()) {
+    return "is not a reckon run record";
   }
   const std::string previous = record["command"].get<std::string>();
-  if (previous != command) {
-    return "holds the outputs of a `reckon " + previous + "` (its run.json), not of an earlier `reckon " + command +
-           "`";
-  }
+  if (previous != command) return "records a `reckon " + previous + "`, not an earlier `reckon " + command + "`";
+  return "";
+}
+
+}  // namespace
+
+std::string WhyFolderIsNotReplaceable(const std::string& folder, const std::string& command) {
+  const std::optional<nlohmann::json> record = ReadRunRecordJson((fs::path(folder) / "run.json").string());
+  if (!record) return "holds files that reckon did not write (no run.json)";
+  const std::string not_ours = NotARecordOf(*record, command);
+  if (!not_ours.empty()) return "holds a run.json that " + not_ours;
   std::set<std::string> listed = {"run.json"};
-  const nlohmann::json& results = record.contains("results") ? record["results"] : nlohmann::json();
+  const nlohmann::json& results = record->contains("results") ? (*record)["results"] : nlohmann::json();
   const bool lists = results.is_object() && results.contains("outputs") && results["outputs"].is_array();
   if (lists) {
     for (const nlohmann::json& o : results["outputs"]) {
@@ -194,14 +201,10 @@ std::string WhyFolderIsNotReplaceable(const std::string& folder, const std::stri
 std::string WhyFileIsNotReplaceable(const std::string& path, const std::string& command) {
   std::error_code ec;
   if (!fs::exists(fs::symlink_status(path, ec))) return "";
-  std::ifstream in(path + ".run.json");
-  if (!in) return "exists, and no " + fs::path(path).filename().string() + ".run.json beside it says reckon wrote it";
-  const nlohmann::json record = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (record.is_discarded() || !record.is_object() || !record.contains("reckon_version") ||
-      record.value("command", std::string()) != command) {
-    return "exists, and the run.json beside it is not the record of an earlier `reckon " + command + "`";
-  }
-  return "";
+  const std::optional<nlohmann::json> record = ReadRunRecordJson(path + ".run.json");
+  if (!record) return "exists, and no " + fs::path(path).filename().string() + ".run.json beside it says reckon wrote it";
+  const std::string not_ours = NotARecordOf(*record, command);
+  return not_ours.empty() ? "" : "exists, and the run.json beside it " + not_ours;
 }
 
 OutputFolder::OutputFolder(std::string final_path, const std::string& command, const std::vector<std::string>& inputs,

@@ -75,12 +75,21 @@ std::vector<std::string> FilesUnder(const std::string& path) {
   return files;
 }
 
-nlohmann::json ListOutputs(const std::string& folder) {
+std::optional<nlohmann::json> ReadRunRecordJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  return nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+}
+
+nlohmann::json ListOutputs(const std::string& folder, bool with_sha256) {
   namespace fs = std::filesystem;
   nlohmann::json outputs = nlohmann::json::array();
   for (const std::string& f : FilesUnder(folder)) {
     const std::string name = fs::path(f).lexically_relative(folder).generic_string();
-    if (name != "run.json") outputs.push_back({{"file", name}});
+    if (name == "run.json") continue;
+    nlohmann::json entry = {{"file", name}};
+    if (with_sha256) entry["sha256"] = Sha256OfFile(f);
+    outputs.push_back(entry);
   }
   return outputs;
 }

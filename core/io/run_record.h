@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,10 +23,14 @@ std::vector<std::string> Sha256OfFiles(const std::vector<std::string>& paths);
 /// Every regular file under `path` (or `path` itself if it is a file), sorted, for checksumming.
 std::vector<std::string> FilesUnder(const std::string& path);
 
+/// The run record at `path` as written (WriteRunRecord): std::nullopt when the file cannot be opened; otherwise the
+/// parsed value, a JSON object only when the file holds one (a discarded or other value: not a run record).
+std::optional<nlohmann::json> ReadRunRecordJson(const std::string& path);
+
 /// The files under `folder` but its run.json, as a run record's results.outputs: [{"file": path relative to the
-/// folder}], sorted. What a later run into the same --out may replace (core/io/output_folder.h); `compare` and
-/// `batch` add each file's "sha256".
-nlohmann::json ListOutputs(const std::string& folder);
+/// folder}], sorted, each with its "sha256" too where `with_sha256`. What a later run into the same --out may replace
+/// (core/io/output_folder.h); compare's checksums let a reader tell a complete set from a mixed one.
+nlohmann::json ListOutputs(const std::string& folder, bool with_sha256 = false);
 
 struct RunRecord {
   std::string command;                 ///< The subcommand ("compare", "epochs", ...).

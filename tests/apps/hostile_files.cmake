@@ -82,7 +82,7 @@ reckon_expect_contains("${out}" "holds files that reckon did not write" "--out o
 reckon_expect_file(${TMP}/papers/thesis.tex)
 # Nor one that another command wrote: the sample study (simulate's run.json, and a README written by hand).
 reckon_run(EXPECT_RC 2 ARGS run ${toml} --method gps --out ${TMP}/S OUT_VAR out)
-reckon_expect_contains("${out}" "holds the outputs of a `reckon simulate`" "run --out on a simulated study")
+reckon_expect_contains("${out}" "holds a run.json that records a `reckon simulate`" "run --out on a simulated study")
 reckon_run(EXPECT_RC 2 ARGS simulate --seed 1 --out ${TMP}/S OUT_VAR out)
 reckon_expect_contains("${out}" "holds README.md, which its run.json does not list" "simulate --out on the sample")
 reckon_expect_file(${TMP}/S/README.md)

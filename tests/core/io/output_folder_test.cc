@@ -105,7 +105,7 @@ TEST(OutputFolderTest, ReplacesOnlyAnEarlierRunsOwnOutputs) {
   EXPECT_TRUE(Contains(ErrorOf([&] { OutputFolder f(dir + "/a", "test", {}, log); }),
                        "holds notes/thesis.docx, which its run.json does not list"));
   EXPECT_TRUE(Contains(ErrorOf([&] { OutputFolder f(dir + "/a", "run", {}, log); }),
-                       "holds the outputs of a `reckon test`"));
+                       "holds a run.json that records a `reckon test`"));
   WriteTestFile(dir + "/b/run.json", "{}");
   WriteTestFile(dir + "/b/track.csv", "x");
   EXPECT_TRUE(Contains(ErrorOf([&] { OutputFolder f(dir + "/b", "test", {}, log); }), "not a reckon run record"));
